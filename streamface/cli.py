@@ -1,0 +1,91 @@
+"""The `streamface` command line: parses arguments, runs a command, prints errors as one line."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from streamface import __version__
+from streamface.errors import StreamfaceError
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
+    try:
+        parts = [int(p) for p in text.lower().split("x")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be N or WxH, got {text!r}") from None
+    if len(parts) == 1:
+        parts = parts * 2
+    if len(parts) != 2 or not all(16 <= p <= 8192 for p in parts):
+        raise argparse.ArgumentTypeError(f"size must be N or WxH with 16..8192 pixels per side, got {text!r}")
+    return parts[0], parts[1]
+
+
+def positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (0 < v <= 1000):
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1000], got {text!r}")
+    return v
+
+
+def positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="streamface",
+        description="Retarget facial expressions through a Waters-style muscle face model.")
+    ap.add_argument("--version", action="version", version=f"streamface {__version__}")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    demo = sub.add_parser("demo", help="render the generic face through the expression presets to a video",
+                          description="Render the generic muscle face model through the six basic "
+                                      "expressions, winks, mouth opening and pucker, with smooth "
+                                      "transitions and blinks, into a video file.")
+    demo.add_argument("--out", type=Path, default=Path("streamface_demo.mp4"),
+                      help="output video (.mp4, .avi or .webm; default: %(default)s)")
+    demo.add_argument("--size", type=parse_size, default=(512, 512), metavar="WxH",
+                      help="frame size, N or WxH (default: 512)")
+    demo.add_argument("--fps", type=positive_float, default=30.0, help="frame rate (default: 30)")
+    demo.add_argument("--frames", type=positive_int, default=480, help="number of frames (default: 480)")
+    demo.add_argument("--view", choices=("front", "side"), default="front", help="camera (default: front)")
+    demo.add_argument("--wireframe", action="store_true", help="draw the mesh edges over the surface")
+    demo.set_defaults(run=_run_demo)
+    return ap
+
+
+def _run_demo(args) -> int:
+    from streamface.demo import run_demo
+
+    w, h = args.size
+    n = run_demo(args.out, w, h, args.fps, args.frames, view=args.view, wireframe=args.wireframe)
+    print(f"wrote {args.out} ({n} frames, {w}x{h}, {args.fps:g} fps)")
+    return 0 if n == args.frames else 130
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except StreamfaceError as e:
+        print(f"streamface: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("streamface: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,77 @@
+"""Expression presets as parameter vectors, and interpolation between vectors (§6.3).
+
+Presets are authored for the generic model, loosely after FACS: each names the
+muscles of the expression at a typical intensity. All lie inside the channel
+ranges of `streamface.params`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface import params as P
+
+
+def _both(**kw: float) -> dict[str, float]:
+    """{muscle: value} for both sides; keys ending in _r/_l or sphincters pass through."""
+    out: dict[str, float] = {}
+    for k, v in kw.items():
+        if k in P.CHANNEL_INDEX:
+            out[k] = v
+        else:
+            out[f"{k}_r"] = out[f"{k}_l"] = v
+    return out
+
+
+PRESETS: dict[str, np.ndarray] = {
+    "neutral": P.zeros(),
+    "happiness": P.from_dict(_both(zygomatic_major=0.95, levator_labii=0.15, orbicularis_oculi_r=0.25,
+                                   orbicularis_oculi_l=0.25, orbicularis_oris_vertical=0.12,
+                                   orbicularis_oris_radial=-0.25)),
+    "sadness": P.from_dict(_both(frontalis_inner=0.9, corrugator=0.35, angular_depressor=0.85,
+                                 orbicularis_oculi_r=0.15, orbicularis_oculi_l=0.15,
+                                 orbicularis_oris_radial=0.1)),
+    "surprise": P.from_dict(_both(frontalis_inner=0.9, frontalis_major=0.9, frontalis_outer=0.8,
+                                  frontalis_secondary=0.8, orbicularis_oculi_r=-0.6,
+                                  orbicularis_oculi_l=-0.6, orbicularis_oris_vertical=0.65)),
+    "fear": P.from_dict(_both(frontalis_inner=0.85, frontalis_major=0.4, corrugator=0.45,
+                              angular_depressor=0.35, orbicularis_oculi_r=-0.5,
+                              orbicularis_oculi_l=-0.5, orbicularis_oris_vertical=0.25,
+                              orbicularis_oris_radial=-0.5)),
+    "anger": P.from_dict(_both(corrugator=1.0, levator_labii=0.25, orbicularis_oculi_r=0.3,
+                               orbicularis_oculi_l=0.3, orbicularis_oris_vertical=-0.3,
+                               orbicularis_oris_radial=0.3)),
+    "disgust": P.from_dict(_both(levator_labii=0.9, levator_labii_inner=0.9, corrugator=0.4,
+                                 angular_depressor=0.3, orbicularis_oculi_r=0.3,
+                                 orbicularis_oculi_l=0.3)),
+    "blink": P.from_dict({"orbicularis_oculi_r": 1.0, "orbicularis_oculi_l": 1.0}),
+    "wink_r": P.from_dict({"orbicularis_oculi_r": 1.0, "zygomatic_major_r": 0.2}),
+    "wink_l": P.from_dict({"orbicularis_oculi_l": 1.0, "zygomatic_major_l": 0.2}),
+    "mouth_open": P.from_dict({"orbicularis_oris_vertical": 1.0}),
+    "pucker": P.from_dict({"orbicularis_oris_radial": 1.0}),
+}
+
+BASIC_EXPRESSIONS = ("happiness", "sadness", "surprise", "fear", "anger", "disgust")
+
+
+def preset(name: str) -> np.ndarray:
+    """A copy of the named preset (22,); raises KeyError listing the names."""
+    if name not in PRESETS:
+        raise KeyError(f"unknown expression {name!r}; known: {', '.join(PRESETS)}")
+    return PRESETS[name].copy()
+
+
+def interpolate(a: np.ndarray, b: np.ndarray, t) -> np.ndarray:
+    """In-between expressions: (1 - t) a + t b for scalar t (22,) or t of shape (K,) -> (K, 22).
+
+    t outside [0, 1] extrapolates (exaggeration); the result is clamped to the ranges.
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    t = np.asarray(t, float)
+    out = (1.0 - t)[..., None] * a + t[..., None] * b if t.ndim else (1.0 - t) * a + t * b
+    return P.clamp(out)
+
+
+def smoothstep(t):
+    """Ease 0 -> 1 with zero slope at both ends, for transitions between presets."""
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)

@@ -1,0 +1,60 @@
+"""Apply muscle parameter vectors to a face model (the per-frame deformation step).
+
+    d = Deformer(model)          # evaluates the muscle basis once (eq. 2.1, 2.2)
+    verts = d.apply(params)      # (N, 3) float64, one numba call per frame
+
+Parameters outside their ranges are clipped and non-finite ones count as 0
+(neutral), so a bad frame upstream cannot tear the mesh; use
+`streamface.params.clamp` to see the values that were applied.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface import params as P
+from streamface.model import _kernels as K
+from streamface.model.face import FaceModel
+
+
+class Deformer:
+    """The displacement basis of one neutral model, and its application."""
+
+    def __init__(self, model: FaceModel):
+        self.model = model
+        v = np.ascontiguousarray(model.vertices, dtype=np.float64)
+        n = len(v)
+        lm, sp = model.linear, model.sphincters
+        ev = np.empty(2 * n, np.int32)
+        ech = np.empty(2 * n, np.int32)
+        evec = np.empty((2 * n, 3))
+        elim = np.empty(2 * n)
+        e = K.build_basis(v, model.owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
+                          lm.r1, lm.r2, lm.scale, sp.centre, sp.inner, sp.outer,
+                          sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
+        self._base = v
+        self._ev, self._ech = ev[:e].copy(), ech[:e].copy()
+        self._evec, self._elim = evec[:e].copy(), elim[:e].copy()
+        self._lower = np.ascontiguousarray(P.LOWER, dtype=np.float64)
+        self._upper = np.ascontiguousarray(P.UPPER, dtype=np.float64)
+
+    @property
+    def n_entries(self) -> int:
+        return len(self._ev)
+
+    def jacobian(self) -> np.ndarray:
+        """Displacement of every vertex per unit of every channel, (N, 3, 22),
+        exact for the linear muscles and for sphincters away from their limit."""
+        J = np.zeros((len(self._base), 3, P.N_CHANNELS))
+        np.add.at(J, (self._ev, slice(None), self._ech), self._evec)
+        return J
+
+    def apply(self, params: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Deformed vertices (N, 3) float64 for a parameter vector (22,)."""
+        if out is None:
+            out = np.empty_like(self._base)
+        p = np.ascontiguousarray(params, dtype=np.float64)
+        if p.shape != (P.N_CHANNELS,):
+            raise ValueError(f"a parameter vector has {P.N_CHANNELS} channels, got shape {p.shape}")
+        K.apply_basis(self._base, self._ev, self._ech, self._evec, self._elim,
+                      self._lower, self._upper, p, out)
+        return out

@@ -1,0 +1,52 @@
+"""The named feature-point set shared by the face model, the extractor and every CSV.
+
+26 points, named by the SUBJECT's side (in a frontal, non-mirrored image the
+subject's right eye is on the image's left). The six points of each eye are the
+p1..p6 of the Soukupova-Cech eye aspect ratio: corner, two upper-lid points,
+corner, two lower-lid points. Brow points lie on the brow's centre line.
+"""
+from __future__ import annotations
+
+POINT_NAMES: tuple[str, ...] = (
+    "brow_r_inner", "brow_r_mid", "brow_r_outer",
+    "brow_l_inner", "brow_l_mid", "brow_l_outer",
+    "eye_r_outer", "eye_r_upper_outer", "eye_r_upper_inner",
+    "eye_r_inner", "eye_r_lower_inner", "eye_r_lower_outer",
+    "eye_l_outer", "eye_l_upper_outer", "eye_l_upper_inner",
+    "eye_l_inner", "eye_l_lower_inner", "eye_l_lower_outer",
+    "nostril_r", "nostril_l",
+    "mouth_r_corner", "mouth_l_corner",
+    "lip_upper_outer", "lip_lower_outer", "lip_upper_inner", "lip_lower_inner",
+)
+N_POINTS = len(POINT_NAMES)
+POINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(POINT_NAMES)}
+
+#: The EAR points p1..p6 of each eye, as indices into POINT_NAMES.
+EYE_R = tuple(POINT_INDEX[f"eye_r_{s}"] for s in
+              ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer"))
+EYE_L = tuple(POINT_INDEX[f"eye_l_{s}"] for s in
+              ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer"))
+
+#: Parts of the face, for per-part error reports.
+PARTS: dict[str, tuple[int, ...]] = {
+    "brows": tuple(range(0, 6)),
+    "eyes": EYE_R + EYE_L,
+    "nose": (POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]),
+    "mouth": tuple(range(20, 26)),
+}
+
+
+def mirror_name(name: str) -> str:
+    """The name of the same point on the other side (midline points map to themselves)."""
+    for a, b in (("_r_", "_l_"), ("_l_", "_r_")):
+        if a in name:
+            return name.replace(a, b)
+    for a, b in (("_r", "_l"), ("_l", "_r")):
+        if name.endswith(a):
+            return name[: -len(a)] + b
+    return name
+
+
+def csv_columns() -> list[str]:
+    """`<name>_x, <name>_y` for the 26 names in order."""
+    return [f"{n}_{axis}" for n in POINT_NAMES for axis in ("x", "y")]

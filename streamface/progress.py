@@ -1,0 +1,41 @@
+"""A small progress bar on stderr for file work (silent when stderr is not a terminal)."""
+from __future__ import annotations
+
+import sys
+import time
+
+
+class Progress:
+    """`with Progress(total, "demo") as bar: ... bar.update()`; ends with one summary line."""
+
+    def __init__(self, total: int | None, label: str, stream=None, enabled: bool | None = None):
+        self.total, self.label = total, label
+        self.stream = stream or sys.stderr
+        self.enabled = self.stream.isatty() if enabled is None else enabled
+        self.count = 0
+        self._t0 = time.monotonic()
+        self._last = 0.0
+
+    def update(self, n: int = 1) -> None:
+        self.count += n
+        now = time.monotonic()
+        if self.enabled and (now - self._last > 0.1 or self.count == self.total):
+            self._last = now
+            self.stream.write("\r" + self._line(now))
+            self.stream.flush()
+
+    def _line(self, now: float) -> str:
+        rate = self.count / max(now - self._t0, 1e-9)
+        if self.total:
+            frac = min(self.count / self.total, 1.0)
+            bar = "#" * int(28 * frac) + "." * (28 - int(28 * frac))
+            return f"{self.label} [{bar}] {self.count}/{self.total} {rate:6.1f} fps"
+        return f"{self.label} {self.count} frames {rate:6.1f} fps"
+
+    def __enter__(self) -> "Progress":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.enabled:
+            self.stream.write("\r" + self._line(time.monotonic()) + "\n")
+            self.stream.flush()

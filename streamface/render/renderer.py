@@ -1,0 +1,241 @@
+"""Offscreen moderngl renderer of a face model: shaded, wireframe overlay, textured.
+
+Images come back as numpy arrays (H, W, 3) uint8 RGB, row 0 at the top. The
+projection is orthographic and maps NDC y = -1 to image row 0, so the
+framebuffer reads back top row first without a flip.
+
+    r = Renderer(model, 512, 512)
+    img = r.render(deformer.apply(params))                 # shaded, frontal
+    img = r.render(verts, wireframe=True, view="side")
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from streamface.model import _kernels as K
+from streamface.model.face import FaceModel
+from streamface.render import shaders
+from streamface.render.context import create_headless_context
+
+VIEWS = ("front", "side")
+
+
+@dataclass(frozen=True)
+class View:
+    """Orthographic framing: model (x, y) -> output pixel (ox + s*x, oy - s*y) for
+    "front"; for "side" (seen from the subject's left) the horizontal axis is -z."""
+    kind: str
+    scale: float
+    ox: float
+    oy: float
+
+    @staticmethod
+    def fit(vertices: np.ndarray, width: int, height: int, kind: str = "front",
+            margin: float = 0.06) -> "View":
+        """The view that fits the vertices' extent into width x height."""
+        if kind not in VIEWS:
+            raise ValueError(f"view must be one of {VIEWS}, got {kind!r}")
+        h_axis = vertices[:, 0] if kind == "front" else -vertices[:, 2]
+        lo = np.array([h_axis.min(), vertices[:, 1].min()])
+        hi = np.array([h_axis.max(), vertices[:, 1].max()])
+        if kind == "side":   # keep the frontal scale so both views show the same size
+            lo[0], hi[0] = min(lo[0], -0.9), max(hi[0], 0.9)
+        ext = np.maximum(hi - lo, 1e-6)
+        s = min(width * (1 - 2 * margin) / ext[0], height * (1 - 2 * margin) / ext[1])
+        cx, cy = (lo + hi) / 2
+        return View(kind, float(s), width / 2 - s * cx, height / 2 + s * cy)
+
+    def mvp(self, width: int, height: int) -> np.ndarray:
+        """Column-major 4x4 matrix for GLSL (model -> clip space)."""
+        sx, sy = 2 * self.scale / width, -2 * self.scale / height
+        tx, ty = 2 * self.ox / width - 1, 2 * self.oy / height - 1
+        kz = 0.25
+        m = np.zeros((4, 4))
+        if self.kind == "front":
+            m[0, 0], m[1, 1], m[2, 2] = sx, sy, -kz
+        else:
+            m[0, 2], m[1, 1], m[2, 0] = -sx, sy, -kz
+        m[0, 3], m[1, 3], m[3, 3] = tx, ty, 1.0
+        return m
+
+    def normal_rotation(self) -> np.ndarray:
+        if self.kind == "front":
+            return np.eye(3)
+        return np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+
+
+class Renderer:
+    """Draws one face model into an offscreen framebuffer of a fixed size.
+
+    The skin is redrawn from new vertex positions each frame; the eyeballs and the
+    mouth cavity are static parts behind the openings. Not thread-safe: one per thread.
+    """
+
+    def __init__(self, model: FaceModel, width: int = 512, height: int = 512, *,
+                 ctx: moderngl.Context | None = None, samples: int = 0,
+                 background=(0.12, 0.13, 0.15)):
+        if width < 8 or height < 8 or width > 8192 or height > 8192:
+            raise ValueError(f"render size must be 8..8192 pixels per side, got {width}x{height}")
+        self.model = model
+        self.width, self.height = int(width), int(height)
+        self.ctx = ctx or create_headless_context()
+        self.background = tuple(float(c) for c in background)
+        self.view = View.fit(model.vertices, self.width, self.height)
+        ctx = self.ctx
+        self._prog = ctx.program(vertex_shader=shaders.SURFACE_VS, fragment_shader=shaders.SURFACE_FS)
+        self._line_prog = ctx.program(vertex_shader=shaders.LINE_VS, fragment_shader=shaders.LINE_FS)
+        self._bg_prog = ctx.program(vertex_shader=shaders.BACKGROUND_VS, fragment_shader=shaders.BACKGROUND_FS)
+
+        n = model.n_vertices
+        self._normals = np.zeros((n, 3), np.float32)
+        self._pos32 = np.zeros((n, 3), np.float32)
+        self._tris = np.ascontiguousarray(model.triangles, np.int32)
+        self._pos_buf = ctx.buffer(reserve=n * 12, dynamic=True)
+        self._nrm_buf = ctx.buffer(reserve=n * 12, dynamic=True)
+        self._col_buf = ctx.buffer(np.ascontiguousarray(model.colors, np.float32).tobytes())
+        self._uv_buf = ctx.buffer(reserve=n * 8, dynamic=True)
+        self._uv_buf.write(np.zeros((n, 2), np.float32).tobytes())
+        ibo = ctx.buffer(self._tris.tobytes())
+        self._skin = ctx.vertex_array(self._prog, [
+            (self._pos_buf, "3f", "in_pos"), (self._nrm_buf, "3f", "in_normal"),
+            (self._col_buf, "3f", "in_color"), (self._uv_buf, "2f", "in_uv")], ibo)
+        edges = np.unique(np.sort(np.r_[self._tris[:, [0, 1]], self._tris[:, [1, 2]],
+                                        self._tris[:, [2, 0]]], axis=1), axis=0).astype(np.int32)
+        self._edges = ctx.vertex_array(self._line_prog, [(self._pos_buf, "3f", "in_pos")],
+                                       ctx.buffer(edges.tobytes()), mode=moderngl.LINES)
+        self._parts = {}
+        for name, part in model.parts.items():
+            pv = part.vertices.astype(np.float32)
+            pn = np.zeros_like(pv)
+            K.vertex_normals(pv, part.triangles.astype(np.int32), pn)
+            if name == "mouth_cavity":
+                pn = -pn                                  # seen from inside
+            uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
+            uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
+            vao = ctx.vertex_array(self._prog, [
+                (ctx.buffer(pv.tobytes()), "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
+                (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color"),
+                (uv, "2f", "in_uv")], ctx.buffer(part.triangles.astype(np.int32).tobytes()))
+            self._parts[name] = (vao, uv)
+        quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
+        self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
+                                    mode=moderngl.TRIANGLE_STRIP)
+        self._texture = None
+        self._textured_parts: set[str] = set()
+
+        self._samples = int(samples)
+        color = ctx.renderbuffer((self.width, self.height), 4, samples=self._samples)
+        depth = ctx.depth_renderbuffer((self.width, self.height), samples=self._samples)
+        self._fbo = ctx.framebuffer(color, depth)
+        if self._samples:
+            self._resolve = ctx.framebuffer(ctx.renderbuffer((self.width, self.height), 4))
+        else:
+            self._resolve = self._fbo
+        light = np.array([-0.35, 0.45, 0.82])
+        self._prog["light_dir"].value = tuple(light / np.linalg.norm(light))
+        self._prog["ambient"].value = 0.28
+        self._prog["tex"].value = 0
+        self._bg_prog["tex"].value = 0
+
+    # ------------------------------------------------------------------ setup
+    def set_view(self, view: View) -> None:
+        """Use this framing from now on (e.g. the model-to-photo mapping of a target)."""
+        self.view = view
+
+    def set_texture(self, image: np.ndarray, texcoords: np.ndarray,
+                    part_texcoords: dict[str, np.ndarray] | None = None) -> None:
+        """Texture for the textured mode: image (H, W, 3) uint8 RGB and per-vertex
+        texture coordinates (N, 2) in [0, 1] (u = column / W, v = row / H).
+        Parts named in `part_texcoords` are textured too; the others keep their colours."""
+        img = np.ascontiguousarray(image[..., :3], np.uint8)
+        if img.ndim != 3:
+            raise ValueError("texture image must be (H, W, 3)")
+        tc = np.asarray(texcoords, np.float32)
+        if tc.shape != (self.model.n_vertices, 2):
+            raise ValueError(f"texcoords must be ({self.model.n_vertices}, 2), got {tc.shape}")
+        if self._texture is not None:
+            self._texture.release()
+        self._texture = self.ctx.texture((img.shape[1], img.shape[0]), 3, img.tobytes(), alignment=1)
+        self._texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self._texture.repeat_x = self._texture.repeat_y = False
+        self._uv_buf.write(np.ascontiguousarray(tc).tobytes())
+        self._textured_parts = set()
+        for name, uv in (part_texcoords or {}).items():
+            self._parts[name][1].write(np.asarray(uv, np.float32).tobytes())
+            self._textured_parts.add(name)
+
+    # ------------------------------------------------------------------ frame
+    def render(self, vertices: np.ndarray, *, mode: str = "shaded", wireframe: bool = False,
+               view: str | View | None = None, background_image: bool = False,
+               out: np.ndarray | None = None) -> np.ndarray:
+        """Draw the skin at `vertices` (N, 3) with the parts; return (H, W, 3) uint8 RGB.
+
+        mode "shaded" (lit vertex colours) or "textured" (needs `set_texture`);
+        view "front", "side" or a View (default: the renderer's view);
+        background_image draws the texture image behind the face (textured mode).
+        `out`, if given, is a C-contiguous (H, W, 3) uint8 array to read into.
+        """
+        if mode not in ("shaded", "textured"):
+            raise ValueError(f"mode must be 'shaded' or 'textured', got {mode!r}")
+        textured = mode == "textured"
+        if textured and self._texture is None:
+            raise ValueError("textured mode needs set_texture() first")
+        v = self._view_for(view)
+        np.copyto(self._pos32, vertices, casting="same_kind")
+        K.vertex_normals(self._pos32, self._tris, self._normals)
+        self._pos_buf.write(self._pos32)
+        self._nrm_buf.write(self._normals)
+
+        ctx = self.ctx
+        self._fbo.use()
+        ctx.viewport = (0, 0, self.width, self.height)
+        ctx.clear(*self.background, 1.0, depth=1.0)
+        ctx.disable(moderngl.CULL_FACE)
+        if textured:
+            self._texture.use(0)
+            if background_image:
+                ctx.disable(moderngl.DEPTH_TEST)
+                self._bg.render()
+        ctx.enable(moderngl.DEPTH_TEST)
+        mvp = v.mvp(self.width, self.height).T.astype(np.float32).tobytes()
+        self._prog["mvp"].write(mvp)
+        self._prog["normal_rot"].write(v.normal_rotation().T.astype(np.float32).tobytes())
+        for name, (vao, _) in self._parts.items():
+            self._prog["use_texture"].value = int(textured and name in self._textured_parts)
+            vao.render()
+        self._prog["use_texture"].value = int(textured)
+        self._skin.render()
+        if wireframe:
+            self._line_prog["mvp"].write(mvp)
+            self._line_prog["color"].value = (0.1, 0.1, 0.1) if not textured else (0.2, 0.9, 0.3)
+            self._edges.render()
+        if self._samples:
+            ctx.copy_framebuffer(self._resolve, self._fbo)
+        if out is None:
+            out = np.empty((self.height, self.width, 3), np.uint8)
+        self._resolve.read_into(out, components=3, alignment=1)
+        return out
+
+    def _view_for(self, view) -> View:
+        if view is None:
+            return self.view
+        if isinstance(view, View):
+            return view
+        if view == self.view.kind:
+            return self.view
+        return View.fit(self.model.vertices, self.width, self.height, kind=view)
+
+    def close(self) -> None:
+        """Release the GL objects (the context too, if this renderer created it)."""
+        self._fbo.release()
+        if self._texture is not None:
+            self._texture.release()
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

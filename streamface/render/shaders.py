@@ -1,0 +1,79 @@
+"""GLSL programs of the face renderer."""
+
+SURFACE_VS = """
+#version 330
+uniform mat4 mvp;
+uniform mat3 normal_rot;
+in vec3 in_pos;
+in vec3 in_normal;
+in vec3 in_color;
+in vec2 in_uv;
+out vec3 v_normal;
+out vec3 v_color;
+out vec2 v_uv;
+void main() {
+    gl_Position = mvp * vec4(in_pos, 1.0);
+    v_normal = normal_rot * in_normal;
+    v_color = in_color;
+    v_uv = in_uv;
+}
+"""
+
+SURFACE_FS = """
+#version 330
+uniform vec3 light_dir;      // toward the light, view space
+uniform float ambient;
+uniform int use_texture;     // 0 vertex colours, lit; 1 texture, unlit
+uniform sampler2D tex;
+in vec3 v_normal;
+in vec3 v_color;
+in vec2 v_uv;
+out vec4 f_color;
+void main() {
+    if (use_texture == 1) {
+        f_color = vec4(texture(tex, v_uv).rgb, 1.0);
+        return;
+    }
+    vec3 n = normalize(v_normal);
+    float diffuse = abs(dot(n, light_dir));          // two-sided
+    vec3 h = normalize(light_dir + vec3(0.0, 0.0, 1.0));
+    float spec = pow(abs(dot(n, h)), 24.0) * 0.12;
+    f_color = vec4(v_color * (ambient + (1.0 - ambient) * diffuse) + spec, 1.0);
+}
+"""
+
+LINE_VS = """
+#version 330
+uniform mat4 mvp;
+in vec3 in_pos;
+void main() {
+    vec4 p = mvp * vec4(in_pos, 1.0);
+    p.z -= 0.002 * p.w;                              // draw over the surface it outlines
+    gl_Position = p;
+}
+"""
+
+LINE_FS = """
+#version 330
+uniform vec3 color;
+out vec4 f_color;
+void main() { f_color = vec4(color, 1.0); }
+"""
+
+BACKGROUND_VS = """
+#version 330
+in vec2 in_pos;
+out vec2 v_uv;
+void main() {
+    v_uv = in_pos * 0.5 + 0.5;        // NDC y = -1 is image row 0 (see renderer.py)
+    gl_Position = vec4(in_pos, 0.9999, 1.0);
+}
+"""
+
+BACKGROUND_FS = """
+#version 330
+uniform sampler2D tex;
+in vec2 v_uv;
+out vec4 f_color;
+void main() { f_color = vec4(texture(tex, v_uv).rgb, 1.0); }
+"""
