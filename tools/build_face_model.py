@@ -183,7 +183,9 @@ def build() -> dict:
 
     # --- eyes: lid rows plus three rings, per side
     upper, lower, up_pos, lo_pos = eye_rows()
-    eye_centre = np.array([(EYE["outer"][0] + EYE["inner"][0]) / 2, -0.012])
+    # the lids meet on the line through the two corners
+    eye_centre = np.array([(EYE["outer"][0] + EYE["inner"][0]) / 2, (EYE["outer"][1] + EYE["inner"][1]) / 2])
+    eye_slope = (EYE["inner"][1] - EYE["outer"][1]) / (EYE["inner"][0] - EYE["outer"][0])
     eye_meta = {}
     for side, sx in (("r", -1.0), ("l", 1.0)):
         u = [mb.add(sx * x, y) for x, y in upper]
@@ -204,7 +206,7 @@ def build() -> dict:
             ring_ids.append([mb.add(x, y) for x, y in ring])
             if k == 3:
                 region_polys.append(ring)
-        eye_meta[side] = {"centre": c, "contour": contour, "rings": ring_ids}
+        eye_meta[side] = {"centre": c, "contour": contour, "rings": ring_ids, "slope": sx * eye_slope}
 
     # --- mouth: inner lip rows (the opening), lip body rows, outer lip rows, skin rings
     corner = MOUTH_CORNER
@@ -347,10 +349,11 @@ def build() -> dict:
     model["sphincters"] = sphincters(eye_meta, upper, lower, inner_loop, outer_loop, mouth_centre, vertices)
     model["parts"] = parts(eyeballs, vertices, xy, tris)
     # the lips belong to the mouth sphincter, but for their ends at the corners, which
-    # follow the corner muscles (a smile lifts the corner and the lips beside it)
+    # follow the zygomatic major (a smile lifts the corner and the lips beside it)
     a1 = model["sphincters"][2]["inner"][0]
-    forced = {i: "orbicularis_oris" for k, ids in rows.items() if k.startswith("lip_")
-              for i in ids if abs(xy[i, 0]) < 0.8 * a1}
+    forced = {i: "orbicularis_oris" if abs(xy[i, 0]) < 0.8 * a1 else
+              f"zygomatic_major_{'l' if xy[i, 0] > 0 else 'r'}"
+              for k, ids in rows.items() if k.startswith("lip_") for i in ids}
     zones, mps = assign_zones(vertices, model["linear_muscles"], model["sphincters"], forced)
     model["zones"] = zones
     model["muscle_points"] = mps
@@ -461,9 +464,10 @@ def linear_muscles(vertices) -> list[dict]:
     return sorted(out, key=lambda m: order[m["name"]])
 
 
-def _inner_axes(contour: np.ndarray, centre: np.ndarray) -> tuple[float, float, float]:
+def _inner_axes(contour: np.ndarray, centre: np.ndarray, slope: float = 0.0) -> tuple[float, float, float]:
     """Smallest half-ellipses (shared width a) around centre containing the contour."""
     d = contour - centre
+    d[:, 1] -= slope * d[:, 0]
     a = float(np.abs(d[:, 0]).max()) * 1.02
     q = np.sqrt(np.clip(1 - (d[:, 0] / a) ** 2, 1e-6, None))
     up = d[:, 1] > 0
@@ -477,21 +481,22 @@ def sphincters(eye_meta, upper, lower, inner_loop, outer_loop, mouth_centre, ver
     for side in ("r", "l"):
         c = eye_meta[side]["centre"]
         contour = eye_meta[side]["contour"]
-        a1, b1u, b1d = _inner_axes(contour, c)
+        slope = eye_meta[side]["slope"]
+        a1, b1u, b1d = _inner_axes(contour, c, slope)
         out.append({
             "name": f"orbicularis_oculi_{side}", "kind": "eye",
-            "centre": [float(c[0]), float(c[1])],
+            "centre": [float(c[0]), float(c[1])], "slope": float(slope),
             "inner": [a1, b1u, b1d],
             "outer": [a1 + 0.15, 0.172 - float(c[1]) - 0.0, 0.165],
             # vertical-line gains (upper, lower half) = the inner half-heights: the lids meet
-            # on the centre line at +1 and open by as much again at -1
-            "vertical_gain": [b1u, b1d],
+            # on the centre line at +1 (2% spare covers rounding) and open as much at -1
+            "vertical_gain": [1.02 * b1u, 1.02 * b1d],
             "radial_gain": 0.0,
         })
     a1, b1u, b1d = _inner_axes(inner_loop, mouth_centre)
     out.append({
         "name": "orbicularis_oris", "kind": "mouth",
-        "centre": [float(mouth_centre[0]), float(mouth_centre[1])],
+        "centre": [float(mouth_centre[0]), float(mouth_centre[1])], "slope": 0.0,
         "inner": [a1, b1u, b1d],
         "outer": [a1 + 0.26, 0.235, 0.56],
         "vertical_gain": [0.045, 0.21],

@@ -28,12 +28,14 @@ def falloff(d, r1, r2):
 
 @njit(cache=True)
 def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
-                centre, inner, outer, vgain, rgain, ev, ech, evec, elim):
+                centre, slope, inner, outer, vgain, rgain, ev, ech, evec, elim):
     """Fill the displacement basis; returns the number of entries E.
 
     v (N, 3) neutral vertices; owner (N,) muscle index or -1; linear muscles:
     fixed, skin (18, 3), cos_beta, r1, r2, scale (18,); sphincters: centre (3, 2),
-    inner, outer (3, 3) as (a, b_up, b_down), vgain (3, 2), rgain (3,).
+    slope (3,) of the centre line (it runs through the opening's corners), inner,
+    outer (3, 3) as (a, b_up, b_down), vgain (3, 2), rgain (3,). dy is measured
+    vertically from the centre line.
     Outputs (capacity 2N): ev vertex, ech channel, evec (E, 3) displacement at
     parameter 1, elim the largest step toward the sphincter's centre line or centre,
     signed: > 0 if a positive parameter moves toward it, < 0 if a negative one
@@ -53,7 +55,7 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
             mz = skin[m, 2] - fixed[m, 2]
             d = math.sqrt(vx * vx + vy * vy + vz * vz)
             ml = math.sqrt(mx * mx + my * my + mz * mz)
-            if d <= 1e-12 or d > r2[m]:
+            if d <= 1e-12 or d >= r2[m]:
                 continue
             cos_a = (vx * mx + vy * my + vz * mz) / (d * ml)
             if cos_a < cos_beta[m]:
@@ -69,7 +71,7 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
             continue
         s = m - N_LINEAR
         dx = v[i, 0] - centre[s, 0]
-        dy = v[i, 1] - centre[s, 1]
+        dy = v[i, 1] - centre[s, 1] - slope[s] * dx
         half = 1 if dy > 0.0 else 2
         a1, b1 = inner[s, 0], inner[s, half]
         a2, b2 = outer[s, 0], outer[s, half]

@@ -39,7 +39,7 @@ def linear_weights(p, fixed, skin, beta, r1, r2):
     d = np.linalg.norm(v, axis=1)
     m = skin - fixed
     cos_a = (v @ m) / np.maximum(d * np.linalg.norm(m), 1e-12)
-    inside = (d > 1e-12) & (d <= r2) & (cos_a >= np.cos(beta))
+    inside = (d > 1e-12) & (d < r2) & (cos_a >= np.cos(beta))
     w = np.where(inside, falloff(d, r1, r2) * cos_a, 0.0)
     u = -v / np.maximum(d, 1e-12)[:, None]
     return w, u
@@ -50,7 +50,14 @@ def _half_axes(dy, axes):
     return axes[0], np.where(dy > 0, axes[1], axes[2])
 
 
-def vertical_weights(p, centre, inner, outer):
+def centre_offsets(p, centre, slope):
+    """(dx, dy) of vertices from a sphincter centre, dy measured vertically from the
+    centre line y = centre_y + slope * dx (the line through the opening's corners)."""
+    dx = p[:, 0] - centre[0]
+    return dx, p[:, 1] - centre[1] - slope * dx
+
+
+def vertical_weights(p, centre, inner, outer, slope=0.0):
     """Vertical-line sphincter: weight and unit vector toward the centre line.
 
     Each column x has its own vertical muscle from the horizontal line through the
@@ -59,8 +66,7 @@ def vertical_weights(p, centre, inner, outer):
     moves a whole lid or lip row evenly and the row's ends (the corners) stay.
     Returns w (N,), u (N, 3), limit (N,) = distance to the line.
     """
-    dx = p[:, 0] - centre[0]
-    dy = p[:, 1] - centre[1]
+    dx, dy = centre_offsets(p, centre, slope)
     a1, b1 = _half_axes(dy, inner)
     a2, b2 = _half_axes(dy, outer)
     q1 = np.clip(1 - (dx / a1) ** 2, 0, None)
@@ -75,13 +81,12 @@ def vertical_weights(p, centre, inner, outer):
     return w, u, d
 
 
-def radial_weights(p, centre, inner, outer):
+def radial_weights(p, centre, inner, outer, slope=0.0):
     """Radial sphincter: weight r (R1, R2 along the ray from the centre) and unit vector to it.
 
     Returns w (N,), u (N, 3), limit (N,) = distance to the centre.
     """
-    dx = p[:, 0] - centre[0]
-    dy = p[:, 1] - centre[1]
+    dx, dy = centre_offsets(p, centre, slope)
     d = np.hypot(dx, dy)
     a1, b1 = _half_axes(dy, inner)
     a2, b2 = _half_axes(dy, outer)
@@ -132,13 +137,13 @@ def deform(model, params: np.ndarray) -> np.ndarray:
             continue
         s = m - P.N_LINEAR
         sp = model.sphincters
-        dy = p[:, 1] - sp.centre[s, 1]
-        w, u, lim = vertical_weights(p, sp.centre[s], sp.inner[s], sp.outer[s])
+        _, dy = centre_offsets(p, sp.centre[s], sp.slope[s])
+        w, u, lim = vertical_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
         # eyes: +1 closes (toward the line); the mouth: +1 opens (away from it)
         toward = 1.0 if s < 2 else -1.0
         out[idx] += displacement(toward * c[P.N_LINEAR + s], sphincter_gain(dy, sp.vertical_gain[s]),
                                  w, u, lim)
         if sp.radial_gain[s] != 0.0:
-            w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s])
+            w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
             out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
     return out

@@ -29,7 +29,7 @@ class Deformer:
         evec = np.empty((2 * n, 3))
         elim = np.empty(2 * n)
         e = K.build_basis(v, model.owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
-                          lm.r1, lm.r2, lm.scale, sp.centre, sp.inner, sp.outer,
+                          lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
                           sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
         self._base = v
         self._ev, self._ech = ev[:e].copy(), ech[:e].copy()

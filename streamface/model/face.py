@@ -45,10 +45,12 @@ class LinearMuscles:
 
 @dataclass(frozen=True)
 class Sphincters:
-    """The 3 sphincters (eye r, eye l, mouth): centre (3, 2); inner and outer
-    half-ellipses (3, 3) as (a, b_up, b_down); vertical-line gains (3, 2) for the
-    upper and lower half and radial gain (3,), in model units at parameter 1."""
+    """The 3 sphincters (eye r, eye l, mouth): centre (3, 2); slope (3,) of the
+    centre line through the opening's corners; inner and outer half-ellipses (3, 3)
+    as (a, b_up, b_down); vertical-line gains (3, 2) for the upper and lower half
+    and radial gain (3,), in model units at parameter 1."""
     centre: np.ndarray
+    slope: np.ndarray
     inner: np.ndarray
     outer: np.ndarray
     vertical_gain: np.ndarray
@@ -257,18 +259,19 @@ def _sphincters(items) -> Sphincters:
             raise ModelFileError(f"sphincter '{name}' missing")
         try:
             c = np.asarray(m["centre"], float).reshape(2)
+            slope = float(m.get("slope", 0.0))
             inner = np.asarray(m["inner"], float).reshape(3)
             outer = np.asarray(m["outer"], float).reshape(3)
             vg = np.asarray(m["vertical_gain"], float).reshape(2)
             rg = float(m["radial_gain"])
         except (KeyError, TypeError, ValueError):
             raise ModelFileError(f"sphincter '{name}' is incomplete") from None
-        if not (np.isfinite([*c, *inner, *outer, *vg, rg]).all() and (inner > 0).all()
+        if not (np.isfinite([*c, slope, *inner, *outer, *vg, rg]).all() and (inner > 0).all()
                 and (outer > inner).all() and (vg >= 0).all() and rg >= 0):
             raise ModelFileError(f"sphincter '{name}' has invalid ellipses or gains (need 0 < inner < outer)")
-        rows.append((c, inner, outer, vg, rg))
-    c, i, o, vg, rg = zip(*rows)
-    return Sphincters(np.array(c), np.array(i), np.array(o), np.array(vg), np.array(rg))
+        rows.append((c, slope, inner, outer, vg, rg))
+    c, sl, i, o, vg, rg = zip(*rows)
+    return Sphincters(np.array(c), np.array(sl), np.array(i), np.array(o), np.array(vg), np.array(rg))
 
 
 # ---------------------------------------------------------------- zones (build time)
@@ -280,14 +283,14 @@ def influence(vertices: np.ndarray, linear: LinearMuscles, sph: Sphincters) -> n
         w[:, m], _ = ref.linear_weights(vertices, linear.fixed[m], linear.skin[m], linear.beta[m],
                                         linear.r1[m], linear.r2[m])
     for s in range(len(SPHINCTERS)):
-        wv, _, _ = ref.vertical_weights(vertices, sph.centre[s], sph.inner[s], sph.outer[s])
+        args = (vertices, sph.centre[s], sph.inner[s], sph.outer[s], sph.slope[s])
+        wv, _, _ = ref.vertical_weights(*args)
         wr = np.zeros_like(wv)
         if sph.radial_gain[s] > 0:
-            wr, _, _ = ref.radial_weights(vertices, sph.centre[s], sph.inner[s], sph.outer[s])
+            wr, _, _ = ref.radial_weights(*args)
         # a sphincter owns its whole zone: inside the outer ellipse even where the
         # vertical weight is 0 (on the centre line), so rows never change owner
-        dx = vertices[:, 0] - sph.centre[s, 0]
-        dy = vertices[:, 1] - sph.centre[s, 1]
+        dx, dy = ref.centre_offsets(vertices, sph.centre[s], sph.slope[s])
         b2 = np.where(dy > 0, sph.outer[s, 1], sph.outer[s, 2])
         inside = (dx / sph.outer[s, 0]) ** 2 + (dy / b2) ** 2 <= 1.0
         w[:, P.N_LINEAR + s] = np.where(inside, np.maximum(np.maximum(wv, wr), 1e-3), 0.0)
