@@ -1,0 +1,58 @@
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+
+from streamface.demo import timeline
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+def test_demo_writes_a_playable_video_with_the_requested_frames(tmp_path):
+    out = tmp_path / "demo.mp4"
+    res = run("demo", "--out", str(out), "--size", "160x128", "--frames", "17", "--fps", "24")
+    assert res.returncode == 0, res.stderr
+    assert str(out) in res.stdout
+    cap = cv2.VideoCapture(str(out))
+    frames = []
+    while True:
+        ok, f = cap.read()
+        if not ok:
+            break
+        frames.append(f)
+    assert len(frames) == 17
+    assert frames[0].shape == (128, 160, 3)
+    assert cap.get(cv2.CAP_PROP_FPS) == 24
+    assert not np.array_equal(frames[0], frames[-1])      # the face moves
+
+
+def test_help_and_version():
+    res = run("--help")
+    assert res.returncode == 0 and "demo" in res.stdout
+    assert run("--version").stdout.startswith("streamface ")
+
+
+def test_bad_arguments_give_one_line_errors(tmp_path):
+    for args in (["demo", "--size", "abc"], ["demo", "--frames", "0"], ["demo", "--fps", "-3"]):
+        res = run(*args)
+        assert res.returncode == 2 and "Traceback" not in res.stderr
+    res = run("demo", "--out", str(tmp_path / "missing" / "x.mp4"), "--frames", "2")
+    assert res.returncode == 2
+    assert res.stderr.strip().count("\n") == 0 and "does not exist" in res.stderr
+    res = run("demo", "--out", str(tmp_path / "x.gif"), "--frames", "2")
+    assert res.returncode == 2 and "endings" in res.stderr
+
+
+def test_timeline_tours_the_presets_with_blinks():
+    t = np.arange(0, 20, 1 / 30)
+    p = np.array([timeline(x) for x in t])
+    assert p.shape == (len(t), 22)
+    step = np.abs(np.diff(p, axis=0)).max(axis=0)
+    assert (step[:18] < 0.2).all() and (step[20:] < 0.2).all()   # smooth transitions
+    assert (step[18:20] < 0.7).all()                              # blinks are quick but not one frame
+    eyes = p[:, 18:20].min(axis=1)
+    assert (eyes > 0.95).sum() >= 5                               # blinks close both eyes
