@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from streamface.model.deform import Deformer
@@ -12,5 +13,5 @@ def model():
 @pytest.fixture(scope="session")
 def deformer(model):
     d = Deformer(model)
-    d.apply(d.model.vertices[:, 0][:22] * 0)      # compile / load the kernels outside the timing
+    d.apply(np.zeros(22))      # compile / load the kernels outside the timing
     return d

@@ -44,6 +44,7 @@ def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
 
     Ctrl-C stops early and still leaves a playable file with what was written.
     """
+    from streamface.interrupt import StopOnSigint
     from streamface.io.video import VideoWriter
     from streamface.model.deform import Deformer
     from streamface.model.face import load_generic
@@ -55,13 +56,14 @@ def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
     renderer = Renderer(model, width, height, samples=samples)
     verts = np.empty_like(model.vertices)
     img = np.empty((height, width, 3), np.uint8)
-    with VideoWriter(out, width, height, fps) as sink, Progress(frames, "demo", enabled=progress) as bar:
-        try:
-            for i in range(frames):
-                deformer.apply(timeline(i / fps), out=verts)
-                renderer.render(verts, view=view, wireframe=wireframe, out=img)
-                sink.write(img)
-                bar.update()
-        except KeyboardInterrupt:
-            pass
-        return sink.frames
+    with VideoWriter(out, width, height, fps) as sink, StopOnSigint() as stop, \
+            Progress(frames, "demo", enabled=progress) as bar:
+        for i in range(frames):
+            if stop.requested:
+                break
+            deformer.apply(timeline(i / fps), out=verts)
+            renderer.render(verts, view=view, wireframe=wireframe, out=img)
+            sink.write(img)
+            bar.update()
+    renderer.close()
+    return sink.frames

@@ -56,3 +56,25 @@ def test_timeline_tours_the_presets_with_blinks():
     assert (step[18:20] < 0.7).all()                              # blinks are quick but not one frame
     eyes = p[:, 18:20].min(axis=1)
     assert (eyes > 0.95).sum() >= 5                               # blinks close both eyes
+
+
+def test_ctrl_c_leaves_a_playable_video(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "cut.mp4"
+    proc = subprocess.Popen([sys.executable, "-m", "streamface", "demo", "--out", str(out), "--size", "64",
+                             "--frames", "1000000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not out.exists() or out.stat().st_size < 20000):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    n_written = int(stdout.split("(")[1].split()[0])
+    cap = cv2.VideoCapture(str(out))
+    n_read = 0
+    while cap.read()[0]:
+        n_read += 1
+    assert n_read == n_written > 0

@@ -13,7 +13,7 @@ or -1.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -93,7 +93,6 @@ class FaceModel:
 
     def with_vertices(self, vertices: np.ndarray) -> "FaceModel":
         """The same model (topology, muscles, zones) on new neutral vertex positions."""
-        from dataclasses import replace
         return replace(self, vertices=np.asarray(vertices, dtype=np.float64))
 
 

@@ -81,9 +81,11 @@ class Renderer:
             raise ValueError(f"render size must be 8..8192 pixels per side, got {width}x{height}")
         self.model = model
         self.width, self.height = int(width), int(height)
+        self._own_ctx = ctx is None
         self.ctx = ctx or create_headless_context()
         self.background = tuple(float(c) for c in background)
         self.view = View.fit(model.vertices, self.width, self.height)
+        self._fitted = {"front": self.view}
         ctx = self.ctx
         self._prog = ctx.program(vertex_shader=shaders.SURFACE_VS, fragment_shader=shaders.SURFACE_FS)
         self._line_prog = ctx.program(vertex_shader=shaders.LINE_VS, fragment_shader=shaders.LINE_FS)
@@ -226,13 +228,17 @@ class Renderer:
             return view
         if view == self.view.kind:
             return self.view
-        return View.fit(self.model.vertices, self.width, self.height, kind=view)
+        if view not in self._fitted:
+            self._fitted[view] = View.fit(self.model.vertices, self.width, self.height, kind=view)
+        return self._fitted[view]
 
     def close(self) -> None:
         """Release the GL objects (the context too, if this renderer created it)."""
         self._fbo.release()
         if self._texture is not None:
             self._texture.release()
+        if self._own_ctx:
+            self.ctx.release()
 
     def __enter__(self) -> "Renderer":
         return self
