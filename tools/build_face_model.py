@@ -59,11 +59,11 @@ FILL_SPACING = 0.068
 def face_depth(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Surface depth z of the face at (x, y), model units; z = 0 near the cheeks' front."""
     ax = np.abs(x)
-    z = 0.55 * np.sqrt(np.clip(1.0 - (x / 0.98) ** 2, 0.02, None)) - 0.55
-    z -= 0.10 * (y + 0.35) ** 2
+    z = 0.85 * np.sqrt(np.clip(1.0 - (x / 0.97) ** 2, 0.02, None)) - 0.85
+    z -= 0.16 * (y + 0.3) ** 2
     # nose: a ridge from the bridge to the tip, then a quick fall to the upper lip
     s = np.clip((0.05 - y) / 0.49, 0.0, 1.0) ** 1.4
-    prof = np.where(y > -0.44, 0.04 + 0.22 * s, 0.26 * np.exp(-((y + 0.44) / 0.07) ** 2))
+    prof = np.where(y > -0.44, 0.05 + 0.27 * s, 0.32 * np.exp(-((y + 0.44) / 0.075) ** 2))
     width = 0.06 + 0.045 * s
     z += prof * np.exp(-0.5 * (x / width) ** 2)
     z += 0.05 * np.exp(-(((ax - 0.14) / 0.06) ** 2 + ((y + 0.47) / 0.06) ** 2))      # alae
