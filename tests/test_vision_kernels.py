@@ -1,0 +1,100 @@
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from streamface.vision import _kernels as K
+
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+
+def real_gray_crops():
+    clip = DATA / "clips" / "grid" / "bbaf2n.mpg"
+    if not clip.exists():
+        pytest.skip("../shared/data is absent")
+    cap = cv2.VideoCapture(str(clip))
+    ok, frame = cap.read()
+    assert ok
+    g = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
+    return [np.ascontiguousarray(g[60:140, 120:240]), np.ascontiguousarray(g)]
+
+
+def same_partition(a, b):
+    """Two label images describe the same components (up to relabelling)."""
+    assert np.array_equal(a == 0, b == 0)
+    pairs = np.unique(np.c_[a[a > 0], b[b > 0]], axis=0)
+    return len(pairs) == len(np.unique(a[a > 0])) == len(np.unique(b[b > 0]))
+
+
+binary_images = arrays(np.uint8, st.tuples(st.integers(1, 40), st.integers(1, 40)),
+                       elements=st.sampled_from([0, 255]))
+gray_images = arrays(np.uint8, st.tuples(st.integers(1, 30), st.integers(1, 30)))
+
+
+@settings(max_examples=80, deadline=None)
+@given(gray_images, st.floats(0.01, 0.99))
+def test_ptile_matches_the_quantile_definition(img, p):
+    t = K.ptile_threshold(np.ascontiguousarray(img), p)
+    assert (img <= t).mean() >= p - 1e-12
+    assert t == 0 or (img <= t - 1).mean() < p
+    assert np.array_equal(K.histogram(np.ascontiguousarray(img)), np.bincount(img.ravel(), minlength=256))
+
+
+@settings(max_examples=80, deadline=None)
+@given(binary_images)
+def test_labels_agree_with_opencv(img):
+    img = np.ascontiguousarray(img)
+    labels = np.empty(img.shape, np.int32)
+    n, stats, cent = K.label_components(img, labels)
+    n_cv, lab_cv, stats_cv, cent_cv = cv2.connectedComponentsWithStats(img, connectivity=8)
+    assert n == n_cv - 1
+    assert same_partition(labels, lab_cv)
+    # statistics agree per component (match components by one of their pixels)
+    for k in range(1, n + 1):
+        i, j = np.argwhere(labels == k)[0]
+        kc = lab_cv[i, j]
+        assert np.array_equal(stats[k], stats_cv[kc])
+        assert np.allclose(cent[k], cent_cv[kc])
+
+
+def test_kernels_on_real_frames():
+    for g in real_gray_crops():
+        t = K.ptile_threshold(g, 0.1)
+        binary = np.where(g <= t, 255, 0).astype(np.uint8)
+        labels = np.empty(g.shape, np.int32)
+        n, _, _ = K.label_components(binary, labels)
+        n_cv, lab_cv = cv2.connectedComponents(binary, connectivity=8)
+        assert n == n_cv - 1 and same_partition(labels, lab_cv)
+        gx, gy = np.empty(g.shape, np.float32), np.empty(g.shape, np.float32)
+        K.sobel(g, gx, gy)
+        assert np.array_equal(gx, cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3))
+        assert np.array_equal(gy, cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3))
+        edges = np.where(np.hypot(gx, gy) > 120, 255, 0).astype(np.uint8)
+        assert np.array_equal(K.thin(edges), cv2.ximgproc.thinning(edges, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN))
+
+
+@settings(max_examples=60, deadline=None)
+@given(gray_images)
+def test_sobel_matches_opencv(img):
+    img = np.ascontiguousarray(img)
+    gx, gy = np.empty(img.shape, np.float32), np.empty(img.shape, np.float32)
+    K.sobel(img, gx, gy)
+    if min(img.shape) > 1:
+        assert np.array_equal(gx, cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3))
+        assert np.array_equal(gy, cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3))
+
+
+@settings(max_examples=60, deadline=None)
+@given(binary_images)
+def test_dilate_and_thin_match_opencv(img):
+    img = np.ascontiguousarray(img)
+    out = np.empty_like(img)
+    K.dilate3(img, out)
+    ref = cv2.dilate(img, np.ones((3, 3), np.uint8), borderType=cv2.BORDER_CONSTANT, borderValue=0)
+    assert np.array_equal(out, ref)
+    thin_cv = cv2.ximgproc.thinning(img, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN)
+    assert np.array_equal(K.thin(img), thin_cv)
