@@ -50,3 +50,41 @@ def mirror_name(name: str) -> str:
 def csv_columns() -> list[str]:
     """`<name>_x, <name>_y` for the 26 names in order."""
     return [f"{n}_{axis}" for n in POINT_NAMES for axis in ("x", "y")]
+
+
+from dataclasses import dataclass  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+
+@dataclass(frozen=True)
+class FacePoints:
+    """The extractor's output for one frame.
+
+    points (26, 2) float64 pixels (x right, y down), NaN where not found;
+    confidence (26,) in [0, 1]; found: a face was tracked in this frame;
+    ear (2,) eye aspect ratio [subject's right, left], NaN if not measured.
+    """
+    points: np.ndarray
+    confidence: np.ndarray
+    found: bool
+    ear: np.ndarray
+
+    @staticmethod
+    def missing() -> "FacePoints":
+        return FacePoints(np.full((N_POINTS, 2), np.nan), np.zeros(N_POINTS), False, np.full(2, np.nan))
+
+
+def eye_aspect_ratio(points: np.ndarray) -> np.ndarray:
+    """EAR = (|p2 - p6| + |p3 - p5|) / (2 |p1 - p4|) per eye (Soukupova & Cech 2016).
+
+    points (26, 2) in any units; returns (2,) [right, left], NaN where a point is missing
+    or the corners coincide.
+    """
+    out = np.full(2, np.nan)
+    for k, idx in enumerate((EYE_R, EYE_L)):
+        p = points[list(idx)]
+        width = np.linalg.norm(p[0] - p[3])
+        if np.isfinite(p).all() and width > 1e-9:
+            out[k] = (np.linalg.norm(p[1] - p[5]) + np.linalg.norm(p[2] - p[4])) / (2.0 * width)
+    return out

@@ -224,3 +224,51 @@ def thin(binary):
         for j in range(w):
             out[i, j] = 255 if img[i, j] else 0
     return out
+
+
+@njit(cache=True)
+def column_profile_min(img, col, half_w, row0, row1):
+    """Row of the darkest horizontal band at column `col`: the mean of columns
+    col-half_w..col+half_w is smoothed over 3 rows and minimised over rows
+    row0..row1-1. Returns (row, darkness contrast = median - min of the profile)."""
+    h, w = img.shape
+    c0, c1 = max(col - half_w, 0), min(col + half_w + 1, w)
+    r0, r1 = max(row0, 1), min(row1, h - 1)
+    if c1 <= c0 or r1 <= r0:
+        return -1.0, 0.0
+    n = r1 - r0
+    prof = np.empty(n)
+    for k in range(n):
+        s = 0.0
+        for r in range(r0 + k - 1, r0 + k + 2):
+            for c in range(c0, c1):
+                s += img[r, c]
+        prof[k] = s / (3 * (c1 - c0))
+    best = 0
+    for k in range(1, n):
+        if prof[k] < prof[best]:
+            best = k
+    # sub-pixel: parabola through the minimum and its neighbours
+    off = 0.0
+    if 0 < best < n - 1:
+        a, b, c = prof[best - 1], prof[best], prof[best + 1]
+        den = a - 2 * b + c
+        if den > 1e-9:
+            off = 0.5 * (a - c) / den
+    srt = np.sort(prof)
+    return r0 + best + off, srt[n // 2] - prof[best]
+
+
+@njit(cache=True)
+def column_extent(mask, col, row0, row1):
+    """First and last nonzero row of `mask` in column `col` within rows row0..row1-1 (-1 if none)."""
+    h, w = mask.shape
+    if col < 0 or col >= w:
+        return -1, -1
+    first, last = -1, -1
+    for r in range(max(row0, 0), min(row1, h)):
+        if mask[r, col] != 0:
+            if first < 0:
+                first = r
+            last = r
+    return first, last

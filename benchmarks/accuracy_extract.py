@@ -1,0 +1,116 @@
+"""Extraction accuracy against the reference landmarks of every shared clip.
+
+    python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N]
+
+Prints per clip: frames, the fraction of reference-found frames where we found the
+face, median and mean per-frame NME (mean point distance / reference outer-eye
+distance) overall and per part, and the blink agreement with the human labels.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import shared_data as D  # noqa: E402
+
+from streamface.points import PARTS, POINT_NAMES  # noqa: E402
+from streamface.vision.extract import Extractor  # noqa: E402
+
+
+def run_clip(name: str, max_frames: int | None):
+    ref = D.reference(name)
+    cap = cv2.VideoCapture(str(D.clip_path(name)))
+    ex = Extractor()
+    pts, found, ear, times = [], [], [], []
+    i = 0
+    while max_frames is None or i < max_frames:
+        ok, frame = cap.read()
+        if not ok:
+            break
+        t0 = time.perf_counter()
+        fp = ex.process(frame)
+        times.append(time.perf_counter() - t0)
+        pts.append(fp.points)
+        found.append(fp.found)
+        ear.append(fp.ear)
+        i += 1
+    pts, found, ear = np.array(pts), np.array(found), np.array(ear)
+    n = len(pts)
+    r26 = D.reference_points(ref, POINT_NAMES)[:n]
+    rfound = ref["found"][:n]
+    per_frame, per_point = D.nme(pts, r26, POINT_NAMES)
+    ok = found & rfound
+    row = {"clip": name, "frames": n, "found": (found & rfound).sum() / max(rfound.sum(), 1),
+           "nme_median": np.nanmedian(per_frame[ok]) if ok.any() else np.nan,
+           "nme_mean": np.nanmean(per_frame[ok]) if ok.any() else np.nan,
+           "ms_median": 1000 * np.median(times), "acquisitions": ex.acquisitions}
+    for part, idx in PARTS.items():
+        row[part] = np.nanmedian(np.nanmean(per_point[ok][:, list(idx)], axis=1)) if ok.any() else np.nan
+    row["ear"] = ear
+    row["per_point"] = np.nanmedian(per_point[ok], axis=0) if ok.any() else None
+    return row
+
+
+def blink_events(closed: np.ndarray, min_len: int = 2) -> list[tuple[int, int]]:
+    ev, start = [], None
+    for i, c in enumerate(list(closed) + [False]):
+        if c and start is None:
+            start = i
+        elif not c and start is not None:
+            if i - start >= min_len:
+                ev.append((start, i - 1))
+            start = None
+    return ev
+
+
+def blink_agreement(ear: np.ndarray) -> str:
+    labels = D.DATA / "blinks" / "franck_blinks.csv"
+    rows = [line.split(",") for line in labels.read_text().splitlines()[1:] if line.strip()]
+    truth = [(int(a), int(b)) for _, a, b in rows]
+    lo, hi = 2, 289
+    both = np.nanmean(ear, axis=1)
+    base = np.nanmedian(both[lo:hi + 1])
+    closed = np.nan_to_num(both, nan=base) < 0.6 * base
+    ev = [e for e in blink_events(closed[lo:hi + 1]) ]
+    ev = [(a + lo, b + lo) for a, b in ev]
+    hit = sum(any(a <= tb and b >= ta for a, b in ev) for ta, tb in truth)
+    false = sum(not any(a <= tb and b >= ta for ta, tb in truth) for a, b in ev)
+    return f"{hit}/{len(truth)} labelled blinks detected, {false} false detections (frames {lo}-{hi})"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--clips", help="comma-separated clip names (default: all)")
+    ap.add_argument("--max-frames", type=int)
+    ap.add_argument("--points", action="store_true", help="also print the median error of every point")
+    args = ap.parse_args(argv)
+    if not D.available():
+        print(f"shared data not found at {D.DATA}")
+        return 1
+    names = args.clips.split(",") if args.clips else D.clip_names()
+    hdr = f"{'clip':<16}{'frames':>7}{'found':>8}{'NME med':>9}{'mean':>7}{'brows':>7}{'eyes':>7}{'nose':>7}{'mouth':>7}{'ms':>6}{'acq':>5}"
+    print(hdr)
+    print("-" * len(hdr))
+    rows = []
+    for name in names:
+        r = run_clip(name, args.max_frames)
+        rows.append(r)
+        print(f"{name:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
+              f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
+              f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['ms_median']:>6.2f}{r['acquisitions']:>5}")
+        if args.points and r["per_point"] is not None:
+            print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
+    if "franck" in names:
+        r = next(r for r in rows if r["clip"] == "franck")
+        print("blinks (franck):", blink_agreement(r["ear"]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

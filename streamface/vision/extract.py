@@ -1,0 +1,160 @@
+"""Per-frame feature-point extraction with tracking.
+
+    ex = Extractor()
+    fp = ex.process(frame)        # FacePoints: (26, 2) pixels, confidences, found, EAR
+
+The Haar cascade runs on the first frame and after a loss only. Otherwise the
+previous frame's face similarity (scale, roll, translation) warps the frame into
+an upright canonical patch (`parts.S` pixels per eye distance), the parts are
+found there in windows around their expected places, and the points are mapped
+back. The similarity is then refitted to the rigid points (eye corners,
+nostrils), so the tracker follows head roll, scale change and translation, and
+stays on the face it acquired (the largest at acquisition; after a loss, the
+one nearest to where it was).
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
+from streamface.vision import parts
+from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
+from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
+
+RIGID = [POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
+                                  "nostril_r", "nostril_l")]
+_EYE_R = [POINT_INDEX[f"eye_r_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
+                                              "lower_inner", "lower_outer")]
+_EYE_L = [POINT_INDEX[f"eye_l_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
+                                              "lower_inner", "lower_outer")]
+_BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
+_BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
+_NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
+_MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
+                                   "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
+MIN_SIDE, MAX_SIDE = 64, 4096 * 2
+
+
+def as_bgr(frame: np.ndarray) -> np.ndarray | None:
+    """Any image (gray, BGR, BGRA; uint8, uint16 or float in [0, 1]) as uint8 BGR, or None."""
+    if not isinstance(frame, np.ndarray) or frame.ndim not in (2, 3) or frame.size == 0:
+        return None
+    if frame.dtype == np.uint16:
+        frame = (frame >> 8).astype(np.uint8)
+    elif frame.dtype.kind == "f":
+        frame = np.clip(np.nan_to_num(frame) * 255.0, 0, 255).astype(np.uint8)
+    elif frame.dtype != np.uint8:
+        return None
+    if frame.ndim == 2:
+        return cv2.cvtColor(frame, cv2.COLOR_GRAY2BGR)
+    if frame.shape[2] == 4:
+        return cv2.cvtColor(frame, cv2.COLOR_BGRA2BGR)
+    if frame.shape[2] == 1:
+        return cv2.cvtColor(frame[:, :, 0], cv2.COLOR_GRAY2BGR)
+    return frame if frame.shape[2] == 3 else None
+
+
+class Extractor:
+    """Tracks one face through a frame sequence and finds its 26 named points."""
+
+    def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3):
+        self.detector = detector or FaceDetector()
+        self.lost_after = lost_after
+        self.similarity: Similarity | None = None
+        self._misses = 0
+        self._last_centre: tuple[float, float] | None = None
+        self.acquisitions = 0
+
+    def reset(self) -> None:
+        """Forget the tracked face; the next frame runs the detector."""
+        self.similarity = None
+        self._misses = 0
+
+    # ------------------------------------------------------------------ frame
+    def process(self, frame: np.ndarray) -> FacePoints:
+        """Points of the tracked face in one frame; never raises for a bad frame."""
+        try:
+            return self._process(frame)
+        except (cv2.error, ValueError, FloatingPointError, IndexError):
+            self._miss()
+            return FacePoints.missing()
+
+    def _process(self, frame: np.ndarray) -> FacePoints:
+        bgr = as_bgr(frame)
+        if bgr is None or min(bgr.shape[:2]) < MIN_SIDE or max(bgr.shape[:2]) > MAX_SIDE:
+            return FacePoints.missing()
+        iterations = 1
+        if self.similarity is None:
+            sim = self._acquire(bgr)
+            if sim is None:
+                return FacePoints.missing()
+            self.similarity = sim
+            iterations = 3
+        for _ in range(iterations):
+            pts, conf, ok = self._measure(bgr, self.similarity)
+            if not ok:
+                self._miss()
+                return FacePoints.missing()
+            new = self._refit(pts, conf)
+            if new is None:
+                self._miss()
+                return FacePoints.missing()
+            self.similarity = new
+        self._misses = 0
+        self._last_centre = (self.similarity.tx, self.similarity.ty)
+        return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+
+    def _miss(self) -> None:
+        self._misses += 1
+        if self._misses >= self.lost_after:
+            self.similarity = None
+
+    def _acquire(self, bgr: np.ndarray) -> Similarity | None:
+        gray = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
+        box = self.detector.detect(gray, near=self._last_centre)
+        self.acquisitions += 1
+        if box is None:
+            return None
+        x, y, w, h = box
+        return Similarity(EYE_DIST_PER_WIDTH * w, 0.0, x + EYE_MID_IN_BOX[0] * w, y + EYE_MID_IN_BOX[1] * h)
+
+    def patch_matrix(self, sim: Similarity) -> np.ndarray:
+        """2x3 affine map from canonical patch pixels to image pixels."""
+        to_model = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
+        return sim.matrix() @ to_model
+
+    def _measure(self, bgr: np.ndarray, sim: Similarity):
+        m = self.patch_matrix(sim)
+        patch = cv2.warpAffine(bgr, m, (parts.PATCH_W, parts.PATCH_H),
+                               flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+        gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
+        red = patch[:, :, 2].astype(np.float32) - patch[:, :, 1].astype(np.float32)
+        uv = np.full((N_POINTS, 2), np.nan)
+        conf = np.zeros(N_POINTS)
+        eyes_found = 0
+        for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
+            p, c, _ = parts.find_eye(gray, side)
+            uv[idx], conf[idx] = p, c
+            eyes_found += bool(np.isfinite(p[[0, 3]]).all())
+        for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
+            uv[idx], conf[idx] = parts.find_brow(gray, side)
+        uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray)
+        uv[_MOUTH], conf[_MOUTH] = parts.find_mouth(gray, red)
+        pts = uv @ m[:, :2].T + m[:, 2]
+        return pts, conf, eyes_found == 2
+
+    def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
+        w = np.zeros(N_POINTS)
+        w[RIGID] = conf[RIGID]
+        try:
+            new = fit_similarity(MEAN_SHAPE, pts, w)
+        except ValueError:
+            return None
+        old = self.similarity
+        if old is not None and not (0.75 < new.scale / old.scale < 1.33 and abs(new.angle - old.angle) < 0.4):
+            return None
+        resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
+        if np.nanmedian(resid) > 0.15:
+            return None
+        return new
