@@ -2,8 +2,14 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+# OpenCV and FFmpeg would print their own warnings for unreadable inputs; streamface
+# reports those itself, in one line
+os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
+os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__
 from streamface.errors import StreamfaceError
@@ -63,6 +69,17 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--view", choices=("front", "side"), default="front", help="camera (default: front)")
     demo.add_argument("--wireframe", action="store_true", help="draw the mesh edges over the surface")
     demo.set_defaults(run=_run_demo)
+
+    ex = sub.add_parser("extract", help="find the 26 feature points in every frame of a source",
+                        description="Track a face through SOURCE (a video file, an image, a folder of "
+                                    "frames sorted by name, or a camera index) and write the 26 named "
+                                    "feature points and both eye aspect ratios of every frame to a CSV.")
+    ex.add_argument("source", metavar="SOURCE")
+    ex.add_argument("--out", type=Path, required=True, help="points CSV to write")
+    ex.add_argument("--overlay", type=Path, help="also write the frames with the points drawn (.mp4)")
+    ex.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+    ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
+    ex.set_defaults(run=_run_extract)
     return ap
 
 
@@ -73,6 +90,18 @@ def _run_demo(args) -> int:
     n = run_demo(args.out, w, h, args.fps, args.frames, view=args.view, wireframe=args.wireframe)
     print(f"wrote {args.out} ({n} frames, {w}x{h}, {args.fps:g} fps)")
     return 0 if n == args.frames else 130
+
+
+def _run_extract(args) -> int:
+    from streamface.extract_cmd import run_extract
+
+    r = run_extract(args.source, args.out, args.overlay, args.fps, args.max_frames)
+    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']})"
+          + (f"; overlay {args.overlay}" if args.overlay else ""))
+    if r["skipped"]:
+        print(f"streamface: skipped {len(r['skipped'])} unreadable file(s): {', '.join(r['skipped'][:5])}",
+              file=sys.stderr)
+    return 130 if r["interrupted"] else 0
 
 
 def main(argv: list[str] | None = None) -> int:

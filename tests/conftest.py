@@ -1,8 +1,13 @@
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # shared_data
 
 
 @pytest.fixture(scope="session")

@@ -34,6 +34,7 @@ _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                    "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
+ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -90,7 +91,7 @@ class Extractor:
             if sim is None:
                 return FacePoints.missing()
             self.similarity = sim
-            iterations = 3
+            iterations = 2
         for _ in range(iterations):
             pts, conf, ok = self._measure(bgr, self.similarity)
             if not ok:
@@ -111,13 +112,25 @@ class Extractor:
             self.similarity = None
 
     def _acquire(self, bgr: np.ndarray) -> Similarity | None:
+        """Haar box -> the similarity, with the head roll (the box has none) chosen
+        among candidate angles as the one whose rigid points fit the mean shape best."""
         gray = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
         box = self.detector.detect(gray, near=self._last_centre)
         self.acquisitions += 1
         if box is None:
             return None
         x, y, w, h = box
-        return Similarity(EYE_DIST_PER_WIDTH * w, 0.0, x + EYE_MID_IN_BOX[0] * w, y + EYE_MID_IN_BOX[1] * h)
+        best, best_resid = None, np.inf
+        for angle in np.radians(ROLL_CANDIDATES_DEG):
+            sim = Similarity(EYE_DIST_PER_WIDTH * w, float(angle), x + EYE_MID_IN_BOX[0] * w,
+                             y + EYE_MID_IN_BOX[1] * h)
+            pts, conf, ok = self._measure(bgr, sim)
+            if not ok:
+                continue
+            new, resid = self._fit_rigid(pts, conf)
+            if new is not None and resid < best_resid:
+                best, best_resid = new, resid
+        return best
 
     def patch_matrix(self, sim: Similarity) -> np.ndarray:
         """2x3 affine map from canonical patch pixels to image pixels."""
@@ -144,17 +157,23 @@ class Extractor:
         pts = uv @ m[:, :2].T + m[:, 2]
         return pts, conf, eyes_found == 2
 
-    def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
+    @staticmethod
+    def _fit_rigid(pts: np.ndarray, conf: np.ndarray) -> tuple[Similarity | None, float]:
+        """Similarity fitted to the rigid points, and their median residual (model units)."""
         w = np.zeros(N_POINTS)
         w[RIGID] = conf[RIGID]
         try:
             new = fit_similarity(MEAN_SHAPE, pts, w)
         except ValueError:
-            return None
-        old = self.similarity
-        if old is not None and not (0.75 < new.scale / old.scale < 1.33 and abs(new.angle - old.angle) < 0.4):
-            return None
+            return None, np.inf
         resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
-        if np.nanmedian(resid) > 0.15:
+        return new, float(np.nanmedian(resid))
+
+    def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
+        new, resid = self._fit_rigid(pts, conf)
+        old = self.similarity
+        if new is None or resid > 0.15:
+            return None
+        if old is not None and not (0.75 < new.scale / old.scale < 1.33 and abs(new.angle - old.angle) < 0.4):
             return None
         return new
