@@ -35,6 +35,7 @@ _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_uppe
                                    "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
+ADAPT = 0.06          # how far (model units) a search window may follow its part
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -65,11 +66,13 @@ class Extractor:
         self.similarity: Similarity | None = None
         self._misses = 0
         self._last_centre: tuple[float, float] | None = None
+        self._prev_model: np.ndarray | None = None
         self.acquisitions = 0
 
     def reset(self) -> None:
         """Forget the tracked face; the next frame runs the detector."""
         self.similarity = None
+        self._prev_model = None
         self._misses = 0
 
     # ------------------------------------------------------------------ frame
@@ -104,12 +107,14 @@ class Extractor:
             self.similarity = new
         self._misses = 0
         self._last_centre = (self.similarity.tx, self.similarity.ty)
+        self._prev_model = self.similarity.to_model(pts)
         return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
 
     def _miss(self) -> None:
         self._misses += 1
         if self._misses >= self.lost_after:
             self.similarity = None
+            self._prev_model = None
 
     def _acquire(self, bgr: np.ndarray) -> Similarity | None:
         """Haar box -> the similarity, with the head roll (the box has none) chosen
@@ -124,7 +129,7 @@ class Extractor:
         for angle in np.radians(ROLL_CANDIDATES_DEG):
             sim = Similarity(EYE_DIST_PER_WIDTH * w, float(angle), x + EYE_MID_IN_BOX[0] * w,
                              y + EYE_MID_IN_BOX[1] * h)
-            pts, conf, ok = self._measure(bgr, sim)
+            pts, conf, ok = self._measure(bgr, sim, tracking=False)
             if not ok:
                 continue
             new, resid = self._fit_rigid(pts, conf)
@@ -137,23 +142,35 @@ class Extractor:
         to_model = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
         return sim.matrix() @ to_model
 
-    def _measure(self, bgr: np.ndarray, sim: Similarity):
+    def _expected(self, sim: Similarity) -> np.ndarray:
+        """Where to look in the patch: the previous frame's points (in model units) where
+        they were found, kept within ADAPT of the mean shape so that no window drifts
+        away from its part; the brows' windows stay on the mean shape."""
+        model = MEAN_SHAPE.copy()
+        if self._prev_model is not None:
+            ok = np.isfinite(self._prev_model).all(axis=1)
+            ok[_BROW_R + _BROW_L] = False
+            model[ok] += np.clip(self._prev_model[ok] - MEAN_SHAPE[ok], -ADAPT, ADAPT)
+        return parts.to_patch(model)
+
+    def _measure(self, bgr: np.ndarray, sim: Similarity, tracking: bool = True):
         m = self.patch_matrix(sim)
+        expect = self._expected(sim) if tracking else parts.MEAN_UV
         patch = cv2.warpAffine(bgr, m, (parts.PATCH_W, parts.PATCH_H),
                                flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
         gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
-        red = patch[:, :, 2].astype(np.float32) - patch[:, :, 1].astype(np.float32)
+        redness = np.ascontiguousarray(cv2.cvtColor(patch, cv2.COLOR_BGR2LAB)[:, :, 1])
         uv = np.full((N_POINTS, 2), np.nan)
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c, _ = parts.find_eye(gray, side)
+            p, c, _ = parts.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
-            uv[idx], conf[idx] = parts.find_brow(gray, side)
-        uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray)
-        uv[_MOUTH], conf[_MOUTH] = parts.find_mouth(gray, red)
+            uv[idx], conf[idx] = parts.find_brow(gray, side, expect)
+        uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
+        uv[_MOUTH], conf[_MOUTH] = parts.find_mouth(gray, redness, expect)
         pts = uv @ m[:, :2].T + m[:, 2]
         return pts, conf, eyes_found == 2
 

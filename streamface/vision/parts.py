@@ -2,8 +2,10 @@
 
 The patch is the face warped upright at a fixed scale: `S` pixels per model unit
 (outer-eye-corner distance), model point (x, y up) at patch pixel
-(U0 + S x, V0 - S y). Each finder returns patch coordinates (K, 2) with NaN where
-the part was not found, and a confidence per point in [0, 1].
+(U0 + S x, V0 - S y). Each finder searches windows around `expect`, the expected patch positions of
+the 26 points (the previous frame's points when tracking, else the mean shape),
+and returns patch coordinates (K, 2) with NaN where the part was not found, and a
+confidence per point in [0, 1].
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from streamface.vision.shape import MEAN_SHAPE
 S = 80.0
 U0, V0 = 1.05 * S, 0.62 * S
 PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
+EYE_PTILES = (0.20, 0.14, 0.10, 0.27)   # p-tile fractions tried for the eye, in order
 
 
 def to_patch(xy: np.ndarray) -> np.ndarray:
@@ -44,7 +47,29 @@ def _window(u0, u1, v0, v1):
     return r0, r1, c0, c1
 
 
-def find_eye(gray: np.ndarray, side: str):
+def _eye_blob(sub, p, mean, c0, r0, labels):
+    """The eye's dark component at p-tile fraction p: (label, stats) or (-1, None)."""
+    thr = K.ptile_threshold(sub, p)
+    mask = (sub <= thr).astype(np.uint8) * 255
+    n, stats, cent = K.label_components(mask, labels)
+    if n == 0:
+        return -1, None
+    centre = mean.mean(axis=0) - (c0, r0)
+    d = np.hypot(cent[1:, 0] - centre[0], cent[1:, 1] - centre[1])
+    score = stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2)
+    # components touching the window's top edge are brows or hair
+    score[stats[1:, 1] == 0] *= 0.2
+    k = int(np.argmax(score)) + 1
+    # of two dark blobs one above the other, the brow is the upper and the eye the lower
+    for j in range(1, n + 1):
+        overlap = min(stats[j, 0] + stats[j, 2], stats[k, 0] + stats[k, 2]) - max(stats[j, 0], stats[k, 0])
+        if j != k and cent[j, 1] > cent[k, 1] + 0.08 * S and overlap > 0.5 * min(stats[j, 2], stats[k, 2]) \
+                and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > 0.12 * S:
+            k = j
+    return k, stats
+
+
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     """The six EAR points of one eye: corners from the extent of the dark eye region
     (p-tile threshold and labelling), lids from its upper and lower boundary.
 
@@ -53,29 +78,27 @@ def find_eye(gray: np.ndarray, side: str):
     """
     names = [f"eye_{side}_{s}" for s in ("outer", "upper_outer", "upper_inner", "inner",
                                           "lower_inner", "lower_outer")]
-    mean = MEAN_UV[_idx(*names)]
+    mean = expect[_idx(*names)]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
-    r0, r1, c0, c1 = _window(lo_u - 0.12 * S, hi_u + 0.12 * S, mean[:, 1].mean() - 0.12 * S,
-                             mean[:, 1].mean() + 0.11 * S)
+    r0, r1, c0, c1 = _window(lo_u - 0.12 * S, hi_u + 0.12 * S, mean[:, 1].mean() - 0.15 * S,
+                             mean[:, 1].mean() + 0.14 * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf, np.nan
-    thr = K.ptile_threshold(sub, 0.20)
-    mask = (sub <= thr).astype(np.uint8) * 255
     labels = np.empty(sub.shape, np.int32)
-    n, stats, cent = K.label_components(mask, labels)
-    if n == 0:
-        return out, conf, np.nan
-    centre = mean.mean(axis=0) - (c0, r0)
-    d = np.hypot(cent[1:, 0] - centre[0], cent[1:, 1] - centre[1])
-    score = stats[1:, 4] * np.exp(-(d / (0.1 * S)) ** 2)
-    # components touching the window's top edge are brows or hair
-    score[stats[1:, 1] == 0] *= 0.2
-    k = int(np.argmax(score)) + 1
-    left, top, width, height, area = stats[k]
-    if width < 0.15 * S or width > 0.45 * S or area < 0.004 * S * S:
+    for p in EYE_PTILES:
+        k, stats = _eye_blob(sub, p, mean, c0, r0, labels)
+        if k < 0:
+            continue
+        left, top, width, height, area = stats[k]
+        if width < 0.15 * S:
+            continue                  # too little: try a larger fraction
+        if width > 0.45 * S or area < 0.004 * S * S:
+            continue                  # spilled into the skin: try a darker fraction
+        break
+    else:
         return out, conf, np.nan
     blob = (labels == k).astype(np.uint8)
     cols = np.flatnonzero(blob.any(axis=0))
@@ -107,10 +130,10 @@ def find_eye(gray: np.ndarray, side: str):
     return out, conf, openness
 
 
-def find_brow(gray: np.ndarray, side: str):
+def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     """The three brow points on the brow's centre line: the darkest band of each column."""
     names = [f"brow_{side}_{s}" for s in ("inner", "mid", "outer")]
-    mean = MEAN_UV[_idx(*names)]
+    mean = expect[_idx(*names)]
     out = np.full((3, 2), np.nan)
     conf = np.zeros(3)
     for i, (u, v) in enumerate(mean):
@@ -122,9 +145,9 @@ def find_brow(gray: np.ndarray, side: str):
     return out, conf
 
 
-def find_nostrils(gray: np.ndarray):
+def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
     """Both nostril points from the two darkest blobs under the nose."""
-    mean = MEAN_UV[_idx("nostril_r", "nostril_l")]
+    mean = expect[_idx("nostril_r", "nostril_l")]
     out = np.full((2, 2), np.nan)
     conf = np.zeros(2)
     r0, r1, c0, c1 = _window(mean[0, 0] - 0.12 * S, mean[1, 0] + 0.12 * S,
@@ -149,78 +172,128 @@ def find_nostrils(gray: np.ndarray):
     return out, conf
 
 
-def find_mouth(gray: np.ndarray, red: np.ndarray):
+def _dark_line(gray, mean, v0, v1):
+    """The line between the lips: per column, the darkest row (with its contrast) between
+    rows v0 and v1; walked outward from the darkest central column while the band stays
+    dark and continuous, allowing gaps of up to 3 columns (teeth, highlights).
+    Returns (left end, right end) as (u, v), or None."""
+    cols = np.arange(int(mean[0, 0] - 0.18 * S), int(mean[1, 0] + 0.18 * S) + 1)
+    rows = np.empty(len(cols))
+    contrast = np.empty(len(cols))
+    for i, c in enumerate(cols):
+        rows[i], contrast[i] = K.column_profile_min(gray, int(c), 1, v0, v1)
+    uc = 0.5 * (mean[0, 0] + mean[1, 0])
+    central = np.flatnonzero(np.abs(cols - uc) < 0.1 * S)
+    if central.size == 0:
+        return None
+    ic = central[np.argmax(contrast[central])]
+    if contrast[ic] < 6:
+        return None
+    strong = contrast > 0.3 * contrast[ic]
+    ends = []
+    for step in (-1, 1):
+        i, last, gap = ic, ic, 0
+        while 0 <= i + step < len(cols):
+            i += step
+            if strong[i] and abs(rows[i] - rows[last]) < 0.05 * S * (1 + gap):
+                last, gap = i, 0
+            else:
+                gap += 1
+                if gap > 3:
+                    break
+        ends.append(last)
+    (a, b) = ends
+    return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
+
+
+def _lip_blob(redness, mean):
+    """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset."""
+    r0, r1, c0, c1 = _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S,
+                             mean[2, 1] - 0.12 * S, mean[3, 1] + 0.12 * S)
+    sub = np.ascontiguousarray(255 - redness[r0:r1, c0:c1])
+    if sub.size < 100:
+        return None, r0, c0
+    thr = K.ptile_threshold(sub, 0.17)
+    labels = np.empty(sub.shape, np.int32)
+    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    if n == 0:
+        return None, r0, c0
+    centre = mean.mean(axis=0) - (c0, r0)
+    d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
+    k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
+    keep = [j for j in range(1, n + 1) if j == k or (
+        stats[j, 4] >= 0.15 * stats[k, 4] and abs(cent[j, 0] - cent[k, 0]) < 0.2 * S
+        and abs(cent[j, 1] - cent[k, 1]) < 0.2 * S)]
+    return np.isin(labels, keep), r0, c0
+
+
+def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
     """Mouth corners and the four midline lip points.
 
-    The line between the lips is the darkest band of each column; the corners are
-    where that band fades; the inner lips bound the dark gap at the midline and the
-    outer lips are where the lips' redness gives way to skin.
+    Two cues: the dark line between the lips (the darkest band of each column) and
+    the lips' colour (`redness`, the Lab a* channel: the reddest p-tile of the mouth
+    window, labelled). The corners are the ends of the dark line, or of the lips'
+    colour where the line is not found; the outer lip points are the top and bottom
+    of the lips' colour at the midline; the inner lip points bound the gap between
+    the lips (or sit on the line for a closed mouth).
     """
     names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
              "lip_upper_inner", "lip_lower_inner")
-    mean = MEAN_UV[_idx(*names)]
+    mean = expect[_idx(*names)]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
-    uc = 0.5 * (mean[0, 0] + mean[1, 0])
+    lips, r0, c0 = _lip_blob(redness, mean)
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
-    v0, v1 = int(v_line - 0.14 * S), int(v_line + 0.16 * S)
-    cols = np.arange(int(mean[0, 0] - 0.14 * S), int(mean[1, 0] + 0.14 * S) + 1)
-    rows = np.full(len(cols), np.nan)
-    contrast = np.zeros(len(cols))
-    for i, c in enumerate(cols):
-        r, ct = K.column_profile_min(gray, int(c), 1, v0, v1)
-        rows[i], contrast[i] = r, ct
-    centre = np.abs(cols - uc) < 0.08 * S
-    if not centre.any() or contrast[centre].max() < 6:
+    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
+    width_ok = lambda a, b: 0.3 * S < b[0] - a[0] < 0.85 * S   # noqa: E731
+    blob_ends = None
+    if lips is not None and lips.any():
+        cols = np.flatnonzero(lips.any(axis=0))
+        ends = []
+        for col in (cols[0], cols[-1]):
+            rows = np.flatnonzero(lips[:, col])
+            ends.append((col + c0 + 0.5, rows.mean() + r0 + 0.5))
+        if width_ok(*ends):
+            blob_ends = ends
+    # the colour gives the corners when it holds both lips: lip colour above and below
+    # the line at the midline; otherwise (lips hardly redder than the skin) the line does
+    both_lips = False
+    if blob_ends is not None:
+        uc = int(round(0.5 * (blob_ends[0][0] + blob_ends[1][0]))) - c0
+        rows = np.flatnonzero(lips[:, max(uc - 1, 0):uc + 2].any(axis=1)) + r0
+        v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
+        both_lips = rows.size > 0 and rows[0] < v_gap - 0.03 * S and rows[-1] > v_gap + 0.03 * S
+    if blob_ends is not None and (both_lips or line is None or not width_ok(*line)):
+        out[0], out[1] = blob_ends
+        conf[0:2] = 0.7
+    elif line is not None and width_ok(*line):
+        out[0], out[1] = line
+        conf[0:2] = 0.6
+    else:
         return out, conf
-    cmax = np.median(contrast[centre])
-    strong = contrast > 0.35 * cmax
-    ic = int(np.argmin(np.abs(cols - uc)))
-    # walk outward from the centre while the band stays dark and continuous
-    ends = []
-    for step in (-1, 1):
-        i = ic
-        while 0 <= i + step < len(cols) and strong[i + step] and abs(rows[i + step] - rows[i]) < 0.06 * S:
-            i += step
-        ends.append(i)
-    for slot, i in ((0, ends[0]), (1, ends[1])):
-        out[slot] = (cols[i] + 0.5, rows[i] + 0.5)
-        conf[slot] = 0.7
-    # the dark gap at the midline: rows darker than half-way between its minimum and the lips
+    uc = 0.5 * (out[0, 0] + out[1, 0])
+    vc = 0.5 * (out[0, 1] + out[1, 1])
     col = int(round(uc))
-    prof = gray[max(v0 - 6, 0):v1 + 6, max(col - 2, 0):col + 3].mean(axis=1)
-    base = max(v0 - 6, 0)
-    rmin = int(np.argmin(prof))
-    lipv = np.median(prof)
-    level = prof[rmin] + 0.5 * (lipv - prof[rmin])
-    top, bot = rmin, rmin
-    while top > 0 and prof[top - 1] < level:
-        top -= 1
-    while bot < len(prof) - 1 and prof[bot + 1] < level:
-        bot += 1
-    out[4] = (uc, base + top + 0.5 - 0.5 if bot > top else base + rmin + 0.5)
-    out[5] = (uc, base + bot + 0.5 + 0.5 if bot > top else base + rmin + 0.5)
-    conf[4:6] = 0.7
-    # outer lip edges: redness along the midline, up from the upper and down from the lower lip
-    rprof = red[:, max(col - 3, 0):col + 4].mean(axis=1)
-    skin = np.median(red[int(mean[2, 1] - 0.16 * S):int(mean[2, 1] - 0.08 * S), max(col - 10, 0):col + 11])
-    up_top = int(mean[2, 1] - 0.12 * S)
-    lip_up = np.median(rprof[int(out[4, 1]) - 6:int(out[4, 1]) - 1]) if out[4, 1] > 7 else np.nan
-    if np.isfinite(lip_up) and lip_up - skin > 3:
-        half = skin + 0.5 * (lip_up - skin)
-        r = int(out[4, 1]) - 2
-        while r > up_top and rprof[r] > half:
-            r -= 1
-        out[2] = (uc, r + 0.5)
-        conf[2] = 0.6
-    low_end = min(int(mean[3, 1] + 0.12 * S), len(rprof) - 1)
-    r_lo = int(out[5, 1]) + 1
-    lip_lo = np.median(rprof[r_lo:r_lo + 6]) if r_lo + 6 < len(rprof) else np.nan
-    if np.isfinite(lip_lo) and lip_lo - skin > 3:
-        half = skin + 0.5 * (lip_lo - skin)
-        r = r_lo + 1
-        while r < low_end and rprof[r] > half:
-            r += 1
-        out[3] = (uc, r + 0.5)
-        conf[3] = 0.6
+    # the gap between the lips at the midline: darker (or, with teeth, not red) rows
+    row, contrast = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
+    if row < 0:
+        row = vc
+    upper_in = lower_in = row + 0.5
+    top = bot = None
+    if lips is not None:
+        mid = lips[:, max(col - c0 - 1, 0):col - c0 + 2].any(axis=1)
+        rows = np.flatnonzero(mid)
+        if rows.size >= 3:
+            top, bot = rows[0] + r0, rows[-1] + 1 + r0
+            inside = np.flatnonzero(~mid[rows[0]:rows[-1] + 1])
+            if inside.size >= 2:
+                upper_in, lower_in = rows[0] + inside[0] + r0, rows[0] + inside[-1] + 1 + r0
+    # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
+    # else the mean lip thickness
+    thick_up = (mean[4, 1] - mean[2, 1])
+    thick_lo = (mean[3, 1] - mean[5, 1])
+    out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
+    out[3] = (uc, bot if bot is not None and bot > lower_in + 0.02 * S else lower_in + thick_lo)
+    out[4], out[5] = (uc, upper_in), (uc, lower_in)
+    conf[2:6] = 0.6
     return out, conf
