@@ -49,7 +49,7 @@ def run_clip(name: str, max_frames: int | None):
     row = {"clip": name, "frames": n, "found": (found & rfound).sum() / max(rfound.sum(), 1),
            "nme_median": np.nanmedian(per_frame[ok]) if ok.any() else np.nan,
            "nme_mean": np.nanmean(per_frame[ok]) if ok.any() else np.nan,
-           "ms_median": 1000 * np.median(times), "acquisitions": ex.acquisitions}
+           "ms_median": 1000 * np.median(times), "acquisitions": ex.acquisitions, "errors": ex.errors}
     for part, idx in PARTS.items():
         row[part] = np.nanmedian(np.nanmean(per_point[ok][:, list(idx)], axis=1)) if ok.any() else np.nan
     row["ear"] = ear
@@ -104,6 +104,8 @@ def main(argv=None) -> int:
         print(f"{name:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
               f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
               f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['ms_median']:>6.2f}{r['acquisitions']:>5}")
+        if r["errors"]:
+            print(f"   {r['errors']} frames raised inside the extractor: {r.get('last_error', '')}")
         if args.points and r["per_point"] is not None:
             print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
     if "franck" in names:

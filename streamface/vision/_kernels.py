@@ -272,3 +272,99 @@ def column_extent(mask, col, row0, row1):
                 first = r
             last = r
     return first, last
+
+
+@njit(cache=True)
+def lid_rows(gray, gy, col, top, bottom):
+    """Upper and lower lid rows of one eye column, between rows top and bottom.
+
+    The upper lid is where the column first turns dark from above (the lash line:
+    darker than half-way between the column's darkest value and its median), the
+    lower lid the strongest vertical intensity change (|Sobel y|) at least two rows
+    below it. Returns (upper, lower) as floats, (-1, -1) if the column is flat.
+    """
+    h, w = gray.shape
+    c0, c1 = max(col - 1, 0), min(col + 2, w)
+    r0, r1 = max(top, 0), min(bottom, h)
+    n = r1 - r0
+    if n < 5 or c1 <= c0:
+        return -1.0, -1.0
+    prof = np.empty(n)
+    for k in range(n):
+        s = 0.0
+        for c in range(c0, c1):
+            s += gray[r0 + k, c]
+        prof[k] = s / (c1 - c0)
+    lo = prof.min()
+    med = np.sort(prof)[n // 2]
+    if med - lo < 4.0:
+        return -1.0, -1.0
+    t = lo + 0.5 * (med - lo)
+    up = -1
+    for k in range(n):
+        if prof[k] < t:
+            up = k
+            break
+    if up < 0:
+        return -1.0, -1.0
+    # sub-pixel crossing between up-1 and up
+    upper = float(up)
+    if up > 0 and prof[up - 1] != prof[up]:
+        upper = up - 1 + (prof[up - 1] - t) / (prof[up - 1] - prof[up])
+    best, best_g = -1, 0.0
+    for k in range(up + 2, n):
+        g = 0.0
+        for c in range(c0, c1):
+            g += abs(gy[r0 + k, c])
+        if g > best_g:
+            best, best_g = k, g
+    if best < 0:
+        return r0 + upper, r0 + upper
+    return r0 + upper, float(r0 + best)
+
+
+@njit(cache=True)
+def dark_run(gray, col, top, bottom, max_gap=0):
+    """The first dark run from above in one column (3-column mean), rows top..bottom-1:
+    rows darker than half-way between the column's darkest value and its median;
+    brighter gaps of up to `max_gap` rows inside it do not end it.
+    Returns (first row, row after the run) as floats with sub-pixel ends, or (-1, -1)."""
+    h, w = gray.shape
+    c0, c1 = max(col - 1, 0), min(col + 2, w)
+    r0, r1 = max(top, 0), min(bottom, h)
+    n = r1 - r0
+    if n < 5 or c1 <= c0:
+        return -1.0, -1.0
+    prof = np.empty(n)
+    for k in range(n):
+        s = 0.0
+        for c in range(c0, c1):
+            s += gray[r0 + k, c]
+        prof[k] = s / (c1 - c0)
+    lo = prof.min()
+    med = np.sort(prof)[n // 2]
+    if med - lo < 4.0:
+        return -1.0, -1.0
+    t = lo + 0.5 * (med - lo)
+    a = -1
+    for k in range(n):
+        if prof[k] < t:
+            a = k
+            break
+    if a < 0:
+        return -1.0, -1.0
+    b = a
+    k = a + 1
+    while k < n:                       # gaps of up to `max_gap` rows (a catchlight) continue the run
+        if prof[k] < t:
+            b = k
+        elif k - b > max_gap:
+            break
+        k += 1
+    start = float(a)
+    if a > 0 and prof[a - 1] != prof[a]:
+        start = a - 1 + (prof[a - 1] - t) / (prof[a - 1] - prof[a])
+    end = float(b + 1)
+    if b + 1 < n and prof[b + 1] != prof[b]:
+        end = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
+    return r0 + start, r0 + end

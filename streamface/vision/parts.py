@@ -69,12 +69,12 @@ def _eye_blob(sub, p, mean, c0, r0, labels):
     return k, stats
 
 
-def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+def find_eye(gray: np.ndarray, gy: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     """The six EAR points of one eye: corners from the extent of the dark eye region
-    (p-tile threshold and labelling), lids from its upper and lower boundary.
+    (p-tile threshold and labelling), lids per column from the lash line and the
+    strongest vertical edge below it (`gy`: Sobel y of the patch).
 
-    Returns (points (6, 2) in EAR order, confidence (6,), openness) where openness
-    is the dark region's largest height over its width (NaN if not found).
+    Returns (points (6, 2) in EAR order, confidence (6,), NaN).
     """
     names = [f"eye_{side}_{s}" for s in ("outer", "upper_outer", "upper_inner", "inner",
                                           "lower_inner", "lower_outer")]
@@ -111,23 +111,57 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     pl, pr = corner(ul), corner(ur)
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner
-    # lid columns at the mean shape's fractions between the corners
+    # the upper lid: where each lid column first turns dark (the lash line)
     frac = (mean[[1, 2, 4, 5], 0] - mean[0, 0]) / (mean[3, 0] - mean[0, 0])
-    heights = []
-    for slot, f in zip((1, 2, 4, 5), frac):
+    line = 0.5 * (outer[1] + inner[1])
+    top, bottom = int(line - 0.10 * S), int(line + 0.10 * S)
+    for slot, f in ((1, frac[0]), (2, frac[1])):
         u = outer[0] + f * (inner[0] - outer[0])
-        col = int(round(u - c0))
-        first, last = K.column_extent(blob, col, 0, blob.shape[0])
-        if first < 0:
-            continue
-        out[slot] = (u, (first if slot in (1, 2) else last + 1) + r0)
-    for col in range(ul, ur + 1):
-        first, last = K.column_extent(blob, col, 0, blob.shape[0])
-        if first >= 0:
-            heights.append(last + 1 - first)
+        a, _ = K.dark_run(gray, int(round(u)), top, bottom)
+        if a >= 0:
+            out[slot] = (u, a)
+    # the opening: the dark run from the lash line through the iris at the pupil's column
+    # (the darkest of the eye's middle); a closed eye leaves only the lash line
+    cols = np.arange(int(outer[0] + 0.25 * (inner[0] - outer[0])), int(outer[0] + 0.75 * (inner[0] - outer[0])) + 1,
+                     1 if inner[0] > outer[0] else -1)
+    if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
+        return out, conf, np.nan
+    darkness = np.array([gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), c].mean() for c in cols])
+    runs = []
+    for pc in cols[np.argsort(darkness)[:3]]:
+        a, b = K.dark_run(gray, int(pc), top, bottom, 2)
+        if a >= 0:
+            runs.append(b - a)
+    if not runs:
+        return out, conf, np.nan
+    # the lash line's own thickness: the dark run over the sclera, near either corner,
+    # where only the lash line is dark; a closed eye's opening is then about 0
+    lashes = []
+    for f in (0.15, 0.85):
+        u = int(round(outer[0] + f * (inner[0] - outer[0])))
+        a, b = K.dark_run(gray, u, top, bottom, 0)
+        if a >= 0:
+            lashes.append(b - a)
+    lash = min(lashes) if lashes else 0.0
+    # lids on the lash line's middle: a closed eye's lids meet, an open eye's are the
+    # dark run's length less one lash line apart
+    opening = max(float(np.median(runs)) - lash, 0.0)
+    out[[1, 2], 1] += 0.5 * lash
+    # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
+    fr = dict(zip((1, 2, 4, 5), frac))
+    ref_uv = MEAN_UV[_idx(*names)]
+    gaps = {5: ref_uv[5, 1] - ref_uv[1, 1], 4: ref_uv[4, 1] - ref_uv[2, 1]}
+    scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
+    for slot in (4, 5):
+        u = outer[0] + fr[slot] * (inner[0] - outer[0])
+        out[slot] = (u, np.interp(u, *sorted_xy(out[1], out[2])) + gaps[slot] * scale)
     conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
-    openness = max(heights) / max(ur - ul + 1, 1) if heights else np.nan
-    return out, conf, openness
+    return out, conf, opening / max(abs(inner[0] - outer[0]), 1e-6)
+
+
+def sorted_xy(p, q):
+    """(xs, ys) of two points ordered by x, for np.interp."""
+    return ([p[0], q[0]], [p[1], q[1]]) if p[0] <= q[0] else ([q[0], p[0]], [q[1], p[1]])
 
 
 def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
