@@ -368,3 +368,10 @@ def dark_run(gray, col, top, bottom, max_gap=0):
     if b + 1 < n and prof[b + 1] != prof[b]:
         end = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
     return r0 + start, r0 + end
+
+
+@njit(cache=True)
+def column_band_minima(img, col0, col1, half_w, row0, row1, rows, contrast):
+    """`column_profile_min` for every column col0..col1-1, into rows and contrast (n,)."""
+    for k in range(col1 - col0):
+        rows[k], contrast[k] = column_profile_min(img, col0 + k, half_w, row0, row1)

@@ -18,7 +18,6 @@ import cv2
 import numpy as np
 
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
-from streamface.vision import _kernels as _vk
 from streamface.vision import parts
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
@@ -68,8 +67,6 @@ class Extractor:
         self._misses = 0
         self._last_centre: tuple[float, float] | None = None
         self._prev_model: np.ndarray | None = None
-        self._gx = np.empty((parts.PATCH_H, parts.PATCH_W), np.float32)
-        self._gy = np.empty((parts.PATCH_H, parts.PATCH_W), np.float32)
         self.acquisitions = 0
         self.errors = 0                 # frames whose processing raised (reported, not fatal)
         self.last_error = ""
@@ -166,14 +163,13 @@ class Extractor:
         patch = cv2.warpAffine(bgr, m, (parts.PATCH_W, parts.PATCH_H),
                                flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
         gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
-        gx, gy = self._gx, self._gy
-        _vk.sobel(gray, gx, gy)
-        redness = np.ascontiguousarray(cv2.cvtColor(patch, cv2.COLOR_BGR2LAB)[:, :, 1])
+        r0, r1, c0, c1 = parts.mouth_window(expect)
+        redness = np.ascontiguousarray(cv2.cvtColor(patch[r0:r1, c0:c1], cv2.COLOR_BGR2LAB)[:, :, 1])
         uv = np.full((N_POINTS, 2), np.nan)
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c, _ = parts.find_eye(gray, gy, side, expect)
+            p, c, _ = parts.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):

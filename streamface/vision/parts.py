@@ -19,6 +19,11 @@ S = 80.0
 U0, V0 = 1.05 * S, 0.62 * S
 PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
 EYE_PTILES = (0.20, 0.14, 0.10, 0.27)   # p-tile fractions tried for the eye, in order
+EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
+#: From a nostril's dark centre to the named nostril point (the alar base), model units:
+#: (outward, down). Measured as the median offset on the shared clips' reference tracks.
+NOSTRIL_TO_ALA = (0.08, 0.05)
+EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 
 
 def to_patch(xy: np.ndarray) -> np.ndarray:
@@ -69,10 +74,10 @@ def _eye_blob(sub, p, mean, c0, r0, labels):
     return k, stats
 
 
-def find_eye(gray: np.ndarray, gy: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     """The six EAR points of one eye: corners from the extent of the dark eye region
-    (p-tile threshold and labelling), lids per column from the lash line and the
-    strongest vertical edge below it (`gy`: Sobel y of the patch).
+    (p-tile threshold and labelling), lids from the lash line and the dark run
+    through the iris, less the lash line's thickness.
 
     Returns (points (6, 2) in EAR order, confidence (6,), NaN).
     """
@@ -83,7 +88,7 @@ def find_eye(gray: np.ndarray, gy: np.ndarray, side: str, expect: np.ndarray = M
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
     r0, r1, c0, c1 = _window(lo_u - 0.12 * S, hi_u + 0.12 * S, mean[:, 1].mean() - 0.15 * S,
-                             mean[:, 1].mean() + 0.14 * S)
+                             mean[:, 1].mean() + EYE_BELOW * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf, np.nan
@@ -95,7 +100,7 @@ def find_eye(gray: np.ndarray, gy: np.ndarray, side: str, expect: np.ndarray = M
         left, top, width, height, area = stats[k]
         if width < 0.15 * S:
             continue                  # too little: try a larger fraction
-        if width > 0.45 * S or area < 0.004 * S * S:
+        if width > EYE_MAX_WIDTH * S or area < 0.004 * S * S:
             continue                  # spilled into the skin: try a darker fraction
         break
     else:
@@ -126,7 +131,7 @@ def find_eye(gray: np.ndarray, gy: np.ndarray, side: str, expect: np.ndarray = M
                      1 if inner[0] > outer[0] else -1)
     if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
         return out, conf, np.nan
-    darkness = np.array([gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), c].mean() for c in cols])
+    darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
         a, b = K.dark_run(gray, int(pc), top, bottom, 2)
@@ -200,8 +205,8 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
             if sign * (cent[k, 0] - mid) > 0.02 * S and stats[k, 4] > best_area:
                 best, best_area = k, stats[k, 4]
         if best > 0 and best_area >= 3:
-            # the reference point lies at the outer edge of the nostril, on the ala
-            out[slot] = (cent[best, 0] + c0 + sign * 0.06 * S, cent[best, 1] + r0 + 0.01 * S)
+            # the named point is the alar base, beside and below the nostril's dark centre
+            out[slot] = (cent[best, 0] + c0 + sign * NOSTRIL_TO_ALA[0] * S, cent[best, 1] + r0 + NOSTRIL_TO_ALA[1] * S)
             conf[slot] = 0.7
     return out, conf
 
@@ -214,8 +219,7 @@ def _dark_line(gray, mean, v0, v1):
     cols = np.arange(int(mean[0, 0] - 0.18 * S), int(mean[1, 0] + 0.18 * S) + 1)
     rows = np.empty(len(cols))
     contrast = np.empty(len(cols))
-    for i, c in enumerate(cols):
-        rows[i], contrast[i] = K.column_profile_min(gray, int(c), 1, v0, v1)
+    K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, v0, v1, rows, contrast)
     uc = 0.5 * (mean[0, 0] + mean[1, 0])
     central = np.flatnonzero(np.abs(cols - uc) < 0.1 * S)
     if central.size == 0:
@@ -240,11 +244,20 @@ def _dark_line(gray, mean, v0, v1):
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
 
 
-def _lip_blob(redness, mean):
-    """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset."""
-    r0, r1, c0, c1 = _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S,
-                             mean[2, 1] - 0.12 * S, mean[3, 1] + 0.12 * S)
-    sub = np.ascontiguousarray(255 - redness[r0:r1, c0:c1])
+def mouth_window(expect: np.ndarray = MEAN_UV):
+    """(row0, row1, col0, col1) of the mouth's colour window in the patch."""
+    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
+    return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + 0.12 * S)
+
+
+def _lip_blob(redness, expect):
+    """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset.
+
+    `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
+    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
+                       "lip_upper_inner", "lip_lower_inner")]
+    r0, r1, c0, c1 = mouth_window(expect)
+    sub = np.ascontiguousarray(255 - redness)
     if sub.size < 100:
         return None, r0, c0
     thr = K.ptile_threshold(sub, 0.17)
@@ -265,8 +278,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
-    the lips' colour (`redness`, the Lab a* channel: the reddest p-tile of the mouth
-    window, labelled). The corners are the ends of the dark line, or of the lips'
+    the lips' colour (`redness`, the Lab a* channel of `mouth_window`: its reddest
+    p-tile, labelled). The corners are the ends of the dark line, or of the lips'
     colour where the line is not found; the outer lip points are the top and bottom
     of the lips' colour at the midline; the inner lip points bound the gap between
     the lips (or sit on the line for a closed mouth).
@@ -276,7 +289,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     mean = expect[_idx(*names)]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
-    lips, r0, c0 = _lip_blob(redness, mean)
+    lips, r0, c0 = _lip_blob(redness, expect)
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
     width_ok = lambda a, b: 0.3 * S < b[0] - a[0] < 0.85 * S   # noqa: E731
