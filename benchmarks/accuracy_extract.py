@@ -4,7 +4,10 @@
 
 Prints per clip: frames, the fraction of reference-found frames where we found the
 face, median and mean per-frame NME (mean point distance / reference outer-eye
-distance) overall and per part, and the blink agreement with the human labels.
+distance) overall and the median per part, the median frame-to-frame motion of our
+points (pixels) where the reference is still, the median time per frame (ms, with
+decoding excluded; the clips' own sizes), the Haar acquisitions, and the blink
+agreement with the human labels of franck.mp4.
 """
 from __future__ import annotations
 
@@ -49,7 +52,14 @@ def run_clip(name: str, max_frames: int | None):
     row = {"clip": name, "frames": n, "found": (found & rfound).sum() / max(rfound.sum(), 1),
            "nme_median": np.nanmedian(per_frame[ok]) if ok.any() else np.nan,
            "nme_mean": np.nanmean(per_frame[ok]) if ok.any() else np.nan,
-           "ms_median": 1000 * np.median(times), "acquisitions": ex.acquisitions, "errors": ex.errors}
+           "ms_median": 1000 * np.median(times), "acquisitions": ex.acquisitions, "errors": ex.errors,
+           "last_error": ex.last_error}
+    # jitter on still stretches: our frame-to-frame point motion where the reference
+    # points move less than 0.3 px (median over those point-frames), in pixels
+    ref_step = np.linalg.norm(np.diff(r26, axis=0), axis=2)
+    our_step = np.linalg.norm(np.diff(pts, axis=0), axis=2)
+    still = (ref_step < 0.3) & ok[1:, None] & ok[:-1, None] & np.isfinite(our_step)
+    row["jitter_px"] = float(np.median(our_step[still])) if still.any() else np.nan
     for part, idx in PARTS.items():
         row[part] = np.nanmedian(np.nanmean(per_point[ok][:, list(idx)], axis=1)) if ok.any() else np.nan
     row["ear"] = ear
@@ -94,7 +104,8 @@ def main(argv=None) -> int:
         print(f"shared data not found at {D.DATA}")
         return 1
     names = args.clips.split(",") if args.clips else D.clip_names()
-    hdr = f"{'clip':<16}{'frames':>7}{'found':>8}{'NME med':>9}{'mean':>7}{'brows':>7}{'eyes':>7}{'nose':>7}{'mouth':>7}{'ms':>6}{'acq':>5}"
+    hdr = (f"{'clip':<16}{'frames':>7}{'found':>8}{'NME med':>9}{'mean':>7}{'brows':>7}{'eyes':>7}{'nose':>7}"
+           f"{'mouth':>7}{'jitter':>7}{'ms':>6}{'acq':>5}")
     print(hdr)
     print("-" * len(hdr))
     rows = []
@@ -103,7 +114,8 @@ def main(argv=None) -> int:
         rows.append(r)
         print(f"{name:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
               f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
-              f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['ms_median']:>6.2f}{r['acquisitions']:>5}")
+              f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['jitter_px']:>7.2f}{r['ms_median']:>6.2f}"
+              f"{r['acquisitions']:>5}")
         if r["errors"]:
             print(f"   {r['errors']} frames raised inside the extractor: {r.get('last_error', '')}")
         if args.points and r["per_point"] is not None:

@@ -375,3 +375,42 @@ def column_band_minima(img, col0, col1, half_w, row0, row1, rows, contrast):
     """`column_profile_min` for every column col0..col1-1, into rows and contrast (n,)."""
     for k in range(col1 - col0):
         rows[k], contrast[k] = column_profile_min(img, col0 + k, half_w, row0, row1)
+
+
+@njit(cache=True)
+def dark_band_centre(img, col, half_w, row0, row1):
+    """Centre row of the dark band at column `col` (mean of col-half_w..col+half_w):
+    midway between its upper and lower edge, the half-darkness crossings (between the
+    profile's minimum and median) on either side of the darkest row in row0..row1-1.
+    Returns (centre row, contrast = median - min), (-1, 0) if the window is empty."""
+    h, w = img.shape
+    c0, c1 = max(col - half_w, 0), min(col + half_w + 1, w)
+    r0, r1 = max(row0, 0), min(row1, h)
+    n = r1 - r0
+    if c1 <= c0 or n < 3:
+        return -1.0, 0.0
+    prof = np.empty(n)
+    for k in range(n):
+        s = 0.0
+        for c in range(c0, c1):
+            s += img[r0 + k, c]
+        prof[k] = s / (c1 - c0)
+    best = 0
+    for k in range(1, n):
+        if prof[k] < prof[best]:
+            best = k
+    med = np.sort(prof)[n // 2]
+    t = prof[best] + 0.5 * (med - prof[best])
+    a = best
+    while a > 0 and prof[a - 1] < t:
+        a -= 1
+    top = float(a)
+    if a > 0 and prof[a - 1] != prof[a]:
+        top = a - 1 + (prof[a - 1] - t) / (prof[a - 1] - prof[a]) + 0.5
+    b = best
+    while b < n - 1 and prof[b + 1] < t:
+        b += 1
+    bottom = float(b + 1)
+    if b < n - 1 and prof[b + 1] != prof[b]:
+        bottom = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
+    return r0 + 0.5 * (top + bottom), med - prof[best]

@@ -18,7 +18,7 @@ from streamface.vision.shape import MEAN_SHAPE
 S = 80.0
 U0, V0 = 1.05 * S, 0.62 * S
 PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
-EYE_PTILES = (0.20, 0.14, 0.10, 0.27)   # p-tile fractions tried for the eye, in order
+EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the eye, in order
 EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
 #: From a nostril's dark centre to the named nostril point (the alar base), model units:
 #: (outward, down). Measured as the median offset on the shared clips' reference tracks.
@@ -170,16 +170,17 @@ def sorted_xy(p, q):
 
 
 def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
-    """The three brow points on the brow's centre line: the darkest band of each column."""
+    """The three brow points on the brow's centre line: midway between the upper and
+    lower edge of the darkest band of each point's column."""
     names = [f"brow_{side}_{s}" for s in ("inner", "mid", "outer")]
     mean = expect[_idx(*names)]
     out = np.full((3, 2), np.nan)
     conf = np.zeros(3)
     for i, (u, v) in enumerate(mean):
-        row, contrast = K.column_profile_min(gray, int(round(u)), int(0.035 * S),
-                                             int(v - 0.11 * S), int(v + 0.09 * S))
+        row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S),
+                                           int(v - 0.11 * S), int(v + 0.09 * S))
         if row >= 0 and contrast > 4:
-            out[i] = (u, row + 0.5)
+            out[i] = (u, row)
             conf[i] = min(1.0, contrast / 25.0)
     return out, conf
 
