@@ -98,3 +98,34 @@ def test_dilate_and_thin_match_opencv(img):
     assert np.array_equal(out, ref)
     thin_cv = cv2.ximgproc.thinning(img, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN)
     assert np.array_equal(K.thin(img), thin_cv)
+
+
+from streamface.vision import _reference as R  # noqa: E402
+
+
+@settings(max_examples=80, deadline=None)
+@given(arrays(np.uint8, st.tuples(st.integers(6, 30), st.integers(3, 20))), st.data())
+def test_column_searches_match_numpy_oracles(img, data):
+    img = np.ascontiguousarray(img)
+    h, w = img.shape
+    col = data.draw(st.integers(0, w - 1))
+    r0 = data.draw(st.integers(0, h - 3))
+    r1 = data.draw(st.integers(r0 + 3, h))
+    half = data.draw(st.integers(0, 3))
+    assert np.allclose(K.column_profile_min(img, col, half, r0, r1), R.column_profile_min(img, col, half, r0, r1))
+    assert np.allclose(K.dark_band_centre(img, col, half, r0, r1), R.dark_band_centre(img, col, half, r0, r1))
+    gap = data.draw(st.integers(0, 2))
+    assert np.allclose(K.dark_run(img, col, r0, r1, gap), R.dark_run(img, col, r0, r1, gap))
+    rows, contrast = np.empty(w), np.empty(w)
+    K.column_band_minima(img, 0, w, half, r0, r1, rows, contrast)
+    for c in range(w):
+        assert np.allclose((rows[c], contrast[c]), R.column_profile_min(img, c, half, r0, r1))
+
+
+def test_band_centre_finds_a_painted_band():
+    img = np.full((40, 10), 200, np.uint8)
+    img[12:18] = 40                                   # a dark band from row 12 to 17
+    centre, contrast = K.dark_band_centre(img, 5, 2, 0, 40)
+    assert centre == pytest.approx(15.0, abs=0.6) and contrast > 100
+    a, b = K.dark_run(img, 5, 0, 40)
+    assert a == pytest.approx(11.5, abs=0.6) and b == pytest.approx(18.0, abs=0.6)

@@ -8,6 +8,9 @@ NumPy equivalent used as its test oracle (see tests/test_vision_kernels.py):
 * `sobel`            3x3 Sobel gradients, reflect-101 border (cv2.Sobel)
 * `dilate3`          3x3 binary dilation, "thickening"     (cv2.dilate)
 * `thin`             Zhang-Suen thinning                    (cv2.ximgproc.thinning)
+* `column_profile_min`, `column_band_minima`, `dark_run`, `dark_band_centre`:
+  searches along image columns for dark bands (brows, lids, the lips' line), with
+  their NumPy oracles in `_reference.py`
 """
 from __future__ import annotations
 
@@ -257,70 +260,6 @@ def column_profile_min(img, col, half_w, row0, row1):
             off = 0.5 * (a - c) / den
     srt = np.sort(prof)
     return r0 + best + off, srt[n // 2] - prof[best]
-
-
-@njit(cache=True)
-def column_extent(mask, col, row0, row1):
-    """First and last nonzero row of `mask` in column `col` within rows row0..row1-1 (-1 if none)."""
-    h, w = mask.shape
-    if col < 0 or col >= w:
-        return -1, -1
-    first, last = -1, -1
-    for r in range(max(row0, 0), min(row1, h)):
-        if mask[r, col] != 0:
-            if first < 0:
-                first = r
-            last = r
-    return first, last
-
-
-@njit(cache=True)
-def lid_rows(gray, gy, col, top, bottom):
-    """Upper and lower lid rows of one eye column, between rows top and bottom.
-
-    The upper lid is where the column first turns dark from above (the lash line:
-    darker than half-way between the column's darkest value and its median), the
-    lower lid the strongest vertical intensity change (|Sobel y|) at least two rows
-    below it. Returns (upper, lower) as floats, (-1, -1) if the column is flat.
-    """
-    h, w = gray.shape
-    c0, c1 = max(col - 1, 0), min(col + 2, w)
-    r0, r1 = max(top, 0), min(bottom, h)
-    n = r1 - r0
-    if n < 5 or c1 <= c0:
-        return -1.0, -1.0
-    prof = np.empty(n)
-    for k in range(n):
-        s = 0.0
-        for c in range(c0, c1):
-            s += gray[r0 + k, c]
-        prof[k] = s / (c1 - c0)
-    lo = prof.min()
-    med = np.sort(prof)[n // 2]
-    if med - lo < 4.0:
-        return -1.0, -1.0
-    t = lo + 0.5 * (med - lo)
-    up = -1
-    for k in range(n):
-        if prof[k] < t:
-            up = k
-            break
-    if up < 0:
-        return -1.0, -1.0
-    # sub-pixel crossing between up-1 and up
-    upper = float(up)
-    if up > 0 and prof[up - 1] != prof[up]:
-        upper = up - 1 + (prof[up - 1] - t) / (prof[up - 1] - prof[up])
-    best, best_g = -1, 0.0
-    for k in range(up + 2, n):
-        g = 0.0
-        for c in range(c0, c1):
-            g += abs(gy[r0 + k, c])
-        if g > best_g:
-            best, best_g = k, g
-    if best < 0:
-        return r0 + upper, r0 + upper
-    return r0 + upper, float(r0 + best)
 
 
 @njit(cache=True)

@@ -1,0 +1,76 @@
+"""Plain NumPy versions of the column-search kernels in `_kernels.py` (test oracles)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _profile(img, col, half_w, row0, row1, smooth_rows=False):
+    h, w = img.shape
+    c0, c1 = max(col - half_w, 0), min(col + half_w + 1, w)
+    r0, r1 = (max(row0, 1), min(row1, h - 1)) if smooth_rows else (max(row0, 0), min(row1, h))
+    if c1 <= c0 or r1 <= r0:
+        return None, r0
+    cols = img[:, c0:c1].astype(float).mean(axis=1)
+    if smooth_rows:
+        prof = np.array([cols[r - 1:r + 2].mean() for r in range(r0, r1)])
+    else:
+        prof = cols[r0:r1]
+    return prof, r0
+
+
+def column_profile_min(img, col, half_w, row0, row1):
+    prof, r0 = _profile(img, col, half_w, row0, row1, smooth_rows=True)
+    if prof is None:
+        return -1.0, 0.0
+    best = int(np.argmin(prof))
+    off = 0.0
+    if 0 < best < len(prof) - 1:
+        a, b, c = prof[best - 1:best + 2]
+        if a - 2 * b + c > 1e-9:
+            off = 0.5 * (a - c) / (a - 2 * b + c)
+    return r0 + best + off, np.sort(prof)[len(prof) // 2] - prof[best]
+
+
+def _threshold(prof):
+    lo, med = prof.min(), np.sort(prof)[len(prof) // 2]
+    return lo, med, lo + 0.5 * (med - lo)
+
+
+def dark_run(img, col, top, bottom, max_gap=0):
+    prof, r0 = _profile(img, col, 1, top, bottom)
+    if prof is None or len(prof) < 5:
+        return -1.0, -1.0
+    lo, med, t = _threshold(prof)
+    if med - lo < 4.0:
+        return -1.0, -1.0
+    dark = np.flatnonzero(prof < t)
+    a = int(dark[0])
+    b = a
+    for k in dark[1:]:
+        if k - b - 1 > max_gap:
+            break
+        b = int(k)
+    start = float(a) if a == 0 or prof[a - 1] == prof[a] else a - 1 + (prof[a - 1] - t) / (prof[a - 1] - prof[a])
+    end = float(b + 1)
+    if b + 1 < len(prof) and prof[b + 1] != prof[b]:
+        end = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
+    return r0 + start, r0 + end
+
+
+def dark_band_centre(img, col, half_w, row0, row1):
+    prof, r0 = _profile(img, col, half_w, row0, row1)
+    if prof is None or len(prof) < 3:
+        return -1.0, 0.0
+    best = int(np.argmin(prof))
+    lo, med, t = _threshold(prof)
+    a = best
+    while a > 0 and prof[a - 1] < t:
+        a -= 1
+    top = float(a) if a == 0 or prof[a - 1] == prof[a] else a - 1 + (prof[a - 1] - t) / (prof[a - 1] - prof[a]) + 0.5
+    b = best
+    while b < len(prof) - 1 and prof[b + 1] < t:
+        b += 1
+    bottom = float(b + 1)
+    if b < len(prof) - 1 and prof[b + 1] != prof[b]:
+        bottom = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
+    return r0 + 0.5 * (top + bottom), med - lo
