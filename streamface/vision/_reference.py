@@ -10,11 +10,12 @@ def _profile(img, col, half_w, row0, row1, smooth_rows=False):
     r0, r1 = (max(row0, 1), min(row1, h - 1)) if smooth_rows else (max(row0, 0), min(row1, h))
     if c1 <= c0 or r1 <= r0:
         return None, r0
-    cols = img[:, c0:c1].astype(float).mean(axis=1)
+    # sums of the uint8 values are exact, so ties fall the same way as in the kernels
+    sums = img[:, c0:c1].astype(float).sum(axis=1)
     if smooth_rows:
-        prof = np.array([cols[r - 1:r + 2].mean() for r in range(r0, r1)])
+        prof = np.array([sums[r - 1:r + 2].sum() for r in range(r0, r1)]) / (3 * (c1 - c0))
     else:
-        prof = cols[r0:r1]
+        prof = sums[r0:r1] / (c1 - c0)
     return prof, r0
 
 
