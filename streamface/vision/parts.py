@@ -186,28 +186,36 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
 
 
 def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
-    """Both nostril points from the two darkest blobs under the nose."""
+    """Both nostril points: the darkest blob near each nostril's expected dark centre
+    (p-tile threshold and labelling), moved to the alar base (`NOSTRIL_TO_ALA`).
+
+    The window spans the nostrils only, not the nasolabial folds beside the nose."""
     mean = expect[_idx("nostril_r", "nostril_l")]
     out = np.full((2, 2), np.nan)
     conf = np.zeros(2)
-    r0, r1, c0, c1 = _window(mean[0, 0] - 0.12 * S, mean[1, 0] + 0.12 * S,
-                             mean[:, 1].mean() - 0.13 * S, mean[:, 1].mean() + 0.09 * S)
+    dx, dy = NOSTRIL_TO_ALA[0] * S, NOSTRIL_TO_ALA[1] * S
+    centres = mean + [[dx, -dy], [-dx, -dy]]             # expected dark centres
+    r0, r1, c0, c1 = _window(centres[0, 0] - 0.09 * S, centres[1, 0] + 0.09 * S,
+                             centres[:, 1].mean() - 0.09 * S, centres[:, 1].mean() + 0.07 * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf
     thr = K.ptile_threshold(sub, 0.06)
-    mask = (sub <= thr).astype(np.uint8) * 255
     labels = np.empty(sub.shape, np.int32)
-    n, stats, cent = K.label_components(mask, labels)
-    mid = (mean[0, 0] + mean[1, 0]) / 2 - c0
+    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    mid = centres[:, 0].mean() - c0
     for slot, sign in ((0, -1), (1, 1)):
-        best, best_area = -1, 0
+        target = centres[slot] - (c0, r0)
+        best, best_score = -1, 0.0
         for k in range(1, n + 1):
-            if sign * (cent[k, 0] - mid) > 0.02 * S and stats[k, 4] > best_area:
-                best, best_area = k, stats[k, 4]
-        if best > 0 and best_area >= 3:
-            # the named point is the alar base, beside and below the nostril's dark centre
-            out[slot] = (cent[best, 0] + c0 + sign * NOSTRIL_TO_ALA[0] * S, cent[best, 1] + r0 + NOSTRIL_TO_ALA[1] * S)
+            if sign * (cent[k, 0] - mid) <= 0.02 * S or stats[k, 4] < 3:
+                continue
+            d = np.hypot(*(cent[k] - target))
+            score = stats[k, 4] * np.exp(-(d / (0.06 * S)) ** 2)
+            if score > best_score:
+                best, best_score = k, score
+        if best > 0:
+            out[slot] = (cent[best, 0] + c0 + sign * dx, cent[best, 1] + r0 + dy)
             conf[slot] = 0.7
     return out, conf
 
