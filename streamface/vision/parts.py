@@ -23,6 +23,8 @@ EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into t
 #: From a nostril's dark centre to the named nostril point (the alar base), model units:
 #: (outward, down). Measured as the median offset on the shared clips' reference tracks.
 NOSTRIL_TO_ALA = (0.08, 0.05)
+EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
+BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 
 
@@ -87,7 +89,9 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
-    r0, r1, c0, c1 = _window(lo_u - 0.12 * S, hi_u + 0.12 * S, mean[:, 1].mean() - 0.15 * S,
+    # the window reaches less far toward the nose, whose shadow would join the eye
+    left, right = (0.12, EYE_NOSE_SIDE) if side == "r" else (EYE_NOSE_SIDE, 0.12)
+    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mean[:, 1].mean() - 0.15 * S,
                              mean[:, 1].mean() + EYE_BELOW * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
@@ -178,7 +182,7 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     conf = np.zeros(3)
     for i, (u, v) in enumerate(mean):
         row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S),
-                                           int(v - 0.11 * S), int(v + 0.09 * S))
+                                           int(v - BROW_ABOVE * S), int(v + 0.09 * S))
         if row >= 0 and contrast > 4:
             out[i] = (u, row)
             conf[i] = min(1.0, contrast / 25.0)
