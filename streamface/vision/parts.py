@@ -186,6 +186,19 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         if row >= 0 and contrast > 4:
             out[i] = (u, row)
             conf[i] = min(1.0, contrast / 25.0)
+    # shape check: a point far from where the other two place it (by the mean brow's
+    # shape) has found hair or a lid crease; it takes the predicted place instead
+    shape = MEAN_UV[_idx(*names)]
+    if np.isfinite(out).all():
+        pred = np.empty_like(out)
+        for i in range(3):
+            j, k = [x for x in range(3) if x != i]
+            pred[i] = out[j] + (shape[i] - shape[j]) + 0.5 * ((out[k] - out[j]) - (shape[k] - shape[j]))
+        dev = np.abs(out[:, 1] - pred[:, 1])
+        worst = int(np.argmax(dev))
+        if dev[worst] > 0.07 * S:
+            out[worst] = pred[worst]
+            conf[worst] = 0.2
     return out, conf
 
 
