@@ -26,10 +26,11 @@ from streamface.points import PARTS, POINT_NAMES  # noqa: E402
 from streamface.vision.extract import Extractor  # noqa: E402
 
 
-def run_clip(name: str, max_frames: int | None):
+def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = None):
     ref = D.reference(name)
     cap = cv2.VideoCapture(str(D.clip_path(name)))
-    ex = Extractor()
+    ex = Extractor(**(extractor_args or {}))
+    fps = float(ref["fps"])
     pts, found, ear, times = [], [], [], []
     i = 0
     while max_frames is None or i < max_frames:
@@ -37,7 +38,7 @@ def run_clip(name: str, max_frames: int | None):
         if not ok:
             break
         t0 = time.perf_counter()
-        fp = ex.process(frame)
+        fp = ex.process(frame, i / fps)
         times.append(time.perf_counter() - t0)
         pts.append(fp.points)
         found.append(fp.found)

@@ -25,7 +25,7 @@ def run_extract(source: str, out: Path, overlay: Path | None = None, fps: float 
                 for frame in src:
                     if stop.requested or (max_frames is not None and frame.index >= max_frames):
                         break
-                    fp = ex.process(frame.image)
+                    fp = ex.process(frame.image, frame.time_s)
                     csv.write(frame.index, frame.time_s, fp)
                     found += fp.found
                     if overlay is not None:

@@ -171,3 +171,36 @@ def test_unreadable_sources_give_one_line_errors(tmp_path, make, message):
     empty.mkdir(exist_ok=True)
     res = run_cli("extract", str(empty), "--out", str(tmp_path / "p.csv"))
     assert res.returncode == 2 and "no images" in res.stderr
+
+
+@needs_data
+def test_smoothing_keeps_up_with_fast_motion():
+    """The face slides 7 px per frame; the filtered points follow it within a frame's lag."""
+    name = "sbia1a"
+    frames = clip_frames(name, 40)
+    ref = D.reference_points(D.reference(name), POINT_NAMES)[:40]
+    h, w = frames[0].shape[:2]
+    ex = Extractor()
+    errs = []
+    for k, (f, r) in enumerate(zip(frames, ref)):
+        dx = 7.0 * (k - 10) if k >= 10 else 0.0
+        canvas = np.full((h, w + 300, 3), 127, np.uint8)
+        canvas[:, int(dx):int(dx) + w] = f
+        fp = ex.process(canvas, k / 25.0)
+        assert fp.found
+        if k >= 12:
+            errs.append(D.nme(fp.points[None], (r + [int(dx), 0])[None], POINT_NAMES)[0][0])
+    assert np.median(errs) < 0.08
+
+
+@needs_data
+def test_still_face_points_do_not_jitter():
+    name = "sbia1a"
+    frames = clip_frames(name, 60)
+    ref = D.reference_points(D.reference(name), POINT_NAMES)[:60]
+    ex = Extractor()
+    pts = np.array([ex.process(f, k / 25.0).points for k, f in enumerate(frames)])
+    still = np.linalg.norm(np.diff(ref, axis=0), axis=2) < 0.3
+    ours = np.linalg.norm(np.diff(pts, axis=0), axis=2)
+    assert still[10:].sum() > 100
+    assert np.median(ours[10:][still[10:]]) < 1.0

@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
+from streamface.temporal.one_euro import OneEuro
 from streamface.vision import parts
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
@@ -36,6 +37,7 @@ _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_uppe
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
+SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -60,13 +62,23 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
 class Extractor:
     """Tracks one face through a frame sequence and finds its 26 named points."""
 
-    def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3):
+    def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
+                 min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA):
+        """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
+        distance per second), so a still face gives still points and fast motion
+        passes; the EAR is computed from the filtered points."""
         self.detector = detector or FaceDetector()
+        self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
+        self._beta = beta
+        self._frame_count = 0
         self.lost_after = lost_after
         self.similarity: Similarity | None = None
         self._misses = 0
         self._last_centre: tuple[float, float] | None = None
         self._prev_model: np.ndarray | None = None
+        self._measured: Similarity | None = None      # this frame's and the previous frame's fits
+        self._previous: Similarity | None = None
+        self._last_good: Similarity | None = None
         self.acquisitions = 0
         self.errors = 0                 # frames whose processing raised (reported, not fatal)
         self.last_error = ""
@@ -75,13 +87,28 @@ class Extractor:
         """Forget the tracked face; the next frame runs the detector."""
         self.similarity = None
         self._prev_model = None
+        self._measured = self._previous = self._last_good = None
         self._misses = 0
+        if self._filter is not None:
+            self._filter.reset()
 
     # ------------------------------------------------------------------ frame
-    def process(self, frame: np.ndarray) -> FacePoints:
-        """Points of the tracked face in one frame; never raises for a bad frame."""
+    def process(self, frame: np.ndarray, t: float | None = None) -> FacePoints:
+        """Points of the tracked face in one frame at time t (s; default: frame count / 25).
+
+        Never raises for a bad frame."""
+        self._frame_count += 1
+        t = self._frame_count / 25.0 if t is None else float(t)
         try:
-            return self._process(frame)
+            fp = self._process(frame)
+            if self._filter is not None:
+                if not fp.found:
+                    self._filter.reset()
+                    return fp
+                self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
+                pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
+                fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
+            return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
             self.errors += 1
             self.last_error = f"{type(e).__name__}: {e}"
@@ -93,6 +120,10 @@ class Extractor:
         if bgr is None or min(bgr.shape[:2]) < MIN_SIDE or max(bgr.shape[:2]) > MAX_SIDE:
             return FacePoints.missing()
         iterations = 1
+        if self.similarity is not None and self._previous is not None:
+            # constant-velocity prediction of the face's position from the last two frames
+            last, prev = self.similarity, self._previous
+            self.similarity = Similarity(last.scale, last.angle, 2 * last.tx - prev.tx, 2 * last.ty - prev.ty)
         if self.similarity is None:
             sim = self._acquire(bgr)
             if sim is None:
@@ -110,12 +141,17 @@ class Extractor:
                 return FacePoints.missing()
             self.similarity = new
         self._misses = 0
+        self._previous = self._measured
+        self._measured = self._last_good = self.similarity
         self._last_centre = (self.similarity.tx, self.similarity.ty)
         self._prev_model = self.similarity.to_model(pts)
         return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
 
     def _miss(self) -> None:
         self._misses += 1
+        self._previous = self._measured = None
+        if self.similarity is not None and self._last_good is not None:
+            self.similarity = self._last_good
         if self._misses >= self.lost_after:
             self.similarity = None
             self._prev_model = None

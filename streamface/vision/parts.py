@@ -237,37 +237,45 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
     return out, conf
 
 
-def _dark_line(gray, mean, v0, v1):
-    """The line between the lips: per column, the darkest row (with its contrast) between
-    rows v0 and v1; walked outward from the darkest central column while the band stays
-    dark and continuous, allowing gaps of up to 3 columns (teeth, highlights).
-    Returns (left end, right end) as (u, v), or None."""
-    cols = np.arange(int(mean[0, 0] - 0.18 * S), int(mean[1, 0] + 0.18 * S) + 1)
+def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05):
+    """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
+    darkest column near `centre_col`, walked outward while each column's darkest row
+    stays dark (contrast above `keep` times the start's) and continuous (within
+    `max_step` * S rows), allowing gaps of up to `max_gap` columns.
+    Returns ((u, v) left end, (u, v) right end) or None."""
+    cols = np.arange(int(col0), int(col1) + 1)
+    if cols.size < 3:
+        return None
     rows = np.empty(len(cols))
     contrast = np.empty(len(cols))
-    K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, v0, v1, rows, contrast)
-    uc = 0.5 * (mean[0, 0] + mean[1, 0])
-    central = np.flatnonzero(np.abs(cols - uc) < 0.1 * S)
+    K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, int(v0), int(v1), rows, contrast)
+    central = np.flatnonzero(np.abs(cols - centre_col) < 0.1 * S)
     if central.size == 0:
         return None
     ic = central[np.argmax(contrast[central])]
     if contrast[ic] < 6:
         return None
-    strong = contrast > 0.3 * contrast[ic]
+    strong = contrast > keep * contrast[ic]
     ends = []
     for step in (-1, 1):
         i, last, gap = ic, ic, 0
         while 0 <= i + step < len(cols):
             i += step
-            if strong[i] and abs(rows[i] - rows[last]) < 0.05 * S * (1 + gap):
+            if strong[i] and abs(rows[i] - rows[last]) < max_step * S * (1 + gap):
                 last, gap = i, 0
             else:
                 gap += 1
-                if gap > 3:
+                if gap > max_gap:
                     break
         ends.append(last)
-    (a, b) = ends
+    a, b = ends
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
+
+
+def _dark_line(gray, mean, v0, v1):
+    """The line between the lips (see `walk_dark_band`)."""
+    return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
+                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1)
 
 
 def mouth_window(expect: np.ndarray = MEAN_UV):

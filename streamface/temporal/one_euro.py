@@ -1,0 +1,53 @@
+"""The One Euro filter (Casiez, Roussel, Vogel, CHI 2012), vectorised over channels.
+
+A low-pass filter whose cutoff rises with the signal's speed: still stretches are
+smoothed hard (little jitter), fast motion passes with little lag.
+
+    f = OneEuro(min_cutoff=1.0, beta=0.05)
+    y = f(x, t)          # x (..., ) array, t seconds; NaN channels pass through and reset
+
+cutoff = min_cutoff + beta * |dx/dt| (Hz), the derivative itself low-passed at
+d_cutoff. Units: x in whatever the channels use; beta in Hz per (unit / s).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def _alpha(cutoff, dt):
+    """Smoothing factor of a first-order low-pass at `cutoff` Hz for a step of dt s."""
+    tau = 1.0 / (2.0 * math.pi * np.asarray(cutoff, float))
+    return 1.0 / (1.0 + tau / dt)
+
+
+class OneEuro:
+    def __init__(self, min_cutoff: float | np.ndarray = 1.0, beta: float | np.ndarray = 0.0,
+                 d_cutoff: float = 1.0):
+        self.min_cutoff, self.beta, self.d_cutoff = min_cutoff, beta, d_cutoff
+        self._x = None
+        self._dx = None
+        self._t = None
+
+    def reset(self) -> None:
+        self._x = self._dx = self._t = None
+
+    def __call__(self, x: np.ndarray, t: float) -> np.ndarray:
+        x = np.asarray(x, float)
+        if self._x is None or self._t is None or t <= self._t:
+            self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
+            return x.copy()
+        dt = t - self._t
+        fresh = ~np.isfinite(self._x) & np.isfinite(x)        # channels found again: restart
+        dx = (x - self._x) / dt
+        dx = np.where(np.isfinite(dx), dx, 0.0)
+        a_d = _alpha(self.d_cutoff, dt)
+        self._dx = self._dx + a_d * (dx - self._dx)
+        cutoff = self.min_cutoff + np.asarray(self.beta) * np.abs(self._dx)
+        a = _alpha(cutoff, dt)
+        y = self._x + a * (x - self._x)
+        y = np.where(fresh | ~np.isfinite(y), x, y)
+        self._dx = np.where(fresh, 0.0, self._dx)
+        self._x, self._t = y, t
+        return y.copy()
