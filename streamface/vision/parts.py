@@ -118,6 +118,14 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         return col + c0 + 0.5 * (1 if col == ul else -1), rows.mean() + r0
 
     pl, pr = corner(ul), corner(ur)
+    # a blob cut by the window's temple-side edge (hair or the socket's shadow joined
+    # it) has no outer corner there: place it from the inner one
+    span = mean[3] - mean[0]                           # expected outer -> inner corner
+    left_span = span if side == "r" else -span         # expected left -> right corner
+    if side == "r" and ul == 0 and ur < blob.shape[1] - 1:          # right eye's outer corner
+        pl = (pr[0] - left_span[0], pr[1] - left_span[1])
+    elif side == "l" and ur == blob.shape[1] - 1 and ul > 0:       # left eye's outer corner
+        pr = (pl[0] + left_span[0], pl[1] + left_span[1])
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner
     # the upper lid: where each lid column first turns dark (the lash line)
