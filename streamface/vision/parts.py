@@ -25,6 +25,7 @@ EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into t
 NOSTRIL_TO_ALA = (0.08, 0.05)
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
+LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 
 
@@ -352,6 +353,10 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
         rows = np.flatnonzero(lips[:, max(uc - 1, 0):uc + 2].any(axis=1)) + r0
         v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
         both_lips = rows.size > 0 and rows[0] < v_gap - 0.03 * S and rows[-1] > v_gap + 0.03 * S
+    if blob_ends is not None and both_lips and line is not None and width_ok(*line):
+        # and the colour's corners must lie near the line between the lips: with weak
+        # colour the reddest pixels can be one lip and the chin
+        both_lips = abs(0.5 * (blob_ends[0][1] + blob_ends[1][1]) - 0.5 * (line[0][1] + line[1][1])) < LIP_ON_LINE * S
     if blob_ends is not None and (both_lips or line is None or not width_ok(*line)):
         out[0], out[1] = blob_ends
         conf[0:2] = 0.7
