@@ -1,0 +1,92 @@
+"""Recovery of known muscle parameters by both solvers (issue 4, part a).
+
+    python benchmarks/recovery_solve.py [--n 200] [--seed 0] [--face-px 70]
+
+A fixed, seeded set of random expression vectors (blends of one or two of the six
+basic presets at random intensities, plus random blinks or winks, mouth opening and
+pucker or stretch) deforms the generic model; the feature points (F.P.) and muscle
+points (M.P.) of the deformed model are the observations, without noise and with
+1 px of Gaussian noise per coordinate for a face whose eye distance is --face-px
+pixels. Prints the per-channel mean absolute error of `thesis` and `lsq`.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from streamface import expressions as E
+from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.solve.normalize import mouth_model
+from streamface.solve.solvers import MuscleSolver
+
+
+def random_vectors(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    out = np.zeros((n, P.N_CHANNELS))
+    for i in range(n):
+        p = np.zeros(P.N_CHANNELS)
+        for name in rng.choice(E.BASIC_EXPRESSIONS, size=rng.integers(1, 3), replace=False):
+            p += rng.uniform(0.2, 1.0) * E.preset(name)
+        if rng.random() < 0.35:                               # blink or wink
+            which = rng.choice(["blink", "wink_r", "wink_l"])
+            p = np.maximum(p, rng.uniform(0.3, 1.0) * E.preset(which))
+        if rng.random() < 0.4:
+            p[P.CHANNEL_INDEX["orbicularis_oris_vertical"]] += rng.uniform(0.1, 0.9)
+        if rng.random() < 0.25:
+            p[P.CHANNEL_INDEX["orbicularis_oris_radial"]] += rng.uniform(-0.6, 0.9)
+        out[i] = P.clamp(p)
+    return out
+
+
+def run(n: int, seed: int, face_px: float, ridge: float = 1e-3):
+    model = load_generic()
+    deformer = Deformer(model)
+    solver = MuscleSolver(model, ridge=ridge)
+    truth = random_vectors(n, seed)
+    rng = np.random.default_rng(seed + 1)
+    fp = model.feature_points
+    results = {}
+    for noise_px in (0.0, 1.0):
+        for method in ("thesis", "lsq"):
+            est = np.zeros_like(truth)
+            times = []
+            noise_rng = np.random.default_rng(seed + 2)
+            for i, p in enumerate(truth):
+                v = deformer.apply(p).copy()
+                v[:, :2] += noise_rng.normal(0.0, noise_px / face_px, (len(v), 2))
+                t0 = time.perf_counter()
+                mouth = mouth_model(model.vertices[fp, :2], v[fp, :2])
+                est[i] = solver.solve(v, method, mouth).params
+                times.append(time.perf_counter() - t0)
+            results[(method, noise_px)] = (np.abs(est - truth).mean(axis=0), np.median(times))
+    del rng
+    return results
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=200)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--face-px", type=float, default=209.0,
+                    help="eye distance in pixels that 1 px of noise refers to (default: 209, the "
+                         "generic face in a 512x512 synth render)")
+    ap.add_argument("--ridge", type=float, default=1e-3, help="lsq regularisation weight")
+    args = ap.parse_args(argv)
+    res = run(args.n, args.seed, args.face_px, args.ridge)
+    cols = [("thesis", 0.0), ("lsq", 0.0), ("thesis", 1.0), ("lsq", 1.0)]
+    print(f"per-channel MAE over {args.n} vectors (seed {args.seed}); noise in px at {args.face_px:g} px eye distance")
+    print(f"{'channel':<28}" + "".join(f"{m + ' ' + format(nz, 'g') + 'px':>14}" for m, nz in cols))
+    for ch, name in enumerate(P.CHANNELS):
+        print(f"{name:<28}" + "".join(f"{res[c][0][ch]:>14.4f}" for c in cols))
+    print(f"{'mean':<28}" + "".join(f"{res[c][0].mean():>14.4f}" for c in cols))
+    print(f"{'max':<28}" + "".join(f"{res[c][0].max():>14.4f}" for c in cols))
+    print(f"{'median solve ms':<28}" + "".join(f"{1000 * res[c][1]:>14.3f}" for c in cols))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

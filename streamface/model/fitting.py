@@ -1,0 +1,142 @@
+"""Fitting the generic model to a person (thesis §3.5, eq. 3.1-3.3).
+
+* Pre-alignment (eq. 3.1): scale s_x, s_y and translation t_x, t_y of the generic
+  model's feature-point vertices onto the extracted points, by least squares over all
+  26 points (no manual clicks).
+* Fitting (eq. 3.2, 3.3): the feature-point vertices move onto the points, every other
+  vertex by the thesis's weights omega, which it leaves undefined. streamface uses a
+  thin-plate spline (TPS) over the feature points: it interpolates the displacements
+  exactly at the points, reproduces any affine motion of the face exactly (a moved
+  or scaled face moves the whole mesh the same way), and is the smoothest such
+  interpolant (least bending energy), so vertices between points move smoothly and
+  no region tears. z stays unchanged (frontal images).
+
+The TPS weights depend only on the control points, so for a fixed personal neutral
+model an expression frame is one matrix product: `ExpressionFitter`.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from numba import njit
+
+from streamface.model.face import FaceModel, LinearMuscles, Part, Sphincters
+
+
+def prealign(model_xy: np.ndarray, points: np.ndarray) -> tuple[float, float, float, float]:
+    """(s_x, s_y, t_x, t_y) minimising |s * model + t - points|^2 per axis (eq. 3.1).
+
+    model_xy, points (K, 2) model units; rows with NaN are ignored.
+    """
+    ok = np.isfinite(points).all(axis=1) & np.isfinite(model_xy).all(axis=1)
+    out = []
+    for axis in (0, 1):
+        x, y = model_xy[ok, axis], points[ok, axis]
+        xm, ym = x.mean(), y.mean()
+        s = ((x - xm) * (y - ym)).sum() / max(((x - xm) ** 2).sum(), 1e-12)
+        out.append((s, ym - s * xm))
+    (sx, tx), (sy, ty) = out
+    return sx, sy, tx, ty
+
+
+def _tps_u(r2: np.ndarray) -> np.ndarray:
+    """TPS radial basis U = r^2 log r^2 (from squared distances; 0 at 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(r2 > 0, r2 * np.log(r2), 0.0)
+
+
+def tps_weights(controls: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """W (T, K) such that the TPS interpolation of control displacements D (K, 2)
+    at the targets is W @ D. controls (K, 2), targets (T, 2)."""
+    k = len(controls)
+    d2 = ((controls[:, None] - controls[None]) ** 2).sum(-1)
+    P = np.c_[np.ones(k), controls]
+    L = np.zeros((k + 3, k + 3))
+    L[:k, :k] = _tps_u(d2)
+    L[:k, k:] = P
+    L[k:, :k] = P.T
+    Linv = np.linalg.pinv(L)
+    t2 = ((targets[:, None] - controls[None]) ** 2).sum(-1)
+    B = np.c_[_tps_u(t2), np.ones(len(targets)), targets]
+    return B @ Linv[:, :k]
+
+
+@njit(cache=True)
+def apply_tps(W, base, disp, out):
+    """out[:, :2] = base[:, :2] + W @ disp; out[:, 2] = base[:, 2] (z unchanged).
+
+    W (N, K), base and out (N, 3), disp (K, 2)."""
+    n, k = W.shape
+    for i in range(n):
+        sx = 0.0
+        sy = 0.0
+        for j in range(k):
+            sx += W[i, j] * disp[j, 0]
+            sy += W[i, j] * disp[j, 1]
+        out[i, 0] = base[i, 0] + sx
+        out[i, 1] = base[i, 1] + sy
+        out[i, 2] = base[i, 2]
+
+
+def _move(xy: np.ndarray, controls: np.ndarray, disp: np.ndarray) -> np.ndarray:
+    return xy + tps_weights(controls, xy) @ disp
+
+
+def fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
+    """The personal neutral model A' from a neutral frame's normalised points (26, 2).
+
+    Missing points (NaN) keep the pre-aligned generic position. The muscles' ends,
+    the sphincters' centres and the parts move with the skin; ellipse axes and muscle
+    radii scale with the pre-alignment.
+    """
+    fp = generic.feature_points
+    sx, sy, tx, ty = prealign(generic.vertices[fp, :2], points)
+    v = generic.vertices.copy()
+    v[:, 0] = sx * v[:, 0] + tx
+    v[:, 1] = sy * v[:, 1] + ty
+    ctrl = v[fp, :2]
+    disp = np.where(np.isfinite(points), points - ctrl, 0.0)
+    W = tps_weights(ctrl, v[:, :2])
+    out = np.empty_like(v)
+    apply_tps(W, v, disp, out)
+
+    def moved(xy):
+        pre = np.c_[sx * xy[:, 0] + tx, sy * xy[:, 1] + ty]
+        return _move(pre, ctrl, disp)
+
+    lm = generic.linear
+    s_mean = 0.5 * (abs(sx) + abs(sy))
+    fixed = np.c_[moved(lm.fixed[:, :2]), lm.fixed[:, 2]]
+    skin = np.c_[moved(lm.skin[:, :2]), lm.skin[:, 2]]
+    linear = LinearMuscles(fixed, skin, lm.beta, lm.r1 * s_mean, lm.r2 * s_mean, lm.scale * s_mean)
+    sp = generic.sphincters
+    scale3 = np.array([abs(sx), abs(sy), abs(sy)])
+    sphincters = Sphincters(moved(sp.centre), sp.slope * abs(sy) / abs(sx), sp.inner * scale3,
+                            sp.outer * scale3, sp.vertical_gain * abs(sy), sp.radial_gain * s_mean)
+    parts = {name: Part(np.c_[moved(p.vertices[:, :2]), p.vertices[:, 2]], p.triangles, p.colors)
+             for name, p in generic.parts.items()}
+    return replace(generic, vertices=out, linear=linear, sphincters=sphincters, parts=parts,
+                   source=f"{generic.source} fitted")
+
+
+class ExpressionFitter:
+    """The personal expression model a' of each frame from the personal neutral A' (eq. 3.3).
+
+    fit(points) -> vertices (N, 3): the neutral's vertices moved by the TPS of the
+    feature-point displacements points - F.P.(neutral); missing points count as unmoved.
+    """
+
+    def __init__(self, neutral: FaceModel):
+        self.neutral = neutral
+        self._base = np.ascontiguousarray(neutral.vertices, np.float64)
+        self._ctrl = self._base[neutral.feature_points, :2].copy()
+        self._W = np.ascontiguousarray(tps_weights(self._ctrl, self._base[:, :2]))
+        self._disp = np.zeros_like(self._ctrl)
+
+    def fit(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        out = np.empty_like(self._base) if out is None else out
+        d = points - self._ctrl
+        np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
+        apply_tps(self._W, self._base, self._disp, out)
+        return out

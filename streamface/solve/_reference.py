@@ -1,0 +1,25 @@
+"""Plain NumPy versions of the solver kernels (test oracles)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def thesis_params(j_mp, d_mp, signed_y):
+    nj = np.linalg.norm(j_mp, axis=1)
+    mag = np.where(nj > 1e-12, np.linalg.norm(d_mp, axis=1) / np.where(nj > 1e-12, nj, 1), 0.0)
+    jy = j_mp[:, 1]
+    sy = np.where(np.abs(jy) > 1e-12, d_mp[:, 1] / np.where(np.abs(jy) > 1e-12, jy, 1), 0.0)
+    return np.where(signed_y.astype(bool), sy, mag)
+
+
+def kkt_violation(G, h, lower, upper, c):
+    """Largest violation of the optimality conditions of the box-constrained quadratic."""
+    g = G @ c - h
+    free = (c > lower + 1e-9) & (c < upper - 1e-9)
+    at_lo = ~free & (c <= lower + 1e-9)
+    at_hi = ~free & (c >= upper - 1e-9)
+    v = np.zeros_like(c)
+    v[free] = np.abs(g[free])
+    v[at_lo] = np.maximum(-g[at_lo], 0)
+    v[at_hi] = np.maximum(g[at_hi], 0)
+    return float(v.max()) if v.size else 0.0

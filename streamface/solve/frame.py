@@ -1,0 +1,63 @@
+"""From one frame's feature points to muscle parameters: normalise, fit, solve.
+
+    fs = FrameSolver(neutral_points)                 # (26, 2) pixels of the subject's neutral
+    r = fs.solve(points)                             # SolveResult for a frame's (26, 2) pixels
+
+The personal neutral model is fitted once (§3.5); each frame's points are
+normalised (§4.3), the personal expression model fitted from them (eq. 3.3) and the
+parameters solved. A part whose points are missing (NaN) is held at neutral and its
+channels get zero confidence; a frame without both outer eye corners, or with
+coinciding ones, gives neutral parameters with zero confidence; nothing raises.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface import params as P
+from streamface.model.face import FaceModel, load_generic
+from streamface.model.fitting import ExpressionFitter, fit_neutral
+from streamface.points import PARTS
+from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.solvers import MuscleSolver, SolveResult
+
+#: Which part's points each channel depends on.
+CHANNEL_PARTS: dict[str, tuple[str, ...]] = {}
+for _name in P.CHANNELS:
+    if _name.startswith(("frontalis", "corrugator")):
+        CHANNEL_PARTS[_name] = ("brows",)
+    elif _name.startswith("orbicularis_oculi"):
+        CHANNEL_PARTS[_name] = ("eyes",)
+    elif _name.startswith("levator_labii_inner"):
+        CHANNEL_PARTS[_name] = ("mouth", "nose")
+    else:
+        CHANNEL_PARTS[_name] = ("mouth",)
+
+
+class FrameSolver:
+    def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
+                 method: str = "lsq"):
+        """neutral_points (26, 2) image pixels of the subject's neutral face."""
+        self.method = method
+        self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
+        self.neutral: FaceModel = fit_neutral(generic or load_generic(), self.neutral_points)
+        self.fitter = ExpressionFitter(self.neutral)
+        self.solver = MuscleSolver(self.neutral)
+        self._verts = np.empty_like(self.neutral.vertices)
+
+    def solve(self, points: np.ndarray | None) -> SolveResult:
+        zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
+        if points is None:
+            return zero
+        try:
+            q = normalize_points(points)
+        except DegenerateFrame:
+            return zero
+        missing = {part for part, idx in PARTS.items() if not np.isfinite(q[list(idx)]).all()}
+        conf = np.array([0.0 if set(CHANNEL_PARTS[n]) & missing else 1.0 for n in P.CHANNELS])
+        for part in missing:                        # a part that was not found stays neutral
+            idx = list(PARTS[part])
+            q[idx] = self.neutral_points[idx]
+        self.fitter.fit(q, out=self._verts)
+        mouth = mouth_model(self.neutral_points, q)
+        r = self.solver.solve(self._verts, self.method, mouth)
+        return SolveResult(r.params, conf, mouth)

@@ -1,0 +1,109 @@
+"""Muscle parameters from a personal expression model (thesis ch. 4), two solvers.
+
+    s = MuscleSolver(personal_neutral)
+    r = s.solve(expression_vertices, method="thesis" | "lsq", mouth="vertical" | "radial")
+
+* "thesis" (eq. 4.1-4.4, as published): each channel from its own muscle point's
+  displacement alone; linear muscles and the radial mouth model by the magnitude (the
+  sign is lost), vertical-line models (eyes, mouth opening) by the y component with
+  its sign. Only the mouth model chosen by the §4.2 decision is solved.
+* "lsq": all 22 channels at once, by ridge-regularised least squares over the
+  displacements of all feature points (F.P. and M.P.), with the channel ranges as
+  bounds; it uses the model's linearity in c (eq. 2.1, 2.2), keeps signs, and fits
+  both mouth models together. Two Gauss-Newton steps on the real model then account
+  for the sphincters' limits (lids that have met, lips that have closed).
+
+Displacements are in model units (normalised faces, eye distance 1), x and y only.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import FaceModel
+from streamface.solve import _kernels as K
+
+VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
+SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
+SPHINCTERS = tuple(range(P.N_LINEAR, P.N_CHANNELS))
+FD_STEP = 0.02
+METHODS = ("thesis", "lsq")
+
+
+@dataclass(frozen=True)
+class SolveResult:
+    """params (22,) in the channel ranges; confidence (22,) in [0, 1]; the mouth model used."""
+    params: np.ndarray
+    confidence: np.ndarray
+    mouth_model: str
+
+
+class MuscleSolver:
+    def __init__(self, neutral: FaceModel, ridge: float = 1e-3):
+        self.neutral = neutral
+        self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
+        self._deformer = Deformer(neutral)
+        J = self._deformer.jacobian()[:, :2, :]                          # (N, 2, 22)
+        mp = neutral.muscle_points
+        self._mp = mp
+        self._j_mp = np.ascontiguousarray(J[mp, :, np.arange(P.N_CHANNELS)])   # (22, 2)
+        self.observed = np.unique(np.r_[neutral.feature_points, mp])
+        A = J[self.observed].reshape(-1, P.N_CHANNELS)                  # (2K, 22)
+        self._A = np.ascontiguousarray(A)
+        scale = np.mean(np.einsum("ij,ij->j", A, A))
+        self._ridge = ridge * scale
+        self._G = np.ascontiguousarray(A.T @ A + self._ridge * np.eye(P.N_CHANNELS))
+        self._verts = np.empty_like(neutral.vertices)
+        self._lower = np.ascontiguousarray(P.LOWER, np.float64)
+        self._upper = np.ascontiguousarray(P.UPPER, np.float64)
+        self._c = np.zeros(P.N_CHANNELS)
+
+    def solve(self, expression: np.ndarray, method: str = "lsq", mouth: str = "vertical",
+              confidence: np.ndarray | None = None, refine: int = 2) -> SolveResult:
+        """Parameters of an expression model's vertices (N, 2 or 3), neutral = zero.
+
+        `mouth` is the §4.2 decision ("vertical" or "radial"; used by the thesis solver);
+        `confidence` (22,) defaults to 1 for every channel.
+        """
+        if method not in METHODS:
+            raise ValueError(f"solver must be one of {METHODS}, got {method!r}")
+        d = np.asarray(expression)[:, :2] - self._xy
+        if not np.isfinite(d).all():
+            raise ValueError("expression vertices must be finite")
+        conf = np.ones(P.N_CHANNELS) if confidence is None else np.asarray(confidence, float)
+        out = np.zeros(P.N_CHANNELS)
+        if method == "thesis":
+            K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
+            out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
+        else:
+            b = d[self.observed].reshape(-1)
+            h = self._A.T @ b
+            self._c[:] = 0.0
+            K.box_ridge(self._G, h, self._lower, self._upper, self._c, 200)
+            for _ in range(refine):
+                self._refine(b)
+            out[:] = self._c
+        return SolveResult(P.clamp(out), conf, mouth)
+
+    def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
+        self._deformer.apply(c, out=self._verts)
+        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
+
+    def _refine(self, b: np.ndarray) -> None:
+        """One Gauss-Newton step on the real model: near their limits the sphincters'
+        vertices stop (the lids meet, the lips close), so their columns of the Jacobian
+        are re-measured at the current estimate by central differences."""
+        c = self._c
+        model = self._observed_displacement(c)
+        A = self._A.copy()
+        for ch in SPHINCTERS:
+            lo, hi = max(c[ch] - FD_STEP, P.LOWER[ch]), min(c[ch] + FD_STEP, P.UPPER[ch])
+            cp, cm = c.copy(), c.copy()
+            cp[ch], cm[ch] = hi, lo
+            A[:, ch] = (self._observed_displacement(cp) - self._observed_displacement(cm)) / (hi - lo)
+        G = A.T @ A + self._ridge * np.eye(P.N_CHANNELS)
+        h = A.T @ (b - model + A @ c)
+        K.box_ridge(G, h, self._lower, self._upper, c, 200)

@@ -1,0 +1,149 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from streamface import expressions as E
+from streamface import params as P
+from streamface.model.fitting import ExpressionFitter, fit_neutral, tps_weights
+from streamface.points import PARTS, POINT_INDEX
+from streamface.solve import _kernels as K
+from streamface.solve import _reference as R
+from streamface.solve.frame import FrameSolver
+from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.solvers import MuscleSolver
+from streamface.vision.shape import MEAN_SHAPE, Similarity
+
+
+def to_image(model_pts, sim=Similarity(70.0, 0.0, 200.0, 150.0)):
+    return sim.to_image(model_pts)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-15, 15), st.floats(0.7, 1.4), st.floats(-80, 80), st.floats(-80, 80))
+def test_normalisation_removes_roll_scale_and_shift(deg, scale, dx, dy):
+    base = normalize_points(to_image(MEAN_SHAPE))
+    sim = Similarity(70.0 * scale, np.radians(deg), 200.0 + dx, 150.0 + dy)
+    assert np.allclose(normalize_points(sim.to_image(MEAN_SHAPE)), base, atol=1e-9)
+    assert np.allclose(base[POINT_INDEX["eye_r_outer"]], [-0.5, 0.0]) and np.allclose(base[POINT_INDEX["eye_l_outer"]], [0.5, 0.0])
+
+
+def test_degenerate_frames_are_rejected():
+    pts = to_image(MEAN_SHAPE)
+    pts[POINT_INDEX["eye_l_outer"]] = pts[POINT_INDEX["eye_r_outer"]]
+    with pytest.raises(DegenerateFrame):
+        normalize_points(pts)
+    pts[POINT_INDEX["eye_l_outer"]] = np.nan
+    with pytest.raises(DegenerateFrame):
+        normalize_points(pts)
+
+
+@pytest.mark.parametrize("ratio, expect", [(0.6, "radial"), (0.66, "radial"), (0.67, "vertical"), (1.0, "vertical"),
+                                           (1.33, "vertical"), (1.34, "radial"), (1.6, "radial")])
+def test_mouth_decision_switches_at_two_thirds_and_four_thirds(ratio, expect):
+    neutral = MEAN_SHAPE.copy()
+    expr = MEAN_SHAPE.copy()
+    for name in ("mouth_r_corner", "mouth_l_corner"):
+        expr[POINT_INDEX[name], 0] *= ratio
+    assert mouth_model(neutral, expr) == expect
+
+
+def test_fitting_puts_the_feature_points_on_the_points(model):
+    rng = np.random.default_rng(0)
+    pts = MEAN_SHAPE * [1.08, 0.93] + [0.03, -0.02] + rng.normal(0, 0.015, MEAN_SHAPE.shape)
+    A = fit_neutral(model, pts)
+    assert np.allclose(A.vertices[A.feature_points, :2], pts, atol=1e-9)
+    assert np.array_equal(A.vertices[:, 2], model.vertices[:, 2])            # z unchanged
+    fitter = ExpressionFitter(A)
+    assert np.allclose(fitter.fit(pts), A.vertices, atol=1e-12)
+    expr = pts + rng.normal(0, 0.02, pts.shape)
+    assert np.allclose(fitter.fit(expr)[A.feature_points, :2], expr, atol=1e-9)
+
+
+def test_tps_reproduces_affine_motion_exactly():
+    rng = np.random.default_rng(1)
+    ctrl = rng.uniform(-1, 1, (26, 2))
+    targets = rng.uniform(-1, 1, (200, 2))
+    M = np.array([[1.1, 0.2], [-0.1, 0.9]])
+    disp = ctrl @ M.T + [0.3, -0.2] - ctrl
+    moved = targets + tps_weights(ctrl, targets) @ disp
+    assert np.allclose(moved, targets @ M.T + [0.3, -0.2], atol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["thesis", "lsq"])
+def test_neutral_against_itself_gives_zero(model, method):
+    r = MuscleSolver(model).solve(model.vertices, method)
+    assert np.abs(r.params).max() < 1e-9
+
+
+def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
+    s = MuscleSolver(model)
+    for name in ("happiness", "sadness", "surprise", "fear", "anger", "disgust", "mouth_open", "pucker"):
+        p = E.preset(name)
+        assert np.abs(s.solve(deformer.apply(p), "lsq").params - p).max() < 0.02, name
+
+
+def test_thesis_solver_is_exact_for_positive_linear_muscles(model, deformer):
+    p = E.preset("surprise")
+    r = MuscleSolver(model).solve(deformer.apply(p), "thesis", "vertical")
+    assert np.abs(r.params - p).max() < 1e-6
+    # ...and loses the sign of a stretch, as published
+    p = E.preset("happiness")
+    r = MuscleSolver(model).solve(deformer.apply(p), "thesis", "radial")
+    assert r.params[P.CHANNEL_INDEX["orbicularis_oris_radial"]] > 0 > p[P.CHANNEL_INDEX["orbicularis_oris_radial"]]
+
+
+def frame_points(model, deformer, p, sim):
+    """The 26 points of the generic model deformed by p, seen through a similarity (pixels)."""
+    return sim.to_image(deformer.apply(p)[model.feature_points, :2])
+
+
+@pytest.mark.parametrize("deg, scale, shift", [(15, 1.0, (0, 0)), (-15, 1.0, (30, -20)), (0, 0.7, (10, 5)),
+                                               (8, 1.4, (-40, 12))])
+def test_rotated_scaled_shifted_frames_give_the_same_parameters(model, deformer, deg, scale, shift):
+    base = Similarity(90.0, 0.0, 220.0, 170.0)
+    moved = Similarity(90.0 * scale, np.radians(deg), 220.0 + shift[0], 170.0 + shift[1])
+    neutral = frame_points(model, deformer, P.zeros(), base)
+    fs = FrameSolver(neutral, model)
+    for name in ("happiness", "surprise", "blink", "mouth_open"):
+        p = E.preset(name)
+        a = fs.solve(frame_points(model, deformer, p, base)).params
+        b = fs.solve(frame_points(model, deformer, p, moved)).params
+        assert np.abs(a - b).max() < 0.02, name
+
+
+def test_frame_solver_missing_points_and_degenerate_frames(model, deformer):
+    sim = Similarity(90.0, 0.0, 220.0, 170.0)
+    fs = FrameSolver(frame_points(model, deformer, P.zeros(), sim), model)
+    pts = frame_points(model, deformer, E.preset("happiness"), sim)
+    assert np.abs(fs.solve(pts).params).max() > 0.1
+    gone = pts.copy()
+    gone[list(PARTS["mouth"])] = np.nan
+    r = fs.solve(gone)
+    zyg = P.CHANNEL_INDEX["zygomatic_major_r"]
+    assert r.confidence[zyg] == 0 and r.confidence[P.CHANNEL_INDEX["frontalis_inner_r"]] == 1
+    for bad in (None, np.full((26, 2), np.nan)):
+        r = fs.solve(bad)
+        assert not r.confidence.any() and not r.params.any()
+    same = pts.copy()
+    same[POINT_INDEX["eye_l_outer"]] = same[POINT_INDEX["eye_r_outer"]]
+    assert not fs.solve(same).confidence.any()
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(0, 10_000))
+def test_solver_kernels_match_oracles(seed):
+    rng = np.random.default_rng(seed)
+    j = rng.normal(0, 0.05, (22, 2))
+    d = rng.normal(0, 0.05, (22, 2))
+    signed = (rng.random(22) < 0.3).astype(np.int64)
+    out = np.empty(22)
+    K.thesis_params(j, d, signed, out)
+    assert np.allclose(out, R.thesis_params(j, d, signed))
+    A = rng.normal(0, 1, (40, 22))
+    G = A.T @ A + 1e-3 * np.eye(22)
+    h = A.T @ rng.normal(0, 1, 40)
+    c = np.zeros(22)
+    K.box_ridge(G, h, P.LOWER.astype(float), P.UPPER.astype(float), c, 2000)
+    assert ((c >= P.LOWER - 1e-12) & (c <= P.UPPER + 1e-12)).all()
+    assert R.kkt_violation(G, h, P.LOWER, P.UPPER, c) < 1e-5
