@@ -80,6 +80,30 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
+
+    so = sub.add_parser("solve", help="muscle parameters of every frame of a source",
+                        description="Track a face through SOURCE (video, image, folder of frames or "
+                                    "camera index) and write one row of raw (unsmoothed) muscle "
+                                    "parameters per frame. The subject's neutral is the first frame "
+                                    "with a face unless --neutral names an image.")
+    so.add_argument("source", metavar="SOURCE")
+    so.add_argument("--out", type=Path, required=True, help="parameter CSV to write")
+    so.add_argument("--neutral", type=Path, help="an image of the subject's neutral face")
+    so.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
+                    help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
+    so.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+    so.set_defaults(run=_run_solve)
+
+    sy = sub.add_parser("synth", help="render a parameter stream as an actor video",
+                        description="Render PARAMS.csv (frame,time_s, the 22 channels; other columns "
+                                    "ignored) on the shaded generic model, or on a textured personal "
+                                    "model of --target PHOTO, into a video.")
+    sy.add_argument("params", type=Path, metavar="PARAMS.csv")
+    sy.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    sy.add_argument("--target", type=Path, help="a frontal photo of the face to animate")
+    sy.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: 512, or the photo's)")
+    sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
+    sy.set_defaults(run=_run_synth)
     return ap
 
 
@@ -102,6 +126,25 @@ def _run_extract(args) -> int:
         print(f"streamface: skipped {len(r['skipped'])} unreadable file(s): {', '.join(r['skipped'][:5])}",
               file=sys.stderr)
     return 130 if r["interrupted"] else 0
+
+
+def _run_solve(args) -> int:
+    from streamface.solve_cmd import run_solve
+
+    r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps)
+    print(f"wrote {args.out} ({r['frames']} frames, parameters in {r['found']})")
+    return 130 if r["interrupted"] else 0
+
+
+def _run_synth(args) -> int:
+    from streamface.synth_cmd import run_synth
+
+    r = run_synth(args.params, args.out, args.target, args.size, args.fps)
+    for line in r["problems"][:10]:
+        print(f"streamface: {args.params}: {line}", file=sys.stderr)
+    w, h = r["size"]
+    print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:

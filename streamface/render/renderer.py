@@ -26,11 +26,21 @@ VIEWS = ("front", "side")
 @dataclass(frozen=True)
 class View:
     """Orthographic framing: model (x, y) -> output pixel (ox + s*x, oy - s*y) for
-    "front"; for "side" (seen from the subject's left) the horizontal axis is -z."""
+    "front"; for "side" (seen from the subject's left) the horizontal axis is -z.
+    `affine` (2, 3), if given, is a general model -> pixel map for "front" (a face
+    rolled in a photo)."""
     kind: str
     scale: float
     ox: float
     oy: float
+    affine: tuple | None = None
+
+    @staticmethod
+    def from_affine(m: np.ndarray) -> "View":
+        """A front view through the 2x3 model (x, y up) -> pixel affine m."""
+        m = np.asarray(m, float)
+        return View("front", float(np.sqrt(abs(np.linalg.det(m[:, :2])))), float(m[0, 2]), float(m[1, 2]),
+                    tuple(map(tuple, m)))
 
     @staticmethod
     def fit(vertices: np.ndarray, width: int, height: int, kind: str = "front",
@@ -54,6 +64,13 @@ class View:
         tx, ty = 2 * self.ox / width - 1, 2 * self.oy / height - 1
         kz = 0.25
         m = np.zeros((4, 4))
+        if self.affine is not None:
+            a = np.asarray(self.affine)
+            m[0, :2] = 2 * a[0, :2] / width
+            m[1, :2] = 2 * a[1, :2] / height
+            m[2, 2], m[3, 3] = -kz, 1.0
+            m[0, 3], m[1, 3] = 2 * a[0, 2] / width - 1, 2 * a[1, 2] / height - 1
+            return m
         if self.kind == "front":
             m[0, 0], m[1, 1], m[2, 2] = sx, sy, -kz
         else:
@@ -63,6 +80,10 @@ class View:
 
     def normal_rotation(self) -> np.ndarray:
         if self.kind == "front":
+            if self.affine is not None:
+                a = np.asarray(self.affine)[:, :2] / self.scale
+                return np.array([[a[0, 0], -a[0, 1], 0.0], [-a[1, 0], a[1, 1], 0.0], [0.0, 0.0, 1.0]]) \
+                    if np.linalg.det(a) < 0 else np.eye(3)
             return np.eye(3)
         return np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
 

@@ -1,0 +1,48 @@
+"""`streamface solve`: raw (unsmoothed) muscle parameters of every frame of a source."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from streamface.errors import StreamfaceError
+from streamface.interrupt import StopOnSigint
+from streamface.io.params_csv import ParamsCsvWriter
+from streamface.io.sources import open_source, read_image
+from streamface.progress import Progress
+from streamface.solve.frame import FrameSolver
+from streamface.solve.normalize import DegenerateFrame
+from streamface.vision.extract import Extractor
+
+
+def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
+              fps: float | None = None, progress: bool | None = None) -> dict:
+    """The subject's neutral is `neutral_image`, else the first frame with a face."""
+    fs = None
+    if neutral_image is not None:
+        img = read_image(neutral_image) if neutral_image.is_file() else None
+        if img is None:
+            raise StreamfaceError(f"cannot read the neutral image {neutral_image}")
+        fp = Extractor(smooth=False).process(img)
+        if not fp.found:
+            raise StreamfaceError(f"no face found in the neutral image {neutral_image}")
+        fs = FrameSolver(fp.points, method=method)
+    ex = Extractor()
+    found = 0
+    with open_source(source, fps) as src, ParamsCsvWriter(out) as csv, StopOnSigint() as stop, \
+            Progress(src.n_frames, "solve", enabled=progress) as bar:
+        for frame in src:
+            if stop.requested:
+                break
+            fp = ex.process(frame.image, frame.time_s)
+            if fs is None and fp.found:
+                try:
+                    fs = FrameSolver(fp.points, method=method)
+                except DegenerateFrame:
+                    fs = None
+            r = fs.solve(fp.points if fp.found else None) if fs is not None else None
+            ok = fp.found and r is not None and bool(r.confidence.any())
+            csv.write(frame.index, frame.time_s, ok, r.params if r is not None else np.zeros(22))
+            found += ok
+            bar.update()
+        return {"frames": csv.rows, "found": found, "interrupted": stop.requested}

@@ -1,0 +1,64 @@
+"""`streamface synth`: render a parameter stream as an actor video (ground truth for the solvers)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from streamface.interrupt import StopOnSigint
+from streamface.io.params_csv import read_params_csv
+from streamface.io.video import VideoWriter
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.progress import Progress
+from streamface.render.renderer import Renderer, View
+
+
+class SynthRenderer:
+    """Renders parameter vectors on the shaded generic model or a textured target."""
+
+    def __init__(self, size: tuple[int, int] | None = None, target=None):
+        self.target = target
+        if target is None:
+            model = load_generic()
+            w, h = size or (512, 512)
+            self.renderer = Renderer(model, w, h, samples=4)
+        else:
+            model = target.model
+            ih, iw = target.image.shape[:2]
+            w, h = size or (iw, ih)
+            self.renderer = Renderer(model, w, h, samples=4)
+            self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
+            m = target.to_image.matrix() * [[w / iw], [h / ih]]
+            self.renderer.set_view(View.from_affine(m))
+        self.size = (w, h)
+        self.deformer = Deformer(model)
+        self._verts = np.empty_like(model.vertices)
+
+    def render(self, params: np.ndarray) -> np.ndarray:
+        self.deformer.apply(params, out=self._verts)
+        if self.target is None:
+            return self.renderer.render(self._verts)
+        return self.renderer.render(self._verts, mode="textured", background_image=True)
+
+
+def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
+              size: tuple[int, int] | None = None, fps: float | None = None,
+              progress: bool | None = None) -> dict:
+    from streamface.target import load_target
+
+    track = read_params_csv(params_csv)
+    target = load_target(target_photo) if target_photo else None
+    synth = SynthRenderer(size, target)
+    if fps is None:
+        dt = np.diff(track.time_s)
+        fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
+    w, h = synth.size
+    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
+            Progress(len(track.params), "synth", enabled=progress) as bar:
+        for p in track.params:
+            if stop.requested:
+                break
+            video.write(synth.render(p))
+            bar.update()
+        return {"frames": video.frames, "problems": track.problems, "fps": fps, "size": (w, h)}
