@@ -8,6 +8,11 @@ pucker or stretch) deforms the generic model; the feature points (F.P.) and musc
 points (M.P.) of the deformed model are the observations, without noise and with
 1 px of Gaussian noise per coordinate for a face whose eye distance is --face-px
 pixels. Prints the per-channel mean absolute error of `thesis` and `lsq`.
+
+    python benchmarks/recovery_solve.py --rendered [--target PHOTO]
+
+Part (b): each vector rendered by synth on a textured target (default: the shared
+astronaut photo), the points extracted from the frame, then both solvers.
 """
 from __future__ import annotations
 
@@ -75,7 +80,21 @@ def main(argv=None) -> int:
                     help="eye distance in pixels that 1 px of noise refers to (default: 209, the "
                          "generic face in a 512x512 synth render)")
     ap.add_argument("--ridge", type=float, default=1e-3, help="lsq regularisation weight")
+    ap.add_argument("--rendered", action="store_true",
+                    help="part (b): render each vector with synth on --target and extract the points")
+    ap.add_argument("--target", default=None, help="target photo for --rendered (default: ../shared/data's astronaut)")
     args = ap.parse_args(argv)
+    if args.rendered:
+        from pathlib import Path
+        photo = args.target or str(Path(__file__).resolve().parents[2] / "shared" / "data" / "photos" / "astronaut.png")
+        res, found = run_rendered(args.n, args.seed, photo)
+        print(f"per-channel MAE over {args.n} rendered and extracted frames (seed {args.seed}), target {photo}; "
+              f"face found in {100 * found:.1f}%")
+        print(f"{'channel':<28}{'thesis':>10}{'lsq':>10}")
+        for ch, name in enumerate(P.CHANNELS):
+            print(f"{name:<28}{res['thesis'][ch]:>10.4f}{res['lsq'][ch]:>10.4f}")
+        print(f"{'mean':<28}{res['thesis'].mean():>10.4f}{res['lsq'].mean():>10.4f}")
+        return 0
     res = run(args.n, args.seed, args.face_px, args.ridge)
     cols = [("thesis", 0.0), ("lsq", 0.0), ("thesis", 1.0), ("lsq", 1.0)]
     print(f"per-channel MAE over {args.n} vectors (seed {args.seed}); noise in px at {args.face_px:g} px eye distance")
@@ -86,6 +105,32 @@ def main(argv=None) -> int:
     print(f"{'max':<28}" + "".join(f"{res[c][0].max():>14.4f}" for c in cols))
     print(f"{'median solve ms':<28}" + "".join(f"{1000 * res[c][1]:>14.3f}" for c in cols))
     return 0
+
+
+
+def run_rendered(n: int, seed: int, target_photo: str | None):
+    """Part (b): frames rendered by synth (textured target), through the extractor."""
+    from streamface.solve.frame import FrameSolver
+    from streamface.synth_cmd import SynthRenderer
+    from streamface.target import load_target
+    from streamface.vision.extract import Extractor
+
+    target = load_target(target_photo) if target_photo else None
+    synth = SynthRenderer((512, 512), target)
+    truth = random_vectors(n, seed)
+    ex = Extractor(smooth=False)
+    for _ in range(3):                                     # acquire on the neutral face
+        fp0 = ex.process(synth.render(P.zeros())[:, :, ::-1].copy())
+    solvers = {m: FrameSolver(fp0.points, synth.deformer.model, method=m) for m in ("thesis", "lsq")}
+    est = {m: np.zeros_like(truth) for m in solvers}
+    found = 0
+    for i, p in enumerate(truth):
+        frame = synth.render(p)[:, :, ::-1].copy()
+        fp = ex.process(frame)
+        found += fp.found
+        for m, fs in solvers.items():
+            est[m][i] = fs.solve(fp.points if fp.found else None).params
+    return {m: np.abs(e - truth).mean(axis=0) for m, e in est.items()}, found / n
 
 
 if __name__ == "__main__":

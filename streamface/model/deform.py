@@ -20,10 +20,13 @@ class Deformer:
     """The displacement basis of one neutral model, and its application."""
 
     def __init__(self, model: FaceModel):
+        """For a personal model (model.generic set), the basis is the generic model's,
+        scaled by the pre-alignment: x by s_x, y by s_y, z by their mean."""
         self.model = model
-        v = np.ascontiguousarray(model.vertices, dtype=np.float64)
+        source = model.generic if model.generic is not None else model
+        v = np.ascontiguousarray(source.vertices, dtype=np.float64)
         n = len(v)
-        lm, sp = model.linear, model.sphincters
+        lm, sp = source.linear, source.sphincters
         ev = np.empty(2 * n, np.int32)
         ech = np.empty(2 * n, np.int32)
         evec = np.empty((2 * n, 3))
@@ -31,9 +34,16 @@ class Deformer:
         e = K.build_basis(v, model.owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
                           lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
                           sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
-        self._base = v
+        self._base = np.ascontiguousarray(model.vertices, dtype=np.float64)
         self._ev, self._ech = ev[:e].copy(), ech[:e].copy()
         self._evec, self._elim = evec[:e].copy(), elim[:e].copy()
+        if model.generic is not None:
+            sx, sy = (abs(s) for s in model.prealign)
+            self._evec *= [sx, sy, 0.5 * (sx + sy)]
+            radial = self._ech == P.N_CHANNELS - 1
+            finite = np.isfinite(self._elim)
+            self._elim[finite & ~radial] *= sy            # vertical steps scale with y
+            self._elim[finite & radial] *= 0.5 * (sx + sy)
         self._lower = np.ascontiguousarray(P.LOWER, dtype=np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, dtype=np.float64)
 

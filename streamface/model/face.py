@@ -82,6 +82,10 @@ class FaceModel:
     rows: dict[str, np.ndarray]
     parts: dict[str, Part] = field(default_factory=dict)
     source: str = ""
+    #: For a personal model fitted from `generic`: the generic model and the
+    #: pre-alignment scales (s_x, s_y) that carry its muscle basis over (see Deformer).
+    generic: "FaceModel | None" = None
+    prealign: tuple[float, float] = (1.0, 1.0)
 
     @property
     def n_vertices(self) -> int:

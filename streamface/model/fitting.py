@@ -84,11 +84,21 @@ def _move(xy: np.ndarray, controls: np.ndarray, disp: np.ndarray) -> np.ndarray:
 
 
 def fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
+    """See `_fit_neutral`; a personal model given as `generic` is refitted from its generic."""
+    if generic.generic is not None:
+        generic = generic.generic
+    return _fit_neutral(generic, points)
+
+
+def _fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
     """The personal neutral model A' from a neutral frame's normalised points (26, 2).
 
     Missing points (NaN) keep the pre-aligned generic position. The muscles' ends,
     the sphincters' centres and the parts move with the skin; ellipse axes and muscle
-    radii scale with the pre-alignment.
+    radii scale with the pre-alignment. The muscles' action on the personal model is
+    the generic model's, carried over (see `Deformer`): each vertex keeps its muscle
+    and its weight r cos(alpha), so a feature point that the fit moves a little
+    outside its muscle's sector still moves with it.
     """
     fp = generic.feature_points
     sx, sy, tx, ty = prealign(generic.vertices[fp, :2], points)
@@ -117,7 +127,7 @@ def fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
     parts = {name: Part(np.c_[moved(p.vertices[:, :2]), p.vertices[:, 2]], p.triangles, p.colors)
              for name, p in generic.parts.items()}
     return replace(generic, vertices=out, linear=linear, sphincters=sphincters, parts=parts,
-                   source=f"{generic.source} fitted")
+                   source=f"{generic.source} fitted", generic=generic, prealign=(float(sx), float(sy)))
 
 
 class ExpressionFitter:

@@ -1,0 +1,118 @@
+import csv
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface import expressions as E
+from streamface import params as P
+from streamface.errors import StreamfaceError
+from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
+
+
+def write_rows(path, header, rows):
+    path.write_text("\n".join([",".join(header)] + [",".join(map(str, r)) for r in rows]) + "\n")
+
+
+def test_round_trip(tmp_path):
+    path = tmp_path / "p.csv"
+    ps = [E.preset("happiness"), E.preset("blink"), P.zeros()]
+    with ParamsCsvWriter(path) as w:
+        for i, p in enumerate(ps):
+            w.write(i, i / 25, i != 2, p)
+    t = read_params_csv(path)
+    assert np.allclose(t.params, ps, atol=1e-5) and list(t.found) == [True, True, False]
+    assert not t.problems and not t.missing_channels
+
+
+def test_reader_takes_what_is_valid(tmp_path):
+    path = tmp_path / "odd.csv"
+    header = ["time_s", "extra", "zygomatic_major_l", "frame", "orbicularis_oculi_r"]   # reordered, extra, missing
+    rows = [[0.0, "x", 0.5, 0, 0.1], [0.04, "y", "abc", 1, 0.2], [0.08, "z", "nan", 2, 0.3],
+            [-0.02, "w", 0.4, 3, 0.4], [0.12, "v", 7.0, 4, -3.0], [0.16, "u", 0.2]]
+    write_rows(path, header, rows)
+    t = read_params_csv(path)
+    assert list(t.frame) == [0, 4]
+    assert t.params[0, P.CHANNEL_INDEX["zygomatic_major_l"]] == 0.5
+    assert t.params[1, P.CHANNEL_INDEX["zygomatic_major_l"]] == 1.0          # clamped
+    assert t.params[1, P.CHANNEL_INDEX["orbicularis_oculi_r"]] == -1.0
+    text = " ".join(t.problems)
+    assert "line 3" in text and "line 4" in text and "line 5" in text and "line 7" in text and "clamped" in text
+    assert "zygomatic_major_r" in t.missing_channels
+
+
+@pytest.mark.parametrize("content, message", [("", "empty"), ("a,b\n1,2\n", "no 'time_s'"),
+                                               ("time_s,foo\n0,1\n", "none of the 22"),
+                                               ("time_s,corrugator_r\n0,x\n", "no valid row")])
+def test_reader_rejects_unusable_files(tmp_path, content, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(content)
+    with pytest.raises(StreamfaceError, match=message):
+        read_params_csv(path)
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=300)
+
+
+def count_frames(path):
+    cap = cv2.VideoCapture(str(path))
+    n = 0
+    while cap.read()[0]:
+        n += 1
+    return n
+
+
+def test_synth_then_solve_recovers_the_expression(tmp_path):
+    params = tmp_path / "p.csv"
+    truth = [P.zeros()] * 3 + [E.preset("surprise")] * 3 + [E.preset("mouth_open")] * 3
+    with ParamsCsvWriter(params) as w:
+        for i, p in enumerate(truth):
+            w.write(i, i / 25, True, p)
+    video = tmp_path / "actor.mp4"
+    res = run_cli("synth", str(params), "--out", str(video), "--size", "384")
+    assert res.returncode == 0, res.stderr
+    assert count_frames(video) == len(truth)
+    out = tmp_path / "solved.csv"
+    res = run_cli("solve", str(video), "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.reader(out.open()))
+    assert rows[0] == HEADER and len(rows) == len(truth) + 1
+    got = np.array([[float(c) for c in r[3:]] for r in rows[1:]])
+    assert np.abs(got[:3]).max() < 0.15            # the neutral itself, within the extraction noise
+    v = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
+    assert got[6:, v].mean() > 0.5                                           # mouth opening found
+    assert got[3:6, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3       # brows raised
+
+
+@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+def test_synth_on_a_target_photo(tmp_path):
+    params = tmp_path / "p.csv"
+    with ParamsCsvWriter(params) as w:
+        for i, name in enumerate(["neutral", "blink", "mouth_open"]):
+            w.write(i, i / 25, True, E.preset(name))
+    video = tmp_path / "astro.mp4"
+    res = run_cli("synth", str(params), "--out", str(video), "--target", str(D.DATA / "photos" / "astronaut.png"))
+    assert res.returncode == 0, res.stderr
+    cap = cv2.VideoCapture(str(video))
+    frames = [cap.read()[1] for _ in range(3)]
+    assert frames[0].shape == (512, 512, 3)
+    photo = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
+    assert np.abs(frames[0].astype(int) - photo.astype(int)).mean() < 12     # the face sits in its photo
+    assert np.abs(frames[2].astype(int) - frames[0].astype(int)).sum() > 0
+
+
+def test_commands_report_bad_inputs_in_one_line(tmp_path):
+    res = run_cli("synth", str(tmp_path / "none.csv"), "--out", str(tmp_path / "x.mp4"))
+    assert res.returncode == 2 and "cannot read" in res.stderr and "Traceback" not in res.stderr
+    empty = tmp_path / "e.csv"
+    empty.write_text("")
+    res = run_cli("synth", str(empty), "--out", str(tmp_path / "x.mp4"))
+    assert res.returncode == 2 and "empty" in res.stderr
+    res = run_cli("solve", str(tmp_path / "none.mp4"), "--out", str(tmp_path / "x.csv"))
+    assert res.returncode == 2 and "no such file" in res.stderr
+    res = run_cli("synth", str(empty), "--out", str(tmp_path / "x.mp4"), "--target", str(tmp_path / "nope.png"))
+    assert res.returncode == 2
