@@ -17,38 +17,21 @@ import numpy as np
 
 from streamface import params as P
 from streamface.errors import StreamfaceError
+from streamface.io.csv_rows import RowWriter
 
 HEADER = ["frame", "time_s", "found", *P.CHANNELS]
 
 
-class ParamsCsvWriter:
+class ParamsCsvWriter(RowWriter):
     def __init__(self, path: str | Path, extra_columns: tuple[str, ...] = ()):
-        self.path = Path(path)
-        try:
-            self._f = open(self.path, "w", newline="", buffering=1)
-        except OSError as e:
-            raise StreamfaceError(f"cannot write {self.path}: {e.strerror}") from None
         self.extra = tuple(extra_columns)
-        self._f.write(",".join(HEADER + list(self.extra)) + "\n")
-        self.rows = 0
+        super().__init__(path, HEADER + list(self.extra))
 
     def write(self, frame: int, time_s: float, found: bool, params: np.ndarray, extra=()) -> None:
         cells = [str(frame), f"{time_s:.4f}", "1" if found else "0"]
         cells += [f"{float(v):.5f}" for v in params]
         cells += ["" if not math.isfinite(float(v)) else f"{float(v):.4f}" for v in extra]
-        self._f.write(",".join(cells) + "\n")
-        self._f.flush()
-        self.rows += 1
-
-    def close(self) -> None:
-        if not self._f.closed:
-            self._f.close()
-
-    def __enter__(self) -> "ParamsCsvWriter":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
+        self.write_cells(cells)
 
 
 @dataclass

@@ -1,0 +1,32 @@
+"""A CSV file written row by row, each row flushed, so an interrupted run keeps every row."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from streamface.errors import StreamfaceError
+
+
+class RowWriter:
+    def __init__(self, path: str | Path, header: list[str]):
+        self.path = Path(path)
+        try:
+            self._f = open(self.path, "w", newline="", buffering=1)
+        except OSError as e:
+            raise StreamfaceError(f"cannot write {self.path}: {e.strerror}") from None
+        self._f.write(",".join(header) + "\n")
+        self.rows = 0
+
+    def write_cells(self, cells: list[str]) -> None:
+        self._f.write(",".join(cells) + "\n")
+        self._f.flush()
+        self.rows += 1
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
