@@ -1,5 +1,3 @@
-from pathlib import Path
-
 import cv2
 import numpy as np
 import pytest
@@ -7,16 +5,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+import shared_data as D
 from streamface.vision import _kernels as K
-
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def real_gray_crops():
-    clip = DATA / "clips" / "grid" / "bbaf2n.mpg"
-    if not clip.exists():
+    if not D.available():
         pytest.skip("../shared/data is absent")
-    cap = cv2.VideoCapture(str(clip))
+    cap = cv2.VideoCapture(str(D.clip_path("bbaf2n")))
     ok, frame = cap.read()
     assert ok
     g = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
