@@ -18,6 +18,9 @@ from streamface.vision.shape import MEAN_SHAPE
 S = 80.0
 U0, V0 = 1.05 * S, 0.62 * S
 PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
+# The finders' constants (fractions and model units). Each was chosen by its effect on
+# benchmarks/accuracy_extract.py over the shared clips, whose faces are all we have to
+# measure on; a new kind of face (lighting, make-up, resolution) may want them revisited.
 EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the eye, in order
 EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
 #: From a nostril's dark centre to the named nostril point (the alar base), model units:
