@@ -48,6 +48,17 @@ def positive_int(text: str) -> int:
     return v
 
 
+def parse_pair(text: str) -> tuple[float, float]:
+    """'1.0,0.5' -> (1.0, 0.5), both positive (min cutoff in Hz, beta)."""
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers as HZ,BETA, got {text!r}") from None
+    if not (a > 0 and b >= 0):
+        raise argparse.ArgumentTypeError(f"expected a positive cutoff and a beta >= 0, got {text!r}")
+    return a, b
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="streamface",
@@ -104,6 +115,31 @@ def build_parser() -> argparse.ArgumentParser:
     sy.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: 512, or the photo's)")
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
     sy.set_defaults(run=_run_synth)
+
+    rt = sub.add_parser("retarget", help="drive a target face with the expressions of a source",
+                        description="Track the face in SOURCE (video, image, folder of frames or camera "
+                                    "index), compute its muscle parameters and render them on the target: "
+                                    "a textured personal model of --target PHOTO, or the shaded generic "
+                                    "model. One output frame per input frame.")
+    rt.add_argument("source", metavar="SOURCE")
+    rt.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
+    rt.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
+                                                  "(default: the median of the first --calibration seconds)")
+    rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
+                    help="length of the neutral calibration at the start (default: 1)")
+    rt.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
+    rt.add_argument("--side-by-side", action="store_true", help="source with its points | target")
+    rt.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
+    rt.add_argument("--solver", choices=("lsq", "thesis"), default="lsq")
+    rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
+    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 0.6), metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the brow channels (default: 1,0.6)")
+    rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
+    rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
+    rt.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+    rt.set_defaults(run=_run_retarget)
     return ap
 
 
@@ -145,6 +181,19 @@ def _run_synth(args) -> int:
     w, h = r["size"]
     print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
     return 0
+
+
+def _run_retarget(args) -> int:
+    from streamface.pipeline import Smoothing
+    from streamface.retarget_cmd import run_retarget
+
+    smoothing = Smoothing(None, None, None) if args.no_smooth else Smoothing(args.smooth_brows, args.smooth_mouth)
+    r = run_retarget(args.source, args.out, args.target, neutral=args.neutral, params_out=args.params_out,
+                     side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
+                     calibration_s=args.calibration, fps=args.fps, smoothing=smoothing)
+    t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
+    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}; median {t})")
+    return 130 if r["interrupted"] else 0
 
 
 def main(argv: list[str] | None = None) -> int:

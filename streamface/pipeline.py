@@ -1,0 +1,169 @@
+"""The retargeter: a source's faces drive a target face, frame by frame.
+
+    Frame ─► Extractor ─► FacePoints ─► FrameSolver ─► params ─► smoothing + blinks
+          ─► target deformation ─► render ─► sink
+
+The subject's neutral is the median of the first `calibration_s` seconds of found
+frames (or an explicit neutral image); frames before it is known are buffered, so a
+file gives exactly one output frame per input frame. Each stage is timed.
+"""
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from streamface import params as P
+from streamface.points import FacePoints
+from streamface.solve.frame import FrameSolver
+from streamface.solve.normalize import DegenerateFrame
+from streamface.temporal.blink import BlinkTracker
+from streamface.temporal.one_euro import OneEuro
+from streamface.vision.extract import Extractor, as_bgr
+from streamface.vision.overlay import draw_points
+
+EYES = [P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"]]
+BROWS = [i for i, n in enumerate(P.CHANNELS) if n.startswith(("frontalis", "corrugator"))]
+MOUTH = [i for i in range(P.N_CHANNELS) if i not in BROWS and i not in EYES]
+
+
+@dataclass
+class Smoothing:
+    """One Euro settings (min_cutoff Hz, beta Hz per unit/s) per channel group; None = off."""
+    brows: tuple[float, float] | None = (1.0, 0.6)
+    mouth: tuple[float, float] | None = (1.5, 1.5)
+    eyes: tuple[float, float] | None = None          # the EAR drives the lids: crisp blinks
+
+    def filter(self) -> OneEuro | None:
+        groups = [(self.brows, BROWS), (self.mouth, MOUTH), (self.eyes, EYES)]
+        if all(g is None for g, _ in groups):
+            return None
+        mc, beta = np.full(P.N_CHANNELS, 1e6), np.zeros(P.N_CHANNELS)  # a huge cutoff = no smoothing
+        for g, idx in groups:
+            if g is not None:
+                mc[idx], beta[idx] = g
+        return OneEuro(mc, beta, d_cutoff=1.0)
+
+
+@dataclass
+class FrameResult:
+    index: int
+    time_s: float
+    found: bool
+    params: np.ndarray
+    ear: np.ndarray
+    blink: np.ndarray
+    image: np.ndarray
+    points: FacePoints
+
+
+@dataclass
+class Timings:
+    """Per-stage durations in seconds, one list per stage."""
+    stages: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+
+    def add(self, stage: str, seconds: float) -> None:
+        self.stages[stage].append(seconds)
+
+    def medians_ms(self) -> dict[str, float]:
+        return {k: 1000 * float(np.median(v)) for k, v in self.stages.items() if v}
+
+
+class Retargeter:
+    def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
+                 neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
+                 gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True):
+        """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB."""
+        self.renderer = renderer
+        self.method = method
+        self.extractor = Extractor()
+        self.smoothing = smoothing or Smoothing()
+        self._filter = self.smoothing.filter()
+        self.blinks = BlinkTracker()
+        self.gain = gain
+        self.side_by_side = side_by_side
+        self.eyes_from_ear = eyes_from_ear
+        self.calibration_frames = max(1, calibration_frames)
+        self.solver: FrameSolver | None = None
+        if neutral_points is not None:
+            self.solver = FrameSolver(neutral_points, method=method)
+        self._calib: list[np.ndarray] = []
+        self._pending: list[tuple] = []
+        self._last = P.zeros()
+        self.timings = Timings()
+
+    def recalibrate(self) -> None:
+        """Take the subject's neutral again from the next frames."""
+        self.solver = None
+        self._calib = []
+
+    def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
+        """Feed one frame; returns the frames that are ready (none while calibrating)."""
+        t0 = time.perf_counter()
+        fp = self.extractor.process(image, time_s)
+        self.timings.add("extract", time.perf_counter() - t0)
+        self._pending.append((index, time_s, image, fp))
+        if self.solver is None:
+            if fp.found:
+                self._calib.append(fp.points)
+            if len(self._calib) < self.calibration_frames:
+                return []
+            try:
+                self.solver = FrameSolver(np.median(np.array(self._calib), axis=0), method=self.method)
+            except DegenerateFrame:
+                self._calib = []
+                return []
+        out = [self._finish(*item) for item in self._pending]
+        self._pending = []
+        return out
+
+    def flush(self) -> list[FrameResult]:
+        """At the end of a source: frames still waiting for calibration, as neutral."""
+        if self.solver is None and self._calib:
+            try:
+                self.solver = FrameSolver(np.median(np.array(self._calib), axis=0), method=self.method)
+            except DegenerateFrame:
+                pass
+        out = [self._finish(*item) for item in self._pending]
+        self._pending = []
+        return out
+
+    def _finish(self, index, time_s, image, fp: FacePoints) -> FrameResult:
+        t0 = time.perf_counter()
+        if self.solver is not None and fp.found:
+            r = self.solver.solve(fp.points)
+            params = np.where(r.confidence > 0, r.params, self._last)
+        else:
+            params = self._last                       # no face: hold the last expression
+        t1 = time.perf_counter()
+        params = P.clamp(params * self.gain)
+        if self._filter is not None:
+            params = P.clamp(self._filter(params, time_s))
+        closure, blinking = self.blinks.update(fp.ear, time_s)
+        if self.eyes_from_ear and fp.found:
+            params[EYES] = np.maximum(closure, np.minimum(params[EYES], 0.0))
+        self._last = params
+        t2 = time.perf_counter()
+        rendered = self.renderer.render(params)
+        t3 = time.perf_counter()
+        if self.side_by_side:
+            rendered = side_by_side(image, fp, rendered)
+        self.timings.add("solve", t1 - t0)
+        self.timings.add("smooth", t2 - t1)
+        self.timings.add("render", t3 - t2)
+        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
+
+
+def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:
+    """The source frame with its points (scaled to the target's height) | the target."""
+    bgr = as_bgr(source)
+    if bgr is None:
+        bgr = np.zeros_like(target_rgb)
+    left = draw_points(bgr, fp)[:, :, ::-1]
+    h = target_rgb.shape[0]
+    w = max(1, round(left.shape[1] * h / left.shape[0]))
+    left = cv2.resize(left, (w, h), interpolation=cv2.INTER_AREA)
+    return np.ascontiguousarray(np.hstack([left, target_rgb]))
