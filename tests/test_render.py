@@ -43,9 +43,11 @@ def test_eye_region_changes_between_open_and_closed(renderer, model, deformer):
     closed = renderer.render(deformer.apply(E.preset("blink"))).astype(int)
     for side in "rl":
         r, c = eye_box(renderer, model, side)
-        # open: the dark iris shows; closed: skin-coloured lid covers it
-        assert open_img[r, c].sum(axis=2).min() < 150
-        assert closed[r, c].sum(axis=2).min() > 250
+        # open: the dark iris shows; closed: the lid covers it, leaving the lash line
+        dark_open = (open_img[r, c].sum(axis=2) < 200).sum()
+        dark_closed = (closed[r, c].sum(axis=2) < 200).sum()
+        assert dark_open > 2 * dark_closed + 10, (dark_open, dark_closed)
+        assert np.abs(open_img[r, c] - closed[r, c]).mean() > 20
     mouth_rows = slice(150, 256)
     assert np.array_equal(open_img[mouth_rows], closed[mouth_rows]), "a blink leaves the mouth alone"
 

@@ -333,6 +333,9 @@ def build() -> dict:
     lip_ids = sorted({i for k, v in rows.items() if k.startswith("lip_") for i in v})
     colors[lip_ids] = [0.72, 0.42, 0.40]
     colors[[i for s in "rl" for i in rows[f"brow_{s}"]]] = [0.45, 0.35, 0.30]
+    # lashes: a dark upper lid margin and a lighter lower one, as real eyes show them
+    colors[[i for s in "rl" for i in rows[f"lid_upper_{s}"]]] = [0.16, 0.12, 0.10]
+    colors[[i for s in "rl" for i in rows[f"lid_lower_{s}"][1:-1]]] = [0.42, 0.32, 0.29]
 
     model = {
         "format": FORMAT_NAME,

@@ -22,6 +22,13 @@ from streamface.io.csv_rows import RowWriter
 HEADER = ["frame", "time_s", "found", *P.CHANNELS]
 
 
+def _extra_cell(v) -> str:
+    """Flags as 0/1, whole numbers as they are, other numbers with 4 decimals, NaN empty."""
+    if isinstance(v, (bool, np.bool_, int, np.integer)):
+        return str(int(v))
+    return "" if not math.isfinite(float(v)) else f"{float(v):.4f}"
+
+
 class ParamsCsvWriter(RowWriter):
     def __init__(self, path: str | Path, extra_columns: tuple[str, ...] = ()):
         self.extra = tuple(extra_columns)
@@ -30,7 +37,7 @@ class ParamsCsvWriter(RowWriter):
     def write(self, frame: int, time_s: float, found: bool, params: np.ndarray, extra=()) -> None:
         cells = [str(frame), f"{time_s:.4f}", "1" if found else "0"]
         cells += [f"{float(v):.5f}" for v in params]
-        cells += ["" if not math.isfinite(float(v)) else f"{float(v):.4f}" for v in extra]
+        cells += [_extra_cell(v) for v in extra]
         self.write_cells(cells)
 
 

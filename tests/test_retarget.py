@@ -1,0 +1,103 @@
+import csv
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface import expressions as E
+from streamface import params as P
+from streamface.io.params_csv import ParamsCsvWriter
+from streamface.pipeline import Retargeter, Smoothing
+from streamface.synth_cmd import SynthRenderer
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=600)
+
+
+def read_video(path):
+    cap = cv2.VideoCapture(str(path))
+    frames = []
+    while True:
+        ok, f = cap.read()
+        if not ok:
+            return frames
+        frames.append(f)
+
+
+@pytest.fixture(scope="module")
+def actor_clip(tmp_path_factory):
+    """A synthetic actor (shaded generic model): 30 neutral frames, a blink, a mouth opening."""
+    d = tmp_path_factory.mktemp("actor")
+    seq = [P.zeros()] * 30 + [E.preset("blink")] * 4 + [P.zeros()] * 8 + [E.preset("mouth_open")] * 8
+    params = d / "p.csv"
+    with ParamsCsvWriter(params) as w:
+        for i, p in enumerate(seq):
+            w.write(i, i / 25, True, p)
+    video = d / "actor.mp4"
+    assert run_cli("synth", str(params), "--out", str(video), "--size", "384").returncode == 0
+    return video, seq
+
+
+def test_retarget_one_frame_per_input_and_a_recording(tmp_path, actor_clip):
+    video, seq = actor_clip
+    out, rec = tmp_path / "out.mp4", tmp_path / "rec.csv"
+    res = run_cli("retarget", str(video), "--out", str(out), "--params-out", str(rec), "--size", "256")
+    assert res.returncode == 0, res.stderr
+    frames = read_video(out)
+    assert len(frames) == len(seq) and frames[0].shape == (256, 256, 3)
+    rows = list(csv.reader(rec.open()))
+    assert rows[0][-4:] == ["ear_r", "ear_l", "blink_r", "blink_l"] and len(rows) == len(seq) + 1
+    vals = np.array([[float(c) if c else np.nan for c in r[3:25]] for r in rows[1:]])
+    assert all(r[-2] in ("0", "1") and r[-1] in ("0", "1") for r in rows[1:])
+    assert vals[44:50, P.CHANNEL_INDEX["orbicularis_oris_vertical"]].mean() > 0.5
+    assert np.abs(vals[5:29]).max() < 0.2                              # a still neutral stays near 0
+
+
+@needs_data
+def test_a_source_blink_closes_the_targets_eyes():
+    """franck.mp4 blinks at frames 163-171 (human labels); the target's eyes must close."""
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    renderer = SynthRenderer((512, 512), target)
+    rt = Retargeter(renderer, smoothing=Smoothing(), calibration_frames=24)
+    cap = cv2.VideoCapture(str(D.clip_path("franck")))
+    results = []
+    for i in range(180):
+        ok, f = cap.read()
+        results += rt.push(i, i / 24, f)
+    results += rt.flush()
+    assert [r.index for r in results] == list(range(180))
+    assert sum(r.blink.all() for r in results[163:172]) >= 5       # the labelled blink, both eyes
+    # the target's eye region, from its lid rows mapped into the output frame
+    m = target.to_image.matrix() * [[512 / target.image.shape[1]], [512 / target.image.shape[0]]]
+    ids = np.r_[target.model.rows["lid_upper_r"], target.model.rows["lid_lower_r"]]
+    xy = target.model.vertices[ids, :2] @ m[:, :2].T + m[:, 2]
+    (x0, y0), (x1, y1) = xy.min(0).astype(int) - 2, xy.max(0).astype(int) + 3
+    eye = lambda k: results[k].image[y0:y1, x0:x1].astype(float)   # noqa: E731
+    open_diff = max(np.abs(eye(k) - eye(158)).mean() for k in range(159, 163))     # just before it
+    blink_diff = max(np.abs(eye(k) - eye(158)).mean() for k in range(164, 172))
+    assert blink_diff > 2 * open_diff + 2
+
+
+@needs_data
+def test_retarget_a_shared_clip_side_by_side(tmp_path):
+    out = tmp_path / "sbs.mp4"
+    res = run_cli("retarget", str(D.clip_path("sbia1a")), "--target", str(D.DATA / "photos" / "franck_neutral.png"),
+                  "--out", str(out), "--side-by-side")
+    assert res.returncode == 0, res.stderr
+    frames = read_video(out)
+    assert len(frames) == 75 and frames[0].shape[1] > frames[0].shape[0]
+
+
+def test_retarget_bad_inputs(tmp_path):
+    res = run_cli("retarget", str(tmp_path / "none.mp4"), "--out", str(tmp_path / "o.mp4"))
+    assert res.returncode == 2 and "no such file" in res.stderr
+    res = run_cli("retarget", "0", "--out", str(tmp_path / "o.mp4"), "--smooth-brows", "x")
+    assert res.returncode == 2 and "HZ,BETA" in res.stderr
