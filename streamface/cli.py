@@ -140,6 +140,17 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
     rt.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
     rt.set_defaults(run=_run_retarget)
+
+    pl = sub.add_parser("play", help="render a parameter recording onto any face",
+                        description="Render a recording (a parameter CSV from retarget --params-out, solve "
+                                    "or elsewhere) on --target PHOTO or the generic model, resampled by "
+                                    "time_s to --fps.")
+    pl.add_argument("recording", type=Path, metavar="FILE.csv")
+    pl.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
+    pl.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
+    pl.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
+    pl.set_defaults(run=_run_play)
     return ap
 
 
@@ -194,6 +205,17 @@ def _run_retarget(args) -> int:
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}; median {t})")
     return 130 if r["interrupted"] else 0
+
+
+def _run_play(args) -> int:
+    from streamface.synth_cmd import run_synth
+
+    r = run_synth(args.recording, args.out, args.target, args.size, args.fps, resample_to_fps=True, label="play")
+    for line in r["problems"][:10]:
+        print(f"streamface: {args.recording}: {line}", file=sys.stderr)
+    w, h = r["size"]
+    print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -42,9 +42,17 @@ class SynthRenderer:
         return self.renderer.render(self._verts, mode="textured", background_image=True)
 
 
+def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
+    """Parameters at the output frame times first..last time_s step 1/fps, by linear
+    interpolation of each channel: (K, 22)."""
+    t = np.arange(time_s[0], time_s[-1] + 0.5 / fps, 1.0 / fps)
+    return np.stack([np.interp(t, time_s, params[:, c]) for c in range(params.shape[1])], axis=1)
+
+
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None) -> dict:
+              progress: bool | None = None, resample_to_fps: bool = False, label: str = "synth") -> dict:
+    """One frame per row, or (resample_to_fps) frames at `fps` resampled by time_s."""
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)
@@ -53,10 +61,12 @@ def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
+        fps = 30.0 if resample_to_fps else fps
+    rows = resample(track.time_s, track.params, fps) if resample_to_fps else track.params
     w, h = synth.size
     with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
-            Progress(len(track.params), "synth", enabled=progress) as bar:
-        for p in track.params:
+            Progress(len(rows), label, enabled=progress) as bar:
+        for p in rows:
             if stop.requested:
                 break
             video.write(synth.render(p))

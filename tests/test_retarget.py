@@ -101,3 +101,37 @@ def test_retarget_bad_inputs(tmp_path):
     assert res.returncode == 2 and "no such file" in res.stderr
     res = run_cli("retarget", "0", "--out", str(tmp_path / "o.mp4"), "--smooth-brows", "x")
     assert res.returncode == 2 and "HZ,BETA" in res.stderr
+
+
+def test_playing_a_recording_reproduces_the_retarget_output(tmp_path, actor_clip):
+    video, seq = actor_clip
+    out, rec, played = tmp_path / "out.mp4", tmp_path / "rec.csv", tmp_path / "played.mp4"
+    assert run_cli("retarget", str(video), "--out", str(out), "--params-out", str(rec), "--size", "256").returncode == 0
+    res = run_cli("play", str(rec), "--out", str(played), "--fps", "25", "--size", "256")
+    assert res.returncode == 0, res.stderr
+    a, b = read_video(out), read_video(played)
+    assert len(a) == len(b) == len(seq)
+    assert max(np.abs(x.astype(int) - y.astype(int)).mean() for x, y in zip(a, b)) < 1.5
+
+
+def test_play_resamples_by_time(tmp_path):
+    rec = tmp_path / "r.csv"
+    with ParamsCsvWriter(rec) as w:
+        for i in range(26):                                  # 1 s at 25 fps
+            w.write(i, i / 25, True, E.preset("happiness") * (i / 25))
+    out = tmp_path / "p.mp4"
+    res = run_cli("play", str(rec), "--out", str(out), "--fps", "10", "--size", "128")
+    assert res.returncode == 0, res.stderr
+    assert len(read_video(out)) == 11                         # 0.0, 0.1, ... 1.0 s
+
+
+def test_shipped_recordings_are_valid():
+    from pathlib import Path
+
+    from streamface.io.params_csv import read_params_csv
+    files = sorted((Path(__file__).resolve().parents[1] / "recordings").glob("*.csv"))
+    assert len(files) >= 3
+    for f in files:
+        t = read_params_csv(f)
+        assert len(t.params) >= 50 and not t.problems and t.found.mean() > 0.9
+        assert np.abs(t.params).max() > 0.1                   # they hold expressions, not zeros
