@@ -3,27 +3,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from streamface.errors import StreamfaceError
+from streamface.extract_cmd import points_of_image
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import ParamsCsvWriter
-from streamface.io.sources import open_source, read_image
+from streamface.io.sources import open_source
 from streamface.io.video import VideoWriter
 from streamface.pipeline import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.synth_cmd import SynthRenderer
-from streamface.vision.extract import Extractor
 
 PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
-
-
-def neutral_points_of(image_path: Path):
-    img = read_image(image_path) if image_path.is_file() else None
-    if img is None:
-        raise StreamfaceError(f"cannot read the neutral image {image_path}")
-    fp = Extractor(smooth=False).process(img)
-    if not fp.found:
-        raise StreamfaceError(f"no face found in the neutral image {image_path}")
-    return fp.points
 
 
 def run_retarget(source: str, out: Path, target_photo: Path | None = None, *, neutral: Path | None = None,
@@ -34,7 +23,7 @@ def run_retarget(source: str, out: Path, target_photo: Path | None = None, *, ne
 
     target = load_target(target_photo) if target_photo else None
     renderer = SynthRenderer(size, target)
-    neutral_pts = neutral_points_of(neutral) if neutral is not None else None
+    neutral_pts = points_of_image(neutral) if neutral is not None else None
     video = None
     csv = None
     found = 0

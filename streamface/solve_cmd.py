@@ -5,10 +5,10 @@ from pathlib import Path
 
 import numpy as np
 
-from streamface.errors import StreamfaceError
+from streamface.extract_cmd import points_of_image
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import ParamsCsvWriter
-from streamface.io.sources import open_source, read_image
+from streamface.io.sources import open_source
 from streamface.progress import Progress
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
@@ -18,15 +18,7 @@ from streamface.vision.extract import Extractor
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
               fps: float | None = None, progress: bool | None = None) -> dict:
     """The subject's neutral is `neutral_image`, else the first frame with a face."""
-    fs = None
-    if neutral_image is not None:
-        img = read_image(neutral_image) if neutral_image.is_file() else None
-        if img is None:
-            raise StreamfaceError(f"cannot read the neutral image {neutral_image}")
-        fp = Extractor(smooth=False).process(img)
-        if not fp.found:
-            raise StreamfaceError(f"no face found in the neutral image {neutral_image}")
-        fs = FrameSolver(fp.points, method=method)
+    fs = FrameSolver(points_of_image(neutral_image), method=method) if neutral_image is not None else None
     ex = Extractor()
     found = 0
     with open_source(source, fps) as src, ParamsCsvWriter(out) as csv, StopOnSigint() as stop, \
