@@ -123,7 +123,8 @@ def build_parser() -> argparse.ArgumentParser:
                                     "model. One output frame per input frame.")
     rt.add_argument("source", metavar="SOURCE")
     rt.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
-    rt.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    rt.add_argument("--out", required=True,
+                    help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
     rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
                                                   "(default: the median of the first --calibration seconds)")
     rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
@@ -139,6 +140,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
     rt.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+    rt.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=4,
+                    help="multisampling of the render (0 fastest, default 4)")
+    rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
     rt.set_defaults(run=_run_retarget)
 
     pl = sub.add_parser("play", help="render a parameter recording onto any face",
@@ -201,9 +205,11 @@ def _run_retarget(args) -> int:
     smoothing = Smoothing(None, None, None) if args.no_smooth else Smoothing(args.smooth_brows, args.smooth_mouth)
     r = run_retarget(args.source, args.out, args.target, neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
-                     calibration_s=args.calibration, fps=args.fps, smoothing=smoothing)
+                     calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
+                     realtime=args.realtime)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
-    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}; median {t})")
+    rate = r["frames"] / max(r["wall_s"], 1e-9)
+    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")
     return 130 if r["interrupted"] else 0
 
 

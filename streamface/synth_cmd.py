@@ -17,17 +17,18 @@ from streamface.render.renderer import Renderer, View
 class SynthRenderer:
     """Renders parameter vectors on the shaded generic model or a textured target."""
 
-    def __init__(self, size: tuple[int, int] | None = None, target=None):
+    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4):
+        """samples: multisampling (0 = off: fastest; 4 = smooth edges)."""
         self.target = target
         if target is None:
             model = load_generic()
             w, h = size or (512, 512)
-            self.renderer = Renderer(model, w, h, samples=4)
+            self.renderer = Renderer(model, w, h, samples=samples)
         else:
             model = target.model
             ih, iw = target.image.shape[:2]
             w, h = size or (iw, ih)
-            self.renderer = Renderer(model, w, h, samples=4)
+            self.renderer = Renderer(model, w, h, samples=samples)
             self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
             m = target.to_image.matrix() * [[w / iw], [h / ih]]
             self.renderer.set_view(View.from_affine(m))

@@ -135,3 +135,24 @@ def test_shipped_recordings_are_valid():
         t = read_params_csv(f)
         assert len(t.params) >= 50 and not t.problems and t.found.mean() > 0.9
         assert np.abs(t.params).max() > 0.1                   # they hold expressions, not zeros
+
+
+def test_sinks_null_and_png_sequence(tmp_path, actor_clip):
+    video, seq = actor_clip
+    res = run_cli("retarget", str(video), "--out", "null", "--size", "128", "--msaa", "0")
+    assert res.returncode == 0 and f"({len(seq)} frames" in res.stdout
+    folder = tmp_path / "frames"
+    res = run_cli("retarget", str(video), "--out", str(folder) + "/", "--size", "128")
+    assert res.returncode == 0, res.stderr
+    pngs = sorted(folder.glob("frame_*.png"))
+    assert len(pngs) == len(seq) and cv2.imread(str(pngs[0])).shape == (128, 128, 3)
+
+
+def test_realtime_paces_a_file_at_its_frame_rate(actor_clip):
+    import time
+
+    video, seq = actor_clip
+    t0 = time.monotonic()
+    res = run_cli("retarget", str(video), "--out", "null", "--size", "64", "--msaa", "0", "--realtime")
+    assert res.returncode == 0, res.stderr
+    assert time.monotonic() - t0 >= (len(seq) - 1) / 25      # 50 frames at 25 fps take 2 s at least

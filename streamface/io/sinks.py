@@ -1,0 +1,87 @@
+"""Where rendered frames go: a video file, a folder of PNGs, or nowhere (benchmarks).
+
+    with open_sink("out.mp4", fps) as sink:      # or "frames/" (PNG sequence) or "null"
+        sink.write(rgb)                           # (H, W, 3) uint8; the size is fixed by the first frame
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from streamface.errors import StreamfaceError
+from streamface.io.video import FOURCC, VideoWriter
+
+
+class Sink:
+    frames = 0
+
+    def write(self, rgb: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self) -> "Sink":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class NullSink(Sink):
+    """Counts frames and drops them."""
+
+    def write(self, rgb: np.ndarray) -> None:
+        self.frames += 1
+
+
+class VideoSink(Sink):
+    """A video file opened at the first frame's size, so any frame size works."""
+
+    def __init__(self, path: Path, fps: float):
+        self.path, self.fps = path, fps
+        if path.suffix.lower() not in FOURCC:
+            raise StreamfaceError(f"cannot write {path}: video endings are {', '.join(FOURCC)}")
+        if not path.parent.exists():
+            raise StreamfaceError(f"cannot write {path}: folder {path.parent} does not exist")
+        self._w: VideoWriter | None = None
+
+    def write(self, rgb: np.ndarray) -> None:
+        if self._w is None:
+            self._w = VideoWriter(self.path, rgb.shape[1], rgb.shape[0], self.fps)
+        self._w.write(rgb)
+        self.frames = self._w.frames
+
+    def close(self) -> None:
+        if self._w is not None:
+            self._w.close()
+
+
+class PngSink(Sink):
+    """frame_000000.png, frame_000001.png, ... in a folder (created if missing)."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise StreamfaceError(f"cannot write frames into {folder}: {e.strerror}") from None
+
+    def write(self, rgb: np.ndarray) -> None:
+        path = self.folder / f"frame_{self.frames:06d}.png"
+        if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
+            raise StreamfaceError(f"cannot write {path}")
+        self.frames += 1
+
+
+def open_sink(spec: str | Path, fps: float) -> Sink:
+    """'null', a folder (ends with '/' or has no ending: PNG sequence) or a video file."""
+    text = str(spec)
+    if text == "null":
+        return NullSink()
+    path = Path(text)
+    if text.endswith(("/", "\\")) or (path.suffix == "" and not path.is_file()):
+        return PngSink(path)
+    return VideoSink(path, fps)
