@@ -155,6 +155,21 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
     pl.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
     pl.set_defaults(run=_run_play)
+
+    lv = sub.add_parser("live", help="a camera drives a target face in a window",
+                        description="Show the target face driven live by a camera (or by a video file "
+                                    "played at its own frame rate, standing in for one) in a window, with "
+                                    "an fps and latency readout. Space or c recalibrates the neutral; q or "
+                                    "Esc quits.")
+    lv.add_argument("--camera", default="0", help="camera index (default: 0)")
+    lv.add_argument("--source", help="a video file standing in for the camera")
+    lv.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
+    lv.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
+    lv.add_argument("--side-by-side", action="store_true", help="source with its points | target")
+    lv.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
+    lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
+    lv.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0, help="multisampling (default 0)")
+    lv.set_defaults(run=_run_live)
     return ap
 
 
@@ -221,6 +236,16 @@ def _run_play(args) -> int:
         print(f"streamface: {args.recording}: {line}", file=sys.stderr)
     w, h = r["size"]
     print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
+    return 0
+
+
+def _run_live(args) -> int:
+    from streamface.live_cmd import run_live
+
+    r = run_live(args.source or args.camera, args.target, size=args.size, side_by_side=args.side_by_side,
+                 max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa)
+    print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
+          f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
     return 0
 
 

@@ -56,7 +56,7 @@ class FrameResult:
     params: np.ndarray
     ear: np.ndarray
     blink: np.ndarray
-    image: np.ndarray
+    image: np.ndarray | None          # None for a frame solved but not drawn (live catch-up)
     points: FacePoints
 
 
@@ -75,8 +75,12 @@ class Timings:
 class Retargeter:
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
-                 gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True):
-        """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB."""
+                 gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
+                 live: bool = False):
+        """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB.
+        live: of frames released together (at the end of calibration) only the newest is
+        rendered; the others are solved, so the filters see them, but not drawn."""
+        self.live = live
         self.renderer = renderer
         self.method = method
         self.extractor = Extractor()
@@ -116,7 +120,8 @@ class Retargeter:
             except DegenerateFrame:
                 self._calib = []
                 return []
-        out = [self._finish(*item) for item in self._pending]
+        n = len(self._pending)
+        out = [self._finish(*item, render=not self.live or k == n - 1) for k, item in enumerate(self._pending)]
         self._pending = []
         return out
 
@@ -131,7 +136,7 @@ class Retargeter:
         self._pending = []
         return out
 
-    def _finish(self, index, time_s, image, fp: FacePoints) -> FrameResult:
+    def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> FrameResult:
         t0 = time.perf_counter()
         if self.solver is not None and fp.found:
             r = self.solver.solve(fp.points)
@@ -147,13 +152,14 @@ class Retargeter:
             params[EYES] = np.maximum(closure, np.minimum(params[EYES], 0.0))
         self._last = params
         t2 = time.perf_counter()
-        rendered = self.renderer.render(params)
+        rendered = self.renderer.render(params) if render else None
         t3 = time.perf_counter()
-        if self.side_by_side:
+        if self.side_by_side and rendered is not None:
             rendered = side_by_side(image, fp, rendered)
         self.timings.add("solve", t1 - t0)
         self.timings.add("smooth", t2 - t1)
-        self.timings.add("render", t3 - t2)
+        if render:
+            self.timings.add("render", t3 - t2)
         return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
 
 

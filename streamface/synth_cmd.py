@@ -17,24 +17,33 @@ from streamface.render.renderer import Renderer, View
 class SynthRenderer:
     """Renders parameter vectors on the shaded generic model or a textured target."""
 
-    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4):
-        """samples: multisampling (0 = off: fastest; 4 = smooth edges)."""
+    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None):
+        """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
+        context to render in (a window's), else a headless one."""
         self.target = target
+        w, h = self.output_size(size, target)
         if target is None:
             model = load_generic()
-            w, h = size or (512, 512)
-            self.renderer = Renderer(model, w, h, samples=samples)
+            self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
         else:
             model = target.model
             ih, iw = target.image.shape[:2]
-            w, h = size or (iw, ih)
-            self.renderer = Renderer(model, w, h, samples=samples)
+            self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
             self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
             m = target.to_image.matrix() * [[w / iw], [h / ih]]
             self.renderer.set_view(View.from_affine(m))
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
+
+    @staticmethod
+    def output_size(size, target) -> tuple[int, int]:
+        """The frame size: `size`, else the target photo's, else 512x512."""
+        if size:
+            return tuple(size)
+        if target is not None:
+            return target.image.shape[1], target.image.shape[0]
+        return 512, 512
 
     def render(self, params: np.ndarray) -> np.ndarray:
         self.deformer.apply(params, out=self._verts)

@@ -156,3 +156,28 @@ def test_realtime_paces_a_file_at_its_frame_rate(actor_clip):
     res = run_cli("retarget", str(video), "--out", "null", "--size", "64", "--msaa", "0", "--realtime")
     assert res.returncode == 0, res.stderr
     assert time.monotonic() - t0 >= (len(seq) - 1) / 25      # 50 frames at 25 fps take 2 s at least
+
+
+@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None, reason="xvfb-run is not installed")
+def test_live_window_under_xvfb_with_a_file_for_a_camera(tmp_path, actor_clip):
+    video, seq = actor_clip
+    rec = tmp_path / "live.csv"
+    res = subprocess.run(["xvfb-run", "-a", sys.executable, "-m", "streamface", "live", "--source", str(video),
+                          "--size", "192", "--params-out", str(rec), "--max-seconds", "20"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "showed" in res.stdout and "latency" in res.stdout
+    shown = int(res.stdout.split("showed ")[1].split()[0])
+    dropped = int(res.stdout.split("dropped ")[1].split(";")[0])
+    assert shown + dropped == len(seq) and shown > len(seq) // 2     # paced at 25 fps, few dropped
+    rows = list(csv.reader(rec.open()))
+    assert len(rows) - 1 == shown                                     # every frame read is recorded
+
+
+def test_live_without_a_display_is_a_one_line_error(actor_clip):
+    import os
+    video, _ = actor_clip
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    res = subprocess.run([sys.executable, "-m", "streamface", "live", "--source", str(video), "--max-seconds", "2"],
+                         capture_output=True, text=True, timeout=120, env=env)
+    assert res.returncode == 2 and "no display" in res.stderr and res.stderr.strip().count("\n") == 0
