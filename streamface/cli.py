@@ -123,6 +123,8 @@ def build_parser() -> argparse.ArgumentParser:
                                     "model. One output frame per input frame.")
     rt.add_argument("source", metavar="SOURCE")
     rt.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
+    rt.add_argument("--target-video", type=Path, metavar="CLIP",
+                    help="take the target from a clip: its neutral from the first second")
     rt.add_argument("--out", required=True,
                     help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
     rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
@@ -134,8 +136,8 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
     rt.add_argument("--solver", choices=("lsq", "thesis"), default="lsq")
     rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
-    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 0.6), metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the brow channels (default: 1,0.6)")
+    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
     rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
                     help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
@@ -149,7 +151,12 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Render a recording (a parameter CSV from retarget --params-out, solve "
                                     "or elsewhere) on --target PHOTO or the generic model, resampled by "
                                     "time_s to --fps.")
-    pl.add_argument("recording", type=Path, metavar="FILE.csv")
+    pl.add_argument("recordings", type=Path, nargs="+", metavar="FILE.csv")
+    how = pl.add_mutually_exclusive_group()
+    how.add_argument("--average", action="store_true", help="the average expression of several recordings")
+    how.add_argument("--blend", type=float, metavar="T",
+                     help="in-between expressions of two recordings: (1 - T) first + T second")
+    pl.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1)")
     pl.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
     pl.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
@@ -164,6 +171,8 @@ def build_parser() -> argparse.ArgumentParser:
     lv.add_argument("--camera", default="0", help="camera index (default: 0)")
     lv.add_argument("--source", help="a video file standing in for the camera")
     lv.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
+    lv.add_argument("--target-video", type=Path, metavar="CLIP",
+                    help="take the target from a clip: its neutral from the first second")
     lv.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
     lv.add_argument("--side-by-side", action="store_true", help="source with its points | target")
     lv.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
@@ -218,7 +227,8 @@ def _run_retarget(args) -> int:
     from streamface.retarget_cmd import run_retarget
 
     smoothing = Smoothing(None, None, None) if args.no_smooth else Smoothing(args.smooth_brows, args.smooth_mouth)
-    r = run_retarget(args.source, args.out, args.target, neutral=args.neutral, params_out=args.params_out,
+    r = run_retarget(args.source, args.out, args.target, target_video=args.target_video,
+                     neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime)
@@ -229,11 +239,15 @@ def _run_retarget(args) -> int:
 
 
 def _run_play(args) -> int:
-    from streamface.synth_cmd import run_synth
+    from streamface.synth_cmd import run_play
 
-    r = run_synth(args.recording, args.out, args.target, args.size, args.fps, resample_to_fps=True, label="play")
+    mode = "average" if args.average else "blend" if args.blend is not None else "first"
+    if mode == "first" and len(args.recordings) > 1:
+        raise StreamfaceError("several recordings need --average or --blend")
+    r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
+                 args.blend if args.blend is not None else 0.5, args.gain)
     for line in r["problems"][:10]:
-        print(f"streamface: {args.recording}: {line}", file=sys.stderr)
+        print(f"streamface: {line}", file=sys.stderr)
     w, h = r["size"]
     print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
     return 0
@@ -242,7 +256,8 @@ def _run_play(args) -> int:
 def _run_live(args) -> int:
     from streamface.live_cmd import run_live
 
-    r = run_live(args.source or args.camera, args.target, size=args.size, side_by_side=args.side_by_side,
+    r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
+                 size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa)
     print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")

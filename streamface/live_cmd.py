@@ -17,14 +17,15 @@ from streamface.retarget_cmd import PARAMS_EXTRA
 from streamface.synth_cmd import SynthRenderer
 
 
-def run_live(source: str, target_photo: Path | None = None, *, size=None, side_by_side: bool = False,
+def run_live(source: str, target_photo: Path | None = None, *, target_video: Path | None = None,
+             size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True) -> dict:
     """Keys in the window: space or c recalibrates the neutral, q or Esc quits."""
     from streamface.render.window import Window
-    from streamface.target import load_target
+    from streamface.target import load_target, load_target_video
 
-    target = load_target(target_photo) if target_photo else None
+    target = load_target_video(target_video) if target_video else load_target(target_photo) if target_photo else None
     w, h = SynthRenderer.output_size(size, target)
     win = Window(w * (2 if side_by_side else 1), h, "streamface live") if window else None
     renderer = SynthRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None)

@@ -33,7 +33,7 @@ MOUTH = [i for i in range(P.N_CHANNELS) if i not in BROWS and i not in EYES]
 @dataclass
 class Smoothing:
     """One Euro settings (min_cutoff Hz, beta Hz per unit/s) per channel group; None = off."""
-    brows: tuple[float, float] | None = (1.0, 0.6)
+    brows: tuple[float, float] | None = (1.0, 1.5)
     mouth: tuple[float, float] | None = (1.5, 1.5)
     eyes: tuple[float, float] | None = None          # the EAR drives the lids: crisp blinks
 
@@ -41,7 +41,7 @@ class Smoothing:
         groups = [(self.brows, BROWS), (self.mouth, MOUTH), (self.eyes, EYES)]
         if all(g is None for g, _ in groups):
             return None
-        mc, beta = np.full(P.N_CHANNELS, 1e6), np.zeros(P.N_CHANNELS)  # a huge cutoff = no smoothing
+        mc, beta = np.full(P.N_CHANNELS, np.inf), np.zeros(P.N_CHANNELS)  # infinite cutoff: unfiltered
         for g, idx in groups:
             if g is not None:
                 mc[idx], beta[idx] = g

@@ -16,16 +16,17 @@ from streamface.synth_cmd import SynthRenderer
 PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
 
 
-def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *, neutral: Path | None = None,
+def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *,
+                 target_video: Path | None = None, neutral: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False) -> dict:
     """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
     source by its timestamps instead of reading it as fast as possible."""
-    from streamface.target import load_target
+    from streamface.target import load_target, load_target_video
 
-    target = load_target(target_photo) if target_photo else None
+    target = load_target_video(target_video) if target_video else load_target(target_photo) if target_photo else None
     renderer = SynthRenderer(size, target, samples=msaa)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     csv = None

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
+from streamface.errors import StreamfaceError
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import read_params_csv
 from streamface.io.video import VideoWriter
@@ -57,6 +58,51 @@ def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
     interpolation of each channel: (K, 22)."""
     t = np.arange(time_s[0], time_s[-1] + 0.5 / fps, 1.0 / fps)
     return np.stack([np.interp(t, time_s, params[:, c]) for c in range(params.shape[1])], axis=1)
+
+
+def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.ndarray:
+    """The applications of thesis ch. 6 on recordings resampled to `fps` over their common
+    time span: "average" (the mean expression of several people), "blend" ((1 - b) A + b B,
+    in-between expressions of two), or "first" (one recording as it is)."""
+    if mode == "first":
+        return resample(tracks[0].time_s, tracks[0].params, fps)
+    start = max(tr.time_s[0] for tr in tracks)
+    end = min(tr.time_s[-1] for tr in tracks)
+    if end < start:
+        raise StreamfaceError("the recordings share no time span to combine")
+    t = np.arange(start, end + 0.5 / fps, 1.0 / fps)
+    rows = [np.stack([np.interp(t, tr.time_s, tr.params[:, c]) for c in range(tr.params.shape[1])], axis=1)
+            for tr in tracks]
+    if mode == "average":
+        return np.mean(rows, axis=0)
+    if mode == "blend":
+        if len(rows) != 2:
+            raise StreamfaceError("--blend takes exactly two recordings")
+        return (1.0 - blend) * rows[0] + blend * rows[1]
+    return rows[0]
+
+
+def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
+             fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
+             progress: bool | None = None) -> dict:
+    """Render one recording, the average of several, or a blend of two, resampled to fps."""
+    from streamface import params as P
+    from streamface.target import load_target
+
+    tracks = [read_params_csv(p) for p in recordings]
+    rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
+    target = load_target(target_photo) if target_photo else None
+    synth = SynthRenderer(size, target)
+    w, h = synth.size
+    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
+            Progress(len(rows), "play", enabled=progress) as bar:
+        for p in rows:
+            if stop.requested:
+                break
+            video.write(synth.render(p))
+            bar.update()
+        problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
+        return {"frames": video.frames, "problems": problems, "fps": fps, "size": (w, h)}
 
 
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,

@@ -35,20 +35,24 @@ def eye_similarity(points: np.ndarray) -> Similarity:
     return Similarity(float(np.hypot(*v)), float(np.arctan2(v[1], v[0])), *((r + l) / 2))
 
 
-def target_from_image(bgr: np.ndarray, name: str = "photo") -> Target:
-    """Extract the face of a frontal photo, fit the generic model to it, texture it."""
+def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None) -> Target:
+    """Fit the generic model to a frontal photo's face and texture it with the photo.
+
+    points (26, 2): the face's points in the photo, if already known (else extracted)."""
     img = as_bgr(bgr)
     if img is None:
         raise StreamfaceError(f"cannot use {name} as a target: not an image")
-    fp = Extractor(smooth=False).process(img)
-    if not fp.found:
-        raise StreamfaceError(f"no face found in the target {name}")
+    if points is None:
+        fp = Extractor(smooth=False).process(img)
+        if not fp.found:
+            raise StreamfaceError(f"no face found in the target {name}")
+        points = fp.points
     try:
-        pts = normalize_points(fp.points)
+        pts = normalize_points(points)
     except DegenerateFrame:
         raise StreamfaceError(f"the target {name}'s eyes could not be located") from None
     model = fit_neutral(load_generic(), pts)
-    sim = eye_similarity(fp.points)
+    sim = eye_similarity(points)
     h, w = img.shape[:2]
     uv = lambda xy: sim.to_image(xy) / [w, h]   # noqa: E731
     parts = {n: uv(p.vertices[:, :2]) for n, p in model.parts.items() if n.startswith("eyeball")}
@@ -63,3 +67,27 @@ def load_target(path: str | Path) -> Target:
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
     return target_from_image(img, str(path))
+
+
+def load_target_video(path: str | Path, seconds: float = 1.0) -> Target:
+    """A target from a clip: the neutral is the median of the points of its first
+    `seconds`, the texture the frame whose points lie nearest to that median."""
+    from streamface.io.sources import open_source
+
+    ex = Extractor()
+    frames, points = [], []
+    with open_source(str(path)) as src:
+        n = max(1, round(seconds * src.fps))
+        for frame in src:
+            fp = ex.process(frame.image, frame.time_s)
+            if fp.found:
+                frames.append(frame.image)
+                points.append(fp.points)
+            if frame.index + 1 >= n:
+                break
+    if not points:
+        raise StreamfaceError(f"no face found in the first {seconds:g} s of the target video {path}")
+    pts = np.array(points)
+    neutral = np.median(pts, axis=0)
+    best = int(np.argmin(np.nanmean(np.linalg.norm(pts - neutral, axis=2), axis=1)))
+    return target_from_image(frames[best], str(path), pts[best])

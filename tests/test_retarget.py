@@ -11,6 +11,7 @@ from streamface import expressions as E
 from streamface import params as P
 from streamface.io.params_csv import ParamsCsvWriter
 from streamface.pipeline import Retargeter, Smoothing
+from streamface.points import POINT_NAMES
 from streamface.synth_cmd import SynthRenderer
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
@@ -181,3 +182,29 @@ def test_live_without_a_display_is_a_one_line_error(actor_clip):
     res = subprocess.run([sys.executable, "-m", "streamface", "live", "--source", str(video), "--max-seconds", "2"],
                          capture_output=True, text=True, timeout=120, env=env)
     assert res.returncode == 2 and "no display" in res.stderr and res.stderr.strip().count("\n") == 0
+
+
+def test_average_and_blend_of_recordings():
+    from streamface.io.params_csv import ParamsTrack
+    from streamface.synth_cmd import combine
+
+    t = np.arange(26) / 25
+    a = ParamsTrack(np.arange(26), t, np.ones(26, bool), np.tile(E.preset("happiness"), (26, 1)))
+    b = ParamsTrack(np.arange(21), t[:21] + 0.1, np.ones(21, bool), np.tile(E.preset("surprise"), (21, 1)))
+    avg = combine([a, b], 10.0, "average")
+    assert len(avg) == 9 and np.allclose(avg, (E.preset("happiness") + E.preset("surprise")) / 2)   # 0.1 .. 0.9 s
+    assert np.allclose(combine([a, b], 10.0, "blend", 0.0), E.preset("happiness"))
+    assert np.allclose(combine([a, b], 10.0, "blend", 1.0), E.preset("surprise"))
+    assert len(combine([a], 10.0)) == 11
+
+
+@needs_data
+def test_target_from_a_video_clip():
+    from streamface.target import load_target_video
+
+    t = load_target_video(D.clip_path("lwbsza"))
+    assert t.image.shape == (288, 360, 3)
+    fp = t.to_image.to_image(t.model.vertices[t.model.feature_points, :2])
+    ref = D.reference_points(D.reference("lwbsza"), POINT_NAMES)
+    err, _ = D.nme(fp[None], np.nanmedian(ref[:25], axis=0)[None], POINT_NAMES)
+    assert err[0] < 0.1                                        # the target's points sit on that face

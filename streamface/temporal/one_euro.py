@@ -47,7 +47,7 @@ class OneEuro:
         cutoff = self.min_cutoff + np.asarray(self.beta) * np.abs(self._dx)
         a = _alpha(cutoff, dt)
         y = self._x + a * (x - self._x)
-        y = np.where(fresh | ~np.isfinite(y), x, y)
+        y = np.where(fresh | ~np.isfinite(y) | (a >= 1.0), x, y)       # an infinite cutoff passes exactly
         self._dx = np.where(fresh, 0.0, self._dx)
         self._x, self._t = y, t
         return y.copy()

@@ -1,0 +1,37 @@
+import numpy as np
+import pytest
+
+from streamface import params as P
+from streamface.pipeline import BROWS, EYES, MOUTH, Smoothing
+
+
+def run(smoothing, x, fps=25.0):
+    f = smoothing.filter()
+    return np.array([f(xi, i / fps) for i, xi in enumerate(x)])
+
+
+@pytest.mark.parametrize("group", [BROWS, MOUTH])
+def test_default_smoothing_calms_still_stretches_and_keeps_steps(group):
+    rng = np.random.default_rng(0)
+    n = 120
+    x = 0.2 + rng.normal(0, 0.02, (n, P.N_CHANNELS))
+    x[70:] += 0.6                                          # a step change at frame 70
+    y = run(Smoothing(), x)
+    still = slice(15, 65)
+    ratio = np.var(np.diff(y[still][:, group], axis=0)) / np.var(np.diff(x[still][:, group], axis=0))
+    assert ratio < 0.3                                     # frame-to-frame variance cut by 70% at least
+
+    def crossing(sig, level):
+        return int(np.argmax(sig[70:] > level))
+
+    for level in (0.5, 0.71):                              # 50% and 85% of the step
+        delays = [crossing(y[:, c], level) - crossing(x[:, c], level) for c in group]
+        assert max(delays) <= 2, (level, delays)
+
+
+def test_eyes_are_not_smoothed_by_default_and_off_means_off():
+    x = np.zeros((10, P.N_CHANNELS))
+    x[5:, EYES] = 1.0
+    y = run(Smoothing(), x)
+    assert np.array_equal(y[:, EYES], x[:, EYES])
+    assert Smoothing(None, None, None).filter() is None
