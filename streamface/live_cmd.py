@@ -20,8 +20,12 @@ from streamface.synth_cmd import SynthRenderer
 def run_live(source: str, target_photo: Path | None = None, *, target_video: Path | None = None,
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
-             msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True) -> dict:
-    """Keys in the window: space or c recalibrates the neutral, q or Esc quits."""
+             msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
+             warmup_s: float = 0.0) -> dict:
+    """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
+
+    The latency figures leave out the first `warmup_s` seconds (numba and texture
+    warm-up, the end of the neutral calibration)."""
     from streamface.render.window import Window
     from streamface.target import load_target, load_target_video
 
@@ -52,7 +56,8 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
                         csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
                 image = results[-1].image if results else neutral_view
                 latency = time.monotonic() - item.arrived
-                latencies.append(latency)
+                if time.monotonic() - t_start >= warmup_s:
+                    latencies.append(latency)
                 now = time.monotonic()
                 fps = 1.0 / max(now - last_show, 1e-6)
                 last_show = now
@@ -76,4 +81,5 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
             csv.close()
     lat = np.array(latencies) * 1000 if latencies else np.zeros(1)
     return {"shown": shown, "dropped": live.dropped, "latency_p50_ms": float(np.percentile(lat, 50)),
-            "latency_p99_ms": float(np.percentile(lat, 99)), "seconds": time.monotonic() - t_start}
+            "latency_p95_ms": float(np.percentile(lat, 95)), "latency_p99_ms": float(np.percentile(lat, 99)),
+            "latency_max_ms": float(lat.max()), "measured": len(latencies), "seconds": time.monotonic() - t_start}
