@@ -140,6 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
     rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
                     help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
+    rt.add_argument("--smooth-eyes", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="One Euro on the eyelid channels too (default: off; the EAR drives them)")
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
     rt.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
     rt.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=4,
@@ -226,7 +228,8 @@ def _run_retarget(args) -> int:
     from streamface.pipeline import Smoothing
     from streamface.retarget_cmd import run_retarget
 
-    smoothing = Smoothing(None, None, None) if args.no_smooth else Smoothing(args.smooth_brows, args.smooth_mouth)
+    smoothing = Smoothing(None, None, None) if args.no_smooth else \
+        Smoothing(args.smooth_brows, args.smooth_mouth, args.smooth_eyes)
     r = run_retarget(args.source, args.out, args.target, target_video=args.target_video,
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
