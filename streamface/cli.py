@@ -181,6 +181,23 @@ def build_parser() -> argparse.ArgumentParser:
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
     lv.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0, help="multisampling (default 0)")
     lv.set_defaults(run=_run_live)
+
+    be = sub.add_parser("bench", help="where every millisecond of a frame goes",
+                        description="Run the retargeting pipeline on SOURCE into a null sink and print "
+                                    "p50/p95/p99/max per stage, the throughput, the machine and versions, "
+                                    "and the start-up costs apart.")
+    be.add_argument("source", metavar="SOURCE")
+    be.add_argument("--target", type=Path, help="frontal photo of the target face (default: the generic model)")
+    be.add_argument("--frames", type=positive_int, default=300, help="frames measured (default: 300)")
+    be.add_argument("--warmup", type=positive_int, default=30, help="frames run first and not measured (default: 30)")
+    be.add_argument("--json", type=Path, help="also write the figures as JSON")
+    be.add_argument("--realtime", action="store_true",
+                    help="pace the file at its frame rate through the live path: latency and dropped frames")
+    be.add_argument("--compare", metavar="KEY=VALUE",
+                    help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, ...")
+    be.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0)
+    be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
+    be.set_defaults(run=_run_bench)
     return ap
 
 
@@ -264,6 +281,19 @@ def _run_live(args) -> int:
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa)
     print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
+    return 0
+
+
+def _run_bench(args) -> int:
+    from streamface.bench_cmd import format_report, parse_compare, run_bench
+
+    if args.compare:
+        parse_compare(args.compare)
+    r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
+                  args.sink_delay_ms, msaa=args.msaa)
+    print(format_report(r))
+    if args.json:
+        print(f"wrote {args.json}")
     return 0
 
 

@@ -22,6 +22,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.one_euro import OneEuro
+from streamface.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.overlay import draw_points
 
@@ -60,18 +61,6 @@ class FrameResult:
     points: FacePoints
 
 
-@dataclass
-class Timings:
-    """Per-stage durations in seconds, one list per stage."""
-    stages: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
-
-    def add(self, stage: str, seconds: float) -> None:
-        self.stages[stage].append(seconds)
-
-    def medians_ms(self) -> dict[str, float]:
-        return {k: 1000 * float(np.median(v)) for k, v in self.stages.items() if v}
-
-
 class Retargeter:
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
@@ -108,7 +97,10 @@ class Retargeter:
         """Feed one frame; returns the frames that are ready (none while calibrating)."""
         t0 = time.perf_counter()
         fp = self.extractor.process(image, time_s)
-        self.timings.add("extract", time.perf_counter() - t0)
+        acquire = self.extractor.last_acquire_s
+        self.timings.add("extract", time.perf_counter() - t0 - acquire)
+        if acquire > 0:
+            self.timings.add("acquire", acquire)
         self._pending.append((index, time_s, image, fp))
         if self.solver is None:
             if fp.found:
@@ -138,12 +130,16 @@ class Retargeter:
 
     def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> FrameResult:
         t0 = time.perf_counter()
-        if self.solver is not None and fp.found:
+        solved = self.solver is not None and fp.found
+        if solved:
             r = self.solver.solve(fp.points)
             params = np.where(r.confidence > 0, r.params, self._last)
         else:
             params = self._last                       # no face: hold the last expression
         t1 = time.perf_counter()
+        if solved:
+            self.timings.add("fit", self.solver.last_fit_s)
+            self.timings.add("solve", t1 - t0 - self.solver.last_fit_s)
         params = P.clamp(params * self.gain)
         if self._filter is not None:
             params = P.clamp(self._filter(params, time_s))
@@ -156,10 +152,13 @@ class Retargeter:
         t3 = time.perf_counter()
         if self.side_by_side and rendered is not None:
             rendered = side_by_side(image, fp, rendered)
-        self.timings.add("solve", t1 - t0)
         self.timings.add("smooth", t2 - t1)
         if render:
-            self.timings.add("render", t3 - t2)
+            deform = self.renderer.last_deform_s
+            readback = self.renderer.renderer.last_readback_s
+            self.timings.add("deform", deform)
+            self.timings.add("render", t3 - t2 - deform - readback)
+            self.timings.add("readback", readback)
         return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
 
 

@@ -1,6 +1,7 @@
 """`streamface synth`: render a parameter stream as an actor video (ground truth for the solvers)."""
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +48,9 @@ class SynthRenderer:
         return 512, 512
 
     def render(self, params: np.ndarray) -> np.ndarray:
+        t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
+        self.last_deform_s = time.perf_counter() - t0
         if self.target is None:
             return self.renderer.render(self._verts)
         return self.renderer.render(self._verts, mode="textured", background_image=True)

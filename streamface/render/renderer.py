@@ -10,6 +10,7 @@ framebuffer reads back top row first without a flip.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import moderngl
@@ -148,6 +149,7 @@ class Renderer:
                                     mode=moderngl.TRIANGLE_STRIP)
         self._texture = None
         self._textured_parts: set[str] = set()
+        self.last_readback_s = 0.0
 
         self._samples = int(samples)
         color = ctx.renderbuffer((self.width, self.height), 4, samples=self._samples)
@@ -239,7 +241,9 @@ class Renderer:
             ctx.copy_framebuffer(self._resolve, self._fbo)
         if out is None:
             out = np.empty((self.height, self.width, 3), np.uint8)
-        self._resolve.read_into(out, components=3, alignment=1)
+        t0 = time.perf_counter()
+        self._resolve.read_into(out, components=3, alignment=1)     # waits for the GPU to finish
+        self.last_readback_s = time.perf_counter() - t0
         return out
 
     def _view_for(self, view) -> View:

@@ -11,6 +11,8 @@ coinciding ones, gives neutral parameters with zero confidence; nothing raises.
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from streamface import params as P
@@ -43,6 +45,7 @@ class FrameSolver:
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         self._verts = np.empty_like(self.neutral.vertices)
+        self.last_fit_s = self.last_solve_s = 0.0
 
     def solve(self, points: np.ndarray | None) -> SolveResult:
         zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
@@ -57,7 +60,10 @@ class FrameSolver:
         for part in missing:                        # a part that was not found stays neutral
             idx = list(PARTS[part])
             q[idx] = self.neutral_points[idx]
+        t0 = time.perf_counter()
         self.fitter.fit(q, out=self._verts)
+        t1 = time.perf_counter()
         mouth = mouth_model(self.neutral_points, q)
         r = self.solver.solve(self._verts, self.method, mouth)
+        self.last_fit_s, self.last_solve_s = t1 - t0, time.perf_counter() - t1
         return SolveResult(r.params, conf, mouth)

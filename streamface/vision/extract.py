@@ -14,6 +14,8 @@ one nearest to where it was).
 """
 from __future__ import annotations
 
+import time
+
 import cv2
 import numpy as np
 
@@ -81,6 +83,7 @@ class Extractor:
         self._last_good: Similarity | None = None
         self.acquisitions = 0
         self.errors = 0                 # frames whose processing raised (reported, not fatal)
+        self.last_acquire_s = 0.0       # time of this frame's Haar acquisition, if it ran
         self.last_error = ""
 
     def reset(self) -> None:
@@ -98,6 +101,7 @@ class Extractor:
 
         Never raises for a bad frame."""
         self._frame_count += 1
+        self.last_acquire_s = 0.0
         t = self._frame_count / 25.0 if t is None else float(t)
         try:
             fp = self._process(frame)
@@ -159,9 +163,11 @@ class Extractor:
     def _acquire(self, bgr: np.ndarray) -> Similarity | None:
         """Haar box -> the similarity, with the head roll (the box has none) chosen
         among candidate angles as the one whose rigid points fit the mean shape best."""
+        t0 = time.perf_counter()
         gray = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
         box = self.detector.detect(gray, near=self._last_centre)
         self.acquisitions += 1
+        self.last_acquire_s = time.perf_counter() - t0
         if box is None:
             return None
         x, y, w, h = box

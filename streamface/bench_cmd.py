@@ -1,0 +1,210 @@
+"""`streamface bench`: where every millisecond of a frame goes.
+
+Runs the retargeting pipeline on SOURCE into the null sink and reports, per stage,
+p50/p95/p99/max/mean (ms) and the count, the throughput, the machine and the
+versions, and, apart from the per-frame figures, the start-up costs. With
+`--realtime` the file is paced at its own frame rate through the live path (only
+the newest frame is processed), and the capture-to-output latency and the dropped
+frames are reported. `--compare KEY=VALUE` runs a second configuration in the same
+process, alternating frame by frame, and gives the ratio per stage.
+"""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from streamface import __version__
+from streamface.errors import StreamfaceError
+
+COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8")}
+
+
+def machine_info(gl_renderer: str) -> dict:
+    cpu = platform.processor() or ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "opengl": gl_renderer, "platform": platform.platform()}
+
+
+def versions() -> dict:
+    import cv2
+    import moderngl
+    import numba
+
+    return {"streamface": __version__, "python": platform.python_version(), "numpy": np.__version__,
+            "numba": numba.__version__, "opencv": cv2.__version__, "moderngl": moderngl.__version__}
+
+
+def _numba_cache_warm() -> bool:
+    """Whether numba has cached kernels for streamface (else the first calls compile)."""
+    root = Path(__file__).resolve().parent
+    cache_dir = os.environ.get("NUMBA_CACHE_DIR")
+    dirs = [Path(cache_dir)] if cache_dir else [root / sub / "__pycache__" for sub in ("model", "vision", "solve")]
+    return any(any(d.rglob("*.nbi")) for d in dirs if d.exists())
+
+
+def parse_compare(text: str) -> tuple[str, str]:
+    key, _, value = text.partition("=")
+    if key not in COMPARE_KEYS or value not in COMPARE_KEYS[key]:
+        options = "; ".join(f"{k}={'|'.join(v)}" for k, v in COMPARE_KEYS.items())
+        raise StreamfaceError(f"--compare takes one of {options}, got {text!r}")
+    return key, value
+
+
+def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
+              json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
+              sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq") -> dict:
+    t_start = time.perf_counter()
+    startup = {}
+    t = time.perf_counter()
+    from streamface.io.live import LatestFrameSource
+    from streamface.io.sources import open_source
+    from streamface.model.face import load_generic
+    from streamface.pipeline import Retargeter, Smoothing
+    from streamface.synth_cmd import SynthRenderer
+    from streamface.target import load_target
+    startup["import_ms"] = 1000 * (time.perf_counter() - t)
+
+    warm = _numba_cache_warm()
+    t = time.perf_counter()
+    load_generic()
+    startup["model_load_ms"] = 1000 * (time.perf_counter() - t)
+    t = time.perf_counter()
+    target = load_target(target_photo) if target_photo else None
+    startup["target_ms"] = 1000 * (time.perf_counter() - t)
+
+    def configure(overrides: dict):
+        s = overrides.get("smooth", "on")
+        renderer = SynthRenderer(size, target, samples=int(overrides.get("msaa", msaa)))
+        return Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
+                          Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
+
+    t = time.perf_counter()
+    configs = {"A": configure({})}
+    if compare:
+        key, value = parse_compare(compare)
+        configs["B"] = configure({key: value})
+    startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
+    gl = configs["A"].renderer.renderer.ctx.info.get("GL_RENDERER", "?")
+
+    src = open_source(source)
+    live = LatestFrameSource(src, pace=True) if realtime else None
+    first_output = None
+    latencies = []
+    processed = 0
+    kernels_ms = None
+    try:
+        it = iter(src) if live is None else None
+        k = 0
+        while processed < warmup + frames:
+            t_arrival = time.perf_counter()
+            if live is None:
+                try:
+                    frame = next(it)
+                except StopIteration:
+                    break
+                arrived = t_arrival
+            else:
+                item = live.read()
+                if item is None:
+                    break
+                frame = item.frame
+                arrived = item.arrived - time.monotonic() + time.perf_counter()
+            t_decoded = time.perf_counter()
+            order = ["A", "B"] if k % 2 == 0 else ["B", "A"]
+            k += 1
+            for name in order if "B" in configs else ["A"]:
+                rt = configs[name]
+                t0 = time.perf_counter()
+                results = rt.push(frame.index, frame.time_s, frame.image)
+                t1 = time.perf_counter()
+                if sink_delay_ms:
+                    time.sleep(sink_delay_ms / 1000)             # a deliberately slow sink
+                t2 = time.perf_counter()
+                if processed >= warmup and results:
+                    rt.timings.add("decode", t_decoded - t_arrival if live is None else 0.0)
+                    rt.timings.add("encode", t2 - t1)
+                    rt.timings.add("end_to_end", (t_decoded - t_arrival if live is None else 0.0) + (t2 - t0))
+                    if name == "A":
+                        latencies.append(t2 - arrived)
+                if first_output is None and results:
+                    first_output = 1000 * (time.perf_counter() - t_start)
+            if processed == 0:
+                kernels_ms = 1000 * (time.perf_counter() - t_decoded)
+            processed += 1
+            if processed == warmup:
+                for rt in configs.values():
+                    rt.timings.reset()
+    finally:
+        if live is not None:
+            live.close()
+        else:
+            src.close()
+    if processed <= warmup:
+        raise StreamfaceError(f"{source} has {processed} frames, not more than the {warmup} warm-up frames")
+    startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
+    startup["first_frame_kernels_ms"] = kernels_ms
+    startup["time_to_first_output_ms"] = first_output
+    measured = processed - warmup
+    report = {
+        "source": str(source), "frames": measured, "warmup": warmup, "realtime": realtime,
+        "machine": machine_info(gl), "versions": versions(), "startup": startup,
+        "stages": configs["A"].timings.summary(),
+    }
+    e2e = report["stages"].get("end_to_end")
+    if e2e:
+        report["throughput_fps"] = 1000.0 / e2e["mean_ms"]
+    if realtime:
+        lat = np.array(latencies) * 1000 if latencies else np.zeros(1)
+        report["latency"] = {"p50_ms": float(np.percentile(lat, 50)), "p99_ms": float(np.percentile(lat, 99)),
+                             "max_ms": float(lat.max()), "dropped": live.dropped}
+    if "B" in configs:
+        report["compare"] = {"config": compare, "stages": configs["B"].timings.summary()}
+        report["compare"]["ratio_p50"] = {
+            k: report["compare"]["stages"][k]["p50_ms"] / v["p50_ms"]
+            for k, v in report["stages"].items() if k in report["compare"]["stages"] and v["p50_ms"] > 0}
+    if json_out is not None:
+        Path(json_out).write_text(json.dumps(report, indent=2))
+    return report
+
+
+def format_report(r: dict) -> str:
+    lines = [f"streamface bench: {r['source']}, {r['frames']} frames after {r['warmup']} warm-up"
+             + (", paced in real time" if r["realtime"] else "")]
+    m, v = r["machine"], r["versions"]
+    lines.append(f"machine: {m['cpu']}, {m['cores']} cores, {m['opengl']}")
+    lines.append("versions: " + ", ".join(f"{k} {x}" for k, x in v.items()))
+    st = r["startup"]
+    lines.append(f"start-up: import {st['import_ms']:.0f} ms, model {st['model_load_ms']:.0f} ms, target "
+                 f"{st['target_ms']:.0f} ms, pipeline {st['pipeline_setup_ms']:.0f} ms, first frame's kernels "
+                 f"{st['first_frame_kernels_ms']:.0f} ms (numba cache {st['numba_cache']}), first output "
+                 f"{st['time_to_first_output_ms']:.0f} ms")
+    cmp = r.get("compare")
+    hdr = f"{'stage':<12}{'p50':>8}{'p95':>8}{'p99':>8}{'max':>8}{'mean':>8}{'count':>7}"
+    if cmp:
+        hdr += f"   {cmp['config']} p50   ratio"
+    lines += [hdr, "-" * len(hdr)]
+    for name, s in r["stages"].items():
+        row = (f"{name:<12}{s['p50_ms']:>8.3f}{s['p95_ms']:>8.3f}{s['p99_ms']:>8.3f}{s['max_ms']:>8.3f}"
+               f"{s['mean_ms']:>8.3f}{s['count']:>7}")
+        if cmp and name in cmp["stages"]:
+            row += f"   {cmp['stages'][name]['p50_ms']:>10.3f}{cmp['ratio_p50'].get(name, float('nan')):>8.2f}"
+        lines.append(row)
+    lines.append("(ms; render = drawing commands, readback = waiting for the frame and copying it back)")
+    if "throughput_fps" in r:
+        lines.append(f"throughput: {r['throughput_fps']:.1f} frames per second (1 / mean end-to-end)")
+    if "latency" in r:
+        lat = r["latency"]
+        lines.append(f"capture to output: p50 {lat['p50_ms']:.1f} ms, p99 {lat['p99_ms']:.1f} ms, "
+                     f"max {lat['max_ms']:.1f} ms; {lat['dropped']} frames dropped")
+    return "\n".join(lines)
