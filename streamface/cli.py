@@ -255,6 +255,13 @@ def _run_retarget(args) -> int:
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")
+    if r["frame_errors"]:
+        print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
+              f"(last: {r['last_error']})", file=sys.stderr)
+    if r["source_failure"]:
+        print(f"streamface: error: {args.source} stopped after {r['frames']} frames ({r['source_failure']}); "
+              f"the outputs hold every frame before it", file=sys.stderr)
+        return 3
     return 130 if r["interrupted"] else 0
 
 

@@ -86,6 +86,9 @@ class Retargeter:
         self._calib: list[np.ndarray] = []
         self._pending: list[tuple] = []
         self._last = P.zeros()
+        self._last_image: np.ndarray | None = None
+        self.errors = 0
+        self.last_error = ""
         self.timings = Timings()
 
     def recalibrate(self) -> None:
@@ -129,6 +132,19 @@ class Retargeter:
         return out
 
     def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> FrameResult:
+        """One frame through solving, smoothing and rendering. An exception in any of
+        them is counted (`errors`, `last_error`) and the frame shows the last output."""
+        try:
+            return self._finish_frame(index, time_s, image, fp, render)
+        except Exception as e:  # one bad frame must not end the stream
+            self.errors += 1
+            self.last_error = f"frame {index}: {type(e).__name__}: {e}"
+            if self._last_image is None:
+                self._last_image = self.renderer.render(self._last)
+            return FrameResult(index, time_s, False, self._last.copy(), np.full(2, np.nan),
+                               np.zeros(2, bool), self._last_image if render else None, fp)
+
+    def _finish_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> FrameResult:
         t0 = time.perf_counter()
         solved = self.solver is not None and fp.found
         if solved:
@@ -159,6 +175,8 @@ class Retargeter:
             self.timings.add("deform", deform)
             self.timings.add("render", t3 - t2 - deform - readback)
             self.timings.add("readback", readback)
+        if rendered is not None:
+            self._last_image = rendered
         return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 from streamface.extract_cmd import points_of_image
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import ParamsCsvWriter
-from streamface.io.sources import open_source
+from streamface.io.sources import frames_until_failure, open_source
 from streamface.io.sinks import open_sink
 from streamface.pipeline import Retargeter, Smoothing
 from streamface.progress import Progress
@@ -50,7 +50,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                         bar.update()
 
                 clock0 = time.monotonic()
-                for frame in src:
+                for frame in frames_until_failure(src):
                     if stop.requested:
                         break
                     if realtime:
@@ -64,4 +64,5 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                 csv.close()
         wall = time.perf_counter() - t_start
         return {"frames": sink.frames, "found": found, "interrupted": stop.requested,
-                "timings_ms": rt.timings.medians_ms(), "wall_s": wall}
+                "timings_ms": rt.timings.medians_ms(), "wall_s": wall, "source_failure": src.failure,
+                "frame_errors": rt.errors, "last_error": rt.last_error}

@@ -46,6 +46,9 @@ def test_eye_aspect_ratio():
     np.zeros((360, 640, 3), np.uint8),                    # black
     np.full((360, 640, 3), 255, np.uint8),                # overexposed
     np.zeros((40, 40, 3), np.uint8),                      # smaller than 64 px
+    np.zeros((1, 1, 3), np.uint8),                        # 1x1
+    np.full((63, 63, 3), 128, np.uint8),                  # 63x63
+    np.zeros((4320, 7680, 3), np.uint8),                  # 8K
     np.random.default_rng(0).integers(0, 255, (288, 360), dtype=np.uint8),   # grayscale noise
     np.zeros((100, 100, 4), np.uint8),                    # BGRA
     np.full((120, 160), np.nan, np.float32),              # float with NaN

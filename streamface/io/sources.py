@@ -36,6 +36,7 @@ class FrameSource:
     n_frames: int | None = None
     fps: float = 25.0
     skipped: list[str]
+    failure: str = ""
 
     def __iter__(self) -> Iterator[Frame]:
         raise NotImplementedError
@@ -165,3 +166,19 @@ def open_source(spec: str, fps: float | None = None) -> FrameSource:
     if path.suffix.lower() in IMAGE_ENDINGS:
         return ImageSource(path)
     return VideoFileSource(path)
+
+
+def frames_until_failure(source: FrameSource) -> Iterator[Frame]:
+    """The source's frames until it ends or fails; a failure (a camera unplugged, a
+    file that breaks mid-way) ends the iteration and is kept in `source.failure`."""
+    source.failure = ""
+    it = iter(source)
+    while True:
+        try:
+            frame = next(it)
+        except StopIteration:
+            return
+        except Exception as e:  # the stream ends; what was written stays
+            source.failure = f"{type(e).__name__}: {e}"
+            return
+        yield frame
