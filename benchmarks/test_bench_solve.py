@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from streamface import expressions as E
-from streamface import params as P
 from streamface.solve.frame import FrameSolver
 from streamface.vision.shape import Similarity
 

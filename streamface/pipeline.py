@@ -10,8 +10,7 @@ file gives exactly one output frame per input frame. Each stage is timed.
 from __future__ import annotations
 
 import time
-from collections import defaultdict
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import cv2
 import numpy as np

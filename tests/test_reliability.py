@@ -1,4 +1,3 @@
-import csv
 import signal
 import subprocess
 import sys

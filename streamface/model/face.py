@@ -22,7 +22,7 @@ import numpy as np
 from streamface import params as P
 from streamface.errors import ModelFileError
 from streamface.model import _reference as ref
-from streamface.points import N_POINTS, POINT_NAMES
+from streamface.points import POINT_NAMES
 
 FORMAT_NAME = "streamface-face-model"
 FORMAT_VERSION = 1
