@@ -16,6 +16,19 @@ from streamface.synth_cmd import SynthRenderer
 PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
 
 
+def newest_frames(src):
+    """A camera's frames through a newest-frame grabber: stale frames are dropped,
+    not queued, so a slow frame cannot build up a backlog."""
+    from streamface.io.live import LatestFrameSource
+
+    live = LatestFrameSource(src)
+    try:
+        while (item := live.read()) is not None:
+            yield item.frame
+    finally:
+        live.close()
+
+
 def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *,
                  target_video: Path | None = None, neutral: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
@@ -50,14 +63,21 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                         bar.update()
 
                 clock0 = time.monotonic()
-                for frame in frames_until_failure(src):
+                frames = newest_frames(src) if source.isdigit() else frames_until_failure(src)
+                t_arrival = time.perf_counter()
+                for frame in frames:
+                    t_decoded = time.perf_counter()
                     if stop.requested:
                         break
                     if realtime:
                         wait = frame.time_s - (time.monotonic() - clock0)
                         if wait > 0:
                             time.sleep(wait)
+                            t_arrival = t_decoded = time.perf_counter()
+                    rt.timings.add("decode", t_decoded - t_arrival)
                     emit(rt.push(frame.index, frame.time_s, frame.image))
+                    rt.timings.add("end_to_end", time.perf_counter() - t_arrival)
+                    t_arrival = time.perf_counter()
                 emit(rt.flush())
         finally:
             if csv is not None:

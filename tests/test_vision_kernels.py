@@ -125,3 +125,13 @@ def test_band_centre_finds_a_painted_band():
     assert centre == pytest.approx(15.0, abs=0.6) and contrast > 100
     a, b = K.dark_run(img, 5, 0, 40)
     assert a == pytest.approx(11.5, abs=0.6) and b == pytest.approx(18.0, abs=0.6)
+
+
+@settings(max_examples=80, deadline=None)
+@given(binary_images, st.floats(0, 40), st.floats(0, 40))
+def test_eye_component_choice_matches_its_oracle(img, cx, cy):
+    img = np.ascontiguousarray(img)
+    labels = np.empty(img.shape, np.int32)
+    n, stats, cent = K.label_components(img, labels)
+    assert K.pick_eye_component(stats, cent, cx, cy, 9.6, 6.4, 9.6) == \
+        R.pick_eye_component(stats, cent, cx, cy, 9.6, 6.4, 9.6)

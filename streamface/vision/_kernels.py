@@ -14,6 +14,8 @@ NumPy equivalent used as its test oracle (see tests/test_vision_kernels.py):
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -353,3 +355,30 @@ def dark_band_centre(img, col, half_w, row0, row1):
     if b < n - 1 and prof[b + 1] != prof[b]:
         bottom = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
     return r0 + 0.5 * (top + bottom), med - prof[best]
+
+
+@njit(cache=True)
+def pick_eye_component(stats, cent, cx, cy, sigma, stack_dy, min_width):
+    """The eye among labelled dark components (stats, centroids as from
+    `label_components`): the largest near (cx, cy) (weight exp(-(d / sigma)^2)), a
+    component touching the window's top edge counting a fifth (brows, hair); then, of
+    two blobs one above the other (horizontal overlap over half the narrower, the lower
+    at least `stack_dy` further down, with 35% of the area and `min_width`), the
+    lower: the brow is the upper one. Returns the label (1..n), or -1 if there is none."""
+    n = stats.shape[0] - 1
+    if n <= 0:
+        return -1
+    k, best = -1, -1.0
+    for j in range(1, n + 1):
+        d2 = (cent[j, 0] - cx) ** 2 + (cent[j, 1] - cy) ** 2
+        score = stats[j, 4] * math.exp(-d2 / (sigma * sigma))
+        if stats[j, 1] == 0:
+            score *= 0.2
+        if score > best:
+            k, best = j, score
+    for j in range(1, n + 1):
+        overlap = min(stats[j, 0] + stats[j, 2], stats[k, 0] + stats[k, 2]) - max(stats[j, 0], stats[k, 0])
+        if j != k and cent[j, 1] > cent[k, 1] + stack_dy and overlap > 0.5 * min(stats[j, 2], stats[k, 2]) \
+                and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > min_width:
+            k = j
+    return k

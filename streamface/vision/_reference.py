@@ -75,3 +75,20 @@ def dark_band_centre(img, col, half_w, row0, row1):
     if b < len(prof) - 1 and prof[b + 1] != prof[b]:
         bottom = b + (t - prof[b]) / (prof[b + 1] - prof[b]) + 0.5
     return r0 + 0.5 * (top + bottom), med - lo
+
+
+def pick_eye_component(stats, cent, cx, cy, sigma, stack_dy, min_width):
+    """NumPy version of `_kernels.pick_eye_component`."""
+    n = len(stats) - 1
+    if n <= 0:
+        return -1
+    d = np.hypot(cent[1:, 0] - cx, cent[1:, 1] - cy)
+    score = stats[1:, 4] * np.exp(-(d / sigma) ** 2)
+    score[stats[1:, 1] == 0] *= 0.2
+    k = int(np.argmax(score)) + 1
+    for j in range(1, n + 1):
+        overlap = min(stats[j, 0] + stats[j, 2], stats[k, 0] + stats[k, 2]) - max(stats[j, 0], stats[k, 0])
+        if j != k and cent[j, 1] > cent[k, 1] + stack_dy and overlap > 0.5 * min(stats[j, 2], stats[k, 2]) \
+                and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > min_width:
+            k = j
+    return k

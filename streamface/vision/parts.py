@@ -65,19 +65,8 @@ def _eye_blob(sub, p, mean, c0, r0, labels):
     n, stats, cent = K.label_components(mask, labels)
     if n == 0:
         return -1, None
-    centre = mean.mean(axis=0) - (c0, r0)
-    d = np.hypot(cent[1:, 0] - centre[0], cent[1:, 1] - centre[1])
-    score = stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2)
-    # components touching the window's top edge are brows or hair
-    score[stats[1:, 1] == 0] *= 0.2
-    k = int(np.argmax(score)) + 1
-    # of two dark blobs one above the other, the brow is the upper and the eye the lower
-    for j in range(1, n + 1):
-        overlap = min(stats[j, 0] + stats[j, 2], stats[k, 0] + stats[k, 2]) - max(stats[j, 0], stats[k, 0])
-        if j != k and cent[j, 1] > cent[k, 1] + 0.08 * S and overlap > 0.5 * min(stats[j, 2], stats[k, 2]) \
-                and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > 0.12 * S:
-            k = j
-    return k, stats
+    cx, cy = mean[:, 0].mean() - c0, mean[:, 1].mean() - r0
+    return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
 
 
 def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
