@@ -15,8 +15,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import cv2
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
@@ -31,15 +29,7 @@ def main(argv=None) -> int:
         print(f"shared data not found at {D.DATA}")
         return 1
     with tempfile.TemporaryDirectory() as tmp:
-        clip = Path(tmp) / "franck_640x360.mp4"
-        cap = cv2.VideoCapture(str(D.clip_path("franck")))
-        out = cv2.VideoWriter(str(clip), cv2.VideoWriter_fourcc(*"mp4v"), 24.0, (640, 360))
-        for _ in range(args.frames):
-            ok, f = cap.read()
-            if not ok:
-                break
-            out.write(cv2.resize(f, (640, 360), interpolation=cv2.INTER_LINEAR))
-        out.release()
+        clip = D.write_resized_clip("franck", Path(tmp) / "franck_640x360.mp4", (640, 360), args.frames)
         photo = D.DATA / "photos" / "astronaut.png"
         print(f"{'msaa':<6}{'frames':>8}{'fps':>8}  per-stage medians (ms)")
         for msaa in (0, 4):

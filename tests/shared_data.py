@@ -46,3 +46,19 @@ def nme(pred: np.ndarray, ref26: np.ndarray, ref_names) -> np.ndarray:
     d_eye = np.linalg.norm(ref26[:, names.index("eye_r_outer")] - ref26[:, names.index("eye_l_outer")], axis=1)
     err = np.linalg.norm(pred - ref26, axis=2)
     return np.nanmean(err, axis=1) / d_eye, err / d_eye[:, None]
+
+
+def write_resized_clip(name: str, path: Path, size: tuple[int, int], n_frames: int) -> Path:
+    """The first n_frames of a shared clip, resized, as an mp4v file at `path`."""
+    import cv2
+
+    ref = reference(name)
+    cap = cv2.VideoCapture(str(clip_path(name)))
+    out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), float(ref["fps"]), size)
+    for _ in range(n_frames):
+        ok, f = cap.read()
+        if not ok:
+            break
+        out.write(cv2.resize(f, size, interpolation=cv2.INTER_LINEAR))
+    out.release()
+    return path
