@@ -150,6 +150,7 @@ class Renderer:
         self._texture = None
         self._textured_parts: set[str] = set()
         self.last_readback_s = 0.0
+        self._uniforms: dict[View, tuple[bytes, bytes]] = {}
 
         self._samples = int(samples)
         color = ctx.renderbuffer((self.width, self.height), 4, samples=self._samples)
@@ -225,9 +226,9 @@ class Renderer:
                 ctx.disable(moderngl.DEPTH_TEST)
                 self._bg.render()
         ctx.enable(moderngl.DEPTH_TEST)
-        mvp = v.mvp(self.width, self.height).T.astype(np.float32).tobytes()
+        mvp, normal_rot = self._matrices(v)
         self._prog["mvp"].write(mvp)
-        self._prog["normal_rot"].write(v.normal_rotation().T.astype(np.float32).tobytes())
+        self._prog["normal_rot"].write(normal_rot)
         for name, (vao, _) in self._parts.items():
             self._prog["use_texture"].value = int(textured and name in self._textured_parts)
             vao.render()
@@ -245,6 +246,14 @@ class Renderer:
         self._resolve.read_into(out, components=3, alignment=1)     # waits for the GPU to finish
         self.last_readback_s = time.perf_counter() - t0
         return out
+
+    def _matrices(self, v: View) -> tuple[bytes, bytes]:
+        """The view's projection and normal rotation as shader uniforms, built once per view."""
+        m = self._uniforms.get(v)
+        if m is None:
+            m = self._uniforms[v] = (v.mvp(self.width, self.height).T.astype(np.float32).tobytes(),
+                                     v.normal_rotation().T.astype(np.float32).tobytes())
+        return m
 
     def _view_for(self, view) -> View:
         if view is None:
