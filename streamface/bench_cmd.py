@@ -71,6 +71,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     from streamface.io.sources import open_source
     from streamface.model.face import load_generic
     from streamface.pipeline import Retargeter, Smoothing
+    from streamface.render.context import renderer_string
     from streamface.synth_cmd import SynthRenderer
     from streamface.target import load_target
     startup["import_ms"] = 1000 * (time.perf_counter() - t)
@@ -95,7 +96,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         key, value = parse_compare(compare)
         configs["B"] = configure({key: value})
     startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
-    gl = configs["A"].renderer.renderer.ctx.info.get("GL_RENDERER", "?")
+    gl = renderer_string(configs["A"].renderer.renderer.ctx)
 
     src = open_source(source)
     live = LatestFrameSource(src, pace=True) if realtime else None
@@ -121,9 +122,9 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
                 frame = item.frame
                 arrived = item.arrived - time.monotonic() + time.perf_counter()
             t_decoded = time.perf_counter()
-            order = ["A", "B"] if k % 2 == 0 else ["B", "A"]
+            names = list(configs) if k % 2 == 0 else list(configs)[::-1]     # alternate who goes first
             k += 1
-            for name in order if "B" in configs else ["A"]:
+            for name in names:
                 rt = configs[name]
                 t0 = time.perf_counter()
                 results = rt.push(frame.index, frame.time_s, frame.image)

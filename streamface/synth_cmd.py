@@ -85,6 +85,21 @@ def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.n
     return rows[0]
 
 
+def write_video(rows: np.ndarray, out: Path, synth: SynthRenderer, fps: float, label: str,
+                progress: bool | None = None) -> int:
+    """Render each parameter row (K, 22) into a video at `out`; returns the frames written.
+    Ctrl-C stops after the current frame; the file stays playable."""
+    w, h = synth.size
+    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
+            Progress(len(rows), label, enabled=progress) as bar:
+        for p in rows:
+            if stop.requested:
+                break
+            video.write(synth.render(p))
+            bar.update()
+        return video.frames
+
+
 def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
              progress: bool | None = None) -> dict:
@@ -96,22 +111,15 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
     target = load_target(target_photo) if target_photo else None
     synth = SynthRenderer(size, target)
-    w, h = synth.size
-    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
-            Progress(len(rows), "play", enabled=progress) as bar:
-        for p in rows:
-            if stop.requested:
-                break
-            video.write(synth.render(p))
-            bar.update()
-        problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
-        return {"frames": video.frames, "problems": problems, "fps": fps, "size": (w, h)}
+    frames = write_video(rows, out, synth, fps, "play", progress)
+    problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
+    return {"frames": frames, "problems": problems, "fps": fps, "size": synth.size}
 
 
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, resample_to_fps: bool = False, label: str = "synth") -> dict:
-    """One frame per row, or (resample_to_fps) frames at `fps` resampled by time_s."""
+              progress: bool | None = None) -> dict:
+    """One frame per row of a parameter CSV; fps from its time_s unless given."""
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)
@@ -120,14 +128,5 @@ def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
-        fps = 30.0 if resample_to_fps else fps
-    rows = resample(track.time_s, track.params, fps) if resample_to_fps else track.params
-    w, h = synth.size
-    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
-            Progress(len(rows), label, enabled=progress) as bar:
-        for p in rows:
-            if stop.requested:
-                break
-            video.write(synth.render(p))
-            bar.update()
-        return {"frames": video.frames, "problems": track.problems, "fps": fps, "size": (w, h)}
+    frames = write_video(track.params, out, synth, fps, "synth", progress)
+    return {"frames": frames, "problems": track.problems, "fps": fps, "size": synth.size}

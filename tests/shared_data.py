@@ -62,3 +62,20 @@ def write_resized_clip(name: str, path: Path, size: tuple[int, int], n_frames: i
         out.write(cv2.resize(f, size, interpolation=cv2.INTER_LINEAR))
     out.release()
     return path
+
+
+def run_until_file_grows(args: list[str], watched: Path, min_bytes: int, sig: int, timeout_s: float = 120):
+    """Start `python -m streamface ARGS`, wait until `watched` holds min_bytes, send it
+    `sig`; returns (returncode, stdout, stderr)."""
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "streamface", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and (not watched.exists() or watched.stat().st_size < min_bytes):
+        time.sleep(0.1)
+    proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    return proc.returncode, stdout, stderr

@@ -4,6 +4,7 @@ import sys
 import cv2
 import numpy as np
 
+import shared_data as D
 from streamface.demo import timeline
 
 
@@ -60,17 +61,11 @@ def test_timeline_tours_the_presets_with_blinks():
 
 def test_ctrl_c_leaves_a_playable_video(tmp_path):
     import signal
-    import time
 
     out = tmp_path / "cut.mp4"
-    proc = subprocess.Popen([sys.executable, "-m", "streamface", "demo", "--out", str(out), "--size", "64",
-                             "--frames", "1000000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not out.exists() or out.stat().st_size < 20000):
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 130, stderr
+    code, stdout, stderr = D.run_until_file_grows(["demo", "--out", str(out), "--size", "64", "--frames", "1000000"],
+                                                  out, 20000, signal.SIGINT)
+    assert code == 130, stderr
     assert "Traceback" not in stderr
     n_written = int(stdout.split("(")[1].split()[0])
     cap = cv2.VideoCapture(str(out))

@@ -1,7 +1,6 @@
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -68,14 +67,8 @@ def test_an_exception_in_one_stage_skips_that_frame_only():
 @needs_data
 def test_sigkill_leaves_a_parseable_recording(tmp_path):
     rec = tmp_path / "rec.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "streamface", "retarget", str(D.clip_path("franck")),
-                             "--out", "null", "--params-out", str(rec), "--size", "96", "--msaa", "0"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not rec.exists() or rec.stat().st_size < 30000):
-        time.sleep(0.1)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait(timeout=30)
+    D.run_until_file_grows(["retarget", str(D.clip_path("franck")), "--out", "null", "--params-out", str(rec),
+                            "--size", "96", "--msaa", "0"], rec, 30000, signal.SIGKILL)
     track = read_params_csv(rec)
     rows = rec.read_text().splitlines()
     assert len(track.params) >= len(rows) - 2                # at most the row being written is lost

@@ -213,18 +213,12 @@ def test_target_from_a_video_clip():
 @needs_data
 def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
     import signal
-    import time
 
     out, rec = tmp_path / "cut.mp4", tmp_path / "cut.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "streamface", "retarget", str(D.clip_path("franck")),
-                             "--out", str(out), "--params-out", str(rec), "--size", "128", "--msaa", "0"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not rec.exists() or rec.stat().st_size < 20000):
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 130, stderr
+    code, stdout, stderr = D.run_until_file_grows(
+        ["retarget", str(D.clip_path("franck")), "--out", str(out), "--params-out", str(rec), "--size", "128",
+         "--msaa", "0"], rec, 20000, signal.SIGINT)
+    assert code == 130, stderr
     n = int(stdout.split("(")[1].split()[0])
     assert 24 < n < 4800
     assert len(read_video(out)) == n

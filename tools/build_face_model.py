@@ -119,7 +119,6 @@ def lip_curve(x: np.ndarray, corner: tuple[float, float], centre_y: float, bow: 
 class MeshBuilder:
     def __init__(self) -> None:
         self.xy: list[tuple[float, float]] = []
-        self.z_override: dict[int, float] = {}
 
     def add(self, x: float, y: float) -> int:
         self.xy.append((float(x), float(y)))

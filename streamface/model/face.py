@@ -13,7 +13,7 @@ or -1.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -94,10 +94,6 @@ class FaceModel:
     @property
     def n_muscles(self) -> int:
         return N_MUSCLES
-
-    def with_vertices(self, vertices: np.ndarray) -> "FaceModel":
-        """The same model (topology, muscles, zones) on new neutral vertex positions."""
-        return replace(self, vertices=np.asarray(vertices, dtype=np.float64))
 
 
 def default_model_path() -> Path:

@@ -45,7 +45,7 @@ class FrameSolver:
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         self._verts = np.empty_like(self.neutral.vertices)
-        self.last_fit_s = self.last_solve_s = 0.0
+        self.last_fit_s = 0.0
 
     def solve(self, points: np.ndarray | None) -> SolveResult:
         zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
@@ -62,8 +62,8 @@ class FrameSolver:
             q[idx] = self.neutral_points[idx]
         t0 = time.perf_counter()
         self.fitter.fit(q, out=self._verts)
-        t1 = time.perf_counter()
+        t1 = time.perf_counter()                    # the caller times the whole call
         mouth = mouth_model(self.neutral_points, q)
         r = self.solver.solve(self._verts, self.method, mouth)
-        self.last_fit_s, self.last_solve_s = t1 - t0, time.perf_counter() - t1
+        self.last_fit_s = t1 - t0
         return SolveResult(r.params, conf, mouth)

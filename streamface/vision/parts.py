@@ -38,12 +38,6 @@ def to_patch(xy: np.ndarray) -> np.ndarray:
     return np.stack([U0 + S * xy[..., 0], V0 - S * xy[..., 1]], axis=-1)
 
 
-def to_model(uv: np.ndarray) -> np.ndarray:
-    """Patch pixels -> model units (y up)."""
-    uv = np.asarray(uv, float)
-    return np.stack([(uv[..., 0] - U0) / S, (V0 - uv[..., 1]) / S], axis=-1)
-
-
 MEAN_UV = to_patch(MEAN_SHAPE)
 
 
@@ -74,7 +68,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     (p-tile threshold and labelling), lids from the lash line and the dark run
     through the iris, less the lash line's thickness.
 
-    Returns (points (6, 2) in EAR order, confidence (6,), NaN).
+    Returns (points (6, 2) in EAR order, confidence (6,)).
     """
     names = [f"eye_{side}_{s}" for s in ("outer", "upper_outer", "upper_inner", "inner",
                                           "lower_inner", "lower_outer")]
@@ -88,7 +82,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
                              mean[:, 1].mean() + EYE_BELOW * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
-        return out, conf, np.nan
+        return out, conf
     labels = np.empty(sub.shape, np.int32)
     for p in EYE_PTILES:
         k, stats = _eye_blob(sub, p, mean, c0, r0, labels)
@@ -101,7 +95,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
             continue                  # spilled into the skin: try a darker fraction
         break
     else:
-        return out, conf, np.nan
+        return out, conf
     blob = (labels == k).astype(np.uint8)
     cols = np.flatnonzero(blob.any(axis=0))
     ul, ur = cols[0], cols[-1]
@@ -135,7 +129,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     cols = np.arange(int(outer[0] + 0.25 * (inner[0] - outer[0])), int(outer[0] + 0.75 * (inner[0] - outer[0])) + 1,
                      1 if inner[0] > outer[0] else -1)
     if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
-        return out, conf, np.nan
+        return out, conf
     darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
@@ -143,7 +137,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         if a >= 0:
             runs.append(b - a)
     if not runs:
-        return out, conf, np.nan
+        return out, conf
     # the lash line's own thickness: the dark run over the sclera, near either corner,
     # where only the lash line is dark; a closed eye's opening is then about 0
     lashes = []
@@ -166,7 +160,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         u = outer[0] + fr[slot] * (inner[0] - outer[0])
         out[slot] = (u, np.interp(u, *sorted_xy(out[1], out[2])) + gaps[slot] * scale)
     conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
-    return out, conf, opening / max(abs(inner[0] - outer[0]), 1e-6)
+    return out, conf
 
 
 def sorted_xy(p, q):
