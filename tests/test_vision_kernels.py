@@ -127,6 +127,17 @@ def test_band_centre_finds_a_painted_band():
     assert a == pytest.approx(11.5, abs=0.6) and b == pytest.approx(18.0, abs=0.6)
 
 
+def test_band_centre_prefers_a_band_to_a_slope_out_of_the_window():
+    # hair darkening toward the window's top edge, and a fainter brow band lower down
+    col = np.r_[np.linspace(90, 150, 12), [150, 120, 115, 120, 150], np.full(8, 150)]
+    img = np.repeat(col[:, None], 7, axis=1).astype(np.uint8)
+    for kernel in (K.dark_band_centre, R.dark_band_centre):
+        centre, _ = kernel(img, 3, 2, 0, len(col))
+        assert centre == pytest.approx(14.0, abs=1.0)
+    img[12:17] = 150                                  # no band: the darkest row is taken
+    assert K.dark_band_centre(img, 3, 2, 0, len(col))[0] < 4
+
+
 @settings(max_examples=80, deadline=None)
 @given(binary_images, st.floats(0, 40), st.floats(0, 40))
 def test_eye_component_choice_matches_its_oracle(img, cx, cy):

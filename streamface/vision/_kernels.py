@@ -319,10 +319,42 @@ def column_band_minima(img, col0, col1, half_w, row0, row1, rows, contrast):
 
 
 @njit(cache=True)
+def _band_row(prof):
+    """The darkest row of a band: the darkest row that the profile rises from on both
+    sides by at least a fifth of its range (so not a slope running out of the window,
+    such as hair above a faint brow); the darkest row if there is no such row."""
+    n = prof.shape[0]
+    lo, hi = prof[0], prof[0]
+    for k in range(1, n):
+        lo = min(lo, prof[k])
+        hi = max(hi, prof[k])
+    need = 0.2 * (hi - lo)
+    best = -1
+    for k in range(1, n - 1):
+        if prof[k] > prof[k - 1] or prof[k] > prof[k + 1]:
+            continue
+        above = prof[0]
+        for j in range(1, k):
+            above = max(above, prof[j])
+        below = prof[n - 1]
+        for j in range(k + 1, n - 1):
+            below = max(below, prof[j])
+        if min(above, below) - prof[k] >= need and (best < 0 or prof[k] < prof[best]):
+            best = k
+    if best < 0:
+        best = 0
+        for k in range(1, n):
+            if prof[k] < prof[best]:
+                best = k
+    return best
+
+
+@njit(cache=True)
 def dark_band_centre(img, col, half_w, row0, row1):
     """Centre row of the dark band at column `col` (mean of col-half_w..col+half_w):
     midway between its upper and lower edge, the half-darkness crossings (between the
-    profile's minimum and median) on either side of the darkest row in row0..row1-1.
+    profile's minimum and median) on either side of the band's darkest row in
+    row0..row1-1 (see `_band_row`).
     Returns (centre row, contrast = median - min), (-1, 0) if the window is empty."""
     h, w = img.shape
     c0, c1 = max(col - half_w, 0), min(col + half_w + 1, w)
@@ -336,10 +368,7 @@ def dark_band_centre(img, col, half_w, row0, row1):
         for c in range(c0, c1):
             s += img[r0 + k, c]
         prof[k] = s / (c1 - c0)
-    best = 0
-    for k in range(1, n):
-        if prof[k] < prof[best]:
-            best = k
+    best = _band_row(prof)
     med = np.sort(prof)[n // 2]
     t = prof[best] + 0.5 * (med - prof[best])
     a = best

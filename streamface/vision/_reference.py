@@ -32,8 +32,8 @@ def column_profile_min(img, col, half_w, row0, row1):
     return r0 + best + off, np.sort(prof)[len(prof) // 2] - prof[best]
 
 
-def _threshold(prof):
-    lo, med = prof.min(), np.sort(prof)[len(prof) // 2]
+def _threshold(prof, lo=None):
+    lo, med = (prof.min() if lo is None else lo), np.sort(prof)[len(prof) // 2]
     return lo, med, lo + 0.5 * (med - lo)
 
 
@@ -62,8 +62,11 @@ def dark_band_centre(img, col, half_w, row0, row1):
     prof, r0 = _profile(img, col, half_w, row0, row1)
     if prof is None or len(prof) < 3:
         return -1.0, 0.0
-    best = int(np.argmin(prof))
-    lo, med, t = _threshold(prof)
+    need = 0.2 * (prof.max() - prof.min())
+    bands = [k for k in range(1, len(prof) - 1) if prof[k] <= prof[k - 1] and prof[k] <= prof[k + 1]
+             and min(prof[:k].max(), prof[k + 1:].max()) - prof[k] >= need]
+    best = min(bands, key=lambda k: (prof[k], k)) if bands else int(np.argmin(prof))
+    lo, med, t = _threshold(prof, prof[best])
     a = best
     while a > 0 and prof[a - 1] < t:
         a -= 1
