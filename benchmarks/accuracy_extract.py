@@ -1,6 +1,8 @@
 """Extraction accuracy against the reference landmarks of every shared clip.
 
-    python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N]
+    python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points]
+    python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
+    python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 
 Prints per clip: frames, the fraction of reference-found frames where we found the
 face, median and mean per-frame NME (mean point distance / reference outer-eye
@@ -22,8 +24,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from streamface.points import PARTS, POINT_NAMES  # noqa: E402
-from streamface.vision.extract import Extractor  # noqa: E402
+from streamface.points import PARTS, POINT_NAMES, mirror_name  # noqa: E402
+from streamface.vision.extract import LID_COLUMNS, Extractor  # noqa: E402
 
 
 def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = None):
@@ -31,7 +33,8 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     cap = cv2.VideoCapture(str(D.clip_path(name)))
     ex = Extractor(**(extractor_args or {}))
     fps = float(ref["fps"])
-    pts, found, ear, times = [], [], [], []
+    r_all = D.reference_points(ref, POINT_NAMES)
+    pts, found, ear, times, offsets = [], [], [], [], []
     i = 0
     while max_frames is None or i < max_frames:
         ok, frame = cap.read()
@@ -40,13 +43,16 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
         t0 = time.perf_counter()
         fp = ex.process(frame, i / fps)
         times.append(time.perf_counter() - t0)
+        if fp.found and i < len(r_all) and np.isfinite(r_all[i]).all():
+            # reference minus ours in the tracker's model frame, for --measure-offsets
+            offsets.append((ex.similarity.to_model(r_all[i]), ex.similarity.to_model(fp.points)))
         pts.append(fp.points)
         found.append(fp.found)
         ear.append(fp.ear)
         i += 1
     pts, found, ear = np.array(pts), np.array(found), np.array(ear)
     n = len(pts)
-    r26 = D.reference_points(ref, POINT_NAMES)[:n]
+    r26 = r_all[:n]
     rfound = ref["found"][:n]
     per_frame, per_point = D.nme(pts, r26, POINT_NAMES)
     ok = found & rfound
@@ -64,6 +70,7 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     for part, idx in PARTS.items():
         row[part] = np.nanmedian(np.nanmean(per_point[ok][:, list(idx)], axis=1)) if ok.any() else np.nan
     row["ear"] = ear
+    row["finder_offsets"] = finder_offsets(np.array(offsets).reshape(-1, 2, len(POINT_NAMES), 2))
     row["per_point"] = np.nanmedian(per_point[ok], axis=0) if ok.any() else None
     return row
 
@@ -95,32 +102,89 @@ def blink_agreement(ear: np.ndarray) -> str:
     return f"{hit}/{len(truth)} labelled blinks detected, {false} false detections (frames {lo}-{hi})"
 
 
+def finder_offsets(pairs: np.ndarray) -> tuple[np.ndarray, float]:
+    """From (frames, 2, 26, 2) reference and own points in the tracker's model frame
+    (run with zero offsets): the median offset of every point (26, 2), the lower lids'
+    y left out, and the lower lids' gain: the median of the reference's extra drop
+    below our lower-lid point divided by our opening of that column."""
+    if len(pairs) == 0:
+        return np.zeros((len(POINT_NAMES), 2)), 0.0
+    ref, our = pairs[:, 0], pairs[:, 1]
+    off = np.nanmedian(ref - our, axis=0)
+    ratios = []
+    for upper, lower in LID_COLUMNS:
+        h = our[:, upper, 1] - our[:, lower, 1]
+        ok = h > 0.005
+        ratios.append((our[ok, lower, 1] - ref[ok, lower, 1]) / h[ok])
+        off[lower, 1] = 0.0
+    ratios = np.concatenate(ratios)
+    return off, float(np.nanmedian(ratios)) if ratios.size else 0.0
+
+
+def subject(clip: str) -> str:
+    """The person in a clip (the two cap clips show the same man)."""
+    return "cap" if clip.startswith("cap") else clip
+
+
+def pooled_offsets(per_clip: dict[str, tuple[np.ndarray, float]]) -> dict:
+    """Extractor arguments from clips' finder offsets: the median over clips, each
+    mirrored pair averaged, and the median lower-lid gain."""
+    med = np.median(np.array([o for o, _ in per_clip.values()]), axis=0)
+    mirror = [POINT_NAMES.index(mirror_name(n)) for n in POINT_NAMES]
+    return {"offsets": 0.5 * (med + med[mirror] * [-1.0, 1.0]),
+            "lid_gain": float(np.median([g for _, g in per_clip.values()]))}
+
+
+def print_row(r: dict, points: bool) -> None:
+    print(f"{r['clip']:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
+          f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
+          f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['jitter_px']:>7.2f}{r['ms_median']:>6.2f}"
+          f"{r['acquisitions']:>5}", flush=True)
+    if r["errors"]:
+        print(f"   {r['errors']} frames raised inside the extractor: {r.get('last_error', '')}")
+    if points and r["per_point"] is not None:
+        print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--clips", help="comma-separated clip names (default: all)")
     ap.add_argument("--max-frames", type=int)
     ap.add_argument("--points", action="store_true", help="also print the median error of every point")
+    ap.add_argument("--measure-offsets", action="store_true",
+                    help="measure the finders' offsets from the reference (for parts.POINT_OFFSETS)")
+    ap.add_argument("--cross-validate", action="store_true",
+                    help="score each clip with offsets measured on the other subjects' clips only")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"shared data not found at {D.DATA}")
         return 1
     names = args.clips.split(",") if args.clips else D.clip_names()
+    zero = {"offsets": np.zeros((len(POINT_NAMES), 2)), "lid_gain": 0.0}
+    if args.measure_offsets or args.cross_validate:
+        raw = {name: run_clip(name, args.max_frames, zero)["finder_offsets"] for name in names}
+        if args.measure_offsets:
+            pooled = pooled_offsets(raw)
+            print("POINT_OFFSETS = np.array([")
+            for n, (dx, dy) in zip(POINT_NAMES, pooled["offsets"]):
+                print(f"    ({dx:+.4f}, {dy:+.4f}),  # {n}")
+            print("])")
+            print(f"LOWER_LID_GAIN = {pooled['lid_gain']:.3f}")
+            return 0
+        print("offsets measured on the other subjects' clips only")
     hdr = (f"{'clip':<16}{'frames':>7}{'found':>8}{'NME med':>9}{'mean':>7}{'brows':>7}{'eyes':>7}{'nose':>7}"
            f"{'mouth':>7}{'jitter':>7}{'ms':>6}{'acq':>5}")
     print(hdr)
     print("-" * len(hdr))
     rows = []
     for name in names:
-        r = run_clip(name, args.max_frames)
+        extractor_args = None
+        if args.cross_validate:
+            others = {k: v for k, v in raw.items() if subject(k) != subject(name)}
+            extractor_args = pooled_offsets(others)
+        r = run_clip(name, args.max_frames, extractor_args)
         rows.append(r)
-        print(f"{name:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
-              f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
-              f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['jitter_px']:>7.2f}{r['ms_median']:>6.2f}"
-              f"{r['acquisitions']:>5}")
-        if r["errors"]:
-            print(f"   {r['errors']} frames raised inside the extractor: {r.get('last_error', '')}")
-        if args.points and r["per_point"] is not None:
-            print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
+        print_row(r, args.points)
     if "franck" in names:
         r = next(r for r in rows if r["clip"] == "franck")
         print("blinks (franck):", blink_agreement(r["ear"]))

@@ -83,6 +83,36 @@ def test_real_clip_found_and_close_to_reference():
     assert np.isfinite(ear).all() and (ear > 0.05).all() and (ear < 0.8).all()
 
 
+def test_named_points_are_the_finders_points_moved_by_the_offsets():
+    from streamface.points import POINT_INDEX
+    from streamface.vision import parts
+    ex = Extractor()
+    raw = MEAN_SHAPE.copy()
+    out = ex._named(raw)
+    lid = [POINT_INDEX[f"eye_{e}_lower_{c}"] for e in "rl" for c in ("inner", "outer")]
+    rest = np.setdiff1d(np.arange(len(raw)), lid)
+    assert np.allclose(out[rest], raw[rest] + parts.POINT_OFFSETS[rest])
+    assert (out[lid, 1] < raw[lid, 1]).all()                  # open eye: lower lid moves down
+    closed = raw.copy()
+    for e in "rl":
+        for c in ("inner", "outer"):
+            closed[POINT_INDEX[f"eye_{e}_lower_{c}"], 1] = closed[POINT_INDEX[f"eye_{e}_upper_{c}"], 1]
+    assert np.allclose(ex._named(closed)[lid], closed[lid] + parts.POINT_OFFSETS[lid])   # stays closed
+    plain = Extractor(offsets=np.zeros((26, 2)), lid_gain=0.0)
+    assert np.array_equal(plain._named(raw), raw)
+
+
+@needs_data
+def test_offsets_change_the_output_not_the_tracking():
+    frames = clip_frames("lbax4n", 15)
+    named, plain = Extractor(smooth=False), Extractor(smooth=False, offsets=np.zeros((26, 2)), lid_gain=0.0)
+    for f in frames:
+        a, b = named.process(f), plain.process(f)
+        assert a.found and b.found
+        assert named.similarity == plain.similarity           # the same tracking state
+        assert not np.allclose(a.points, b.points)
+
+
 @needs_data
 @pytest.mark.parametrize("degrees, scale", [(15, 1.0), (-15, 1.0), (0, 1.4), (0, 0.75), (10, 1.2)])
 def test_head_roll_and_scale_are_followed(degrees, scale):

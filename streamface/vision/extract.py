@@ -36,6 +36,9 @@ _BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
 _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                    "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
+#: (upper, lower) lid point pairs of each eye column
+LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
+               for e in "rl" for c in ("inner", "outer")]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -65,11 +68,17 @@ class Extractor:
     """Tracks one face through a frame sequence and finds its 26 named points."""
 
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
-                 min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA):
+                 min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
+                 offsets: np.ndarray | None = None, lid_gain: float | None = None):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
-        passes; the EAR is computed from the filtered points."""
+        passes; the EAR is computed from the filtered points. offsets (26, 2) model
+        units and lid_gain: from the finders' points to the named points on output
+        (defaults `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the
+        finders' own points)."""
         self.detector = detector or FaceDetector()
+        self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
+        self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
         self._beta = beta
         self._frame_count = 0
@@ -149,7 +158,18 @@ class Extractor:
         self._measured = self._last_good = self.similarity
         self._last_centre = (self.similarity.tx, self.similarity.ty)
         self._prev_model = self.similarity.to_model(pts)
+        pts = self.similarity.to_image(self._named(self._prev_model))
         return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+
+    def _named(self, model: np.ndarray) -> np.ndarray:
+        """The finders' points (26, 2) model units -> the named points: the constant
+        offsets, and each lower-lid point moved down by `lid_gain` times the finders'
+        opening of its column, so a closed eye stays closed. Output only: tracking
+        keeps the finders' own points."""
+        out = model + self._offsets
+        for upper, lower in LID_COLUMNS:
+            out[lower, 1] -= self._lid_gain * max(model[upper, 1] - model[lower, 1], 0.0)
+        return out
 
     def _miss(self) -> None:
         self._misses += 1

@@ -40,6 +40,46 @@ def to_patch(xy: np.ndarray) -> np.ndarray:
 
 MEAN_UV = to_patch(MEAN_SHAPE)
 
+#: From the finders' points to where the points are defined. The finders see the dark
+#: blob of iris and lashes, the lips' colour, a nostril's centre; the named points are
+#: the lid margins, the lip corners, the alar base. POINT_OFFSETS (26, 2), model units
+#: (x toward the subject's left, y up): the median over the shared clips of each clip's
+#: median offset from our point to the reference landmark, mirrored pairs averaged.
+#: The lower lid is the exception: the blob's lower edge lies above the lid margin by a
+#: part of the eye's opening, so it moves down by LOWER_LID_GAIN times the finders'
+#: opening (a constant would keep a closed eye open). Printed by
+#: `benchmarks/accuracy_extract.py --measure-offsets`; `--cross-validate` scores each
+#: clip with values measured on the other subjects only.
+POINT_OFFSETS = np.array([
+    (+0.0039, +0.0064),  # brow_r_inner
+    (+0.0092, +0.0054),  # brow_r_mid
+    (+0.0186, +0.0050),  # brow_r_outer
+    (-0.0039, +0.0064),  # brow_l_inner
+    (-0.0092, +0.0054),  # brow_l_mid
+    (-0.0186, +0.0050),  # brow_l_outer
+    (+0.0172, -0.0024),  # eye_r_outer
+    (+0.0060, +0.0038),  # eye_r_upper_outer
+    (+0.0014, +0.0034),  # eye_r_upper_inner
+    (-0.0140, -0.0552),  # eye_r_inner
+    (+0.0002, +0.0000),  # eye_r_lower_inner
+    (+0.0085, +0.0000),  # eye_r_lower_outer
+    (-0.0172, -0.0024),  # eye_l_outer
+    (-0.0060, +0.0038),  # eye_l_upper_outer
+    (-0.0014, +0.0034),  # eye_l_upper_inner
+    (+0.0140, -0.0552),  # eye_l_inner
+    (-0.0002, +0.0000),  # eye_l_lower_inner
+    (-0.0085, +0.0000),  # eye_l_lower_outer
+    (-0.0002, -0.0018),  # nostril_r
+    (+0.0002, -0.0018),  # nostril_l
+    (-0.0199, +0.0247),  # mouth_r_corner
+    (+0.0199, +0.0247),  # mouth_l_corner
+    (+0.0000, -0.0121),  # lip_upper_outer
+    (+0.0000, +0.0245),  # lip_lower_outer
+    (+0.0000, +0.0113),  # lip_upper_inner
+    (+0.0000, -0.0046),  # lip_lower_inner
+])
+LOWER_LID_GAIN = 1.400
+
 
 def _idx(*names):
     return [POINT_INDEX[n] for n in names]
