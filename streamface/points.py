@@ -7,6 +7,10 @@ corner, two lower-lid points. Brow points lie on the brow's centre line.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+import numpy as np
+
 POINT_NAMES: tuple[str, ...] = (
     "brow_r_inner", "brow_r_mid", "brow_r_outer",
     "brow_l_inner", "brow_l_mid", "brow_l_outer",
@@ -26,6 +30,8 @@ EYE_R = tuple(POINT_INDEX[f"eye_r_{s}"] for s in
               ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer"))
 EYE_L = tuple(POINT_INDEX[f"eye_l_{s}"] for s in
               ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer"))
+
+_EYES = np.array([EYE_R, EYE_L])
 
 #: Parts of the face, for per-part error reports.
 PARTS: dict[str, tuple[int, ...]] = {
@@ -52,9 +58,6 @@ def csv_columns() -> list[str]:
     return [f"{n}_{axis}" for n in POINT_NAMES for axis in ("x", "y")]
 
 
-from dataclasses import dataclass  # noqa: E402
-
-import numpy as np  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -81,10 +84,8 @@ def eye_aspect_ratio(points: np.ndarray) -> np.ndarray:
     points (26, 2) in any units; returns (2,) [right, left], NaN where a point is missing
     or the corners coincide.
     """
-    out = np.full(2, np.nan)
-    for k, idx in enumerate((EYE_R, EYE_L)):
-        p = points[list(idx)]
-        width = np.linalg.norm(p[0] - p[3])
-        if np.isfinite(p).all() and width > 1e-9:
-            out[k] = (np.linalg.norm(p[1] - p[5]) + np.linalg.norm(p[2] - p[4])) / (2.0 * width)
-    return out
+    p = np.asarray(points, float)[_EYES]                          # (2, 6, 2)
+    d = np.hypot(*(p[:, [1, 2, 0]] - p[:, [5, 4, 3]]).transpose(2, 0, 1))   # (2, 3)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ear = (d[:, 0] + d[:, 1]) / (2.0 * d[:, 2])
+    return np.where(np.isfinite(p).all(axis=(1, 2)) & (d[:, 2] > 1e-9), ear, np.nan)

@@ -92,14 +92,14 @@ def _window(u0, u1, v0, v1):
     return r0, r1, c0, c1
 
 
-def _eye_blob(sub, p, mean, c0, r0, labels):
-    """The eye's dark component at p-tile fraction p: (label, stats) or (-1, None)."""
+def _eye_blob(sub, p, cx, cy, labels):
+    """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
+    (label, stats) or (-1, None)."""
     thr = K.ptile_threshold(sub, p)
     mask = (sub <= thr).astype(np.uint8) * 255
     n, stats, cent = K.label_components(mask, labels)
     if n == 0:
         return -1, None
-    cx, cy = mean[:, 0].mean() - c0, mean[:, 1].mean() - r0
     return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
 
 
@@ -116,16 +116,16 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
+    mu, mv = float(mean[:, 0].sum()) / 6.0, float(mean[:, 1].sum()) / 6.0
     # the window reaches less far toward the nose, whose shadow would join the eye
     left, right = (0.12, EYE_NOSE_SIDE) if side == "r" else (EYE_NOSE_SIDE, 0.12)
-    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mean[:, 1].mean() - 0.15 * S,
-                             mean[:, 1].mean() + EYE_BELOW * S)
+    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mv - 0.15 * S, mv + EYE_BELOW * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf
     labels = np.empty(sub.shape, np.int32)
     for p in EYE_PTILES:
-        k, stats = _eye_blob(sub, p, mean, c0, r0, labels)
+        k, stats = _eye_blob(sub, p, mu - c0, mv - r0, labels)
         if k < 0:
             continue
         left, top, width, height, area = stats[k]
