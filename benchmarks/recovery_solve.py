@@ -12,7 +12,10 @@ pixels. Prints the per-channel mean absolute error of `thesis` and `lsq`.
     python benchmarks/recovery_solve.py --rendered [--target PHOTO]
 
 Part (b): each vector rendered by synth on a textured target (default: the shared
-astronaut photo), the points extracted from the frame, then both solvers.
+astronaut photo), the points extracted from the frame, then both solvers; beside
+them the same fitting and solving from the frames' true (projected) feature points,
+which is what the 26 points can tell at best. --zones overlap uses the
+overlapping-zone model for the ground truth and the solvers alike.
 """
 from __future__ import annotations
 
@@ -24,7 +27,7 @@ import numpy as np
 from streamface import expressions as E
 from streamface import params as P
 from streamface.model.deform import Deformer
-from streamface.model.face import load_generic
+from streamface.model.face import ZONES, load_generic
 from streamface.solve.normalize import mouth_model
 from streamface.solve.solvers import MuscleSolver
 
@@ -47,8 +50,8 @@ def random_vectors(n: int, seed: int) -> np.ndarray:
     return out
 
 
-def run(n: int, seed: int, face_px: float, ridge: float = 1e-3):
-    model = load_generic()
+def run(n: int, seed: int, face_px: float, ridge: float = 1e-3, zones: str = "exclusive"):
+    model = load_generic(zones)
     deformer = Deformer(model)
     solver = MuscleSolver(model, ridge=ridge)
     truth = random_vectors(n, seed)
@@ -82,20 +85,24 @@ def main(argv=None) -> int:
     ap.add_argument("--ridge", type=float, default=1e-3, help="lsq regularisation weight")
     ap.add_argument("--rendered", action="store_true",
                     help="part (b): render each vector with synth on --target and extract the points")
+    ap.add_argument("--zones", choices=ZONES, default="exclusive",
+                    help="the model's zones, for the ground truth and the solvers alike")
     ap.add_argument("--target", default=None, help="target photo for --rendered (default: ../shared/data's astronaut)")
     args = ap.parse_args(argv)
     if args.rendered:
         from pathlib import Path
         photo = args.target or str(Path(__file__).resolve().parents[2] / "shared" / "data" / "photos" / "astronaut.png")
-        res, found = run_rendered(args.n, args.seed, photo)
-        print(f"per-channel MAE over {args.n} rendered and extracted frames (seed {args.seed}), target {photo}; "
-              f"face found in {100 * found:.1f}%")
-        print(f"{'channel':<28}{'thesis':>10}{'lsq':>10}")
+        res, found = run_rendered(args.n, args.seed, photo, args.zones)
+        print(f"per-channel MAE over {args.n} rendered frames (seed {args.seed}), target {photo}, "
+              f"{args.zones} zones; face found in {100 * found:.1f}%; points extracted from the frames, "
+              f"and the frames' true points projected")
+        cols = list(res)
+        print(f"{'channel':<28}" + "".join(f"{m + ' ' + kind:>18}" for kind, m in cols))
         for ch, name in enumerate(P.CHANNELS):
-            print(f"{name:<28}{res['thesis'][ch]:>10.4f}{res['lsq'][ch]:>10.4f}")
-        print(f"{'mean':<28}{res['thesis'].mean():>10.4f}{res['lsq'].mean():>10.4f}")
+            print(f"{name:<28}" + "".join(f"{res[c][ch]:>18.4f}" for c in cols))
+        print(f"{'mean':<28}" + "".join(f"{res[c].mean():>18.4f}" for c in cols))
         return 0
-    res = run(args.n, args.seed, args.face_px, args.ridge)
+    res = run(args.n, args.seed, args.face_px, args.ridge, args.zones)
     cols = [("thesis", 0.0), ("lsq", 0.0), ("thesis", 1.0), ("lsq", 1.0)]
     print(f"per-channel MAE over {args.n} vectors (seed {args.seed}); noise in px at {args.face_px:g} px eye distance")
     print(f"{'channel':<28}" + "".join(f"{m + ' ' + format(nz, 'g') + 'px':>14}" for m, nz in cols))
@@ -108,29 +115,42 @@ def main(argv=None) -> int:
 
 
 
-def run_rendered(n: int, seed: int, target_photo: str | None):
-    """Part (b): frames rendered by synth (textured target), through the extractor."""
+def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "exclusive"):
+    """Part (b): frames rendered by synth (textured target), through the extractor; and,
+    to separate the extractor's share of the error, the same fitting and solving from
+    the frames' true feature points (the deformed model's, projected into the frame)."""
     from streamface.solve.frame import FrameSolver
     from streamface.synth_cmd import SynthRenderer
     from streamface.target import load_target
     from streamface.vision.extract import Extractor
 
-    target = load_target(target_photo) if target_photo else None
-    synth = SynthRenderer((512, 512), target)
+    target = load_target(target_photo, zones) if target_photo else None
+    synth = SynthRenderer((512, 512), target, zones=zones)
+    model = synth.deformer.model
+    fp_idx = model.feature_points
+
+    def projected(p):
+        xy = synth.deformer.apply(p)[fp_idx, :2]
+        return target.to_image.to_image(xy) if target is not None else None
+
     truth = random_vectors(n, seed)
     ex = Extractor(smooth=False)
     for _ in range(3):                                     # acquire on the neutral face
         fp0 = ex.process(synth.render(P.zeros())[:, :, ::-1].copy())
-    solvers = {m: FrameSolver(fp0.points, synth.deformer.model, method=m) for m in ("thesis", "lsq")}
-    est = {m: np.zeros_like(truth) for m in solvers}
+    kinds = {("extracted", m): FrameSolver(fp0.points, model, method=m) for m in ("thesis", "lsq")}
+    if target is not None:
+        kinds.update({("projected", m): FrameSolver(projected(P.zeros()), model, method=m)
+                      for m in ("thesis", "lsq")})
+    est = {k: np.zeros_like(truth) for k in kinds}
     found = 0
     for i, p in enumerate(truth):
-        frame = synth.render(p)[:, :, ::-1].copy()
-        fp = ex.process(frame)
+        fp = ex.process(synth.render(p)[:, :, ::-1].copy())
         found += fp.found
-        for m, fs in solvers.items():
-            est[m][i] = fs.solve(fp.points if fp.found else None).params
-    return {m: np.abs(e - truth).mean(axis=0) for m, e in est.items()}, found / n
+        true_pts = projected(p)
+        for (kind, m), fs in kinds.items():
+            pts = (fp.points if fp.found else None) if kind == "extracted" else true_pts
+            est[(kind, m)][i] = fs.solve(pts).params
+    return {k: np.abs(e - truth).mean(axis=0) for k, e in est.items()}, found / n
 
 
 if __name__ == "__main__":

@@ -15,6 +15,13 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 
+def add_zones(parser) -> None:
+    parser.add_argument("--zones", choices=("exclusive", "overlap"), default="exclusive",
+                        help="muscle zones of the face model: exclusive (default; the thesis's, one "
+                             "muscle per vertex) or overlap (Waters': muscles add up where their "
+                             "sectors meet, so more channels show in the feature points)")
+
+
 def parse_size(text: str) -> tuple[int, int]:
     """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
     try:
@@ -103,6 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
     so.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
                     help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
     so.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+    add_zones(so)
     so.set_defaults(run=_run_solve)
 
     sy = sub.add_parser("synth", help="render a parameter stream as an actor video",
@@ -114,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     sy.add_argument("--target", type=Path, help="a frontal photo of the face to animate")
     sy.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: 512, or the photo's)")
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
+    add_zones(sy)
     sy.set_defaults(run=_run_synth)
 
     rt = sub.add_parser("retarget", help="drive a target face with the expressions of a source",
@@ -147,6 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=4,
                     help="multisampling of the render (0 fastest, default 4)")
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
+    add_zones(rt)
     rt.set_defaults(run=_run_retarget)
 
     pl = sub.add_parser("play", help="render a parameter recording onto any face",
@@ -163,6 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
     pl.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
+    add_zones(pl)
     pl.set_defaults(run=_run_play)
 
     lv = sub.add_parser("live", help="a camera drives a target face in a window",
@@ -180,6 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     lv.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
     lv.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0, help="multisampling (default 0)")
+    add_zones(lv)
     lv.set_defaults(run=_run_live)
 
     be = sub.add_parser("bench", help="where every millisecond of a frame goes",
@@ -225,7 +237,7 @@ def _run_extract(args) -> int:
 def _run_solve(args) -> int:
     from streamface.solve_cmd import run_solve
 
-    r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps)
+    r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
     print(f"wrote {args.out} ({r['frames']} frames, parameters in {r['found']})")
     return 130 if r["interrupted"] else 0
 
@@ -233,7 +245,7 @@ def _run_solve(args) -> int:
 def _run_synth(args) -> int:
     from streamface.synth_cmd import run_synth
 
-    r = run_synth(args.params, args.out, args.target, args.size, args.fps)
+    r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones)
     for line in r["problems"][:10]:
         print(f"streamface: {args.params}: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -251,7 +263,7 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime)
+                     realtime=args.realtime, zones=args.zones)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")
@@ -272,7 +284,7 @@ def _run_play(args) -> int:
     if mode == "first" and len(args.recordings) > 1:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
-                 args.blend if args.blend is not None else 0.5, args.gain)
+                 args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -285,7 +297,8 @@ def _run_live(args) -> int:
 
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
-                 max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa)
+                 max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
+                 zones=args.zones)
     print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
     return 0

@@ -21,18 +21,18 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
-             warmup_s: float = 0.0) -> dict:
+             warmup_s: float = 0.0, zones: str = "exclusive") -> dict:
     """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
 
     The latency figures leave out the first `warmup_s` seconds (numba and texture
     warm-up, the end of the neutral calibration)."""
     from streamface.render.window import Window
-    from streamface.target import load_target, load_target_video
+    from streamface.target import target_of
 
-    target = load_target_video(target_video) if target_video else load_target(target_photo) if target_photo else None
+    target = target_of(target_photo, target_video, zones)
     w, h = SynthRenderer.output_size(size, target)
     win = Window(w * (2 if side_by_side else 1), h, "streamface live") if window else None
-    renderer = SynthRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None)
+    renderer = SynthRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones)
     src = open_source(source)
     is_file = not source.isdigit()
     live = LatestFrameSource(src, pace=is_file)

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from streamface import params as P
+from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
@@ -80,8 +81,10 @@ class Retargeter:
         self.eyes_from_ear = eyes_from_ear
         self.calibration_frames = max(1, calibration_frames)
         self.solver: FrameSolver | None = None
+        # the subject is solved with the target's model variant (exclusive or overlapping zones)
+        self._generic = load_generic(getattr(renderer, "zones", "exclusive"))
         if neutral_points is not None:
-            self.solver = FrameSolver(neutral_points, method=method)
+            self.solver = self._solver_for(neutral_points)
         self._calib: list[np.ndarray] = []
         self._pending: list[tuple] = []
         self._last = P.zeros()
@@ -89,6 +92,9 @@ class Retargeter:
         self.errors = 0
         self.last_error = ""
         self.timings = Timings()
+
+    def _solver_for(self, neutral_points: np.ndarray) -> FrameSolver:
+        return FrameSolver(neutral_points, self._generic, self.method)
 
     def recalibrate(self) -> None:
         """Take the subject's neutral again from the next frames."""
@@ -110,7 +116,7 @@ class Retargeter:
             if len(self._calib) < self.calibration_frames:
                 return []
             try:
-                self.solver = FrameSolver(np.median(np.array(self._calib), axis=0), method=self.method)
+                self.solver = self._solver_for(np.median(np.array(self._calib), axis=0))
             except DegenerateFrame:
                 self._calib = []
                 return []
@@ -123,7 +129,7 @@ class Retargeter:
         """At the end of a source: frames still waiting for calibration, as neutral."""
         if self.solver is None and self._calib:
             try:
-                self.solver = FrameSolver(np.median(np.array(self._calib), axis=0), method=self.method)
+                self.solver = self._solver_for(np.median(np.array(self._calib), axis=0))
             except DegenerateFrame:
                 pass
         out = [self._finish(*item) for item in self._pending]

@@ -34,13 +34,14 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False) -> dict:
+                 realtime: bool = False, zones: str = "exclusive") -> dict:
     """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
-    source by its timestamps instead of reading it as fast as possible."""
-    from streamface.target import load_target, load_target_video
+    source by its timestamps instead of reading it as fast as possible. zones: the
+    model variant of the target and of the subject's solver (see `load_generic`)."""
+    from streamface.target import target_of
 
-    target = load_target_video(target_video) if target_video else load_target(target_photo) if target_photo else None
-    renderer = SynthRenderer(size, target, samples=msaa)
+    target = target_of(target_photo, target_video, zones)
+    renderer = SynthRenderer(size, target, samples=msaa, zones=zones)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     csv = None
     found = 0

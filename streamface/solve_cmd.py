@@ -9,6 +9,7 @@ from streamface.extract_cmd import points_of_image
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import ParamsCsvWriter
 from streamface.io.sources import open_source
+from streamface.model.face import load_generic
 from streamface.progress import Progress
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
@@ -16,9 +17,11 @@ from streamface.vision.extract import Extractor
 
 
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
-              fps: float | None = None, progress: bool | None = None) -> dict:
-    """The subject's neutral is `neutral_image`, else the first frame with a face."""
-    fs = FrameSolver(points_of_image(neutral_image), method=method) if neutral_image is not None else None
+              fps: float | None = None, progress: bool | None = None, zones: str = "exclusive") -> dict:
+    """The subject's neutral is `neutral_image`, else the first frame with a face;
+    zones: the model variant solved for (see `load_generic`)."""
+    generic = load_generic(zones)
+    fs = FrameSolver(points_of_image(neutral_image), generic, method) if neutral_image is not None else None
     ex = Extractor()
     found = 0
     with open_source(source, fps) as src, ParamsCsvWriter(out) as csv, StopOnSigint() as stop, \
@@ -29,7 +32,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
             fp = ex.process(frame.image, frame.time_s)
             if fs is None and fp.found:
                 try:
-                    fs = FrameSolver(fp.points, method=method)
+                    fs = FrameSolver(fp.points, generic, method)
                 except DegenerateFrame:
                     fs = None
             r = fs.solve(fp.points if fp.found else None) if fs is not None else None

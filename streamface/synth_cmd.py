@@ -19,13 +19,15 @@ from streamface.render.renderer import Renderer, View
 class SynthRenderer:
     """Renders parameter vectors on the shaded generic model or a textured target."""
 
-    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None):
+    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
+                 zones: str = "exclusive"):
         """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
-        context to render in (a window's), else a headless one."""
+        context to render in (a window's), else a headless one; zones: of the generic
+        model when there is no target (a target's model has its own)."""
         self.target = target
         w, h = self.output_size(size, target)
         if target is None:
-            model = load_generic()
+            model = load_generic(zones)
             self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
         else:
             model = target.model
@@ -35,6 +37,7 @@ class SynthRenderer:
             m = target.to_image.matrix() * [[w / iw], [h / ih]]
             self.renderer.set_view(View.from_affine(m))
         self.size = (w, h)
+        self.zones = model.zones
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
 
@@ -102,15 +105,15 @@ def write_video(rows: np.ndarray, out: Path, synth: SynthRenderer, fps: float, l
 
 def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None) -> dict:
+             progress: bool | None = None, zones: str = "exclusive") -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps."""
     from streamface import params as P
     from streamface.target import load_target
 
     tracks = [read_params_csv(p) for p in recordings]
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
-    target = load_target(target_photo) if target_photo else None
-    synth = SynthRenderer(size, target)
+    target = load_target(target_photo, zones) if target_photo else None
+    synth = SynthRenderer(size, target, zones=zones)
     frames = write_video(rows, out, synth, fps, "play", progress)
     problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
     return {"frames": frames, "problems": problems, "fps": fps, "size": synth.size}
@@ -118,13 +121,13 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
 
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None) -> dict:
+              progress: bool | None = None, zones: str = "exclusive") -> dict:
     """One frame per row of a parameter CSV; fps from its time_s unless given."""
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)
-    target = load_target(target_photo) if target_photo else None
-    synth = SynthRenderer(size, target)
+    target = load_target(target_photo, zones) if target_photo else None
+    synth = SynthRenderer(size, target, zones=zones)
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0

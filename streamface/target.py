@@ -35,8 +35,10 @@ def eye_similarity(points: np.ndarray) -> Similarity:
     return Similarity(float(np.hypot(*v)), float(np.arctan2(v[1], v[0])), *((r + l) / 2))
 
 
-def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None) -> Target:
-    """Fit the generic model to a frontal photo's face and texture it with the photo.
+def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
+                      zones: str = "exclusive") -> Target:
+    """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
+    face and texture it with the photo.
 
     points (26, 2): the face's points in the photo, if already known (else extracted)."""
     img = as_bgr(bgr)
@@ -51,7 +53,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         pts = normalize_points(points)
     except DegenerateFrame:
         raise StreamfaceError(f"the target {name}'s eyes could not be located") from None
-    model = fit_neutral(load_generic(), pts)
+    model = fit_neutral(load_generic(zones), pts)
     sim = eye_similarity(points)
     h, w = img.shape[:2]
     uv = lambda xy: sim.to_image(xy) / [w, h]   # noqa: E731
@@ -59,17 +61,25 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts)
 
 
-def load_target(path: str | Path) -> Target:
+def load_target(path: str | Path, zones: str = "exclusive") -> Target:
     path = Path(path)
     if not path.is_file():
         raise StreamfaceError(f"no such target photo: {path}")
     img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
-    return target_from_image(img, str(path))
+    return target_from_image(img, str(path), zones=zones)
 
 
-def load_target_video(path: str | Path, seconds: float = 1.0) -> Target:
+def target_of(photo: Path | None, video: Path | None, zones: str = "exclusive") -> "Target | None":
+    """The target of a command's --target PHOTO or --target-video CLIP, or None for
+    the generic model."""
+    if video is not None:
+        return load_target_video(video, zones=zones)
+    return load_target(photo, zones) if photo is not None else None
+
+
+def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "exclusive") -> Target:
     """A target from a clip: the neutral is the median of the points of its first
     `seconds`, the texture the frame whose points lie nearest to that median."""
     from streamface.io.sources import open_source
@@ -90,4 +100,4 @@ def load_target_video(path: str | Path, seconds: float = 1.0) -> Target:
     pts = np.array(points)
     neutral = np.median(pts, axis=0)
     best = int(np.argmin(np.nanmean(np.linalg.norm(pts - neutral, axis=2), axis=1)))
-    return target_from_image(frames[best], str(path), pts[best])
+    return target_from_image(frames[best], str(path), pts[best], zones)

@@ -66,18 +66,19 @@ def count_frames(path):
     return n
 
 
-def test_synth_then_solve_recovers_the_expression(tmp_path):
+@pytest.mark.parametrize("zones", ["exclusive", "overlap"])
+def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     params = tmp_path / "p.csv"
     truth = [P.zeros()] * 3 + [E.preset("surprise")] * 3 + [E.preset("mouth_open")] * 3
     with ParamsCsvWriter(params) as w:
         for i, p in enumerate(truth):
             w.write(i, i / 25, True, p)
     video = tmp_path / "actor.mp4"
-    res = run_cli("synth", str(params), "--out", str(video), "--size", "384")
+    res = run_cli("synth", str(params), "--out", str(video), "--size", "384", "--zones", zones)
     assert res.returncode == 0, res.stderr
     assert count_frames(video) == len(truth)
     out = tmp_path / "solved.csv"
-    res = run_cli("solve", str(video), "--out", str(out))
+    res = run_cli("solve", str(video), "--out", str(out), "--zones", zones)
     assert res.returncode == 0, res.stderr
     rows = list(csv.reader(out.open()))
     assert rows[0] == HEADER and len(rows) == len(truth) + 1

@@ -21,22 +21,32 @@ class Deformer:
 
     def __init__(self, model: FaceModel):
         """For a personal model (model.generic set), the basis is the generic model's,
-        scaled by the pre-alignment: x by s_x, y by s_y, z by their mean."""
+        scaled by the pre-alignment: x by s_x, y by s_y, z by their mean. The generic
+        model's `zones` decide which muscles move which vertices."""
         self.model = model
         source = model.generic if model.generic is not None else model
         v = np.ascontiguousarray(source.vertices, dtype=np.float64)
         n = len(v)
         lm, sp = source.linear, source.sphincters
-        ev = np.empty(2 * n, np.int32)
-        ech = np.empty(2 * n, np.int32)
-        evec = np.empty((2 * n, 3))
-        elim = np.empty(2 * n)
-        e = K.build_basis(v, model.owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
-                          lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
-                          sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
+        if source.zones == "overlap":           # one pass per muscle over its members
+            owners = [np.where(source.members[:, m], m, -1) for m in range(source.members.shape[1])]
+        else:
+            owners = [model.owner]
+        chunks = []
+        for owner in owners:
+            ev = np.empty(2 * n, np.int32)
+            ech = np.empty(2 * n, np.int32)
+            evec = np.empty((2 * n, 3))
+            elim = np.empty(2 * n)
+            e = K.build_basis(v, owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
+                              lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
+                              sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
+            chunks.append((ev[:e], ech[:e], evec[:e], elim[:e]))
         self._base = np.ascontiguousarray(model.vertices, dtype=np.float64)
-        self._ev, self._ech = ev[:e].copy(), ech[:e].copy()
-        self._evec, self._elim = evec[:e].copy(), elim[:e].copy()
+        self._ev = np.concatenate([c[0] for c in chunks])
+        self._ech = np.concatenate([c[1] for c in chunks])
+        self._evec = np.ascontiguousarray(np.concatenate([c[2] for c in chunks]))
+        self._elim = np.concatenate([c[3] for c in chunks])
         if model.generic is not None:
             sx, sy = (abs(s) for s in model.prealign)
             self._evec *= [sx, sy, 0.5 * (sx + sy)]

@@ -13,7 +13,7 @@ or -1.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -86,6 +86,11 @@ class FaceModel:
     #: pre-alignment scales (s_x, s_y) that carry its muscle basis over (see Deformer).
     generic: "FaceModel | None" = None
     prealign: tuple[float, float] = (1.0, 1.0)
+    #: "exclusive" (thesis §2.3: each vertex moves with its owner only) or "overlap"
+    #: (Waters: every muscle moves every vertex of its sector); members (N, 21) bool
+    #: says which muscles move which vertex in the overlap variant.
+    zones: str = "exclusive"
+    members: np.ndarray | None = None
 
     @property
     def n_vertices(self) -> int:
@@ -103,12 +108,37 @@ def default_model_path() -> Path:
 _CACHE: dict[str, FaceModel] = {}
 
 
-def load_generic() -> FaceModel:
-    """The generic face model shipped with streamface (loaded once per process)."""
+ZONES = ("exclusive", "overlap")
+
+
+def load_generic(zones: str = "exclusive") -> FaceModel:
+    """The generic face model shipped with streamface (loaded once per process), with
+    the thesis's exclusive zones or with overlapping ones (see `with_overlapping_zones`)."""
+    if zones not in ZONES:
+        raise ValueError(f"zones must be one of {ZONES}, got {zones!r}")
     path = str(default_model_path())
     if path not in _CACHE:
         _CACHE[path] = load(path)
-    return _CACHE[path]
+    key = f"{path}:{zones}"
+    if key not in _CACHE:
+        _CACHE[key] = _CACHE[path] if zones == "exclusive" else with_overlapping_zones(_CACHE[path])
+    return _CACHE[key]
+
+
+def with_overlapping_zones(model: FaceModel) -> FaceModel:
+    """The model with Waters-style overlapping zones: a linear muscle moves every vertex
+    where its weight r cos(alpha) is positive (sided muscles stop at the midline, as
+    in the exclusive zones), adding to what the other muscles do there; the
+    sphincters keep their own zones. The exclusive zones leave 10 of the 22 channels
+    without any effect on the 26 feature points; overlapping ones leave 6."""
+    v = np.asarray(model.vertices, float)
+    w = influence(v, model.linear, model.sphincters)
+    members = w > 1e-4
+    sided = np.array([name.endswith(("_r", "_l")) for name in MUSCLES])
+    members[np.ix_(np.abs(v[:, 0]) < 1e-9, sided)] = False
+    for s in range(len(SPHINCTERS)):
+        members[:, P.N_LINEAR + s] = model.owner == P.N_LINEAR + s
+    return replace(model, zones="overlap", members=members, source=f"{model.source} (overlapping zones)")
 
 
 def load(path: str | Path) -> FaceModel:
