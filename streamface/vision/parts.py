@@ -340,7 +340,9 @@ def _lip_blob(redness, expect):
     keep = [j for j in range(1, n + 1) if j == k or (
         stats[j, 4] >= 0.15 * stats[k, 4] and abs(cent[j, 0] - cent[k, 0]) < 0.2 * S
         and abs(cent[j, 1] - cent[k, 1]) < 0.2 * S)]
-    return np.isin(labels, keep), r0, c0
+    kept = np.zeros(n + 1, bool)
+    kept[keep] = True
+    return kept[labels], r0, c0
 
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
