@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from streamface import expressions as E
+from streamface.model.face import load_generic
 from streamface.solve.frame import FrameSolver
 from streamface.vision.shape import Similarity
 
@@ -18,10 +19,11 @@ def frames(model, deformer):
     return neutral, expr
 
 
+@pytest.mark.parametrize("zones", ["exclusive", "overlap"])
 @pytest.mark.parametrize("method", ["thesis", "lsq"])
-def test_fit_and_solve_one_frame(benchmark, model, frames, method):
+def test_fit_and_solve_one_frame(benchmark, frames, method, zones):
     neutral, expr = frames
-    fs = FrameSolver(neutral, model, method=method)
+    fs = FrameSolver(neutral, load_generic(zones), method=method)
     fs.solve(expr)                                       # warm the kernels
     r = benchmark(fs.solve, expr)
     assert r.confidence.all() and np.abs(r.params).max() > 0.1
