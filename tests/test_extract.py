@@ -102,6 +102,33 @@ def test_named_points_are_the_finders_points_moved_by_the_offsets():
     assert np.array_equal(plain._named(raw), raw)
 
 
+def test_a_fading_line_ends_where_it_is_still_dark():
+    from streamface.vision import parts
+    gray = np.full((40, 120), 200, np.uint8)
+    gray[20, 30:90] = 120                               # the lips' line
+    gray[20, 30:36] = gray[20, 84:90] = 60              # darker at the corners
+    gray[20, 10:30] = gray[20, 90:110] = 170            # faint shading running on into the cheeks
+    walked = parts.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1)
+    ended = parts.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1, end_share=0.6)
+    assert walked[0][0] < 15 and walked[1][0] > 105
+    assert ended[0][0] == pytest.approx(30.5, abs=1) and ended[1][0] == pytest.approx(89.5, abs=1)
+
+
+@needs_data
+def test_a_closed_mouth_photo_gives_a_closed_mouth():
+    # franck's neutral photo: weakly red lips, a chin nearly as red; the torn target
+    # mouth that the old finder's open "gap" gave
+    from streamface.points import POINT_INDEX
+    img = cv2.imread(str(D.DATA / "photos" / "franck_neutral.png"))
+    ref = D.reference_points(D.reference("franck"), POINT_NAMES)[0]
+    fp = Extractor(smooth=False).process(img)
+    eye = np.linalg.norm(ref[POINT_INDEX["eye_r_outer"]] - ref[POINT_INDEX["eye_l_outer"]])
+    gap = fp.points[POINT_INDEX["lip_lower_inner"], 1] - fp.points[POINT_INDEX["lip_upper_inner"], 1]
+    assert gap < 0.05 * eye
+    for name in ("mouth_r_corner", "mouth_l_corner"):
+        assert np.linalg.norm(fp.points[POINT_INDEX[name]] - ref[POINT_INDEX[name]]) < 0.08 * eye
+
+
 @needs_data
 def test_offsets_change_the_output_not_the_tracking():
     frames = clip_frames("lbax4n", 15)

@@ -29,6 +29,10 @@ NOSTRIL_TO_ALA = (0.08, 0.05)
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
 LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
+GAP_NEAR = 0.08                           # how near the lips' opening its darkest row must lie
+LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
+LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
+MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 
 
@@ -71,12 +75,12 @@ POINT_OFFSETS = np.array([
     (-0.0085, +0.0000),  # eye_l_lower_outer
     (-0.0002, -0.0018),  # nostril_r
     (+0.0002, -0.0018),  # nostril_l
-    (-0.0199, +0.0247),  # mouth_r_corner
-    (+0.0199, +0.0247),  # mouth_l_corner
-    (+0.0000, -0.0121),  # lip_upper_outer
-    (+0.0000, +0.0245),  # lip_lower_outer
-    (+0.0000, +0.0113),  # lip_upper_inner
-    (+0.0000, -0.0046),  # lip_lower_inner
+    (-0.0267, +0.0211),  # mouth_r_corner
+    (+0.0267, +0.0211),  # mouth_l_corner
+    (+0.0000, -0.0113),  # lip_upper_outer
+    (+0.0000, +0.0226),  # lip_lower_outer
+    (+0.0000, +0.0042),  # lip_upper_inner
+    (+0.0000, -0.0052),  # lip_lower_inner
 ])
 LOWER_LID_GAIN = 1.400
 
@@ -272,11 +276,14 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
     return out, conf
 
 
-def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05):
+def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
+                   end_share=0.0):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
     darkest column near `centre_col`, walked outward while each column's darkest row
     stays dark (contrast above `keep` times the start's) and continuous (within
-    `max_step` * S rows), allowing gaps of up to `max_gap` columns.
+    `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
+    each end then comes back to the outermost column at that share of its side's
+    darkest contrast.
     Returns ((u, v) left end, (u, v) right end) or None."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
@@ -304,13 +311,19 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
                     break
         ends.append(last)
     a, b = ends
+    if end_share > 0:
+        # each end back to the outermost column still at end_share of that side's
+        # darkest: the band fades out past its ends (a mouth's line into the cheeks)
+        left, right = contrast[a:ic + 1], contrast[ic:b + 1]
+        a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left.max()))[0])
+        b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right.max()))[-1])
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
 
 
 def _dark_line(gray, mean, v0, v1):
     """The line between the lips (see `walk_dark_band`)."""
     return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
-                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1)
+                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE)
 
 
 def mouth_window(expect: np.ndarray = MEAN_UV):
@@ -363,7 +376,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     lips, r0, c0 = _lip_blob(redness, expect)
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
-    width_ok = lambda a, b: 0.3 * S < b[0] - a[0] < 0.85 * S   # noqa: E731
+    def width_ok(a, b):          # a mouth's width, and its corners level in the upright patch
+        return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
     blob_ends = None
     if lips is not None and lips.any():
         cols = np.flatnonzero(lips.any(axis=0))
@@ -408,7 +422,10 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
         if rows.size >= 3:
             top, bot = rows[0] + r0, rows[-1] + 1 + r0
             inside = np.flatnonzero(~mid[rows[0]:rows[-1] + 1])
-            if inside.size >= 2:
+            # a gap in the colour is the opening only if the darkest row lies in it
+            # (else it parts a lip from the chin's or the cheeks' redness)
+            near = GAP_NEAR * S
+            if inside.size >= 2 and rows[0] + inside[0] + r0 - near <= row <= rows[0] + inside[-1] + 1 + r0 + near:
                 upper_in, lower_in = rows[0] + inside[0] + r0, rows[0] + inside[-1] + 1 + r0
     # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
     # else the mean lip thickness
