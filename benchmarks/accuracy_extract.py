@@ -70,6 +70,10 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     for part, idx in PARTS.items():
         row[part] = np.nanmedian(np.nanmean(per_point[ok][:, list(idx)], axis=1)) if ok.any() else np.nan
     row["ear"] = ear
+    # how our eye aspect ratio follows the reference's (both eyes' mean, found frames)
+    ours_ear, ref_ear = np.nanmean(ear, axis=1), np.nanmean(ref["ear"][:n], axis=1)
+    both = ok & np.isfinite(ours_ear) & np.isfinite(ref_ear)
+    row["ear_corr"] = float(np.corrcoef(ours_ear[both], ref_ear[both])[0, 1]) if both.sum() > 2 else np.nan
     row["finder_offsets"] = finder_offsets(np.array(offsets).reshape(-1, 2, len(POINT_NAMES), 2))
     row["per_point"] = np.nanmedian(per_point[ok], axis=0) if ok.any() else None
     return row
@@ -139,7 +143,7 @@ def print_row(r: dict, points: bool) -> None:
     print(f"{r['clip']:<16}{r['frames']:>7}{100 * r['found']:>7.1f}%{100 * r['nme_median']:>8.2f}%"
           f"{100 * r['nme_mean']:>6.2f}%{100 * r['brows']:>6.2f}%{100 * r['eyes']:>6.2f}%"
           f"{100 * r['nose']:>6.2f}%{100 * r['mouth']:>6.2f}%{r['jitter_px']:>7.2f}{r['ms_median']:>6.2f}"
-          f"{r['acquisitions']:>5}", flush=True)
+          f"{r['acquisitions']:>5}{r['ear_corr']:>7.2f}", flush=True)
     if r["errors"]:
         print(f"   {r['errors']} frames raised inside the extractor: {r.get('last_error', '')}")
     if points and r["per_point"] is not None:
@@ -173,7 +177,7 @@ def main(argv=None) -> int:
             return 0
         print("offsets measured on the other subjects' clips only")
     hdr = (f"{'clip':<16}{'frames':>7}{'found':>8}{'NME med':>9}{'mean':>7}{'brows':>7}{'eyes':>7}{'nose':>7}"
-           f"{'mouth':>7}{'jitter':>7}{'ms':>6}{'acq':>5}")
+           f"{'mouth':>7}{'jitter':>7}{'ms':>6}{'acq':>5}{'EAR r':>7}")
     print(hdr)
     print("-" * len(hdr))
     rows = []
