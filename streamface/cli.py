@@ -206,7 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--realtime", action="store_true",
                     help="pace the file at its frame rate through the live path: latency and dropped frames")
     be.add_argument("--compare", metavar="KEY=VALUE",
-                    help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, ...")
+                    help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, zones=overlap, ...")
     be.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0)
     be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
     be.set_defaults(run=_run_bench)

@@ -62,3 +62,11 @@ def test_bench_bad_arguments(tmp_path, clip):
     assert res.returncode == 0                               # a short clip measures what it has
     res = run_cli("bench", str(clip), "--frames", "10", "--warmup", "200")
     assert res.returncode == 2 and "warm-up" in res.stderr
+
+
+def test_compare_takes_the_zone_variant():
+    from streamface.bench_cmd import parse_compare
+    from streamface.errors import StreamfaceError
+    assert parse_compare("zones=overlap") == ("zones", "overlap")
+    with pytest.raises(StreamfaceError, match="zones=exclusive\\|overlap"):
+        parse_compare("zones=sideways")
