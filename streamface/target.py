@@ -17,6 +17,9 @@ from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.shape import Similarity
 
 
+PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
+
+
 @dataclass(frozen=True)
 class Target:
     """model: personal neutral model (model units); image: the photo (H, W, 3) RGB;
@@ -57,8 +60,18 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     sim = eye_similarity(points)
     h, w = img.shape[:2]
     uv = lambda xy: sim.to_image(xy) / [w, h]   # noqa: E731
-    parts = {n: uv(p.vertices[:, :2]) for n, p in model.parts.items() if n.startswith("eyeball")}
+    # the eyeballs show the photo's eyes; the mouth cavity shows the photo's teeth where
+    # its lips are parted (else it stays dark: the photo's closed lips would show
+    # through an opening mouth)
+    textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
+    parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts)
+
+
+def lips_parted(points: np.ndarray) -> bool:
+    """Whether normalised points (26, 2; eye distance 1, y up) show the lips apart."""
+    gap = points[POINT_INDEX["lip_upper_inner"], 1] - points[POINT_INDEX["lip_lower_inner"], 1]
+    return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
 def load_target(path: str | Path, zones: str = "exclusive") -> Target:

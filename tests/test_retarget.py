@@ -223,3 +223,20 @@ def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
     assert 24 < n < 4800
     assert len(read_video(out)) == n
     assert len(list(csv.reader(rec.open()))) == n + 1
+
+
+@needs_data
+def test_a_smiling_photo_keeps_its_teeth_and_a_closed_mouth_its_dark_cavity():
+    from streamface.points import POINT_INDEX
+    from streamface.synth_cmd import SynthRenderer
+    from streamface.target import load_target
+    astro = load_target(D.DATA / "photos" / "astronaut.png")          # an open smile
+    assert "mouth_cavity" in astro.part_texcoords
+    assert "mouth_cavity" not in load_target(D.DATA / "photos" / "franck_neutral.png").part_texcoords
+    # at rest the rendered mouth is the photo's: teeth, not a dark slit
+    rest = SynthRenderer(None, astro, samples=0).render(P.zeros()).astype(int)
+    pts = astro.to_image.to_image(astro.model.vertices[astro.model.feature_points, :2])
+    (x0, y0), (x1, _) = pts[POINT_INDEX["mouth_r_corner"]], pts[POINT_INDEX["mouth_l_corner"]]
+    y0, y1 = int(pts[POINT_INDEX["lip_upper_inner"], 1]) - 1, int(pts[POINT_INDEX["lip_lower_inner"], 1]) + 2
+    mouth = (slice(y0, y1), slice(int(x0) + 3, int(x1) - 2))
+    assert np.abs(rest[mouth] - astro.image[mouth].astype(int)).mean() < 20
