@@ -232,6 +232,18 @@ def thin(binary):
 
 
 @njit(cache=True)
+def _column_profile(img, r0, r1, c0, c1):
+    """Mean of columns c0..c1-1 for each row r0..r1-1, (r1 - r0,) float64."""
+    prof = np.empty(r1 - r0)
+    for k in range(r1 - r0):
+        s = 0.0
+        for c in range(c0, c1):
+            s += img[r0 + k, c]
+        prof[k] = s / (c1 - c0)
+    return prof
+
+
+@njit(cache=True)
 def column_profile_min(img, col, half_w, row0, row1):
     """Row of the darkest horizontal band at column `col`: the mean of columns
     col-half_w..col+half_w is smoothed over 3 rows and minimised over rows
@@ -276,12 +288,7 @@ def dark_run(gray, col, top, bottom, max_gap=0):
     n = r1 - r0
     if n < 5 or c1 <= c0:
         return -1.0, -1.0
-    prof = np.empty(n)
-    for k in range(n):
-        s = 0.0
-        for c in range(c0, c1):
-            s += gray[r0 + k, c]
-        prof[k] = s / (c1 - c0)
+    prof = _column_profile(gray, r0, r1, c0, c1)
     lo = prof.min()
     med = np.sort(prof)[n // 2]
     if med - lo < 4.0:
@@ -324,28 +331,21 @@ def _band_row(prof):
     sides by at least a fifth of its range (so not a slope running out of the window,
     such as hair above a faint brow); the darkest row if there is no such row."""
     n = prof.shape[0]
-    lo, hi = prof[0], prof[0]
-    for k in range(1, n):
-        lo = min(lo, prof[k])
-        hi = max(hi, prof[k])
-    need = 0.2 * (hi - lo)
+    below = np.empty(n)                      # below[k]: the brightest of rows k..n-1
+    below[n - 1] = prof[n - 1]
+    for k in range(n - 2, -1, -1):
+        below[k] = max(prof[k], below[k + 1])
+    lo = prof.min()
+    need = 0.2 * (below[0] - lo)
     best = -1
+    above = prof[0]                          # the brightest of rows 0..k-1
     for k in range(1, n - 1):
-        if prof[k] > prof[k - 1] or prof[k] > prof[k + 1]:
-            continue
-        above = prof[0]
-        for j in range(1, k):
-            above = max(above, prof[j])
-        below = prof[n - 1]
-        for j in range(k + 1, n - 1):
-            below = max(below, prof[j])
-        if min(above, below) - prof[k] >= need and (best < 0 or prof[k] < prof[best]):
+        if prof[k] <= prof[k - 1] and prof[k] <= prof[k + 1] and min(above, below[k + 1]) - prof[k] >= need \
+                and (best < 0 or prof[k] < prof[best]):
             best = k
+        above = max(above, prof[k])
     if best < 0:
-        best = 0
-        for k in range(1, n):
-            if prof[k] < prof[best]:
-                best = k
+        best = int(np.argmin(prof))
     return best
 
 
@@ -362,12 +362,7 @@ def dark_band_centre(img, col, half_w, row0, row1):
     n = r1 - r0
     if c1 <= c0 or n < 3:
         return -1.0, 0.0
-    prof = np.empty(n)
-    for k in range(n):
-        s = 0.0
-        for c in range(c0, c1):
-            s += img[r0 + k, c]
-        prof[k] = s / (c1 - c0)
+    prof = _column_profile(img, r0, r1, c0, c1)
     best = _band_row(prof)
     med = np.sort(prof)[n // 2]
     t = prof[best] + 0.5 * (med - prof[best])
