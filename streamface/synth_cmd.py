@@ -37,9 +37,13 @@ class SynthRenderer:
             m = target.to_image.matrix() * [[w / iw], [h / ih]]
             self.renderer.set_view(View.from_affine(m))
         self.size = (w, h)
-        self.zones = model.zones
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
+
+    @property
+    def zones(self) -> str:
+        """The model's zones ("exclusive" or "overlap")."""
+        return self.deformer.model.zones
 
     @staticmethod
     def output_size(size, target) -> tuple[int, int]:

@@ -134,8 +134,7 @@ def with_overlapping_zones(model: FaceModel) -> FaceModel:
     v = np.asarray(model.vertices, float)
     w = influence(v, model.linear, model.sphincters)
     members = w > 1e-4
-    sided = np.array([name.endswith(("_r", "_l")) for name in MUSCLES])
-    members[np.ix_(np.abs(v[:, 0]) < 1e-9, sided)] = False
+    members[np.ix_(on_midline(v), SIDED)] = False
     for s in range(len(SPHINCTERS)):
         members[:, P.N_LINEAR + s] = model.owner == P.N_LINEAR + s
     return replace(model, zones="overlap", members=members, source=f"{model.source} (overlapping zones)")
@@ -304,6 +303,16 @@ def _sphincters(items) -> Sphincters:
 
 
 # ---------------------------------------------------------------- zones (build time)
+#: Muscles with a side (_r, _l): they leave the midline's vertices alone, so that
+#: mirrored muscles move mirrored vertex sets.
+SIDED = np.array([name.endswith(("_r", "_l")) for name in MUSCLES])
+
+
+def on_midline(vertices: np.ndarray) -> np.ndarray:
+    """(N,) bool: the vertices on the face's midline (x = 0)."""
+    return np.abs(np.asarray(vertices)[:, 0]) < 1e-9
+
+
 def influence(vertices: np.ndarray, linear: LinearMuscles, sph: Sphincters) -> np.ndarray:
     """Weight of every muscle on every vertex, (N, 21): r*cos(alpha) for linear
     muscles, the vertical-line (or, if larger, radial) weight for sphincters."""
@@ -342,9 +351,7 @@ def assign_zones(vertices, linear_items: list[dict], sphincter_items: list[dict]
     owner = np.where(w.max(axis=1) > 1e-4, w.argmax(axis=1), -1)
     for v, name in (forced or {}).items():
         owner[v] = MUSCLES.index(name)
-    sided = np.array([name.endswith(("_r", "_l")) for name in MUSCLES])
-    midline = np.abs(vertices[:, 0]) < 1e-9
-    owner[midline & (owner >= 0) & sided[np.maximum(owner, 0)]] = -1
+    owner[on_midline(vertices) & (owner >= 0) & SIDED[np.maximum(owner, 0)]] = -1
     zones = {name: np.flatnonzero(owner == m).tolist() for m, name in enumerate(MUSCLES)}
 
     def nearest(m, target):

@@ -33,6 +33,9 @@ for _name in P.CHANNELS:
         CHANNEL_PARTS[_name] = ("mouth", "nose")
     else:
         CHANNEL_PARTS[_name] = ("mouth",)
+#: Per part: its point indices, and which channels depend on it (22,) bool.
+_PART_POINTS = {part: list(idx) for part, idx in PARTS.items()}
+_PART_CHANNELS = {part: np.array([part in CHANNEL_PARTS[n] for n in P.CHANNELS]) for part in PARTS}
 
 
 class FrameSolver:
@@ -55,11 +58,11 @@ class FrameSolver:
             q = normalize_points(points)
         except DegenerateFrame:
             return zero
-        missing = {part for part, idx in PARTS.items() if not np.isfinite(q[list(idx)]).all()}
-        conf = np.array([0.0 if set(CHANNEL_PARTS[n]) & missing else 1.0 for n in P.CHANNELS])
-        for part in missing:                        # a part that was not found stays neutral
-            idx = list(PARTS[part])
-            q[idx] = self.neutral_points[idx]
+        conf = np.ones(P.N_CHANNELS)
+        for part, idx in _PART_POINTS.items():
+            if not np.isfinite(q[idx]).all():       # a part that was not found stays neutral
+                conf[_PART_CHANNELS[part]] = 0.0
+                q[idx] = self.neutral_points[idx]
         t0 = time.perf_counter()
         self.fitter.fit(q, out=self._verts)
         t1 = time.perf_counter()                    # the caller times the whole call

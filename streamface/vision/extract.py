@@ -39,6 +39,7 @@ _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_uppe
 #: (upper, lower) lid point pairs of each eye column
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
+_LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -167,8 +168,7 @@ class Extractor:
         opening of its column, so a closed eye stays closed. Output only: tracking
         keeps the finders' own points."""
         out = model + self._offsets
-        for upper, lower in LID_COLUMNS:
-            out[lower, 1] -= self._lid_gain * max(model[upper, 1] - model[lower, 1], 0.0)
+        out[_LID_LOWER, 1] -= self._lid_gain * np.maximum(model[_LID_UPPER, 1] - model[_LID_LOWER, 1], 0.0)
         return out
 
     def _miss(self) -> None:
