@@ -34,7 +34,7 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     ex = Extractor(**(extractor_args or {}))
     fps = float(ref["fps"])
     r_all = D.reference_points(ref, POINT_NAMES)
-    pts, found, ear, times, offsets = [], [], [], [], []
+    pts, found, ear, times, pairs = [], [], [], [], []
     i = 0
     while max_frames is None or i < max_frames:
         ok, frame = cap.read()
@@ -45,7 +45,7 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
         times.append(time.perf_counter() - t0)
         if fp.found and i < len(r_all) and np.isfinite(r_all[i]).all():
             # reference minus ours in the tracker's model frame, for --measure-offsets
-            offsets.append((ex.similarity.to_model(r_all[i]), ex.similarity.to_model(fp.points)))
+            pairs.append((ex.similarity.to_model(r_all[i]), ex.similarity.to_model(fp.points)))
         pts.append(fp.points)
         found.append(fp.found)
         ear.append(fp.ear)
@@ -74,7 +74,7 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     ours_ear, ref_ear = np.nanmean(ear, axis=1), np.nanmean(ref["ear"][:n], axis=1)
     both = ok & np.isfinite(ours_ear) & np.isfinite(ref_ear)
     row["ear_corr"] = float(np.corrcoef(ours_ear[both], ref_ear[both])[0, 1]) if both.sum() > 2 else np.nan
-    row["finder_offsets"] = finder_offsets(np.array(offsets).reshape(-1, 2, len(POINT_NAMES), 2))
+    row["finder_offsets"] = finder_offsets(np.array(pairs).reshape(-1, 2, len(POINT_NAMES), 2))
     row["per_point"] = np.nanmedian(per_point[ok], axis=0) if ok.any() else None
     return row
 

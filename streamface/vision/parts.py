@@ -376,7 +376,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     lips, r0, c0 = _lip_blob(redness, expect)
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
-    def width_ok(a, b):          # a mouth's width, and its corners level in the upright patch
+    def corners_ok(a, b):          # a mouth's width, and its corners level in the upright patch
         return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
     blob_ends = None
     if lips is not None and lips.any():
@@ -385,7 +385,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
         for col in (cols[0], cols[-1]):
             rows = np.flatnonzero(lips[:, col])
             ends.append((col + c0 + 0.5, rows.mean() + r0 + 0.5))
-        if width_ok(*ends):
+        if corners_ok(*ends):
             blob_ends = ends
     # the colour gives the corners when it holds both lips: lip colour above and below
     # the line at the midline; otherwise (lips hardly redder than the skin) the line does
@@ -395,14 +395,14 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
         rows = np.flatnonzero(lips[:, max(uc - 1, 0):uc + 2].any(axis=1)) + r0
         v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
         both_lips = rows.size > 0 and rows[0] < v_gap - 0.03 * S and rows[-1] > v_gap + 0.03 * S
-    if blob_ends is not None and both_lips and line is not None and width_ok(*line):
+    if blob_ends is not None and both_lips and line is not None and corners_ok(*line):
         # and the colour's corners must lie near the line between the lips: with weak
         # colour the reddest pixels can be one lip and the chin
         both_lips = abs(0.5 * (blob_ends[0][1] + blob_ends[1][1]) - 0.5 * (line[0][1] + line[1][1])) < LIP_ON_LINE * S
-    if blob_ends is not None and (both_lips or line is None or not width_ok(*line)):
+    if blob_ends is not None and (both_lips or line is None or not corners_ok(*line)):
         out[0], out[1] = blob_ends
         conf[0:2] = 0.7
-    elif line is not None and width_ok(*line):
+    elif line is not None and corners_ok(*line):
         out[0], out[1] = line
         conf[0:2] = 0.6
     else:
