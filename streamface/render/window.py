@@ -62,6 +62,7 @@ class Window:
                 self._tex.release()
             self._tex = self.ctx.texture((w, h), 3, alignment=1)
         self._tex.write(img.tobytes())
+        self.ctx.screen.use()          # the renderer leaves its offscreen framebuffer bound
         fw, fh = glfw.get_framebuffer_size(self._win)
         self.ctx.viewport = (0, 0, fw, fh)
         self.ctx.clear(0, 0, 0)

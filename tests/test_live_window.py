@@ -1,0 +1,69 @@
+"""What the live window shows, captured from a private X screen (Xvfb + xwd)."""
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+import screen
+import shared_data as D
+from streamface import params as P
+from streamface.synth_cmd import SynthRenderer
+
+pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
+
+
+def _still_clip(path, image_rgb, seconds=12, fps=25):
+    h, w = image_rgb.shape[:2]
+    out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+    bgr = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2BGR)
+    for _ in range(seconds * fps):
+        out.write(bgr)
+    out.release()
+    return path
+
+
+def _correlation(a, b):
+    ga = cv2.cvtColor(a, cv2.COLOR_RGB2GRAY).astype(float)
+    gb = cv2.cvtColor(cv2.resize(b, (a.shape[1], a.shape[0]), interpolation=cv2.INTER_AREA),
+                      cv2.COLOR_RGB2GRAY).astype(float)
+    if ga.std() == 0 or gb.std() == 0:
+        return 0.0
+    return float(np.corrcoef(ga.ravel(), gb.ravel())[0, 1])
+
+
+def _capture_live(args, wait_s=6.0):
+    with screen.XScreen() as x:
+        proc = subprocess.Popen([sys.executable, "-m", "streamface", "live", *args, "--max-seconds", "20"],
+                                env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            x.capture_window("streamface live")                  # the window exists
+            import time
+            time.sleep(wait_s)                                   # calibration over, the target drawn
+            shot = x.capture_window("streamface live")
+        finally:
+            proc.terminate()
+            out, err = proc.communicate(timeout=60)
+    return shot, err
+
+
+def test_live_window_shows_the_generic_face(tmp_path):
+    size = 256
+    neutral = SynthRenderer((size, size), None, samples=0).render(P.zeros())
+    clip = _still_clip(tmp_path / "still.mp4", neutral)
+    shot, err = _capture_live(["--source", str(clip), "--size", str(size)])
+    assert shot.shape[:2] == (size, size), err
+    assert shot.max() > 0, "the window is black"
+    assert _correlation(shot, neutral) >= 0.5
+
+
+@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+def test_live_window_shows_the_target_photo(tmp_path):
+    photo = D.DATA / "photos" / "astronaut.png"
+    source = D.DATA / "photos" / "franck_neutral.png"
+    face = cv2.cvtColor(cv2.imread(str(source)), cv2.COLOR_BGR2RGB)
+    clip = _still_clip(tmp_path / "still.mp4", face)
+    shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"])
+    target = cv2.cvtColor(cv2.imread(str(photo)), cv2.COLOR_BGR2RGB)
+    assert _correlation(shot, target) >= 0.5, err
