@@ -25,3 +25,44 @@ def test_baseline_adapts_to_the_person_and_nan_keeps_state():
     assert abs(bt.eyes[0].baseline - 0.2) < 1e-6
     c, b = bt.update(np.array([np.nan, 0.2]), 12.1)
     assert c[0] == 0.0 and not b[0]
+
+
+def _events(ear, fps=25.0):
+    from streamface.temporal.blink import blink_events
+    bt = BlinkTracker()
+    flags = [bt.update(e, k / fps)[1] for k, e in enumerate(ear)]
+    return bt, np.array(flags), blink_events(tuple(e.events for e in bt.eyes))
+
+
+def test_a_blink_is_an_event_that_ends_when_the_eye_reopens():
+    ear = np.full((150, 2), 0.28)
+    ear[60:65] = 0.05                                  # 200 ms shut
+    bt, flags, events = _events(ear)
+    assert len(events) == 1 and abs(events[0].start_s - 60 / 25) < 1e-9 and abs(events[0].end_s - 65 / 25) < 1e-9
+    assert flags[60:65].all() and not flags[65:].any() and not flags[:60].any()
+
+
+def test_looking_down_is_not_a_blink():
+    """Lids lowered slowly (over 0.6 s) and held for 2 s: the lids follow, no blink event."""
+    ear = np.full((200, 2), 0.28)
+    ear[40:55] = np.linspace(0.28, 0.08, 15)[:, None]
+    ear[55:105] = 0.08
+    ear[105:115] = np.linspace(0.08, 0.28, 10)[:, None]
+    bt, flags, events = _events(ear)
+    assert events == [] and not flags.any()
+    # a fast fall held too long (looking down at once) is no blink either: the flag ends
+    ear2 = np.full((200, 2), 0.28)
+    ear2[40:100] = 0.08
+    bt2, flags2, events2 = _events(ear2)
+    assert events2 == [] and flags2[40:50].all() and not flags2[60:].any()
+
+
+def test_a_wink_is_one_eye_and_a_lagging_eye_joins_a_blink():
+    ear = np.full((200, 2), 0.28)
+    ear[50:55, 1] = 0.05                               # left wink, right open
+    ear[120:125, 0] = 0.05                             # blink: right shut, left only partly (lagging measure)
+    ear[120:125, 1] = 0.2
+    bt, flags, events = _events(ear)
+    assert flags[50:55, 1].all() and not flags[50:55, 0].any()
+    assert flags[120:125].all()
+    assert len(events) == 1 and abs(events[0].start_s - 120 / 25) < 1e-9   # both eyes: the blink only

@@ -1,48 +1,102 @@
-"""Blink tracking through the eye aspect ratio, one eye at a time (winks stay winks).
+"""Eyelid closure and blink events from the eye aspect ratio, one eye at a time
+(winks stay winks).
 
-The open-eye baseline adapts to the person: it follows the EAR slowly while the eye
-is open and freezes while it is closed. Closure = how far the EAR has fallen from
-the baseline toward a closed eye's EAR (CLOSED_FRACTION of it), in [0, 1]; with
-hysteresis, an eye counts as blinking below CLOSE_AT of the baseline and as open
-again above OPEN_AT. The closure drives `orbicularis_oculi_*` directly, so blinks
-stay crisp whatever smoothing the other channels get.
+Each eye's open-eye baseline adapts to the person: it follows the EAR slowly while
+the eye is open and freezes while it closes. The ratio of the EAR to it gives
+
+* the closure, in [0, 1]: 0 at the baseline, 1 at CLOSED_RATIO of it, linear in
+  between, so a lowered lid (looking down, a squint) lowers the target's lid as
+  much; it drives `orbicularis_oculi_*` directly, unsmoothed, so blinks stay crisp;
+* blink events: the ratio falls below CLOSE_AT having dropped by DROP or more within
+  FALL_S (a blink shuts fast; a glance down lowers the lids more slowly), and the
+  eye reopens (the ratio back above OPEN_AT, or risen by REOPEN from its lowest,
+  as when a blink ends in a downcast gaze) within MAX_BLINK_S; a longer closure is
+  lowered lids, not a blink. The per-frame flag is on from the fall until the eye
+  reopens or MAX_BLINK_S has passed; `events` lists the blinks, once each has ended.
+
+Both eyes shut together in a blink, and one eye's measure may lag the other's: an
+eye partly closed (below OPEN_AT) while the other is closed (below CLOSE_AT) counts
+as closed as the other (`BlinkTracker`); an eye that stays open makes a wink.
 """
 from __future__ import annotations
 
 import math
+from collections import deque
+from dataclasses import dataclass
 
 import numpy as np
 
-CLOSE_AT, OPEN_AT = 0.6, 0.75          # fractions of the open-eye baseline
-CLOSED_FRACTION = 0.35                 # a closed eye's EAR, as a fraction of the baseline
+CLOSE_AT, OPEN_AT = 0.6, 0.8           # fractions of the open-eye baseline
+CLOSED_RATIO = 0.2                     # a closed eye's EAR, as a fraction of the baseline
 BASELINE_TAU_S = 3.0                   # time constant of the baseline while the eye is open
+DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
+REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
+MAX_BLINK_S = 0.5                      # a blink reopens within this of its fall
+
+
+@dataclass(frozen=True)
+class BlinkEvent:
+    """One eye's blink: from the frame time it fell to the one it reopened (s)."""
+    start_s: float
+    end_s: float
 
 
 class EyeBlink:
+    """One eye: ratio(ear, t) and step(ratio, t) -> closure; `.blinking` the event
+    flag; `.events` the blinks that have ended."""
+
     def __init__(self) -> None:
         self.baseline: float | None = None
-        self.closed = False
+        self.closed = False                 # below CLOSE_AT, not yet reopened
+        self.blinking = False
+        self.events: list[BlinkEvent] = []
         self._t: float | None = None
+        self._fell_at: float | None = None  # the current blink's fall, while it may still be one
+        self._lowest = 1.0
+        self._recent: deque[tuple[float, float]] = deque(maxlen=64)    # (t, ratio)
 
-    def update(self, ear: float, t: float) -> float:
-        """Closure in [0, 1] for this frame's EAR (NaN: the last state is kept)."""
+    def ratio(self, ear: float, t: float) -> float:
+        """This frame's EAR over the open-eye baseline (NaN if either is unknown)."""
         if not math.isfinite(ear):
-            return 1.0 if self.closed else 0.0
+            return math.nan
         if self.baseline is None:
             self.baseline, self._t = ear, t
-            return 0.0
+        return ear / max(self.baseline, 1e-6)
+
+    def step(self, ratio: float, ear: float, t: float) -> float:
+        """Advance the state by one frame; returns the closure in [0, 1]. NaN keeps the last state."""
+        if not math.isfinite(ratio):
+            return 1.0 if self.closed else 0.0
         dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
         self._t = t
-        ratio = ear / max(self.baseline, 1e-6)
-        if self.closed and ratio > OPEN_AT:
-            self.closed = False
-        elif not self.closed and ratio < CLOSE_AT:
-            self.closed = True
-        if not self.closed and ratio > CLOSE_AT:
-            a = 1.0 - math.exp(-dt / BASELINE_TAU_S)
-            self.baseline += a * (ear - self.baseline)
-        closure = min(max((1.0 - ratio) / (1.0 - CLOSED_FRACTION), 0.0), 1.0)
-        return closure if self.closed else min(closure, 0.5)     # an open eye's lid lowers at most half-way
+        self._events(ratio, t)
+        if not self.closed and ratio > CLOSE_AT and math.isfinite(ear):
+            self.baseline += (1.0 - math.exp(-dt / BASELINE_TAU_S)) * (ear - self.baseline)
+        return min(max((1.0 - ratio) / (1.0 - CLOSED_RATIO), 0.0), 1.0)
+
+    def update(self, ear: float, t: float) -> float:
+        """Closure in [0, 1] for this frame's EAR at time t (s), this eye alone."""
+        return self.step(self.ratio(ear, t), ear, t)
+
+    def _events(self, ratio: float, t: float) -> None:
+        while self._recent and t - self._recent[0][0] > FALL_S:
+            self._recent.popleft()
+        peak = max((r for _, r in self._recent), default=ratio)
+        self._recent.append((t, ratio))
+        if self.closed and (ratio > OPEN_AT or ratio > self._lowest + REOPEN):
+            if self._fell_at is not None and t - self._fell_at <= MAX_BLINK_S:
+                self.events.append(BlinkEvent(self._fell_at, t))
+            self.closed, self.blinking, self._fell_at = ratio <= OPEN_AT and ratio < CLOSE_AT, False, None
+            self._lowest = ratio
+            return
+        if ratio < CLOSE_AT:
+            if not self.closed:
+                self.closed, self._lowest = True, ratio
+            self._lowest = min(self._lowest, ratio)
+            if self._fell_at is None and peak - ratio >= DROP:
+                self._fell_at, self.blinking, self._lowest = t, True, ratio
+        if self._fell_at is not None and t - self._fell_at > MAX_BLINK_S:
+            self.blinking = False
 
 
 class BlinkTracker:
@@ -52,5 +106,30 @@ class BlinkTracker:
         self.eyes = (EyeBlink(), EyeBlink())
 
     def update(self, ear: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
-        c = np.array([e.update(float(x), t) for e, x in zip(self.eyes, ear)])
-        return c, np.array([e.closed for e in self.eyes])
+        """Closure and blink flags of [right, left] for this frame's EARs at time t (s)."""
+        r = [e.ratio(float(x), t) for e, x in zip(self.eyes, ear)]
+        both = list(r)
+        for k in (0, 1):
+            other = r[1 - k]
+            if math.isfinite(r[k]) and math.isfinite(other) and other < CLOSE_AT and r[k] < OPEN_AT:
+                both[k] = min(r[k], other)
+        c = np.array([e.step(x, float(a), t) for e, x, a in zip(self.eyes, both, ear)])
+        return c, np.array([e.blinking for e in self.eyes])
+
+
+def blink_events(per_eye: tuple[list[BlinkEvent], list[BlinkEvent]], both: bool = True) -> list[BlinkEvent]:
+    """Blinks of both eyes (`both`: events of the two eyes that overlap, merged) or
+    winks and blinks alike (any eye's event, overlapping ones merged)."""
+    right, left = per_eye
+    if both:
+        pairs = [BlinkEvent(min(a.start_s, b.start_s), max(a.end_s, b.end_s))
+                 for a in right for b in left if a.start_s <= b.end_s and b.start_s <= a.end_s]
+    else:
+        pairs = list(right) + list(left)
+    merged: list[BlinkEvent] = []
+    for e in sorted(pairs, key=lambda e: e.start_s):
+        if merged and e.start_s <= merged[-1].end_s:
+            merged[-1] = BlinkEvent(merged[-1].start_s, max(merged[-1].end_s, e.end_s))
+        else:
+            merged.append(e)
+    return merged

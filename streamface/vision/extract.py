@@ -21,7 +21,7 @@ import numpy as np
 
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
 from streamface.temporal.one_euro import OneEuro
-from streamface.vision import parts
+from streamface.vision import eyes, parts
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
@@ -65,18 +65,34 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     return frame if frame.shape[2] == 3 else None
 
 
+def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
+    """`filtered` (26, 2) with each (upper, lower) lid pair moved to its middle there
+    plus half its gap in `raw`: positions filtered, openings not; returns a new array."""
+    out = filtered.copy()
+    mid = 0.5 * (filtered[_LID_UPPER] + filtered[_LID_LOWER])
+    half = 0.5 * (raw[_LID_UPPER] - raw[_LID_LOWER])
+    out[_LID_UPPER], out[_LID_LOWER] = mid + half, mid - half
+    return out
+
+
 class Extractor:
     """Tracks one face through a frame sequence and finds its 26 named points."""
 
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
-                 offsets: np.ndarray | None = None, lid_gain: float | None = None):
+                 offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
-        passes; the EAR is computed from the filtered points. offsets (26, 2) model
+        passes; each lid pair keeps its unfiltered gap about its filtered middle
+        (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26, 2) model
         units and lid_gain: from the finders' points to the named points on output
         (defaults `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the
-        finders' own points)."""
+        finders' own points). lids: "window" places the lids from each eye's
+        openness in its own window (`eyes.EyeOpenness`); "blob" keeps the patch
+        finder's lids (the lash line and the dark run through the iris)."""
+        if lids not in ("window", "blob"):
+            raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
+        self._eyes = eyes.EyeOpenness() if lids == "window" else None
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
@@ -121,6 +137,7 @@ class Extractor:
                     return fp
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
+                pts = unfiltered_lid_gaps(pts, fp.points)
                 fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
@@ -159,7 +176,12 @@ class Extractor:
         self._measured = self._last_good = self.similarity
         self._last_centre = (self.similarity.tx, self.similarity.ty)
         self._prev_model = self.similarity.to_model(pts)
-        pts = self.similarity.to_image(self._named(self._prev_model))
+        named = self._named(self._prev_model)
+        if self._eyes is not None:
+            named = self._eyes.place_lids(bgr, self.similarity, named)
+            lids = _LID_UPPER + _LID_LOWER
+            conf[lids] = np.where(np.isfinite(named[lids]).all(axis=1), 0.8, 0.0)
+        pts = self.similarity.to_image(named)
         return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
 
     def _named(self, model: np.ndarray) -> np.ndarray:
@@ -231,7 +253,7 @@ class Extractor:
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = parts.find_eye(gray, side, expect)
+            p, c = eyes.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):

@@ -21,19 +21,15 @@ PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
 # The finders' constants (fractions and model units). Each was chosen by its effect on
 # benchmarks/accuracy_extract.py over the shared clips, whose faces are all we have to
 # measure on; a new kind of face (lighting, make-up, resolution) may want them revisited.
-EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the eye, in order
-EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
 #: From a nostril's dark centre to the named nostril point (the alar base), model units:
 #: (outward, down). Measured as the median offset on the shared clips' reference tracks.
 NOSTRIL_TO_ALA = (0.08, 0.05)
-EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
 LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
 GAP_NEAR = 0.08                           # how near the lips' opening its darkest row must lie
 LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
 LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
 MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
-EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 
 
 def to_patch(xy: np.ndarray) -> np.ndarray:
@@ -94,122 +90,6 @@ def _window(u0, u1, v0, v1):
     c0, c1 = int(max(np.floor(u0), 0)), int(min(np.ceil(u1), PATCH_W))
     r0, r1 = int(max(np.floor(v0), 0)), int(min(np.ceil(v1), PATCH_H))
     return r0, r1, c0, c1
-
-
-def _eye_blob(sub, p, cx, cy, labels):
-    """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
-    (label, stats) or (-1, None)."""
-    thr = K.ptile_threshold(sub, p)
-    mask = (sub <= thr).astype(np.uint8) * 255
-    n, stats, cent = K.label_components(mask, labels)
-    if n == 0:
-        return -1, None
-    return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
-
-
-def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
-    """The six EAR points of one eye: corners from the extent of the dark eye region
-    (p-tile threshold and labelling), lids from the lash line and the dark run
-    through the iris, less the lash line's thickness.
-
-    Returns (points (6, 2) in EAR order, confidence (6,)).
-    """
-    names = [f"eye_{side}_{s}" for s in ("outer", "upper_outer", "upper_inner", "inner",
-                                          "lower_inner", "lower_outer")]
-    mean = expect[_idx(*names)]
-    out = np.full((6, 2), np.nan)
-    conf = np.zeros(6)
-    lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
-    mu, mv = float(mean[:, 0].sum()) / 6.0, float(mean[:, 1].sum()) / 6.0
-    # the window reaches less far toward the nose, whose shadow would join the eye
-    left, right = (0.12, EYE_NOSE_SIDE) if side == "r" else (EYE_NOSE_SIDE, 0.12)
-    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mv - 0.15 * S, mv + EYE_BELOW * S)
-    sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
-    if sub.size < 50:
-        return out, conf
-    labels = np.empty(sub.shape, np.int32)
-    for p in EYE_PTILES:
-        k, stats = _eye_blob(sub, p, mu - c0, mv - r0, labels)
-        if k < 0:
-            continue
-        left, top, width, height, area = stats[k]
-        if width < 0.15 * S:
-            continue                  # too little: try a larger fraction
-        if width > EYE_MAX_WIDTH * S or area < 0.004 * S * S:
-            continue                  # spilled into the skin: try a darker fraction
-        break
-    else:
-        return out, conf
-    blob = (labels == k).astype(np.uint8)
-    cols = np.flatnonzero(blob.any(axis=0))
-    ul, ur = cols[0], cols[-1]
-
-    def corner(col):
-        rows = np.flatnonzero(blob[:, col])
-        return col + c0 + 0.5 * (1 if col == ul else -1), rows.mean() + r0
-
-    pl, pr = corner(ul), corner(ur)
-    # a blob cut by the window's temple-side edge (hair or the socket's shadow joined
-    # it) has no outer corner there: place it from the inner one
-    span = mean[3] - mean[0]                           # expected outer -> inner corner
-    left_span = span if side == "r" else -span         # expected left -> right corner
-    if side == "r" and ul == 0 and ur < blob.shape[1] - 1:          # right eye's outer corner
-        pl = (pr[0] - left_span[0], pr[1] - left_span[1])
-    elif side == "l" and ur == blob.shape[1] - 1 and ul > 0:       # left eye's outer corner
-        pr = (pl[0] + left_span[0], pl[1] + left_span[1])
-    outer, inner = (pl, pr) if side == "r" else (pr, pl)
-    out[0], out[3] = outer, inner
-    # the upper lid: where each lid column first turns dark (the lash line)
-    frac = (mean[[1, 2, 4, 5], 0] - mean[0, 0]) / (mean[3, 0] - mean[0, 0])
-    line = 0.5 * (outer[1] + inner[1])
-    top, bottom = int(line - 0.10 * S), int(line + 0.10 * S)
-    for slot, f in ((1, frac[0]), (2, frac[1])):
-        u = outer[0] + f * (inner[0] - outer[0])
-        a, _ = K.dark_run(gray, int(round(u)), top, bottom)
-        if a >= 0:
-            out[slot] = (u, a)
-    # the opening: the dark run from the lash line through the iris at the pupil's column
-    # (the darkest of the eye's middle); a closed eye leaves only the lash line
-    cols = np.arange(int(outer[0] + 0.25 * (inner[0] - outer[0])), int(outer[0] + 0.75 * (inner[0] - outer[0])) + 1,
-                     1 if inner[0] > outer[0] else -1)
-    if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
-        return out, conf
-    darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
-    runs = []
-    for pc in cols[np.argsort(darkness)[:3]]:
-        a, b = K.dark_run(gray, int(pc), top, bottom, 2)
-        if a >= 0:
-            runs.append(b - a)
-    if not runs:
-        return out, conf
-    # the lash line's own thickness: the dark run over the sclera, near either corner,
-    # where only the lash line is dark; a closed eye's opening is then about 0
-    lashes = []
-    for f in (0.15, 0.85):
-        u = int(round(outer[0] + f * (inner[0] - outer[0])))
-        a, b = K.dark_run(gray, u, top, bottom, 0)
-        if a >= 0:
-            lashes.append(b - a)
-    lash = min(lashes) if lashes else 0.0
-    # lids on the lash line's middle: a closed eye's lids meet, an open eye's are the
-    # dark run's length less one lash line apart
-    opening = max(float(np.median(runs)) - lash, 0.0)
-    out[[1, 2], 1] += 0.5 * lash
-    # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
-    fr = dict(zip((1, 2, 4, 5), frac))
-    ref_uv = MEAN_UV[_idx(*names)]
-    gaps = {5: ref_uv[5, 1] - ref_uv[1, 1], 4: ref_uv[4, 1] - ref_uv[2, 1]}
-    scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
-    for slot in (4, 5):
-        u = outer[0] + fr[slot] * (inner[0] - outer[0])
-        out[slot] = (u, np.interp(u, *sorted_xy(out[1], out[2])) + gaps[slot] * scale)
-    conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
-    return out, conf
-
-
-def sorted_xy(p, q):
-    """(xs, ys) of two points ordered by x, for np.interp."""
-    return ([p[0], q[0]], [p[1], q[1]]) if p[0] <= q[0] else ([q[0], p[0]], [q[1], p[1]])
 
 
 def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):

@@ -1,0 +1,295 @@
+"""The eyes: corners and lids of each eye, and how open it is.
+
+Two finders. `find_eye` works in the finders' canonical patch (thesis §3.4): the
+corners from the extent of the eye's dark region (p-tile threshold and labelling),
+the lids from the lash line and the dark run through the iris (`lids="blob"` in the
+Extractor). That opening is the difference of two dark runs of 3-7 px, and the one
+measured near the corners (taken for the lash line's thickness) grows as the corners
+fall into shadow over a clip (on franck.mp4 from 3.3 px in the first 800 frames to
+4.3-4.9 px later), so the opening it gives drifts toward zero while the eyes are open.
+
+`EyeOpenness` (the default lids) measures each eye in its own window, resampled
+upright from the frame at `WINDOW_SCALE` pixels per eye distance, by the kernel
+`_eye_kernels.eye_opening`: the lid edges (the strongest brightness steps above and
+below the iris) while the eye is open, the height of the dark band through the iris
+as it closes (a closing eye's lid edges give way to its creases, the band does not),
+each against this subject's own open-eye level. The lids are placed that far apart
+about the band's middle.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from streamface.points import POINT_INDEX
+from streamface.vision import _kernels as K
+from streamface.vision._eye_kernels import eye_opening
+from streamface.vision.parts import MEAN_UV, S, _idx, _window
+from streamface.vision.shape import MEAN_SHAPE, Similarity
+
+# The blob finder's constants (fractions and model units), chosen on
+# benchmarks/accuracy_extract.py over the shared clips.
+EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the eye, in order
+EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
+EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
+EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
+EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
+
+
+def eye_names(side: str) -> list[str]:
+    """The six EAR point names of one eye ('r' or 'l'), in EAR order."""
+    return [f"eye_{side}_{s}" for s in EAR_SLOTS]
+
+
+def _eye_blob(sub, p, cx, cy, labels):
+    """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
+    (label, stats) or (-1, None)."""
+    thr = K.ptile_threshold(sub, p)
+    mask = (sub <= thr).astype(np.uint8) * 255
+    n, stats, cent = K.label_components(mask, labels)
+    if n == 0:
+        return -1, None
+    return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
+
+
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+    """The six EAR points of one eye: corners from the extent of the dark eye region
+    (p-tile threshold and labelling), lids from the lash line and the dark run
+    through the iris, less the lash line's thickness.
+
+    Returns (points (6, 2) in EAR order, confidence (6,)).
+    """
+    names = eye_names(side)
+    mean = expect[_idx(*names)]
+    out = np.full((6, 2), np.nan)
+    conf = np.zeros(6)
+    lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
+    mu, mv = float(mean[:, 0].sum()) / 6.0, float(mean[:, 1].sum()) / 6.0
+    # the window reaches less far toward the nose, whose shadow would join the eye
+    left, right = (0.12, EYE_NOSE_SIDE) if side == "r" else (EYE_NOSE_SIDE, 0.12)
+    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mv - 0.15 * S, mv + EYE_BELOW * S)
+    sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
+    if sub.size < 50:
+        return out, conf
+    labels = np.empty(sub.shape, np.int32)
+    for p in EYE_PTILES:
+        k, stats = _eye_blob(sub, p, mu - c0, mv - r0, labels)
+        if k < 0:
+            continue
+        left, top, width, height, area = stats[k]
+        if width < 0.15 * S:
+            continue                  # too little: try a larger fraction
+        if width > EYE_MAX_WIDTH * S or area < 0.004 * S * S:
+            continue                  # spilled into the skin: try a darker fraction
+        break
+    else:
+        return out, conf
+    blob = (labels == k).astype(np.uint8)
+    cols = np.flatnonzero(blob.any(axis=0))
+    ul, ur = cols[0], cols[-1]
+
+    def corner(col):
+        rows = np.flatnonzero(blob[:, col])
+        return col + c0 + 0.5 * (1 if col == ul else -1), rows.mean() + r0
+
+    pl, pr = corner(ul), corner(ur)
+    # a blob cut by the window's temple-side edge (hair or the socket's shadow joined
+    # it) has no outer corner there: place it from the inner one
+    span = mean[3] - mean[0]                           # expected outer -> inner corner
+    left_span = span if side == "r" else -span         # expected left -> right corner
+    if side == "r" and ul == 0 and ur < blob.shape[1] - 1:          # right eye's outer corner
+        pl = (pr[0] - left_span[0], pr[1] - left_span[1])
+    elif side == "l" and ur == blob.shape[1] - 1 and ul > 0:       # left eye's outer corner
+        pr = (pl[0] + left_span[0], pl[1] + left_span[1])
+    outer, inner = (pl, pr) if side == "r" else (pr, pl)
+    out[0], out[3] = outer, inner
+    # the upper lid: where each lid column first turns dark (the lash line)
+    frac = (mean[[1, 2, 4, 5], 0] - mean[0, 0]) / (mean[3, 0] - mean[0, 0])
+    line = 0.5 * (outer[1] + inner[1])
+    top, bottom = int(line - 0.10 * S), int(line + 0.10 * S)
+    for slot, f in ((1, frac[0]), (2, frac[1])):
+        u = outer[0] + f * (inner[0] - outer[0])
+        a, _ = K.dark_run(gray, int(round(u)), top, bottom)
+        if a >= 0:
+            out[slot] = (u, a)
+    # the opening: the dark run from the lash line through the iris at the pupil's column
+    # (the darkest of the eye's middle); a closed eye leaves only the lash line
+    cols = np.arange(int(outer[0] + 0.25 * (inner[0] - outer[0])), int(outer[0] + 0.75 * (inner[0] - outer[0])) + 1,
+                     1 if inner[0] > outer[0] else -1)
+    if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
+        return out, conf
+    darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
+    runs = []
+    for pc in cols[np.argsort(darkness)[:3]]:
+        a, b = K.dark_run(gray, int(pc), top, bottom, 2)
+        if a >= 0:
+            runs.append(b - a)
+    if not runs:
+        return out, conf
+    # the lash line's own thickness: the dark run over the sclera, near either corner,
+    # where only the lash line is dark; a closed eye's opening is then about 0
+    lashes = []
+    for f in (0.15, 0.85):
+        u = int(round(outer[0] + f * (inner[0] - outer[0])))
+        a, b = K.dark_run(gray, u, top, bottom, 0)
+        if a >= 0:
+            lashes.append(b - a)
+    lash = min(lashes) if lashes else 0.0
+    # lids on the lash line's middle: a closed eye's lids meet, an open eye's are the
+    # dark run's length less one lash line apart
+    opening = max(float(np.median(runs)) - lash, 0.0)
+    out[[1, 2], 1] += 0.5 * lash
+    # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
+    fr = dict(zip((1, 2, 4, 5), frac))
+    ref_uv = MEAN_UV[_idx(*names)]
+    gaps = {5: ref_uv[5, 1] - ref_uv[1, 1], 4: ref_uv[4, 1] - ref_uv[2, 1]}
+    scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
+    for slot in (4, 5):
+        u = outer[0] + fr[slot] * (inner[0] - outer[0])
+        out[slot] = (u, np.interp(u, *sorted_xy(out[1], out[2])) + gaps[slot] * scale)
+    conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
+    return out, conf
+
+
+def sorted_xy(p, q):
+    """(xs, ys) of two points ordered by x, for np.interp."""
+    return ([p[0], q[0]], [p[1], q[1]]) if p[0] <= q[0] else ([q[0], p[0]], [q[1], p[1]])
+
+
+# ----------------------------------------------------------------- the eye windows
+WINDOW_SCALE = 100.0          # pixels per model unit (outer-eye-corner distance) in an eye window
+WINDOW_HALF = (0.22, 0.20)    # half width, half height of a window, model units
+EYE_CENTRES = {"r": -0.346, "l": 0.346}   # window centres on the eye line, model x
+#: A closed eye's dark band (its lash line and shadow) against the open eye's: the band's
+#: height is mapped to openness 0 at BAND_FLOOR times the open level and 1 at the open level.
+BAND_FLOOR = 0.5
+#: The lid edges give the openness while the band says at least BLEND[1] open, the band
+#: below BLEND[0], a mix in between.
+BLEND = (0.3, 0.7)
+#: Lid margin gap of an open eye per unit of its edge distance (the edges lie outside the
+#: margins): the median ratio of the reference's open lid gap to our edge distance on
+#: franck.mp4, cap12 and cap13 (0.72, 0.75, 0.72).
+GAP_PER_EDGE = 0.72
+LEVEL_FRAMES = 25             # the first open-eye levels are the median of this many frames
+LEVEL_STEP = 0.005            # then each frame moves a level by this share toward the frame's value
+MAX_OPENNESS = 1.8
+
+
+def window_matrix(sim: Similarity, side: str) -> np.ndarray:
+    """2x3 affine map from eye-window pixels of eye `side` to image pixels."""
+    hw, hh = WINDOW_HALF
+    to_model = np.array([[1 / WINDOW_SCALE, 0, EYE_CENTRES[side] - hw], [0, -1 / WINDOW_SCALE, hh], [0, 0, 1]])
+    return (sim.matrix() @ to_model)[:2]
+
+
+def eye_window(bgr: np.ndarray, sim: Similarity, side: str) -> np.ndarray:
+    """The eye window of `side`: (H, W) float32 gray levels, the eye upright, temple left for 'r'."""
+    size = (int(2 * WINDOW_HALF[0] * WINDOW_SCALE), int(2 * WINDOW_HALF[1] * WINDOW_SCALE))
+    patch = cv2.warpAffine(bgr, window_matrix(sim, side), size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                           borderMode=cv2.BORDER_REPLICATE)
+    return cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY).astype(np.float32)
+
+
+class _OpenLevel:
+    """A running open-eye level: the median of the first LEVEL_FRAMES values, then a
+    sign step toward each new value (a streaming median), frozen while the eye closes."""
+
+    def __init__(self) -> None:
+        self.first: list[float] = []
+        self.level: float | None = None
+
+    def update(self, x: float, is_open: bool) -> None:
+        if self.level is None:
+            self.first.append(x)
+            if len(self.first) >= LEVEL_FRAMES:
+                self.level = float(np.median(self.first))
+        elif is_open:
+            self.level *= 1.0 + LEVEL_STEP * (1.0 if x > self.level else -1.0)
+
+    def value(self) -> float:
+        return self.level if self.level is not None else float(np.median(self.first))
+
+
+def openness(rows: np.ndarray, levels: np.ndarray) -> float:
+    """How open an eye is (1: this subject's open eye, 0: closed).
+
+    Parameters
+    ----------
+    rows : (5,) array
+        The kernel's measures of one eye window (`_eye_kernels.eye_opening`).
+    levels : (3,) array
+        This subject's open-eye band height, edge distance and band height over dark
+        width (`shape`).
+
+    Returns
+    -------
+    The lesser of two readings: the lid edges' distance while the band says the eye
+    is open, the band's height as it closes (a mix in between); and the dark region's
+    height over its width (a downcast or closed lid's crescent is long and low).
+    """
+    band, edges, shape = measures(rows)
+    band_open, edges_open, shape_open = levels
+    b = (band - BAND_FLOOR * band_open) / max((1.0 - BAND_FLOOR) * band_open, 1e-6)
+    w = min(max((b - BLEND[0]) / (BLEND[1] - BLEND[0]), 0.0), 1.0)
+    v = w * edges / max(edges_open, 1e-6) + (1.0 - w) * b
+    v = min(v, shape / max(shape_open, 1e-6))
+    return min(max(v, 0.0), MAX_OPENNESS)
+
+
+def measures(rows: np.ndarray) -> tuple[float, float, float]:
+    """(band height, edge distance, band height / dark width) from the kernel's rows."""
+    top, bottom, up, down, width = rows
+    return bottom - top, down - up, (bottom - top) / max(width, 1.0)
+
+
+class EyeOpenness:
+    """Both eyes' openness from their eye windows, adapted to the subject: each eye's
+    open levels are running medians of its measures while it is open."""
+
+    def __init__(self) -> None:
+        self.levels = {side: [_OpenLevel() for _ in range(3)] for side in "rl"}
+        self._rows = np.zeros(5)
+
+    def measure_eye(self, bgr: np.ndarray, sim: Similarity, side: str) -> tuple[float, float, float]:
+        """(openness, eye-line height of the band's middle, open lid gap) of one eye;
+        heights in model units (y up); NaN where the window could not be measured."""
+        eye_opening(eye_window(bgr, sim, side), self._rows)
+        m = measures(self._rows)
+        if not (np.isfinite(self._rows).all() and min(m) > 0):
+            return np.nan, np.nan, np.nan
+        lv = self.levels[side]
+        levels = np.array([x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)])
+        v = openness(self._rows, levels)
+        for x, mi in zip(lv, m):
+            x.update(mi, v > BLEND[1])
+        centre = WINDOW_HALF[1] - 0.5 * (self._rows[0] + self._rows[1]) / WINDOW_SCALE
+        return v, centre, GAP_PER_EDGE * lv[1].value() / WINDOW_SCALE
+
+    def place_lids(self, bgr: np.ndarray, sim: Similarity, model: np.ndarray) -> np.ndarray:
+        """The named points (26, 2) model units with both eyes' four lid points placed from
+        their measured openness, between the eye's corners; returns a new array."""
+        out = model.copy()
+        for side in "rl":
+            v, centre, gap = self.measure_eye(bgr, sim, side)
+            place_lids(out, side, v * gap, centre)
+        return out
+
+
+_MEAN_EYE = {side: MEAN_SHAPE[_idx(*eye_names(side))] for side in "rl"}
+
+
+def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
+    """Put the four lid points of eye `side` into `model` (26, 2) in place: at the mean
+    eye's column fractions between the corners, `gap` apart (model units, scaled per
+    column like the mean eye's lids) about the eye line at height `centre`."""
+    idx = _idx(*eye_names(side))
+    mean = _MEAN_EYE[side]
+    outer, inner = model[idx[0]], model[idx[3]]
+    span = mean[3, 0] - mean[0, 0]
+    mean_gap = 0.5 * ((mean[1, 1] - mean[5, 1]) + (mean[2, 1] - mean[4, 1]))
+    for up, low in ((1, 5), (2, 4)):
+        f = (mean[up, 0] - mean[0, 0]) / span
+        x = outer[0] + f * (inner[0] - outer[0])
+        half = 0.5 * gap * (mean[up, 1] - mean[low, 1]) / mean_gap
+        model[idx[up]] = (x, centre + half)
+        model[idx[low]] = (x, centre - half)

@@ -1,0 +1,127 @@
+"""The eye-openness measure: kernel against its oracle, synthetic eyes of known
+opening, and the drift case on franck.mp4."""
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface.vision import _eye_reference as R
+from streamface.vision import eyes
+from streamface.vision._eye_kernels import eye_opening
+from streamface.vision.shape import Similarity
+
+H, W = int(2 * eyes.WINDOW_HALF[1] * eyes.WINDOW_SCALE), int(2 * eyes.WINDOW_HALF[0] * eyes.WINDOW_SCALE)
+
+
+def synthetic_eye(opening_px: float, iris_dx: float = 0.0, corner_shadow: float = 0.0, seed: int = 0):
+    """An eye window: skin, an almond opening `opening_px` tall (white sclera, dark
+    iris, a lash line on the upper margin), blurred and noisy; uint8 levels as float32."""
+    img = np.full((H, W), 170.0)
+    yy, xx = np.mgrid[0:H, 0:W].astype(float)
+    cx, cy, half_w = W / 2, H / 2, 15.5
+    t = np.clip(1 - ((xx - cx) / half_w) ** 2, 0, None)
+    upper, lower = cy - 0.5 * opening_px * t, cy + 0.5 * opening_px * t
+    inside = (yy > upper) & (yy < lower)
+    img[inside] = 215.0
+    iris = (xx - cx - iris_dx) ** 2 + (yy - cy) ** 2 < 7.0 ** 2
+    img[inside & iris] = 55.0
+    lash = (np.abs(yy - upper) < 2.5) & (np.abs(xx - cx) < half_w)
+    img[lash] = 45.0
+    if corner_shadow:      # the corners darken (the socket's shadow), the opening does not change
+        shade = corner_shadow * np.exp(-((np.abs(xx - cx) - 12) / 4.0) ** 2) * (np.abs(yy - cy) < 8)
+        img = np.where(img > 100, np.maximum(img - shade, 100.0), img)      # sclera and skin only
+    img = cv2.GaussianBlur(img, (0, 0), 1.0) + np.random.default_rng(seed).normal(0, 2.0, img.shape)
+    return np.clip(np.round(img), 0, 255).astype(np.float32)
+
+
+def measure(win):
+    out = np.zeros(5)
+    eye_opening(np.ascontiguousarray(win, np.float32), out)
+    return out
+
+
+def real_windows(n=60):
+    """Eye windows of franck.mp4 and cap12 at the reference's eye positions."""
+    wins = []
+    for name in ("franck", "cap12_edit"):
+        ref = D.reference(name)
+        cap = cv2.VideoCapture(str(D.clip_path(name)))
+        pts = D.reference_points(ref, ["eye_r_outer", "eye_l_outer"])
+        for i in range(n):
+            ok, frame = cap.read()
+            if not ok:
+                break
+            a, b = pts[i]
+            d = b - a
+            sim = Similarity(float(np.hypot(*d)), float(np.arctan2(d[1], d[0])), *(0.5 * (a + b)))
+            wins += [eyes.eye_window(frame, sim, side) for side in "rl"]
+    return wins
+
+
+def test_kernel_matches_its_numpy_oracle_on_synthetic_eyes():
+    for k, h in enumerate((0.0, 2.0, 5.0, 8.5, 11.0, 14.0)):
+        for dx in (-5.0, 0.0, 4.0):
+            win = synthetic_eye(h, dx, seed=k)
+            np.testing.assert_allclose(measure(win), R.eye_opening(win), atol=1e-9)
+
+
+@pytest.mark.skipif(not D.available(), reason="shared data absent")
+def test_kernel_matches_its_numpy_oracle_on_real_eyes():
+    for win in real_windows():
+        np.testing.assert_allclose(measure(win), R.eye_opening(win), atol=1e-9)
+
+
+def test_edges_follow_a_known_opening():
+    """The lid edges lie about the opening apart, and grow with it."""
+    heights = [5.0, 7.0, 9.0, 11.0, 13.0]
+    edges = [np.subtract(*measure(synthetic_eye(h))[[3, 2]]) for h in heights]
+    assert np.all(np.diff(edges) > 0.8)
+    assert np.allclose(edges, heights, atol=2.5)
+
+
+def test_openness_of_synthetic_eyes_from_open_to_closed():
+    """Against the open eye's levels, a closed eye scores near 0 and a partly open one in between."""
+    levels = np.array(eyes.measures(measure(synthetic_eye(12.0))))
+    score = [eyes.openness(measure(synthetic_eye(h, seed=3)), levels) for h in (12.0, 9.0, 0.0)]
+    assert abs(score[0] - 1) < 0.1 and score[2] < 0.25 and score[2] + 0.2 < score[1] < score[0] - 0.2
+
+
+def test_shadowed_corners_do_not_close_the_eye():
+    """The drift of the blob finder: corners falling into shadow. The window measure holds."""
+    levels = np.array(eyes.measures(measure(synthetic_eye(11.0))))
+    for shadow in (20.0, 40.0, 60.0):
+        v = eyes.openness(measure(synthetic_eye(11.0, corner_shadow=shadow)), levels)
+        assert abs(v - 1) < 0.15, (shadow, v)
+
+
+def test_lids_are_placed_between_the_corners():
+    model = eyes.MEAN_SHAPE.copy()
+    eyes.place_lids(model, "r", 0.0, 0.01)
+    idx = np.array(eyes._idx(*eyes.eye_names("r")))
+    assert np.allclose(model[idx[1:3], 1], 0.01) and np.allclose(model[idx[4:6], 1], 0.01)
+    eyes.place_lids(model, "r", 0.08, 0.0)
+    gap = model[idx[[1, 2]], 1] - model[idx[[5, 4]], 1]
+    assert np.allclose(gap.mean(), 0.08) and (model[idx[1:3], 0] > -0.5).all() and (model[idx[1:3], 0] < -0.19).all()
+
+
+@pytest.mark.skipif(not D.available(), reason="shared data absent")
+def test_no_drift_over_franck():
+    """From frame 400 on the blob finder's lids collapsed onto the iris while the eyes
+    were open (median EAR 0.32 at the start, 0.12 at the end). The window lids hold:
+    per 800-frame block our median EAR stays within 15% of the first block's, as the
+    reference's does, and follows the reference over the whole clip."""
+    from streamface.vision.extract import Extractor
+    ref = D.reference("franck")
+    cap = cv2.VideoCapture(str(D.clip_path("franck")))
+    ex, ear = Extractor(), []
+    while True:
+        ok, frame = cap.read()
+        if not ok:
+            break
+        ear.append(ex.process(frame, len(ear) / 24.0).ear)
+    ear = np.array(ear)
+    blocks = np.array([np.nanmedian(ear[k:k + 800], axis=0) for k in range(0, len(ear), 800)])
+    assert (np.abs(blocks / blocks[0] - 1) < 0.15).all(), blocks
+    for e in range(2):
+        ok = np.isfinite(ear[:, e])
+        assert np.corrcoef(ear[ok, e], ref["ear"][: len(ear)][ok, e])[0, 1] > 0.55
