@@ -324,7 +324,7 @@ def build() -> dict:
         lid = rows[f"lid_upper_{side}"] + rows[f"lid_lower_{side}"]
         z[lid] = ball_z(xy[lid, 0], xy[lid, 1]) + 0.04
         for k, ids in enumerate(meta["rings"], start=1):
-            w = [0.75, 0.45, 0.15][k - 1]
+            w = [0.9, 0.6, 0.25][k - 1]
             z[ids] = w * (ball_z(xy[ids, 0], xy[ids, 1]) + 0.04) + (1 - w) * z[ids]
     vertices = np.c_[xy, z]
 
@@ -334,7 +334,7 @@ def build() -> dict:
     colors[[i for s in "rl" for i in rows[f"brow_{s}"]]] = [0.45, 0.35, 0.30]
     # lashes: a dark upper lid margin and a lighter lower one, as real eyes show them
     colors[[i for s in "rl" for i in rows[f"lid_upper_{s}"]]] = [0.16, 0.12, 0.10]
-    colors[[i for s in "rl" for i in rows[f"lid_lower_{s}"][1:-1]]] = [0.42, 0.32, 0.29]
+    colors[[i for s in "rl" for i in rows[f"lid_lower_{s}"][1:-1]]] = [0.58, 0.47, 0.42]
 
     model = {
         "format": FORMAT_NAME,
@@ -356,10 +356,23 @@ def build() -> dict:
     forced = {i: "orbicularis_oris" if abs(xy[i, 0]) < 0.8 * a1 else
               f"zygomatic_major_{'l' if xy[i, 0] > 0 else 'r'}"
               for k, ids in rows.items() if k.startswith("lip_") for i in ids}
+    forced.update(eye_zones(eye_meta, xy))
     zones, mps = assign_zones(vertices, model["linear_muscles"], model["sphincters"], forced)
     model["zones"] = zones
     model["muscle_points"] = mps
     return model
+
+
+def eye_zones(eye_meta: dict, xy: np.ndarray) -> dict[int, str]:
+    """Every vertex on or inside an eye's second ring belongs to its orbicularis oculi:
+    split between it and the brow muscles, the skin above a closing lid tore into a
+    spike (one vertex pulled down, its neighbours left in place)."""
+    out = {}
+    for side, meta in eye_meta.items():
+        ring = np.array([xy[i] for i in meta["rings"][1]])
+        inside = polygon_contains(ring, xy) | np.isin(np.arange(len(xy)), meta["rings"][1])
+        out.update({int(i): f"orbicularis_oculi_{side}" for i in np.flatnonzero(inside)})
+    return out
 
 
 def delaunay(xy: np.ndarray) -> list[tuple[int, int, int]]:
