@@ -15,7 +15,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from streamface.live_cmd import run_live  # noqa: E402
+from streamface.commands.live import run_live  # noqa: E402
 
 
 def main(argv=None) -> int:

@@ -120,12 +120,12 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "excl
     to separate the extractor's share of the error, the same fitting and solving from
     the frames' true feature points (the deformed model's, projected into the frame)."""
     from streamface.solve.frame import FrameSolver
-    from streamface.synth_cmd import SynthRenderer
+    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     from streamface.vision.extract import Extractor
 
     target = load_target(target_photo, zones) if target_photo else None
-    synth = SynthRenderer((512, 512), target, zones=zones)
+    synth = TargetRenderer((512, 512), target, zones=zones)
     model = synth.deformer.model
     fp_idx = model.feature_points
 

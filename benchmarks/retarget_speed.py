@@ -18,7 +18,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from streamface.retarget_cmd import run_retarget  # noqa: E402
+from streamface.commands.retarget import run_retarget  # noqa: E402
 
 
 def main(argv=None) -> int:

@@ -20,8 +20,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from streamface.pipeline import Retargeter  # noqa: E402
-from streamface.synth_cmd import SynthRenderer  # noqa: E402
+from streamface.pipeline.retargeter import Retargeter  # noqa: E402
+from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 
 
@@ -44,7 +44,7 @@ def main(argv=None) -> int:
         if not ok:
             break
         frames.append(cv2.resize(f, (640, 360)))
-    rt = Retargeter(SynthRenderer((512, 512), load_target(D.DATA / "photos" / "astronaut.png"), samples=0),
+    rt = Retargeter(TargetRenderer((512, 512), load_target(D.DATA / "photos" / "astronaut.png"), samples=0),
                     calibration_frames=24)
     times = np.empty(args.block)
     print(f"{'frames':>8}{'RSS MB':>9}{'p50 ms':>8}{'p99 ms':>8}")

@@ -15,13 +15,6 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 
-def add_zones(parser) -> None:
-    parser.add_argument("--zones", choices=("exclusive", "overlap"), default="exclusive",
-                        help="muscle zones of the face model: exclusive (default; the thesis's, one "
-                             "muscle per vertex) or overlap (Waters': muscles add up where their "
-                             "sectors meet, so more channels show in the feature points)")
-
-
 def parse_size(text: str) -> tuple[int, int]:
     """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
     try:
@@ -66,14 +59,76 @@ def parse_pair(text: str) -> tuple[float, float]:
     return a, b
 
 
+def _options(*adders) -> argparse.ArgumentParser:
+    """A parent parser (argparse `parents=`) holding options shared by several commands."""
+    parent = argparse.ArgumentParser(add_help=False)
+    for add in adders:
+        add(parent)
+    return parent
+
+
+def _target(p) -> None:
+    p.add_argument("--target", type=Path, metavar="PHOTO",
+                   help="frontal photo of the face to drive (default: the generic model)")
+
+
+def _target_video(p) -> None:
+    p.add_argument("--target-video", type=Path, metavar="CLIP",
+                   help="take the target from a clip: its neutral from the first second")
+
+
+def _target_size(p) -> None:
+    p.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
+
+
+def _zones(p) -> None:
+    p.add_argument("--zones", choices=("exclusive", "overlap"), default="exclusive",
+                   help="muscle zones of the face model: exclusive (default; the thesis's, one "
+                        "muscle per vertex) or overlap (Waters': muscles add up where their "
+                        "sectors meet, so more channels show in the feature points)")
+
+
+def _folder_fps(p) -> None:
+    p.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
+
+
+def _source(p) -> None:
+    p.add_argument("source", metavar="SOURCE")
+
+
+def _solver(p) -> None:
+    p.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
+                   help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
+
+
+def _live_outputs(p) -> None:
+    p.add_argument("--side-by-side", action="store_true", help="source with its points | target")
+    p.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
+
+
+def _msaa(default: int) -> argparse.ArgumentParser:
+    return _options(lambda p: p.add_argument(
+        "--msaa", type=int, choices=(0, 2, 4, 8), default=default,
+        help=f"multisampling of the render (0 fastest; default {default})"))
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The `streamface` argument parser: one sub-command per job, shared options from parents."""
     ap = argparse.ArgumentParser(
         prog="streamface",
         description="Retarget facial expressions through a Waters-style muscle face model.")
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
+    drive = _options(_target, _target_size, _zones)            # render a target: synth, play, retarget, live
+    tracked = _options(_source, _folder_fps)                    # read a SOURCE: extract, solve, retarget
+    _add_file_commands(sub, drive, tracked)
+    _add_stream_commands(sub, drive, tracked)
+    return ap
 
+
+def _add_file_commands(sub, drive, tracked) -> None:
+    """demo, extract, solve, synth and play: files in, files out."""
     demo = sub.add_parser("demo", help="render the generic face through the expression presets to a video",
                           description="Render the generic muscle face model through the six basic "
                                       "expressions, winks, mouth opening and pucker, with smooth "
@@ -88,78 +143,35 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--wireframe", action="store_true", help="draw the mesh edges over the surface")
     demo.set_defaults(run=_run_demo)
 
-    ex = sub.add_parser("extract", help="find the 26 feature points in every frame of a source",
+    ex = sub.add_parser("extract", parents=[tracked], help="find the 26 feature points in every frame of a source",
                         description="Track a face through SOURCE (a video file, an image, a folder of "
                                     "frames sorted by name, or a camera index) and write the 26 named "
                                     "feature points and both eye aspect ratios of every frame to a CSV.")
-    ex.add_argument("source", metavar="SOURCE")
     ex.add_argument("--out", type=Path, required=True, help="points CSV to write")
     ex.add_argument("--overlay", type=Path, help="also write the frames with the points drawn (.mp4)")
-    ex.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
 
-    so = sub.add_parser("solve", help="muscle parameters of every frame of a source",
+    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones)],
+                        help="muscle parameters of every frame of a source",
                         description="Track a face through SOURCE (video, image, folder of frames or "
                                     "camera index) and write one row of raw (unsmoothed) muscle "
                                     "parameters per frame. The subject's neutral is the first frame "
                                     "with a face unless --neutral names an image.")
-    so.add_argument("source", metavar="SOURCE")
     so.add_argument("--out", type=Path, required=True, help="parameter CSV to write")
     so.add_argument("--neutral", type=Path, help="an image of the subject's neutral face")
-    so.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
-                    help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
-    so.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
-    add_zones(so)
     so.set_defaults(run=_run_solve)
 
-    sy = sub.add_parser("synth", help="render a parameter stream as an actor video",
+    sy = sub.add_parser("synth", parents=[drive], help="render a parameter stream as an actor video",
                         description="Render PARAMS.csv (frame,time_s, the 22 channels; other columns "
                                     "ignored) on the shaded generic model, or on a textured personal "
                                     "model of --target PHOTO, into a video.")
     sy.add_argument("params", type=Path, metavar="PARAMS.csv")
     sy.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
-    sy.add_argument("--target", type=Path, help="a frontal photo of the face to animate")
-    sy.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: 512, or the photo's)")
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
-    add_zones(sy)
     sy.set_defaults(run=_run_synth)
 
-    rt = sub.add_parser("retarget", help="drive a target face with the expressions of a source",
-                        description="Track the face in SOURCE (video, image, folder of frames or camera "
-                                    "index), compute its muscle parameters and render them on the target: "
-                                    "a textured personal model of --target PHOTO, or the shaded generic "
-                                    "model. One output frame per input frame.")
-    rt.add_argument("source", metavar="SOURCE")
-    rt.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
-    rt.add_argument("--target-video", type=Path, metavar="CLIP",
-                    help="take the target from a clip: its neutral from the first second")
-    rt.add_argument("--out", required=True,
-                    help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
-    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
-                                                  "(default: the median of the first --calibration seconds)")
-    rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
-                    help="length of the neutral calibration at the start (default: 1)")
-    rt.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
-    rt.add_argument("--side-by-side", action="store_true", help="source with its points | target")
-    rt.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
-    rt.add_argument("--solver", choices=("lsq", "thesis"), default="lsq")
-    rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
-    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
-    rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
-    rt.add_argument("--smooth-eyes", type=parse_pair, default=None, metavar="HZ,BETA",
-                    help="One Euro on the eyelid channels too (default: off; the EAR drives them)")
-    rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
-    rt.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
-    rt.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=4,
-                    help="multisampling of the render (0 fastest, default 4)")
-    rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
-    add_zones(rt)
-    rt.set_defaults(run=_run_retarget)
-
-    pl = sub.add_parser("play", help="render a parameter recording onto any face",
+    pl = sub.add_parser("play", parents=[drive], help="render a parameter recording onto any face",
                         description="Render a recording (a parameter CSV from retarget --params-out, solve "
                                     "or elsewhere) on --target PHOTO or the generic model, resampled by "
                                     "time_s to --fps.")
@@ -169,37 +181,54 @@ def build_parser() -> argparse.ArgumentParser:
     how.add_argument("--blend", type=float, metavar="T",
                      help="in-between expressions of two recordings: (1 - T) first + T second")
     pl.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1)")
-    pl.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
     pl.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
-    pl.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
-    add_zones(pl)
     pl.set_defaults(run=_run_play)
 
-    lv = sub.add_parser("live", help="a camera drives a target face in a window",
+
+
+def _add_stream_commands(sub, drive, tracked) -> None:
+    """retarget, live and bench: a source through the frame loop."""
+    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver),
+                                             _msaa(4)],
+                        help="drive a target face with the expressions of a source",
+                        description="Track the face in SOURCE (video, image, folder of frames or camera "
+                                    "index), compute its muscle parameters and render them on the target: "
+                                    "a textured personal model of --target PHOTO, or the shaded generic "
+                                    "model. One output frame per input frame.")
+    rt.add_argument("--out", required=True,
+                    help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
+    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
+                                                  "(default: the median of the first --calibration seconds)")
+    rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
+                    help="length of the neutral calibration at the start (default: 1)")
+    rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
+    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
+    rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
+    rt.add_argument("--smooth-eyes", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="One Euro on the eyelid channels too (default: off; the EAR drives them)")
+    rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
+    rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
+    rt.set_defaults(run=_run_retarget)
+
+    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs), _msaa(0)],
+                        help="a camera drives a target face in a window",
                         description="Show the target face driven live by a camera (or by a video file "
                                     "played at its own frame rate, standing in for one) in a window, with "
                                     "an fps and latency readout. Space or c recalibrates the neutral; q or "
                                     "Esc quits.")
     lv.add_argument("--camera", default="0", help="camera index (default: 0)")
     lv.add_argument("--source", help="a video file standing in for the camera")
-    lv.add_argument("--target", type=Path, help="frontal photo of the face to drive (default: the generic model)")
-    lv.add_argument("--target-video", type=Path, metavar="CLIP",
-                    help="take the target from a clip: its neutral from the first second")
-    lv.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
-    lv.add_argument("--side-by-side", action="store_true", help="source with its points | target")
-    lv.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
-    lv.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0, help="multisampling (default 0)")
-    add_zones(lv)
     lv.set_defaults(run=_run_live)
 
-    be = sub.add_parser("bench", help="where every millisecond of a frame goes",
+    be = sub.add_parser("bench", parents=[_options(_source, _target), _msaa(0)],
+                        help="where every millisecond of a frame goes",
                         description="Run the retargeting pipeline on SOURCE into a null sink and print "
                                     "p50/p95/p99/max per stage, the throughput, the machine and versions, "
                                     "and the start-up costs apart.")
-    be.add_argument("source", metavar="SOURCE")
-    be.add_argument("--target", type=Path, help="frontal photo of the target face (default: the generic model)")
     be.add_argument("--frames", type=positive_int, default=300, help="frames measured (default: 300)")
     be.add_argument("--warmup", type=positive_int, default=30, help="frames run first and not measured (default: 30)")
     be.add_argument("--json", type=Path, help="also write the figures as JSON")
@@ -207,14 +236,12 @@ def build_parser() -> argparse.ArgumentParser:
                     help="pace the file at its frame rate through the live path: latency and dropped frames")
     be.add_argument("--compare", metavar="KEY=VALUE",
                     help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, zones=overlap, ...")
-    be.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0)
     be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
     be.set_defaults(run=_run_bench)
-    return ap
 
 
 def _run_demo(args) -> int:
-    from streamface.demo import run_demo
+    from streamface.commands.demo import run_demo
 
     w, h = args.size
     n = run_demo(args.out, w, h, args.fps, args.frames, view=args.view, wireframe=args.wireframe)
@@ -223,7 +250,7 @@ def _run_demo(args) -> int:
 
 
 def _run_extract(args) -> int:
-    from streamface.extract_cmd import run_extract
+    from streamface.commands.extract import run_extract
 
     r = run_extract(args.source, args.out, args.overlay, args.fps, args.max_frames)
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']})"
@@ -235,7 +262,7 @@ def _run_extract(args) -> int:
 
 
 def _run_solve(args) -> int:
-    from streamface.solve_cmd import run_solve
+    from streamface.commands.solve import run_solve
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
     print(f"wrote {args.out} ({r['frames']} frames, parameters in {r['found']})")
@@ -243,7 +270,7 @@ def _run_solve(args) -> int:
 
 
 def _run_synth(args) -> int:
-    from streamface.synth_cmd import run_synth
+    from streamface.commands.synth import run_synth
 
     r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones)
     for line in r["problems"][:10]:
@@ -254,8 +281,8 @@ def _run_synth(args) -> int:
 
 
 def _run_retarget(args) -> int:
-    from streamface.pipeline import Smoothing
-    from streamface.retarget_cmd import run_retarget
+    from streamface.commands.retarget import run_retarget
+    from streamface.pipeline.retargeter import Smoothing
 
     smoothing = Smoothing(None, None, None) if args.no_smooth else \
         Smoothing(args.smooth_brows, args.smooth_mouth, args.smooth_eyes)
@@ -278,7 +305,7 @@ def _run_retarget(args) -> int:
 
 
 def _run_play(args) -> int:
-    from streamface.synth_cmd import run_play
+    from streamface.commands.play import run_play
 
     mode = "average" if args.average else "blend" if args.blend is not None else "first"
     if mode == "first" and len(args.recordings) > 1:
@@ -293,7 +320,7 @@ def _run_play(args) -> int:
 
 
 def _run_live(args) -> int:
-    from streamface.live_cmd import run_live
+    from streamface.commands.live import run_live
 
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
@@ -305,7 +332,7 @@ def _run_live(args) -> int:
 
 
 def _run_bench(args) -> int:
-    from streamface.bench_cmd import format_report, parse_compare, run_bench
+    from streamface.commands.bench import format_report, parse_compare, run_bench
 
     if args.compare:
         parse_compare(args.compare)

@@ -75,3 +75,33 @@ def smoothstep(t):
     """Ease 0 -> 1 with zero slope at both ends, for transitions between presets."""
     t = np.clip(t, 0.0, 1.0)
     return t * t * (3.0 - 2.0 * t)
+
+
+# The demo's tour: each preset held, then a smooth transition to the next, with periodic blinks
+TOUR = ("neutral", "happiness", "surprise", "sadness", "wink_r", "anger", "mouth_open",
+        "fear", "pucker", "disgust", "wink_l")
+HOLD_S, MOVE_S = 0.8, 0.5          # time on a preset, time of a transition
+BLINK_EVERY_S, BLINK_S = 2.9, 0.26
+
+
+def blink_amount(t: float) -> float:
+    """Eyelid closure 0..1 of the periodic blink at time t (s): a quick close and reopen."""
+    phase = (t - 1.2) % BLINK_EVERY_S
+    if t < 1.2 or phase > BLINK_S:
+        return 0.0
+    return float(np.sin(np.pi * phase / BLINK_S) ** 0.6)
+
+
+def timeline(t: float) -> np.ndarray:
+    """The demo's parameter vector (22,) at time t in seconds."""
+    step = HOLD_S + MOVE_S
+    k = int(t // step)
+    a = preset(TOUR[k % len(TOUR)])
+    b = preset(TOUR[(k + 1) % len(TOUR)])
+    u = smoothstep((t - k * step - HOLD_S) / MOVE_S)
+    p = interpolate(a, b, u)
+    blink = blink_amount(t)
+    for ch in ("orbicularis_oculi_r", "orbicularis_oculi_l"):
+        i = P.CHANNEL_INDEX[ch]
+        p[i] = max(p[i], blink)
+    return p

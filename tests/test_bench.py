@@ -65,7 +65,7 @@ def test_bench_bad_arguments(tmp_path, clip):
 
 
 def test_compare_takes_the_zone_variant():
-    from streamface.bench_cmd import parse_compare
+    from streamface.commands.bench import parse_compare
     from streamface.errors import StreamfaceError
     assert parse_compare("zones=overlap") == ("zones", "overlap")
     with pytest.raises(StreamfaceError, match="zones=exclusive\\|overlap"):

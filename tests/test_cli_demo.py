@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 
 import shared_data as D
-from streamface.demo import timeline
+from streamface.expressions import timeline
 
 
 def run(*args, cwd=None):

@@ -9,7 +9,7 @@ import pytest
 import screen
 import shared_data as D
 from streamface import params as P
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 
 pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
 
@@ -50,7 +50,7 @@ def _capture_live(args, wait_s=6.0):
 
 def test_live_window_shows_the_generic_face(tmp_path):
     size = 256
-    neutral = SynthRenderer((size, size), None, samples=0).render(P.zeros())
+    neutral = TargetRenderer((size, size), None, samples=0).render(P.zeros())
     clip = _still_clip(tmp_path / "still.mp4", neutral)
     shot, err = _capture_live(["--source", str(clip), "--size", str(size)])
     assert shot.shape[:2] == (size, size), err

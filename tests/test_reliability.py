@@ -11,8 +11,8 @@ import shared_data as D
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, read_params_csv
 from streamface.io.sources import Frame, FrameSource, frames_until_failure
-from streamface.pipeline import Retargeter
-from streamface.synth_cmd import SynthRenderer
+from streamface.pipeline.retargeter import Retargeter
+from streamface.render.target_renderer import TargetRenderer
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -36,10 +36,10 @@ def test_a_failing_source_ends_the_stream_and_says_why():
 
 
 class FlakyRenderer:
-    """Renders through a real SynthRenderer but raises on its 5th frame."""
+    """Renders through a real TargetRenderer but raises on its 5th frame."""
 
     def __init__(self):
-        self.inner = SynthRenderer((96, 96), samples=0)
+        self.inner = TargetRenderer((96, 96), samples=0)
         self.calls = 0
         self.last_deform_s = 0.0
         self.renderer = self.inner.renderer
@@ -55,7 +55,7 @@ class FlakyRenderer:
 
 def test_an_exception_in_one_stage_skips_that_frame_only():
     rt = Retargeter(FlakyRenderer(), calibration_frames=1)
-    frame = SynthRenderer((320, 320), samples=0).render(np.zeros(22))[:, :, ::-1].copy()
+    frame = TargetRenderer((320, 320), samples=0).render(np.zeros(22))[:, :, ::-1].copy()
     results = []
     for i in range(10):
         results += rt.push(i, i / 25, frame)
@@ -111,7 +111,7 @@ def test_retarget_holds_the_last_expression_while_the_face_is_gone(tmp_path):
 
     cap = cv2.VideoCapture(str(D.clip_path("lbax4n")))
     frames = [cap.read()[1] for _ in range(75)]
-    rt = Retargeter(SynthRenderer((96, 96), samples=0), calibration_frames=25)
+    rt = Retargeter(TargetRenderer((96, 96), samples=0), calibration_frames=25)
     results = []
     for k, f in enumerate(frames):
         g = f if not (40 <= k < 60) else np.zeros_like(f)     # the face goes away

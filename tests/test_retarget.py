@@ -10,9 +10,9 @@ import shared_data as D
 from streamface import expressions as E
 from streamface import params as P
 from streamface.io.params_csv import ParamsCsvWriter
-from streamface.pipeline import Retargeter, Smoothing
+from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.points import POINT_NAMES
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -66,7 +66,7 @@ def test_a_source_blink_closes_the_targets_eyes():
     from streamface.target import load_target
 
     target = load_target(D.DATA / "photos" / "astronaut.png")
-    renderer = SynthRenderer((512, 512), target)
+    renderer = TargetRenderer((512, 512), target)
     rt = Retargeter(renderer, smoothing=Smoothing(), calibration_frames=24)
     cap = cv2.VideoCapture(str(D.clip_path("franck")))
     results = []
@@ -186,7 +186,7 @@ def test_live_without_a_display_is_a_one_line_error(actor_clip):
 
 def test_average_and_blend_of_recordings():
     from streamface.io.params_csv import ParamsTrack
-    from streamface.synth_cmd import combine
+    from streamface.temporal.tracks import combine
 
     t = np.arange(26) / 25
     a = ParamsTrack(np.arange(26), t, np.ones(26, bool), np.tile(E.preset("happiness"), (26, 1)))
@@ -228,13 +228,13 @@ def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
 @needs_data
 def test_a_smiling_photo_keeps_its_teeth_and_a_closed_mouth_its_dark_cavity():
     from streamface.points import POINT_INDEX
-    from streamface.synth_cmd import SynthRenderer
+    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     astro = load_target(D.DATA / "photos" / "astronaut.png")          # an open smile
     assert "mouth_cavity" in astro.part_texcoords
     assert "mouth_cavity" not in load_target(D.DATA / "photos" / "franck_neutral.png").part_texcoords
     # at rest the rendered mouth is the photo's: teeth, not a dark slit
-    rest = SynthRenderer(None, astro, samples=0).render(P.zeros()).astype(int)
+    rest = TargetRenderer(None, astro, samples=0).render(P.zeros()).astype(int)
     pts = astro.to_image.to_image(astro.model.vertices[astro.model.feature_points, :2])
     (x0, y0), (x1, _) = pts[POINT_INDEX["mouth_r_corner"]], pts[POINT_INDEX["mouth_l_corner"]]
     y0, y1 = int(pts[POINT_INDEX["lip_upper_inner"], 1]) - 1, int(pts[POINT_INDEX["lip_lower_inner"], 1]) + 2

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from streamface import params as P
-from streamface.pipeline import BROWS, EYES, MOUTH, Smoothing
+from streamface.pipeline.retargeter import BROWS, EYES, MOUTH, Smoothing
 
 
 def run(smoothing, x, fps=25.0):

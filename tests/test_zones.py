@@ -73,8 +73,8 @@ def test_unknown_zones_are_refused():
 
 
 def test_retargeter_solves_with_the_targets_zones():
-    from streamface.pipeline import Retargeter
-    from streamface.synth_cmd import SynthRenderer
+    from streamface.pipeline.retargeter import Retargeter
+    from streamface.render.target_renderer import TargetRenderer
     for zones in ("exclusive", "overlap"):
-        rt = Retargeter(SynthRenderer((96, 96), samples=0, zones=zones))
+        rt = Retargeter(TargetRenderer((96, 96), samples=0, zones=zones))
         assert rt._generic.zones == zones

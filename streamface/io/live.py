@@ -12,7 +12,7 @@ import threading
 import time
 from dataclasses import dataclass
 
-from streamface.io.sources import Frame, FrameSource
+from streamface.io.sources import Frame, FrameSource, frames_until_failure
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ class LatestFrameSource:
     def _run(self) -> None:
         t0 = time.monotonic()
         try:
-            for frame in self.source:
+            for frame in frames_until_failure(self.source):     # a failure lands in source.failure
                 if self._stop:
                     break
                 if self.pace:

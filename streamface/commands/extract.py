@@ -3,10 +3,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from streamface.errors import StreamfaceError
 from streamface.interrupt import StopOnSigint
 from streamface.io.points_csv import PointsCsvWriter
-from streamface.io.sources import open_source, read_image
+from streamface.io.sources import open_source
 from streamface.io.video import VideoWriter
 from streamface.progress import Progress
 from streamface.vision.extract import Extractor, as_bgr
@@ -42,14 +41,3 @@ def run_extract(source: str, out: Path, overlay: Path | None = None, fps: float 
                 video.close()
         return {"frames": csv.rows, "found": found, "skipped": list(src.skipped),
                 "interrupted": stop.requested}
-
-
-def points_of_image(path: Path, what: str = "neutral image"):
-    """The 26 points (pixels) of the face in one image file; a one-line error otherwise."""
-    img = read_image(path) if path.is_file() else None
-    if img is None:
-        raise StreamfaceError(f"cannot read the {what} {path}")
-    fp = Extractor(smooth=False).process(img)
-    if not fp.found:
-        raise StreamfaceError(f"no face found in the {what} {path}")
-    return fp.points

@@ -22,7 +22,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.one_euro import OneEuro
-from streamface.timing import Timings
+from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.overlay import draw_points
 
@@ -66,7 +66,7 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False):
-        """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB.
+        """renderer: a TargetRenderer (target or generic) with .render(params) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn."""
         self.live = live

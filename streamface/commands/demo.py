@@ -5,36 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from streamface import expressions as E
-from streamface import params as P
-
-TOUR = ("neutral", "happiness", "surprise", "sadness", "wink_r", "anger", "mouth_open",
-        "fear", "pucker", "disgust", "wink_l")
-HOLD_S, MOVE_S = 0.8, 0.5          # time on a preset, time of a transition
-BLINK_EVERY_S, BLINK_S = 2.9, 0.26
-
-
-def blink_amount(t: float) -> float:
-    """Eyelid closure 0..1 of the periodic blink at time t (s): a quick close and reopen."""
-    phase = (t - 1.2) % BLINK_EVERY_S
-    if t < 1.2 or phase > BLINK_S:
-        return 0.0
-    return float(np.sin(np.pi * phase / BLINK_S) ** 0.6)
-
-
-def timeline(t: float) -> np.ndarray:
-    """The demo's parameter vector (22,) at time t in seconds."""
-    step = HOLD_S + MOVE_S
-    k = int(t // step)
-    a = E.preset(TOUR[k % len(TOUR)])
-    b = E.preset(TOUR[(k + 1) % len(TOUR)])
-    u = E.smoothstep((t - k * step - HOLD_S) / MOVE_S)
-    p = E.interpolate(a, b, u)
-    blink = blink_amount(t)
-    for ch in ("orbicularis_oculi_r", "orbicularis_oculi_l"):
-        i = P.CHANNEL_INDEX[ch]
-        p[i] = max(p[i], blink)
-    return p
+from streamface.expressions import timeline
 
 
 def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,

@@ -5,7 +5,6 @@ from pathlib import Path
 
 import numpy as np
 
-from streamface.extract_cmd import points_of_image
 from streamface.interrupt import StopOnSigint
 from streamface.io.params_csv import ParamsCsvWriter
 from streamface.io.sources import open_source
@@ -14,6 +13,7 @@ from streamface.progress import Progress
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.vision.extract import Extractor
+from streamface.vision.image_points import points_of_image
 
 
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",

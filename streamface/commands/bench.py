@@ -48,7 +48,7 @@ def versions() -> dict:
 
 def _numba_cache_warm() -> bool:
     """Whether numba has cached kernels for streamface (else the first calls compile)."""
-    root = Path(__file__).resolve().parent
+    root = Path(__file__).resolve().parent.parent          # the streamface package
     cache_dir = os.environ.get("NUMBA_CACHE_DIR")
     dirs = [Path(cache_dir)] if cache_dir else [root / sub / "__pycache__" for sub in ("model", "vision", "solve")]
     return any(any(d.rglob("*.nbi")) for d in dirs if d.exists())
@@ -71,9 +71,10 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
     from streamface.model.face import load_generic
-    from streamface.pipeline import Retargeter, Smoothing
+    from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+    from streamface.pipeline.retargeter import Retargeter, Smoothing
     from streamface.render.context import renderer_string
-    from streamface.synth_cmd import SynthRenderer
+    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     startup["import_ms"] = 1000 * (time.perf_counter() - t)
 
@@ -89,7 +90,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         s = overrides.get("smooth", "on")
         zones = overrides.get("zones", "exclusive")
         tgt = target if zones == "exclusive" or target_photo is None else load_target(target_photo, zones)
-        renderer = SynthRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
+        renderer = TargetRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         return Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                           Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
 
@@ -101,59 +102,19 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
     gl = renderer_string(configs["A"].renderer.renderer.ctx)
 
-    src = open_source(source)
-    live = LatestFrameSource(src, pace=True) if realtime else None
-    first_output = None
-    latencies = []
-    processed = 0
-    kernels_ms = None
-    try:
-        it = iter(src) if live is None else None
-        k = 0
-        while processed < warmup + frames:
-            t_arrival = time.perf_counter()
-            if live is None:
-                try:
-                    frame = next(it)
-                except StopIteration:
-                    break
-                arrived = t_arrival
-            else:
-                item = live.read()
-                if item is None:
-                    break
-                frame = item.frame
-                arrived = item.arrived - time.monotonic() + time.perf_counter()
-            t_decoded = time.perf_counter()
-            names = list(configs) if k % 2 == 0 else list(configs)[::-1]     # alternate who goes first
-            k += 1
-            for name in names:
-                rt = configs[name]
-                t0 = time.perf_counter()
-                results = rt.push(frame.index, frame.time_s, frame.image)
-                t1 = time.perf_counter()
-                if sink_delay_ms:
-                    time.sleep(sink_delay_ms / 1000)             # a deliberately slow sink
-                t2 = time.perf_counter()
-                if processed >= warmup and results:
-                    rt.timings.add("decode", t_decoded - t_arrival if live is None else 0.0)
-                    rt.timings.add("encode", t2 - t1)
-                    rt.timings.add("end_to_end", (t_decoded - t_arrival if live is None else 0.0) + (t2 - t0))
-                    if name == "A":
-                        latencies.append(t2 - arrived)
-                if first_output is None and results:
-                    first_output = 1000 * (time.perf_counter() - t_start)
-            if processed == 0:
-                kernels_ms = 1000 * (time.perf_counter() - t_decoded)
-            processed += 1
-            if processed == warmup:
-                for rt in configs.values():
-                    rt.timings.reset()
-    finally:
-        if live is not None:
-            live.close()
-        else:
-            src.close()
+    def slow_sink(results, arrival) -> None:
+        if sink_delay_ms:
+            time.sleep(sink_delay_ms / 1000)             # a deliberately slow sink
+
+    with open_source(source) as src:
+        live = LatestFrameSource(src, pace=True) if realtime else None
+        arrivals = file_arrivals(src) if live is None else live_arrivals(live)
+        loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
+                          max_frames=warmup + frames, warmup_frames=warmup)
+    processed = loop.frames
+    latencies = loop.latencies_s
+    first_output = None if loop.first_output_at is None else 1000 * (loop.first_output_at - t_start)
+    kernels_ms = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
     if processed <= warmup:
         raise StreamfaceError(f"{source} has {processed} frames, not more than the {warmup} warm-up frames")
     startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"

@@ -2,19 +2,19 @@
 from __future__ import annotations
 
 import time
+from contextlib import nullcontext
 from pathlib import Path
 
 import cv2
 import numpy as np
 
 from streamface import params as P
-from streamface.interrupt import StopOnSigint
 from streamface.io.live import LatestFrameSource
-from streamface.io.params_csv import ParamsCsvWriter
 from streamface.io.sources import open_source
-from streamface.pipeline import Retargeter, Smoothing
-from streamface.retarget_cmd import PARAMS_EXTRA
-from streamface.synth_cmd import SynthRenderer
+from streamface.pipeline.loop import Lane, live_arrivals, run_loop
+from streamface.pipeline.recording import ParamsRecorder
+from streamface.pipeline.retargeter import Retargeter, Smoothing
+from streamface.render.target_renderer import TargetRenderer
 
 
 def run_live(source: str, target_photo: Path | None = None, *, target_video: Path | None = None,
@@ -24,40 +24,31 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              warmup_s: float = 0.0, zones: str = "exclusive") -> dict:
     """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
 
-    The latency figures leave out the first `warmup_s` seconds (numba and texture
-    warm-up, the end of the neutral calibration)."""
+    The latency figures (arrival to display) leave out the first `warmup_s` seconds
+    (numba and texture warm-up, the end of the neutral calibration)."""
     from streamface.render.window import Window
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)
-    w, h = SynthRenderer.output_size(size, target)
+    w, h = TargetRenderer.output_size(size, target)
     win = Window(w * (2 if side_by_side else 1), h, "streamface live") if window else None
-    renderer = SynthRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones)
+    renderer = TargetRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones)
     src = open_source(source)
-    is_file = not source.isdigit()
-    live = LatestFrameSource(src, pace=is_file)
+    live = LatestFrameSource(src, pace=not source.isdigit())
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),
                     side_by_side=side_by_side, live=True)
     neutral_view = renderer.render(P.zeros()).copy()
-    csv = ParamsCsvWriter(params_out, PARAMS_EXTRA) if params_out else None
-    latencies, shown, t_start = [], 0, time.monotonic()
-    last_show = t_start
+    shown = 0
+    last_show = time.monotonic()
     try:
-        with StopOnSigint() as stop:
-            while not stop.requested:
-                if max_seconds is not None and time.monotonic() - t_start > max_seconds:
-                    break
-                item = live.read()
-                if item is None:
-                    break                                   # the source ended or stalled
-                results = rt.push(item.frame.index, item.frame.time_s, item.frame.image)
-                if csv is not None:
+        with ParamsRecorder(params_out) if params_out else nullcontext() as recorder:
+            def show(results, arrival) -> bool:
+                nonlocal shown, last_show
+                if recorder is not None:
                     for r in results:
-                        csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
+                        recorder.write(r)
                 image = results[-1].image if results else neutral_view
-                latency = time.monotonic() - item.arrived
-                if time.monotonic() - t_start >= warmup_s:
-                    latencies.append(latency)
+                latency = time.perf_counter() - arrival.arrived
                 now = time.monotonic()
                 fps = 1.0 / max(now - last_show, 1e-6)
                 last_show = now
@@ -69,17 +60,19 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
                     win.show(view)
                     keys = win.take_keys()
                     if win.should_close or "q" in keys or "escape" in keys:
-                        break
+                        return True
                     if "space" in keys or "c" in keys:
                         rt.recalibrate()
                 shown += 1
+                return False
+
+            report = run_loop(live_arrivals(live), [Lane(rt, show)], max_seconds=max_seconds, warmup_s=warmup_s)
     finally:
         live.close()
         if win is not None:
             win.close()
-        if csv is not None:
-            csv.close()
-    lat = np.array(latencies) * 1000 if latencies else np.zeros(1)
+    lat = np.array(report.latencies_s) * 1000 if report.latencies_s else np.zeros(1)
     return {"shown": shown, "dropped": live.dropped, "latency_p50_ms": float(np.percentile(lat, 50)),
             "latency_p95_ms": float(np.percentile(lat, 95)), "latency_p99_ms": float(np.percentile(lat, 99)),
-            "latency_max_ms": float(lat.max()), "measured": len(latencies), "seconds": time.monotonic() - t_start}
+            "latency_max_ms": float(lat.max()), "measured": len(report.latencies_s), "seconds": report.wall_s,
+            "source_failure": src.failure}

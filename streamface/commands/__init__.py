@@ -1,0 +1,1 @@
+"""The CLI commands: each wires library modules for one job; only `streamface.cli` imports them."""

@@ -1,0 +1,25 @@
+"""`streamface play`: a parameter recording (one, the average of several, a blend of two) onto any face."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from streamface import params as P
+from streamface.io.params_csv import read_params_csv
+from streamface.pipeline.playback import write_video
+from streamface.render.target_renderer import TargetRenderer
+from streamface.temporal.tracks import combine
+
+
+def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
+             fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
+             progress: bool | None = None, zones: str = "exclusive") -> dict:
+    """Render one recording, the average of several, or a blend of two, resampled to fps."""
+    from streamface.target import load_target
+
+    tracks = [read_params_csv(p) for p in recordings]
+    rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
+    target = load_target(target_photo, zones) if target_photo else None
+    renderer = TargetRenderer(size, target, zones=zones)
+    frames = write_video(rows, out, renderer, fps, "play", progress)
+    problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
+    return {"frames": frames, "problems": problems, "fps": fps, "size": renderer.size}

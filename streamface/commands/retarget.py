@@ -1,0 +1,55 @@
+"""`streamface retarget`: a source's expressions onto a target face, into a video."""
+from __future__ import annotations
+
+from contextlib import nullcontext
+from pathlib import Path
+
+from streamface.io.live import LatestFrameSource
+from streamface.io.sinks import open_sink
+from streamface.io.sources import open_source
+from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+from streamface.pipeline.recording import ParamsRecorder
+from streamface.pipeline.retargeter import Retargeter, Smoothing
+from streamface.progress import Progress
+from streamface.render.target_renderer import TargetRenderer
+from streamface.vision.image_points import points_of_image
+
+
+def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *,
+                 target_video: Path | None = None, neutral: Path | None = None,
+                 params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
+                 gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
+                 smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
+                 realtime: bool = False, zones: str = "exclusive") -> dict:
+    """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
+    source by its timestamps instead of reading it as fast as possible. zones: the
+    model variant of the target and of the subject's solver (see `load_generic`).
+    A camera is read through a newest-frame grabber: stale frames are dropped, not
+    queued, so a slow frame cannot build up a backlog."""
+    from streamface.target import target_of
+
+    target = target_of(target_photo, target_video, zones)
+    renderer = TargetRenderer(size, target, samples=msaa, zones=zones)
+    neutral_pts = points_of_image(neutral) if neutral is not None else None
+    found = 0
+    with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
+            (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
+            Progress(src.n_frames, "retarget", enabled=progress) as bar:
+        rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
+                        gain, side_by_side)
+
+        def write(results, arrival) -> None:
+            nonlocal found
+            for r in results:
+                sink.write(r.image)
+                found += r.found
+                if recorder is not None:
+                    recorder.write(r)
+                bar.update()
+
+        arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime)
+        report = run_loop(arrivals, [Lane(rt, write)], flush=True)
+        return {"frames": sink.frames, "found": found, "interrupted": report.interrupted,
+                "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,
+                "frame_errors": rt.errors + report.frame_errors,
+                "last_error": report.last_error or rt.last_error}

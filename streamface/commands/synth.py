@@ -1,0 +1,26 @@
+"""`streamface synth`: render a parameter stream as an actor video (ground truth for the solvers)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from streamface.io.params_csv import read_params_csv
+from streamface.pipeline.playback import write_video
+from streamface.render.target_renderer import TargetRenderer
+
+
+def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
+              size: tuple[int, int] | None = None, fps: float | None = None,
+              progress: bool | None = None, zones: str = "exclusive") -> dict:
+    """One frame per row of a parameter CSV; fps from its time_s unless given."""
+    from streamface.target import load_target
+
+    track = read_params_csv(params_csv)
+    target = load_target(target_photo, zones) if target_photo else None
+    renderer = TargetRenderer(size, target, zones=zones)
+    if fps is None:
+        dt = np.diff(track.time_s)
+        fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
+    frames = write_video(track.params, out, renderer, fps, "synth", progress)
+    return {"frames": frames, "problems": track.problems, "fps": fps, "size": renderer.size}

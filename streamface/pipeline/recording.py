@@ -1,0 +1,37 @@
+"""Recording a retargeted stream: each FrameResult as a row of a parameter CSV."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from streamface.io.params_csv import ParamsCsvWriter
+from streamface.pipeline.retargeter import FrameResult
+
+# the columns a recording has after the 22 channels: both eye aspect ratios and blink flags
+RECORDING_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
+
+
+class ParamsRecorder:
+    """`with ParamsRecorder(path) as rec: rec.write(result)`: one flushed CSV row per frame.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV to write: `frame,time_s,found`, the 22 channels, then `RECORDING_EXTRA`.
+    """
+
+    def __init__(self, path: str | Path):
+        self.csv = ParamsCsvWriter(path, RECORDING_EXTRA)
+
+    def write(self, r: FrameResult) -> None:
+        """Append one frame's row (its parameters, EAR and blink flags)."""
+        self.csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
+
+    def close(self) -> None:
+        """Close the file (every row is already on disk)."""
+        self.csv.close()
+
+    def __enter__(self) -> "ParamsRecorder":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
