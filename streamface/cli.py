@@ -29,6 +29,7 @@ def parse_size(text: str) -> tuple[int, int]:
 
 
 def positive_float(text: str) -> float:
+    """An argparse type: a number in (0, 1000]."""
     try:
         v = float(text)
     except ValueError:
@@ -39,6 +40,7 @@ def positive_float(text: str) -> float:
 
 
 def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1."""
     try:
         v = int(text)
     except ValueError:
@@ -240,6 +242,15 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     be.set_defaults(run=_run_bench)
 
 
+def _exit_code(source: str, r: dict) -> int:
+    """3 (with a one-line error) if the source failed mid-stream, 130 if interrupted, else 0."""
+    if r.get("source_failure"):
+        print(f"streamface: error: {source} stopped after {r['frames']} frames ({r['source_failure']}); "
+              f"the outputs hold every frame before it", file=sys.stderr)
+        return 3
+    return 130 if r.get("interrupted") else 0
+
+
 def _run_demo(args) -> int:
     from streamface.commands.demo import run_demo
 
@@ -258,7 +269,7 @@ def _run_extract(args) -> int:
     if r["skipped"]:
         print(f"streamface: skipped {len(r['skipped'])} unreadable file(s): {', '.join(r['skipped'][:5])}",
               file=sys.stderr)
-    return 130 if r["interrupted"] else 0
+    return _exit_code(args.source, r)
 
 
 def _run_solve(args) -> int:
@@ -266,7 +277,7 @@ def _run_solve(args) -> int:
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
     print(f"wrote {args.out} ({r['frames']} frames, parameters in {r['found']})")
-    return 130 if r["interrupted"] else 0
+    return _exit_code(args.source, r)
 
 
 def _run_synth(args) -> int:
@@ -297,11 +308,7 @@ def _run_retarget(args) -> int:
     if r["frame_errors"]:
         print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
               f"(last: {r['last_error']})", file=sys.stderr)
-    if r["source_failure"]:
-        print(f"streamface: error: {args.source} stopped after {r['frames']} frames ({r['source_failure']}); "
-              f"the outputs hold every frame before it", file=sys.stderr)
-        return 3
-    return 130 if r["interrupted"] else 0
+    return _exit_code(args.source, r)
 
 
 def _run_play(args) -> int:
@@ -328,7 +335,7 @@ def _run_live(args) -> int:
                  zones=args.zones)
     print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
-    return 0
+    return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
 
 
 def _run_bench(args) -> int:
@@ -345,6 +352,19 @@ def _run_bench(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the `streamface` command line.
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The arguments (default: `sys.argv[1:]`).
+
+    Returns
+    -------
+    int
+        The exit code: 0 done, 2 a user error (printed as one line), 3 the source
+        failed mid-stream, 130 interrupted.
+    """
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)

@@ -68,10 +68,11 @@ def run_until_file_grows(args: list[str], watched: Path, min_bytes: int, sig: in
     """Start `python -m streamface ARGS`, wait until `watched` holds min_bytes, send it
     `sig`; returns (returncode, stdout, stderr)."""
     import subprocess
-    import sys
     import time
 
-    proc = subprocess.Popen([sys.executable, "-m", "streamface", *args], stdout=subprocess.PIPE,
+    from cli_runner import cli_argv
+
+    proc = subprocess.Popen(cli_argv(*args), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline and (not watched.exists() or watched.stat().st_size < min_bytes):

@@ -1,21 +1,17 @@
-import subprocess
-import sys
 
 import cv2
 import numpy as np
 
 import shared_data as D
 from streamface.expressions import timeline
+from cli_runner import run_cli
 
 
-def run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True,
-                          cwd=cwd, timeout=300)
 
 
 def test_demo_writes_a_playable_video_with_the_requested_frames(tmp_path):
     out = tmp_path / "demo.mp4"
-    res = run("demo", "--out", str(out), "--size", "160x128", "--frames", "17", "--fps", "24")
+    res = run_cli("demo", "--out", str(out), "--size", "160x128", "--frames", "17", "--fps", "24")
     assert res.returncode == 0, res.stderr
     assert str(out) in res.stdout
     cap = cv2.VideoCapture(str(out))
@@ -32,19 +28,19 @@ def test_demo_writes_a_playable_video_with_the_requested_frames(tmp_path):
 
 
 def test_help_and_version():
-    res = run("--help")
+    res = run_cli("--help")
     assert res.returncode == 0 and "demo" in res.stdout
-    assert run("--version").stdout.startswith("streamface ")
+    assert run_cli("--version").stdout.startswith("streamface ")
 
 
 def test_bad_arguments_give_one_line_errors(tmp_path):
     for args in (["demo", "--size", "abc"], ["demo", "--frames", "0"], ["demo", "--fps", "-3"]):
-        res = run(*args)
+        res = run_cli(*args)
         assert res.returncode == 2 and "Traceback" not in res.stderr
-    res = run("demo", "--out", str(tmp_path / "missing" / "x.mp4"), "--frames", "2")
+    res = run_cli("demo", "--out", str(tmp_path / "missing" / "x.mp4"), "--frames", "2")
     assert res.returncode == 2
     assert res.stderr.strip().count("\n") == 0 and "does not exist" in res.stderr
-    res = run("demo", "--out", str(tmp_path / "x.gif"), "--frames", "2")
+    res = run_cli("demo", "--out", str(tmp_path / "x.gif"), "--frames", "2")
     assert res.returncode == 2 and "endings" in res.stderr
 
 

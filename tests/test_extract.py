@@ -1,6 +1,4 @@
 import csv
-import subprocess
-import sys
 
 import cv2
 import numpy as np
@@ -10,6 +8,7 @@ import shared_data as D
 from streamface.points import EYE_R, POINT_NAMES, FacePoints, eye_aspect_ratio
 from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
+from cli_runner import run_cli
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -176,8 +175,6 @@ def test_follows_one_face_when_another_appears():
         assert np.nanmax(fp.points[:, 0]) < 360, f"jumped to the other face at frame {k}"
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=300)
 
 
 @needs_data

@@ -1,6 +1,5 @@
 """What the live window shows, captured from a private X screen (Xvfb + xwd)."""
 import subprocess
-import sys
 
 import cv2
 import numpy as np
@@ -8,6 +7,7 @@ import pytest
 
 import screen
 import shared_data as D
+from cli_runner import cli_argv
 from streamface import params as P
 from streamface.render.target_renderer import TargetRenderer
 
@@ -35,7 +35,7 @@ def _correlation(a, b):
 
 def _capture_live(args, wait_s=6.0):
     with screen.XScreen() as x:
-        proc = subprocess.Popen([sys.executable, "-m", "streamface", "live", *args, "--max-seconds", "20"],
+        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "20"),
                                 env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             x.capture_window("streamface live")                  # the window exists

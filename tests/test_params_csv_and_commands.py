@@ -1,6 +1,4 @@
 import csv
-import subprocess
-import sys
 
 import cv2
 import numpy as np
@@ -11,6 +9,7 @@ from streamface import expressions as E
 from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
+from cli_runner import run_cli
 
 
 def write_rows(path, header, rows):
@@ -54,8 +53,6 @@ def test_reader_rejects_unusable_files(tmp_path, content, message):
         read_params_csv(path)
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=300)
 
 
 def count_frames(path):

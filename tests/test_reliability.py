@@ -1,6 +1,4 @@
 import signal
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -13,6 +11,7 @@ from streamface.io.params_csv import HEADER, read_params_csv
 from streamface.io.sources import Frame, FrameSource, frames_until_failure
 from streamface.pipeline.retargeter import Retargeter
 from streamface.render.target_renderer import TargetRenderer
+from cli_runner import run_cli
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -135,8 +134,6 @@ def test_the_extractor_never_raises_on_random_frames(h, w, channels, seed):
     assert ex.errors == 0
 
 
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=120)
 
 
 @pytest.mark.parametrize("content", [b"", b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00", bytes(range(256)) * 20])
@@ -145,11 +142,11 @@ def test_broken_png_files_are_one_line_errors(tmp_path, content):
     bad.write_bytes(content)
     for cmd in (["extract", str(bad), "--out", str(tmp_path / "p.csv")],
                 ["retarget", str(bad), "--out", "null"]):
-        res = _cli(*cmd)
+        res = run_cli(*cmd)
         assert res.returncode == 2 and "cannot read" in res.stderr and "Traceback" not in res.stderr
 
 
 def test_a_missing_camera_is_a_one_line_error(tmp_path):
-    res = _cli("extract", "7", "--out", str(tmp_path / "p.csv"))
+    res = run_cli("extract", "7", "--out", str(tmp_path / "p.csv"))
     assert res.returncode == 2 and "camera 7 is not available" in res.stderr
     assert res.stderr.strip().count("\n") == 0

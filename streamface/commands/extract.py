@@ -5,7 +5,7 @@ from pathlib import Path
 
 from streamface.interrupt import StopOnSigint
 from streamface.io.points_csv import PointsCsvWriter
-from streamface.io.sources import open_source
+from streamface.io.sources import frames_until_failure, open_source
 from streamface.io.video import VideoWriter
 from streamface.progress import Progress
 from streamface.vision.extract import Extractor, as_bgr
@@ -14,7 +14,29 @@ from streamface.vision.overlay import draw_points
 
 def run_extract(source: str, out: Path, overlay: Path | None = None, fps: float | None = None,
                 max_frames: int | None = None, progress: bool | None = None) -> dict:
-    """Extract points from every frame; returns counts {frames, found, skipped}."""
+    """The 26 feature points and both EARs of every frame of a source, into a CSV.
+
+    Parameters
+    ----------
+    source : str
+        A video file, folder of frames, image or camera index.
+    out : Path
+        The points CSV to write (one flushed row per frame).
+    overlay : Path or None
+        Also write the frames with the points drawn (a video).
+    fps : float or None
+        Frame rate of a folder of frames (default 25).
+    max_frames : int or None
+        Stop after this many frames.
+    progress : bool or None
+        Show a progress bar (None: when stderr is a terminal).
+
+    Returns
+    -------
+    dict
+        frames (rows written), found (with a face), skipped (unreadable files of a
+        folder), interrupted (Ctrl-C), source_failure ("" or why it ended early).
+    """
     ex = Extractor()
     found = 0
     with open_source(source, fps) as src, PointsCsvWriter(out) as csv, StopOnSigint() as stop:
@@ -22,7 +44,7 @@ def run_extract(source: str, out: Path, overlay: Path | None = None, fps: float 
         video = None
         try:
             with Progress(total, "extract", enabled=progress) as bar:
-                for frame in src:
+                for frame in frames_until_failure(src):
                     if stop.requested or (max_frames is not None and frame.index >= max_frames):
                         break
                     fp = ex.process(frame.image, frame.time_s)
@@ -40,4 +62,4 @@ def run_extract(source: str, out: Path, overlay: Path | None = None, fps: float 
             if video is not None:
                 video.close()
         return {"frames": csv.rows, "found": found, "skipped": list(src.skipped),
-                "interrupted": stop.requested}
+                "interrupted": stop.requested, "source_failure": src.failure}

@@ -22,10 +22,34 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
              warmup_s: float = 0.0, zones: str = "exclusive") -> dict:
-    """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
+    """A camera (or a file paced at its frame rate) drives the target in a window.
 
-    The latency figures (arrival to display) leave out the first `warmup_s` seconds
-    (numba and texture warm-up, the end of the neutral calibration)."""
+    Keys in the window: space or c recalibrates the neutral, q or Esc quits.
+
+    Parameters
+    ----------
+    source : str
+        A camera index, or a video file standing in for a camera.
+    target_photo, target_video, size, side_by_side, msaa, smoothing, zones
+        As for `run_retarget`.
+    max_seconds : float or None
+        Stop after this long.
+    params_out : Path or None
+        Also record every frame read (those still calibrating at the end too).
+    calibration_s : float
+        Length of the neutral calibration, seconds.
+    window : bool
+        Show the window (False: the same work without a display, for benchmarks).
+    warmup_s : float
+        Seconds left out of the latency figures (numba and texture warm-up, the
+        end of the neutral calibration).
+
+    Returns
+    -------
+    dict
+        shown, dropped, latency_p50_ms / p95 / p99 / max (arrival to display),
+        measured (frames in the latency figures), seconds, source_failure.
+    """
     from streamface.render.window import Window
     from streamface.target import target_of
 
@@ -37,42 +61,64 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     live = LatestFrameSource(src, pace=not source.isdigit())
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),
                     side_by_side=side_by_side, live=True)
-    neutral_view = renderer.render(P.zeros()).copy()
-    shown = 0
-    last_show = time.monotonic()
+    view = LiveView(rt, renderer.render(P.zeros()).copy(), win, live)
     try:
-        with ParamsRecorder(params_out) if params_out else nullcontext() as recorder:
-            def show(results, arrival) -> bool:
-                nonlocal shown, last_show
-                if recorder is not None:
-                    for r in results:
-                        recorder.write(r)
-                image = results[-1].image if results else neutral_view
-                latency = time.perf_counter() - arrival.arrived
-                now = time.monotonic()
-                fps = 1.0 / max(now - last_show, 1e-6)
-                last_show = now
-                label = "calibrating: look neutral" if rt.solver is None else \
-                    f"{fps:4.0f} fps  latency {1000 * latency:4.1f} ms  dropped {live.dropped}"
-                view = image.copy()
-                cv2.putText(view, label, (8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 0), 1, cv2.LINE_AA)
-                if win is not None:
-                    win.show(view)
-                    keys = win.take_keys()
-                    if win.should_close or "q" in keys or "escape" in keys:
-                        return True
-                    if "space" in keys or "c" in keys:
-                        rt.recalibrate()
-                shown += 1
-                return False
-
-            report = run_loop(live_arrivals(live), [Lane(rt, show)], max_seconds=max_seconds, warmup_s=warmup_s)
+        with ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder:
+            report = run_loop(live_arrivals(live), [Lane(rt, view)], max_seconds=max_seconds, warmup_s=warmup_s,
+                              flush=params_out is not None)
     finally:
         live.close()
         if win is not None:
             win.close()
     lat = np.array(report.latencies_s) * 1000 if report.latencies_s else np.zeros(1)
-    return {"shown": shown, "dropped": live.dropped, "latency_p50_ms": float(np.percentile(lat, 50)),
+    return {"shown": view.shown, "dropped": live.dropped, "latency_p50_ms": float(np.percentile(lat, 50)),
             "latency_p95_ms": float(np.percentile(lat, 95)), "latency_p99_ms": float(np.percentile(lat, 99)),
             "latency_max_ms": float(lat.max()), "measured": len(report.latencies_s), "seconds": report.wall_s,
             "source_failure": src.failure}
+
+
+class LiveView:
+    """The live command's sink: records the results, shows the newest with a readout, reads keys.
+
+    Parameters
+    ----------
+    retargeter : Retargeter
+        Recalibrated on space or c.
+    neutral_view : ndarray, shape (H, W, 3), uint8
+        What is shown while the neutral is being calibrated.
+    window : Window or None
+        Where to show it (None: count only).
+    live : LatestFrameSource
+        For the dropped-frames readout.
+    """
+
+    def __init__(self, retargeter, neutral_view, window, live):
+        self.retargeter, self.neutral_view, self.window, self.live = retargeter, neutral_view, window, live
+        self.recorder = None
+        self.shown = 0
+        self._last_show = time.monotonic()
+
+    def __call__(self, results, arrival) -> bool:
+        """Take one pushed frame's results; True when the user asks to quit."""
+        if self.recorder is not None:
+            for r in results:
+                self.recorder.write(r)
+        if arrival is None:                        # the end: frames still calibrating, recorded
+            return False
+        image = results[-1].image if results else self.neutral_view
+        latency = time.perf_counter() - arrival.arrived
+        now = time.monotonic()
+        fps = 1.0 / max(now - self._last_show, 1e-6)
+        self._last_show = now
+        label = "calibrating: look neutral" if self.retargeter.solver is None else \
+            f"{fps:4.0f} fps  latency {1000 * latency:4.1f} ms  dropped {self.live.dropped}"
+        view = image.copy()
+        cv2.putText(view, label, (8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 0), 1, cv2.LINE_AA)
+        self.shown += 1
+        if self.window is None:
+            return False
+        self.window.show(view)
+        keys = self.window.take_keys()
+        if "space" in keys or "c" in keys:
+            self.retargeter.recalibrate()
+        return self.window.should_close or "q" in keys or "escape" in keys

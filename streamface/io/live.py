@@ -17,17 +17,37 @@ from streamface.io.sources import Frame, FrameSource, frames_until_failure
 
 @dataclass(frozen=True)
 class LiveFrame:
+    """A frame with the time it was read.
+
+    Attributes
+    ----------
+    frame : Frame
+    arrived : float
+        `time.monotonic()` seconds when the grabber thread read it.
+    """
     frame: Frame
     arrived: float          # time.monotonic() when the frame was read
 
 
 class LatestFrameSource:
+    """A source read by a background thread that keeps only the newest frame.
+
+    A consumer slower than the source gets the newest frame; the older ones are
+    dropped and counted in `dropped`, so the latency stays about one frame.
+
+    Parameters
+    ----------
+    source : FrameSource
+        Read through `frames_until_failure`: a failure ends the stream and is kept
+        in `source.failure`.
+    pace : bool
+        Deliver a file's frames at their timestamps (a stand-in for a camera).
+    """
+
     def __init__(self, source: FrameSource, pace: bool = False):
-        """pace: deliver a file's frames at their timestamps (a stand-in for a camera)."""
         self.source = source
         self.pace = pace
         self.dropped = 0
-        self.delivered = 0
         self._latest: LiveFrame | None = None
         self._done = False
         self._cond = threading.Condition()
@@ -65,11 +85,10 @@ class LatestFrameSource:
                     return None
                 self._cond.wait(left)
             item, self._latest = self._latest, None
-        if item is not None:
-            self.delivered += 1
         return item
 
     def close(self) -> None:
+        """Stop the grabber thread and close the source."""
         self._stop = True
         self._thread.join(timeout=2.0)
         self.source.close()

@@ -4,8 +4,12 @@
         for frame in src:            # Frame(index, time_s, image BGR uint8 or as stored)
             ...
 
-Timestamps travel with the frames: the container's frame rate for video files,
-`fps` for image folders, the capture clock for cameras.
+Timestamps travel with the frames: the container's own (presentation) timestamps
+for video files, so a variable-frame-rate file (a phone, a screen recording) keeps
+its timing, `i / fps` where the file has none; `i / fps` for image folders; the
+capture clock for cameras. A source that stops mid-stream (a camera that stops
+delivering, a file cut short of the length its container promises) raises
+`SourceFailure`; `frames_until_failure` turns that into the end of the stream.
 """
 from __future__ import annotations
 
@@ -19,7 +23,15 @@ import numpy as np
 
 from streamface.errors import StreamfaceError
 
+# a file may end this much before the length its container states without counting as cut
+CUT_TOLERANCE_S = 0.25
+CAMERA_RETRIES = 3                  # failed reads in a row before a camera counts as gone
+
 IMAGE_ENDINGS = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm"}
+
+
+class SourceFailure(StreamfaceError):
+    """A source stopped delivering mid-stream: a camera unplugged, a file cut short."""
 
 
 @dataclass(frozen=True)
@@ -31,7 +43,21 @@ class Frame:
 
 
 class FrameSource:
-    """Iterable of Frames; `n_frames` is the count if known, else None."""
+    """An iterable of Frames, closed after use (`with open_source(...) as src`).
+
+    Attributes
+    ----------
+    name : str
+        What the source is, for messages.
+    n_frames : int or None
+        The frame count if known.
+    fps : float
+        The nominal frame rate, frames per second.
+    skipped : list of str
+        Files of a folder that could not be read.
+    failure : str
+        Why the stream ended early, set by `frames_until_failure` ("" if it did not).
+    """
     name: str = ""
     n_frames: int | None = None
     fps: float = 25.0
@@ -42,7 +68,7 @@ class FrameSource:
         raise NotImplementedError
 
     def close(self) -> None:
-        pass
+        """Release the file or device."""
 
     def __enter__(self) -> "FrameSource":
         return self
@@ -52,6 +78,16 @@ class FrameSource:
 
 
 class VideoFileSource(FrameSource):
+    """A video file, frames stamped with the container's timestamps (else `i / fps`).
+
+    Parameters
+    ----------
+    path : Path
+        The file. An empty or undecodable file is a `StreamfaceError` here; a file
+        that stops decoding before the length its container states (by more than
+        `CUT_TOLERANCE_S`) raises `SourceFailure` at that point of the iteration.
+    """
+
     def __init__(self, path: Path):
         self.name = str(path)
         if path.stat().st_size == 0:
@@ -63,23 +99,48 @@ class VideoFileSource(FrameSource):
             self._cap.release()
             raise StreamfaceError(f"cannot read {path} as a video or an image")
         self._first = first[1]
+        self._t0 = self._container_time()
         fps = self._cap.get(cv2.CAP_PROP_FPS)
         self.fps = fps if np.isfinite(fps) and 0 < fps < 1000 else 25.0
         n = int(self._cap.get(cv2.CAP_PROP_FRAME_COUNT))
         self.n_frames = n if n > 0 else None
+        # the length the container states (its frame count over its mean frame rate)
+        self._stated_s = n / fps if n > 0 and np.isfinite(fps) and fps > 0 else None
         self.skipped = []
 
+    def _container_time(self) -> float | None:
+        """The last read frame's presentation time in seconds, if the container has one."""
+        ms = self._cap.get(cv2.CAP_PROP_POS_MSEC)
+        return ms / 1000.0 if np.isfinite(ms) and ms >= 0 else None
+
+    def _frame_time(self, i: int, previous: float) -> float:
+        """Frame i's time from the start (s): the container's, if it moves forward, else i / fps."""
+        t = self._container_time()
+        if t is not None and self._t0 is not None and t - self._t0 > previous:
+            return t - self._t0
+        return max(i / self.fps, previous + 1.0 / self.fps)
+
     def __iter__(self) -> Iterator[Frame]:
-        i = 0
+        i, t, interval = 0, 0.0, 1.0 / self.fps
         img = self._first
-        while img is not None:
-            yield Frame(i, i / self.fps, img)
-            i += 1
+        while True:
+            yield Frame(i, t, img)
             ok, img = self._cap.read()
             if not ok:
-                img = None
+                break
+            i += 1
+            t_next = self._frame_time(i, t)
+            t, interval = t_next, t_next - t
+        self._check_complete(t + interval)
+
+    def _check_complete(self, end_s: float) -> None:
+        """Raise SourceFailure if decoding stopped well before the stated length."""
+        if self._stated_s is not None and end_s < self._stated_s - max(CUT_TOLERANCE_S, 0.02 * self._stated_s):
+            raise SourceFailure(f"the file stops decoding at {end_s:.2f} s of the {self._stated_s:.2f} s "
+                                f"its container states (cut or damaged)")
 
     def close(self) -> None:
+        """Release the file."""
         self._cap.release()
 
 
@@ -92,6 +153,14 @@ def read_image(path: Path) -> np.ndarray | None:
 
 
 class ImageSource(FrameSource):
+    """One image file as a source of one frame at time 0.
+
+    Parameters
+    ----------
+    path : Path
+        The image (8/16-bit, gray, BGR or BGRA); unreadable is a `StreamfaceError`.
+    """
+
     def __init__(self, path: Path):
         self.name = str(path)
         img = read_image(path)
@@ -144,18 +213,39 @@ class CameraSource(FrameSource):
         t0 = time.monotonic()
         i = 0
         while True:
-            ok, img = self._cap.read()
-            if not ok:
-                return
+            for _ in range(CAMERA_RETRIES):
+                ok, img = self._cap.read()
+                if ok:
+                    break
+            else:
+                raise SourceFailure(f"{self.name} stopped delivering frames")
             yield Frame(i, time.monotonic() - t0, img)
             i += 1
 
     def close(self) -> None:
+        """Release the camera."""
         self._cap.release()
 
 
 def open_source(spec: str, fps: float | None = None) -> FrameSource:
-    """A source from a command-line SOURCE: camera index, folder, image or video file."""
+    """A source from a command-line SOURCE.
+
+    Parameters
+    ----------
+    spec : str
+        A camera index ("0"), a folder of images, an image file or a video file.
+    fps : float or None
+        The frame rate of a folder of images (default 25).
+
+    Returns
+    -------
+    FrameSource
+
+    Raises
+    ------
+    StreamfaceError
+        The path does not exist, or cannot be read as what it looks like.
+    """
     if spec.isdigit():
         return CameraSource(int(spec))
     path = Path(spec)
@@ -169,8 +259,19 @@ def open_source(spec: str, fps: float | None = None) -> FrameSource:
 
 
 def frames_until_failure(source: FrameSource) -> Iterator[Frame]:
-    """The source's frames until it ends or fails; a failure (a camera unplugged, a
-    file that breaks mid-way) ends the iteration and is kept in `source.failure`."""
+    """The source's frames until it ends or fails.
+
+    A failure (a camera unplugged, a file cut short: `SourceFailure`, or any other
+    exception of the source) ends the iteration; why is kept in `source.failure`.
+
+    Parameters
+    ----------
+    source : FrameSource
+
+    Yields
+    ------
+    Frame
+    """
     source.failure = ""
     it = iter(source)
     while True:
@@ -179,6 +280,6 @@ def frames_until_failure(source: FrameSource) -> Iterator[Frame]:
         except StopIteration:
             return
         except Exception as e:  # the stream ends; what was written stays
-            source.failure = f"{type(e).__name__}: {e}"
+            source.failure = str(e) if isinstance(e, SourceFailure) else f"{type(e).__name__}: {e}"
             return
         yield frame
