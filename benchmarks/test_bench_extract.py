@@ -65,3 +65,20 @@ def test_kernels_on_an_eye_window(benchmark):
         return K.label_components(((win <= t) * 255).astype(np.uint8), labels)
 
     benchmark(kernels)
+
+
+@pytest.mark.parametrize("shape", [(24, 40), (48, 80)], ids=["eye_window", "mouth_window"])
+@pytest.mark.parametrize("impl", ["numba", "opencv"])
+def test_connected_components_numba_vs_opencv(benchmark, shape, impl):
+    """label_components (numba) against cv2.connectedComponentsWithStats on the same
+    dark-pixel mask of a window the size the part finders label."""
+    rng = np.random.default_rng(0)
+    win = rng.integers(0, 255, shape, dtype=np.uint8)
+    mask = ((win <= K.ptile_threshold(win, 0.2)) * 255).astype(np.uint8)
+    labels = np.empty(shape, np.int32)
+    if impl == "numba":
+        K.label_components(mask, labels)                     # compiled before timing
+        n = benchmark(K.label_components, mask, labels)[0]
+    else:
+        n = benchmark(cv2.connectedComponentsWithStats, mask, connectivity=8)[0] - 1
+    assert n == cv2.connectedComponentsWithStats(mask, connectivity=8)[0] - 1

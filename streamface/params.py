@@ -53,11 +53,6 @@ def from_dict(values: dict[str, float]) -> np.ndarray:
     return p
 
 
-def to_dict(p: np.ndarray) -> dict[str, float]:
-    """``{channel: value}`` for a parameter vector of shape (22,)."""
-    return {name: float(v) for name, v in zip(CHANNELS, np.asarray(p, dtype=float))}
-
-
 def clamp(p: np.ndarray) -> np.ndarray:
     """Clip to the channel ranges; non-finite values become 0 (neutral).
 
@@ -78,8 +73,3 @@ def mirror(p: np.ndarray) -> np.ndarray:
             j = CHANNEL_INDEX[name[:-2] + "_l"]
             q[..., i], q[..., j] = p[..., j], p[..., i]
     return q
-
-
-def csv_columns() -> list[str]:
-    """The 22 channel names, the parameter columns of every parameter CSV."""
-    return list(CHANNELS)

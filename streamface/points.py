@@ -75,6 +75,7 @@ class FacePoints:
 
     @staticmethod
     def missing() -> "FacePoints":
+        """The points of a frame without a face: NaN points and EARs, zero confidence."""
         return FacePoints(np.full((N_POINTS, 2), np.nan), np.zeros(N_POINTS), False, np.full(2, np.nan))
 
 

@@ -17,6 +17,7 @@ class Progress:
         self._last = 0.0
 
     def update(self, n: int = 1) -> None:
+        """Count `n` more items; redraws the bar at most every 0.1 s and at the end."""
         self.count += n
         now = time.monotonic()
         if self.enabled and (now - self._last > 0.1 or self.count == self.total):

@@ -75,6 +75,24 @@ def lips_parted(points: np.ndarray) -> bool:
 
 
 def load_target(path: str | Path, zones: str = "exclusive") -> Target:
+    """A target from a frontal photo: the personal model fitted to its face, textured with it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The photo (any image OpenCV reads).
+    zones : str
+        "exclusive" or "overlap": the model variant to fit.
+
+    Returns
+    -------
+    Target
+
+    Raises
+    ------
+    StreamfaceError
+        The file is missing or unreadable, or shows no face (one line).
+    """
     path = Path(path)
     if not path.is_file():
         raise StreamfaceError(f"no such target photo: {path}")

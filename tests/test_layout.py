@@ -36,3 +36,29 @@ def test_only_the_cli_imports_commands_and_commands_do_not_import_each_other():
 
 def test_no_command_modules_left_at_the_top_level():
     assert not list(PACKAGE.glob("*_cmd.py"))
+
+
+def test_no_library_module_imports_a_test_oracle():
+    offenders = [f"{p.relative_to(PACKAGE)} imports {m}" for p in PACKAGE.rglob("*.py") if p.stem != "_reference"
+                 for m in imported_modules(p) if m.endswith("._reference") or m.endswith("import _reference")
+                 or m.split(".")[-1] == "_reference"]
+    assert offenders == []
+
+
+def test_the_runtime_loads_no_oracle():
+    import subprocess
+    import sys
+    code = ("import sys; from streamface.model.face import load_generic; load_generic('overlap'); "
+            "import streamface.pipeline.loop, streamface.render.target_renderer, streamface.target; "
+            "print(sorted(m for m in sys.modules if m.endswith('_reference')))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "[]"
+
+
+def test_at_least_95_percent_of_the_public_api_is_documented():
+    import runpy
+    tool = runpy.run_path(str(PACKAGE.parent / "tools" / "docstring_coverage.py"), run_name="docstring_coverage")
+    api = list(tool["public_api"]())
+    documented = sum(1 for _, node in api if ast.get_docstring(node))
+    assert len(api) > 150 and documented >= 0.95 * len(api)

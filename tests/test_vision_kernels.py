@@ -65,35 +65,6 @@ def test_kernels_on_real_frames():
         n, _, _ = K.label_components(binary, labels)
         n_cv, lab_cv = cv2.connectedComponents(binary, connectivity=8)
         assert n == n_cv - 1 and same_partition(labels, lab_cv)
-        gx, gy = np.empty(g.shape, np.float32), np.empty(g.shape, np.float32)
-        K.sobel(g, gx, gy)
-        assert np.array_equal(gx, cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3))
-        assert np.array_equal(gy, cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3))
-        edges = np.where(np.hypot(gx, gy) > 120, 255, 0).astype(np.uint8)
-        assert np.array_equal(K.thin(edges), cv2.ximgproc.thinning(edges, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN))
-
-
-@settings(max_examples=60, deadline=None)
-@given(gray_images)
-def test_sobel_matches_opencv(img):
-    img = np.ascontiguousarray(img)
-    gx, gy = np.empty(img.shape, np.float32), np.empty(img.shape, np.float32)
-    K.sobel(img, gx, gy)
-    if min(img.shape) > 1:
-        assert np.array_equal(gx, cv2.Sobel(img, cv2.CV_32F, 1, 0, ksize=3))
-        assert np.array_equal(gy, cv2.Sobel(img, cv2.CV_32F, 0, 1, ksize=3))
-
-
-@settings(max_examples=60, deadline=None)
-@given(binary_images)
-def test_dilate_and_thin_match_opencv(img):
-    img = np.ascontiguousarray(img)
-    out = np.empty_like(img)
-    K.dilate3(img, out)
-    ref = cv2.dilate(img, np.ones((3, 3), np.uint8), borderType=cv2.BORDER_CONSTANT, borderValue=0)
-    assert np.array_equal(out, ref)
-    thin_cv = cv2.ximgproc.thinning(img, thinningType=cv2.ximgproc.THINNING_ZHANGSUEN)
-    assert np.array_equal(K.thin(img), thin_cv)
 
 
 from streamface.vision import _reference as R  # noqa: E402

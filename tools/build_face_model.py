@@ -27,24 +27,27 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from streamface.model.face import FORMAT_NAME, FORMAT_VERSION, assign_zones  # noqa: E402
+from streamface.model.face import FORMAT_NAME, FORMAT_VERSION  # noqa: E402
+from streamface.model.zones import assign_zones  # noqa: E402
 from streamface.params import CHANNELS  # noqa: E402
 from streamface.points import POINT_NAMES  # noqa: E402
+from streamface.vision.shape import MEAN_HALF_FACE, MEAN_MIDLINE_Y  # noqa: E402
 
 DEFAULT_OUT = ROOT / "streamface" / "model" / "data" / "generic_face.json"
 
 # ---------------------------------------------------------------- proportions
-# Left-side (x > 0) landmark positions, symmetrised medians of the reference tracks.
-EYE = {  # EAR points of the left eye
-    "outer": (0.500, 0.000), "upper_outer": (0.428, 0.043), "upper_inner": (0.314, 0.050),
-    "inner": (0.192, -0.018), "lower_inner": (0.300, -0.038), "lower_outer": (0.416, -0.038),
-}
-BROW = {"inner": (0.157, 0.203), "mid": (0.459, 0.248), "outer": (0.626, 0.151)}
-NOSTRIL = (0.195, -0.521)
+# The feature points' positions are the tracker's mean face (vision/shape.py, the one
+# source of these numbers), left side (x > 0).
+EYE = {k: MEAN_HALF_FACE[f"eye_{k}"]  # EAR points of the left eye
+       for k in ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")}
+BROW = {k: MEAN_HALF_FACE[f"brow_{k}"] for k in ("inner", "mid", "outer")}
+NOSTRIL = MEAN_HALF_FACE["nostril"]
 NOSE_TIP = (0.0, -0.45)
-MOUTH_CORNER = (0.277, -0.826)
-LIP_UPPER_INNER, LIP_LOWER_INNER = -0.810, -0.840   # a closed, relaxed neutral mouth
-LIP_UPPER_OUTER, LIP_LOWER_OUTER = -0.734, -0.983
+MOUTH_CORNER = MEAN_HALF_FACE["mouth_corner"]
+LIP_UPPER_OUTER, LIP_LOWER_OUTER = MEAN_MIDLINE_Y["lip_upper_outer"], MEAN_MIDLINE_Y["lip_lower_outer"]
+# Deliberately NOT the mean face's inner lips (-0.801, -0.867: the tracked subjects'
+# mouths are a little open on average): the model's mouth is closed and relaxed at rest.
+LIP_UPPER_INNER, LIP_LOWER_INNER = -0.810, -0.840
 CHIN = (0.0, -1.33)
 # Face oval (x >= 0 half), from forehead top to chin; the forehead is raised above the
 # tracker's hairline so the frontalis muscles have room.

@@ -26,6 +26,7 @@ COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("
 
 
 def machine_info(gl_renderer: str) -> dict:
+    """The CPU model, core count, OpenGL renderer and platform, as a dict of strings."""
     cpu = platform.processor() or ""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -38,6 +39,7 @@ def machine_info(gl_renderer: str) -> dict:
 
 
 def versions() -> dict:
+    """The versions of streamface, Python and the libraries that set its speed."""
     import cv2
     import moderngl
     import numba
@@ -55,6 +57,7 @@ def _numba_cache_warm() -> bool:
 
 
 def parse_compare(text: str) -> tuple[str, str]:
+    """A --compare KEY=VALUE as (key, value); a `StreamfaceError` naming the options otherwise."""
     key, _, value = text.partition("=")
     if key not in COMPARE_KEYS or value not in COMPARE_KEYS[key]:
         options = "; ".join(f"{k}={'|'.join(v)}" for k, v in COMPARE_KEYS.items())
@@ -65,15 +68,84 @@ def parse_compare(text: str) -> tuple[str, str]:
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq") -> dict:
+    """Run the pipeline on a source into a null sink and measure every stage.
+
+    Parameters
+    ----------
+    source : str
+        A video file, folder, image or camera index.
+    target_photo : Path or None
+        The target's photo (None: the generic model).
+    frames, warmup : int
+        Frames measured, after `warmup` frames run and not measured.
+    json_out : Path or None
+        Also write the report as JSON.
+    realtime : bool
+        Pace the file at its frame rate through the newest-frame grabber and report
+        the capture-to-output latency and the dropped frames.
+    compare : str or None
+        A second configuration ("solver=thesis", ...; see `COMPARE_KEYS`), run on
+        the same frames, alternating which goes first.
+    sink_delay_ms : float
+        A deliberately slow sink (tests of the live path).
+    size : (int, int)
+        Output frame size.
+    msaa : int
+        Multisampling of the render.
+    solver : str
+        "lsq" or "thesis".
+
+    Returns
+    -------
+    dict
+        source, frames, warmup, realtime, machine, versions, startup (ms figures),
+        stages ({stage: {p50_ms, p95_ms, p99_ms, max_ms, mean_ms, count}}),
+        throughput_fps, and latency / compare when asked for.
+    """
     t_start = time.perf_counter()
-    startup = {}
-    t = time.perf_counter()
+    startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime)
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
-    from streamface.model.face import load_generic
     from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
-    from streamface.pipeline.retargeter import Retargeter, Smoothing
     from streamface.render.context import renderer_string
+
+    gl = renderer_string(configs["A"].renderer.renderer.ctx)
+
+    def slow_sink(results, arrival) -> None:
+        if sink_delay_ms:
+            time.sleep(sink_delay_ms / 1000)             # a deliberately slow sink
+
+    with open_source(source) as src:
+        live = LatestFrameSource(src, pace=True) if realtime else None
+        arrivals = file_arrivals(src) if live is None else live_arrivals(live)
+        loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
+                        max_frames=warmup + frames, warmup_frames=warmup)
+    if loop.frames <= warmup:
+        raise StreamfaceError(f"{source} has {loop.frames} frames, not more than the {warmup} warm-up frames")
+    startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
+    startup["first_frame_kernels_ms"] = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
+    startup["time_to_first_output_ms"] = \
+        None if loop.first_output_at is None else 1000 * (loop.first_output_at - t_start)
+    report = {
+        "source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
+        "machine": machine_info(gl), "versions": versions(), "startup": startup,
+        "stages": configs["A"].timings.summary(),
+    }
+    _add_rates(report, loop.latencies_s, live.dropped if live is not None else None)
+    if "B" in configs:
+        _add_comparison(report, compare, configs["B"].timings.summary())
+    if json_out is not None:
+        Path(json_out).write_text(json.dumps(report, indent=2))
+    return report
+
+
+def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
+    """The retargeters of configuration A (and B with --compare), with the start-up
+    costs timed apart: (startup {name: ms}, numba cache warm?, {"A": Retargeter, ...})."""
+    startup = {}
+    t = time.perf_counter()
+    from streamface.model.face import load_generic
+    from streamface.pipeline.retargeter import Retargeter, Smoothing
     from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     startup["import_ms"] = 1000 * (time.perf_counter() - t)
@@ -100,50 +172,29 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         key, value = parse_compare(compare)
         configs["B"] = configure({key: value})
     startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
-    gl = renderer_string(configs["A"].renderer.renderer.ctx)
+    return startup, warm, configs
 
-    def slow_sink(results, arrival) -> None:
-        if sink_delay_ms:
-            time.sleep(sink_delay_ms / 1000)             # a deliberately slow sink
 
-    with open_source(source) as src:
-        live = LatestFrameSource(src, pace=True) if realtime else None
-        arrivals = file_arrivals(src) if live is None else live_arrivals(live)
-        loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
-                          max_frames=warmup + frames, warmup_frames=warmup)
-    processed = loop.frames
-    latencies = loop.latencies_s
-    first_output = None if loop.first_output_at is None else 1000 * (loop.first_output_at - t_start)
-    kernels_ms = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
-    if processed <= warmup:
-        raise StreamfaceError(f"{source} has {processed} frames, not more than the {warmup} warm-up frames")
-    startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
-    startup["first_frame_kernels_ms"] = kernels_ms
-    startup["time_to_first_output_ms"] = first_output
-    measured = processed - warmup
-    report = {
-        "source": str(source), "frames": measured, "warmup": warmup, "realtime": realtime,
-        "machine": machine_info(gl), "versions": versions(), "startup": startup,
-        "stages": configs["A"].timings.summary(),
-    }
+def _add_rates(report: dict, latencies_s: list[float], dropped: int | None) -> None:
+    """The throughput (1 / mean end-to-end) and, on the live path (dropped not None), the latency."""
     e2e = report["stages"].get("end_to_end")
     if e2e:
         report["throughput_fps"] = 1000.0 / e2e["mean_ms"]
-    if realtime:
-        lat = np.array(latencies) * 1000 if latencies else np.zeros(1)
+    if dropped is not None:
+        lat = np.array(latencies_s) * 1000 if latencies_s else np.zeros(1)
         report["latency"] = {"p50_ms": float(np.percentile(lat, 50)), "p99_ms": float(np.percentile(lat, 99)),
-                             "max_ms": float(lat.max()), "dropped": live.dropped}
-    if "B" in configs:
-        report["compare"] = {"config": compare, "stages": configs["B"].timings.summary()}
-        report["compare"]["ratio_p50"] = {
-            k: report["compare"]["stages"][k]["p50_ms"] / v["p50_ms"]
-            for k, v in report["stages"].items() if k in report["compare"]["stages"] and v["p50_ms"] > 0}
-    if json_out is not None:
-        Path(json_out).write_text(json.dumps(report, indent=2))
-    return report
+                             "max_ms": float(lat.max()), "dropped": dropped}
+
+
+def _add_comparison(report: dict, compare: str, stages_b: dict) -> None:
+    """The second configuration's stages and, per stage, its p50 over the first's."""
+    report["compare"] = {"config": compare, "stages": stages_b}
+    report["compare"]["ratio_p50"] = {
+        k: stages_b[k]["p50_ms"] / v["p50_ms"] for k, v in report["stages"].items() if k in stages_b and v["p50_ms"] > 0}
 
 
 def format_report(r: dict) -> str:
+    """The report of `run_bench` as the table `streamface bench` prints."""
     lines = [f"streamface bench: {r['source']}, {r['frames']} frames after {r['warmup']} warm-up"
              + (", paced in real time" if r["realtime"] else "")]
     m, v = r["machine"], r["versions"]

@@ -11,9 +11,33 @@ from streamface.expressions import timeline
 def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
              view: str = "front", wireframe: bool = False, samples: int = 4,
              progress: bool | None = None) -> int:
-    """Render `frames` frames of the tour into `out`; returns the frames written.
+    """Render the generic model through the expression tour into a video.
 
     Ctrl-C stops early and still leaves a playable file with what was written.
+
+    Parameters
+    ----------
+    out : Path
+        The video to write.
+    width, height : int
+        Frame size, pixels.
+    fps : float
+        Frame rate; frame i shows `expressions.timeline(i / fps)`.
+    frames : int
+        How many frames.
+    view : str
+        "front" or "side".
+    wireframe : bool
+        Draw the mesh edges over the surface.
+    samples : int
+        Multisampling.
+    progress : bool or None
+        Show a progress bar.
+
+    Returns
+    -------
+    int
+        The frames written.
     """
     from streamface.interrupt import StopOnSigint
     from streamface.io.video import VideoWriter

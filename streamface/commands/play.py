@@ -13,7 +13,36 @@ from streamface.temporal.tracks import combine
 def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
              progress: bool | None = None, zones: str = "exclusive") -> dict:
-    """Render one recording, the average of several, or a blend of two, resampled to fps."""
+    """Render one recording, the average of several, or a blend of two, resampled to fps.
+
+    Parameters
+    ----------
+    recordings : list of Path
+        Parameter CSVs (from retarget --params-out, solve, or elsewhere).
+    out : Path
+        The video to write.
+    target_photo : Path or None
+        The face to drive (None: the generic model).
+    size : (int, int) or None
+        Frame size (default: the photo's, or 512x512).
+    fps : float
+        Output frame rate; the recordings are resampled by their time_s.
+    mode : str
+        "first" (one recording), "average" or "blend" (see `temporal.tracks.combine`).
+    blend : float
+        The blend's weight of the second recording.
+    gain : float
+        Scale of the expressions (then clamped to the channel ranges).
+    progress : bool or None
+        Show a progress bar.
+    zones : str
+        "exclusive" or "overlap".
+
+    Returns
+    -------
+    dict
+        frames, problems (skipped lines, per file), fps, size.
+    """
     from streamface.target import load_target
 
     tracks = [read_params_csv(p) for p in recordings]

@@ -21,11 +21,50 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "exclusive") -> dict:
-    """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
-    source by its timestamps instead of reading it as fast as possible. zones: the
-    model variant of the target and of the subject's solver (see `load_generic`).
+    """A source's expressions onto a target, one output frame per input frame.
+
     A camera is read through a newest-frame grabber: stale frames are dropped, not
-    queued, so a slow frame cannot build up a backlog."""
+    queued, so a slow frame cannot build up a backlog.
+
+    Parameters
+    ----------
+    source : str
+        A video file, folder of frames, image or camera index.
+    out : str or Path
+        A video file, a folder for PNG frames (ending in /), or "null".
+    target_photo, target_video : Path or None
+        The target: a frontal photo, or a clip (its first second's neutral);
+        neither: the generic model.
+    neutral : Path or None
+        An image of the subject's neutral; default: the median of the first
+        `calibration_s` seconds.
+    params_out : Path or None
+        Also record the parameter stream (with EARs and blinks) to this CSV.
+    side_by_side : bool
+        The source with its points beside the target.
+    size : (int, int) or None
+        Target frame size (default: the photo's, or 512x512).
+    method : str
+        "lsq" or "thesis".
+    gain, calibration_s : float
+        Scale of the expressions; length of the neutral calibration, seconds.
+    fps : float or None
+        Frame rate of a folder of frames.
+    smoothing : Smoothing or None
+        One Euro settings per channel group (None: the defaults).
+    progress : bool or None; msaa : int
+        Show a progress bar; multisampling of the render.
+    realtime : bool
+        Pace a file source by its timestamps instead of reading it as fast as possible.
+    zones : str
+        The model variant of the target and of the subject's solver (see `load_generic`).
+
+    Returns
+    -------
+    dict
+        frames (written), found, interrupted, timings_ms (median per stage), wall_s,
+        source_failure ("" or why the source ended early), frame_errors, last_error.
+    """
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)

@@ -13,7 +13,30 @@ from streamface.render.target_renderer import TargetRenderer
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
               progress: bool | None = None, zones: str = "exclusive") -> dict:
-    """One frame per row of a parameter CSV; fps from its time_s unless given."""
+    """Render a parameter CSV, one frame per row, into a video.
+
+    Parameters
+    ----------
+    params_csv : Path
+        frame, time_s and the 22 channels (other columns ignored; bad rows skipped).
+    out : Path
+        The video to write.
+    target_photo : Path or None
+        The face to animate (None: the shaded generic model).
+    size : (int, int) or None
+        Frame size (default: the photo's, or 512x512).
+    fps : float or None
+        Frame rate (default: from the median step of time_s, else 25).
+    progress : bool or None
+        Show a progress bar.
+    zones : str
+        "exclusive" or "overlap".
+
+    Returns
+    -------
+    dict
+        frames (written), problems (the CSV's skipped lines), fps, size.
+    """
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)

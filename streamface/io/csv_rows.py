@@ -7,6 +7,16 @@ from streamface.errors import StreamfaceError
 
 
 class RowWriter:
+    """A CSV file written one flushed row at a time.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to create (a `StreamfaceError` if it cannot be).
+    header : list of str
+        The column names, written as the first line.
+    """
+
     def __init__(self, path: str | Path, header: list[str]):
         self.path = Path(path)
         try:
@@ -17,11 +27,13 @@ class RowWriter:
         self.rows = 0
 
     def write_cells(self, cells: list[str]) -> None:
+        """Write one row of already formatted cells and flush it to disk."""
         self._f.write(",".join(cells) + "\n")
         self._f.flush()
         self.rows += 1
 
     def close(self) -> None:
+        """Close the file; closing twice is harmless."""
         if not self._f.closed:
             self._f.close()
 

@@ -30,11 +30,37 @@ def _extra_cell(v) -> str:
 
 
 class ParamsCsvWriter(RowWriter):
+    """A parameter CSV: `frame,time_s,found`, the 22 channels, then `extra_columns`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write; every row is flushed as it is written.
+    extra_columns : tuple of str
+        Names of the columns after the channels (e.g. the EAR and blink flags).
+    """
+
     def __init__(self, path: str | Path, extra_columns: tuple[str, ...] = ()):
         self.extra = tuple(extra_columns)
         super().__init__(path, HEADER + list(self.extra))
 
     def write(self, frame: int, time_s: float, found: bool, params: np.ndarray, extra=()) -> None:
+        """Write one frame's row.
+
+        Parameters
+        ----------
+        frame : int
+            The frame's index in its source.
+        time_s : float
+            Its time, seconds (4 decimals).
+        found : bool
+            Whether a face was found and solved.
+        params : ndarray, shape (22,)
+            The parameter vector (5 decimals).
+        extra : sequence
+            One value per extra column: flags as 0/1, whole numbers as they are, other
+            numbers with 4 decimals, NaN as an empty cell.
+        """
         cells = [str(frame), f"{time_s:.4f}", "1" if found else "0"]
         cells += [f"{float(v):.5f}" for v in params]
         cells += [_extra_cell(v) for v in extra]

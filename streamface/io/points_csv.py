@@ -19,10 +19,29 @@ def _cell(v: float, digits: int) -> str:
 
 
 class PointsCsvWriter(RowWriter):
+    """A points CSV: `frame,time_s,found`, x and y of the 26 points, then both EARs.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write; every row is flushed as it is written.
+    """
+
     def __init__(self, path: str | Path):
         super().__init__(path, HEADER)
 
     def write(self, frame: int, time_s: float, fp: FacePoints) -> None:
+        """Write one frame's row: the points in pixels (2 decimals), the EARs (4).
+
+        Parameters
+        ----------
+        frame : int
+            The frame's index in its source.
+        time_s : float
+            Its time, seconds.
+        fp : FacePoints
+            The frame's points; NaN coordinates are written as empty cells.
+        """
         cells = [str(frame), f"{time_s:.4f}", "1" if fp.found else "0"]
         cells += [_cell(float(v), 2) for v in fp.points.reshape(-1)]
         cells += [_cell(float(v), 4) for v in fp.ear]

@@ -15,12 +15,21 @@ from streamface.io.video import FOURCC, VideoWriter
 
 
 class Sink:
+    """Where rendered frames go; `frames` counts those written."""
     frames = 0
 
     def write(self, rgb: np.ndarray) -> None:
+        """Write one frame.
+
+        Parameters
+        ----------
+        rgb : ndarray, shape (H, W, 3), uint8
+            The frame, RGB; every frame of a sink has the first one's size.
+        """
         raise NotImplementedError
 
     def close(self) -> None:
+        """Finish writing (a video file becomes playable); what was written stays."""
         pass
 
     def __enter__(self) -> "Sink":
@@ -34,6 +43,7 @@ class NullSink(Sink):
     """Counts frames and drops them."""
 
     def write(self, rgb: np.ndarray) -> None:
+        """Count the frame and drop it."""
         self.frames += 1
 
 
@@ -49,12 +59,14 @@ class VideoSink(Sink):
         self._w: VideoWriter | None = None
 
     def write(self, rgb: np.ndarray) -> None:
+        """Append a frame; the file is opened at the first frame's size."""
         if self._w is None:
             self._w = VideoWriter(self.path, rgb.shape[1], rgb.shape[0], self.fps)
         self._w.write(rgb)
         self.frames = self._w.frames
 
     def close(self) -> None:
+        """Finalise the video file, if a frame was written."""
         if self._w is not None:
             self._w.close()
 
@@ -70,6 +82,7 @@ class PngSink(Sink):
             raise StreamfaceError(f"cannot write frames into {folder}: {e.strerror}") from None
 
     def write(self, rgb: np.ndarray) -> None:
+        """Write the frame as the next frame_NNNNNN.png."""
         path = self.folder / f"frame_{self.frames:06d}.png"
         if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
             raise StreamfaceError(f"cannot write {path}")
@@ -77,7 +90,20 @@ class PngSink(Sink):
 
 
 def open_sink(spec: str | Path, fps: float) -> Sink:
-    """'null', a folder (ends with '/' or has no ending: PNG sequence) or a video file."""
+    """A sink from a command-line --out.
+
+    Parameters
+    ----------
+    spec : str or Path
+        "null" (count and drop), a folder (ends with "/" or has no ending: a PNG
+        sequence) or a video file (.mp4, .avi, .webm).
+    fps : float
+        The video's frame rate.
+
+    Returns
+    -------
+    Sink
+    """
     text = str(spec)
     if text == "null":
         return NullSink()

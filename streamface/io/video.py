@@ -39,6 +39,7 @@ class VideoWriter:
         self.frames += 1
 
     def close(self) -> None:
+        """Finalise the file (playable from here on); closing twice is harmless."""
         if self._w is not None:
             self._w.release()
             self._w = None

@@ -59,6 +59,7 @@ class Deformer:
 
     @property
     def n_entries(self) -> int:
+        """The number of nonzero (vertex, channel) entries of the deformation basis."""
         return len(self._ev)
 
     def jacobian(self) -> np.ndarray:

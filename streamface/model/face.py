@@ -13,7 +13,7 @@ or -1.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -21,7 +21,6 @@ import numpy as np
 
 from streamface import params as P
 from streamface.errors import ModelFileError
-from streamface.model import _reference as ref
 from streamface.points import POINT_NAMES
 
 FORMAT_NAME = "streamface-face-model"
@@ -94,14 +93,17 @@ class FaceModel:
 
     @property
     def n_vertices(self) -> int:
+        """The number of skin vertices N."""
         return len(self.vertices)
 
     @property
     def n_muscles(self) -> int:
+        """The number of muscles (21: 18 linear, 3 sphincters; 22 channels)."""
         return N_MUSCLES
 
 
 def default_model_path() -> Path:
+    """The path of the shipped generic model file (model/data/generic_face.json)."""
     return Path(str(resources.files("streamface.model") / "data" / "generic_face.json"))
 
 
@@ -121,23 +123,10 @@ def load_generic(zones: str = "exclusive") -> FaceModel:
         _CACHE[path] = load(path)
     key = f"{path}:{zones}"
     if key not in _CACHE:
+        from streamface.model.zones import with_overlapping_zones
+
         _CACHE[key] = _CACHE[path] if zones == "exclusive" else with_overlapping_zones(_CACHE[path])
     return _CACHE[key]
-
-
-def with_overlapping_zones(model: FaceModel) -> FaceModel:
-    """The model with Waters-style overlapping zones: a linear muscle moves every vertex
-    where its weight r cos(alpha) is positive (sided muscles stop at the midline, as
-    in the exclusive zones), adding to what the other muscles do there; the
-    sphincters keep their own zones. The exclusive zones leave 10 of the 22 channels
-    without any effect on the 26 feature points; overlapping ones leave 6."""
-    v = np.asarray(model.vertices, float)
-    w = influence(v, model.linear, model.sphincters)
-    members = w > 1e-4
-    members[np.ix_(on_midline(v), SIDED)] = False
-    for s in range(len(SPHINCTERS)):
-        members[:, P.N_LINEAR + s] = model.owner == P.N_LINEAR + s
-    return replace(model, zones="overlap", members=members, source=f"{model.source} (overlapping zones)")
 
 
 def load(path: str | Path) -> FaceModel:
@@ -300,79 +289,3 @@ def _sphincters(items) -> Sphincters:
         rows.append((c, slope, inner, outer, vg, rg))
     c, sl, i, o, vg, rg = zip(*rows)
     return Sphincters(np.array(c), np.array(sl), np.array(i), np.array(o), np.array(vg), np.array(rg))
-
-
-# ---------------------------------------------------------------- zones (build time)
-#: Muscles with a side (_r, _l): they leave the midline's vertices alone, so that
-#: mirrored muscles move mirrored vertex sets.
-SIDED = np.array([name.endswith(("_r", "_l")) for name in MUSCLES])
-
-
-def on_midline(vertices: np.ndarray) -> np.ndarray:
-    """(N,) bool: the vertices on the face's midline (x = 0)."""
-    return np.abs(np.asarray(vertices)[:, 0]) < 1e-9
-
-
-def influence(vertices: np.ndarray, linear: LinearMuscles, sph: Sphincters) -> np.ndarray:
-    """Weight of every muscle on every vertex, (N, 21): r*cos(alpha) for linear
-    muscles, the vertical-line (or, if larger, radial) weight for sphincters."""
-    w = np.zeros((len(vertices), N_MUSCLES))
-    for m in range(P.N_LINEAR):
-        w[:, m], _ = ref.linear_weights(vertices, linear.fixed[m], linear.skin[m], linear.beta[m],
-                                        linear.r1[m], linear.r2[m])
-    for s in range(len(SPHINCTERS)):
-        args = (vertices, sph.centre[s], sph.inner[s], sph.outer[s], sph.slope[s])
-        wv, _, _ = ref.vertical_weights(*args)
-        wr = np.zeros_like(wv)
-        if sph.radial_gain[s] > 0:
-            wr, _, _ = ref.radial_weights(*args)
-        # a sphincter owns its whole zone: inside the outer ellipse even where the
-        # vertical weight is 0 (on the centre line), so rows never change owner
-        dx, dy = ref.centre_offsets(vertices, sph.centre[s], sph.slope[s])
-        b2 = np.where(dy > 0, sph.outer[s, 1], sph.outer[s, 2])
-        inside = (dx / sph.outer[s, 0]) ** 2 + (dy / b2) ** 2 <= 1.0
-        w[:, P.N_LINEAR + s] = np.where(inside, np.maximum(np.maximum(wv, wr), 1e-3), 0.0)
-    return w
-
-
-def assign_zones(vertices, linear_items: list[dict], sphincter_items: list[dict],
-                 forced: dict[int, str] | None = None):
-    """Exclusive zones and muscle feature points from muscle definitions (build time).
-
-    Each vertex goes to the muscle of largest influence (ties: the earlier channel),
-    except the vertices in `forced` ({vertex: muscle name}); midline vertices are
-    left to no sided muscle, so that mirrored muscles move mirrored vertex sets.
-    Returns ({muscle: [vertex, ...]}, {channel: vertex}).
-    """
-    vertices = np.asarray(vertices, float)
-    linear = _linear(_plain(linear_items))
-    sph = _sphincters(_plain(sphincter_items))
-    w = influence(vertices, linear, sph)
-    owner = np.where(w.max(axis=1) > 1e-4, w.argmax(axis=1), -1)
-    for v, name in (forced or {}).items():
-        owner[v] = MUSCLES.index(name)
-    owner[on_midline(vertices) & (owner >= 0) & SIDED[np.maximum(owner, 0)]] = -1
-    zones = {name: np.flatnonzero(owner == m).tolist() for m, name in enumerate(MUSCLES)}
-
-    def nearest(m, target):
-        ids = np.flatnonzero(owner == m)
-        if ids.size == 0:
-            raise ModelFileError(f"muscle {MUSCLES[m]} has an empty zone")
-        d = np.linalg.norm(vertices[ids, :2] - np.asarray(target)[:2], axis=1)
-        return int(ids[np.argmin(d)])
-
-    mps = {}
-    for m in range(P.N_LINEAR):
-        axis = linear.skin[m] - linear.fixed[m]
-        mps[P.CHANNELS[m]] = nearest(m, linear.fixed[m] + linear.r1[m] * axis / np.linalg.norm(axis))
-    for s in range(len(SPHINCTERS)):
-        c = sph.centre[s]
-        mps[P.CHANNELS[P.N_LINEAR + s]] = nearest(P.N_LINEAR + s, c + [0.0, sph.inner[s, 1]])
-    mps["orbicularis_oris_radial"] = nearest(N_MUSCLES - 1, sph.centre[2] + [sph.inner[2, 0], 0.0])
-    return zones, mps
-
-
-def _plain(items):
-    """JSON-like copy (numpy arrays to lists) of a list of muscle dicts."""
-    return [{k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v) for k, v in d.items()}
-            for d in items]

@@ -145,6 +145,20 @@ class ExpressionFitter:
         self._disp = np.zeros_like(self._ctrl)
 
     def fit(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """The personal expression model of one frame.
+
+        Parameters
+        ----------
+        points : ndarray, shape (26, 2)
+            The frame's normalised feature points (model units); NaN = missing (unmoved).
+        out : ndarray, shape (N, 3), optional
+            Where to write the vertices.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            The neutral's vertices moved by the thin-plate spline of the displacements.
+        """
         out = np.empty_like(self._base) if out is None else out
         d = points - self._ctrl
         np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))

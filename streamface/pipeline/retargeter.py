@@ -39,6 +39,7 @@ class Smoothing:
     eyes: tuple[float, float] | None = None          # the EAR drives the lids: crisp blinks
 
     def filter(self) -> OneEuro | None:
+        """The One Euro filter over the 22 channels these settings make, or None if all are off."""
         groups = [(self.brows, BROWS), (self.mouth, MOUTH), (self.eyes, EYES)]
         if all(g is None for g, _ in groups):
             return None
@@ -51,6 +52,28 @@ class Smoothing:
 
 @dataclass
 class FrameResult:
+    """One frame through the retargeter.
+
+    Attributes
+    ----------
+    index : int
+        The frame's index in its source.
+    time_s : float
+        Its time, seconds.
+    found : bool
+        A face was found (and, once calibrated, solved).
+    params : ndarray, shape (22,)
+        The parameters shown: solved, gained, smoothed, the lids from the EAR.
+    ear : ndarray, shape (2,)
+        Eye aspect ratios (right, left); NaN where not measured.
+    blink : ndarray, shape (2,), bool
+        A blink under way (right, left).
+    image : ndarray, shape (H, W, 3), uint8, or None
+        The rendered target (beside the source with `side_by_side`); None for a
+        frame solved but not drawn (live catch-up).
+    points : FacePoints
+        The frame's feature points.
+    """
     index: int
     time_s: float
     found: bool
@@ -62,6 +85,15 @@ class FrameResult:
 
 
 class Retargeter:
+    """A source's frames in, the target's frames out: points -> parameters -> image.
+
+    Push frames with `push`; while the subject's neutral is being calibrated (the
+    median of the first `calibration_frames` found frames, unless `neutral_points` is
+    given) frames are held back and released together, so a file gives one output
+    per input. Every stage is timed into `timings`; a frame whose solving or
+    rendering raises is counted (`errors`, `last_error`) and shows the last output.
+    """
+
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,

@@ -14,11 +14,17 @@ class Timings:
         self.capacity = capacity
         self._data: dict[str, np.ndarray] = {}
         self._n: dict[str, int] = {}
-        self.enabled = True
 
     def add(self, stage: str, seconds: float) -> None:
-        if not self.enabled:
-            return
+        """Record one duration.
+
+        Parameters
+        ----------
+        stage : str
+            The stage's name (`STAGES` first in reports, others after them).
+        seconds : float
+            How long it took.
+        """
         buf = self._data.get(stage)
         if buf is None:
             buf = self._data[stage] = np.empty(self.capacity)
@@ -27,13 +33,16 @@ class Timings:
         self._n[stage] += 1
 
     def values(self, stage: str) -> np.ndarray:
+        """The recorded durations of a stage, seconds, oldest first: (n,) float64."""
         n = self._n.get(stage, 0)
         return self._data[stage][: min(n, self.capacity)] if n else np.empty(0)
 
     def reset(self) -> None:
+        """Forget every recorded duration (after a warm-up); the buffers stay allocated."""
         self._n = {k: 0 for k in self._n}
 
     def medians_ms(self) -> dict[str, float]:
+        """The median duration of every stage with data, {stage: milliseconds}."""
         return {k: 1000 * float(np.median(self.values(k))) for k in self._ordered() if self._n[k]}
 
     def summary(self) -> dict[str, dict[str, float]]:

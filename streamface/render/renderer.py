@@ -80,6 +80,8 @@ class View:
         return m
 
     def normal_rotation(self) -> np.ndarray:
+        """The (3, 3) matrix taking model normals into view space: the identity for the
+        front view (unless its affine mirrors), a quarter turn about y for the side view."""
         if self.kind == "front":
             if self.affine is not None:
                 a = np.asarray(self.affine)[:, :2] / self.scale

@@ -15,13 +15,25 @@ from streamface.render.renderer import Renderer, View
 
 
 class TargetRenderer:
-    """Parameters -> image of a target: the shaded generic model, or a textured personal model."""
+    """Parameters -> image of a target: the shaded generic model, or a textured personal model.
+
+    Parameters
+    ----------
+    size : (int, int) or None
+        Output (width, height) in pixels; default: the target photo's, else 512x512.
+    target : Target or None
+        The personal model and its photo (`streamface.target`); None: the generic model.
+    samples : int
+        Multisampling: 0 = off (fastest), 4 = smooth edges.
+    ctx : moderngl.Context or None
+        An OpenGL context to render in (a window's); default: a headless one.
+    zones : str
+        "exclusive" or "overlap": the generic model's zones when there is no target
+        (a target's model has its own).
+    """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "exclusive"):
-        """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
-        context to render in (a window's), else a headless one; zones: of the generic
-        model when there is no target (a target's model has its own)."""
         self.target = target
         w, h = self.output_size(size, target)
         if target is None:
@@ -53,6 +65,21 @@ class TargetRenderer:
         return 512, 512
 
     def render(self, params: np.ndarray) -> np.ndarray:
+        """Draw the target deformed by one parameter vector.
+
+        The deformation's time is kept in `last_deform_s` (seconds).
+
+        Parameters
+        ----------
+        params : ndarray, shape (22,)
+            Muscle parameters, normalised as in `streamface.params`.
+
+        Returns
+        -------
+        ndarray, shape (H, W, 3), uint8
+            The RGB image at `size` (W, H); the renderer's own buffer, overwritten by
+            the next call (copy it to keep it).
+        """
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
         self.last_deform_s = time.perf_counter() - t0

@@ -23,9 +23,25 @@ void main() { f_color = vec4(texture(tex, v_uv).rgb, 1.0); }
 
 
 class Window:
+    """A glfw window that shows RGB frames and collects key presses.
+
+    Its OpenGL context is `self.ctx`: give it to the renderer (one context per
+    process; a standalone EGL context and a window's GLX one do not mix).
+
+    Parameters
+    ----------
+    width, height : int
+        The window's size in pixels.
+    title : str
+        Its title.
+
+    Raises
+    ------
+    StreamfaceError
+        No display, or no OpenGL 3.3 on it (a one-line message).
+    """
+
     def __init__(self, width: int, height: int, title: str = "streamface"):
-        """The window's OpenGL context is `self.ctx`: give it to the Renderer (one context
-        per process; a standalone EGL context and a window's GLX one do not mix)."""
         glfw.ERROR_REPORTING = "ignore"          # failures are reported here, in one line
         if not glfw.init():
             raise StreamfaceError("cannot open a window: no display (set DISPLAY, or run under xvfb-run)")
@@ -72,15 +88,18 @@ class Window:
         glfw.poll_events()
 
     def take_keys(self) -> list[str]:
+        """Poll events; the keys pressed since the last call, by glfw name ("q", "space", "escape")."""
         glfw.poll_events()
         keys, self._keys = self._keys, []
         return keys
 
     @property
     def should_close(self) -> bool:
+        """Whether the user closed the window."""
         return bool(glfw.window_should_close(self._win))
 
     def close(self) -> None:
+        """Destroy the window and end glfw."""
         if self._win:
             glfw.destroy_window(self._win)
             self._win = None

@@ -39,6 +39,19 @@ _PART_CHANNELS = {part: np.array([part in CHANNEL_PARTS[n] for n in P.CHANNELS])
 
 
 class FrameSolver:
+    """One subject's frames to muscle parameters, against its neutral.
+
+    Parameters
+    ----------
+    neutral_points : ndarray, shape (26, 2)
+        The subject's neutral face, image pixels (`DegenerateFrame` if the outer eye
+        corners are missing or coincide).
+    generic : FaceModel or None
+        The generic model to fit (default: the shipped one, exclusive zones).
+    method : str
+        "lsq" (joint bounded least squares) or "thesis" (eq. 4.1-4.4).
+    """
+
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
                  method: str = "lsq"):
         """neutral_points (26, 2) image pixels of the subject's neutral face."""
@@ -51,6 +64,21 @@ class FrameSolver:
         self.last_fit_s = 0.0
 
     def solve(self, points: np.ndarray | None) -> SolveResult:
+        """The muscle parameters of one frame.
+
+        The time of the expression fit is kept in `last_fit_s` (seconds).
+
+        Parameters
+        ----------
+        points : ndarray, shape (26, 2), or None
+            The frame's feature points, image pixels; NaN = missing; None = no face.
+
+        Returns
+        -------
+        SolveResult
+            params (22,) in the channel ranges, confidence (22,) in [0, 1] (0 for the
+            channels of a missing part, and all of them without a face), the mouth model.
+        """
         zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
         if points is None:
             return zero

@@ -42,6 +42,16 @@ class SolveResult:
 
 
 class MuscleSolver:
+    """Muscle parameters from a personal expression model, by either solver.
+
+    Parameters
+    ----------
+    neutral : FaceModel
+        The subject's personal neutral model.
+    ridge : float
+        The lsq solver's regularisation weight (toward 0, the neutral).
+    """
+
     def __init__(self, neutral: FaceModel, ridge: float = 1e-3):
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])

@@ -23,6 +23,18 @@ def _alpha(cutoff, dt):
 
 
 class OneEuro:
+    """The One Euro filter over a vector of channels.
+
+    Parameters
+    ----------
+    min_cutoff : float or ndarray, shape (C,)
+        The cutoff at rest, Hz (per channel, or one for all; inf = unfiltered).
+    beta : float or ndarray, shape (C,)
+        How fast the cutoff rises with speed, Hz per (unit / s).
+    d_cutoff : float
+        The cutoff of the derivative's own low-pass, Hz.
+    """
+
     def __init__(self, min_cutoff: float | np.ndarray = 1.0, beta: float | np.ndarray = 0.0,
                  d_cutoff: float = 1.0):
         self.min_cutoff, self.beta, self.d_cutoff = min_cutoff, beta, d_cutoff
@@ -31,6 +43,7 @@ class OneEuro:
         self._t = None
 
     def reset(self) -> None:
+        """Forget the state: the next sample passes unfiltered."""
         self._x = self._dx = self._t = None
 
     def __call__(self, x: np.ndarray, t: float) -> np.ndarray:

@@ -7,16 +7,50 @@ from streamface.errors import StreamfaceError
 
 
 def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
-    """Parameters at the output frame times first..last time_s step 1/fps, by linear
-    interpolation of each channel: (K, 22)."""
+    """A parameter track at a fixed frame rate, by linear interpolation of each channel.
+
+    Parameters
+    ----------
+    time_s : ndarray, shape (T,)
+        The track's times, seconds, increasing.
+    params : ndarray, shape (T, C)
+        Its values.
+    fps : float
+        The output frame rate: times first, first + 1/fps, ... up to the last.
+
+    Returns
+    -------
+    ndarray, shape (K, C)
+    """
     t = np.arange(time_s[0], time_s[-1] + 0.5 / fps, 1.0 / fps)
     return np.stack([np.interp(t, time_s, params[:, c]) for c in range(params.shape[1])], axis=1)
 
 
 def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.ndarray:
-    """The applications of thesis ch. 6 on recordings resampled to `fps` over their common
-    time span: "average" (the mean expression of several people), "blend" ((1 - b) A + b B,
-    in-between expressions of two), or "first" (one recording as it is)."""
+    """The applications of thesis ch. 6 on recordings, resampled to `fps`.
+
+    Parameters
+    ----------
+    tracks : list of ParamsTrack
+        The recordings (`io.params_csv.read_params_csv`).
+    fps : float
+        The output frame rate.
+    mode : str
+        "first" (the first recording as it is), "average" (the mean expression of
+        several people) or "blend" ((1 - blend) A + blend B, in-between expressions
+        of two); the last two over the recordings' common time span.
+    blend : float
+        The weight of the second recording in "blend".
+
+    Returns
+    -------
+    ndarray, shape (K, 22)
+
+    Raises
+    ------
+    StreamfaceError
+        The recordings share no time span, or "blend" was given other than two.
+    """
     if mode == "first":
         return resample(tracks[0].time_s, tracks[0].params, fps)
     start = max(tr.time_s[0] for tr in tracks)

@@ -5,9 +5,6 @@ NumPy equivalent used as its test oracle (see tests/test_vision_kernels.py):
 
 * `ptile_threshold`  p-tile threshold from the histogram   (np.quantile)
 * `label_components` 8-connected labelling with statistics (cv2.connectedComponentsWithStats)
-* `sobel`            3x3 Sobel gradients, reflect-101 border (cv2.Sobel)
-* `dilate3`          3x3 binary dilation, "thickening"     (cv2.dilate)
-* `thin`             Zhang-Suen thinning                    (cv2.ximgproc.thinning)
 * `column_profile_min`, `column_band_minima`, `dark_run`, `dark_band_centre`:
   searches along image columns for dark bands (brows, lids, the lips' line), with
   their NumPy oracles in `_reference.py`
@@ -133,102 +130,6 @@ def label_components(binary, labels):
         else:
             stats[k, 0] = stats[k, 1] = stats[k, 2] = stats[k, 3] = 0
     return n, stats, cent
-
-
-@njit(cache=True)
-def _r101(i, n):
-    if n == 1:
-        return 0
-    if i < 0:
-        return -i
-    if i >= n:
-        return 2 * n - 2 - i
-    return i
-
-
-@njit(cache=True)
-def sobel(img, gx, gy):
-    """3x3 Sobel derivatives of a uint8 or float32 image into float32 gx, gy (reflect-101 border)."""
-    h, w = img.shape
-    for i in range(h):
-        i0, i2 = _r101(i - 1, h), _r101(i + 1, h)
-        for j in range(w):
-            j0, j2 = _r101(j - 1, w), _r101(j + 1, w)
-            a = float(img[i0, j0]); b = float(img[i0, j]); c = float(img[i0, j2])
-            d = float(img[i, j0]); f = float(img[i, j2])
-            g = float(img[i2, j0]); k = float(img[i2, j]); m = float(img[i2, j2])
-            gx[i, j] = (c + 2.0 * f + m) - (a + 2.0 * d + g)
-            gy[i, j] = (g + 2.0 * k + m) - (a + 2.0 * b + c)
-
-
-@njit(cache=True)
-def dilate3(binary, out):
-    """3x3 binary dilation (edge thickening); pixels outside the image count as 0."""
-    h, w = binary.shape
-    for i in range(h):
-        for j in range(w):
-            v = 0
-            for di in (-1, 0, 1):
-                ii = i + di
-                if ii < 0 or ii >= h:
-                    continue
-                for dj in (-1, 0, 1):
-                    jj = j + dj
-                    if jj >= 0 and jj < w and binary[ii, jj] != 0:
-                        v = 255
-            out[i, j] = v
-
-
-@njit(cache=True)
-def thin(binary):
-    """Zhang-Suen thinning of a binary image (nonzero = foreground); returns uint8 0/255.
-
-    As in OpenCV, only interior pixels are examined: the image's border rows and
-    columns are never removed.
-    """
-    h, w = binary.shape
-    img = np.zeros((h, w), np.uint8)
-    for i in range(h):
-        for j in range(w):
-            img[i, j] = 1 if binary[i, j] != 0 else 0
-    marker = np.zeros_like(img)
-    changed = True
-    while changed:
-        changed = False
-        for step in range(2):
-            for i in range(1, h - 1):
-                for j in range(1, w - 1):
-                    if img[i, j] == 0:
-                        continue
-                    p2 = img[i - 1, j]; p3 = img[i - 1, j + 1]; p4 = img[i, j + 1]
-                    p5 = img[i + 1, j + 1]; p6 = img[i + 1, j]; p7 = img[i + 1, j - 1]
-                    p8 = img[i, j - 1]; p9 = img[i - 1, j - 1]
-                    b = p2 + p3 + p4 + p5 + p6 + p7 + p8 + p9
-                    if b < 2 or b > 6:
-                        continue
-                    a = ((p2 == 0 and p3 == 1) + (p3 == 0 and p4 == 1) + (p4 == 0 and p5 == 1)
-                         + (p5 == 0 and p6 == 1) + (p6 == 0 and p7 == 1) + (p7 == 0 and p8 == 1)
-                         + (p8 == 0 and p9 == 1) + (p9 == 0 and p2 == 1))
-                    if a != 1:
-                        continue
-                    if step == 0:
-                        if p2 * p4 * p6 != 0 or p4 * p6 * p8 != 0:
-                            continue
-                    else:
-                        if p2 * p4 * p8 != 0 or p2 * p6 * p8 != 0:
-                            continue
-                    marker[i, j] = 1
-            for i in range(1, h - 1):
-                for j in range(1, w - 1):
-                    if marker[i, j]:
-                        img[i, j] = 0
-                        marker[i, j] = 0
-                        changed = True
-    out = np.zeros((h, w), np.uint8)
-    for i in range(h):
-        for j in range(w):
-            out[i, j] = 255 if img[i, j] else 0
-    return out
 
 
 @njit(cache=True)

@@ -11,31 +11,36 @@ import numpy as np
 
 from streamface.points import POINT_NAMES
 
-#: Average position of each named point (26, 2), model units, y up: medians of the
-#: reference tracks of the shared clips, symmetrised (see DESIGN.md).
-_HALF = {
+#: The mean face: the average position of each named point, model units, y up:
+#: medians of the reference tracks of the shared clips, symmetrised (see DESIGN.md).
+#: The one source of these numbers: the generic model is built on them too
+#: (tools/build_face_model.py). MEAN_HALF_FACE: the left side (x > 0) of the paired
+#: points; MEAN_MIDLINE_Y: y of the points on the midline (x = 0).
+MEAN_HALF_FACE = {
     "brow_inner": (0.157, 0.203), "brow_mid": (0.459, 0.248), "brow_outer": (0.626, 0.151),
     "eye_outer": (0.500, 0.000), "eye_upper_outer": (0.428, 0.043), "eye_upper_inner": (0.314, 0.050),
     "eye_inner": (0.192, -0.018), "eye_lower_inner": (0.300, -0.038), "eye_lower_outer": (0.416, -0.038),
     "nostril": (0.195, -0.521), "mouth_corner": (0.277, -0.829),
 }
-_MID = {"lip_upper_outer": -0.734, "lip_lower_outer": -0.983, "lip_upper_inner": -0.801,
-        "lip_lower_inner": -0.867}
+MEAN_MIDLINE_Y = {"lip_upper_outer": -0.734, "lip_lower_outer": -0.983, "lip_upper_inner": -0.801,
+                  "lip_lower_inner": -0.867}
 
 
 def _mean_shape() -> np.ndarray:
+    """The mean face as (26, 2) in `POINT_NAMES` order, both sides mirrored."""
     out = np.zeros((len(POINT_NAMES), 2))
     for i, name in enumerate(POINT_NAMES):
-        if name in _MID:
-            out[i] = (0.0, _MID[name])
+        if name in MEAN_MIDLINE_Y:
+            out[i] = (0.0, MEAN_MIDLINE_Y[name])
             continue
         side = "_r" if "_r_" in name or name.endswith("_r") else "_l"
         key = name[: -len(side)] if name.endswith(side) else name.replace(side + "_", "_")
-        x, y = _HALF[key]
+        x, y = MEAN_HALF_FACE[key]
         out[i] = (-x if side == "_r" else x, y)
     return out
 
 
+#: (26, 2) model units, y up, in `POINT_NAMES` order
 MEAN_SHAPE = _mean_shape()
 
 
