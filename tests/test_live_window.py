@@ -1,6 +1,5 @@
 """What the live window shows, captured from a private X screen (Xvfb + xwd)."""
 import subprocess
-import sys
 
 import cv2
 import numpy as np
@@ -8,8 +7,9 @@ import pytest
 
 import screen
 import shared_data as D
+from cli_runner import cli_argv
 from streamface import params as P
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 
 pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
 
@@ -35,7 +35,7 @@ def _correlation(a, b):
 
 def _capture_live(args, wait_s=6.0):
     with screen.XScreen() as x:
-        proc = subprocess.Popen([sys.executable, "-m", "streamface", "live", *args, "--max-seconds", "20"],
+        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "20"),
                                 env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             x.capture_window("streamface live")                  # the window exists
@@ -50,7 +50,7 @@ def _capture_live(args, wait_s=6.0):
 
 def test_live_window_shows_the_generic_face(tmp_path):
     size = 256
-    neutral = SynthRenderer((size, size), None, samples=0).render(P.zeros())
+    neutral = TargetRenderer((size, size), None, samples=0).render(P.zeros())
     clip = _still_clip(tmp_path / "still.mp4", neutral)
     shot, err = _capture_live(["--source", str(clip), "--size", str(size)])
     assert shot.shape[:2] == (size, size), err

@@ -1,6 +1,4 @@
 import signal
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -11,8 +9,9 @@ import shared_data as D
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, read_params_csv
 from streamface.io.sources import Frame, FrameSource, frames_until_failure
-from streamface.pipeline import Retargeter
-from streamface.synth_cmd import SynthRenderer
+from streamface.pipeline.retargeter import Retargeter
+from streamface.render.target_renderer import TargetRenderer
+from cli_runner import run_cli
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -36,10 +35,10 @@ def test_a_failing_source_ends_the_stream_and_says_why():
 
 
 class FlakyRenderer:
-    """Renders through a real SynthRenderer but raises on its 5th frame."""
+    """Renders through a real TargetRenderer but raises on its 5th frame."""
 
     def __init__(self):
-        self.inner = SynthRenderer((96, 96), samples=0)
+        self.inner = TargetRenderer((96, 96), samples=0)
         self.calls = 0
         self.last_deform_s = 0.0
         self.renderer = self.inner.renderer
@@ -55,7 +54,7 @@ class FlakyRenderer:
 
 def test_an_exception_in_one_stage_skips_that_frame_only():
     rt = Retargeter(FlakyRenderer(), calibration_frames=1)
-    frame = SynthRenderer((320, 320), samples=0).render(np.zeros(22))[:, :, ::-1].copy()
+    frame = TargetRenderer((320, 320), samples=0).render(np.zeros(22))[:, :, ::-1].copy()
     results = []
     for i in range(10):
         results += rt.push(i, i / 25, frame)
@@ -111,7 +110,7 @@ def test_retarget_holds_the_last_expression_while_the_face_is_gone(tmp_path):
 
     cap = cv2.VideoCapture(str(D.clip_path("lbax4n")))
     frames = [cap.read()[1] for _ in range(75)]
-    rt = Retargeter(SynthRenderer((96, 96), samples=0), calibration_frames=25)
+    rt = Retargeter(TargetRenderer((96, 96), samples=0), calibration_frames=25)
     results = []
     for k, f in enumerate(frames):
         g = f if not (40 <= k < 60) else np.zeros_like(f)     # the face goes away
@@ -135,8 +134,6 @@ def test_the_extractor_never_raises_on_random_frames(h, w, channels, seed):
     assert ex.errors == 0
 
 
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=120)
 
 
 @pytest.mark.parametrize("content", [b"", b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00", bytes(range(256)) * 20])
@@ -145,11 +142,11 @@ def test_broken_png_files_are_one_line_errors(tmp_path, content):
     bad.write_bytes(content)
     for cmd in (["extract", str(bad), "--out", str(tmp_path / "p.csv")],
                 ["retarget", str(bad), "--out", "null"]):
-        res = _cli(*cmd)
+        res = run_cli(*cmd)
         assert res.returncode == 2 and "cannot read" in res.stderr and "Traceback" not in res.stderr
 
 
 def test_a_missing_camera_is_a_one_line_error(tmp_path):
-    res = _cli("extract", "7", "--out", str(tmp_path / "p.csv"))
+    res = run_cli("extract", "7", "--out", str(tmp_path / "p.csv"))
     assert res.returncode == 2 and "camera 7 is not available" in res.stderr
     assert res.stderr.strip().count("\n") == 0

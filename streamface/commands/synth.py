@@ -1,0 +1,49 @@
+"""`streamface synth`: render a parameter stream as an actor video (ground truth for the solvers)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from streamface.io.params_csv import read_params_csv
+from streamface.pipeline.playback import write_video
+from streamface.render.target_renderer import TargetRenderer
+
+
+def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
+              size: tuple[int, int] | None = None, fps: float | None = None,
+              progress: bool | None = None, zones: str = "exclusive") -> dict:
+    """Render a parameter CSV, one frame per row, into a video.
+
+    Parameters
+    ----------
+    params_csv : Path
+        frame, time_s and the 22 channels (other columns ignored; bad rows skipped).
+    out : Path
+        The video to write.
+    target_photo : Path or None
+        The face to animate (None: the shaded generic model).
+    size : (int, int) or None
+        Frame size (default: the photo's, or 512x512).
+    fps : float or None
+        Frame rate (default: from the median step of time_s, else 25).
+    progress : bool or None
+        Show a progress bar.
+    zones : str
+        "exclusive" or "overlap".
+
+    Returns
+    -------
+    dict
+        frames (written), problems (the CSV's skipped lines), fps, size.
+    """
+    from streamface.target import load_target
+
+    track = read_params_csv(params_csv)
+    target = load_target(target_photo, zones) if target_photo else None
+    renderer = TargetRenderer(size, target, zones=zones)
+    if fps is None:
+        dt = np.diff(track.time_s)
+        fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
+    frames = write_video(track.params, out, renderer, fps, "synth", progress)
+    return {"frames": frames, "problems": track.problems, "fps": fps, "size": renderer.size}
