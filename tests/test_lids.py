@@ -34,3 +34,21 @@ def test_a_closing_lid_pulls_the_skin_above_it_evenly(side):
     side_by_side = e[d[:, 1] < 0.5 * d[:, 0]]
     step = np.abs(dv[side_by_side[:, 0], 1] - dv[side_by_side[:, 1], 1]).max()
     assert step < 0.55 * travel
+
+
+@pytest.mark.skipif(not __import__("shared_data").available(), reason="shared data absent")
+@pytest.mark.parametrize("photo", ["astronaut.png", "obama.jpg"])
+def test_a_photo_targets_lids_meet_when_shut(photo):
+    """The astronaut's eyes are wider open than the generic model's: with the generic
+    basis her closed lids stayed 0.011-0.017 apart (a slit of iris)."""
+    import shared_data as D
+    from streamface.target import load_target
+
+    m = load_target(D.DATA / "photos" / photo).model
+    p = P.zeros()
+    p[P.CHANNEL_INDEX["orbicularis_oculi_r"]] = p[P.CHANNEL_INDEX["orbicularis_oculi_l"]] = 1.0
+    shut = Deformer(m).apply(p)
+    for side in "rl":
+        up, low = m.rows[f"lid_upper_{side}"][2:-2], m.rows[f"lid_lower_{side}"][2:-2]
+        gap = np.abs(shut[up, 1] - shut[low, 1])           # the five middle columns
+        assert gap[1:-1].max() < 0.004 and gap.max() < 0.008, (side, gap)

@@ -54,8 +54,24 @@ class Deformer:
             finite = np.isfinite(self._elim)
             self._elim[finite & ~radial] *= sy            # vertical steps scale with y
             self._elim[finite & radial] *= 0.5 * (sx + sy)
+            self._fit_lids(model)
         self._lower = np.ascontiguousarray(P.LOWER, dtype=np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, dtype=np.float64)
+
+    def _fit_lids(self, model: FaceModel) -> None:
+        """A personal model's eye sphincters close its own lids: each entry's step and
+        limit follow the vertex's distance to the personal centre line (the generic
+        basis, scaled by s_y, left a wide-open target's closed lids a slit apart)."""
+        eye = (self._ech == P.N_LINEAR) | (self._ech == P.N_LINEAR + 1)
+        if not eye.any():
+            return
+        k = self._ech[eye] - P.N_LINEAR
+        sp = model.sphincters
+        p = model.vertices[self._ev[eye]]
+        dist = np.abs(p[:, 1] - sp.centre[k, 1] - sp.slope[k] * (p[:, 0] - sp.centre[k, 0]))
+        ratio = np.clip(dist / np.maximum(self._elim[eye], 1e-9), 0.5, 2.0)
+        self._evec[eye] *= ratio[:, None]
+        self._elim[eye] = dist
 
     @property
     def n_entries(self) -> int:
