@@ -103,6 +103,14 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         pr = (pl[0] + left_span[0], pl[1] + left_span[1])
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner
+    return blob_lids(gray, out, conf, mean, names)
+
+
+def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndarray, names: list[str]):
+    """The patch finder's lids between the corners out[0], out[3] (patch pixels): the
+    lash line, and the dark run through the iris less the lash line's thickness.
+    Fills out (6, 2) and conf (6,) in place and returns them."""
+    outer, inner = out[0], out[3]
     # the upper lid: where each lid column first turns dark (the lash line)
     frac = (mean[[1, 2, 4, 5], 0] - mean[0, 0]) / (mean[3, 0] - mean[0, 0])
     line = 0.5 * (outer[1] + inner[1])
