@@ -95,10 +95,13 @@ def test_shadowed_corners_do_not_close_the_eye():
 
 
 def test_lids_are_placed_between_the_corners():
+    """Shut: both lids on the midline (the band's middle less the lashes' drop); open:
+    `gap` apart, their columns between the corners."""
     model = eyes.MEAN_SHAPE.copy()
-    eyes.place_lids(model, "r", 0.0, 0.01)
     idx = np.array(eyes._idx(*eyes.eye_names("r")))
-    assert np.allclose(model[idx[1:3], 1], 0.01) and np.allclose(model[idx[4:6], 1], 0.01)
+    eyes.place_lids(model, "r", 0.0, 0.01)
+    drop = np.array([eyes.LID_MIDLINE_DROP[1], eyes.LID_MIDLINE_DROP[0]])
+    assert np.allclose(model[idx[[1, 2]], 1], 0.01 - drop) and np.allclose(model[idx[[5, 4]], 1], 0.01 - drop)
     eyes.place_lids(model, "r", 0.08, 0.0)
     gap = model[idx[[1, 2]], 1] - model[idx[[5, 4]], 1]
     assert np.allclose(gap.mean(), 0.08) and (model[idx[1:3], 0] > -0.5).all() and (model[idx[1:3], 0] < -0.19).all()

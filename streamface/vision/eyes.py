@@ -175,12 +175,19 @@ BAND_FLOOR = 0.5
 #: below BLEND[0], a mix in between.
 BLEND = (0.3, 0.7)
 #: Lid margin gap of an open eye per unit of its edge distance (the edges lie outside the
-#: margins): the median ratio of the reference's open lid gap to our edge distance on
-#: franck.mp4, cap12 and cap13 (0.72, 0.75, 0.72).
-GAP_PER_EDGE = 0.72
+#: margins): 0.72-0.75 on franck.mp4, cap12 and cap13 by the reference's EAR, raised to
+#: 0.80 as the reference's gaps exceeded ours by a median 10% over the 14 shared clips.
+GAP_PER_EDGE = 0.80
 LEVEL_FRAMES = 25             # the first open-eye levels are the median of this many frames
 LEVEL_STEP = 0.005            # then each frame moves a level by this share toward the frame's value
 MAX_OPENNESS = 1.8
+#: The lids' columns lie between the found corners and the mean eye's (equal shares):
+#: a corner found in a shadow drags them less (brbk7n's right outer corner).
+LID_X_FROM_CORNERS = 0.5
+#: The named lid margins' midline lies below the dark band's middle (the band holds the
+#: upper lashes), model units at the (inner, outer) lid columns: the median over the 14
+#: shared clips of the reference's midline less ours, mirrored eyes averaged.
+LID_MIDLINE_DROP = (0.0134, 0.0205)
 
 
 def window_matrix(sim: Similarity, side: str) -> np.ndarray:
@@ -292,12 +299,13 @@ def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
     column like the mean eye's lids) about the eye line at height `centre`."""
     idx = _idx(*eye_names(side))
     mean = _MEAN_EYE[side]
-    outer, inner = model[idx[0]], model[idx[3]]
+    w = LID_X_FROM_CORNERS
+    outer, inner = w * model[idx[0]] + (1 - w) * mean[0], w * model[idx[3]] + (1 - w) * mean[3]
     span = mean[3, 0] - mean[0, 0]
     mean_gap = 0.5 * ((mean[1, 1] - mean[5, 1]) + (mean[2, 1] - mean[4, 1]))
-    for up, low in ((1, 5), (2, 4)):
+    for up, low, drop in ((1, 5, LID_MIDLINE_DROP[1]), (2, 4, LID_MIDLINE_DROP[0])):
         f = (mean[up, 0] - mean[0, 0]) / span
         x = outer[0] + f * (inner[0] - outer[0])
         half = 0.5 * gap * (mean[up, 1] - mean[low, 1]) / mean_gap
-        model[idx[up]] = (x, centre + half)
-        model[idx[low]] = (x, centre - half)
+        model[idx[up]] = (x, centre - drop + half)
+        model[idx[low]] = (x, centre - drop - half)
