@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 CLOSE_AT, OPEN_AT = 0.6, 0.8           # fractions of the open-eye baseline
-CLOSED_RATIO = 0.2                     # a closed eye's EAR, as a fraction of the baseline
+CLOSED_RATIO = 0.35                    # the EAR, as a fraction of the baseline, at full closure
 BASELINE_TAU_S = 3.0                   # time constant of the baseline while the eye is open
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
