@@ -198,7 +198,7 @@ class Retargeter:
             params = P.clamp(self._filter(params, time_s))
         closure, blinking = self.blinks.update(fp.ear, time_s)
         if self.eyes_from_ear and fp.found:
-            params[EYES] = np.maximum(closure, np.minimum(params[EYES], 0.0))
+            params[EYES] = closure                    # closing, shut, or opened wider
         self._last = params
         t2 = time.perf_counter()
         rendered = self.renderer.render(params) if render else None

@@ -4,9 +4,10 @@
 Each eye's open-eye baseline adapts to the person: it follows the EAR slowly while
 the eye is open and freezes while it closes. The ratio of the EAR to it gives
 
-* the closure, in [0, 1]: 0 at the baseline, 1 at CLOSED_RATIO of it, linear in
-  between, so a lowered lid (looking down, a squint) lowers the target's lid as
-  much; it drives `orbicularis_oculi_*` directly, unsmoothed, so blinks stay crisp;
+* the closure, in [-1, 1] (`closure_of`): 0 at the baseline, 1 at CLOSED_RATIO of it,
+  linear in between, so a lowered lid (looking down, a squint) lowers the target's lid
+  as much, and below 0 for an eye opened wider; it drives `orbicularis_oculi_*`
+  directly, unsmoothed, so blinks stay crisp;
 * blink events: the ratio falls below CLOSE_AT having dropped by DROP or more within
   FALL_S (a blink shuts fast; a glance down lowers the lids more slowly), and the
   eye reopens (the ratio back above OPEN_AT, or risen by REOPEN from its lowest,
@@ -32,6 +33,14 @@ BASELINE_TAU_S = 3.0                   # time constant of the baseline while the
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
 MAX_BLINK_S = 0.5                      # a blink reopens within this of its fall
+
+
+def closure_of(ratio: float) -> float:
+    """The eyelid channel for an EAR `ratio` to the open-eye baseline, in [-1, 1]: 0 at
+    the baseline, 1 (shut) at CLOSED_RATIO, and below 0 for an eye opened wider (-x
+    opens the target's lids by x of their opening, as the source's EAR grew)."""
+    c = (1.0 - ratio) / (1.0 - CLOSED_RATIO) if ratio < 1.0 else 1.0 - ratio
+    return min(max(c, -1.0), 1.0)
 
 
 @dataclass(frozen=True)
@@ -64,7 +73,7 @@ class EyeBlink:
         return ear / max(self.baseline, 1e-6)
 
     def step(self, ratio: float, ear: float, t: float) -> float:
-        """Advance the state by one frame; returns the closure in [0, 1]. NaN keeps the last state."""
+        """Advance the state by one frame; returns the closure in [-1, 1]. NaN keeps the last state."""
         if not math.isfinite(ratio):
             return 1.0 if self.closed else 0.0
         dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
@@ -72,10 +81,10 @@ class EyeBlink:
         self._events(ratio, t)
         if not self.closed and ratio > CLOSE_AT and math.isfinite(ear):
             self.baseline += (1.0 - math.exp(-dt / BASELINE_TAU_S)) * (ear - self.baseline)
-        return min(max((1.0 - ratio) / (1.0 - CLOSED_RATIO), 0.0), 1.0)
+        return closure_of(ratio)
 
     def update(self, ear: float, t: float) -> float:
-        """Closure in [0, 1] for this frame's EAR at time t (s), this eye alone."""
+        """Closure in [-1, 1] for this frame's EAR at time t (s), this eye alone."""
         return self.step(self.ratio(ear, t), ear, t)
 
     def _events(self, ratio: float, t: float) -> None:
