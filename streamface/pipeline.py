@@ -59,6 +59,7 @@ class FrameResult:
     blink: np.ndarray
     image: np.ndarray | None          # None for a frame solved but not drawn (live catch-up)
     points: FacePoints
+    solved: np.ndarray | None = None  # the solver's own output (22,), before gain and smoothing
 
 
 class Retargeter:
@@ -152,8 +153,10 @@ class Retargeter:
     def _finish_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> FrameResult:
         t0 = time.perf_counter()
         solved = self.solver is not None and fp.found
+        raw = None
         if solved:
             r = self.solver.solve(fp.points)
+            raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:
             params = self._last                       # no face: hold the last expression
@@ -182,7 +185,7 @@ class Retargeter:
             self.timings.add("readback", readback)
         if rendered is not None:
             self._last_image = rendered
-        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
+        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp, raw)
 
 
 def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:

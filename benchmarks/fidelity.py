@@ -1,0 +1,280 @@
+"""Expression fidelity over whole clips, with the stage where it is lost.
+
+    python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
+                                  [--work DIR] [--reuse] [--json out.json] [--no-observer]
+
+For each run (a shared clip retargeted onto a target photo) the project's own
+pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
+video, and three stages are scored on the observer's measures (mouth open, mouth
+width, corner lift, brows, eye openness; units of the eye distance), each as r and
+slope of a follower's series against a leader's over the whole clip:
+
+* (a) extract: our 26 extracted points against the reference's same 26 points
+  (``../shared/data/reference``, MediaPipe);
+* (b) solve: the solved parameters re-projected on the subject's personal model (its
+  26 feature points after deformation) against the extracted points;
+* (c) target: the rendered target against the source, by the independent observer
+  ``../shared/tools/fidelity.py`` in its own venv (``observer-venv.sh``), called as a
+  subprocess; without that venv (c) is skipped with a note.
+
+(a) and (b) depend on the clip only, so runs of one clip share one pipeline pass;
+the other targets of a clip are rendered from the same parameter stream
+(`synth_cmd.write_video`). Also per clip: the neutral's figures (the median of
+angular_depressor_l, the share of rest frames that read as an expression).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import shared_data as D  # noqa: E402
+
+from streamface import params as P  # noqa: E402
+from streamface.io.sources import open_source  # noqa: E402
+from streamface.io.video import VideoWriter  # noqa: E402
+from streamface.model.deform import Deformer  # noqa: E402
+from streamface.pipeline import Retargeter  # noqa: E402
+from streamface.points import POINT_NAMES  # noqa: E402
+from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
+from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
+from streamface.synth_cmd import SynthRenderer, write_video  # noqa: E402
+from streamface.target import load_target  # noqa: E402
+
+TOOLS = D.ROOT.parent / "shared" / "tools"
+#: run name -> (clip, target photo under photos/)
+RUNS = {
+    "franck-self": ("franck", "franck_neutral.png"),
+    "franck-astronaut": ("franck", "astronaut.png"),
+    "franck-sbia1a": ("franck", "sbia1a_neutral.png"),
+    "cap12-astronaut": ("cap12_edit", "astronaut.png"),
+    "cap13-obama": ("cap13_edit2", "obama.jpg"),
+    "grid-swiz3n-bbaf2n": ("swiz3n", "bbaf2n_neutral.png"),
+}
+#: The columns of the printed table (measure, show the slope too).
+TABLE = [("mouth_open", True), ("mouth_width", True), ("corner_lift", True), ("brow_r", True),
+         ("brow_l", True), ("eye_open_r", False), ("eye_open_l", False)]
+#: The five measures whose mean r the issue's target is set on.
+FIVE = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")
+ANGULAR_DEPRESSOR_L = P.CHANNEL_INDEX["angular_depressor_l"]
+NOT_EYES = [i for i, n in enumerate(P.CHANNELS) if not n.startswith("orbicularis_oculi")]
+
+
+def normalised(points: np.ndarray) -> np.ndarray:
+    """(K, 26, 2) pixels -> model units; frames that cannot be normalised are NaN."""
+    out = np.full(points.shape, np.nan)
+    for i, p in enumerate(points):
+        try:
+            out[i] = normalize_points(p)
+        except DegenerateFrame:
+            pass
+    return out
+
+
+def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float):
+    """One pipeline pass over a clip, rendering its first target into `out_video`.
+
+    Returns a dict of (K, ...) arrays: points (pixels), params (delivered), solved (the
+    solver's own output, NaN where none), reprojected (26 feature points of the
+    personal model deformed by `solved`, model units), and the wall time."""
+    target = load_target(first_target)
+    renderer = SynthRenderer(None, target, samples=4)
+    pts, delivered, solved, reproj = [], [], [], []
+    t0 = time.perf_counter()
+    with open_source(str(D.clip_path(clip))) as src:
+        rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)))
+        deformers: dict[int, Deformer] = {}
+        with VideoWriter(out_video, *renderer.size, src.fps) as video:
+            def emit(results):
+                for r in results:
+                    video.write(r.image)
+                    pts.append(r.points.points)
+                    delivered.append(r.params)
+                    raw = np.full(P.N_CHANNELS, np.nan) if r.solved is None else r.solved
+                    solved.append(raw)
+                    reproj.append(reprojection(rt, deformers, raw))
+
+            for frame in src:
+                if frames is not None and frame.index >= frames:
+                    break
+                emit(rt.push(frame.index, frame.time_s, frame.image))
+            emit(rt.flush())
+    return {"points": np.array(pts), "params": np.array(delivered), "solved": np.array(solved),
+            "reprojected": np.array(reproj), "fps": src.fps, "wall_s": time.perf_counter() - t0,
+            "errors": rt.errors}
+
+
+def reprojection(rt: Retargeter, deformers: dict, raw: np.ndarray) -> np.ndarray:
+    """The personal model's 26 feature points (model units) deformed by `raw`."""
+    if rt.solver is None or not np.isfinite(raw).all():
+        return np.full((len(POINT_NAMES), 2), np.nan)
+    model = rt.solver.neutral
+    deformer = deformers.get(id(model))
+    if deformer is None:
+        deformer = deformers[id(model)] = Deformer(model)
+    return deformer.apply(raw)[model.feature_points, :2]
+
+
+def rest_frames(ref_m: np.ndarray) -> np.ndarray:
+    """Frames at rest by the reference: lips together, and width, corners and brows
+    within a small band around their clip medians (units of the eye distance)."""
+    med = np.nanmedian(ref_m, axis=0)
+    dev = np.abs(ref_m - med)
+    return (ref_m[:, 0] < 0.02) & (dev[:, 1] < 0.02) & (dev[:, 2] < 0.01) & (dev[:, 3] < 0.01) & (dev[:, 4] < 0.01)
+
+
+def stage_scores(clip: str, res: dict) -> dict:
+    """(a) extracted vs reference, (b) re-projected vs extracted, and the neutral's figures."""
+    ref = D.reference(clip)
+    n = len(res["points"])
+    ref_m = expression_measures(normalised(D.reference_points(ref, POINT_NAMES)[:n].astype(float)))
+    ours_m = expression_measures(normalised(res["points"]))
+    reproj_m = expression_measures(res["reprojected"])
+    rest = rest_frames(ref_m)
+    expressive = (res["params"][:, NOT_EYES] > 0.3).any(axis=1)
+    return {
+        "frames": n,
+        "extract": agreement(ref_m, ours_m),
+        "solve": agreement(ours_m, reproj_m),
+        "neutral": {"angular_depressor_l_median": float(np.median(res["params"][:, ANGULAR_DEPRESSOR_L])),
+                    "rest_frames": int(rest.sum()),
+                    "rest_read_as_expression": float(expressive[rest].mean()) if rest.any() else float("nan"),
+                    "mean_abs_param_at_rest": float(np.abs(res["params"][rest][:, NOT_EYES]).mean())
+                    if rest.any() else float("nan")},
+    }
+
+
+def observer_python() -> Path | None:
+    """The observer venv's python, or None when it is not built (never builds it)."""
+    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    venv = Path(os.environ.get("STREAMFACE_OBSERVER_VENV", cache / "streamface-observer" / "venv"))
+    py = venv / "bin" / "python"
+    return py if py.is_file() and (TOOLS / "fidelity.py").is_file() else None
+
+
+def observe(py: Path, source: Path, output: Path, json_out: Path) -> dict:
+    """The observer's scores of `output` against `source` (its --json), or {"error"}."""
+    cmd = [str(py), str(TOOLS / "fidelity.py"), str(source), str(output), "--json", str(json_out)]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0 or not json_out.is_file():
+        return {"error": (done.stderr.strip().splitlines() or ["no output"])[-1]}
+    return json.loads(json_out.read_text())
+
+
+def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
+    """All runs of one clip: one pipeline pass, the other targets rendered from its
+    parameters, each output observed. Returns run name -> scores."""
+    work = Path(args.work)
+    first = work / f"{runs[0]}.mp4"
+    cache = work / f"{clip}.npz"
+    t0 = time.perf_counter()
+    if args.reuse and cache.is_file() and first.is_file():
+        res = dict(np.load(cache))
+    else:
+        res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, args.calibration)
+        np.savez(cache, **{k: v for k, v in res.items()})
+    stages = stage_scores(clip, res)
+    stages["pipeline_s"] = float(res["wall_s"])
+    out = {}
+    for name in runs:
+        video = work / f"{name}.mp4"
+        t1 = time.perf_counter()
+        if name != runs[0] and not (args.reuse and video.is_file()):
+            synth = SynthRenderer(None, load_target(D.DATA / "photos" / RUNS[name][1]), samples=4)
+            write_video(res["params"], video, synth, float(res["fps"]), name, progress=False)
+        t2 = time.perf_counter()
+        target = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \
+            {"skipped": "observer venv not built (../shared/tools/observer-venv.sh)"}
+        out[name] = {"clip": clip, "target": RUNS[name][1], **stages, "target_scores": target,
+                     "render_s": t2 - t1, "observe_s": time.perf_counter() - t2}
+    print(f"# {clip}: {stages['frames']} frames, pipeline {res['wall_s']:.0f} s, "
+          f"all runs {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return out
+
+
+def cells(scores: dict) -> list[str]:
+    """Table cells 'r / slope' (or 'r') per TABLE column, then the mean r of FIVE."""
+    row = []
+    for m, with_slope in TABLE:
+        s = scores.get(m, {})
+        r, k = s.get("r", float("nan")), s.get("slope", float("nan"))
+        row.append(f"{r:.2f} / {k:.2f}" if with_slope else f"{r:.2f}")
+    rs = [scores.get(m, {}).get("r", float("nan")) for m in FIVE]
+    row.append(f"{np.nanmean(rs):.2f}" if np.isfinite(rs).any() else "nan")
+    return row
+
+
+def print_table(results: dict) -> None:
+    head = ["run", "stage", *[m for m, _ in TABLE], "mean r (5)"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for name, res in results.items():
+        target = res["target_scores"]
+        for stage, scores in (("(a) extract", res["extract"]), ("(b) solve", res["solve"]),
+                              ("(c) target", target)):
+            if "error" in scores or "skipped" in scores:
+                print(f"| {name} | {stage} | {scores.get('error') or scores.get('skipped')} |")
+                continue
+            print("| " + " | ".join([name, stage, *cells(scores)]) + " |")
+    print()
+    print("| clip | angular_depressor_l median | rest frames (reference) | read as expression | "
+          "mean |param| at rest | pipeline s |")
+    print("|---|---|---|---|---|---|")
+    seen = set()
+    for res in results.values():
+        if res["clip"] in seen:
+            continue
+        seen.add(res["clip"])
+        nz = res["neutral"]
+        print(f"| {res['clip']} | {nz['angular_depressor_l_median']:.2f} | {nz['rest_frames']} | "
+              f"{100 * nz['rest_read_as_expression']:.1f}% | {nz['mean_abs_param_at_rest']:.3f} | "
+              f"{res['pipeline_s']:.0f} |")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", default=",".join(RUNS), help=f"comma-separated, of: {', '.join(RUNS)}")
+    ap.add_argument("--frames", type=int, default=None, help="only the first N frames of each clip")
+    ap.add_argument("--calibration", type=float, default=1.0, help="seconds of the neutral's first window")
+    ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
+                    help="folder for the rendered videos and per-clip arrays")
+    ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")
+    ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")
+    ap.add_argument("--json", default=None, help="write every score here")
+    args = ap.parse_args(argv)
+    if not D.available():
+        print(f"fidelity: no shared data at {D.DATA}", file=sys.stderr)
+        return 2
+    names = [r for r in args.runs.split(",") if r]
+    unknown = [r for r in names if r not in RUNS]
+    if unknown:
+        print(f"fidelity: unknown run(s) {', '.join(unknown)}; known: {', '.join(RUNS)}", file=sys.stderr)
+        return 2
+    py = None if args.no_observer else observer_python()
+    if py is None:
+        print("fidelity: (c) skipped: " + ("--no-observer" if args.no_observer else
+              "the observer venv is not built; run ../shared/tools/observer-venv.sh"), file=sys.stderr)
+    Path(args.work).mkdir(parents=True, exist_ok=True)
+    by_clip: dict[str, list[str]] = {}
+    for name in names:
+        by_clip.setdefault(RUNS[name][0], []).append(name)
+    t0 = time.perf_counter()
+    results = {}
+    for clip, runs in by_clip.items():
+        results.update(run_clip(clip, runs, args, py))
+    print_table(results)
+    print(f"\ntotal {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
