@@ -47,6 +47,7 @@ from streamface.solve.measures import MEASURES, agreement, expression_measures  
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.synth_cmd import SynthRenderer, write_video  # noqa: E402
 from streamface.target import load_target  # noqa: E402
+from streamface.temporal.calibrate import FILE_CALIBRATION_S, LIVE_CALIBRATION_S  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
 #: run name -> (clip, target photo under photos/)
@@ -78,7 +79,8 @@ def normalised(points: np.ndarray) -> np.ndarray:
     return out
 
 
-def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float):
+def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
+              adaptive: bool = True):
     """One pipeline pass over a clip, rendering its first target into `out_video`.
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), solved (the
@@ -89,7 +91,8 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
     pts, delivered, solved, reproj = [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
-        rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)))
+        rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)),
+                        adaptive_neutral=adaptive)
         deformers: dict[int, Deformer] = {}
         with VideoWriter(out_video, *renderer.size, src.fps) as video:
             def emit(results):
@@ -178,7 +181,9 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     if args.reuse and cache.is_file() and first.is_file():
         res = dict(np.load(cache))
     else:
-        res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, args.calibration)
+        calibration = args.calibration or (LIVE_CALIBRATION_S if args.fixed_neutral else FILE_CALIBRATION_S)
+        res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
+                        not args.fixed_neutral)
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -242,7 +247,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default=",".join(RUNS), help=f"comma-separated, of: {', '.join(RUNS)}")
     ap.add_argument("--frames", type=int, default=None, help="only the first N frames of each clip")
-    ap.add_argument("--calibration", type=float, default=1.0, help="seconds of the neutral's first window")
+    ap.add_argument("--calibration", type=float, default=None,
+                    help="seconds of the neutral's first window (default: retarget's for a file, 10)")
+    ap.add_argument("--fixed-neutral", action="store_true",
+                    help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")

@@ -136,10 +136,14 @@ def build_parser() -> argparse.ArgumentParser:
                     help="take the target from a clip: its neutral from the first second")
     rt.add_argument("--out", required=True,
                     help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
-    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
-                                                  "(default: the median of the first --calibration seconds)")
-    rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
-                    help="length of the neutral calibration at the start (default: 1)")
+    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
+                                                  "expressive frames of the first --calibration seconds, "
+                                                  "re-estimated as the clip goes on)")
+    rt.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
+                    help="window of the first neutral estimate (default: 10 for a file, 1 for a camera)")
+    rt.add_argument("--fixed-neutral", action="store_true",
+                    help="the neutral as the plain median of the first --calibration (default 1) seconds, "
+                         "never re-estimated (the earlier behaviour)")
     rt.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
     rt.add_argument("--side-by-side", action="store_true", help="source with its points | target")
     rt.add_argument("--size", type=parse_size, metavar="WxH", help="target frame size (default: the photo's, or 512)")
@@ -263,7 +267,7 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime, zones=args.zones)
+                     realtime=args.realtime, zones=args.zones, fixed_neutral=args.fixed_neutral)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")

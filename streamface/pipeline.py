@@ -3,9 +3,10 @@
     Frame ─► Extractor ─► FacePoints ─► FrameSolver ─► params ─► smoothing + blinks
           ─► target deformation ─► render ─► sink
 
-The subject's neutral is the median of the first `calibration_s` seconds of found
-frames (or an explicit neutral image); frames before it is known are buffered, so a
-file gives exactly one output frame per input frame. Each stage is timed.
+The subject's neutral is the median of the least expressive of the first
+`calibration_frames` found frames, then kept up to date over a trailing window
+(`temporal.calibrate`), or an explicit neutral image; frames before it is known are
+buffered, so a file gives exactly one output frame per input frame. Each stage is timed.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
+from streamface.temporal.calibrate import NeutralCalibration
 from streamface.temporal.one_euro import OneEuro
 from streamface.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
@@ -66,10 +68,12 @@ class Retargeter:
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
-                 live: bool = False):
+                 live: bool = False, adaptive_neutral: bool = True):
         """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
-        rendered; the others are solved, so the filters see them, but not drawn."""
+        rendered; the others are solved, so the filters see them, but not drawn.
+        adaptive_neutral: re-estimate the neutral as the stream goes on (see
+        `NeutralCalibration`); never for an explicit `neutral_points`."""
         self.live = live
         self.renderer = renderer
         self.method = method
@@ -81,12 +85,13 @@ class Retargeter:
         self.side_by_side = side_by_side
         self.eyes_from_ear = eyes_from_ear
         self.calibration_frames = max(1, calibration_frames)
+        self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(getattr(renderer, "zones", "exclusive"))
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)
-        self._calib: list[np.ndarray] = []
+            self.calibration.fixed(neutral_points)
         self._pending: list[tuple] = []
         self._last = P.zeros()
         self._last_image: np.ndarray | None = None
@@ -98,9 +103,10 @@ class Retargeter:
         return FrameSolver(neutral_points, self._generic, self.method)
 
     def recalibrate(self) -> None:
-        """Take the subject's neutral again from the next frames."""
+        """Take the subject's neutral again from the next frames: the user is neutral
+        now, so their median is the neutral, not re-estimated later."""
         self.solver = None
-        self._calib = []
+        self.calibration.reset(trusted=True)
 
     def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
         """Feed one frame; returns the frames that are ready (none while calibrating)."""
@@ -110,16 +116,12 @@ class Retargeter:
         self.timings.add("extract", time.perf_counter() - t0 - acquire)
         if acquire > 0:
             self.timings.add("acquire", acquire)
-        self._pending.append((index, time_s, image, fp))
+        # the image is kept only to be drawn beside the target (a file's look-ahead is long)
+        self._pending.append((index, time_s, image if self.side_by_side else None, fp))
+        if fp.found:
+            self.calibration.add(fp.points)
         if self.solver is None:
-            if fp.found:
-                self._calib.append(fp.points)
-            if len(self._calib) < self.calibration_frames:
-                return []
-            try:
-                self.solver = self._solver_for(np.median(np.array(self._calib), axis=0))
-            except DegenerateFrame:
-                self._calib = []
+            if not self.calibration.ready or not self._start_solver():
                 return []
         n = len(self._pending)
         out = [self._finish(*item, render=not self.live or k == n - 1) for k, item in enumerate(self._pending)]
@@ -128,14 +130,21 @@ class Retargeter:
 
     def flush(self) -> list[FrameResult]:
         """At the end of a source: frames still waiting for calibration, as neutral."""
-        if self.solver is None and self._calib:
-            try:
-                self.solver = self._solver_for(np.median(np.array(self._calib), axis=0))
-            except DegenerateFrame:
-                pass
+        if self.solver is None and self.calibration.estimate_now():
+            self._start_solver()
         out = [self._finish(*item) for item in self._pending]
         self._pending = []
         return out
+
+    def _start_solver(self) -> bool:
+        """The solver of the calibration's first estimate; False (and calibrating
+        again) if that neutral cannot be normalised."""
+        try:
+            self.solver = self._solver_for(self.calibration.neutral_pixels())
+        except DegenerateFrame:
+            self.calibration.reset(self.calibration.trusted)
+            return False
+        return True
 
     def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> FrameResult:
         """One frame through solving, smoothing and rendering. An exception in any of
@@ -155,7 +164,7 @@ class Retargeter:
         solved = self.solver is not None and fp.found
         raw = None
         if solved:
-            r = self.solver.solve(fp.points)
+            r = self.solver.solve(self.calibration.correct(fp.points, time_s))
             raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:

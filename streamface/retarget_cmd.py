@@ -12,6 +12,7 @@ from streamface.io.sinks import open_sink
 from streamface.pipeline import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.synth_cmd import SynthRenderer
+from streamface.temporal.calibrate import FILE_CALIBRATION_S, LIVE_CALIBRATION_S
 
 PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
 
@@ -32,12 +33,16 @@ def newest_frames(src):
 def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *,
                  target_video: Path | None = None, neutral: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
-                 gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
+                 gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive") -> dict:
+                 realtime: bool = False, zones: str = "exclusive",
+                 fixed_neutral: bool = False) -> dict:
     """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
     source by its timestamps instead of reading it as fast as possible. zones: the
-    model variant of the target and of the subject's solver (see `load_generic`)."""
+    model variant of the target and of the subject's solver (see `load_generic`).
+    calibration_s: the window of the first neutral estimate; default 10 s for a file
+    (it looks ahead) and 1 s for a camera; either way re-estimated as the source goes on,
+    unless fixed_neutral (then the plain median of the first 1 s, kept: the earlier way)."""
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)
@@ -46,9 +51,11 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     csv = None
     found = 0
     t_start = time.perf_counter()
+    if calibration_s is None:
+        calibration_s = LIVE_CALIBRATION_S if source.isdigit() or fixed_neutral else FILE_CALIBRATION_S
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, StopOnSigint() as stop:
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
-                        gain, side_by_side)
+                        gain, side_by_side, adaptive_neutral=not fixed_neutral)
         csv = ParamsCsvWriter(params_out, PARAMS_EXTRA) if params_out else None
         try:
             with Progress(src.n_frames, "retarget", enabled=progress) as bar:

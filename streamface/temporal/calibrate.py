@@ -1,0 +1,225 @@
+"""The subject's neutral face, robust to a start that is not neutral.
+
+Taking the neutral as the median of the first second fails when the subject smiles
+(or cries) in it: every rest face afterwards reads as the opposite expression. Here
+the neutral is the median of the points of the LEAST EXPRESSIVE frames of a window:
+
+* each frame is reduced to the observer's expression measures (mouth open, width,
+  corner lift, both brows; `solve.measures`), in units of the eye distance;
+* a frame's score is its squared distance, in typical expression steps
+  (`REST_STEP`), from the window's current centre, plus its distance from the
+  average face's measures (`vision.shape.MEAN_SHAPE`, lips closed) in steps of how
+  much people differ (`PRIOR_STEP`): a prior that says which way "neutral" lies when
+  the whole window is a smile;
+* the `REST_SHARE` lowest-scoring frames give the new centre; a few rounds of this
+  settle on the densest cluster of rest-like frames; the rest frames are then all
+  those within `REST_RADIUS` steps of its centre (at least that share).
+
+`NeutralCalibration` applies it to a stream: the first estimate from the first
+`initial_frames` found frames (a file can look ahead: its window is longer), then,
+if adaptive, a re-estimate over a trailing window every `update_frames` frames. A new
+estimate does not replace the neutral at once (the target's expression would jump):
+the neutral in use moves toward it with time constant `ramp_s`, and the solver keeps
+the personal model of the first estimate; each frame's normalised points are shifted
+by (first estimate - neutral in use), so a face equal to the neutral in use solves to
+rest. An explicit neutral (`--neutral IMAGE`, or a recalibration the user asked for)
+is trusted and not re-estimated.
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from streamface.solve.measures import expression_measures
+from streamface.solve.normalize import DegenerateFrame, normalize_points
+from streamface.vision.shape import MEAN_SHAPE
+
+#: A typical expression step of each measure (mouth open, width, corner lift, brow r, l).
+REST_STEP = np.array([0.03, 0.04, 0.03, 0.015, 0.015])
+#: How much people's rest faces differ from the average face, per measure.
+PRIOR_STEP = np.array([0.03, 0.05, 0.04, 0.03, 0.03])
+#: The average face's measures, lips closed.
+PRIOR = np.r_[0.0, expression_measures(MEAN_SHAPE)[1:5]]
+#: The share of a window's frames that picks the rest cluster, and the cluster's
+#: radius (RMS over the measures, in REST_STEPs) within which every frame counts.
+REST_SHARE = 0.2
+REST_RADIUS = 1.0
+ROUNDS = 4
+#: A file looks ahead this far for its first neutral (seconds); a live stream takes
+#: its first second and adapts.
+FILE_CALIBRATION_S = 10.0
+LIVE_CALIBRATION_S = 1.0
+
+
+def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) -> np.ndarray:
+    """Indices of the least expressive frames of a window.
+
+    Parameters
+    ----------
+    q : (K, 26, 2) float
+        Normalised points (model units, y up) of K frames; frames with NaN measures
+        are never chosen.
+
+    Returns
+    -------
+    (M,) int
+        Indices into q, sorted; at least max(1, share * the frames with finite
+        measures); empty if none has them.
+    """
+    m = expression_measures(q)[:, :5]
+    ok = np.flatnonzero(np.isfinite(m).all(axis=1))
+    if ok.size == 0:
+        return ok
+    m = m[ok]
+    prior = (((m - PRIOR) / PRIOR_STEP) ** 2).sum(axis=1)
+    k = max(1, int(share * len(m)))
+    centre = np.median(m, axis=0)
+    chosen = ok
+    for _ in range(rounds):
+        score = (((m - centre) / REST_STEP) ** 2).sum(axis=1) + prior
+        pick = np.argpartition(score, k - 1)[:k] if k < len(m) else np.arange(len(m))
+        centre = np.median(m[pick], axis=0)
+    # the prior picked the cluster; its members are every frame near its centre (the
+    # prior would bias the choice within it, and more frames average more noise out)
+    near = (((m - centre) / REST_STEP) ** 2).sum(axis=1)
+    cut = max(REST_RADIUS ** 2 * m.shape[1], np.partition(near, k - 1)[k - 1])
+    return ok[near <= cut]
+
+
+def rest_neutral(q: np.ndarray, share: float = REST_SHARE) -> np.ndarray:
+    """The neutral of a window: the per-point median of its least expressive frames.
+
+    Parameters
+    ----------
+    q : (K, 26, 2) float
+        Normalised points of K frames (model units, y up).
+
+    Returns
+    -------
+    (26, 2) float
+        Model units; NaN only where every chosen frame lacks that point. Raises
+        ValueError if no frame has finite measures.
+    """
+    idx = rest_frames(q, share)
+    if idx.size == 0:
+        raise ValueError("no frame of the window has the points to measure")
+    with np.errstate(all="ignore"):
+        return np.nanmedian(q[idx], axis=0)
+
+
+def as_pixels(q: np.ndarray) -> np.ndarray:
+    """Normalised points (y up) as 'pixels' of a face with eye distance 1 (y down):
+    `normalize_points` maps them back to q exactly."""
+    return np.asarray(q, float) * [1.0, -1.0]
+
+
+class NeutralCalibration:
+    """The neutral of a stream of frames' points, first estimated, then kept up to date.
+
+    Parameters
+    ----------
+    initial_frames : int
+        Found frames the first estimate waits for.
+    adaptive : bool
+        Re-estimate over the trailing `window_frames` every `update_frames` frames.
+    ramp_s : float
+        Time constant (seconds) with which the neutral in use follows a new estimate.
+    """
+
+    def __init__(self, initial_frames: int, adaptive: bool = True, window_frames: int = 1500,
+                 update_frames: int = 25, ramp_s: float = 3.0):
+        self.initial_frames = max(1, int(initial_frames))
+        self.adaptive = adaptive
+        self.update_frames = max(1, int(update_frames))
+        self.ramp_s = float(ramp_s)
+        self._window: deque = deque(maxlen=max(self.initial_frames, int(window_frames)))
+        self.reset(trusted=not adaptive)
+
+    def reset(self, trusted: bool = False) -> None:
+        """Start again from the next frames. trusted: the user says they are neutral
+        now: those frames' plain median is the neutral, never re-estimated."""
+        self._window.clear()
+        self._trusted = trusted
+        self.solver_neutral: np.ndarray | None = None   # (26, 2) model units, the solver's
+        self._target: np.ndarray | None = None
+        self._in_use: np.ndarray | None = None
+        self._since_update = 0
+        self._last_t: float | None = None
+
+    def fixed(self, neutral_points: np.ndarray) -> None:
+        """An explicit neutral (26, 2) image pixels, used as it is (raises DegenerateFrame)."""
+        self.reset(trusted=True)
+        self.solver_neutral = normalize_points(neutral_points)
+        self._in_use = self._target = self.solver_neutral
+
+    @property
+    def trusted(self) -> bool:
+        """The neutral is the user's (an image, or a recalibration they asked for)."""
+        return self._trusted
+
+    @property
+    def ready(self) -> bool:
+        """The first estimate is known."""
+        return self.solver_neutral is not None
+
+    def add(self, points: np.ndarray) -> None:
+        """One found frame's (26, 2) pixels; frames that cannot be normalised are ignored."""
+        try:
+            q = normalize_points(points)
+        except DegenerateFrame:
+            return
+        if self.ready and (self._trusted or not self.adaptive):
+            return
+        self._window.append(q)
+        if not self.ready:
+            if len(self._window) >= self.initial_frames:
+                self.estimate_now()
+            return
+        self._since_update += 1
+        if self._since_update >= self.update_frames:
+            self._target = rest_neutral(np.array(self._window))
+            self._since_update = 0
+
+    def estimate_now(self) -> bool:
+        """Make the first estimate from the frames so far (at the end of a short source);
+        returns whether there is one."""
+        if self.ready:
+            return True
+        if not self._window:
+            return False
+        q = np.array(self._window)
+        if self._trusted:
+            with np.errstate(all="ignore"):
+                neutral = np.nanmedian(q, axis=0)
+        else:
+            neutral = rest_neutral(q)
+        self.solver_neutral = self._target = self._in_use = neutral
+        return True
+
+    def neutral_pixels(self) -> np.ndarray:
+        """The first estimate (26, 2) as pixels for `FrameSolver`."""
+        return as_pixels(self.solver_neutral)
+
+    def correct(self, points: np.ndarray, time_s: float) -> np.ndarray:
+        """A frame's (26, 2) pixels as the solver should see them: shifted by how far the
+        neutral in use has moved from the solver's. Unchanged if it cannot be normalised."""
+        if not self.ready or self._trusted or not self.adaptive:
+            return points
+        dt = 0.0 if self._last_t is None else max(0.0, time_s - self._last_t)
+        self._last_t = time_s
+        if self._target is not self._in_use:
+            a = 1.0 - np.exp(-dt / self.ramp_s) if self.ramp_s > 0 else 1.0
+            self._in_use = np.where(np.isfinite(self._target), self._in_use + a * (self._target - self._in_use),
+                                    self._in_use)
+        try:
+            q = normalize_points(points)
+        except DegenerateFrame:
+            return points
+        shift = np.nan_to_num(self.solver_neutral - self._in_use)
+        return as_pixels(q + shift)
+
+    @property
+    def in_use(self) -> np.ndarray | None:
+        """The neutral in use now (26, 2) model units, or None before the first estimate."""
+        return self._in_use

@@ -1,0 +1,161 @@
+"""The neutral survives a start that is not neutral (temporal/calibrate.py)."""
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+from streamface import expressions as E
+from streamface import params as P
+from streamface.io.params_csv import ParamsCsvWriter
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.pipeline import Retargeter, Smoothing
+from streamface.solve.normalize import normalize_points
+from streamface.synth_cmd import SynthRenderer
+from streamface.temporal.calibrate import NeutralCalibration, rest_neutral
+from streamface.vision.shape import Similarity
+
+FPS = 25
+MOUTH = [i for i, n in enumerate(P.CHANNELS) if not n.startswith(("frontalis", "corrugator", "orbicularis_oculi"))]
+
+
+def face_points(params, rng, noise=0.004):
+    """The generic model's 26 feature points under `params`, as pixels of a slightly
+    moving head (model units to a 200 px eye distance), with noise."""
+    model = load_generic()
+    q = Deformer(model).apply(params)[model.feature_points, :2]
+    q = q + rng.normal(0, noise, q.shape)
+    sim = Similarity(200.0, rng.normal(0, 0.03), 320 + rng.normal(0, 5), 240 + rng.normal(0, 5))
+    return sim.to_image(q)
+
+
+def smiling_start(rng, smile_frames=FPS, rest_frames=10 * FPS):
+    """A stream: smiling for `smile_frames`, then at rest with a little talking."""
+    smile, talk = E.preset("happiness"), P.from_dict({"orbicularis_oris_vertical": 0.4})
+    seq = [smile] * smile_frames
+    for i in range(rest_frames):
+        seq.append(talk if (i // 10) % 4 == 3 else P.zeros())     # a quarter of the time talking
+    return [face_points(p, rng) for p in seq]
+
+
+def neutral_error(q):
+    """Largest point distance (model units) from the generic model's own neutral points."""
+    model = load_generic()
+    ref = model.vertices[model.feature_points, :2]
+    return float(np.abs(np.asarray(q) - normalize_points(ref * [1, -1])).max())
+
+
+def test_a_smiling_first_second_does_not_become_the_neutral():
+    rng = np.random.default_rng(1)
+    frames = smiling_start(rng)
+    q = np.array([normalize_points(p) for p in frames])
+    assert neutral_error(np.median(q[:FPS], axis=0)) > 0.03              # the old neutral: the smile
+    assert neutral_error(rest_neutral(q)) < 0.015                       # the least expressive frames
+    # a file looks ahead: its first estimate over 10 s is already at rest
+    cal = NeutralCalibration(10 * FPS)
+    for p in frames:
+        cal.add(p)
+    assert cal.ready and neutral_error(cal.solver_neutral) < 0.015
+
+
+def test_live_first_estimate_adapts_to_the_rest_face_without_a_jump():
+    rng = np.random.default_rng(2)
+    frames = smiling_start(rng, rest_frames=20 * FPS)
+    cal = NeutralCalibration(FPS, window_frames=30 * FPS, ramp_s=2.0)
+    steps, errors = [], []
+    prev = first = None
+    for i, p in enumerate(frames):
+        cal.add(p)
+        if not cal.ready:
+            continue
+        cal.correct(p, i / FPS)
+        if prev is not None:
+            steps.append(np.abs(cal.in_use - prev).max())
+        else:
+            first = cal.in_use.copy()
+        prev = cal.in_use.copy()
+        errors.append(neutral_error(cal.in_use))
+    assert errors[0] > 0.02                                     # the first second was all smile
+    assert errors[-1] < 0.015                                   # the rest face took over
+    total = np.abs(cal.in_use - first).max()
+    assert max(steps) < 0.1 * total                             # gradually, not in one frame
+    # a rest frame, as the solver sees it, is the solver's neutral
+    rest = face_points(P.zeros(), rng)
+    seen = normalize_points(cal.correct(rest, len(frames) / FPS))
+    assert np.abs(seen - cal.solver_neutral).max() < 0.03
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def smiling_clip(tmp_path_factory):
+    """The shaded generic model: a smile for the first second, then 3 s at rest."""
+    d = tmp_path_factory.mktemp("smiling")
+    seq = [E.preset("happiness")] * FPS + [P.zeros()] * (3 * FPS)
+    params = d / "p.csv"
+    with ParamsCsvWriter(params) as w:
+        for i, p in enumerate(seq):
+            w.write(i, i / FPS, True, p)
+    video = d / "smiling.mp4"
+    assert run_cli("synth", str(params), "--out", str(video), "--size", "384").returncode == 0
+    cap = cv2.VideoCapture(str(video))
+    frames = []
+    while (ok := cap.read())[0]:
+        frames.append(ok[1])
+    return frames
+
+
+def mean_mouth(params):
+    """The largest of the mouth channels' mean magnitudes over some frames."""
+    return float(np.abs(params[:, MOUTH]).mean(axis=0).max())
+
+
+def retarget(frames, recalibrate_at=None, **kw):
+    rt = Retargeter(SynthRenderer((64, 64), samples=0), smoothing=Smoothing(None, None, None), **kw)
+    out = []
+    for i, f in enumerate(frames):
+        if i == recalibrate_at:
+            rt.recalibrate()
+        out += rt.push(i, i / FPS, f)
+    out += rt.flush()
+    assert [r.index for r in out] == list(range(len(frames)))
+    return np.array([r.params for r in out])
+
+
+def test_a_clip_smiling_first_solves_its_rest_frames_as_rest(smiling_clip):
+    old = retarget(smiling_clip, calibration_frames=FPS, adaptive_neutral=False)
+    new = retarget(smiling_clip, calibration_frames=10 * FPS)
+    rest = slice(2 * FPS, 4 * FPS)
+    assert mean_mouth(old[rest]) > 0.25                # the smile as neutral: rest reads as a frown
+    assert mean_mouth(new[rest]) < 0.12
+    assert mean_mouth(new[FPS // 4: FPS]) > 0.3                     # and the smile as an expression
+
+
+def test_recalibration_takes_the_next_frames_as_the_neutral(smiling_clip):
+    # the earlier fixed neutral (the smiling first second) reads rest as an expression
+    # until the user recalibrates at rest
+    p = retarget(smiling_clip, recalibrate_at=2 * FPS, calibration_frames=FPS, adaptive_neutral=False)
+    assert mean_mouth(p[FPS + 5: 2 * FPS]) > 0.25
+    assert mean_mouth(p[2 * FPS + 5:]) < 0.12
+
+
+def test_a_recalibration_is_trusted_and_kept():
+    rng = np.random.default_rng(3)
+    smile = [face_points(E.preset("happiness"), rng) for _ in range(FPS)]
+    rest = [face_points(P.zeros(), rng) for _ in range(10 * FPS)]
+    cal = NeutralCalibration(FPS)
+    for p in rest[:FPS]:
+        cal.add(p)
+    cal.reset(trusted=True)                        # the user, smiling, says: this is my neutral
+    assert not cal.ready
+    for i, p in enumerate(smile + rest):
+        cal.add(p)
+        if cal.ready:
+            cal.correct(p, i / FPS)
+    smile_q = np.median([normalize_points(p) for p in smile], axis=0)
+    assert np.abs(cal.solver_neutral - smile_q).max() < 1e-9
+    assert np.abs(cal.in_use - smile_q).max() < 1e-9         # ten seconds of rest do not move it
