@@ -27,10 +27,9 @@ is trusted and not re-estimated.
 """
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 
+from streamface.points import N_POINTS
 from streamface.solve.measures import expression_measures
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.shape import MEAN_SHAPE
@@ -104,8 +103,12 @@ def rest_neutral(q: np.ndarray, share: float = REST_SHARE) -> np.ndarray:
     idx = rest_frames(q, share)
     if idx.size == 0:
         raise ValueError("no frame of the window has the points to measure")
+    chosen = q[idx]
+    whole = np.isfinite(chosen).all(axis=(1, 2))
+    if whole.any():                       # np.median is many times faster than nanmedian
+        return np.median(chosen[whole], axis=0)
     with np.errstate(all="ignore"):
-        return np.nanmedian(q[idx], axis=0)
+        return np.nanmedian(chosen, axis=0)
 
 
 def as_pixels(q: np.ndarray) -> np.ndarray:
@@ -122,24 +125,26 @@ class NeutralCalibration:
     initial_frames : int
         Found frames the first estimate waits for.
     adaptive : bool
-        Re-estimate over the trailing `window_frames` every `update_frames` frames.
+        Re-estimate over the trailing `window_frames` found frames (750: 30 s at 25 fps;
+        an estimate costs about 1 ms) every `update_frames` frames.
     ramp_s : float
         Time constant (seconds) with which the neutral in use follows a new estimate.
     """
 
-    def __init__(self, initial_frames: int, adaptive: bool = True, window_frames: int = 1500,
+    def __init__(self, initial_frames: int, adaptive: bool = True, window_frames: int = 750,
                  update_frames: int = 25, ramp_s: float = 3.0):
         self.initial_frames = max(1, int(initial_frames))
         self.adaptive = adaptive
         self.update_frames = max(1, int(update_frames))
         self.ramp_s = float(ramp_s)
-        self._window: deque = deque(maxlen=max(self.initial_frames, int(window_frames)))
+        self._window = np.empty((max(self.initial_frames, int(window_frames)), N_POINTS, 2))
+        self._count = 0                  # frames in the window (a ring buffer)
         self.reset(trusted=not adaptive)
 
     def reset(self, trusted: bool = False) -> None:
         """Start again from the next frames. trusted: the user says they are neutral
         now: those frames' plain median is the neutral, never re-estimated."""
-        self._window.clear()
+        self._count = 0
         self._trusted = trusted
         self.solver_neutral: np.ndarray | None = None   # (26, 2) model units, the solver's
         self._target: np.ndarray | None = None
@@ -171,24 +176,29 @@ class NeutralCalibration:
             return
         if self.ready and (self._trusted or not self.adaptive):
             return
-        self._window.append(q)
+        self._window[self._count % len(self._window)] = q
+        self._count += 1
         if not self.ready:
-            if len(self._window) >= self.initial_frames:
+            if self._count >= self.initial_frames:
                 self.estimate_now()
             return
         self._since_update += 1
         if self._since_update >= self.update_frames:
-            self._target = rest_neutral(np.array(self._window))
+            self._target = rest_neutral(self._frames())
             self._since_update = 0
+
+    def _frames(self) -> np.ndarray:
+        """The window's frames (in no particular order: the estimate does not need it)."""
+        return self._window[: min(self._count, len(self._window))]
 
     def estimate_now(self) -> bool:
         """Make the first estimate from the frames so far (at the end of a short source);
         returns whether there is one."""
         if self.ready:
             return True
-        if not self._window:
+        if self._count == 0:
             return False
-        q = np.array(self._window)
+        q = self._frames()
         if self._trusted:
             with np.errstate(all="ignore"):
                 neutral = np.nanmedian(q, axis=0)
