@@ -19,7 +19,7 @@ slope of a follower's series against a leader's over the whole clip:
 
 (a) and (b) depend on the clip only, so runs of one clip share one pipeline pass;
 the other targets of a clip are rendered from the same parameter stream
-(`synth_cmd.write_video`). Also per clip: the neutral's figures (the median of
+(`pipeline.playback.write_video`). Also per clip: the neutral's figures (the median of
 angular_depressor_l, the share of rest frames that read as an expression).
 """
 from __future__ import annotations
@@ -41,11 +41,13 @@ from streamface import params as P  # noqa: E402
 from streamface.io.sources import open_source  # noqa: E402
 from streamface.io.video import VideoWriter  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
-from streamface.pipeline import Retargeter  # noqa: E402
+from streamface.pipeline.loop import Lane, file_arrivals, run_loop  # noqa: E402
+from streamface.pipeline.playback import write_video  # noqa: E402
+from streamface.pipeline.retargeter import Retargeter  # noqa: E402
 from streamface.points import POINT_NAMES  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
-from streamface.synth_cmd import SynthRenderer, write_video  # noqa: E402
+from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 from streamface.temporal.calibrate import FILE_CALIBRATION_S, LIVE_CALIBRATION_S  # noqa: E402
 
@@ -87,7 +89,7 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     target = load_target(first_target)
-    renderer = SynthRenderer(None, target, samples=4)
+    renderer = TargetRenderer(None, target, samples=4)
     pts, delivered, solved, reproj = [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
@@ -95,7 +97,7 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
                         adaptive_neutral=adaptive)
         deformers: dict[int, Deformer] = {}
         with VideoWriter(out_video, *renderer.size, src.fps) as video:
-            def emit(results):
+            def emit(results, arrival):
                 for r in results:
                     video.write(r.image)
                     pts.append(r.points.points)
@@ -104,11 +106,7 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
                     solved.append(raw)
                     reproj.append(reprojection(rt, deformers, raw))
 
-            for frame in src:
-                if frames is not None and frame.index >= frames:
-                    break
-                emit(rt.push(frame.index, frame.time_s, frame.image))
-            emit(rt.flush())
+            run_loop(file_arrivals(src), [Lane(rt, emit)], max_frames=frames, flush=True)
     return {"points": np.array(pts), "params": np.array(delivered), "solved": np.array(solved),
             "reprojected": np.array(reproj), "fps": src.fps, "wall_s": time.perf_counter() - t0,
             "errors": rt.errors}
@@ -192,7 +190,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         video = work / f"{name}.mp4"
         t1 = time.perf_counter()
         if name != runs[0] and not (args.reuse and video.is_file()):
-            synth = SynthRenderer(None, load_target(D.DATA / "photos" / RUNS[name][1]), samples=4)
+            synth = TargetRenderer(None, load_target(D.DATA / "photos" / RUNS[name][1]), samples=4)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False)
         t2 = time.perf_counter()
         target = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \

@@ -11,9 +11,9 @@ from streamface import params as P
 from streamface.io.params_csv import ParamsCsvWriter
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
-from streamface.pipeline import Retargeter, Smoothing
+from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.solve.normalize import normalize_points
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 from streamface.temporal.calibrate import NeutralCalibration, rest_neutral
 from streamface.vision.shape import Similarity
 
@@ -115,7 +115,7 @@ def mean_mouth(params):
 
 
 def retarget(frames, recalibrate_at=None, **kw):
-    rt = Retargeter(SynthRenderer((64, 64), samples=0), smoothing=Smoothing(None, None, None), **kw)
+    rt = Retargeter(TargetRenderer((64, 64), samples=0), smoothing=Smoothing(None, None, None), **kw)
     out = []
     for i, f in enumerate(frames):
         if i == recalibrate_at:
