@@ -31,9 +31,10 @@ def face_points(params, rng, noise=0.004):
     return sim.to_image(q)
 
 
-def smiling_start(rng, smile_frames=FPS, rest_frames=10 * FPS):
-    """A stream: smiling for `smile_frames`, then at rest with a little talking."""
-    smile, talk = E.preset("happiness"), P.from_dict({"orbicularis_oris_vertical": 0.4})
+def smiling_start(rng, smile_frames=FPS, rest_frames=10 * FPS, start="happiness"):
+    """A stream: smiling (or another preset) for `smile_frames`, then at rest with a
+    little talking."""
+    smile, talk = E.preset(start), P.from_dict({"orbicularis_oris_vertical": 0.4})
     seq = [smile] * smile_frames
     for i in range(rest_frames):
         seq.append(talk if (i // 10) % 4 == 3 else P.zeros())     # a quarter of the time talking
@@ -47,9 +48,10 @@ def neutral_error(q):
     return float(np.abs(np.asarray(q) - normalize_points(ref * [1, -1])).max())
 
 
-def test_a_smiling_first_second_does_not_become_the_neutral():
+@pytest.mark.parametrize("start", ["happiness", "sadness"])
+def test_an_expressive_first_second_does_not_become_the_neutral(start):
     rng = np.random.default_rng(1)
-    frames = smiling_start(rng)
+    frames = smiling_start(rng, start=start)
     q = np.array([normalize_points(p) for p in frames])
     assert neutral_error(np.median(q[:FPS], axis=0)) > 0.03              # the old neutral: the smile
     assert neutral_error(rest_neutral(q)) < 0.015                       # the least expressive frames
