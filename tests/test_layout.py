@@ -62,3 +62,17 @@ def test_at_least_95_percent_of_the_public_api_is_documented():
     api = list(tool["public_api"]())
     documented = sum(1 for _, node in api if ast.get_docstring(node))
     assert len(api) > 150 and documented >= 0.95 * len(api)
+
+
+# Over the limits today and being rewritten elsewhere (the eye and mouth finders are
+# moving out of parts.py; build_basis is the muscle-geometry kernel). Nothing else may be.
+KNOWN_OVER = {"streamface/vision/parts.py", "streamface/vision/parts.py:find_eye",
+              "streamface/model/_kernels.py:build_basis"}
+
+
+def test_no_module_over_400_lines_and_no_function_over_80():
+    import runpy
+    tool = runpy.run_path(str(PACKAGE.parent / "tools" / "code_sizes.py"), run_name="code_sizes")
+    over = [m for m, n in tool["module_sizes"]().items() if n > 400]
+    over += [f for f, n in tool["function_sizes"]().items() if n > 80]
+    assert sorted(set(over) - KNOWN_OVER) == []

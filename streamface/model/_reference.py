@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.model.weights import (centre_offsets, falloff, linear_weights, radial_weights,  # noqa: F401
-                                      vertical_weights)
+from streamface.model.weights import centre_offsets, linear_weights, radial_weights, vertical_weights
 
 
 def sphincter_gain(dy, gains):
