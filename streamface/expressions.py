@@ -54,16 +54,40 @@ BASIC_EXPRESSIONS = ("happiness", "sadness", "surprise", "fear", "anger", "disgu
 
 
 def preset(name: str) -> np.ndarray:
-    """A copy of the named preset (22,); raises KeyError listing the names."""
+    """A copy of a named preset.
+
+    Parameters
+    ----------
+    name : str
+        A key of `PRESETS` ("happiness", "surprise", "wink_r", ...).
+
+    Returns
+    -------
+    ndarray, shape (22,)
+
+    Raises
+    ------
+    KeyError
+        An unknown name (the message lists the known ones).
+    """
     if name not in PRESETS:
         raise KeyError(f"unknown expression {name!r}; known: {', '.join(PRESETS)}")
     return PRESETS[name].copy()
 
 
 def interpolate(a: np.ndarray, b: np.ndarray, t) -> np.ndarray:
-    """In-between expressions: (1 - t) a + t b for scalar t (22,) or t of shape (K,) -> (K, 22).
+    """In-between expressions, (1 - t) a + t b, clamped to the channel ranges.
 
-    t outside [0, 1] extrapolates (exaggeration); the result is clamped to the ranges.
+    Parameters
+    ----------
+    a, b : ndarray, shape (22,)
+        The two expressions.
+    t : float or ndarray, shape (K,)
+        The weight of `b`; outside [0, 1] it extrapolates (exaggeration).
+
+    Returns
+    -------
+    ndarray, shape (22,) for a scalar t, (K, 22) otherwise
     """
     a, b = np.asarray(a, float), np.asarray(b, float)
     t = np.asarray(t, float)

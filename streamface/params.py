@@ -41,9 +41,21 @@ def zeros() -> np.ndarray:
 
 
 def from_dict(values: dict[str, float]) -> np.ndarray:
-    """A parameter vector from ``{channel: value}``; unnamed channels are 0.
+    """A parameter vector from channel values.
 
-    Raises ValueError for an unknown channel name.
+    Parameters
+    ----------
+    values : dict
+        {channel name: value}; channels not named are 0 (neutral).
+
+    Returns
+    -------
+    ndarray, shape (22,)
+
+    Raises
+    ------
+    ValueError
+        An unknown channel name.
     """
     p = zeros()
     for name, v in values.items():
@@ -56,7 +68,20 @@ def from_dict(values: dict[str, float]) -> np.ndarray:
 def clamp(p: np.ndarray) -> np.ndarray:
     """Clip to the channel ranges; non-finite values become 0 (neutral).
 
-    Works on one vector (22,) or a stack (..., 22); returns a new float64 array.
+    Parameters
+    ----------
+    p : array_like, shape (..., 22)
+        One parameter vector or a stack of them.
+
+    Returns
+    -------
+    ndarray, shape (..., 22), float64
+        A new array.
+
+    Raises
+    ------
+    ValueError
+        The last axis is not 22 long.
     """
     q = np.array(p, dtype=float)
     if q.shape[-1:] != (N_CHANNELS,):
@@ -66,7 +91,16 @@ def clamp(p: np.ndarray) -> np.ndarray:
 
 
 def mirror(p: np.ndarray) -> np.ndarray:
-    """Swap every left/right pair (the expression of the mirrored face)."""
+    """The expression of the mirrored face: every left/right pair swapped.
+
+    Parameters
+    ----------
+    p : ndarray, shape (..., 22)
+
+    Returns
+    -------
+    ndarray, shape (..., 22)
+    """
     q = np.array(p, dtype=float)
     for i, name in enumerate(CHANNELS):
         if name.endswith("_r"):

@@ -64,9 +64,16 @@ def csv_columns() -> list[str]:
 class FacePoints:
     """The extractor's output for one frame.
 
-    points (26, 2) float64 pixels (x right, y down), NaN where not found;
-    confidence (26,) in [0, 1]; found: a face was tracked in this frame;
-    ear (2,) eye aspect ratio [subject's right, left], NaN if not measured.
+    Attributes
+    ----------
+    points : ndarray, shape (26, 2), float64
+        Pixels (x right, y down) in `POINT_NAMES` order; NaN where not found.
+    confidence : ndarray, shape (26,)
+        In [0, 1].
+    found : bool
+        A face was tracked in this frame.
+    ear : ndarray, shape (2,)
+        Eye aspect ratio [subject's right, left]; NaN if not measured.
     """
     points: np.ndarray
     confidence: np.ndarray
@@ -82,8 +89,15 @@ class FacePoints:
 def eye_aspect_ratio(points: np.ndarray) -> np.ndarray:
     """EAR = (|p2 - p6| + |p3 - p5|) / (2 |p1 - p4|) per eye (Soukupova & Cech 2016).
 
-    points (26, 2) in any units; returns (2,) [right, left], NaN where a point is missing
-    or the corners coincide.
+    Parameters
+    ----------
+    points : ndarray, shape (26, 2)
+        The feature points, any units.
+
+    Returns
+    -------
+    ndarray, shape (2,)
+        [right, left]; NaN where a point is missing or the corners coincide.
     """
     p = np.asarray(points, float)[_EYES]                          # (2, 6, 2)
     d = np.hypot(*(p[:, [1, 2, 0]] - p[:, [5, 4, 3]]).transpose(2, 0, 1))   # (2, 3)

@@ -114,8 +114,19 @@ ZONES = ("exclusive", "overlap")
 
 
 def load_generic(zones: str = "exclusive") -> FaceModel:
-    """The generic face model shipped with streamface (loaded once per process), with
-    the thesis's exclusive zones or with overlapping ones (see `with_overlapping_zones`)."""
+    """The generic face model shipped with streamface, loaded once per process.
+
+    Parameters
+    ----------
+    zones : str
+        "exclusive" (the thesis's, one muscle per vertex) or "overlap" (Waters'
+        overlapping sectors, see `model.zones.with_overlapping_zones`).
+
+    Returns
+    -------
+    FaceModel
+        Shared between callers: do not modify it.
+    """
     if zones not in ZONES:
         raise ValueError(f"zones must be one of {ZONES}, got {zones!r}")
     path = str(default_model_path())
@@ -130,7 +141,22 @@ def load_generic(zones: str = "exclusive") -> FaceModel:
 
 
 def load(path: str | Path) -> FaceModel:
-    """Load and validate a face model file; raises ModelFileError with the reason."""
+    """Load and validate a face model file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A streamface face model JSON file.
+
+    Returns
+    -------
+    FaceModel
+
+    Raises
+    ------
+    ModelFileError
+        Missing, unreadable or invalid, with the reason (one line).
+    """
     path = Path(path)
     try:
         data = json.loads(path.read_text())

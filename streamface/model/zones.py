@@ -28,8 +28,22 @@ def on_midline(vertices: np.ndarray) -> np.ndarray:
 
 
 def influence(vertices: np.ndarray, linear: LinearMuscles, sph: Sphincters) -> np.ndarray:
-    """Weight of every muscle on every vertex, (N, 21): r*cos(alpha) for linear
-    muscles, the vertical-line (or, if larger, radial) weight for sphincters."""
+    """The weight of every muscle on every vertex.
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (N, 3)
+        Model units.
+    linear, sph : LinearMuscles, Sphincters
+        The muscle definitions.
+
+    Returns
+    -------
+    ndarray, shape (N, 21)
+        r cos(alpha) for the 18 linear muscles; for the 3 sphincters the
+        vertical-line (or, if larger, radial) weight, at least 1e-3 inside the outer
+        ellipse, so that a sphincter owns its whole zone.
+    """
     w = np.zeros((len(vertices), N_MUSCLES))
     for m in range(P.N_LINEAR):
         w[:, m], _ = W.linear_weights(vertices, linear.fixed[m], linear.skin[m], linear.beta[m],
@@ -54,9 +68,29 @@ def assign_zones(vertices, linear_items: list[dict], sphincter_items: list[dict]
     """Exclusive zones and muscle feature points from muscle definitions (build time).
 
     Each vertex goes to the muscle of largest influence (ties: the earlier channel),
-    except the vertices in `forced` ({vertex: muscle name}); midline vertices are
-    left to no sided muscle, so that mirrored muscles move mirrored vertex sets.
-    Returns ({muscle: [vertex, ...]}, {channel: vertex}).
+    except the vertices in `forced`; midline vertices are left to no sided muscle,
+    so that mirrored muscles move mirrored vertex sets.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        The skin, model units.
+    linear_items, sphincter_items : list of dict
+        The muscles as in the model file.
+    forced : dict, optional
+        {vertex: muscle name} assignments that override the influence.
+
+    Returns
+    -------
+    zones : dict
+        {muscle: [vertex, ...]}.
+    muscle_points : dict
+        {channel: vertex}, each channel's muscle feature point.
+
+    Raises
+    ------
+    ModelFileError
+        A muscle's zone is empty.
     """
     vertices = np.asarray(vertices, float)
     linear = _linear(_plain(linear_items))
@@ -93,11 +127,24 @@ def _plain(items):
 
 
 def with_overlapping_zones(model: FaceModel) -> FaceModel:
-    """The model with Waters-style overlapping zones: a linear muscle moves every vertex
-    where its weight r cos(alpha) is positive (sided muscles stop at the midline, as
-    in the exclusive zones), adding to what the other muscles do there; the
-    sphincters keep their own zones. The exclusive zones leave 10 of the 22 channels
-    without any effect on the 26 feature points; overlapping ones leave 6."""
+    """The model with Waters-style overlapping zones.
+
+    A linear muscle moves every vertex where its weight r cos(alpha) is positive
+    (sided muscles stop at the midline, as in the exclusive zones), adding to what
+    the other muscles do there; the sphincters keep their own zones. The exclusive
+    zones leave 10 of the 22 channels without any effect on the 26 feature points;
+    overlapping ones leave 6.
+
+    Parameters
+    ----------
+    model : FaceModel
+        A model with exclusive zones.
+
+    Returns
+    -------
+    FaceModel
+        A copy with `zones` "overlap" and the new `members` (N, 21) bool.
+    """
     v = np.asarray(model.vertices, float)
     w = influence(v, model.linear, model.sphincters)
     members = w > 1e-4

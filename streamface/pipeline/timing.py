@@ -46,7 +46,14 @@ class Timings:
         return {k: 1000 * float(np.median(self.values(k))) for k in self._ordered() if self._n[k]}
 
     def summary(self) -> dict[str, dict[str, float]]:
-        """{stage: {p50_ms, p95_ms, p99_ms, max_ms, mean_ms, count}} for stages with data."""
+        """The percentiles of every stage with data.
+
+        Returns
+        -------
+        dict
+            {stage: {p50_ms, p95_ms, p99_ms, max_ms, mean_ms, count}}, `STAGES`
+            first, in order, then any others by name.
+        """
         out = {}
         for k in self._ordered():
             v = self.values(k) * 1000
