@@ -9,7 +9,6 @@ from hypothesis.extra.numpy import arrays
 from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
-from streamface.model import weights as W
 from streamface.model.face import MUSCLES, N_MUSCLES
 
 CH = P.CHANNEL_INDEX
@@ -31,7 +30,7 @@ def test_falloff_matches_eq_2_1():
     for d, expect in ((0.0, 0.0), (r1, 1.0), (r2, 0.0), (0.2, math.cos(0.5 * math.pi / 2)),
                       (0.55, math.cos(0.5 * math.pi / 2)), (0.9, 0.0)):
         assert K.falloff(d, r1, r2) == pytest.approx(expect, abs=1e-12)
-        assert W.falloff(d, r1, r2) == pytest.approx(expect, abs=1e-12)
+        assert ref.falloff(d, r1, r2) == pytest.approx(expect, abs=1e-12)
 
 
 def test_linear_basis_on_a_single_muscle():

@@ -7,7 +7,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.model.weights import centre_offsets, linear_weights, radial_weights, vertical_weights
+from streamface.model.weights import centre_offsets, falloff, linear_weights, radial_weights, vertical_weights
+
+# the oracle's surface: its own deformation and the NumPy weights it deforms with
+__all__ = ["centre_offsets", "deform", "displacement", "falloff", "linear_weights", "radial_weights",
+           "sphincter_gain", "vertical_weights"]
 
 
 def sphincter_gain(dy, gains):
