@@ -49,7 +49,7 @@ from streamface.solve.measures import MEASURES, agreement, expression_measures  
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface.target import load_target  # noqa: E402
-from streamface.temporal.calibrate import FILE_CALIBRATION_S, LIVE_CALIBRATION_S  # noqa: E402
+from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
 #: run name -> (clip, target photo under photos/)
@@ -139,16 +139,15 @@ def stage_scores(clip: str, res: dict) -> dict:
     ours_m = expression_measures(normalised(res["points"]))
     reproj_m = expression_measures(res["reprojected"])
     rest = rest_frames(ref_m)
-    expressive = (res["params"][:, NOT_EYES] > 0.3).any(axis=1)
+    largest = np.abs(res["params"][:, NOT_EYES]).max(axis=1)      # the strongest non-eye channel
     return {
         "frames": n,
         "extract": agreement(ref_m, ours_m),
         "solve": agreement(ours_m, reproj_m),
         "neutral": {"angular_depressor_l_median": float(np.median(res["params"][:, ANGULAR_DEPRESSOR_L])),
                     "rest_frames": int(rest.sum()),
-                    "rest_read_as_expression": float(expressive[rest].mean()) if rest.any() else float("nan"),
-                    "mean_abs_param_at_rest": float(np.abs(res["params"][rest][:, NOT_EYES]).mean())
-                    if rest.any() else float("nan")},
+                    "rest_read_as_expression": float((largest[rest] > 0.3).mean()) if rest.any() else float("nan"),
+                    "largest_at_rest_median": float(np.median(largest[rest])) if rest.any() else float("nan")},
     }
 
 
@@ -179,7 +178,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     if args.reuse and cache.is_file() and first.is_file():
         res = dict(np.load(cache))
     else:
-        calibration = args.calibration or (LIVE_CALIBRATION_S if args.fixed_neutral else FILE_CALIBRATION_S)
+        calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
                         not args.fixed_neutral)
         np.savez(cache, **{k: v for k, v in res.items()})
@@ -227,8 +226,8 @@ def print_table(results: dict) -> None:
                 continue
             print("| " + " | ".join([name, stage, *cells(scores)]) + " |")
     print()
-    print("| clip | angular_depressor_l median | rest frames (reference) | read as expression | "
-          "mean |param| at rest | pipeline s |")
+    print("| clip | angular_depressor_l median | rest frames (reference) | read as expression (a mouth or "
+          "brow channel > 0.3) | strongest such channel at rest, median | pipeline s |")
     print("|---|---|---|---|---|---|")
     seen = set()
     for res in results.values():
@@ -237,7 +236,7 @@ def print_table(results: dict) -> None:
         seen.add(res["clip"])
         nz = res["neutral"]
         print(f"| {res['clip']} | {nz['angular_depressor_l_median']:.2f} | {nz['rest_frames']} | "
-              f"{100 * nz['rest_read_as_expression']:.1f}% | {nz['mean_abs_param_at_rest']:.3f} | "
+              f"{100 * nz['rest_read_as_expression']:.1f}% | {nz['largest_at_rest_median']:.2f} | "
               f"{res['pipeline_s']:.0f} |")
 
 

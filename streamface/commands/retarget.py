@@ -12,7 +12,7 @@ from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.render.target_renderer import TargetRenderer
-from streamface.temporal.calibrate import FILE_CALIBRATION_S, LIVE_CALIBRATION_S
+from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
 
 
@@ -21,23 +21,59 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive",
-                 fixed_neutral: bool = False) -> dict:
-    """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
-    source by its timestamps instead of reading it as fast as possible. zones: the
-    model variant of the target and of the subject's solver (see `load_generic`).
+                 realtime: bool = False, zones: str = "exclusive", fixed_neutral: bool = False) -> dict:
+    """A source's expressions onto a target, one output frame per input frame.
+
     A camera is read through a newest-frame grabber: stale frames are dropped, not
-    queued, so a slow frame cannot build up a backlog. calibration_s: the window of the
-    first neutral estimate; default 10 s for a file (it looks ahead) and 1 s for a
-    camera; either way re-estimated as the source goes on, unless fixed_neutral (then
-    the plain median of the first 1 s, kept: the earlier way)."""
+    queued, so a slow frame cannot build up a backlog.
+
+    Parameters
+    ----------
+    source : str
+        A video file, folder of frames, image or camera index.
+    out : str or Path
+        A video file, a folder for PNG frames (ending in /), or "null".
+    target_photo, target_video : Path or None
+        The target: a frontal photo, or a clip (its first second's neutral);
+        neither: the generic model.
+    neutral : Path or None
+        An image of the subject's neutral; default: estimated (`temporal.calibrate`).
+    params_out : Path or None
+        Also record the parameter stream (with EARs and blinks) to this CSV.
+    side_by_side : bool
+        The source with its points beside the target.
+    size : (int, int) or None
+        Target frame size (default: the photo's, or 512x512).
+    method : str
+        "lsq" or "thesis".
+    gain, calibration_s : float
+        Scale of the expressions; the first neutral estimate's window, seconds
+        (default: `first_window_s`).
+    fps : float or None
+        Frame rate of a folder of frames.
+    smoothing : Smoothing or None
+        One Euro settings per channel group (None: the defaults).
+    progress : bool or None; msaa : int
+        Show a progress bar; multisampling of the render.
+    realtime : bool
+        Pace a file source by its timestamps instead of reading it as fast as possible.
+    zones : str
+        The model variant of the target and of the subject's solver (see `load_generic`).
+    fixed_neutral : bool
+        The plain median of the first `calibration_s` seconds, never re-estimated.
+
+    Returns
+    -------
+    dict
+        frames (written), found, interrupted, timings_ms (median per stage), wall_s,
+        source_failure ("" or why the source ended early), frame_errors, last_error.
+    """
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)
     renderer = TargetRenderer(size, target, samples=msaa, zones=zones)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
-    if calibration_s is None:
-        calibration_s = LIVE_CALIBRATION_S if source.isdigit() or fixed_neutral else FILE_CALIBRATION_S
+    calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
     found = 0
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
             (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \

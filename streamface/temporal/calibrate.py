@@ -51,6 +51,14 @@ FILE_CALIBRATION_S = 10.0
 LIVE_CALIBRATION_S = 1.0
 
 
+def first_window_s(calibration_s: float | None, camera: bool, fixed: bool = False) -> float:
+    """The first estimate's window, seconds: `calibration_s` if given, else 10 s for a
+    file (it can look ahead) and 1 s for a camera or a fixed neutral."""
+    if calibration_s is not None:
+        return calibration_s
+    return LIVE_CALIBRATION_S if camera or fixed else FILE_CALIBRATION_S
+
+
 def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) -> np.ndarray:
     """Indices of the least expressive frames of a window.
 
