@@ -13,6 +13,9 @@ slope of a follower's series against a leader's over the whole clip:
   (``../shared/data/reference``, MediaPipe);
 * (b) solve: the solved parameters re-projected on the subject's personal model (its
   26 feature points after deformation) against the extracted points;
+* (c') target model: the target's own model points deformed by the delivered
+  parameters against the reference's points (what the target does before it is
+  rendered; no observer needed);
 * (c) target: the rendered target against the source, by the independent observer
   ``../shared/tools/fidelity.py`` in its own venv (``observer-venv.sh``), called as a
   subprocess; without that venv (c) is skipped with a note.
@@ -131,11 +134,23 @@ def rest_frames(ref_m: np.ndarray) -> np.ndarray:
     return (ref_m[:, 0] < 0.02) & (dev[:, 1] < 0.02) & (dev[:, 2] < 0.01) & (dev[:, 3] < 0.01) & (dev[:, 4] < 0.01)
 
 
+def reference_measures(clip: str, n: int) -> np.ndarray:
+    """(n, 7) measures of the reference's 26 points over the clip's first n frames."""
+    return expression_measures(normalised(D.reference_points(D.reference(clip), POINT_NAMES)[:n].astype(float)))
+
+
+def target_model_scores(clip: str, res: dict, target) -> dict:
+    """(c') the target's own model points, deformed by the delivered parameters, against
+    the reference's points: what the target does before it is rendered and observed."""
+    deformer, model = Deformer(target.model), target.model
+    pts = np.array([deformer.apply(p)[model.feature_points, :2] for p in res["params"]])
+    return agreement(reference_measures(clip, len(pts)), expression_measures(pts))
+
+
 def stage_scores(clip: str, res: dict) -> dict:
     """(a) extracted vs reference, (b) re-projected vs extracted, and the neutral's figures."""
-    ref = D.reference(clip)
     n = len(res["points"])
-    ref_m = expression_measures(normalised(D.reference_points(ref, POINT_NAMES)[:n].astype(float)))
+    ref_m = reference_measures(clip, n)
     ours_m = expression_measures(normalised(res["points"]))
     reproj_m = expression_measures(res["reprojected"])
     rest = rest_frames(ref_m)
@@ -188,13 +203,16 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     for name in runs:
         video = work / f"{name}.mp4"
         t1 = time.perf_counter()
+        target = load_target(D.DATA / "photos" / RUNS[name][1])
         if name != runs[0] and not (args.reuse and video.is_file()):
-            synth = TargetRenderer(None, load_target(D.DATA / "photos" / RUNS[name][1]), samples=4)
+            synth = TargetRenderer(None, target, samples=4)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False)
+        model_scores = target_model_scores(clip, res, target)
         t2 = time.perf_counter()
-        target = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \
+        observed = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \
             {"skipped": "observer venv not built (../shared/tools/observer-venv.sh)"}
-        out[name] = {"clip": clip, "target": RUNS[name][1], **stages, "target_scores": target,
+        out[name] = {"clip": clip, "target": RUNS[name][1], **stages, "target_model": model_scores,
+                     "target_scores": observed,
                      "render_s": t2 - t1, "observe_s": time.perf_counter() - t2}
     print(f"# {clip}: {stages['frames']} frames, pipeline {res['wall_s']:.0f} s, "
           f"all runs {time.perf_counter() - t0:.0f} s", file=sys.stderr)
@@ -220,7 +238,7 @@ def print_table(results: dict) -> None:
     for name, res in results.items():
         target = res["target_scores"]
         for stage, scores in (("(a) extract", res["extract"]), ("(b) solve", res["solve"]),
-                              ("(c) target", target)):
+                              ("(c') target model", res["target_model"]), ("(c) target", target)):
             if "error" in scores or "skipped" in scores:
                 print(f"| {name} | {stage} | {scores.get('error') or scores.get('skipped')} |")
                 continue
