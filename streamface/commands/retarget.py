@@ -12,15 +12,16 @@ from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.render.target_renderer import TargetRenderer
+from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
 
 
 def run_retarget(source: str, out: str | Path, target_photo: Path | None = None, *,
                  target_video: Path | None = None, neutral: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
-                 gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
+                 gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive") -> dict:
+                 realtime: bool = False, zones: str = "exclusive", fixed_neutral: bool = False) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not
@@ -36,8 +37,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         The target: a frontal photo, or a clip (its first second's neutral);
         neither: the generic model.
     neutral : Path or None
-        An image of the subject's neutral; default: the median of the first
-        `calibration_s` seconds.
+        An image of the subject's neutral; default: estimated (`temporal.calibrate`).
     params_out : Path or None
         Also record the parameter stream (with EARs and blinks) to this CSV.
     side_by_side : bool
@@ -47,7 +47,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     method : str
         "lsq" or "thesis".
     gain, calibration_s : float
-        Scale of the expressions; length of the neutral calibration, seconds.
+        Scale of the expressions; the first neutral estimate's window, seconds
+        (default: `first_window_s`).
     fps : float or None
         Frame rate of a folder of frames.
     smoothing : Smoothing or None
@@ -58,6 +59,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         Pace a file source by its timestamps instead of reading it as fast as possible.
     zones : str
         The model variant of the target and of the subject's solver (see `load_generic`).
+    fixed_neutral : bool
+        The plain median of the first `calibration_s` seconds, never re-estimated.
 
     Returns
     -------
@@ -70,12 +73,13 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     target = target_of(target_photo, target_video, zones)
     renderer = TargetRenderer(size, target, samples=msaa, zones=zones)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
+    calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
     found = 0
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
             (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
             Progress(src.n_frames, "retarget", enabled=progress) as bar:
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
-                        gain, side_by_side)
+                        gain, side_by_side, adaptive_neutral=not fixed_neutral)
 
         def write(results, arrival) -> None:
             nonlocal found
