@@ -64,10 +64,9 @@ def test_at_least_95_percent_of_the_public_api_is_documented():
     assert len(api) > 150 and documented >= 0.95 * len(api)
 
 
-# Over the limits today and being rewritten elsewhere (the eye and mouth finders are
-# moving out of parts.py; build_basis is the muscle-geometry kernel). Nothing else may be.
-KNOWN_OVER = {"streamface/vision/parts.py", "streamface/vision/parts.py:find_eye",
-              "streamface/model/_kernels.py:build_basis"}
+# Over the limits today and being rewritten elsewhere (the mouth finder is moving out of
+# parts.py; build_basis is the muscle-geometry kernel). Nothing else may be.
+KNOWN_OVER = {"streamface/vision/parts.py", "streamface/model/_kernels.py:build_basis"}
 
 
 def test_no_module_over_400_lines_and_no_function_over_80():
