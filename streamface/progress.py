@@ -1,4 +1,8 @@
-"""A small progress bar on stderr for file work (silent when stderr is not a terminal)."""
+"""A small progress bar with the time left on stderr for file work (silent when stderr
+is not a terminal).
+
+    retarget [##########..................] 1720/4800  57.3 fps  ETA 0:54
+"""
 from __future__ import annotations
 
 import sys
@@ -29,8 +33,16 @@ class Progress:
         if self.total:
             frac = min(self.count / self.total, 1.0)
             bar = "#" * int(28 * frac) + "." * (28 - int(28 * frac))
-            return f"{self.label} [{bar}] {self.count}/{self.total} {rate:6.1f} fps"
+            return f"{self.label} [{bar}] {self.count}/{self.total} {rate:6.1f} fps  ETA {self._eta(rate)}"
         return f"{self.label} {self.count} frames {rate:6.1f} fps"
+
+    def _eta(self, rate: float) -> str:
+        """The time left at the rate so far, as m:ss (h:mm:ss past an hour); '-:--' before a rate."""
+        if self.count == 0 or rate <= 0:
+            return "-:--"
+        left = round(max(self.total - self.count, 0) / rate)
+        h, m, s = left // 3600, left // 60 % 60, left % 60
+        return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
     def __enter__(self) -> "Progress":
         return self

@@ -13,6 +13,7 @@ from streamface.io.video import VideoWriter
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.progress import Progress
+from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.renderer import Renderer, View
 
 
@@ -20,12 +21,14 @@ class SynthRenderer:
     """Renders parameter vectors on the shaded generic model or a textured target."""
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "exclusive"):
+                 zones: str = "exclusive", framing: str = "photo"):
         """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
         context to render in (a window's), else a headless one; zones: of the generic
-        model when there is no target (a target's model has its own)."""
+        model when there is no target (a target's model has its own); framing: "photo"
+        (the whole photo) or "face" (a steady head-and-shoulders crop, `render.framing`)."""
         self.target = target
-        w, h = self.output_size(size, target)
+        self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
+        w, h = self.output_size(size, target, framing)
         if target is None:
             model = load_generic(zones)
             self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
@@ -34,8 +37,11 @@ class SynthRenderer:
             ih, iw = target.image.shape[:2]
             self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
             self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
-            m = target.to_image.matrix() * [[w / iw], [h / ih]]
-            self.renderer.set_view(View.from_affine(m))
+            crop = (0.0, 0.0, iw, ih) if framing == "photo" else \
+                face_crop(target.to_image.to_image(np.zeros((1, 2)))[0], target.to_image.scale, (iw, ih), (w, h))
+            self.renderer.set_view(View.from_affine(crop_affine(crop, (w, h), target.to_image.matrix())))
+            self.renderer.set_background_rect(texture_rect(crop, (iw, ih)))
+            self.crop = crop
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
@@ -46,11 +52,11 @@ class SynthRenderer:
         return self.deformer.model.zones
 
     @staticmethod
-    def output_size(size, target) -> tuple[int, int]:
-        """The frame size: `size`, else the target photo's, else 512x512."""
+    def output_size(size, target, framing: str = "photo") -> tuple[int, int]:
+        """The frame size: `size`, else the target photo's (photo framing), else 512x512."""
         if size:
             return tuple(size)
-        if target is not None:
+        if target is not None and framing == "photo":
             return target.image.shape[1], target.image.shape[0]
         return 512, 512
 

@@ -9,6 +9,8 @@ from streamface.errors import StreamfaceError
 class RowWriter:
     def __init__(self, path: str | Path, header: list[str]):
         self.path = Path(path)
+        if not self.path.parent.exists():
+            raise StreamfaceError(f"cannot write {self.path}: folder {self.path.parent} does not exist")
         try:
             self._f = open(self.path, "w", newline="", buffering=1)
         except OSError as e:

@@ -1,7 +1,10 @@
-"""Where rendered frames go: a video file, a folder of PNGs, or nowhere (benchmarks).
+"""Where rendered frames go: a video file, a folder of PNGs, a virtual camera, or nowhere.
 
-    with open_sink("out.mp4", fps) as sink:      # or "frames/" (PNG sequence) or "null"
-        sink.write(rgb)                           # (H, W, 3) uint8; the size is fixed by the first frame
+    with open_sink("out.mp4", fps) as sink:   # or "frames/" (PNG sequence), "vcam" or "null"
+        sink.write(rgb)                        # (H, W, 3) uint8; the size is fixed by the first frame
+
+An `--out` without a video ending, a trailing `/` or one of the words is an error
+that lists the choices (`OUT_CHOICES`).
 """
 from __future__ import annotations
 
@@ -11,10 +14,14 @@ import cv2
 import numpy as np
 
 from streamface.errors import StreamfaceError
-from streamface.io.video import FOURCC, VideoWriter
+from streamface.io.video import VIDEO_ENDINGS, VideoWriter, check_video_path
+
+OUT_CHOICES = (f"a video file ({', '.join(VIDEO_ENDINGS)}), a folder for PNG frames ending in /, "
+               "vcam (a virtual camera) or null")
 
 
 class Sink:
+    """A frame sink: `write` frames, `close` at the end; `frames` counts what was written."""
     frames = 0
 
     def write(self, rgb: np.ndarray) -> None:
@@ -42,10 +49,7 @@ class VideoSink(Sink):
 
     def __init__(self, path: Path, fps: float):
         self.path, self.fps = path, fps
-        if path.suffix.lower() not in FOURCC:
-            raise StreamfaceError(f"cannot write {path}: video endings are {', '.join(FOURCC)}")
-        if not path.parent.exists():
-            raise StreamfaceError(f"cannot write {path}: folder {path.parent} does not exist")
+        check_video_path(path)
         self._w: VideoWriter | None = None
 
     def write(self, rgb: np.ndarray) -> None:
@@ -77,11 +81,18 @@ class PngSink(Sink):
 
 
 def open_sink(spec: str | Path, fps: float) -> Sink:
-    """'null', a folder (ends with '/' or has no ending: PNG sequence) or a video file."""
+    """'null', 'vcam', a folder (ends with '/', or an existing folder: PNG sequence) or a
+    video file by its ending; anything else is a StreamfaceError listing the choices."""
     text = str(spec)
     if text == "null":
         return NullSink()
+    if text == "vcam":
+        from streamface.io.vcam import VirtualCameraSink
+
+        return VirtualCameraSink(fps)
     path = Path(text)
-    if text.endswith(("/", "\\")) or (path.suffix == "" and not path.is_file()):
+    if text.endswith(("/", "\\")) or path.is_dir():
         return PngSink(path)
-    return VideoSink(path, fps)
+    if path.suffix.lower() in VIDEO_ENDINGS:
+        return VideoSink(path, fps)
+    raise StreamfaceError(f"cannot write {text}: --out takes {OUT_CHOICES}")

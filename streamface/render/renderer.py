@@ -165,11 +165,17 @@ class Renderer:
         self._prog["ambient"].value = 0.28
         self._prog["tex"].value = 0
         self._bg_prog["tex"].value = 0
+        self.set_background_rect((0.0, 0.0, 1.0, 1.0))
 
     # ------------------------------------------------------------------ setup
     def set_view(self, view: View) -> None:
         """Use this framing from now on (e.g. the model-to-photo mapping of a target)."""
         self.view = view
+
+    def set_background_rect(self, rect: tuple[float, float, float, float]) -> None:
+        """The part of the texture image drawn behind the face (`background_image`):
+        (u0, v0, u1, v1) in texture coordinates, (0, 0, 1, 1) the whole image."""
+        self._bg_prog["uv_rect"].value = tuple(float(c) for c in rect)
 
     def set_texture(self, image: np.ndarray, texcoords: np.ndarray,
                     part_texcoords: dict[str, np.ndarray] | None = None) -> None:

@@ -62,10 +62,11 @@ void main() { f_color = vec4(color, 1.0); }
 
 BACKGROUND_VS = """
 #version 330
+uniform vec4 uv_rect;                 // the part of the texture shown: u0, v0, u1, v1
 in vec2 in_pos;
 out vec2 v_uv;
 void main() {
-    v_uv = in_pos * 0.5 + 0.5;        // NDC y = -1 is image row 0 (see renderer.py)
+    v_uv = mix(uv_rect.xy, uv_rect.zw, in_pos * 0.5 + 0.5);   // NDC y = -1 is image row 0 (see renderer.py)
     gl_Position = vec4(in_pos, 0.9999, 1.0);
 }
 """
