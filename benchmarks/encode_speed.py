@@ -27,9 +27,9 @@ import shared_data as D  # noqa: E402
 
 from streamface import expressions as E  # noqa: E402
 from streamface.io.video import VideoWriter  # noqa: E402
-from streamface.retarget_cmd import run_retarget  # noqa: E402
+from streamface.commands.retarget import run_retarget  # noqa: E402
 from streamface.samples import CLIP, PHOTO  # noqa: E402
-from streamface.synth_cmd import SynthRenderer  # noqa: E402
+from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 
 SIZES = ((640, 360), (512, 512))
@@ -41,7 +41,7 @@ def encoder_alone(tmp: Path, n: int) -> None:
     names = ["neutral", "happiness", "surprise", "mouth_open", "blink"]
     print(f"{'encoder alone':<16}{'size':>10}{'p50 ms':>9}{'p95 ms':>9}{'kB/frame':>10}")
     for size in SIZES:
-        synth = SynthRenderer(size, target, samples=0, framing="face")
+        synth = TargetRenderer(size, target, samples=0, framing="face")
         frames = [synth.render(E.interpolate(E.preset(names[k // 30 % 5]), E.preset(names[(k // 30 + 1) % 5]),
                                              (k % 30) / 30)).copy() for k in range(n)]
         for ending in ENDINGS:

@@ -7,7 +7,7 @@ from streamface import params as P
 from streamface.points import POINT_INDEX
 from streamface.render.framing import face_crop
 from streamface.samples import PHOTO
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 from streamface.target import load_target
 from streamface.vision.extract import Extractor
 
@@ -27,13 +27,13 @@ def eye_fraction(rgb):
 
 @pytest.mark.parametrize("size", [(512, 512), (640, 360), (360, 480)])
 def test_face_framing_shows_the_eyes_a_quarter_of_the_width_apart(astronaut, size):
-    frame = SynthRenderer(size, astronaut, samples=0, framing="face").render(P.zeros())
+    frame = TargetRenderer(size, astronaut, samples=0, framing="face").render(P.zeros())
     assert frame.shape == (size[1], size[0], 3)
     assert eye_fraction(frame) >= 0.25
 
 
 def test_photo_framing_keeps_the_whole_photo(astronaut):
-    synth = SynthRenderer(None, astronaut, samples=0, framing="photo")
+    synth = TargetRenderer(None, astronaut, samples=0, framing="photo")
     frame = synth.render(P.zeros())
     assert frame.shape == astronaut.image.shape and synth.crop == (0.0, 0.0, 512, 512)
     assert eye_fraction(frame) < 0.2                 # the astronaut's face is small in her photo
@@ -41,7 +41,7 @@ def test_photo_framing_keeps_the_whole_photo(astronaut):
 
 def test_the_crop_is_steady(astronaut):
     """The crop is fixed from the neutral model: far from the face, an expression changes no pixel."""
-    synth = SynthRenderer((256, 256), astronaut, samples=0, framing="face")
+    synth = TargetRenderer((256, 256), astronaut, samples=0, framing="face")
     crop = synth.crop
     rest = synth.render(P.zeros()).astype(int)
     for name in ("happiness", "surprise", "blink"):

@@ -9,7 +9,8 @@ import pytest
 import screen
 import shared_data as D
 from streamface import params as P
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
+from streamface.target import load_target
 
 pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
 
@@ -50,7 +51,7 @@ def _capture_live(args, wait_s=6.0):
 
 def test_live_window_shows_the_generic_face(tmp_path):
     size = 256
-    neutral = SynthRenderer((size, size), None, samples=0).render(P.zeros())
+    neutral = TargetRenderer((size, size), None, samples=0).render(P.zeros())
     clip = _still_clip(tmp_path / "still.mp4", neutral)
     shot, err = _capture_live(["--source", str(clip), "--size", str(size)])
     assert shot.shape[:2] == (size, size), err
@@ -66,4 +67,6 @@ def test_live_window_shows_the_target_photo(tmp_path):
     clip = _still_clip(tmp_path / "still.mp4", face)
     shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"])
     target = cv2.cvtColor(cv2.imread(str(photo)), cv2.COLOR_BGR2RGB)
-    assert _correlation(shot, target) >= 0.5, err
+    x0, y0, x1, y1 = (round(c) for c in TargetRenderer((256, 256), load_target(photo), samples=0,
+                                                       framing="face").crop)     # live's default framing
+    assert _correlation(shot, target[y0:y1, x0:x1]) >= 0.5, err

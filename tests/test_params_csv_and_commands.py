@@ -6,11 +6,11 @@ import cv2
 import numpy as np
 import pytest
 
-import shared_data as D
 from streamface import expressions as E
 from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
+from streamface.samples import PHOTO as SAMPLE_PHOTO
 
 
 def write_rows(path, header, rows):
@@ -89,19 +89,18 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     assert got[3:6, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3       # brows raised
 
 
-@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 def test_synth_on_a_target_photo(tmp_path):
     params = tmp_path / "p.csv"
     with ParamsCsvWriter(params) as w:
         for i, name in enumerate(["neutral", "blink", "mouth_open"]):
             w.write(i, i / 25, True, E.preset(name))
     video = tmp_path / "astro.mp4"
-    res = run_cli("synth", str(params), "--out", str(video), "--target", str(D.DATA / "photos" / "astronaut.png"))
+    res = run_cli("synth", str(params), "--out", str(video), "--target", str(SAMPLE_PHOTO), "--framing", "photo")
     assert res.returncode == 0, res.stderr
     cap = cv2.VideoCapture(str(video))
     frames = [cap.read()[1] for _ in range(3)]
     assert frames[0].shape == (512, 512, 3)
-    photo = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
+    photo = cv2.imread(str(SAMPLE_PHOTO))
     assert np.abs(frames[0].astype(int) - photo.astype(int)).mean() < 12     # the face sits in its photo
     assert np.abs(frames[2].astype(int) - frames[0].astype(int)).sum() > 0
 

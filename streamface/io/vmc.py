@@ -95,6 +95,7 @@ class VmcSender:
     once open (an unknown host name is a StreamfaceError when it opens)."""
 
     def __init__(self, target: str):
+        self.target = target
         try:
             host, port = parse_host_port(target)
             family, _, _, _, self.address = socket.getaddrinfo(host, port, type=socket.SOCK_DGRAM)[0]
@@ -129,3 +130,17 @@ class VmcSender:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def vmc_summary(sender: "VmcSender | None") -> dict | None:
+    """{target, sent, send_errors, last_error} of a sender, or None without one."""
+    if sender is None:
+        return None
+    return {"target": sender.target, "sent": sender.sent, "send_errors": sender.send_errors,
+            "last_error": sender.last_error}
+
+
+def send_result(sender: VmcSender, result) -> bool:
+    """Send one retargeted frame (a `FrameResult`: time_s, params, blink, and a
+    `head_rotation` (3, 3) once results carry a head pose)."""
+    return sender.send(result.time_s, result.params, result.blink, getattr(result, "head_rotation", None))

@@ -1,0 +1,52 @@
+"""The output side of the command line: the --out, --framing and --vmc options, the
+closing lines of the commands (what was written, or that Ctrl-C interrupted it) and
+the warnings of a run (no face at all, VMC datagrams that could not be sent).
+
+One rule for Ctrl-C, every command alike: the current frame finishes, every output
+is closed (playable), "interrupted after N frames" goes to stderr and the exit code
+is 130.
+"""
+from __future__ import annotations
+
+import sys
+
+OUT_HELP = ("where the frames go: a video (.mp4 H.264, .webm VP9, .avi MJPEG), a folder for PNG frames "
+            "(ending in /), vcam (a virtual camera: pip install 'streamface[vcam]') or null")
+
+
+def add_framing(p) -> None:
+    """--framing face|photo (synth, play, retarget, live)."""
+    p.add_argument("--framing", choices=("face", "photo"), default="face",
+                   help="face (default): a steady crop to the target's head and shoulders, the outer eye "
+                        "corners 30%% of the width apart (default size 512); photo: the whole photo "
+                        "(default size: the photo's)")
+
+
+def add_vmc(p) -> None:
+    """--vmc HOST:PORT (retarget, live, play)."""
+    p.add_argument("--vmc", metavar="HOST:PORT",
+                   help="also send each frame to an avatar app (VSeeFace, Warudo, VNyan, VMagicMirror) over "
+                        "the VMC protocol, OSC over UDP (port default 39539)")
+
+
+def finished(out, frames: int, interrupted: bool, detail: str) -> int:
+    """The closing line of a command that writes frames, and its exit code: after Ctrl-C
+    "interrupted" and 130 (every command alike), else "wrote ..." and 0."""
+    if interrupted:
+        print(f"streamface: interrupted after {frames} frames; {out} holds them", file=sys.stderr)
+        return 130
+    print(f"wrote {out} ({frames} frames, {detail})")
+    return 0
+
+
+def warn_if_no_face(source: str, frames: int, found: int) -> None:
+    """A warning on stderr when a run of `frames` frames found no face in any."""
+    if frames and not found:
+        print(f"streamface: warning: no face found in any of the {frames} frames of {source}", file=sys.stderr)
+
+
+def report_vmc(summary: dict | None) -> None:
+    """One line on stderr if VMC datagrams could not be sent (the stream went on)."""
+    if summary and summary["send_errors"]:
+        print(f"streamface: warning: {summary['send_errors']} VMC datagram(s) to {summary['target']} could not "
+              f"be sent (last: {summary['last_error']}); {summary['sent']} were", file=sys.stderr)

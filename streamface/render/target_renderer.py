@@ -1,0 +1,67 @@
+"""The target renderer: a muscle-parameter vector (22,) -> an RGB image of the target face.
+
+The target is a textured personal model (`streamface.target.Target`) drawn over its
+photo, or, without one, the shaded generic model.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.render.framing import crop_affine, face_crop, texture_rect
+from streamface.render.renderer import Renderer, View
+
+
+class TargetRenderer:
+    """Parameters -> image of a target: the shaded generic model, or a textured personal model."""
+
+    def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
+                 zones: str = "exclusive", framing: str = "photo"):
+        """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
+        context to render in (a window's), else a headless one; zones: of the generic
+        model when there is no target (a target's model has its own); framing: "photo"
+        (the whole photo) or "face" (a steady head-and-shoulders crop, `render.framing`)."""
+        self.target = target
+        self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
+        w, h = self.output_size(size, target, framing)
+        if target is None:
+            model = load_generic(zones)
+            self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
+        else:
+            model = target.model
+            ih, iw = target.image.shape[:2]
+            self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
+            self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
+            crop = (0.0, 0.0, iw, ih) if framing == "photo" else \
+                face_crop(target.to_image.to_image(np.zeros((1, 2)))[0], target.to_image.scale, (iw, ih), (w, h))
+            self.renderer.set_view(View.from_affine(crop_affine(crop, (w, h), target.to_image.matrix())))
+            self.renderer.set_background_rect(texture_rect(crop, (iw, ih)))
+            self.crop = crop
+        self.size = (w, h)
+        self.deformer = Deformer(model)
+        self._verts = np.empty_like(model.vertices)
+
+    @property
+    def zones(self) -> str:
+        """The model's zones ("exclusive" or "overlap")."""
+        return self.deformer.model.zones
+
+    @staticmethod
+    def output_size(size, target, framing: str = "photo") -> tuple[int, int]:
+        """The frame size: `size`, else the target photo's (photo framing), else 512x512."""
+        if size:
+            return tuple(size)
+        if target is not None and framing == "photo":
+            return target.image.shape[1], target.image.shape[0]
+        return 512, 512
+
+    def render(self, params: np.ndarray) -> np.ndarray:
+        t0 = time.perf_counter()
+        self.deformer.apply(params, out=self._verts)
+        self.last_deform_s = time.perf_counter() - t0
+        if self.target is None:
+            return self.renderer.render(self._verts)
+        return self.renderer.render(self._verts, mode="textured", background_image=True)
