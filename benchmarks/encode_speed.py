@@ -10,7 +10,8 @@ and 512x512).
    640x360 when ../shared/data is there, else the shipped sample clip) onto the
    astronaut, into null, .mp4 and .webm: the overall frames per second and the
    median of the `encode` stage (what the frame loop waits for: handing the frame
-   to the writer thread).
+   to the writer thread); each configuration runs `--repeats` times, interleaved,
+   and the fastest run is kept (on a shared machine the others show its load).
 """
 from __future__ import annotations
 
@@ -57,29 +58,37 @@ def encoder_alone(tmp: Path, n: int) -> None:
                   f"{path.stat().st_size / 1024 / n:>10.1f}")
 
 
-def in_pipeline(tmp: Path, n: int) -> None:
+def in_pipeline(tmp: Path, n: int, repeats: int) -> None:
     if D.available():
         clip = D.write_resized_clip("franck", tmp / "franck_640x360.mp4", (640, 360), n)
     else:
         clip = CLIP
-    print(f"\nin the pipeline: {clip.name} onto the astronaut, no multisampling")
+    print(f"\nin the pipeline: {clip.name} onto the astronaut, no multisampling; "
+          f"best of {repeats} interleaved runs (the least disturbed by other load)")
     print(f"{'out':<8}{'size':>10}{'frames':>8}{'fps':>8}{'encode p50 ms':>15}{'render p50 ms':>15}")
     for size in SIZES:
-        for out in ("null", *ENDINGS):
-            dest = out if out == "null" else str(tmp / f"out{out}")
-            r = run_retarget(str(clip), dest, PHOTO, size=size, msaa=0, progress=False)
+        best: dict[str, dict] = {}
+        for _ in range(repeats):
+            for out in ("null", *ENDINGS):
+                dest = out if out == "null" else str(tmp / f"out{out}")
+                r = run_retarget(str(clip), dest, PHOTO, size=size, msaa=0, progress=False)
+                r["fps"] = r["frames"] / r["wall_s"]
+                if out not in best or r["fps"] > best[out]["fps"]:
+                    best[out] = r
+        for out, r in best.items():
             t = r["timings_ms"]
-            print(f"{out:<8}{size[0]:>6}x{size[1]:<3}{r['frames']:>8}{r['frames'] / r['wall_s']:>8.1f}"
+            print(f"{out:<8}{size[0]:>6}x{size[1]:<3}{r['frames']:>8}{r['fps']:>8.1f}"
                   f"{t.get('encode', 0):>15.3f}{t.get('render', 0) + t.get('readback', 0):>15.2f}")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=3, help="pipeline runs per configuration (best kept)")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         encoder_alone(Path(tmp), args.frames)
-        in_pipeline(Path(tmp), args.frames)
+        in_pipeline(Path(tmp), args.frames, args.repeats)
     return 0
 
 

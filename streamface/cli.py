@@ -169,7 +169,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
                                     "ignored) on the shaded generic model, or on a textured personal "
                                     "model of --target PHOTO, into a video.")
     sy.add_argument("params", type=Path, metavar="PARAMS.csv")
-    sy.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    sy.add_argument("--out", required=True, help=OUT_HELP)
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
     sy.set_defaults(run=_run_synth)
 

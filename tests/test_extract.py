@@ -180,10 +180,11 @@ def run_cli(*args):
     return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=300)
 
 
-@needs_data
 def test_extract_command_writes_csv_and_overlay(tmp_path):
+    from streamface.samples import CLIP
+
     out, ov = tmp_path / "p.csv", tmp_path / "ov.mp4"
-    res = run_cli("extract", str(D.clip_path("bbaf2n")), "--out", str(out), "--overlay", str(ov),
+    res = run_cli("extract", str(CLIP), "--out", str(out), "--overlay", str(ov),
                   "--max-frames", "30")
     assert res.returncode == 0, res.stderr
     rows = list(csv.reader(out.open()))

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 import screen
-import shared_data as D
 from streamface import params as P
 from streamface.render.target_renderer import TargetRenderer
 from streamface.target import load_target
@@ -59,11 +58,12 @@ def test_live_window_shows_the_generic_face(tmp_path):
     assert _correlation(shot, neutral) >= 0.5
 
 
-@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 def test_live_window_shows_the_target_photo(tmp_path):
-    photo = D.DATA / "photos" / "astronaut.png"
-    source = D.DATA / "photos" / "franck_neutral.png"
-    face = cv2.cvtColor(cv2.imread(str(source)), cv2.COLOR_BGR2RGB)
+    from streamface.samples import CLIP, PHOTO as photo
+
+    ok, first = cv2.VideoCapture(str(CLIP)).read()           # a GRID speaker's first frame, held still
+    assert ok
+    face = cv2.cvtColor(first, cv2.COLOR_BGR2RGB)
     clip = _still_clip(tmp_path / "still.mp4", face)
     shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"])
     target = cv2.cvtColor(cv2.imread(str(photo)), cv2.COLOR_BGR2RGB)

@@ -87,11 +87,11 @@ def test_a_source_blink_closes_the_targets_eyes():
     assert blink_diff > 2 * open_diff + 2
 
 
-@needs_data
-def test_retarget_a_shared_clip_side_by_side(tmp_path):
+def test_retarget_a_real_clip_side_by_side(tmp_path):
+    from streamface.samples import CLIP, PHOTO
+
     out = tmp_path / "sbs.mp4"
-    res = run_cli("retarget", str(D.clip_path("sbia1a")), "--target", str(D.DATA / "photos" / "franck_neutral.png"),
-                  "--out", str(out), "--side-by-side")
+    res = run_cli("retarget", str(CLIP), "--target", str(PHOTO), "--out", str(out), "--side-by-side")
     assert res.returncode == 0, res.stderr
     frames = read_video(out)
     assert len(frames) == 75 and frames[0].shape[1] > frames[0].shape[0]

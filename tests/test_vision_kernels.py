@@ -5,14 +5,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-import shared_data as D
+from streamface.samples import CLIP as SAMPLE_CLIP
 from streamface.vision import _kernels as K
 
 
 def real_gray_crops():
-    if not D.available():
-        pytest.skip("../shared/data is absent")
-    cap = cv2.VideoCapture(str(D.clip_path("bbaf2n")))
+    cap = cv2.VideoCapture(str(SAMPLE_CLIP))                 # a GRID speaker, shipped in the package
     ok, frame = cap.read()
     assert ok
     g = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)

@@ -12,7 +12,7 @@ from streamface.render.target_renderer import TargetRenderer
 from streamface.temporal.tracks import combine
 
 
-def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
+def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
              progress: bool | None = None, zones: str = "exclusive", framing: str = "photo",
              vmc: str | None = None) -> dict:

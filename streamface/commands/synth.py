@@ -10,7 +10,7 @@ from streamface.pipeline.playback import write_video
 from streamface.render.target_renderer import TargetRenderer
 
 
-def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
+def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
               progress: bool | None = None, zones: str = "exclusive", framing: str = "photo") -> dict:
     """One frame per row of a parameter CSV; fps from its time_s unless given."""
