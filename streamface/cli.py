@@ -12,7 +12,8 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__
-from streamface.cli_outputs import OUT_HELP, add_framing, add_vmc, finished, report_vmc, warn_if_no_face
+from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, report_vmc,
+                                   warn_if_no_face)
 from streamface.errors import StreamfaceError
 
 
@@ -30,6 +31,7 @@ def parse_size(text: str) -> tuple[int, int]:
 
 
 def positive_float(text: str) -> float:
+    """An argparse type: a number in (0, 1000]."""
     try:
         v = float(text)
     except ValueError:
@@ -40,6 +42,7 @@ def positive_float(text: str) -> float:
 
 
 def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1."""
     try:
         v = int(text)
     except ValueError:
@@ -186,15 +189,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
     pl.add_argument("--out", required=True, help=OUT_HELP)
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
     pl.set_defaults(run=_run_play)
-    pt = sub.add_parser("plot", help="a recording's channels over time and its radar chart, as a PNG",
-                        description="Plot a parameter recording: the 22 channels over time by region (brows, "
-                                    "eyes, mouth) with the blinks shaded, and the radar chart of the parameter "
-                                    "vector (thesis Fig. 5.10). Needs matplotlib: pip install 'streamface[plot]'.")
-    pt.add_argument("recording", type=Path, metavar="REC.csv")
-    pt.add_argument("--out", type=Path, required=True, help="the PNG to write")
-    pt.add_argument("--at", metavar="FRAME|FIRST:LAST",
-                    help="the radar's frame, or frames (mean and min-max band; default: all frames)")
-    pt.set_defaults(run=_run_plot)
+    add_plot_parser(sub).set_defaults(run=_run_plot)
 
 
 
@@ -250,6 +245,15 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     be.set_defaults(run=_run_bench)
 
 
+def _exit_code(source: str, r: dict) -> int:
+    """3 (with a one-line error) if the source failed mid-stream, 130 if interrupted, else 0."""
+    if r.get("source_failure"):
+        print(f"streamface: error: {source} stopped after {r['frames']} frames ({r['source_failure']}); "
+              f"the outputs hold every frame before it", file=sys.stderr)
+        return 3
+    return 130 if r.get("interrupted") else 0
+
+
 def _run_demo(args) -> int:
     from streamface.commands.demo import run_demo
 
@@ -265,17 +269,19 @@ def _run_extract(args) -> int:
     if r["skipped"]:
         print(f"streamface: skipped {len(r['skipped'])} unreadable file(s): {', '.join(r['skipped'][:5])}",
               file=sys.stderr)
-    warn_if_no_face(args.source, r["frames"], r["found"])
-    return finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}"
-                     + (f"; overlay {args.overlay}" if args.overlay else ""))
+    warn_if_no_face(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}"
+             + (f"; overlay {args.overlay}" if args.overlay else ""))
+    return _exit_code(args.source, r)
 
 
 def _run_solve(args) -> int:
     from streamface.commands.solve import run_solve
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
-    warn_if_no_face(args.source, r["frames"], r["found"])
-    return finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
+    warn_if_no_face(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
+    return _exit_code(args.source, r)
 
 
 def _run_synth(args) -> int:
@@ -301,18 +307,14 @@ def _run_retarget(args) -> int:
                      realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
-    warn_if_no_face(args.source, r["frames"], r["found"])
+    warn_if_no_face(args.source, r)
     report_vmc(r["vmc"])
-    code = finished(args.out, r["frames"], r["interrupted"],
+    finished(args.out, r["frames"], r["interrupted"],
                      f"face found in {r['found']}, {rate:.0f} fps overall; median {t}")
     if r["frame_errors"]:
         print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
               f"(last: {r['last_error']})", file=sys.stderr)
-    if r["source_failure"]:
-        print(f"streamface: error: {args.source} stopped after {r['frames']} frames ({r['source_failure']}); "
-              f"the outputs hold every frame before it", file=sys.stderr)
-        return 3
-    return code
+    return _exit_code(args.source, r)
 
 
 def _run_play(args) -> int:
@@ -335,10 +337,9 @@ def _run_plot(args) -> int:
     from streamface.commands.plot import run_plot
 
     r = run_plot(args.recording, args.out, args.at)
-    for line in r["problems"][:10]:
-        print(f"streamface: {args.recording}: {line}", file=sys.stderr)
-    first, last = r["stretch"]
-    print(f"wrote {args.out} ({r['frames']} frames, {r['blinks']} with a blink; radar at frames {first}-{last})")
+    print("".join(f"streamface: {args.recording}: {line}\n" for line in r["problems"][:10]), end="", file=sys.stderr)
+    print(f"wrote {args.out} ({r['frames']} frames, {r['blinks']} with a blink; radar at frames "
+          f"{r['stretch'][0]}-{r['stretch'][1]})")
     return 0
 
 
@@ -354,8 +355,7 @@ def _run_live(args) -> int:
           f"{r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms",
           file=sys.stderr if r["interrupted"] else sys.stdout)
-    return 130 if r["interrupted"] else 0
-
+    return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
 
 
 def _run_bench(args) -> int:
@@ -372,6 +372,19 @@ def _run_bench(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the `streamface` command line.
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The arguments (default: `sys.argv[1:]`).
+
+    Returns
+    -------
+    int
+        The exit code: 0 done, 2 a user error (printed as one line), 3 the source
+        failed mid-stream, 130 interrupted.
+    """
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)

@@ -1,4 +1,4 @@
-"""The output side of the command line: the --out, --framing and --vmc options, the
+"""The output side of the command line: the --out, --framing and --vmc options, `plot`, the
 closing lines of the commands (what was written, or that Ctrl-C interrupted it) and
 the warnings of a run (no face at all, VMC datagrams that could not be sent).
 
@@ -8,7 +8,9 @@ is 130.
 """
 from __future__ import annotations
 
+import argparse
 import sys
+from pathlib import Path
 
 OUT_HELP = ("where the frames go: a video (.mp4 H.264, .webm VP9, .avi MJPEG), a folder for PNG frames "
             "(ending in /), vcam (a virtual camera: pip install 'streamface[vcam]') or null")
@@ -29,6 +31,19 @@ def add_vmc(p) -> None:
                         "the VMC protocol, OSC over UDP (port default 39539)")
 
 
+def add_plot_parser(sub) -> argparse.ArgumentParser:
+    """The `plot` sub-command's parser (its `run` is set by the caller)."""
+    pt = sub.add_parser("plot", help="a recording's channels over time and its radar chart, as a PNG",
+                        description="Plot a parameter recording: the 22 channels over time by region (brows, "
+                                    "eyes, mouth) with the blinks shaded, and the radar chart of the parameter "
+                                    "vector (thesis Fig. 5.10). Needs matplotlib: pip install 'streamface[plot]'.")
+    pt.add_argument("recording", type=Path, metavar="REC.csv")
+    pt.add_argument("--out", type=Path, required=True, help="the PNG to write")
+    pt.add_argument("--at", metavar="FRAME|FIRST:LAST",
+                    help="the radar's frame, or frames (mean and min-max band; default: all frames)")
+    return pt
+
+
 def finished(out, frames: int, interrupted: bool, detail: str) -> int:
     """The closing line of a command that writes frames, and its exit code: after Ctrl-C
     "interrupted" and 130 (every command alike), else "wrote ..." and 0."""
@@ -39,10 +54,12 @@ def finished(out, frames: int, interrupted: bool, detail: str) -> int:
     return 0
 
 
-def warn_if_no_face(source: str, frames: int, found: int) -> None:
-    """A warning on stderr when a run of `frames` frames found no face in any."""
-    if frames and not found:
-        print(f"streamface: warning: no face found in any of the {frames} frames of {source}", file=sys.stderr)
+def warn_if_no_face(source: str, r: dict) -> None:
+    """A warning on stderr when a run (`r`: frames, found, source_failure) found no face
+    in any of its frames; none when the source failed (its error says what happened)."""
+    if r["frames"] and not r["found"] and not r.get("source_failure"):
+        print(f"streamface: warning: no face found in any of the {r['frames']} frames of {source}",
+              file=sys.stderr)
 
 
 def report_vmc(summary: dict | None) -> None:

@@ -4,7 +4,6 @@ import csv
 import signal
 import socket
 import subprocess
-import sys
 import threading
 
 import av
@@ -13,14 +12,10 @@ import numpy as np
 import pytest
 
 import shared_data as D
+from cli_runner import cli_argv, run_cli
 from streamface.samples import CLIP, PHOTO
 
 osc_bundle = pytest.importorskip("pythonosc.osc_bundle")
-
-
-def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "streamface", *map(str, args)], capture_output=True, text=True,
-                          timeout=600, cwd=cwd)
 
 
 class Collector(threading.Thread):
@@ -131,10 +126,16 @@ def test_ctrl_c_during_live_exits_like_retarget(tmp_path):
 
     if not screen.available():
         pytest.skip("Xvfb and xwd (x11-apps) are not installed")
-    rec = tmp_path / "rec.csv"
+    rec, long_clip = tmp_path / "rec.csv", tmp_path / "long.mp4"
+    cap = cv2.VideoCapture(str(CLIP))
+    frames = [f for ok, f in iter(cap.read, (False, None)) if ok][:75]
+    out = cv2.VideoWriter(str(long_clip), cv2.VideoWriter_fourcc(*"mp4v"), 25, frames[0].shape[1::-1])
+    for f in frames * 8:                     # 24 s: still playing when the signal comes, however loaded the machine
+        out.write(f)
+    out.release()
     with screen.XScreen() as x:
-        proc = subprocess.Popen([sys.executable, "-m", "streamface", "live", "--source", str(CLIP), "--size", "96",
-                                 "--params-out", str(rec), "--max-seconds", "60"],
+        proc = subprocess.Popen(cli_argv("live", "--source", long_clip, "--size", "96", "--params-out", rec,
+                                         "--max-seconds", "60"),
                                 env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         import time
         deadline = time.monotonic() + 120

@@ -1,11 +1,10 @@
 import csv
-import subprocess
-import sys
 
 import cv2
 import numpy as np
 import pytest
 
+from cli_runner import run_cli
 from streamface import expressions as E
 from streamface import params as P
 from streamface.errors import StreamfaceError
@@ -54,16 +53,6 @@ def test_reader_rejects_unusable_files(tmp_path, content, message):
         read_params_csv(path)
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "streamface", *args], capture_output=True, text=True, timeout=300)
-
-
-def count_frames(path):
-    cap = cv2.VideoCapture(str(path))
-    n = 0
-    while cap.read()[0]:
-        n += 1
-    return n
 
 
 @pytest.mark.parametrize("zones", ["exclusive", "overlap"])
@@ -73,12 +62,12 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     with ParamsCsvWriter(params) as w:
         for i, p in enumerate(truth):
             w.write(i, i / 25, True, p)
-    video = tmp_path / "actor.mp4"
-    res = run_cli("synth", str(params), "--out", str(video), "--size", "384", "--zones", zones)
+    frames = tmp_path / "actor"            # lossless PNG frames: the solver, not a codec, is measured here
+    res = run_cli("synth", str(params), "--out", f"{frames}/", "--size", "384", "--zones", zones)
     assert res.returncode == 0, res.stderr
-    assert count_frames(video) == len(truth)
+    assert len(list(frames.glob("frame_*.png"))) == len(truth)
     out = tmp_path / "solved.csv"
-    res = run_cli("solve", str(video), "--out", str(out), "--zones", zones)
+    res = run_cli("solve", str(frames), "--out", str(out), "--zones", zones)
     assert res.returncode == 0, res.stderr
     rows = list(csv.reader(out.open()))
     assert rows[0] == HEADER and len(rows) == len(truth) + 1

@@ -17,7 +17,41 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
              progress: bool | None = None, zones: str = "exclusive", framing: str = "photo",
              vmc: str | None = None) -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps.
-    vmc: HOST:PORT of an avatar app; each frame is sent there too, paced at fps."""
+
+    Parameters
+    ----------
+    recordings : list of Path
+        Parameter CSVs (from retarget --params-out, solve, or elsewhere).
+    out : str or Path
+        Where the frames go: a video, a PNG folder, "vcam" or "null" (`open_sink`).
+    target_photo : Path or None
+        The face to drive (None: the generic model).
+    size : (int, int) or None
+        Frame size (default: the photo's with photo framing, else 512x512).
+    fps : float
+        Output frame rate; the recordings are resampled by their time_s.
+    mode : str
+        "first" (one recording), "average" or "blend" (see `temporal.tracks.combine`).
+    blend : float
+        The blend's weight of the second recording.
+    gain : float
+        Scale of the expressions (then clamped to the channel ranges).
+    progress : bool or None
+        Show a progress bar.
+    zones : str
+        "exclusive" or "overlap".
+    framing : str
+        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
+    vmc : str or None
+        HOST:PORT of an avatar app: each frame is sent there too (VMC protocol),
+        and the playback is paced at fps.
+
+    Returns
+    -------
+    dict
+        frames, interrupted, problems (skipped lines, per file), fps, size, vmc
+        (the sender's counts, or None).
+    """
     from streamface.target import load_target
 
     tracks = [read_params_csv(p) for p in recordings]

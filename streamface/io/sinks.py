@@ -21,13 +21,21 @@ OUT_CHOICES = (f"a video file ({', '.join(VIDEO_ENDINGS)}), a folder for PNG fra
 
 
 class Sink:
-    """A frame sink: `write` frames, `close` at the end; `frames` counts what was written."""
+    """Where rendered frames go; `frames` counts those written."""
     frames = 0
 
     def write(self, rgb: np.ndarray) -> None:
+        """Write one frame.
+
+        Parameters
+        ----------
+        rgb : ndarray, shape (H, W, 3), uint8
+            The frame, RGB; every frame of a sink has the first one's size.
+        """
         raise NotImplementedError
 
     def close(self) -> None:
+        """Finish writing (a video file becomes playable); what was written stays."""
         pass
 
     def __enter__(self) -> "Sink":
@@ -41,6 +49,7 @@ class NullSink(Sink):
     """Counts frames and drops them."""
 
     def write(self, rgb: np.ndarray) -> None:
+        """Count the frame and drop it."""
         self.frames += 1
 
 
@@ -53,12 +62,14 @@ class VideoSink(Sink):
         self._w: VideoWriter | None = None
 
     def write(self, rgb: np.ndarray) -> None:
+        """Append a frame; the file is opened at the first frame's size."""
         if self._w is None:
             self._w = VideoWriter(self.path, rgb.shape[1], rgb.shape[0], self.fps)
         self._w.write(rgb)
         self.frames = self._w.frames
 
     def close(self) -> None:
+        """Finalise the video file, if a frame was written."""
         if self._w is not None:
             self._w.close()
 
@@ -74,6 +85,7 @@ class PngSink(Sink):
             raise StreamfaceError(f"cannot write frames into {folder}: {e.strerror}") from None
 
     def write(self, rgb: np.ndarray) -> None:
+        """Write the frame as the next frame_NNNNNN.png."""
         path = self.folder / f"frame_{self.frames:06d}.png"
         if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
             raise StreamfaceError(f"cannot write {path}")
@@ -81,8 +93,21 @@ class PngSink(Sink):
 
 
 def open_sink(spec: str | Path, fps: float) -> Sink:
-    """'null', 'vcam', a folder (ends with '/', or an existing folder: PNG sequence) or a
-    video file by its ending; anything else is a StreamfaceError listing the choices."""
+    """A sink from a command-line --out.
+
+    Parameters
+    ----------
+    spec : str or Path
+        "null" (count and drop), "vcam" (a virtual camera), a folder (ends with "/",
+        or an existing folder: a PNG sequence) or a video file by its ending
+        (`VIDEO_ENDINGS`); anything else is a StreamfaceError listing the choices.
+    fps : float
+        The video's frame rate.
+
+    Returns
+    -------
+    Sink
+    """
     text = str(spec)
     if text == "null":
         return NullSink()

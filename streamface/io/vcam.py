@@ -38,6 +38,7 @@ class VirtualCameraSink:
             raise StreamfaceError(f"--out vcam: no virtual camera device: {reason}") from None
 
     def write(self, rgb: np.ndarray) -> None:
+        """Send one (H, W, 3) uint8 RGB frame; the first opens the camera at its size."""
         if self._cam is None:
             self._open(rgb.shape[1], rgb.shape[0])
         self._cam.send(np.ascontiguousarray(rgb, np.uint8))
@@ -49,6 +50,7 @@ class VirtualCameraSink:
         return None if self._cam is None else self._cam.device
 
     def close(self) -> None:
+        """Release the camera device (idempotent)."""
         if self._cam is not None:
             self._cam.close()
             self._cam = None

@@ -123,6 +123,7 @@ class VmcSender:
         return True
 
     def close(self) -> None:
+        """Close the socket (the counts stay readable)."""
         self._sock.close()
 
     def __enter__(self) -> "VmcSender":
