@@ -12,8 +12,8 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__
-from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, report_vmc,
-                                   warn_if_no_face)
+from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
+                                   report_vmc, warn_about_stream, warn_if_no_face)
 from streamface.errors import StreamfaceError
 
 
@@ -203,10 +203,14 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                                     "a textured personal model of --target PHOTO, or the shaded generic "
                                     "model. One output frame per input frame.")
     rt.add_argument("--out", required=True, help=OUT_HELP)
-    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face "
-                                                  "(default: the median of the first --calibration seconds)")
-    rt.add_argument("--calibration", type=positive_float, default=1.0, metavar="SECONDS",
-                    help="length of the neutral calibration at the start (default: 1)")
+    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
+                                                  "expressive frames of the first --calibration seconds, "
+                                                  "re-estimated as the clip goes on)")
+    rt.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
+                    help="window of the first neutral estimate (default: 10 for a file, 1 for a camera)")
+    rt.add_argument("--fixed-neutral", action="store_true",
+                    help="the neutral as the plain median of the first --calibration (default 1) seconds, "
+                         "never re-estimated (the earlier behaviour)")
     rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
     rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
                     help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
@@ -304,16 +308,13 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc)
+                     realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc,
+                     fixed_neutral=args.fixed_neutral)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
-    warn_if_no_face(args.source, r)
-    report_vmc(r["vmc"])
-    finished(args.out, r["frames"], r["interrupted"],
-                     f"face found in {r['found']}, {rate:.0f} fps overall; median {t}")
-    if r["frame_errors"]:
-        print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
-              f"(last: {r['last_error']})", file=sys.stderr)
+    warn_about_stream(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}, {rate:.0f} fps overall; "
+                                                     f"median {t}")
     return _exit_code(args.source, r)
 
 
@@ -351,10 +352,7 @@ def _run_live(args) -> int:
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
                  zones=args.zones, framing=args.framing, vmc=args.vmc)
     report_vmc(r["vmc"])
-    print(f"{'streamface: interrupted: ' if r['interrupted'] else ''}showed {r['shown']} frames in "
-          f"{r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
-          f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms",
-          file=sys.stderr if r["interrupted"] else sys.stdout)
+    live_summary(r)
     return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
 
 

@@ -54,12 +54,30 @@ def finished(out, frames: int, interrupted: bool, detail: str) -> int:
     return 0
 
 
+def live_summary(r: dict) -> None:
+    """live's closing line: frames shown and dropped, the latency; on stderr and marked
+    "interrupted" after Ctrl-C."""
+    print(f"{'streamface: interrupted: ' if r['interrupted'] else ''}showed {r['shown']} frames in "
+          f"{r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
+          f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms",
+          file=sys.stderr if r["interrupted"] else sys.stdout)
+
+
 def warn_if_no_face(source: str, r: dict) -> None:
     """A warning on stderr when a run (`r`: frames, found, source_failure) found no face
     in any of its frames; none when the source failed (its error says what happened)."""
     if r["frames"] and not r["found"] and not r.get("source_failure"):
         print(f"streamface: warning: no face found in any of the {r['frames']} frames of {source}",
               file=sys.stderr)
+
+
+def warn_about_stream(source: str, r: dict) -> None:
+    """retarget's warnings: no face at all, VMC sends that failed, frames whose stages raised."""
+    warn_if_no_face(source, r)
+    report_vmc(r["vmc"])
+    if r["frame_errors"]:
+        print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
+              f"(last: {r['last_error']})", file=sys.stderr)
 
 
 def report_vmc(summary: dict | None) -> None:
