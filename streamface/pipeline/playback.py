@@ -1,19 +1,28 @@
-"""Playback: rows of parameters rendered on a target, frame by frame, into a video file."""
+"""Playback: rows of parameters rendered on a target, frame by frame, into a sink."""
 from __future__ import annotations
 
+import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from streamface.interrupt import StopOnSigint
-from streamface.io.video import VideoWriter
+from streamface.io.sinks import open_sink
 from streamface.progress import Progress
 from streamface.render.target_renderer import TargetRenderer
 
 
-def write_video(rows: np.ndarray, out: Path, renderer: TargetRenderer, fps: float, label: str,
-                progress: bool | None = None) -> int:
-    """Render each parameter row into a video file.
+@dataclass(frozen=True)
+class PlaybackReport:
+    """frames: frames written; interrupted: Ctrl-C ended the playback."""
+    frames: int
+    interrupted: bool
+
+
+def write_video(rows: np.ndarray, out: str | Path, renderer: TargetRenderer, fps: float, label: str,
+                progress: bool | None = None, vmc=None) -> PlaybackReport:
+    """Render each parameter row into a sink (a video file, PNG folder, vcam or null).
 
     Ctrl-C stops after the current frame; the file stays playable.
 
@@ -21,28 +30,34 @@ def write_video(rows: np.ndarray, out: Path, renderer: TargetRenderer, fps: floa
     ----------
     rows : ndarray, shape (K, 22)
         One parameter vector per output frame.
-    out : Path
-        The video to write (.mp4, .avi, .webm).
+    out : str or Path
+        Where the frames go (see `open_sink`).
     renderer : TargetRenderer
         Draws each row; its `size` is the frame size.
     fps : float
-        Frame rate of the video, frames per second.
+        Frame rate of the output, frames per second.
     label : str
         The progress bar's label.
     progress : bool or None
         Show the progress bar (None: when stderr is a terminal).
+    vmc : VmcSender or None
+        Also send each row to an avatar app; the playback is then paced at `fps`.
 
     Returns
     -------
-    int
-        The frames written.
+    PlaybackReport
     """
-    w, h = renderer.size
-    with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
+    clock0 = time.monotonic()
+    with open_sink(out, fps) as sink, StopOnSigint() as stop, \
             Progress(len(rows), label, enabled=progress) as bar:
-        for p in rows:
+        for k, p in enumerate(rows):
             if stop.requested:
                 break
-            video.write(renderer.render(p))
+            if vmc is not None:
+                wait = k / fps - (time.monotonic() - clock0)
+                if wait > 0:
+                    time.sleep(wait)
+                vmc.send(k / fps, p)
+            sink.write(renderer.render(p))
             bar.update()
-        return video.frames
+        return PlaybackReport(sink.frames, stop.requested)
