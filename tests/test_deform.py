@@ -10,6 +10,7 @@ from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
 from streamface.model.face import MUSCLES, N_MUSCLES
+from streamface.points import POINT_INDEX
 
 CH = P.CHANNEL_INDEX
 
@@ -66,11 +67,30 @@ def test_vertices_outside_every_zone_never_move(model, deformer):
 
 
 def test_each_muscle_moves_only_its_own_zone(model, deformer):
+    radial = P.CHANNEL_INDEX["orbicularis_oris_radial"]
     for ch in range(P.N_CHANNELS):
         m = min(ch, N_MUSCLES - 1)
         moved = np.linalg.norm(deformer.apply(one(P.CHANNELS[ch], 0.8)) - model.vertices, axis=1) > 0
         assert moved.any(), P.CHANNELS[ch]
-        assert (model.owner[moved] == m).all(), P.CHANNELS[ch]
+        if ch != radial:
+            assert (model.owner[moved] == m).all(), P.CHANNELS[ch]
+
+
+def test_radial_mouth_moves_the_corners_beyond_its_own_zone(model, deformer):
+    # the radial model acts over its whole elliptical zone, whoever owns a vertex there:
+    # a pucker narrows the mouth by twice the gain, a stretch widens it as much
+    sp = model.sphincters
+    corners = [model.feature_points[POINT_INDEX[n]] for n in ("mouth_r_corner", "mouth_l_corner")]
+    assert (model.owner[corners] != N_MUSCLES - 1).all()
+    width = lambda v: abs(v[corners[1], 0] - v[corners[0], 0])   # noqa: E731
+    w0 = width(model.vertices)
+    for c in (1.0, -1.0):
+        change = width(deformer.apply(one("orbicularis_oris_radial", c))) - w0
+        assert change == pytest.approx(-2 * c * sp.radial_gain[2], rel=0.15)
+    moved = np.linalg.norm(deformer.apply(one("orbicularis_oris_radial", 0.8)) - model.vertices, axis=1) > 0
+    dx, dy = ref.centre_offsets(model.vertices, sp.centre[2], sp.slope[2])
+    b2 = np.where(dy > 0, sp.outer[2, 1], sp.outer[2, 2])
+    assert ((dx / sp.outer[2, 0]) ** 2 + (dy / b2) ** 2 <= 1.0 + 1e-9)[moved].all()
 
 
 def test_contraction_moves_each_linear_mp_toward_its_fixed_end(model, deformer):

@@ -103,13 +103,13 @@ def test_named_points_are_the_finders_points_moved_by_the_offsets():
 
 
 def test_a_fading_line_ends_where_it_is_still_dark():
-    from streamface.vision import parts
+    from streamface.vision import mouth
     gray = np.full((40, 120), 200, np.uint8)
     gray[20, 30:90] = 120                               # the lips' line
     gray[20, 30:36] = gray[20, 84:90] = 60              # darker at the corners
     gray[20, 10:30] = gray[20, 90:110] = 170            # faint shading running on into the cheeks
-    walked = parts.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1)
-    ended = parts.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1, end_share=0.6)
+    walked = mouth.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1)
+    ended = mouth.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.1, end_share=0.6)
     assert walked[0][0] < 15 and walked[1][0] > 105
     assert ended[0][0] == pytest.approx(30.5, abs=1) and ended[1][0] == pytest.approx(89.5, abs=1)
 

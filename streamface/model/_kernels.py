@@ -40,6 +40,8 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
     parameter 1, elim the largest step toward the sphincter's centre line or centre,
     signed: > 0 if a positive parameter moves toward it, < 0 if a negative one
     does (the mouth's vertical channel, +1 = open); inf for linear muscles.
+    The radial model's step along a ray is its falloff times R1(ray) / a1 (see
+    `_reference.radial_scale`).
     """
     e = 0
     for i in range(v.shape[0]):
@@ -103,7 +105,10 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
                 rr1 = 1.0 / math.sqrt((c / a1) ** 2 + (sn / b1) ** 2)
                 rr2 = 1.0 / math.sqrt((c / a2) ** 2 + (sn / b2) ** 2)
                 if d <= rr2:
-                    w = rgain[s] * falloff(d, rr1, rr2)
+                    # each ray's step scales with its inner radius: the inner ellipse
+                    # shrinks (pucker) or grows (stretch) evenly, so the corners move
+                    # the full gain and the lips' midpoints hardly at all
+                    w = rgain[s] * falloff(d, rr1, rr2) * rr1 / a1
                     ev[e] = i
                     ech[e] = 21
                     evec[e, 0] = -w * c

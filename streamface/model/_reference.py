@@ -102,6 +102,28 @@ def radial_weights(p, centre, inner, outer, slope=0.0):
     return w, u, d
 
 
+def radial_scale(p, centre, inner, slope=0.0):
+    """Share of the radial gain along each vertex's ray: R1(ray) / a1, where R1(ray) is
+    the inner ellipse's radius along it. The inner ellipse then shrinks or grows evenly
+    (a pucker narrows the mouth by its full gain at the corners, and its flat rays
+    toward the lips' midpoints move the lips hardly at all). Returns (N,)."""
+    dx, dy = centre_offsets(p, centre, slope)
+    d = np.maximum(np.hypot(dx, dy), 1e-12)
+    a1, b1 = _half_axes(dy, inner)
+    return 1 / np.sqrt((dx / d / a1) ** 2 + (dy / d / b1) ** 2) / a1
+
+
+def radial_zone_outside_owner(model, s: int) -> np.ndarray:
+    """Vertex indices (not owned by sphincter s) that its radial model also moves: the
+    mouth's radial model acts over its whole zone (Waters' overlap), so the mouth's
+    corners, which follow the zygomatic major, narrow in a pucker and widen in a stretch."""
+    from streamface import params as P
+
+    if model.sphincters.radial_gain[s] == 0.0:
+        return np.zeros(0, np.int64)
+    return np.flatnonzero(model.owner != P.N_LINEAR + s)
+
+
 def sphincter_gain(dy, gains):
     """Per-vertex gain of a vertical-line model: gains = (upper half, lower half)."""
     return np.where(dy > 0, gains[0], gains[1])
@@ -143,7 +165,13 @@ def deform(model, params: np.ndarray) -> np.ndarray:
         toward = 1.0 if s < 2 else -1.0
         out[idx] += displacement(toward * c[P.N_LINEAR + s], sphincter_gain(dy, sp.vertical_gain[s]),
                                  w, u, lim)
-        if sp.radial_gain[s] != 0.0:
-            w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
-            out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
+    sp = model.sphincters
+    for s in range(len(sp.centre)):
+        if sp.radial_gain[s] == 0.0:
+            continue
+        idx = np.r_[np.flatnonzero(model.owner == P.N_LINEAR + s), radial_zone_outside_owner(model, s)]
+        p = v0[idx]
+        w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
+        w = w * radial_scale(p, sp.centre[s], sp.inner[s], sp.slope[s])
+        out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
     return out

@@ -13,6 +13,7 @@ import numpy as np
 
 from streamface import params as P
 from streamface.model import _kernels as K
+from streamface.model import _reference as ref
 from streamface.model.face import FaceModel
 
 
@@ -33,15 +34,26 @@ class Deformer:
         else:
             owners = [model.owner]
         chunks = []
-        for owner in owners:
+
+        def add(owner, vertical_gain):
             ev = np.empty(2 * n, np.int32)
             ech = np.empty(2 * n, np.int32)
             evec = np.empty((2 * n, 3))
             elim = np.empty(2 * n)
             e = K.build_basis(v, owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
                               lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
-                              sp.vertical_gain, sp.radial_gain, ev, ech, evec, elim)
-            chunks.append((ev[:e], ech[:e], evec[:e], elim[:e]))
+                              vertical_gain, sp.radial_gain, ev, ech, evec, elim)
+            keep = np.flatnonzero(np.abs(evec[:e]).sum(axis=1) > 0.0)
+            chunks.append((ev[keep], ech[keep], evec[keep], elim[keep]))
+
+        for owner in owners:
+            add(owner, sp.vertical_gain)
+        # the radial model also moves the rest of its zone (the mouth's corners among it):
+        # radial entries only, for the vertices no owner pass gave them
+        for s in range(len(sp.centre)):
+            extra = np.full(n, -1, np.int32)
+            extra[ref.radial_zone_outside_owner(source, s)] = P.N_LINEAR + s
+            add(extra, np.zeros_like(sp.vertical_gain))
         self._base = np.ascontiguousarray(model.vertices, dtype=np.float64)
         self._ev = np.concatenate([c[0] for c in chunks])
         self._ech = np.concatenate([c[1] for c in chunks])

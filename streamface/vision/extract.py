@@ -21,7 +21,7 @@ import numpy as np
 
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
 from streamface.temporal.one_euro import OneEuro
-from streamface.vision import parts
+from streamface.vision import mouth, parts
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
@@ -225,7 +225,7 @@ class Extractor:
         patch = cv2.warpAffine(bgr, m, (parts.PATCH_W, parts.PATCH_H),
                                flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
         gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
-        r0, r1, c0, c1 = parts.mouth_window(expect)
+        r0, r1, c0, c1 = mouth.mouth_window(expect)
         redness = np.ascontiguousarray(cv2.cvtColor(patch[r0:r1, c0:c1], cv2.COLOR_BGR2LAB)[:, :, 1])
         uv = np.full((N_POINTS, 2), np.nan)
         conf = np.zeros(N_POINTS)
@@ -237,7 +237,7 @@ class Extractor:
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
-        uv[_MOUTH], conf[_MOUTH] = parts.find_mouth(gray, redness, expect)
+        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect)
         pts = uv @ m[:, :2].T + m[:, 2]
         return pts, conf, eyes_found == 2
 

@@ -1,0 +1,183 @@
+"""The mouth finder (thesis §3.4, adapted to video): corners and the four midline lip
+points in the canonical patch (see `streamface.vision.parts` for the patch geometry).
+
+Two cues: the dark line between the lips (the darkest band of each column, walked out
+to the corners) and the lips' colour (Lab a*, its reddest p-tile, labelled). The
+corners come from whichever cue holds both lips; the outer lip points are the
+colour's top and bottom at the midline; the inner lip points bound the opening.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.vision import _kernels as K
+from streamface.vision.parts import MEAN_UV, S, _idx, _window
+
+# The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
+LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
+GAP_NEAR = 0.08                           # how near the lips' opening its darkest row must lie
+LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
+LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
+MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
+
+
+def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
+                   end_share=0.0):
+    """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
+    darkest column near `centre_col`, walked outward while each column's darkest row
+    stays dark (contrast above `keep` times the start's) and continuous (within
+    `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
+    each end then comes back to the outermost column at that share of its side's
+    darkest contrast.
+    Returns ((u, v) left end, (u, v) right end) or None."""
+    cols = np.arange(int(col0), int(col1) + 1)
+    if cols.size < 3:
+        return None
+    rows = np.empty(len(cols))
+    contrast = np.empty(len(cols))
+    K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, int(v0), int(v1), rows, contrast)
+    central = np.flatnonzero(np.abs(cols - centre_col) < 0.1 * S)
+    if central.size == 0:
+        return None
+    ic = central[np.argmax(contrast[central])]
+    if contrast[ic] < 6:
+        return None
+    strong = contrast > keep * contrast[ic]
+    ends = []
+    for step in (-1, 1):
+        i, last, gap = ic, ic, 0
+        while 0 <= i + step < len(cols):
+            i += step
+            if strong[i] and abs(rows[i] - rows[last]) < max_step * S * (1 + gap):
+                last, gap = i, 0
+            else:
+                gap += 1
+                if gap > max_gap:
+                    break
+        ends.append(last)
+    a, b = ends
+    if end_share > 0:
+        # each end back to the outermost column still at end_share of that side's
+        # darkest: the band fades out past its ends (a mouth's line into the cheeks)
+        left, right = contrast[a:ic + 1], contrast[ic:b + 1]
+        a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left.max()))[0])
+        b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right.max()))[-1])
+    return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
+
+
+def _dark_line(gray, mean, v0, v1):
+    """The line between the lips (see `walk_dark_band`)."""
+    return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
+                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE)
+
+
+def mouth_window(expect: np.ndarray = MEAN_UV):
+    """(row0, row1, col0, col1) of the mouth's colour window in the patch."""
+    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
+    return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + 0.12 * S)
+
+
+def _lip_blob(redness, expect):
+    """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset.
+
+    `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
+    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
+                       "lip_upper_inner", "lip_lower_inner")]
+    r0, r1, c0, c1 = mouth_window(expect)
+    sub = np.ascontiguousarray(255 - redness)
+    if sub.size < 100:
+        return None, r0, c0
+    thr = K.ptile_threshold(sub, 0.17)
+    labels = np.empty(sub.shape, np.int32)
+    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    if n == 0:
+        return None, r0, c0
+    centre = mean.mean(axis=0) - (c0, r0)
+    d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
+    k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
+    keep = [j for j in range(1, n + 1) if j == k or (
+        stats[j, 4] >= 0.15 * stats[k, 4] and abs(cent[j, 0] - cent[k, 0]) < 0.2 * S
+        and abs(cent[j, 1] - cent[k, 1]) < 0.2 * S)]
+    kept = np.zeros(n + 1, bool)
+    kept[keep] = True
+    return kept[labels], r0, c0
+
+
+def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
+    """Mouth corners and the four midline lip points.
+
+    Two cues: the dark line between the lips (the darkest band of each column) and
+    the lips' colour (`redness`, the Lab a* channel of `mouth_window`: its reddest
+    p-tile, labelled). The corners are the ends of the dark line, or of the lips'
+    colour where the line is not found; the outer lip points are the top and bottom
+    of the lips' colour at the midline; the inner lip points bound the gap between
+    the lips (or sit on the line for a closed mouth).
+    """
+    names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
+             "lip_upper_inner", "lip_lower_inner")
+    mean = expect[_idx(*names)]
+    out = np.full((6, 2), np.nan)
+    conf = np.zeros(6)
+    lips, r0, c0 = _lip_blob(redness, expect)
+    v_line = 0.5 * (mean[4, 1] + mean[5, 1])
+    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
+    def corners_ok(a, b):          # a mouth's width, and its corners level in the upright patch
+        return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
+    blob_ends = None
+    if lips is not None and lips.any():
+        cols = np.flatnonzero(lips.any(axis=0))
+        ends = []
+        for col in (cols[0], cols[-1]):
+            rows = np.flatnonzero(lips[:, col])
+            ends.append((col + c0 + 0.5, rows.mean() + r0 + 0.5))
+        if corners_ok(*ends):
+            blob_ends = ends
+    # the colour gives the corners when it holds both lips: lip colour above and below
+    # the line at the midline; otherwise (lips hardly redder than the skin) the line does
+    both_lips = False
+    if blob_ends is not None:
+        uc = int(round(0.5 * (blob_ends[0][0] + blob_ends[1][0]))) - c0
+        rows = np.flatnonzero(lips[:, max(uc - 1, 0):uc + 2].any(axis=1)) + r0
+        v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
+        both_lips = rows.size > 0 and rows[0] < v_gap - 0.03 * S and rows[-1] > v_gap + 0.03 * S
+    if blob_ends is not None and both_lips and line is not None and corners_ok(*line):
+        # and the colour's corners must lie near the line between the lips: with weak
+        # colour the reddest pixels can be one lip and the chin
+        both_lips = abs(0.5 * (blob_ends[0][1] + blob_ends[1][1]) - 0.5 * (line[0][1] + line[1][1])) < LIP_ON_LINE * S
+    if blob_ends is not None and (both_lips or line is None or not corners_ok(*line)):
+        out[0], out[1] = blob_ends
+        conf[0:2] = 0.7
+    elif line is not None and corners_ok(*line):
+        out[0], out[1] = line
+        conf[0:2] = 0.6
+    else:
+        return out, conf
+    uc = 0.5 * (out[0, 0] + out[1, 0])
+    vc = 0.5 * (out[0, 1] + out[1, 1])
+    col = int(round(uc))
+    # the gap between the lips at the midline: darker (or, with teeth, not red) rows
+    row, contrast = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
+    if row < 0:
+        row = vc
+    upper_in = lower_in = row + 0.5
+    top = bot = None
+    if lips is not None:
+        mid = lips[:, max(col - c0 - 1, 0):col - c0 + 2].any(axis=1)
+        rows = np.flatnonzero(mid)
+        if rows.size >= 3:
+            top, bot = rows[0] + r0, rows[-1] + 1 + r0
+            inside = np.flatnonzero(~mid[rows[0]:rows[-1] + 1])
+            # a gap in the colour is the opening only if the darkest row lies in it
+            # (else it parts a lip from the chin's or the cheeks' redness)
+            near = GAP_NEAR * S
+            if inside.size >= 2 and rows[0] + inside[0] + r0 - near <= row <= rows[0] + inside[-1] + 1 + r0 + near:
+                upper_in, lower_in = rows[0] + inside[0] + r0, rows[0] + inside[-1] + 1 + r0
+    # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
+    # else the mean lip thickness
+    thick_up = (mean[4, 1] - mean[2, 1])
+    thick_lo = (mean[3, 1] - mean[5, 1])
+    out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
+    out[3] = (uc, bot if bot is not None and bot > lower_in + 0.02 * S else lower_in + thick_lo)
+    out[4], out[5] = (uc, upper_in), (uc, lower_in)
+    conf[2:6] = 0.6
+    return out, conf
