@@ -50,7 +50,7 @@ def random_vectors(n: int, seed: int) -> np.ndarray:
     return out
 
 
-def run(n: int, seed: int, face_px: float, ridge: float = 1e-3, zones: str = "exclusive"):
+def run(n: int, seed: int, face_px: float, ridge: float = 1e-3, zones: str = "shared"):
     model = load_generic(zones)
     deformer = Deformer(model)
     solver = MuscleSolver(model, ridge=ridge)
@@ -85,7 +85,7 @@ def main(argv=None) -> int:
     ap.add_argument("--ridge", type=float, default=1e-3, help="lsq regularisation weight")
     ap.add_argument("--rendered", action="store_true",
                     help="part (b): render each vector with synth on --target and extract the points")
-    ap.add_argument("--zones", choices=ZONES, default="exclusive",
+    ap.add_argument("--zones", choices=ZONES, default="shared",
                     help="the model's zones, for the ground truth and the solvers alike")
     ap.add_argument("--target", default=None, help="target photo for --rendered (default: ../shared/data's astronaut)")
     args = ap.parse_args(argv)
@@ -115,7 +115,7 @@ def main(argv=None) -> int:
 
 
 
-def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "exclusive"):
+def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shared"):
     """Part (b): frames rendered by synth (textured target), through the extractor; and,
     to separate the extractor's share of the error, the same fitting and solving from
     the frames' true feature points (the deformed model's, projected into the frame)."""

@@ -22,7 +22,7 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
-                "zones": ("exclusive", "overlap")}
+                "zones": ("shared", "exclusive", "overlap")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -87,8 +87,8 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
 
     def configure(overrides: dict):
         s = overrides.get("smooth", "on")
-        zones = overrides.get("zones", "exclusive")
-        tgt = target if zones == "exclusive" or target_photo is None else load_target(target_photo, zones)
+        zones = overrides.get("zones", "shared")
+        tgt = target if zones == "shared" or target_photo is None else load_target(target_photo, zones)
         renderer = SynthRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         return Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                           Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)

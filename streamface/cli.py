@@ -16,10 +16,12 @@ from streamface.errors import StreamfaceError
 
 
 def add_zones(parser) -> None:
-    parser.add_argument("--zones", choices=("exclusive", "overlap"), default="exclusive",
-                        help="muscle zones of the face model: exclusive (default; the thesis's, one "
-                             "muscle per vertex) or overlap (Waters': muscles add up where their "
-                             "sectors meet, so more channels show in the feature points)")
+    parser.add_argument("--zones", choices=("shared", "exclusive", "overlap"), default="shared",
+                        help="muscle zones of the face model: shared (default; the thesis's exclusive "
+                             "zones, with the angular depressors, the corrugators and the radial mouth "
+                             "also acting beyond them, so the corners can fall, the brows lower and the "
+                             "mouth narrow or widen), exclusive (the thesis's, one muscle per vertex) or "
+                             "overlap (Waters': muscles add up where their sectors meet)")
 
 
 def parse_size(text: str) -> tuple[int, int]:

@@ -21,7 +21,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
-             warmup_s: float = 0.0, zones: str = "exclusive") -> dict:
+             warmup_s: float = 0.0, zones: str = "shared") -> dict:
     """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
 
     The latency figures leave out the first `warmup_s` seconds (numba and texture

@@ -82,7 +82,7 @@ class Retargeter:
         self.calibration_frames = max(1, calibration_frames)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
-        self._generic = load_generic(getattr(renderer, "zones", "exclusive"))
+        self._generic = load_generic(getattr(renderer, "zones", "shared"))
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)
         self._calib: list[np.ndarray] = []

@@ -34,7 +34,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive") -> dict:
+                 realtime: bool = False, zones: str = "shared") -> dict:
     """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
     source by its timestamps instead of reading it as fast as possible. zones: the
     model variant of the target and of the subject's solver (see `load_generic`)."""

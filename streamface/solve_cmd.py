@@ -17,7 +17,7 @@ from streamface.vision.extract import Extractor
 
 
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
-              fps: float | None = None, progress: bool | None = None, zones: str = "exclusive") -> dict:
+              fps: float | None = None, progress: bool | None = None, zones: str = "shared") -> dict:
     """The subject's neutral is `neutral_image`, else the first frame with a face;
     zones: the model variant solved for (see `load_generic`)."""
     generic = load_generic(zones)

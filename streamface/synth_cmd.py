@@ -20,7 +20,7 @@ class SynthRenderer:
     """Renders parameter vectors on the shaded generic model or a textured target."""
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "exclusive"):
+                 zones: str = "shared"):
         """samples: multisampling (0 = off: fastest; 4 = smooth edges); ctx: an OpenGL
         context to render in (a window's), else a headless one; zones: of the generic
         model when there is no target (a target's model has its own)."""
@@ -42,7 +42,7 @@ class SynthRenderer:
 
     @property
     def zones(self) -> str:
-        """The model's zones ("exclusive" or "overlap")."""
+        """The model's zones ("shared", "exclusive" or "overlap")."""
         return self.deformer.model.zones
 
     @staticmethod
@@ -109,7 +109,7 @@ def write_video(rows: np.ndarray, out: Path, synth: SynthRenderer, fps: float, l
 
 def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None, zones: str = "exclusive") -> dict:
+             progress: bool | None = None, zones: str = "shared") -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps."""
     from streamface import params as P
     from streamface.target import load_target
@@ -125,7 +125,7 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
 
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, zones: str = "exclusive") -> dict:
+              progress: bool | None = None, zones: str = "shared") -> dict:
     """One frame per row of a parameter CSV; fps from its time_s unless given."""
     from streamface.target import load_target
 

@@ -39,7 +39,7 @@ def eye_similarity(points: np.ndarray) -> Similarity:
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
-                      zones: str = "exclusive") -> Target:
+                      zones: str = "shared") -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -74,7 +74,7 @@ def lips_parted(points: np.ndarray) -> bool:
     return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
-def load_target(path: str | Path, zones: str = "exclusive") -> Target:
+def load_target(path: str | Path, zones: str = "shared") -> Target:
     path = Path(path)
     if not path.is_file():
         raise StreamfaceError(f"no such target photo: {path}")
@@ -84,7 +84,7 @@ def load_target(path: str | Path, zones: str = "exclusive") -> Target:
     return target_from_image(img, str(path), zones=zones)
 
 
-def target_of(photo: Path | None, video: Path | None, zones: str = "exclusive") -> "Target | None":
+def target_of(photo: Path | None, video: Path | None, zones: str = "shared") -> "Target | None":
     """The target of a command's --target PHOTO or --target-video CLIP, or None for
     the generic model."""
     if video is not None:
@@ -92,7 +92,7 @@ def target_of(photo: Path | None, video: Path | None, zones: str = "exclusive") 
     return load_target(photo, zones) if photo is not None else None
 
 
-def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "exclusive") -> Target:
+def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "shared") -> Target:
     """A target from a clip: the neutral is the median of the points of its first
     `seconds`, the texture the frame whose points lie nearest to that median."""
     from streamface.io.sources import open_source

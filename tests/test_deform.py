@@ -9,8 +9,10 @@ from hypothesis.extra.numpy import arrays
 from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
-from streamface.model.face import MUSCLES, N_MUSCLES
-from streamface.points import POINT_INDEX
+from streamface.model.face import MUSCLES, N_MUSCLES, SHARED_LINEAR, shared_zones
+from streamface.points import POINT_INDEX, POINT_NAMES
+
+SHARED_INDEX = {P.CHANNEL_INDEX[n] for n in SHARED_LINEAR}
 
 CH = P.CHANNEL_INDEX
 
@@ -66,14 +68,29 @@ def test_vertices_outside_every_zone_never_move(model, deformer):
         assert np.array_equal(v[free], model.vertices[free])
 
 
-def test_each_muscle_moves_only_its_own_zone(model, deformer):
+def test_each_muscle_moves_only_its_own_zone_and_its_shared_one(model, deformer):
+    shared = dict(shared_zones(model))
+    assert {MUSCLES[m] for m in shared} == set(SHARED_LINEAR) | {"orbicularis_oris"}
     radial = P.CHANNEL_INDEX["orbicularis_oris_radial"]
     for ch in range(P.N_CHANNELS):
         m = min(ch, N_MUSCLES - 1)
         moved = np.linalg.norm(deformer.apply(one(P.CHANNELS[ch], 0.8)) - model.vertices, axis=1) > 0
         assert moved.any(), P.CHANNELS[ch]
-        if ch != radial:
-            assert (model.owner[moved] == m).all(), P.CHANNELS[ch]
+        beyond = moved & (model.owner != m)
+        allowed = np.zeros(len(moved), bool)
+        if ch in shared or ch == radial:
+            allowed[shared[m]] = True
+        assert not (beyond & ~allowed).any(), P.CHANNELS[ch]
+        assert beyond.any() == (ch in SHARED_INDEX or ch == radial), P.CHANNELS[ch]
+
+
+def test_shared_muscles_move_the_features_they_lower(model, deformer):
+    fp = dict(zip(POINT_NAMES, model.feature_points))
+    for side in "rl":
+        down = deformer.apply(one(f"angular_depressor_{side}", 1.0)) - model.vertices
+        assert down[fp[f"mouth_{side}_corner"], 1] < -0.02
+        frown = deformer.apply(one(f"corrugator_{side}", 1.0)) - model.vertices
+        assert frown[fp[f"brow_{side}_inner"], 1] < -0.02
 
 
 def test_radial_mouth_moves_the_corners_beyond_its_own_zone(model, deformer):

@@ -66,7 +66,7 @@ def count_frames(path):
     return n
 
 
-@pytest.mark.parametrize("zones", ["exclusive", "overlap"])
+@pytest.mark.parametrize("zones", ["shared", "exclusive", "overlap"])
 def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     params = tmp_path / "p.csv"
     truth = [P.zeros()] * 3 + [E.preset("surprise")] * 3 + [E.preset("mouth_open")] * 3
@@ -83,7 +83,13 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     rows = list(csv.reader(out.open()))
     assert rows[0] == HEADER and len(rows) == len(truth) + 1
     got = np.array([[float(c) for c in r[3:]] for r in rows[1:]])
-    assert np.abs(got[:3]).max() < 0.15            # the neutral itself, within the extraction noise
+    mouth = np.array([n.startswith(("zygomatic", "angular", "orbicularis_oris")) for n in P.CHANNELS])
+    assert np.abs(got[:3][:, ~mouth]).max() < 0.15  # the neutral itself, within the extraction noise
+    # with shared or overlapping zones the corners' every motion has a channel (width:
+    # the radial mouth, 0.15 eye distances per unit; lift and fall: zygomatic, angular
+    # depressor), and the finder's corners settle by up to 3% of the eye distance
+    # between the acquisition frame and the tracked ones
+    assert np.abs(got[:3][:, mouth]).max() < 0.3
     v = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
     assert got[6:, v].mean() > 0.5                                           # mouth opening found
     assert got[3:6, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3       # brows raised

@@ -77,10 +77,20 @@ def test_neutral_against_itself_gives_zero(model, method):
 
 
 def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
-    s = MuscleSolver(model)
+    # lsq observes the feature points only: every channel that moves one comes back,
+    # and the feature points re-projected from the solution are the observed ones (with
+    # a light ridge: the default's 5e-2 trades exactness for stillness on noisy points)
+    s = MuscleSolver(model, ridge=1e-3)
+    fp = model.feature_points
+    J = deformer.jacobian()[fp, :2, :].reshape(-1, P.N_CHANNELS)
+    seen = np.abs(J).max(axis=0) > 1e-9
+    assert seen.sum() == 16
     for name in ("happiness", "sadness", "surprise", "fear", "anger", "disgust", "mouth_open", "pucker"):
         p = E.preset(name)
-        assert np.abs(s.solve(deformer.apply(p), "lsq").params - p).max() < 0.02, name
+        v = deformer.apply(p)
+        r = s.solve(v, "lsq").params
+        assert np.abs(r - p)[seen].max() < 0.02, name
+        assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, name
 
 
 def test_thesis_solver_is_exact_for_positive_linear_muscles(model, deformer):

@@ -14,11 +14,17 @@ def overlap():
     return load_generic("overlap")
 
 
+@pytest.fixture(scope="module")
+def exclusive():
+    return load_generic("exclusive")
+
+
 def moved(deformer, p):
     return deformer.apply(p) - deformer.model.vertices
 
 
-def test_members_cover_the_exclusive_zones(model, overlap):
+def test_members_cover_the_exclusive_zones(exclusive, overlap):
+    model = exclusive
     assert overlap.zones == "overlap" and model.zones == "exclusive"
     for m in range(P.N_LINEAR):
         assert overlap.members[model.owner == m, m].all()
@@ -52,12 +58,14 @@ def test_overlapping_muscles_add_up(overlap):
     assert np.allclose(moved(d, a + b), moved(d, a) + moved(d, b))
 
 
-def test_more_channels_show_in_the_feature_points(model, deformer, overlap):
-    def seen(d, m):
-        J = d.jacobian()[m.feature_points, :2, :].reshape(-1, P.N_CHANNELS)
+def test_more_channels_show_in_the_feature_points(model, exclusive, overlap):
+    def seen(m):
+        J = Deformer(m).jacobian()[m.feature_points, :2, :].reshape(-1, P.N_CHANNELS)
         return int((np.abs(J).max(axis=0) > 1e-9).sum())
-    assert seen(deformer, model) == 12
-    assert seen(Deformer(overlap), overlap) == 16
+    assert model.zones == "shared"
+    assert seen(exclusive) == 12
+    assert seen(model) == 16          # the angular depressors and the corrugators join
+    assert seen(overlap) == 16
 
 
 def test_a_personal_model_keeps_its_generic_zones(overlap):

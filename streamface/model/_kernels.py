@@ -28,7 +28,7 @@ def falloff(d, r1, r2):
 
 @njit(cache=True)
 def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
-                centre, slope, inner, outer, vgain, rgain, ev, ech, evec, elim):
+                centre, slope, inner, outer, vgain, rgain, ev, ech, evec, elim, even_radial=False):
     """Fill the displacement basis; returns the number of entries E.
 
     v (N, 3) neutral vertices; owner (N,) muscle index or -1; linear muscles:
@@ -40,8 +40,8 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
     parameter 1, elim the largest step toward the sphincter's centre line or centre,
     signed: > 0 if a positive parameter moves toward it, < 0 if a negative one
     does (the mouth's vertical channel, +1 = open); inf for linear muscles.
-    The radial model's step along a ray is its falloff times R1(ray) / a1 (see
-    `_reference.radial_scale`).
+    even_radial: the radial model's step along a ray is its falloff times
+    R1(ray) / a1 (see `_reference.radial_scale`), else the falloff alone (eq. 2.2).
     """
     e = 0
     for i in range(v.shape[0]):
@@ -105,10 +105,12 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
                 rr1 = 1.0 / math.sqrt((c / a1) ** 2 + (sn / b1) ** 2)
                 rr2 = 1.0 / math.sqrt((c / a2) ** 2 + (sn / b2) ** 2)
                 if d <= rr2:
-                    # each ray's step scales with its inner radius: the inner ellipse
-                    # shrinks (pucker) or grows (stretch) evenly, so the corners move
-                    # the full gain and the lips' midpoints hardly at all
-                    w = rgain[s] * falloff(d, rr1, rr2) * rr1 / a1
+                    w = rgain[s] * falloff(d, rr1, rr2)
+                    if even_radial:
+                        # each ray's step scales with its inner radius: the inner ellipse
+                        # shrinks (pucker) or grows (stretch) evenly, so the corners move
+                        # the full gain and the lips' midpoints hardly at all
+                        w *= rr1 / a1
                     ev[e] = i
                     ech[e] = 21
                     evec[e, 0] = -w * c

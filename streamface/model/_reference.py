@@ -113,17 +113,6 @@ def radial_scale(p, centre, inner, slope=0.0):
     return 1 / np.sqrt((dx / d / a1) ** 2 + (dy / d / b1) ** 2) / a1
 
 
-def radial_zone_outside_owner(model, s: int) -> np.ndarray:
-    """Vertex indices (not owned by sphincter s) that its radial model also moves: the
-    mouth's radial model acts over its whole zone (Waters' overlap), so the mouth's
-    corners, which follow the zygomatic major, narrow in a pucker and widen in a stretch."""
-    from streamface import params as P
-
-    if model.sphincters.radial_gain[s] == 0.0:
-        return np.zeros(0, np.int64)
-    return np.flatnonzero(model.owner != P.N_LINEAR + s)
-
-
 def sphincter_gain(dy, gains):
     """Per-vertex gain of a vertical-line model: gains = (upper half, lower half)."""
     return np.where(dy > 0, gains[0], gains[1])
@@ -165,13 +154,21 @@ def deform(model, params: np.ndarray) -> np.ndarray:
         toward = 1.0 if s < 2 else -1.0
         out[idx] += displacement(toward * c[P.N_LINEAR + s], sphincter_gain(dy, sp.vertical_gain[s]),
                                  w, u, lim)
-    sp = model.sphincters
-    for s in range(len(sp.centre)):
+    from streamface.model.face import shared_zones
+
+    sp, lm = model.sphincters, model.linear
+    shared = dict(shared_zones(model))
+    for m, extra in shared.items():               # linear muscles beyond their own zone
+        if m < P.N_LINEAR:
+            w, u = linear_weights(v0[extra], lm.fixed[m], lm.skin[m], lm.beta[m], lm.r1[m], lm.r2[m])
+            out[extra] += displacement(c[m], lm.scale[m], w, u)
+    for s in range(len(sp.centre)):               # radial models: own zone and beyond
         if sp.radial_gain[s] == 0.0:
             continue
-        idx = np.r_[np.flatnonzero(model.owner == P.N_LINEAR + s), radial_zone_outside_owner(model, s)]
+        idx = np.r_[np.flatnonzero(model.owner == P.N_LINEAR + s), shared.get(P.N_LINEAR + s, [])].astype(int)
         p = v0[idx]
         w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
-        w = w * radial_scale(p, sp.centre[s], sp.inner[s], sp.slope[s])
+        if model.zones != "exclusive":
+            w = w * radial_scale(p, sp.centre[s], sp.inner[s], sp.slope[s])
         out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
     return out

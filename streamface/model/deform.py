@@ -13,8 +13,7 @@ import numpy as np
 
 from streamface import params as P
 from streamface.model import _kernels as K
-from streamface.model import _reference as ref
-from streamface.model.face import FaceModel
+from streamface.model.face import FaceModel, shared_zones
 
 
 class Deformer:
@@ -42,18 +41,18 @@ class Deformer:
             elim = np.empty(2 * n)
             e = K.build_basis(v, owner.astype(np.int32), lm.fixed, lm.skin, np.cos(lm.beta),
                               lm.r1, lm.r2, lm.scale, sp.centre, sp.slope, sp.inner, sp.outer,
-                              vertical_gain, sp.radial_gain, ev, ech, evec, elim)
+                              vertical_gain, sp.radial_gain, ev, ech, evec, elim, source.zones != "exclusive")
             keep = np.flatnonzero(np.abs(evec[:e]).sum(axis=1) > 0.0)
             chunks.append((ev[keep], ech[keep], evec[keep], elim[keep]))
 
         for owner in owners:
             add(owner, sp.vertical_gain)
-        # the radial model also moves the rest of its zone (the mouth's corners among it):
-        # radial entries only, for the vertices no owner pass gave them
-        for s in range(len(sp.centre)):
+        # muscles that also act beyond their exclusive zone (see `shared_zones`); a
+        # sphincter there with its radial model only
+        for m, ids in shared_zones(source):
             extra = np.full(n, -1, np.int32)
-            extra[ref.radial_zone_outside_owner(source, s)] = P.N_LINEAR + s
-            add(extra, np.zeros_like(sp.vertical_gain))
+            extra[ids] = m
+            add(extra, np.zeros_like(sp.vertical_gain) if m >= P.N_LINEAR else sp.vertical_gain)
         self._base = np.ascontiguousarray(model.vertices, dtype=np.float64)
         self._ev = np.concatenate([c[0] for c in chunks])
         self._ech = np.concatenate([c[1] for c in chunks])

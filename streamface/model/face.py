@@ -86,9 +86,11 @@ class FaceModel:
     #: pre-alignment scales (s_x, s_y) that carry its muscle basis over (see Deformer).
     generic: "FaceModel | None" = None
     prealign: tuple[float, float] = (1.0, 1.0)
-    #: "exclusive" (thesis §2.3: each vertex moves with its owner only) or "overlap"
-    #: (Waters: every muscle moves every vertex of its sector); members (N, 21) bool
-    #: says which muscles move which vertex in the overlap variant.
+    #: "exclusive" (thesis §2.3: each vertex moves with its owner only), "shared" (the
+    #: exclusive zones, and the muscles of `shared_zones` also beyond them; the mouth's
+    #: radial model scales its ellipse evenly) or "overlap" (Waters: every muscle moves
+    #: every vertex of its sector; the radial model as in "shared"); members (N, 21)
+    #: bool says which muscles move which vertex in the overlap variant.
     zones: str = "exclusive"
     members: np.ndarray | None = None
 
@@ -108,12 +110,14 @@ def default_model_path() -> Path:
 _CACHE: dict[str, FaceModel] = {}
 
 
-ZONES = ("exclusive", "overlap")
+ZONES = ("shared", "exclusive", "overlap")
+DEFAULT_ZONES = "shared"
 
 
-def load_generic(zones: str = "exclusive") -> FaceModel:
+def load_generic(zones: str = DEFAULT_ZONES) -> FaceModel:
     """The generic face model shipped with streamface (loaded once per process), with
-    the thesis's exclusive zones or with overlapping ones (see `with_overlapping_zones`)."""
+    the thesis's exclusive zones, exclusive zones with a few muscles acting beyond
+    them (see `shared_zones`), or overlapping ones (see `with_overlapping_zones`)."""
     if zones not in ZONES:
         raise ValueError(f"zones must be one of {ZONES}, got {zones!r}")
     path = str(default_model_path())
@@ -121,7 +125,9 @@ def load_generic(zones: str = "exclusive") -> FaceModel:
         _CACHE[path] = load(path)
     key = f"{path}:{zones}"
     if key not in _CACHE:
-        _CACHE[key] = _CACHE[path] if zones == "exclusive" else with_overlapping_zones(_CACHE[path])
+        base = _CACHE[path]
+        _CACHE[key] = {"exclusive": base, "shared": replace(base, zones="shared", source=f"{base.source} (shared zones)"),
+                       "overlap": with_overlapping_zones(base)}[zones]
     return _CACHE[key]
 
 
@@ -138,6 +144,37 @@ def with_overlapping_zones(model: FaceModel) -> FaceModel:
     for s in range(len(SPHINCTERS)):
         members[:, P.N_LINEAR + s] = model.owner == P.N_LINEAR + s
     return replace(model, zones="overlap", members=members, source=f"{model.source} (overlapping zones)")
+
+
+#: Linear muscles that own no feature point in the exclusive zones but move the face's
+#: features in every real face (the angular depressor lowers the mouth's corners, the
+#: corrugator the brows): with "shared" zones they act over their whole sector, adding
+#: to the owner's pull (in the overlap variant every linear muscle does).
+SHARED_LINEAR = ("angular_depressor_r", "angular_depressor_l", "corrugator_r", "corrugator_l")
+
+
+def shared_zones(model: FaceModel) -> list[tuple[int, np.ndarray]]:
+    """(muscle index, vertex indices) that a muscle moves beyond its exclusive zone:
+    none with the thesis's exclusive zones; with "shared" ones, `SHARED_LINEAR` over
+    the vertices of their sector that another muscle owns (sided muscles stop at the
+    midline), and the mouth's radial model over the rest of its elliptical zone, so that the mouth's corners, which follow the zygomatic major,
+    narrow in a pucker and widen in a stretch. The overlap variant's members already
+    hold the linear muscles' sectors, so only the radial model's share is added there.
+    """
+    out = []
+    if model.zones == "exclusive":
+        return out
+    v = np.asarray(model.vertices, float)
+    if model.zones == "shared":
+        w = influence(v, model.linear, model.sphincters)
+        for name in SHARED_LINEAR:
+            m = MUSCLES.index(name)
+            ids = np.flatnonzero((w[:, m] > 1e-4) & (model.owner != m) & ~on_midline(v))
+            out.append((m, ids))
+    for s in range(len(SPHINCTERS)):
+        if model.sphincters.radial_gain[s] != 0.0:
+            out.append((P.N_LINEAR + s, np.flatnonzero(model.owner != P.N_LINEAR + s)))
+    return out
 
 
 def load(path: str | Path) -> FaceModel:

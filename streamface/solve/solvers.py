@@ -8,7 +8,7 @@
   sign is lost), vertical-line models (eyes, mouth opening) by the y component with
   its sign. Only the mouth model chosen by the §4.2 decision is solved.
 * "lsq": all 22 channels at once, by ridge-regularised least squares over the
-  displacements of all feature points (F.P. and M.P.), with the channel ranges as
+  displacements of the feature points (F.P.), with the channel ranges as
   bounds; it uses the model's linearity in c (eq. 2.1, 2.2), keeps signs, and fits
   both mouth models together. Two Gauss-Newton steps on the real model then account
   for the sphincters' limits (lids that have met, lips that have closed).
@@ -42,7 +42,7 @@ class SolveResult:
 
 
 class MuscleSolver:
-    def __init__(self, neutral: FaceModel, ridge: float = 1e-3):
+    def __init__(self, neutral: FaceModel, ridge: float = 5e-2):
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -50,7 +50,11 @@ class MuscleSolver:
         mp = neutral.muscle_points
         self._mp = mp
         self._j_mp = np.ascontiguousarray(J[mp, :, np.arange(P.N_CHANNELS)])   # (22, 2)
-        self.observed = np.unique(np.r_[neutral.feature_points, mp])
+        # the feature points only: they are what a frame shows; the muscle points of an
+        # expression model are the fitting's interpolation between them, and weighing
+        # them in pulled the solution away from the points (re-projected corner lift on
+        # franck's reference track, exclusive zones: slope 0.42 with them, 0.52 without)
+        self.observed = np.unique(neutral.feature_points)
         A = J[self.observed].reshape(-1, P.N_CHANNELS)                  # (2K, 22)
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
