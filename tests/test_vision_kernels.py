@@ -146,3 +146,17 @@ def test_eye_component_choice_matches_its_oracle(img, cx, cy):
     n, stats, cent = K.label_components(img, labels)
     assert K.pick_eye_component(stats, cent, cx, cy, 9.6, 6.4, 9.6) == \
         R.pick_eye_component(stats, cent, cx, cy, 9.6, 6.4, 9.6)
+
+
+@settings(max_examples=120, deadline=None)
+@given(arrays(np.float64, st.integers(1, 30), elements=st.floats(100, 180)), st.data())
+def test_opening_bounds_matches_numpy_oracle(profile, data):
+    start = data.draw(st.integers(-1, len(profile)))
+    level = data.draw(st.floats(100, 180))
+    assert tuple(K.opening_bounds(profile, start, level)) == R.opening_bounds(profile, start, level)
+
+
+def test_opening_bounds_spans_the_teeth_between_the_lips():
+    profile = np.array([140, 158, 160, 131, 129, 128, 133, 157, 159, 141], float)   # skin lip teeth lip skin
+    assert tuple(K.opening_bounds(profile, 4, 145.0)) == (3, 7)
+    assert tuple(K.opening_bounds(profile, 1, 145.0)) == (1, 1)                         # on a lip: closed

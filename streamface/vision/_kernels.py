@@ -406,3 +406,22 @@ def pick_eye_component(stats, cent, cx, cy, sigma, stack_dy, min_width):
                 and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > min_width:
             k = j
     return k
+
+
+@njit(cache=True)
+def opening_bounds(profile, start, level):
+    """The run of rows around `start` whose value stays below `level` (a column's
+    redness through the mouth: teeth and the dark inside are less red than the lips).
+
+    profile (n,) float64; returns (a, b) with rows a..b-1 below level, or (start, start)
+    if profile[start] is not below it (closed lips)."""
+    n = profile.shape[0]
+    if start < 0 or start >= n or profile[start] >= level:
+        return start, start
+    a = start
+    while a > 0 and profile[a - 1] < level:
+        a -= 1
+    b = start + 1
+    while b < n and profile[b] < level:
+        b += 1
+    return a, b

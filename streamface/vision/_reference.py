@@ -95,3 +95,13 @@ def pick_eye_component(stats, cent, cx, cy, sigma, stack_dy, min_width):
                 and stats[j, 4] > 0.35 * stats[k, 4] and stats[j, 2] > min_width:
             k = j
     return k
+
+
+def opening_bounds(profile, start, level):
+    """NumPy oracle of `_kernels.opening_bounds`."""
+    profile = np.asarray(profile, float)
+    if not 0 <= start < len(profile) or profile[start] >= level:
+        return start, start
+    lip = np.flatnonzero(profile >= level)
+    above, below = lip[lip < start], lip[lip > start]
+    return (int(above[-1]) + 1 if above.size else 0), (int(below[0]) if below.size else len(profile))

@@ -15,7 +15,9 @@ from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
 LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
-GAP_NEAR = 0.08                           # how near the lips' opening its darkest row must lie
+OPENING_CONTRAST = 8.0                    # the lips' redness above the opening's (Lab a* levels)
+OPENING_HALF_W = 2                        # the opening's redness profile: columns each side of the midline
+OPENING_ABOVE, OPENING_BELOW = 0.04, 0.10 # where the least red row between the lips is looked for
 LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
 LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
 MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
@@ -103,6 +105,27 @@ def _lip_blob(redness, expect):
     return kept[labels], r0, c0
 
 
+def _opening(redness, col, row):
+    """Rows (top, bottom) of the opening between the lips at window column `col`: the
+    run around row `row`, between the two lips' reddest rows, that is less red than
+    both lips (the teeth, the inside), cut halfway between its redness and the paler
+    lip's; None if the column is as red there as the lips (closed lips) or the window
+    misses it. redness: the mouth window's Lab a*."""
+    h, w = redness.shape
+    if not (0 < row < h - 1 and 0 <= col < w):
+        return None
+    red = redness[:, max(col - OPENING_HALF_W, 0):col + OPENING_HALF_W + 1].astype(np.float64).mean(axis=1)
+    up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
+    lip = min(red[up], red[down])                              # the paler lip
+    near = slice(max(row - 1, 0), row + 2)
+    inside = red[near].min()
+    if lip - inside < OPENING_CONTRAST:
+        return None
+    start = max(row - 1, 0) + int(np.argmin(red[near]))
+    a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
+    return (a + up, b + up) if b - a >= 2 else None
+
+
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
     """Mouth corners and the four midline lip points.
 
@@ -166,12 +189,17 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
         rows = np.flatnonzero(mid)
         if rows.size >= 3:
             top, bot = rows[0] + r0, rows[-1] + 1 + r0
-            inside = np.flatnonzero(~mid[rows[0]:rows[-1] + 1])
-            # a gap in the colour is the opening only if the darkest row lies in it
-            # (else it parts a lip from the chin's or the cheeks' redness)
-            near = GAP_NEAR * S
-            if inside.size >= 2 and rows[0] + inside[0] + r0 - near <= row <= rows[0] + inside[-1] + 1 + r0 + near:
-                upper_in, lower_in = rows[0] + inside[0] + r0, rows[0] + inside[-1] + 1 + r0
+    # the opening: from the darkest row, or from the least red one near the lips' line
+    # (bright teeth are not dark); the wider of the two
+    gaps = [_opening(redness, col - c0, int(row) - r0)]
+    lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
+    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
+        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
+        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band))))
+    gaps = [g for g in gaps if g is not None]
+    if gaps:
+        a, b = max(gaps, key=lambda g: g[1] - g[0])
+        upper_in, lower_in = a + r0, b + r0
     # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])
