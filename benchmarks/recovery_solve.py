@@ -9,13 +9,14 @@ points (M.P.) of the deformed model are the observations, without noise and with
 1 px of Gaussian noise per coordinate for a face whose eye distance is --face-px
 pixels. Prints the per-channel mean absolute error of `thesis` and `lsq`.
 
-    python benchmarks/recovery_solve.py --rendered [--target PHOTO]
+    python benchmarks/recovery_solve.py --rendered [--target PHOTO] [--photo-size]
 
 Part (b): each vector rendered by synth on a textured target (default: the shared
 astronaut photo), the points extracted from the frame, then both solvers; beside
 them the same fitting and solving from the frames' true (projected) feature points,
-which is what the 26 points can tell at best. --zones overlap uses the
-overlapping-zone model for the ground truth and the solvers alike.
+which is what the 26 points can tell at best. --photo-size renders at the target
+photo's own size (obama.jpg: 150 px between the eyes) instead of 512x512. --zones
+picks the model (shared, exclusive, overlap) for the ground truth and the solvers alike.
 """
 from __future__ import annotations
 
@@ -87,12 +88,14 @@ def main(argv=None) -> int:
                     help="part (b): render each vector with synth on --target and extract the points")
     ap.add_argument("--zones", choices=ZONES, default="shared",
                     help="the model's zones, for the ground truth and the solvers alike")
+    ap.add_argument("--photo-size", action="store_true",
+                    help="--rendered: frames at the target photo's own size (default 512x512)")
     ap.add_argument("--target", default=None, help="target photo for --rendered (default: ../shared/data's astronaut)")
     args = ap.parse_args(argv)
     if args.rendered:
         from pathlib import Path
         photo = args.target or str(Path(__file__).resolve().parents[2] / "shared" / "data" / "photos" / "astronaut.png")
-        res, found = run_rendered(args.n, args.seed, photo, args.zones)
+        res, found = run_rendered(args.n, args.seed, photo, args.zones, None if args.photo_size else (512, 512))
         print(f"per-channel MAE over {args.n} rendered frames (seed {args.seed}), target {photo}, "
               f"{args.zones} zones; face found in {100 * found:.1f}%; points extracted from the frames, "
               f"and the frames' true points projected")
@@ -115,7 +118,8 @@ def main(argv=None) -> int:
 
 
 
-def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shared"):
+def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shared",
+                 size: tuple[int, int] | None = (512, 512)):
     """Part (b): frames rendered by synth (textured target), through the extractor; and,
     to separate the extractor's share of the error, the same fitting and solving from
     the frames' true feature points (the deformed model's, projected into the frame)."""
@@ -125,7 +129,7 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shar
     from streamface.vision.extract import Extractor
 
     target = load_target(target_photo, zones) if target_photo else None
-    synth = TargetRenderer((512, 512), target, zones=zones)
+    synth = TargetRenderer(size, target, zones=zones)
     model = synth.deformer.model
     fp_idx = model.feature_points
 
