@@ -9,7 +9,8 @@ from hypothesis.extra.numpy import arrays
 from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
-from streamface.model.face import MUSCLES, N_MUSCLES, SHARED_LINEAR, shared_zones
+from streamface.model.face import MUSCLES, N_MUSCLES
+from streamface.model.zones import SHARED_LINEAR, shared_zones
 from streamface.points import POINT_INDEX, POINT_NAMES
 
 SHARED_INDEX = {P.CHANNEL_INDEX[n] for n in SHARED_LINEAR}

@@ -13,7 +13,8 @@ import numpy as np
 
 from streamface import params as P
 from streamface.model import _kernels as K
-from streamface.model.face import FaceModel, shared_zones
+from streamface.model.face import FaceModel
+from streamface.model.zones import shared_zones
 
 
 class Deformer:
@@ -70,6 +71,7 @@ class Deformer:
 
     @property
     def n_entries(self) -> int:
+        """The number of nonzero (vertex, channel) entries of the deformation basis."""
         return len(self._ev)
 
     def jacobian(self) -> np.ndarray:
