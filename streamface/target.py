@@ -65,7 +65,22 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     # through an opening mouth)
     textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
     parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
+    if "mouth_cavity" in parts:
+        parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts)
+
+
+def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> np.ndarray:
+    """Where the mouth cavity's vertices (K, 2) look up the photo: squeezed vertically
+    into the photo's own opening between the inner lips (`share` of its height, about
+    its middle), so an opening wider than the photo's shows the photo's teeth and
+    inside stretched, not its lips again (the observer then saw the lips hardly part).
+    points: the photo's normalised points (26, 2)."""
+    up, lo = points[POINT_INDEX["lip_upper_inner"], 1], points[POINT_INDEX["lip_lower_inner"], 1]
+    y0, y1 = float(xy[:, 1].min()), float(xy[:, 1].max())
+    t = (xy[:, 1] - y0) / max(y1 - y0, 1e-9)                  # 0 at the cavity's bottom, 1 at its top
+    mid, half = 0.5 * (up + lo), 0.5 * share * (up - lo)
+    return np.c_[xy[:, 0], mid - half + 2 * half * t]
 
 
 def lips_parted(points: np.ndarray) -> bool:

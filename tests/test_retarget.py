@@ -234,3 +234,15 @@ def test_a_smiling_photo_keeps_its_teeth_and_a_closed_mouth_its_dark_cavity():
     y0, y1 = int(pts[POINT_INDEX["lip_upper_inner"], 1]) - 1, int(pts[POINT_INDEX["lip_lower_inner"], 1]) + 2
     mouth = (slice(y0, y1), slice(int(x0) + 3, int(x1) - 2))
     assert np.abs(rest[mouth] - astro.image[mouth].astype(int)).mean() < 20
+
+
+def test_an_opening_mouth_shows_the_photos_inside_not_its_lips_again():
+    from streamface.points import POINT_INDEX
+    from streamface.target import inside_the_lips
+    pts = np.zeros((26, 2))
+    pts[POINT_INDEX["lip_upper_inner"], 1], pts[POINT_INDEX["lip_lower_inner"], 1] = -0.80, -0.86
+    cavity = np.array([[-0.2, -0.75], [0.0, -0.95], [0.2, -1.10], [0.1, -0.85]])
+    uv = inside_the_lips(cavity, pts)
+    assert np.array_equal(uv[:, 0], cavity[:, 0])
+    assert uv[:, 1].max() == pytest.approx(-0.83 + 0.024) and uv[:, 1].min() == pytest.approx(-0.83 - 0.024)
+    assert (np.diff(uv[np.argsort(cavity[:, 1]), 1]) > 0).all()           # order kept top to bottom
