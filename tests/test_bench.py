@@ -68,5 +68,5 @@ def test_compare_takes_the_zone_variant():
     from streamface.commands.bench import parse_compare
     from streamface.errors import StreamfaceError
     assert parse_compare("zones=overlap") == ("zones", "overlap")
-    with pytest.raises(StreamfaceError, match="zones=exclusive\\|overlap"):
+    with pytest.raises(StreamfaceError, match="zones=shared\\|exclusive\\|overlap"):
         parse_compare("zones=sideways")
