@@ -62,8 +62,8 @@ def test_ctrl_c_leaves_a_playable_video(tmp_path):
     code, stdout, stderr = D.run_until_file_grows(["demo", "--out", str(out), "--size", "64", "--frames", "1000000"],
                                                   out, 20000, signal.SIGINT)
     assert code == 130, stderr
-    assert "Traceback" not in stderr
-    n_written = int(stdout.split("(")[1].split()[0])
+    assert "Traceback" not in stderr and "wrote" not in stdout
+    n_written = int(stderr.split("interrupted after ")[1].split()[0])
     cap = cv2.VideoCapture(str(out))
     n_read = 0
     while cap.read()[0]:
