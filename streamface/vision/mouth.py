@@ -126,6 +126,26 @@ def _opening(redness, col, row):
     return (a + up, b + up) if b - a >= 2 else None
 
 
+def _inner_lips(gray, redness, col, vc, r0, c0):
+    """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
+    at row `vc`: the opening from the darkest row, or from the least red one near the
+    lips' line (bright teeth are not dark), the wider of the two; both on the darkest
+    row for closed lips. redness: the mouth window, whose corner is patch (r0, c0)."""
+    row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
+    if row < 0:
+        row = vc
+    gaps = [_opening(redness, col - c0, int(row) - r0)]
+    lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
+    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
+        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
+        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band))))
+    gaps = [g for g in gaps if g is not None]
+    if not gaps:
+        return row + 0.5, row + 0.5
+    a, b = max(gaps, key=lambda g: g[1] - g[0])
+    return a + r0, b + r0
+
+
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
     """Mouth corners and the four midline lip points.
 
@@ -179,27 +199,13 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     vc = 0.5 * (out[0, 1] + out[1, 1])
     col = int(round(uc))
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
-    row, contrast = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
-    if row < 0:
-        row = vc
-    upper_in = lower_in = row + 0.5
+    upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0)
     top = bot = None
     if lips is not None:
         mid = lips[:, max(col - c0 - 1, 0):col - c0 + 2].any(axis=1)
         rows = np.flatnonzero(mid)
         if rows.size >= 3:
             top, bot = rows[0] + r0, rows[-1] + 1 + r0
-    # the opening: from the darkest row, or from the least red one near the lips' line
-    # (bright teeth are not dark); the wider of the two
-    gaps = [_opening(redness, col - c0, int(row) - r0)]
-    lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
-    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
-        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
-        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band))))
-    gaps = [g for g in gaps if g is not None]
-    if gaps:
-        a, b = max(gaps, key=lambda g: g[1] - g[0])
-        upper_in, lower_in = a + r0, b + r0
     # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])
