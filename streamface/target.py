@@ -39,7 +39,7 @@ def eye_similarity(points: np.ndarray) -> Similarity:
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
-                      zones: str = "exclusive") -> Target:
+                      zones: str = "shared") -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -65,6 +65,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     # through an opening mouth)
     textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
     parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
+    if "mouth_cavity" in parts:
+        parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(lids_on_margins(model)), parts)
 
 
@@ -87,13 +89,26 @@ def lids_on_margins(model) -> np.ndarray:
     return xy
 
 
+def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> np.ndarray:
+    """Where the mouth cavity's vertices (K, 2) look up the photo: squeezed vertically
+    into the photo's own opening between the inner lips (`share` of its height, about
+    its middle), so an opening wider than the photo's shows the photo's teeth and
+    inside stretched, not its lips again (the observer then saw the lips hardly part).
+    points: the photo's normalised points (26, 2)."""
+    up, lo = points[POINT_INDEX["lip_upper_inner"], 1], points[POINT_INDEX["lip_lower_inner"], 1]
+    y0, y1 = float(xy[:, 1].min()), float(xy[:, 1].max())
+    t = (xy[:, 1] - y0) / max(y1 - y0, 1e-9)                  # 0 at the cavity's bottom, 1 at its top
+    mid, half = 0.5 * (up + lo), 0.5 * share * (up - lo)
+    return np.c_[xy[:, 0], mid - half + 2 * half * t]
+
+
 def lips_parted(points: np.ndarray) -> bool:
     """Whether normalised points (26, 2; eye distance 1, y up) show the lips apart."""
     gap = points[POINT_INDEX["lip_upper_inner"], 1] - points[POINT_INDEX["lip_lower_inner"], 1]
     return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
-def load_target(path: str | Path, zones: str = "exclusive") -> Target:
+def load_target(path: str | Path, zones: str = "shared") -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -101,7 +116,7 @@ def load_target(path: str | Path, zones: str = "exclusive") -> Target:
     path : str or Path
         The photo (any image OpenCV reads).
     zones : str
-        "exclusive" or "overlap": the model variant to fit.
+        "shared", "exclusive" or "overlap": the model variant to fit.
 
     Returns
     -------
@@ -121,7 +136,7 @@ def load_target(path: str | Path, zones: str = "exclusive") -> Target:
     return target_from_image(img, str(path), zones=zones)
 
 
-def target_of(photo: Path | None, video: Path | None, zones: str = "exclusive") -> "Target | None":
+def target_of(photo: Path | None, video: Path | None, zones: str = "shared") -> "Target | None":
     """The target of a command's --target PHOTO or --target-video CLIP, or None for
     the generic model."""
     if video is not None:
@@ -129,7 +144,7 @@ def target_of(photo: Path | None, video: Path | None, zones: str = "exclusive") 
     return load_target(photo, zones) if photo is not None else None
 
 
-def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "exclusive") -> Target:
+def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "shared") -> Target:
     """A target from a clip: the neutral is the median of the points of its first
     `seconds`, the texture the frame whose points lie nearest to that median."""
     from streamface.io.sources import open_source

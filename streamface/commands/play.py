@@ -14,7 +14,7 @@ from streamface.temporal.tracks import combine
 
 def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None, zones: str = "exclusive", framing: str = "photo",
+             progress: bool | None = None, zones: str = "shared", framing: str = "photo",
              vmc: str | None = None) -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps.
 
@@ -39,7 +39,7 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     progress : bool or None
         Show a progress bar.
     zones : str
-        "exclusive" or "overlap".
+        "shared", "exclusive" or "overlap".
     framing : str
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
     vmc : str or None

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.model.weights import centre_offsets, falloff, linear_weights, radial_weights, vertical_weights
+from streamface.model.weights import (centre_offsets, falloff, linear_weights, radial_scale, radial_weights,
+                                      vertical_weights)
 
 # the oracle's surface: its own deformation and the NumPy weights it deforms with
-__all__ = ["centre_offsets", "deform", "displacement", "falloff", "linear_weights", "radial_weights",
-           "sphincter_gain", "vertical_weights"]
+__all__ = ["centre_offsets", "deform", "displacement", "falloff", "linear_weights", "radial_scale",
+           "radial_weights", "sphincter_gain", "vertical_weights"]
 
 
 def sphincter_gain(dy, gains):
@@ -55,7 +56,21 @@ def deform(model, params: np.ndarray) -> np.ndarray:
         toward = 1.0 if s < 2 else -1.0
         out[idx] += displacement(toward * c[P.N_LINEAR + s], sphincter_gain(dy, sp.vertical_gain[s]),
                                  w, u, lim)
-        if sp.radial_gain[s] != 0.0:
-            w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
-            out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
+    from streamface.model.zones import shared_zones
+
+    sp, lm = model.sphincters, model.linear
+    shared = dict(shared_zones(model))
+    for m, extra in shared.items():               # linear muscles beyond their own zone
+        if m < P.N_LINEAR:
+            w, u = linear_weights(v0[extra], lm.fixed[m], lm.skin[m], lm.beta[m], lm.r1[m], lm.r2[m])
+            out[extra] += displacement(c[m], lm.scale[m], w, u)
+    for s in range(len(sp.centre)):               # radial models: own zone and beyond
+        if sp.radial_gain[s] == 0.0:
+            continue
+        idx = np.r_[np.flatnonzero(model.owner == P.N_LINEAR + s), shared.get(P.N_LINEAR + s, [])].astype(int)
+        p = v0[idx]
+        w, u, lim = radial_weights(p, sp.centre[s], sp.inner[s], sp.outer[s], sp.slope[s])
+        if model.zones != "exclusive":
+            w = w * radial_scale(p, sp.centre[s], sp.inner[s], sp.slope[s])
+        out[idx] += displacement(c[P.N_CHANNELS - 1], sp.radial_gain[s], w, u, lim)
     return out

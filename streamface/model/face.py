@@ -13,7 +13,7 @@ or -1.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -85,9 +85,11 @@ class FaceModel:
     #: pre-alignment scales (s_x, s_y) that carry its muscle basis over (see Deformer).
     generic: "FaceModel | None" = None
     prealign: tuple[float, float] = (1.0, 1.0)
-    #: "exclusive" (thesis §2.3: each vertex moves with its owner only) or "overlap"
-    #: (Waters: every muscle moves every vertex of its sector); members (N, 21) bool
-    #: says which muscles move which vertex in the overlap variant.
+    #: "exclusive" (thesis §2.3: each vertex moves with its owner only), "shared" (the
+    #: exclusive zones, and the muscles of `shared_zones` also beyond them; the mouth's
+    #: radial model scales its ellipse evenly) or "overlap" (Waters: every muscle moves
+    #: every vertex of its sector; the radial model as in "shared"); members (N, 21)
+    #: bool says which muscles move which vertex in the overlap variant.
     zones: str = "exclusive"
     members: np.ndarray | None = None
 
@@ -110,17 +112,20 @@ def default_model_path() -> Path:
 _CACHE: dict[str, FaceModel] = {}
 
 
-ZONES = ("exclusive", "overlap")
+ZONES = ("shared", "exclusive", "overlap")
+DEFAULT_ZONES = "shared"
 
 
-def load_generic(zones: str = "exclusive") -> FaceModel:
+def load_generic(zones: str = DEFAULT_ZONES) -> FaceModel:
     """The generic face model shipped with streamface, loaded once per process.
 
     Parameters
     ----------
     zones : str
-        "exclusive" (the thesis's, one muscle per vertex) or "overlap" (Waters'
-        overlapping sectors, see `model.zones.with_overlapping_zones`).
+        "shared" (default: the thesis's exclusive zones with a few muscles acting
+        beyond them, see `model.zones.shared_zones`), "exclusive" (the thesis's, one
+        muscle per vertex) or "overlap" (Waters' overlapping sectors, see
+        `model.zones.with_overlapping_zones`).
 
     Returns
     -------
@@ -136,7 +141,10 @@ def load_generic(zones: str = "exclusive") -> FaceModel:
     if key not in _CACHE:
         from streamface.model.zones import with_overlapping_zones
 
-        _CACHE[key] = _CACHE[path] if zones == "exclusive" else with_overlapping_zones(_CACHE[path])
+        base = _CACHE[path]
+        _CACHE[key] = base if zones == "exclusive" else (
+            replace(base, zones="shared", source=f"{base.source} (shared zones)") if zones == "shared"
+            else with_overlapping_zones(base))
     return _CACHE[key]
 
 
