@@ -22,7 +22,7 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
-                "zones": ("exclusive", "overlap")}
+                "zones": ("exclusive", "overlap"), "lids": ("window", "blob")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -148,6 +148,7 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
     from streamface.pipeline.retargeter import Retargeter, Smoothing
     from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
+    from streamface.vision.extract import Extractor
     startup["import_ms"] = 1000 * (time.perf_counter() - t)
 
     warm = _numba_cache_warm()
@@ -163,8 +164,11 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
         zones = overrides.get("zones", "exclusive")
         tgt = target if zones == "exclusive" or target_photo is None else load_target(target_photo, zones)
         renderer = TargetRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
-        return Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
-                          Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
+        rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
+                        Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
+        if "lids" in overrides:                   # the eyes' own windows or the patch finder's lids
+            rt.extractor = Extractor(lids=overrides["lids"])
+        return rt
 
     t = time.perf_counter()
     configs = {"A": configure({})}
