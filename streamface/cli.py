@@ -12,6 +12,8 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__
+from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
+                                   report_vmc, warn_about_stream, warn_if_no_face)
 from streamface.errors import StreamfaceError
 
 
@@ -80,7 +82,8 @@ def _target_video(p) -> None:
 
 
 def _target_size(p) -> None:
-    p.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
+    p.add_argument("--size", type=parse_size, metavar="WxH",
+                   help="frame size (default: 512, or with --framing photo the photo's)")
 
 
 def _zones(p) -> None:
@@ -122,7 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    drive = _options(_target, _target_size, _zones)            # render a target: synth, play, retarget, live
+    drive = _options(_target, _target_size, _zones, add_framing)  # render a target: synth, play, retarget, live
     tracked = _options(_source, _folder_fps)                    # read a SOURCE: extract, solve, retarget
     _add_file_commands(sub, drive, tracked)
     _add_stream_commands(sub, drive, tracked)
@@ -169,11 +172,11 @@ def _add_file_commands(sub, drive, tracked) -> None:
                                     "ignored) on the shaded generic model, or on a textured personal "
                                     "model of --target PHOTO, into a video.")
     sy.add_argument("params", type=Path, metavar="PARAMS.csv")
-    sy.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    sy.add_argument("--out", required=True, help=OUT_HELP)
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
     sy.set_defaults(run=_run_synth)
 
-    pl = sub.add_parser("play", parents=[drive], help="render a parameter recording onto any face",
+    pl = sub.add_parser("play", parents=[drive, _options(add_vmc)], help="render a parameter recording onto any face",
                         description="Render a recording (a parameter CSV from retarget --params-out, solve "
                                     "or elsewhere) on --target PHOTO or the generic model, resampled by "
                                     "time_s to --fps.")
@@ -183,23 +186,23 @@ def _add_file_commands(sub, drive, tracked) -> None:
     how.add_argument("--blend", type=float, metavar="T",
                      help="in-between expressions of two recordings: (1 - T) first + T second")
     pl.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1)")
-    pl.add_argument("--out", type=Path, required=True, help="video to write (.mp4, .avi, .webm)")
+    pl.add_argument("--out", required=True, help=OUT_HELP)
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
     pl.set_defaults(run=_run_play)
+    add_plot_parser(sub).set_defaults(run=_run_plot)
 
 
 
 def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
-    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver),
+    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc),
                                              _msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
                                     "index), compute its muscle parameters and render them on the target: "
                                     "a textured personal model of --target PHOTO, or the shaded generic "
                                     "model. One output frame per input frame.")
-    rt.add_argument("--out", required=True,
-                    help="video to write (.mp4, .avi, .webm), a folder for PNG frames (ending in /), or null")
+    rt.add_argument("--out", required=True, help=OUT_HELP)
     rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
                                                   "expressive frames of the first --calibration seconds, "
                                                   "re-estimated as the clip goes on)")
@@ -219,7 +222,7 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
     rt.set_defaults(run=_run_retarget)
 
-    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs), _msaa(0)],
+    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs, add_vmc), _msaa(0)],
                         help="a camera drives a target face in a window",
                         description="Show the target face driven live by a camera (or by a video file "
                                     "played at its own frame rate, standing in for one) in a window, with "
@@ -260,19 +263,19 @@ def _run_demo(args) -> int:
 
     w, h = args.size
     n = run_demo(args.out, w, h, args.fps, args.frames, view=args.view, wireframe=args.wireframe)
-    print(f"wrote {args.out} ({n} frames, {w}x{h}, {args.fps:g} fps)")
-    return 0 if n == args.frames else 130
+    return finished(args.out, n, n < args.frames, f"{w}x{h}, {args.fps:g} fps")
 
 
 def _run_extract(args) -> int:
     from streamface.commands.extract import run_extract
 
     r = run_extract(args.source, args.out, args.overlay, args.fps, args.max_frames)
-    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']})"
-          + (f"; overlay {args.overlay}" if args.overlay else ""))
     if r["skipped"]:
         print(f"streamface: skipped {len(r['skipped'])} unreadable file(s): {', '.join(r['skipped'][:5])}",
               file=sys.stderr)
+    warn_if_no_face(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}"
+             + (f"; overlay {args.overlay}" if args.overlay else ""))
     return _exit_code(args.source, r)
 
 
@@ -280,19 +283,19 @@ def _run_solve(args) -> int:
     from streamface.commands.solve import run_solve
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
-    print(f"wrote {args.out} ({r['frames']} frames, parameters in {r['found']})")
+    warn_if_no_face(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
     return _exit_code(args.source, r)
 
 
 def _run_synth(args) -> int:
     from streamface.commands.synth import run_synth
 
-    r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones)
+    r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones, framing=args.framing)
     for line in r["problems"][:10]:
         print(f"streamface: {args.params}: {line}", file=sys.stderr)
     w, h = r["size"]
-    print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
-    return 0
+    return finished(args.out, r["frames"], r["interrupted"], f"{w}x{h}, {r['fps']:g} fps")
 
 
 def _run_retarget(args) -> int:
@@ -305,13 +308,13 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime, zones=args.zones, fixed_neutral=args.fixed_neutral)
+                     realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc,
+                     fixed_neutral=args.fixed_neutral)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
-    print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")
-    if r["frame_errors"]:
-        print(f"streamface: warning: {r['frame_errors']} frame(s) failed and show the previous output "
-              f"(last: {r['last_error']})", file=sys.stderr)
+    warn_about_stream(args.source, r)
+    finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}, {rate:.0f} fps overall; "
+                                                     f"median {t}")
     return _exit_code(args.source, r)
 
 
@@ -322,11 +325,22 @@ def _run_play(args) -> int:
     if mode == "first" and len(args.recordings) > 1:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
-                 args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones)
+                 args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones,
+                 framing=args.framing, vmc=args.vmc)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
+    report_vmc(r["vmc"])
     w, h = r["size"]
-    print(f"wrote {args.out} ({r['frames']} frames, {w}x{h}, {r['fps']:g} fps)")
+    return finished(args.out, r["frames"], r["interrupted"], f"{w}x{h}, {r['fps']:g} fps")
+
+
+def _run_plot(args) -> int:
+    from streamface.commands.plot import run_plot
+
+    r = run_plot(args.recording, args.out, args.at)
+    print("".join(f"streamface: {args.recording}: {line}\n" for line in r["problems"][:10]), end="", file=sys.stderr)
+    print(f"wrote {args.out} ({r['frames']} frames, {r['blinks']} with a blink; radar at frames "
+          f"{r['stretch'][0]}-{r['stretch'][1]})")
     return 0
 
 
@@ -336,9 +350,9 @@ def _run_live(args) -> int:
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
-                 zones=args.zones)
-    print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
-          f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
+                 zones=args.zones, framing=args.framing, vmc=args.vmc)
+    report_vmc(r["vmc"])
+    live_summary(r)
     return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
 
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import screen
-import shared_data as D
 from cli_runner import cli_argv
 from streamface import params as P
 from streamface.render.target_renderer import TargetRenderer
+from streamface.target import load_target
 
 pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
 
@@ -58,12 +58,15 @@ def test_live_window_shows_the_generic_face(tmp_path):
     assert _correlation(shot, neutral) >= 0.5
 
 
-@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 def test_live_window_shows_the_target_photo(tmp_path):
-    photo = D.DATA / "photos" / "astronaut.png"
-    source = D.DATA / "photos" / "franck_neutral.png"
-    face = cv2.cvtColor(cv2.imread(str(source)), cv2.COLOR_BGR2RGB)
+    from streamface.samples import CLIP, PHOTO as photo
+
+    ok, first = cv2.VideoCapture(str(CLIP)).read()           # a GRID speaker's first frame, held still
+    assert ok
+    face = cv2.cvtColor(first, cv2.COLOR_BGR2RGB)
     clip = _still_clip(tmp_path / "still.mp4", face)
     shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"])
     target = cv2.cvtColor(cv2.imread(str(photo)), cv2.COLOR_BGR2RGB)
-    assert _correlation(shot, target) >= 0.5, err
+    x0, y0, x1, y1 = (round(c) for c in TargetRenderer((256, 256), load_target(photo), samples=0,
+                                                       framing="face").crop)     # live's default framing
+    assert _correlation(shot, target[y0:y1, x0:x1]) >= 0.5, err

@@ -1,30 +1,33 @@
 """`streamface play`: a parameter recording (one, the average of several, a blend of two) onto any face."""
 from __future__ import annotations
 
+from contextlib import nullcontext
 from pathlib import Path
 
 from streamface import params as P
 from streamface.io.params_csv import read_params_csv
+from streamface.io.vmc import VmcSender, vmc_summary
 from streamface.pipeline.playback import write_video
 from streamface.render.target_renderer import TargetRenderer
 from streamface.temporal.tracks import combine
 
 
-def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
+def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None, zones: str = "exclusive") -> dict:
+             progress: bool | None = None, zones: str = "exclusive", framing: str = "photo",
+             vmc: str | None = None) -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps.
 
     Parameters
     ----------
     recordings : list of Path
         Parameter CSVs (from retarget --params-out, solve, or elsewhere).
-    out : Path
-        The video to write.
+    out : str or Path
+        Where the frames go: a video, a PNG folder, "vcam" or "null" (`open_sink`).
     target_photo : Path or None
         The face to drive (None: the generic model).
     size : (int, int) or None
-        Frame size (default: the photo's, or 512x512).
+        Frame size (default: the photo's with photo framing, else 512x512).
     fps : float
         Output frame rate; the recordings are resampled by their time_s.
     mode : str
@@ -37,18 +40,26 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
         Show a progress bar.
     zones : str
         "exclusive" or "overlap".
+    framing : str
+        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
+    vmc : str or None
+        HOST:PORT of an avatar app: each frame is sent there too (VMC protocol),
+        and the playback is paced at fps.
 
     Returns
     -------
     dict
-        frames, problems (skipped lines, per file), fps, size.
+        frames, interrupted, problems (skipped lines, per file), fps, size, vmc
+        (the sender's counts, or None).
     """
     from streamface.target import load_target
 
     tracks = [read_params_csv(p) for p in recordings]
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
     target = load_target(target_photo, zones) if target_photo else None
-    renderer = TargetRenderer(size, target, zones=zones)
-    frames = write_video(rows, out, renderer, fps, "play", progress)
+    renderer = TargetRenderer(size, target, zones=zones, framing=framing)
+    with VmcSender(vmc) if vmc else nullcontext() as sender:
+        played = write_video(rows, out, renderer, fps, "play", progress, vmc=sender)
     problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
-    return {"frames": frames, "problems": problems, "fps": fps, "size": renderer.size}
+    return {"frames": played.frames, "interrupted": played.interrupted, "problems": problems, "fps": fps,
+            "size": renderer.size, "vmc": vmc_summary(sender)}

@@ -7,6 +7,7 @@ from pathlib import Path
 from streamface.io.live import LatestFrameSource
 from streamface.io.sinks import open_sink
 from streamface.io.sources import open_source
+from streamface.io.vmc import VmcSender, send_result, vmc_summary
 from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
@@ -21,7 +22,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive", fixed_neutral: bool = False) -> dict:
+                 realtime: bool = False, zones: str = "exclusive", framing: str = "photo",
+                 vmc: str | None = None, fixed_neutral: bool = False) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not
@@ -32,7 +34,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     source : str
         A video file, folder of frames, image or camera index.
     out : str or Path
-        A video file, a folder for PNG frames (ending in /), or "null".
+        A video file, a folder for PNG frames (ending in /), "vcam" or "null".
     target_photo, target_video : Path or None
         The target: a frontal photo, or a clip (its first second's neutral);
         neither: the generic model.
@@ -43,7 +45,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     side_by_side : bool
         The source with its points beside the target.
     size : (int, int) or None
-        Target frame size (default: the photo's, or 512x512).
+        Target frame size (default: the photo's with photo framing, else 512x512).
     method : str
         "lsq" or "thesis".
     gain, calibration_s : float
@@ -59,6 +61,10 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         Pace a file source by its timestamps instead of reading it as fast as possible.
     zones : str
         The model variant of the target and of the subject's solver (see `load_generic`).
+    framing : str
+        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
+    vmc : str or None
+        HOST:PORT of an avatar app to send each frame's expression to (VMC protocol, `io.vmc`).
     fixed_neutral : bool
         The plain median of the first `calibration_s` seconds, never re-estimated.
 
@@ -66,33 +72,55 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     -------
     dict
         frames (written), found, interrupted, timings_ms (median per stage), wall_s,
-        source_failure ("" or why the source ended early), frame_errors, last_error.
+        source_failure ("" or why the source ended early), frame_errors, last_error,
+        vmc (the sender's counts, or None).
     """
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)
-    renderer = TargetRenderer(size, target, samples=msaa, zones=zones)
+    renderer = TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
-    found = 0
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
             (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
+            (VmcSender(vmc) if vmc else nullcontext()) as sender, \
             Progress(src.n_frames, "retarget", enabled=progress) as bar:
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
                         gain, side_by_side, adaptive_neutral=not fixed_neutral)
 
-        def write(results, arrival) -> None:
-            nonlocal found
-            for r in results:
-                sink.write(r.image)
-                found += r.found
-                if recorder is not None:
-                    recorder.write(r)
-                bar.update()
-
+        write = ResultWriter(sink, recorder, sender, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
-        return {"frames": sink.frames, "found": found, "interrupted": report.interrupted,
+        return {"frames": sink.frames, "found": write.found, "interrupted": report.interrupted,
                 "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,
                 "frame_errors": rt.errors + report.frame_errors,
-                "last_error": report.last_error or rt.last_error}
+                "last_error": report.last_error or rt.last_error, "vmc": vmc_summary(sender)}
+
+
+class ResultWriter:
+    """retarget's sink in the frame loop: each result's image into the sink, its row into
+    the recording, its expression over VMC; counts the frames with a face (`found`).
+
+    Parameters
+    ----------
+    sink : Sink
+        Where the images go (`open_sink`).
+    recorder : ParamsRecorder or None
+    sender : VmcSender or None
+    bar : Progress
+    """
+
+    def __init__(self, sink, recorder, sender, bar):
+        self.sink, self.recorder, self.sender, self.bar = sink, recorder, sender, bar
+        self.found = 0
+
+    def __call__(self, results, arrival) -> None:
+        """Take one pushed frame's results (`arrival` unused: files are not paced here)."""
+        for r in results:
+            self.sink.write(r.image)
+            self.found += r.found
+            if self.recorder is not None:
+                self.recorder.write(r)
+            if self.sender is not None:
+                send_result(self.sender, r)
+            self.bar.update()
