@@ -65,26 +65,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     # through an opening mouth)
     textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
     parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
-    return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(lids_on_margins(model)), parts)
+    return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts)
 
-
-#: How far (share of the eye's opening) the lids' texture is taken beyond the lid rows:
-#: the rows sit a little inside the photo's lid margins (where the EAR's points are), and a
-#: closing lid that carried the eye's own pixels down showed a slit of iris when shut.
-LID_TEXTURE_OUT = (0.25, 0.12)              # upper, lower
-
-
-def lids_on_margins(model) -> np.ndarray:
-    """The model's vertices (N, 2), x and y, with each lid row moved away from its eye's
-    centre line by LID_TEXTURE_OUT of the opening there: where the lids' texture is read."""
-    xy = model.vertices[:, :2].copy()
-    for side in "rl":
-        up, low = model.rows[f"lid_upper_{side}"], model.rows[f"lid_lower_{side}"]
-        gap = xy[up, 1] - np.interp(xy[up, 0], *zip(*sorted(xy[low].tolist())))
-        xy[up[1:-1], 1] += LID_TEXTURE_OUT[0] * gap[1:-1]
-        gap_low = np.interp(xy[low, 0], *zip(*sorted(model.vertices[up, :2].tolist()))) - xy[low, 1]
-        xy[low[1:-1], 1] -= LID_TEXTURE_OUT[1] * gap_low[1:-1]
-    return xy
 
 
 def lips_parted(points: np.ndarray) -> bool:
