@@ -64,14 +64,9 @@ def test_at_least_95_percent_of_the_public_api_is_documented():
     assert len(api) > 150 and documented >= 0.95 * len(api)
 
 
-# Over the limits today and being rewritten elsewhere (the mouth finder is moving out of
-# parts.py; build_basis is the muscle-geometry kernel). Nothing else may be.
-KNOWN_OVER = {"streamface/vision/parts.py", "streamface/model/_kernels.py:build_basis"}
-
-
 def test_no_module_over_400_lines_and_no_function_over_80():
     import runpy
     tool = runpy.run_path(str(PACKAGE.parent / "tools" / "code_sizes.py"), run_name="code_sizes")
     over = [m for m, n in tool["module_sizes"]().items() if n > 400]
     over += [f for f, n in tool["function_sizes"]().items() if n > 80]
-    assert sorted(set(over) - KNOWN_OVER) == []
+    assert over == []

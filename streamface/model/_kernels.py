@@ -49,27 +49,7 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
         if m < 0:
             continue
         if m < N_LINEAR:
-            vx = v[i, 0] - fixed[m, 0]
-            vy = v[i, 1] - fixed[m, 1]
-            vz = v[i, 2] - fixed[m, 2]
-            mx = skin[m, 0] - fixed[m, 0]
-            my = skin[m, 1] - fixed[m, 1]
-            mz = skin[m, 2] - fixed[m, 2]
-            d = math.sqrt(vx * vx + vy * vy + vz * vz)
-            ml = math.sqrt(mx * mx + my * my + mz * mz)
-            if d <= 1e-12 or d >= r2[m]:
-                continue
-            cos_a = (vx * mx + vy * my + vz * mz) / (d * ml)
-            if cos_a < cos_beta[m]:
-                continue
-            k = -scale[m] * falloff(d, r1[m], r2[m]) * cos_a / d
-            ev[e] = i
-            ech[e] = m
-            evec[e, 0] = k * vx
-            evec[e, 1] = k * vy
-            evec[e, 2] = k * vz
-            elim[e] = np.inf
-            e += 1
+            e = _linear_entry(v, i, m, fixed, skin, cos_beta, r1, r2, scale, ev, ech, evec, elim, e)
             continue
         s = m - N_LINEAR
         dx = v[i, 0] - centre[s, 0]
@@ -77,48 +57,90 @@ def build_basis(v, owner, fixed, skin, cos_beta, r1, r2, scale,
         half = 1 if dy > 0.0 else 2
         a1, b1 = inner[s, 0], inner[s, half]
         a2, b2 = outer[s, 0], outer[s, half]
-        # vertical-line model: this column's R1, R2 where it meets the ellipses
-        q1 = 1.0 - (dx / a1) ** 2
-        q2 = 1.0 - (dx / a2) ** 2
-        ady = abs(dy)
-        if q1 > 0.0 and ady > 1e-12:
-            r1x = b1 * math.sqrt(q1)
-            r2x = b2 * math.sqrt(max(q2, 0.0))
-            if ady <= r2x:
-                g = vgain[s, 0] if dy > 0.0 else vgain[s, 1]
-                w = falloff(ady, r1x, r2x) * r1x / b1
-                # eyes: +1 closes (toward the line); mouth: +1 opens (away from it)
-                toward = 1.0 if s < 2 else -1.0
-                ev[e] = i
-                ech[e] = N_LINEAR + s
-                evec[e, 0] = 0.0
-                evec[e, 1] = -toward * g * w if dy > 0.0 else toward * g * w
-                evec[e, 2] = 0.0
-                elim[e] = toward * ady
-                e += 1
-        # radial model: R1, R2 along the ray from the centre
+        e = _vertical_entry(i, s, dx, dy, a1, b1, a2, b2, vgain, ev, ech, evec, elim, e)
         if rgain[s] > 0.0:
-            d = math.sqrt(dx * dx + dy * dy)
-            if d > 1e-12:
-                c = dx / d
-                sn = dy / d
-                rr1 = 1.0 / math.sqrt((c / a1) ** 2 + (sn / b1) ** 2)
-                rr2 = 1.0 / math.sqrt((c / a2) ** 2 + (sn / b2) ** 2)
-                if d <= rr2:
-                    w = rgain[s] * falloff(d, rr1, rr2)
-                    if even_radial:
-                        # each ray's step scales with its inner radius: the inner ellipse
-                        # shrinks (pucker) or grows (stretch) evenly, so the corners move
-                        # the full gain and the lips' midpoints hardly at all
-                        w *= rr1 / a1
-                    ev[e] = i
-                    ech[e] = 21
-                    evec[e, 0] = -w * c
-                    evec[e, 1] = -w * sn
-                    evec[e, 2] = 0.0
-                    elim[e] = d
-                    e += 1
+            e = _radial_entry(i, s, dx, dy, a1, b1, a2, b2, rgain[s], even_radial, ev, ech, evec, elim, e)
     return e
+
+
+@njit(cache=True)
+def _linear_entry(v, i, m, fixed, skin, cos_beta, r1, r2, scale, ev, ech, evec, elim, e):
+    """Eq. 2.1's entry of vertex i under linear muscle m at slot e; returns the next slot."""
+    vx = v[i, 0] - fixed[m, 0]
+    vy = v[i, 1] - fixed[m, 1]
+    vz = v[i, 2] - fixed[m, 2]
+    mx = skin[m, 0] - fixed[m, 0]
+    my = skin[m, 1] - fixed[m, 1]
+    mz = skin[m, 2] - fixed[m, 2]
+    d = math.sqrt(vx * vx + vy * vy + vz * vz)
+    ml = math.sqrt(mx * mx + my * my + mz * mz)
+    if d <= 1e-12 or d >= r2[m]:
+        return e
+    cos_a = (vx * mx + vy * my + vz * mz) / (d * ml)
+    if cos_a < cos_beta[m]:
+        return e
+    k = -scale[m] * falloff(d, r1[m], r2[m]) * cos_a / d
+    ev[e] = i
+    ech[e] = m
+    evec[e, 0] = k * vx
+    evec[e, 1] = k * vy
+    evec[e, 2] = k * vz
+    elim[e] = np.inf
+    return e + 1
+
+
+@njit(cache=True)
+def _vertical_entry(i, s, dx, dy, a1, b1, a2, b2, vgain, ev, ech, evec, elim, e):
+    """The vertical-line model's entry (eq. 2.2) of vertex i at (dx, dy) from sphincter s's
+    centre line: this column's R1, R2 where it meets the ellipses. Returns the next slot."""
+    q1 = 1.0 - (dx / a1) ** 2
+    q2 = 1.0 - (dx / a2) ** 2
+    ady = abs(dy)
+    if q1 <= 0.0 or ady <= 1e-12:
+        return e
+    r1x = b1 * math.sqrt(q1)
+    r2x = b2 * math.sqrt(max(q2, 0.0))
+    if ady > r2x:
+        return e
+    g = vgain[s, 0] if dy > 0.0 else vgain[s, 1]
+    w = falloff(ady, r1x, r2x) * r1x / b1
+    # eyes: +1 closes (toward the line); mouth: +1 opens (away from it)
+    toward = 1.0 if s < 2 else -1.0
+    ev[e] = i
+    ech[e] = N_LINEAR + s
+    evec[e, 0] = 0.0
+    evec[e, 1] = -toward * g * w if dy > 0.0 else toward * g * w
+    evec[e, 2] = 0.0
+    elim[e] = toward * ady
+    return e + 1
+
+
+@njit(cache=True)
+def _radial_entry(i, s, dx, dy, a1, b1, a2, b2, gain, even_radial, ev, ech, evec, elim, e):
+    """The radial model's entry (eq. 2.2) of vertex i: R1, R2 along the ray from the
+    centre. Returns the next slot."""
+    d = math.sqrt(dx * dx + dy * dy)
+    if d <= 1e-12:
+        return e
+    c = dx / d
+    sn = dy / d
+    rr1 = 1.0 / math.sqrt((c / a1) ** 2 + (sn / b1) ** 2)
+    rr2 = 1.0 / math.sqrt((c / a2) ** 2 + (sn / b2) ** 2)
+    if d > rr2:
+        return e
+    w = gain * falloff(d, rr1, rr2)
+    if even_radial:
+        # each ray's step scales with its inner radius: the inner ellipse shrinks
+        # (pucker) or grows (stretch) evenly, so the corners move the full gain and
+        # the lips' midpoints hardly at all
+        w *= rr1 / a1
+    ev[e] = i
+    ech[e] = 21
+    evec[e, 0] = -w * c
+    evec[e, 1] = -w * sn
+    evec[e, 2] = 0.0
+    elim[e] = d
+    return e + 1
 
 
 @njit(cache=True)
