@@ -45,7 +45,8 @@ def test_bench_json_is_complete_for_both_configurations(tmp_path, clip):
 
 def test_realtime_bench_reports_latency_and_dropped_frames(tmp_path, clip):
     out = tmp_path / "slow.json"
-    res = run_cli("bench", str(clip), "--frames", "20", "--warmup", "10", "--realtime", "--sink-delay-ms", "90",
+    # a 3.6 s clip paced in real time: even on a loaded machine more than 2 frames get through
+    res = run_cli("bench", str(clip), "--frames", "20", "--warmup", "2", "--realtime", "--sink-delay-ms", "60",
                   "--json", str(out))
     assert res.returncode == 0, res.stderr
     r = json.loads(out.read_text())

@@ -121,7 +121,9 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
                         max_frames=warmup + frames, warmup_frames=warmup)
     if loop.frames <= warmup:
-        raise StreamfaceError(f"{source} has {loop.frames} frames, not more than the {warmup} warm-up frames")
+        got = f"delivered {loop.frames} frames in real time (the others were dropped)" if realtime \
+            else f"has {loop.frames} frames"
+        raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
     startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
     startup["first_frame_kernels_ms"] = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
     startup["time_to_first_output_ms"] = \
