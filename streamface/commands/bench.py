@@ -22,7 +22,7 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
-                "zones": ("exclusive", "overlap"), "lids": ("window", "blob")}
+                "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -161,8 +161,8 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
 
     def configure(overrides: dict):
         s = overrides.get("smooth", "on")
-        zones = overrides.get("zones", "exclusive")
-        tgt = target if zones == "exclusive" or target_photo is None else load_target(target_photo, zones)
+        zones = overrides.get("zones", "shared")
+        tgt = target if zones == "shared" or target_photo is None else load_target(target_photo, zones)
         renderer = TargetRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)

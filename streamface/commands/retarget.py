@@ -22,7 +22,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive", framing: str = "photo",
+                 realtime: bool = False, zones: str = "shared", framing: str = "photo",
                  vmc: str | None = None, fixed_neutral: bool = False) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 

@@ -12,7 +12,7 @@ from streamface.render.target_renderer import TargetRenderer
 
 def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, zones: str = "exclusive", framing: str = "photo") -> dict:
+              progress: bool | None = None, zones: str = "shared", framing: str = "photo") -> dict:
     """Render a parameter CSV, one frame per row, into a video.
 
     Parameters
@@ -30,7 +30,7 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
     progress : bool or None
         Show a progress bar.
     zones : str
-        "exclusive" or "overlap".
+        "shared", "exclusive" or "overlap".
     framing : str
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
 

@@ -152,3 +152,34 @@ def with_overlapping_zones(model: FaceModel) -> FaceModel:
     for s in range(len(SPHINCTERS)):
         members[:, P.N_LINEAR + s] = model.owner == P.N_LINEAR + s
     return replace(model, zones="overlap", members=members, source=f"{model.source} (overlapping zones)")
+
+
+#: Linear muscles that own no feature point in the exclusive zones but move the face's
+#: features in every real face (the angular depressor lowers the mouth's corners, the
+#: corrugator the brows): with "shared" zones they act over their whole sector, adding
+#: to the owner's pull (in the overlap variant every linear muscle does).
+SHARED_LINEAR = ("angular_depressor_r", "angular_depressor_l", "corrugator_r", "corrugator_l")
+
+
+def shared_zones(model: FaceModel) -> list[tuple[int, np.ndarray]]:
+    """(muscle index, vertex indices) that a muscle moves beyond its exclusive zone:
+    none with the thesis's exclusive zones; with "shared" ones, `SHARED_LINEAR` over
+    the vertices of their sector that another muscle owns (sided muscles stop at the
+    midline), and the mouth's radial model over the rest of its elliptical zone, so
+    that the mouth's corners, which follow the zygomatic major, narrow in a pucker and
+    widen in a stretch. The overlap variant's members already hold the linear
+    muscles' sectors, so only the radial model's share is added there.
+    """
+    out = []
+    if model.zones == "exclusive":
+        return out
+    v = np.asarray(model.vertices, float)
+    if model.zones == "shared":
+        w = influence(v, model.linear, model.sphincters)
+        for name in SHARED_LINEAR:
+            m = MUSCLES.index(name)
+            out.append((m, np.flatnonzero((w[:, m] > 1e-4) & (model.owner != m) & ~on_midline(v))))
+    for s in range(len(SPHINCTERS)):
+        if model.sphincters.radial_gain[s] != 0.0:
+            out.append((P.N_LINEAR + s, np.flatnonzero(model.owner != P.N_LINEAR + s)))
+    return out
