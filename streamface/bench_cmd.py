@@ -64,7 +64,8 @@ def parse_compare(text: str) -> tuple[str, str]:
 
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
-              sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq") -> dict:
+              sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq",
+              pose: bool = True, pose_normalise: str = "3d") -> dict:
     t_start = time.perf_counter()
     startup = {}
     t = time.perf_counter()
@@ -91,7 +92,9 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         tgt = target if zones == "exclusive" or target_photo is None else load_target(target_photo, zones)
         renderer = SynthRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         return Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
-                          Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
+                          Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
+                          pose=overrides.get("pose", "on" if pose else "off") == "on",
+                          pose_normalise=overrides.get("pose_normalise", pose_normalise))
 
     t = time.perf_counter()
     configs = {"A": configure({})}

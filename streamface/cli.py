@@ -22,6 +22,15 @@ def add_zones(parser) -> None:
                              "sectors meet, so more channels show in the feature points)")
 
 
+def add_pose(parser, normalise: bool = True) -> None:
+    parser.add_argument("--no-pose", action="store_true",
+                        help="keep the target's head still (default: it turns, nods and tilts with the source's)")
+    if normalise:
+        parser.add_argument("--pose-normalise", choices=("3d", "2d"), default="3d",
+                            help="expression measured in the head's own frame, its pose undone (3d, default), "
+                                 "or by the thesis's 2-D normalisation of roll and scale (2d)")
+
+
 def parse_size(text: str) -> tuple[int, int]:
     """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
     try:
@@ -157,6 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="multisampling of the render (0 fastest, default 4)")
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
     add_zones(rt)
+    add_pose(rt)
     rt.set_defaults(run=_run_retarget)
 
     pl = sub.add_parser("play", help="render a parameter recording onto any face",
@@ -174,6 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--fps", type=positive_float, default=30.0, help="output frame rate (default: 30)")
     pl.add_argument("--size", type=parse_size, metavar="WxH", help="frame size (default: the photo's, or 512)")
     add_zones(pl)
+    add_pose(pl, normalise=False)
     pl.set_defaults(run=_run_play)
 
     lv = sub.add_parser("live", help="a camera drives a target face in a window",
@@ -192,6 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
     lv.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0, help="multisampling (default 0)")
     add_zones(lv)
+    add_pose(lv)
     lv.set_defaults(run=_run_live)
 
     be = sub.add_parser("bench", help="where every millisecond of a frame goes",
@@ -209,6 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, zones=overlap, ...")
     be.add_argument("--msaa", type=int, choices=(0, 2, 4, 8), default=0)
     be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
+    add_pose(be)
     be.set_defaults(run=_run_bench)
     return ap
 
@@ -263,7 +276,8 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime, zones=args.zones)
+                     realtime=args.realtime, zones=args.zones, pose=not args.no_pose,
+                     pose_normalise=args.pose_normalise)
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     print(f"wrote {args.out} ({r['frames']} frames, face found in {r['found']}, {rate:.0f} fps overall; median {t})")
@@ -284,7 +298,8 @@ def _run_play(args) -> int:
     if mode == "first" and len(args.recordings) > 1:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
-                 args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones)
+                 args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones,
+                 pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -298,7 +313,7 @@ def _run_live(args) -> int:
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
-                 zones=args.zones)
+                 zones=args.zones, pose=not args.no_pose, pose_normalise=args.pose_normalise)
     print(f"showed {r['shown']} frames in {r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
           f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms")
     return 0
@@ -310,7 +325,8 @@ def _run_bench(args) -> int:
     if args.compare:
         parse_compare(args.compare)
     r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
-                  args.sink_delay_ms, msaa=args.msaa)
+                  args.sink_delay_ms, msaa=args.msaa, pose=not args.no_pose,
+                  pose_normalise=args.pose_normalise)
     print(format_report(r))
     if args.json:
         print(f"wrote {args.json}")

@@ -21,7 +21,8 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
-             warmup_s: float = 0.0, zones: str = "exclusive") -> dict:
+             warmup_s: float = 0.0, zones: str = "exclusive", pose: bool = True,
+             pose_normalise: str = "3d") -> dict:
     """Keys in the window: space or c recalibrates the neutral, q or Esc quits.
 
     The latency figures leave out the first `warmup_s` seconds (numba and texture
@@ -37,7 +38,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     is_file = not source.isdigit()
     live = LatestFrameSource(src, pace=is_file)
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),
-                    side_by_side=side_by_side, live=True)
+                    side_by_side=side_by_side, live=True, pose=pose, pose_normalise=pose_normalise)
     neutral_view = renderer.render(P.zeros()).copy()
     csv = ParamsCsvWriter(params_out, PARAMS_EXTRA) if params_out else None
     latencies, shown, t_start = [], 0, time.monotonic()
@@ -53,7 +54,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
                 results = rt.push(item.frame.index, item.frame.time_s, item.frame.image)
                 if csv is not None:
                     for r in results:
-                        csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
+                        csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink, *r.pose))
                 image = results[-1].image if results else neutral_view
                 latency = time.monotonic() - item.arrived
                 if time.monotonic() - t_start >= warmup_s:

@@ -10,7 +10,7 @@ file gives exactly one output frame per input frame. Each stage is timed.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -21,6 +21,7 @@ from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
+from streamface.temporal.head_motion import NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
@@ -59,17 +60,23 @@ class FrameResult:
     blink: np.ndarray
     image: np.ndarray | None          # None for a frame solved but not drawn (live catch-up)
     points: FacePoints
+    pose: np.ndarray = field(default_factory=lambda: NEUTRAL6.copy())   # (6,), see temporal.head_motion
 
 
 class Retargeter:
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
-                 live: bool = False):
-        """renderer: a SynthRenderer (target or generic) with .render(params) -> RGB.
+                 live: bool = False, pose: bool = True, pose_normalise: str = "3d"):
+        """renderer: a SynthRenderer (target or generic) with .render(params, pose) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
-        rendered; the others are solved, so the filters see them, but not drawn."""
+        rendered; the others are solved, so the filters see them, but not drawn.
+        pose: render the target with the source's head pose (False: the head stays
+        still); pose_normalise: "3d" or "2d", see `FrameSolver`."""
         self.live = live
+        self.pose, self.pose_normalise = pose, pose_normalise
+        self._frame_size: tuple[int, int] | None = None
+        self._motion: HeadMotion | None = None
         self.renderer = renderer
         self.method = method
         self.extractor = Extractor()
@@ -83,6 +90,7 @@ class Retargeter:
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(getattr(renderer, "zones", "exclusive"))
+        self._neutral_given = neutral_points
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)
         self._calib: list[np.ndarray] = []
@@ -94,7 +102,9 @@ class Retargeter:
         self.timings = Timings()
 
     def _solver_for(self, neutral_points: np.ndarray) -> FrameSolver:
-        return FrameSolver(neutral_points, self._generic, self.method)
+        solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size)
+        self._motion = HeadMotion(solver.head.neutral) if solver.head is not None else None
+        return solver
 
     def recalibrate(self) -> None:
         """Take the subject's neutral again from the next frames."""
@@ -103,6 +113,10 @@ class Retargeter:
 
     def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
         """Feed one frame; returns the frames that are ready (none while calibrating)."""
+        if self._frame_size is None and getattr(image, "ndim", 0) >= 2:
+            self._frame_size = (image.shape[1], image.shape[0])
+            if self._neutral_given is not None and self.solver is not None:   # now with a pose
+                self.solver = self._solver_for(self._neutral_given)
         t0 = time.perf_counter()
         fp = self.extractor.process(image, time_s)
         acquire = self.extractor.last_acquire_s
@@ -158,9 +172,14 @@ class Retargeter:
         else:
             params = self._last                       # no face: hold the last expression
         t1 = time.perf_counter()
+        pose = self._motion.update(self.solver.last_pose if solved else None, time_s) \
+            if self._motion is not None else NEUTRAL6.copy()
+        t1b = time.perf_counter()
         if solved:
             self.timings.add("fit", self.solver.last_fit_s)
-            self.timings.add("solve", t1 - t0 - self.solver.last_fit_s)
+            self.timings.add("pose", self.solver.last_pose_s + t1b - t1)
+            self.timings.add("solve", t1 - t0 - self.solver.last_fit_s - self.solver.last_pose_s)
+        t1 = t1b
         params = P.clamp(params * self.gain)
         if self._filter is not None:
             params = P.clamp(self._filter(params, time_s))
@@ -169,7 +188,8 @@ class Retargeter:
             params[EYES] = np.maximum(closure, np.minimum(params[EYES], 0.0))
         self._last = params
         t2 = time.perf_counter()
-        rendered = self.renderer.render(params) if render else None
+        rendered = (self.renderer.render(params, pose) if self.pose else self.renderer.render(params)) \
+            if render else None
         t3 = time.perf_counter()
         if self.side_by_side and rendered is not None:
             rendered = side_by_side(image, fp, rendered)
@@ -182,7 +202,7 @@ class Retargeter:
             self.timings.add("readback", readback)
         if rendered is not None:
             self._last_image = rendered
-        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp)
+        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp, pose)
 
 
 def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:

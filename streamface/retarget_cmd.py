@@ -12,8 +12,9 @@ from streamface.io.sinks import open_sink
 from streamface.pipeline import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.synth_cmd import SynthRenderer
+from streamface.temporal.head_motion import POSE_COLUMNS
 
-PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
+PARAMS_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l", *POSE_COLUMNS)
 
 
 def newest_frames(src):
@@ -34,7 +35,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float = 1.0, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "exclusive") -> dict:
+                 realtime: bool = False, zones: str = "exclusive", pose: bool = True,
+                 pose_normalise: str = "3d") -> dict:
     """out: a video file, a folder for PNG frames, or "null". realtime: pace a file
     source by its timestamps instead of reading it as fast as possible. zones: the
     model variant of the target and of the subject's solver (see `load_generic`)."""
@@ -48,7 +50,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     t_start = time.perf_counter()
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, StopOnSigint() as stop:
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
-                        gain, side_by_side)
+                        gain, side_by_side, pose=pose, pose_normalise=pose_normalise)
         csv = ParamsCsvWriter(params_out, PARAMS_EXTRA) if params_out else None
         try:
             with Progress(src.n_frames, "retarget", enabled=progress) as bar:
@@ -60,7 +62,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                         rt.timings.add("encode", time.perf_counter() - t0)
                         found += r.found
                         if csv is not None:
-                            csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
+                            csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink, *r.pose))
                         bar.update()
 
                 clock0 = time.monotonic()

@@ -13,6 +13,7 @@ from streamface.io.video import VideoWriter
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.progress import Progress
+from streamface.render.posed import PosedHead
 from streamface.render.renderer import Renderer, View
 
 
@@ -36,6 +37,7 @@ class SynthRenderer:
             self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
             m = target.to_image.matrix() * [[w / iw], [h / ih]]
             self.renderer.set_view(View.from_affine(m))
+        self.head = PosedHead(model, self.renderer, target)
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
@@ -54,13 +56,17 @@ class SynthRenderer:
             return target.image.shape[1], target.image.shape[0]
         return 512, 512
 
-    def render(self, params: np.ndarray) -> np.ndarray:
+    def render(self, params: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
+        """params (22,); pose (6,) the head's yaw, pitch, roll (degrees), x, y (eye
+        distances) and scale (see `render.posed`), None: the head as in the photo."""
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
         self.last_deform_s = time.perf_counter() - t0
+        m, backdrop = self.head.frame(self._verts, pose)
         if self.target is None:
-            return self.renderer.render(self._verts)
-        return self.renderer.render(self._verts, mode="textured", background_image=True)
+            return self.renderer.render(self._verts, model_matrix=m)
+        return self.renderer.render(self._verts, mode="textured", background_image=True,
+                                    model_matrix=m, backdrop=backdrop)
 
 
 def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
@@ -70,19 +76,20 @@ def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
     return np.stack([np.interp(t, time_s, params[:, c]) for c in range(params.shape[1])], axis=1)
 
 
-def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.ndarray:
+def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5, attr: str = "params") -> np.ndarray:
     """The applications of thesis ch. 6 on recordings resampled to `fps` over their common
     time span: "average" (the mean expression of several people), "blend" ((1 - b) A + b B,
-    in-between expressions of two), or "first" (one recording as it is)."""
+    in-between expressions of two), or "first" (one recording as it is). attr: the
+    tracks' rows to combine ("params", or "pose" where every track has one)."""
     if mode == "first":
-        return resample(tracks[0].time_s, tracks[0].params, fps)
+        return resample(tracks[0].time_s, getattr(tracks[0], attr), fps)
     start = max(tr.time_s[0] for tr in tracks)
     end = min(tr.time_s[-1] for tr in tracks)
     if end < start:
         raise StreamfaceError("the recordings share no time span to combine")
     t = np.arange(start, end + 0.5 / fps, 1.0 / fps)
-    rows = [np.stack([np.interp(t, tr.time_s, tr.params[:, c]) for c in range(tr.params.shape[1])], axis=1)
-            for tr in tracks]
+    rows = [np.stack([np.interp(t, tr.time_s, getattr(tr, attr)[:, c]) for c in range(getattr(tr, attr).shape[1])],
+                     axis=1) for tr in tracks]
     if mode == "average":
         return np.mean(rows, axis=0)
     if mode == "blend":
@@ -93,24 +100,26 @@ def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.n
 
 
 def write_video(rows: np.ndarray, out: Path, synth: SynthRenderer, fps: float, label: str,
-                progress: bool | None = None) -> int:
-    """Render each parameter row (K, 22) into a video at `out`; returns the frames written.
-    Ctrl-C stops after the current frame; the file stays playable."""
+                progress: bool | None = None, poses: np.ndarray | None = None) -> int:
+    """Render each parameter row (K, 22), with its head pose (K, 6) if given, into a
+    video at `out`; returns the frames written. Ctrl-C stops after the current frame;
+    the file stays playable."""
     w, h = synth.size
     with VideoWriter(out, w, h, fps) as video, StopOnSigint() as stop, \
             Progress(len(rows), label, enabled=progress) as bar:
-        for p in rows:
+        for k, p in enumerate(rows):
             if stop.requested:
                 break
-            video.write(synth.render(p))
+            video.write(synth.render(p, poses[k] if poses is not None else None))
             bar.update()
         return video.frames
 
 
 def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None, zones: str = "exclusive") -> dict:
-    """Render one recording, the average of several, or a blend of two, resampled to fps."""
+             progress: bool | None = None, zones: str = "exclusive", pose: bool = True) -> dict:
+    """Render one recording, the average of several, or a blend of two, resampled to fps;
+    with the recorded head pose unless `pose` is False or a recording has none."""
     from streamface import params as P
     from streamface.target import load_target
 
@@ -118,7 +127,9 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
     target = load_target(target_photo, zones) if target_photo else None
     synth = SynthRenderer(size, target, zones=zones)
-    frames = write_video(rows, out, synth, fps, "play", progress)
+    poses = combine(tracks, fps, mode, blend, "pose") if pose and all(tr.pose is not None for tr in tracks) \
+        else None
+    frames = write_video(rows, out, synth, fps, "play", progress, poses)
     problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
     return {"frames": frames, "problems": problems, "fps": fps, "size": synth.size}
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-STAGES = ("decode", "acquire", "extract", "fit", "solve", "smooth", "deform", "render", "readback",
+STAGES = ("decode", "acquire", "extract", "pose", "fit", "solve", "smooth", "deform", "render", "readback",
           "encode", "end_to_end")
 
 

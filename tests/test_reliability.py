@@ -44,11 +44,11 @@ class FlakyRenderer:
         self.last_deform_s = 0.0
         self.renderer = self.inner.renderer
 
-    def render(self, p):
+    def render(self, p, pose=None):
         self.calls += 1
         if self.calls == 5:
             raise RuntimeError("GPU hiccup")
-        out = self.inner.render(p)
+        out = self.inner.render(p, pose)
         self.last_deform_s = self.inner.last_deform_s
         return out
 

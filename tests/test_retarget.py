@@ -9,7 +9,7 @@ import pytest
 import shared_data as D
 from streamface import expressions as E
 from streamface import params as P
-from streamface.io.params_csv import ParamsCsvWriter
+from streamface.io.params_csv import POSE_COLUMNS, ParamsCsvWriter
 from streamface.pipeline import Retargeter, Smoothing
 from streamface.points import POINT_NAMES
 from streamface.synth_cmd import SynthRenderer
@@ -53,9 +53,13 @@ def test_retarget_one_frame_per_input_and_a_recording(tmp_path, actor_clip):
     frames = read_video(out)
     assert len(frames) == len(seq) and frames[0].shape == (256, 256, 3)
     rows = list(csv.reader(rec.open()))
-    assert rows[0][-4:] == ["ear_r", "ear_l", "blink_r", "blink_l"] and len(rows) == len(seq) + 1
+    head = rows[0]
+    assert head[25:29] == ["ear_r", "ear_l", "blink_r", "blink_l"] and len(rows) == len(seq) + 1
+    assert head[29:] == list(POSE_COLUMNS)
     vals = np.array([[float(c) if c else np.nan for c in r[3:25]] for r in rows[1:]])
-    assert all(r[-2] in ("0", "1") and r[-1] in ("0", "1") for r in rows[1:])
+    assert all(r[27] in ("0", "1") and r[28] in ("0", "1") for r in rows[1:])
+    pose = np.array([[float(c) for c in r[29:]] for r in rows[1:]])
+    assert np.abs(pose[:, :3]).max() < 3.0 and np.abs(pose[:, 5] - 1).max() < 0.05   # the actor's head is still
     assert vals[44:50, P.CHANNEL_INDEX["orbicularis_oris_vertical"]].mean() > 0.5
     assert np.abs(vals[5:29]).max() < 0.2                              # a still neutral stays near 0
 
@@ -67,7 +71,8 @@ def test_a_source_blink_closes_the_targets_eyes():
 
     target = load_target(D.DATA / "photos" / "astronaut.png")
     renderer = SynthRenderer((512, 512), target)
-    rt = Retargeter(renderer, smoothing=Smoothing(), calibration_frames=24)
+    # the head still (pose=False): the eye region is compared at a fixed place
+    rt = Retargeter(renderer, smoothing=Smoothing(), calibration_frames=24, pose=False)
     cap = cv2.VideoCapture(str(D.clip_path("franck")))
     results = []
     for i in range(180):

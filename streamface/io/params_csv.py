@@ -20,6 +20,10 @@ from streamface.errors import StreamfaceError
 from streamface.io.csv_rows import RowWriter
 
 HEADER = ["frame", "time_s", "found", *P.CHANNELS]
+#: The head pose columns of a recording (see `streamface.temporal.head_motion`): degrees,
+#: eye distances and the apparent scale; recordings without them play with a still head.
+POSE_COLUMNS = ("yaw_deg", "pitch_deg", "roll_deg", "head_x", "head_y", "head_scale")
+NEUTRAL_POSE = (0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
 def _extra_cell(v) -> str:
@@ -50,6 +54,7 @@ class ParamsTrack:
     params: np.ndarray
     problems: list[str] = field(default_factory=list)
     missing_channels: list[str] = field(default_factory=list)
+    pose: np.ndarray | None = None        # (T, 6) POSE_COLUMNS, or None when not recorded
 
 
 def read_params_csv(path: str | Path) -> ParamsTrack:
@@ -69,7 +74,8 @@ def read_params_csv(path: str | Path) -> ParamsTrack:
     missing = [c for c in P.CHANNELS if c not in col]
     if len(missing) == P.N_CHANNELS:
         raise StreamfaceError(f"{path}: none of the 22 channel columns is present")
-    frames, times, found, params, problems = [], [], [], [], []
+    has_pose = all(c in col for c in POSE_COLUMNS)
+    frames, times, found, params, poses, problems = [], [], [], [], [], []
     last_t = -math.inf
     for n, row in enumerate(rows[1:], start=2):
         if not row or all(not c.strip() for c in row):
@@ -91,9 +97,11 @@ def read_params_csv(path: str | Path) -> ParamsTrack:
             if t < last_t:
                 raise ValueError(f"time goes back ({t:g} s after {last_t:g} s)")
             ok = row[col["found"]].strip() not in ("0", "false", "False") if "found" in col else True
+            pose = _pose_cells(row, col) if has_pose else None
         except (ValueError, IndexError) as e:
             problems.append(f"line {n}: {e}")
             continue
+        poses.append(pose)
         last_t = t
         frames.append(fr)
         times.append(t)
@@ -105,4 +113,17 @@ def read_params_csv(path: str | Path) -> ParamsTrack:
     clamped = P.clamp(p)
     if not np.array_equal(clamped, p):
         problems.append("values outside the channel ranges were clamped")
-    return ParamsTrack(np.array(frames), np.array(times), np.array(found), clamped, problems, missing)
+    return ParamsTrack(np.array(frames), np.array(times), np.array(found), clamped, problems, missing,
+                       np.array(poses) if has_pose else None)
+
+
+def _pose_cells(row: list[str], col: dict[str, int]) -> list[float]:
+    """A row's pose; empty cells (a frame without a pose) are the neutral pose."""
+    out = []
+    for name, neutral in zip(POSE_COLUMNS, NEUTRAL_POSE):
+        cell = row[col[name]].strip()
+        v = float(cell) if cell else neutral
+        if not math.isfinite(v):
+            raise ValueError(f"{name} is {cell}")
+        out.append(v)
+    return out

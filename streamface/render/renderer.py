@@ -148,6 +148,7 @@ class Renderer:
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
         self._texture = None
+        self._backdrop = None
         self._textured_parts: set[str] = set()
         self.last_readback_s = 0.0
         self._uniforms: dict[View, tuple[bytes, bytes]] = {}
@@ -196,13 +197,17 @@ class Renderer:
     # ------------------------------------------------------------------ frame
     def render(self, vertices: np.ndarray, *, mode: str = "shaded", wireframe: bool = False,
                view: str | View | None = None, background_image: bool = False,
-               out: np.ndarray | None = None) -> np.ndarray:
+               out: np.ndarray | None = None, model_matrix: np.ndarray | None = None,
+               backdrop: np.ndarray | None = None) -> np.ndarray:
         """Draw the skin at `vertices` (N, 3) with the parts; return (H, W, 3) uint8 RGB.
 
         mode "shaded" (lit vertex colours) or "textured" (needs `set_texture`);
         view "front", "side" or a View (default: the renderer's view);
         background_image draws the texture image behind the face (textured mode).
         `out`, if given, is a C-contiguous (H, W, 3) uint8 array to read into.
+        model_matrix (4, 4): moves the face and its parts (a head pose) before the view;
+        backdrop (K, 3): the positions of the textured backdrop mesh (`set_backdrop`),
+        drawn over the background image and under the face, not moved by model_matrix.
         """
         if mode not in ("shaded", "textured"):
             raise ValueError(f"mode must be 'shaded' or 'textured', got {mode!r}")
@@ -225,8 +230,12 @@ class Renderer:
             if background_image:
                 ctx.disable(moderngl.DEPTH_TEST)
                 self._bg.render()
+            if backdrop is not None and self._backdrop is not None:
+                self._draw_backdrop(backdrop, v)
         ctx.enable(moderngl.DEPTH_TEST)
         mvp, normal_rot = self._matrices(v)
+        if model_matrix is not None:
+            mvp, normal_rot = self._posed_matrices(v, model_matrix)
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
         for name, (vao, _) in self._parts.items():
@@ -254,6 +263,35 @@ class Renderer:
             m = self._uniforms[v] = (v.mvp(self.width, self.height).T.astype(np.float32).tobytes(),
                                      v.normal_rotation().T.astype(np.float32).tobytes())
         return m
+
+    def _posed_matrices(self, v: View, model_matrix: np.ndarray) -> tuple[bytes, bytes]:
+        """The view's uniforms after `model_matrix` (4, 4) (not cached: one per frame)."""
+        m = np.asarray(model_matrix, float)
+        lin = m[:3, :3]
+        nrm = np.linalg.inv(lin).T
+        nrm /= np.cbrt(abs(np.linalg.det(nrm))) or 1.0
+        return ((v.mvp(self.width, self.height) @ m).T.astype(np.float32).tobytes(),
+                (v.normal_rotation() @ nrm).T.astype(np.float32).tobytes())
+
+    def set_backdrop(self, triangles: np.ndarray, texcoords: np.ndarray) -> None:
+        """A textured mesh drawn between the background image and the face (textured
+        mode): triangles (T, 3) int, texcoords (K, 2); positions come with each frame."""
+        tc = np.ascontiguousarray(texcoords, np.float32)
+        self._backdrop_pos = self.ctx.buffer(reserve=len(tc) * 12, dynamic=True)
+        vbo = [(self._backdrop_pos, "3f", "in_pos"),
+               (self.ctx.buffer(np.tile([0.0, 0.0, 1.0], (len(tc), 1)).astype(np.float32).tobytes()), "3f", "in_normal"),
+               (self.ctx.buffer(np.ones((len(tc), 3), np.float32).tobytes()), "3f", "in_color"),
+               (self.ctx.buffer(tc.tobytes()), "2f", "in_uv")]
+        self._backdrop = self.ctx.vertex_array(self._prog, vbo, self.ctx.buffer(
+            np.ascontiguousarray(triangles, np.int32).tobytes()))
+
+    def _draw_backdrop(self, positions: np.ndarray, v: View) -> None:
+        self._backdrop_pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
+        mvp, normal_rot = self._matrices(v)
+        self._prog["mvp"].write(mvp)
+        self._prog["normal_rot"].write(normal_rot)
+        self._prog["use_texture"].value = 1
+        self._backdrop.render()
 
     def _view_for(self, view) -> View:
         if view is None:

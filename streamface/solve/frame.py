@@ -20,6 +20,7 @@ from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS
 from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.pose import HeadPose, head_tracker
 from streamface.solve.solvers import MuscleSolver, SolveResult
 
 #: Which part's points each channel depends on.
@@ -38,24 +39,51 @@ _PART_POINTS = {part: list(idx) for part, idx in PARTS.items()}
 _PART_CHANNELS = {part: np.array([part in CHANNEL_PARTS[n] for n in P.CHANNELS]) for part in PARTS}
 
 
+NORMALISATIONS = ("3d", "2d")
+
+
 class FrameSolver:
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
-                 method: str = "lsq"):
-        """neutral_points (26, 2) image pixels of the subject's neutral face."""
+                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None):
+        """neutral_points (26, 2) image pixels of the subject's neutral face.
+
+        frame_size (width, height) pixels: the frames' size, for the head pose (see
+        `streamface.solve.pose`; None: no pose). normalise: "3d" takes each frame's
+        points back into the head's own frame by its pose before fitting, so turns and
+        nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
+        also used where the pose is not known."""
+        if normalise not in NORMALISATIONS:
+            raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
+        generic = generic or load_generic()
         self.method = method
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
-        self.neutral: FaceModel = fit_neutral(generic or load_generic(), self.neutral_points)
+        self.head = head_tracker(neutral_points, generic, frame_size)
+        self.normalise = normalise if self.head is not None else "2d"
+        if self.normalise == "3d":
+            self.neutral_points = self.head.model_points[:, :2].copy()
+        self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         self._verts = np.empty_like(self.neutral.vertices)
         self.last_fit_s = 0.0
+        self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
+        self.last_pose_s = 0.0
+
+    def _normalised(self, points: np.ndarray) -> np.ndarray:
+        """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
+        t0 = time.perf_counter()
+        self.last_pose = self.head.estimate(points) if self.head is not None else None
+        self.last_pose_s = time.perf_counter() - t0
+        if self.normalise == "3d" and self.last_pose is not None:
+            return self.head.frontalise(points, self.last_pose)
+        return normalize_points(points)
 
     def solve(self, points: np.ndarray | None) -> SolveResult:
         zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
         if points is None:
             return zero
         try:
-            q = normalize_points(points)
+            q = self._normalised(points)
         except DegenerateFrame:
             return zero
         conf = np.ones(P.N_CHANNELS)

@@ -1,0 +1,128 @@
+"""A target's head turned, nodded, tilted and moved inside its photo.
+
+    m = head_matrix(pose6)                       # (4, 4) model -> posed model
+    skirt = Skirt(model, uv)                     # the photo around the face, warped
+    verts = skirt.vertices(posed_outline_xy)     # (K, 3) per frame
+
+The pose is the source's head motion since its calibration frame (`pose6`: yaw,
+pitch, roll in degrees, x, y in eye distances, apparent scale; see
+`streamface.solve.pose`), applied to the target model about a pivot behind the eyes,
+where a head turns on its neck. It is limited to what a photo's texture can show
+credibly (`PoseLimits`): beyond about 30 degrees of yaw the far cheek the photo never
+saw would fill the view, and a large pitch shows the underside of the chin.
+
+What shows around a turned head is the photo itself, warped: a `Skirt` of rings
+around the face outline, its inner ring on the posed outline and its outer ring
+fixed in the photo, textured with the photo where each ring lies unposed, so the
+hair, ears, neck and background follow the head smoothly and no hole or smear opens
+where the face moved away.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
+
+#: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
+PIVOT = np.array([0.0, -0.5, -1.0])
+#: How far out the skirt's rings reach (times the outline's distance from the face's
+#: centre) and how much of the outline's motion each ring follows.
+RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
+RING_FOLLOW = (1.0, 0.86, 0.64, 0.4, 0.2, 0.07, 0.0)
+
+
+@dataclass(frozen=True)
+class PoseLimits:
+    """Largest pose a photo target is rendered with: degrees, eye distances, scale."""
+    yaw: float = 30.0
+    pitch: float = 20.0
+    roll: float = 30.0
+    shift: float = 0.5
+    scale: tuple[float, float] = (0.85, 1.15)
+
+    def clip(self, pose6: np.ndarray) -> np.ndarray:
+        """The pose (6,) within the limits; NaN entries become neutral."""
+        p = np.where(np.isfinite(pose6), pose6, [0, 0, 0, 0, 0, 1.0]).astype(float)
+        lim = np.array([self.yaw, self.pitch, self.roll, self.shift, self.shift])
+        p[:5] = np.clip(p[:5], -lim, lim)
+        p[5] = np.clip(p[5], *self.scale)
+        return p
+
+
+def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = 1.0,
+                pivot: np.ndarray = PIVOT) -> np.ndarray:
+    """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
+    x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
+    by `relief` first (1: as modelled). limits None: the pose as given."""
+    p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
+    R = rotation_from_euler(*p[:3])
+    S = np.diag([1.0, 1.0, relief])
+    A = p[5] * R @ S
+    m = np.eye(4)
+    m[:3, :3] = A
+    m[:3, 3] = pivot - A @ pivot + np.r_[p[3], p[4], 0.0]
+    return m
+
+
+class Skirt:
+    """Rings of photo around a model's outline; see the module's docstring."""
+
+    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0):
+        """model: the target's personal model (its `rows["outline"]` a closed loop);
+        to_uv: model (K, 2) -> texture coordinates (K, 2); depth: the rings' z."""
+        self.outline = np.asarray(model.rows["outline"])
+        rest = model.vertices[self.outline, :2]
+        self.centre = rest.mean(axis=0)
+        scales, self.follow = np.asarray(RING_SCALES), np.asarray(RING_FOLLOW)
+        self.rest = self.centre + (rest - self.centre)[None] * scales[:, None, None]   # (rings, L, 2)
+        n_rings, n = self.rest.shape[:2]
+        self.texcoords = np.asarray(to_uv(self.rest.reshape(-1, 2)), np.float32)
+        tris = []
+        for k in range(n_rings - 1):
+            a, b = k * n, (k + 1) * n
+            for i in range(n):
+                j = (i + 1) % n
+                tris += [(a + i, b + i, b + j), (a + i, b + j, a + j)]
+        self.triangles = np.array(tris, np.int32)
+        self._out = np.full((n_rings * n, 3), depth, np.float32)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self._out)
+
+    def vertices(self, posed_outline_xy: np.ndarray) -> np.ndarray:
+        """The rings (K, 3) for the outline's posed positions (L, 2), model units."""
+        d = posed_outline_xy - self.rest[0]
+        self._out[:, :2] = (self.rest + self.follow[:, None, None] * d[None]).reshape(-1, 2)
+        return self._out
+
+
+class PosedHead:
+    """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
+
+    def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(),
+                 relief: float = POSE_RELIEF):
+        """target: a `streamface.target.Target` (its photo around the face becomes the
+        skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
+        relief: the model's depth scale when it turns (that of the pose solve, so a
+        turn moves the nose across the face as much as the source's did)."""
+        self.limits, self.relief = limits, relief
+        self.skirt = None
+        if target is not None:
+            h, w = target.image.shape[:2]
+            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])
+            renderer.set_backdrop(self.skirt.triangles, self.skirt.texcoords)
+
+    def frame(self, vertices: np.ndarray, pose: np.ndarray | None):
+        """(model matrix (4, 4) or None, skirt vertices (K, 3) or None) for a frame's
+        deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
+        if pose is None:
+            return None, None
+        m = head_matrix(pose, self.limits, self.relief)
+        if self.skirt is None:
+            return m, None
+        o = vertices[self.skirt.outline]
+        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3])

@@ -1,0 +1,95 @@
+"""Numba kernel of the head-pose refinement; `_pose_reference.py` holds its NumPy oracle."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _rotate_by(w0, w1, w2, R):
+    """R <- exp([w]x) R (Rodrigues), in place."""
+    th = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+    if th < 1e-15:
+        return
+    k0, k1, k2 = w0 / th, w1 / th, w2 / th
+    c, s = math.cos(th), math.sin(th)
+    v = 1.0 - c
+    E = np.empty((3, 3))
+    E[0, 0], E[0, 1], E[0, 2] = c + k0 * k0 * v, k0 * k1 * v - k2 * s, k0 * k2 * v + k1 * s
+    E[1, 0], E[1, 1], E[1, 2] = k1 * k0 * v + k2 * s, c + k1 * k1 * v, k1 * k2 * v - k0 * s
+    E[2, 0], E[2, 1], E[2, 2] = k2 * k0 * v - k1 * s, k2 * k1 * v + k0 * s, c + k2 * k2 * v
+    for j in range(3):
+        a0, a1, a2 = R[0, j], R[1, j], R[2, j]
+        for i in range(3):
+            R[i, j] = E[i, 0] * a0 + E[i, 1] * a1 + E[i, 2] * a2
+
+
+@njit(cache=True)
+def _solve6(A, b):
+    """x with A x = b for a symmetric positive definite 6x6 A (Cholesky)."""
+    n = 6
+    L = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1):
+            s = A[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            L[i, j] = math.sqrt(max(s, 1e-300)) if i == j else s / L[j, j]
+    y = np.empty(n)
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= L[k, i] * x[k]
+        x[i] = s / L[i, i]
+    return x
+
+
+@njit(cache=True)
+def refine_pose(obj, img, f, cx, cy, R, t, iters, damping):
+    """Gauss-Newton refinement of a pose (OpenCV camera axes: x right, y down, z
+    forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels.
+
+    R (3, 3) and t (3,) are updated in place (R <- exp([w]x) R, t <- t + dt);
+    `damping` is added to the normal equations' diagonal. Returns the final RMS error
+    in pixels."""
+    K = obj.shape[0]
+    for it in range(iters + 1):
+        JtJ = np.zeros((6, 6))
+        Jtr = np.zeros(6)
+        err = 0.0
+        for k in range(K):
+            q0 = R[0, 0] * obj[k, 0] + R[0, 1] * obj[k, 1] + R[0, 2] * obj[k, 2]
+            q1 = R[1, 0] * obj[k, 0] + R[1, 1] * obj[k, 1] + R[1, 2] * obj[k, 2]
+            q2 = R[2, 0] * obj[k, 0] + R[2, 1] * obj[k, 1] + R[2, 2] * obj[k, 2]
+            p0, p1, p2 = q0 + t[0], q1 + t[1], q2 + t[2]
+            iz = 1.0 / p2
+            ru = cx + f * p0 * iz - img[k, 0]
+            rv = cy + f * p1 * iz - img[k, 1]
+            err += ru * ru + rv * rv
+            # d(u, v)/dP, then dP/dw = -[q]x and dP/dt = I
+            a0, a2 = f * iz, -f * p0 * iz * iz
+            b1, b2 = f * iz, -f * p1 * iz * iz
+            ju = np.array([a2 * q1, a0 * q2 - a2 * q0, -a0 * q1, a0, 0.0, a2])
+            jv = np.array([-b1 * q2 + b2 * q1, -b2 * q0, b1 * q0, 0.0, b1, b2])
+            for i in range(6):
+                Jtr[i] += ju[i] * ru + jv[i] * rv
+                for j in range(6):
+                    JtJ[i, j] += ju[i] * ju[j] + jv[i] * jv[j]
+        if it == iters:
+            return math.sqrt(err / K)
+        for i in range(6):
+            JtJ[i, i] += damping
+        d = _solve6(JtJ, -Jtr)
+        _rotate_by(d[0], d[1], d[2], R)
+        t[0] += d[3]
+        t[1] += d[4]
+        t[2] += d[5]
+    return 0.0

@@ -1,0 +1,37 @@
+"""Plain NumPy version of the head-pose refinement (the test oracle of `_pose_kernels`)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _skew(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def _expm(w):
+    th = np.linalg.norm(w)
+    if th < 1e-15:
+        return np.eye(3)
+    k = _skew(w / th)
+    return np.eye(3) + np.sin(th) * k + (1 - np.cos(th)) * k @ k
+
+
+def refine_pose(obj, img, f, cx, cy, R, t, iters, damping):
+    """As `_pose_kernels.refine_pose`, with a numerical Jacobian: returns (R, t, rms)."""
+    R, t = R.copy(), t.copy()
+
+    def residual(w, dt):
+        P = obj @ (_expm(w) @ R).T + (t + dt)
+        return np.r_[cx + f * P[:, 0] / P[:, 2] - img[:, 0], cy + f * P[:, 1] / P[:, 2] - img[:, 1]]
+
+    for _ in range(iters):
+        r0 = residual(np.zeros(3), np.zeros(3))
+        J = np.empty((len(r0), 6))
+        for i in range(6):
+            e = np.zeros(6)
+            e[i] = 1e-7
+            J[:, i] = (residual(e[:3], e[3:]) - r0) / 1e-7
+        d = np.linalg.solve(J.T @ J + damping * np.eye(6), -J.T @ r0)
+        R, t = _expm(d[:3]) @ R, t + d[3:]
+    r = residual(np.zeros(3), np.zeros(3))
+    return R, t, float(np.sqrt((r ** 2).sum() / len(obj)))

@@ -1,0 +1,254 @@
+"""Head pose from the tracked points and the subject's 3-D face shape.
+
+    cam = Camera.for_frame(360, 288)                       # focal length = image width
+    est = PoseEstimator(model_points, cam)                 # (26, 3) model units
+    pose = est.estimate(points)                            # (26, 2) pixels -> HeadPose | None
+    rel = pose.relative_to(neutral_pose)                   # the head's motion since calibration
+    q = frontalise(points, pose, model_points, cam)        # (26, 2) model units, pose undone
+
+Conventions (as the model's, see `streamface.model.face`): x toward the subject's
+left (image right), y up, z toward the viewer; unit = the outer-eye-corner distance;
+origin = the midpoint of the outer eye corners. A `HeadPose` maps model points into
+the camera's space expressed in those same axes (x right, y up, z toward the
+viewer, so a head in front of the camera has a negative z):
+
+    X_camera = rotation @ X_model + translation
+
+Euler angles (degrees) decompose a rotation as R = Rz(roll) Ry(yaw) Rx(pitch), all
+right-handed about the model's axes: yaw > 0 turns the face toward the image's right
+(the subject's left), pitch > 0 tilts it down (a nod), roll > 0 tilts the head
+counter-clockwise in the image (the subject's left eye goes up).
+
+The pose is found from the points that expressions hardly move (`POSE_POINTS`: the
+eye corners and nostrils) by `cv2.solvePnP`: SQPnP on a first frame, then the
+iterative Levenberg-Marquardt refinement from the previous frame's pose.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from streamface.points import POINT_INDEX
+from streamface.solve._pose_kernels import refine_pose
+
+#: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
+#: and the mouth corners (measured on franck against the observer: with them the yaw's
+#: slope rises from 0.63 to 0.92 at the same r).
+POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
+    "eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer", "nostril_r", "nostril_l",
+    "mouth_r_corner", "mouth_l_corner"))
+#: The generic model's depth is shallow at the feature points (the nostrils 0.135 eye
+#: distances in front of the outer eye corners; about 0.3 in people): the pose is
+#: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
+#: pitch r 0.21 -> 0.78 from 1 to 2; 3 gives no more), and the target is turned with it.
+POSE_RELIEF = 2.0
+
+# model axes (y up, z toward the viewer) <-> OpenCV's camera axes (y down, z forward)
+_FLIP = np.diag([1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole camera: focal length and principal point, pixels."""
+    focal: float
+    cx: float
+    cy: float
+
+    @staticmethod
+    def for_frame(width: int, height: int, focal: float | None = None) -> "Camera":
+        """The camera of a width x height frame; focal length = the width unless given."""
+        return Camera(float(focal or width), width / 2.0, height / 2.0)
+
+    def matrix(self) -> np.ndarray:
+        """The 3x3 intrinsic matrix K."""
+        return np.array([[self.focal, 0.0, self.cx], [0.0, self.focal, self.cy], [0.0, 0.0, 1.0]])
+
+    def project(self, points: np.ndarray) -> np.ndarray:
+        """Camera-space points (K, 3), model axes (z toward the viewer) -> pixels (K, 2)."""
+        p = np.asarray(points, float)
+        z = -p[:, 2]
+        return np.c_[self.cx + self.focal * p[:, 0] / z, self.cy - self.focal * p[:, 1] / z]
+
+
+@dataclass(frozen=True)
+class HeadPose:
+    """rotation (3, 3) and translation (3,) model units, model axes: X_cam = R X + t."""
+    rotation: np.ndarray
+    translation: np.ndarray
+
+    def relative_to(self, reference: "HeadPose") -> "HeadPose":
+        """The motion from `reference` to this pose: R = R_self R_ref^T, t = t_self - t_ref
+        (the eye midpoint's displacement)."""
+        return HeadPose(self.rotation @ reference.rotation.T, self.translation - reference.translation)
+
+    def euler_deg(self) -> np.ndarray:
+        """(yaw, pitch, roll) degrees, see the module's conventions."""
+        return euler_deg(self.rotation)
+
+    def apply(self, points: np.ndarray) -> np.ndarray:
+        """Model points (K, 3) -> camera space (K, 3)."""
+        return np.asarray(points, float) @ self.rotation.T + self.translation
+
+
+IDENTITY = HeadPose(np.eye(3), np.zeros(3))
+
+
+def rotation_from_euler(yaw: float, pitch: float, roll: float) -> np.ndarray:
+    """R = Rz(roll) Ry(yaw) Rx(pitch) from degrees (3, 3)."""
+    y, p, r = np.radians([yaw, pitch, roll])
+    rx = np.array([[1, 0, 0], [0, np.cos(p), -np.sin(p)], [0, np.sin(p), np.cos(p)]])
+    ry = np.array([[np.cos(y), 0, np.sin(y)], [0, 1, 0], [-np.sin(y), 0, np.cos(y)]])
+    rz = np.array([[np.cos(r), -np.sin(r), 0], [np.sin(r), np.cos(r), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def euler_deg(rotation: np.ndarray) -> np.ndarray:
+    """(yaw, pitch, roll) degrees of R = Rz(roll) Ry(yaw) Rx(pitch)."""
+    R = np.asarray(rotation, float)
+    return np.degrees([np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)), np.arctan2(R[2, 1], R[2, 2]),
+                       np.arctan2(R[1, 0], R[0, 0])])
+
+
+class PoseEstimator:
+    """The head pose of each frame from its points and a fixed 3-D model of the face."""
+
+    def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS):
+        """model_points (26, 3) model units: the subject's feature points in 3-D (x, y of
+        the personal neutral model, z of the generic model); use: which points to solve from."""
+        self.camera = camera
+        self.use = np.asarray(use)
+        self._obj = np.ascontiguousarray(np.asarray(model_points, float)[self.use])
+        self._K = camera.matrix()
+        self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
+        self._t: np.ndarray | None = None
+        self.iterations = 3
+        self.max_rms_px = 0.1 * camera.focal
+
+    def reset(self) -> None:
+        """Forget the previous frame's pose (the next one is solved from scratch)."""
+        self._R = self._t = None
+
+    def estimate(self, points: np.ndarray) -> HeadPose | None:
+        """The pose of points (26, 2) pixels, or None when fewer than 4 pose points
+        are found or the solution is implausible (behind the camera, far off the points)."""
+        img = np.asarray(points, float)[self.use]
+        ok = np.isfinite(img).all(axis=1)
+        if ok.sum() < 4:
+            self.reset()
+            return None
+        obj, img = np.ascontiguousarray(self._obj[ok]), np.ascontiguousarray(img[ok])
+        if self._R is None:
+            good, rvec, tvec = cv2.solvePnP(obj, img, self._K, None, flags=cv2.SOLVEPNP_SQPNP)
+            if not good:
+                return None
+            self._R, self._t = cv2.Rodrigues(rvec)[0], tvec[:, 0].astype(float)
+        R, t = self._R.copy(), self._t.copy()
+        c = self.camera
+        rms = refine_pose(obj, img, c.focal, c.cx, c.cy, R, t, self.iterations, 1e-9)
+        if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
+            self.reset()
+            return None
+        self._R, self._t = R, t
+        return HeadPose(_FLIP @ R, _FLIP @ t)
+
+
+def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, camera: Camera) -> np.ndarray:
+    """Image points (26, 2) pixels -> model units (26, 2) with the head's pose undone.
+
+    Each point's viewing ray is cut with the plane z = z_k of the model (its own
+    depth, `model_points` (26, 3)) in the head's frame: the x, y where the ray meets
+    it. NaN rows stay NaN."""
+    p = np.asarray(points, float)
+    rays = np.c_[(p[:, 0] - camera.cx) / camera.focal, -(p[:, 1] - camera.cy) / camera.focal,
+                 -np.ones(len(p))]                          # camera space, model axes
+    Rt = pose.rotation.T
+    d = rays @ Rt.T                                          # the rays in the head's frame
+    o = -Rt @ pose.translation                               # the camera centre there
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = (np.asarray(model_points, float)[:, 2] - o[2]) / d[:, 2]
+    return o[:2] + lam[:, None] * d[:, :2]
+
+
+def head_pose_quaternion(pose: HeadPose) -> np.ndarray:
+    """A pose as (x, y, z, qx, qy, qz, qw): position in model units and the rotation
+    as a unit quaternion, both in Unity's left-handed axes (x right, y up, z forward,
+    away from the viewer) as a VMC `/VMC/Ext/Bone/Pos` Head bone expects. A head
+    facing the camera is the identity quaternion; seen from the camera, the rotation
+    is mirrored the way an avatar facing its user mirrors him."""
+    R = _FLIP_Z @ pose.rotation @ _FLIP_Z                    # right-handed -> left-handed (z flipped)
+    pos = _FLIP_Z @ pose.translation
+    return np.r_[pos, quaternion_xyzw(R)]
+
+
+_FLIP_Z = np.diag([1.0, 1.0, -1.0])
+
+
+def quaternion_xyzw(R: np.ndarray) -> np.ndarray:
+    """(qx, qy, qz, qw) of a 3x3 rotation matrix, qw >= 0 (Shepperd's method)."""
+    R = np.asarray(R, float)
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * np.sqrt(1.0 + tr)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
+        q[i], q[j], q[k] = 0.25 * s, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
+    q = np.array(q)
+    return q if q[3] >= 0 else -q
+
+
+class HeadTracker:
+    """The head pose of a subject relative to a neutral (calibration) frame, and the
+    frame's points with that pose undone.
+
+    The subject's 3-D points are the neutral frame's normalised points (§4.3) with the
+    generic model's depth; the neutral's own pose is solved once, and the neutral's
+    points frontalised with it become the model's x, y, so a frame identical to the
+    neutral frontalises exactly onto the model.
+    """
+
+    def __init__(self, neutral_points: np.ndarray, depth: np.ndarray, camera: Camera):
+        """neutral_points (26, 2) pixels; depth (26,) model units (z of the feature
+        points); camera: of the frames. Raises DegenerateFrame without eye corners,
+        ValueError if the neutral's pose cannot be solved."""
+        from streamface.solve.normalize import normalize_points
+
+        self.camera = camera
+        model = np.c_[normalize_points(neutral_points), depth]
+        model[~np.isfinite(model).all(axis=1), :2] = 0.0          # missing points: unused below
+        self.estimator = PoseEstimator(model, camera)
+        neutral = self.estimator.estimate(neutral_points)
+        if neutral is None:
+            raise ValueError("the neutral frame's head pose could not be solved")
+        front = frontalise(neutral_points, neutral, model, camera)
+        model[:, :2] = np.where(np.isfinite(front), front, model[:, :2])
+        self.model_points = model
+        self.estimator = PoseEstimator(model, camera)
+        self.neutral = self.estimator.estimate(neutral_points)
+
+    def estimate(self, points: np.ndarray) -> HeadPose | None:
+        """The frame's absolute pose (see `PoseEstimator.estimate`)."""
+        return self.estimator.estimate(points)
+
+    def frontalise(self, points: np.ndarray, pose: HeadPose) -> np.ndarray:
+        """The frame's points (26, 2) in the head's frame, model units."""
+        return frontalise(points, pose, self.model_points, self.camera)
+
+
+def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int] | None,
+                 relief: float = POSE_RELIEF) -> HeadTracker | None:
+    """The HeadTracker of a subject (neutral points (26, 2) pixels, the generic
+    `FaceModel`'s depth times `relief`) in frames of frame_size (width, height), or
+    None without a frame size or when the neutral's pose cannot be solved."""
+    if frame_size is None:
+        return None
+    z = generic.vertices[generic.feature_points, 2] * relief
+    try:
+        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size))
+    except ValueError:            # DegenerateFrame included
+        return None

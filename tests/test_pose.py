@@ -1,0 +1,116 @@
+"""Head pose: recovery from synthetic projections, the numba kernel against its oracle,
+frontalisation, quaternions, and the pose against the reference tracker's on a real clip."""
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface.model.face import load_generic
+from streamface.solve import _pose_reference as ref
+from streamface.solve._pose_kernels import refine_pose
+from streamface.solve.pose import (POSE_RELIEF, Camera, HeadPose, HeadTracker, PoseEstimator, euler_deg,
+                                   frontalise, head_pose_quaternion, quaternion_xyzw, rotation_from_euler)
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+CAM = Camera.for_frame(360, 288)
+GENERIC = load_generic()
+MODEL = GENERIC.vertices[GENERIC.feature_points] * [1, 1, POSE_RELIEF]
+FLIP = np.diag([1.0, -1.0, -1.0])
+
+
+def project(yaw, pitch, roll, t=(0.1, -0.2, -6.0), model=MODEL):
+    pose = HeadPose(rotation_from_euler(yaw, pitch, roll), np.array(t, float))
+    return CAM.project(pose.apply(model))
+
+
+@pytest.mark.parametrize("ypr", [(0, 0, 0), (20, 0, 0), (-25, 0, 0), (0, 15, 0), (0, -12, 0), (0, 0, 30),
+                                 (12, -8, 5), (-30, 10, -10)])
+def test_a_known_rotation_is_recovered_from_its_projection(ypr):
+    est = PoseEstimator(MODEL, CAM)
+    pose = est.estimate(project(*ypr))
+    assert np.abs(pose.euler_deg() - ypr).max() < 0.01
+    assert np.allclose(pose.translation, [0.1, -0.2, -6.0], atol=1e-3)
+    # the next frame starts from this one's pose (Gauss-Newton): a small turn on
+    nxt = est.estimate(project(ypr[0] + 3, ypr[1] - 2, ypr[2] + 1))
+    assert np.abs(nxt.euler_deg() - np.add(ypr, (3, -2, 1))).max() < 0.01
+
+
+def test_noisy_points_give_the_pose_within_two_degrees_on_average():
+    rng = np.random.default_rng(1)
+    est = PoseEstimator(MODEL, CAM)
+    errs = []
+    for ypr in [(15, 5, 3), (-10, -8, 10), (25, 0, -5)]:
+        uv = project(*ypr)
+        est.reset()
+        errs += [est.estimate(uv + rng.normal(0, 0.2, uv.shape)).euler_deg() - ypr for _ in range(40)]
+    assert np.abs(np.mean(errs, axis=0)).max() < 1.0 and np.sqrt(np.mean(np.square(errs))) < 2.0
+
+
+def test_the_kernel_agrees_with_its_numpy_oracle():
+    uv = project(12, -8, 5) + np.random.default_rng(0).normal(0, 0.5, (26, 2))
+    obj, img = np.ascontiguousarray(MODEL[:12]), np.ascontiguousarray(uv[:12])
+    R0, t0 = FLIP @ rotation_from_euler(4, 0, 0), np.array([0.0, 0.0, 6.5])
+    R, t = R0.copy(), t0.copy()
+    rms = refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9)
+    Rr, tr, rms_r = ref.refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9)
+    assert np.allclose(R, Rr, atol=1e-6) and np.allclose(t, tr, atol=1e-5) and abs(rms - rms_r) < 1e-6
+
+
+def test_too_few_points_give_no_pose():
+    uv = project(0, 0, 0)
+    uv[[6, 9, 12, 15, 18], :] = np.nan
+    assert PoseEstimator(MODEL, CAM).estimate(uv) is None
+
+
+def test_frontalise_undoes_the_pose_at_the_models_depth():
+    uv = project(20, -10, 8)
+    pose = PoseEstimator(MODEL, CAM).estimate(uv)
+    assert np.abs(frontalise(uv, pose, MODEL, CAM) - MODEL[:, :2]).max() < 1e-6
+
+
+def test_the_tracker_frontalises_its_neutral_onto_its_model_and_measures_relative_motion():
+    neutral = project(5, -4, 3)
+    ht = HeadTracker(neutral, MODEL[:, 2], CAM)
+    assert np.abs(ht.frontalise(neutral, ht.estimate(neutral)) - ht.model_points[:, :2]).max() < 1e-6
+    moved = project(5 + 15, -4, 3)
+    rel = ht.estimate(moved).relative_to(ht.neutral)
+    true = euler_deg(rotation_from_euler(20, -4, 3) @ rotation_from_euler(5, -4, 3).T)
+    # the model is the neutral's own (slightly turned) shape, so within a degree or two
+    assert np.abs(rel.euler_deg() - true).max() < 2.0 and abs(true[0] - 15) < 0.5
+
+
+def test_euler_round_trip_and_quaternions():
+    for ypr in [(10, 20, 30), (-35, 5, -60), (0, 0, 0)]:
+        assert np.allclose(euler_deg(rotation_from_euler(*ypr)), ypr)
+    # 90 degrees about +y: (0, sin 45, 0, cos 45)
+    assert np.allclose(quaternion_xyzw(rotation_from_euler(90, 0, 0)), [0, np.sqrt(0.5), 0, np.sqrt(0.5)])
+    q = quaternion_xyzw(rotation_from_euler(180, 0, 0))
+    assert np.allclose(np.abs(q), [0, 1, 0, 0])
+    # Unity is left-handed (z flipped): a yaw keeps its axis and reverses its sign, the z of a position flips
+    v = head_pose_quaternion(HeadPose(rotation_from_euler(30, 0, 0), np.array([0.1, 0.2, -5.0])))
+    assert np.allclose(v[:3], [0.1, 0.2, 5.0])
+    assert np.allclose(v[3:], [0, -np.sin(np.radians(15)), 0, np.cos(np.radians(15))])
+
+
+@needs_data
+def test_the_pose_from_our_points_follows_the_pose_from_the_reference_points():
+    """franck.mp4, first 1200 frames: our points against the reference tracker's named
+    points through the same pose solver; both relative to the first second."""
+    import cv2
+
+    from streamface.points import POINT_NAMES
+    from streamface.vision.extract import Extractor
+
+    z = np.load(D.DATA / "reference" / "franck.npz")
+    col = {str(n): k for k, n in enumerate(z["names"])}
+    ref_pts = z["points"][:1200, [col[n] for n in POINT_NAMES]].astype(float)
+    ex, ours = Extractor(), []
+    cap = cv2.VideoCapture(str(D.clip_path("franck")))
+    for i in range(1200):
+        ok, f = cap.read()
+        ours.append(ex.process(f, i / 24).points)
+    series = []
+    for pts in (ref_pts, np.array(ours)):
+        ht = HeadTracker(np.nanmedian(pts[:24], axis=0), MODEL[:, 2], CAM)
+        series.append(np.array([ht.estimate(p).relative_to(ht.neutral).euler_deg() for p in pts]))
+    r = [np.corrcoef(series[0][:, k], series[1][:, k])[0, 1] for k in range(3)]
+    assert r[2] > 0.9 and r[0] > 0.5 and r[1] > 0.4, r
