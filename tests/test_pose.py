@@ -26,6 +26,7 @@ def project(yaw, pitch, roll, t=(0.1, -0.2, -6.0), model=MODEL):
                                  (12, -8, 5), (-30, 10, -10)])
 def test_a_known_rotation_is_recovered_from_its_projection(ypr):
     est = PoseEstimator(MODEL, CAM)
+    est.prior_weight = 0.0
     pose = est.estimate(project(*ypr))
     assert np.abs(pose.euler_deg() - ypr).max() < 0.01
     assert np.allclose(pose.translation, [0.1, -0.2, -6.0], atol=1e-3)
@@ -34,15 +35,24 @@ def test_a_known_rotation_is_recovered_from_its_projection(ypr):
     assert np.abs(nxt.euler_deg() - np.add(ypr, (3, -2, 1))).max() < 0.01
 
 
-def test_noisy_points_give_the_pose_within_two_degrees_on_average():
-    rng = np.random.default_rng(1)
+def test_the_prior_costs_little_on_exact_points_and_steadies_a_flat_noisy_face():
     est = PoseEstimator(MODEL, CAM)
-    errs = []
     for ypr in [(15, 5, 3), (-10, -8, 10), (25, 0, -5)]:
-        uv = project(*ypr)
-        est.reset()
-        errs += [est.estimate(uv + rng.normal(0, 0.2, uv.shape)).euler_deg() - ypr for _ in range(40)]
-    assert np.abs(np.mean(errs, axis=0)).max() < 1.0 and np.sqrt(np.mean(np.square(errs))) < 2.0
+        # a small pull toward facing: within 15% of each angle
+        assert (np.abs(est.estimate(project(*ypr)).euler_deg() - ypr) <= 0.15 * np.abs(ypr) + 0.1).all()
+    # without the nostrils the points are nearly flat: noise slides the pose far without the prior
+    rng = np.random.default_rng(2)
+    uv = project(5, -3, 2)
+    uv[[18, 19]] = np.nan
+    spread = {}
+    for weight in (0.0, PoseEstimator(MODEL, CAM).prior_weight):
+        est = PoseEstimator(MODEL, CAM)
+        est.prior_weight = weight
+        errs = np.array([est.estimate(uv + rng.normal(0, 0.5, uv.shape)).euler_deg() - (5, -3, 2)
+                         for _ in range(200)])
+        spread[weight] = errs[:, :2].std(axis=0).max()
+    without, with_prior = spread.values()
+    assert with_prior < 0.6 * without and with_prior < 3.0
 
 
 def test_the_kernel_agrees_with_its_numpy_oracle():
@@ -50,8 +60,9 @@ def test_the_kernel_agrees_with_its_numpy_oracle():
     obj, img = np.ascontiguousarray(MODEL[:12]), np.ascontiguousarray(uv[:12])
     R0, t0 = FLIP @ rotation_from_euler(4, 0, 0), np.array([0.0, 0.0, 6.5])
     R, t = R0.copy(), t0.copy()
-    rms = refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9)
-    Rr, tr, rms_r = ref.refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9)
+    prior = FLIP @ rotation_from_euler(0, 3, 0)
+    rms = refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9, prior, 30.0)
+    Rr, tr, rms_r = ref.refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0)
     assert np.allclose(R, Rr, atol=1e-6) and np.allclose(t, tr, atol=1e-5) and abs(rms - rms_r) < 1e-6
 
 
@@ -63,7 +74,9 @@ def test_too_few_points_give_no_pose():
 
 def test_frontalise_undoes_the_pose_at_the_models_depth():
     uv = project(20, -10, 8)
-    pose = PoseEstimator(MODEL, CAM).estimate(uv)
+    est = PoseEstimator(MODEL, CAM)
+    est.prior_weight = 0.0
+    pose = est.estimate(uv)
     assert np.abs(frontalise(uv, pose, MODEL, CAM) - MODEL[:, :2]).max() < 1e-6
 
 
@@ -74,8 +87,9 @@ def test_the_tracker_frontalises_its_neutral_onto_its_model_and_measures_relativ
     moved = project(5 + 15, -4, 3)
     rel = ht.estimate(moved).relative_to(ht.neutral)
     true = euler_deg(rotation_from_euler(20, -4, 3) @ rotation_from_euler(5, -4, 3).T)
-    # the model is the neutral's own (slightly turned) shape, so within a degree or two
-    assert np.abs(rel.euler_deg() - true).max() < 2.0 and abs(true[0] - 15) < 0.5
+    # the model is the neutral's own (slightly turned) shape and the prior pulls toward
+    # the neutral a little: within 15% and a degree
+    assert (np.abs(rel.euler_deg() - true) <= 0.15 * np.abs(true) + 1.0).all() and abs(true[0] - 15) < 0.5
 
 
 def test_euler_round_trip_and_quaternions():

@@ -52,11 +52,11 @@ class PoseLimits:
         return p
 
 
-def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = 1.0,
+def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
                 pivot: np.ndarray = PIVOT) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
-    by `relief` first (1: as modelled). limits None: the pose as given."""
+    by `relief` first (that of the pose solve). limits None: the pose as given."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     R = rotation_from_euler(*p[:3])
     S = np.diag([1.0, 1.0, relief])

@@ -53,18 +53,35 @@ def _solve6(A, b):
 
 
 @njit(cache=True)
-def refine_pose(obj, img, f, cx, cy, R, t, iters, damping):
+def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
     """Gauss-Newton refinement of a pose (OpenCV camera axes: x right, y down, z
-    forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels.
+    forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels
+    plus prior_weight (pixels^2 per radian^2) times the squared turn and nod away from
+    the rotation `prior` (3, 3) (the rotation about the camera's x and y axes, as
+    sin(angle) times the axis of R prior^T; the roll is left free).
 
     R (3, 3) and t (3,) are updated in place (R <- exp([w]x) R, t <- t + dt);
-    `damping` is added to the normal equations' diagonal. Returns the final RMS error
-    in pixels."""
+    `damping` is added to the normal equations' diagonal. Returns the final RMS
+    reprojection error in pixels."""
     K = obj.shape[0]
     for it in range(iters + 1):
         JtJ = np.zeros((6, 6))
         Jtr = np.zeros(6)
         err = 0.0
+        # the prior's residual: x, y of w = vee(D - D^T) / 2 with D = R prior^T, whose
+        # derivative by the increment is (trace(D) I - D) / 2
+        D = np.zeros((3, 3))
+        for i in range(3):
+            for j in range(3):
+                D[i, j] = R[i, 0] * prior[j, 0] + R[i, 1] * prior[j, 1] + R[i, 2] * prior[j, 2]
+        w = (0.5 * (D[2, 1] - D[1, 2]), 0.5 * (D[0, 2] - D[2, 0]))
+        tr = D[0, 0] + D[1, 1] + D[2, 2]
+        for a in range(2):
+            for i in range(3):
+                ja_i = 0.5 * ((tr if a == i else 0.0) - D[a, i])
+                Jtr[i] += prior_weight * ja_i * w[a]
+                for j in range(3):
+                    JtJ[i, j] += prior_weight * ja_i * 0.5 * ((tr if a == j else 0.0) - D[a, j])
         for k in range(K):
             q0 = R[0, 0] * obj[k, 0] + R[0, 1] * obj[k, 1] + R[0, 2] * obj[k, 2]
             q1 = R[1, 0] * obj[k, 0] + R[1, 1] * obj[k, 1] + R[1, 2] * obj[k, 2]

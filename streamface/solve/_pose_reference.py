@@ -16,13 +16,18 @@ def _expm(w):
     return np.eye(3) + np.sin(th) * k + (1 - np.cos(th)) * k @ k
 
 
-def refine_pose(obj, img, f, cx, cy, R, t, iters, damping):
+def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
     """As `_pose_kernels.refine_pose`, with a numerical Jacobian: returns (R, t, rms)."""
     R, t = R.copy(), t.copy()
+    k = len(obj)
 
     def residual(w, dt):
-        P = obj @ (_expm(w) @ R).T + (t + dt)
-        return np.r_[cx + f * P[:, 0] / P[:, 2] - img[:, 0], cy + f * P[:, 1] / P[:, 2] - img[:, 1]]
+        Rw = _expm(w) @ R
+        P = obj @ Rw.T + (t + dt)
+        D = Rw @ prior.T
+        turn = 0.5 * np.array([D[2, 1] - D[1, 2], D[0, 2] - D[2, 0]])
+        return np.r_[cx + f * P[:, 0] / P[:, 2] - img[:, 0], cy + f * P[:, 1] / P[:, 2] - img[:, 1],
+                     np.sqrt(prior_weight) * turn]
 
     for _ in range(iters):
         r0 = residual(np.zeros(3), np.zeros(3))
@@ -33,5 +38,5 @@ def refine_pose(obj, img, f, cx, cy, R, t, iters, damping):
             J[:, i] = (residual(e[:3], e[3:]) - r0) / 1e-7
         d = np.linalg.solve(J.T @ J + damping * np.eye(6), -J.T @ r0)
         R, t = _expm(d[:3]) @ R, t + d[3:]
-    r = residual(np.zeros(3), np.zeros(3))
-    return R, t, float(np.sqrt((r ** 2).sum() / len(obj)))
+    r = residual(np.zeros(3), np.zeros(3))[:2 * k]
+    return R, t, float(np.sqrt((r ** 2).sum() / k))

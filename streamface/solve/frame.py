@@ -19,8 +19,8 @@ from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS
-from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points
-from streamface.solve.pose import HeadPose, head_tracker
+from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.pose import HeadPose, head_tracker, unrotate
 from streamface.solve.solvers import MuscleSolver, SolveResult
 
 #: Which part's points each channel depends on.
@@ -44,11 +44,13 @@ NORMALISATIONS = ("3d", "2d")
 
 class FrameSolver:
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
-                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None):
+                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
+                 focal: float | None = None):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
-        `streamface.solve.pose`; None: no pose). normalise: "3d" takes each frame's
+        `streamface.solve.pose`; None: no pose); focal: the camera's focal length
+        in pixels (default: the frame width). normalise: "3d" takes each frame's
         points back into the head's own frame by its pose before fitting, so turns and
         nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
         also used where the pose is not known."""
@@ -57,10 +59,11 @@ class FrameSolver:
         generic = generic or load_generic()
         self.method = method
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
-        self.head = head_tracker(neutral_points, generic, frame_size)
+        self.head = head_tracker(neutral_points, generic, frame_size, focal)
         self.normalise = normalise if self.head is not None else "2d"
         if self.normalise == "3d":
-            self.neutral_points = self.head.model_points[:, :2].copy()
+            self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
+            self.neutral_points = unrotate(self.neutral_points, self.head.neutral.rotation, self._depth)
         self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
@@ -74,9 +77,10 @@ class FrameSolver:
         t0 = time.perf_counter()
         self.last_pose = self.head.estimate(points) if self.head is not None else None
         self.last_pose_s = time.perf_counter() - t0
+        q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
-            return self.head.frontalise(points, self.last_pose)
-        return normalize_points(points)
+            return unrotate(q, self.last_pose.rotation, self._depth)
+        return q
 
     def solve(self, points: np.ndarray | None) -> SolveResult:
         zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")

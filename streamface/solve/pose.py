@@ -19,15 +19,15 @@ right-handed about the model's axes: yaw > 0 turns the face toward the image's r
 (the subject's left), pitch > 0 tilts it down (a nod), roll > 0 tilts the head
 counter-clockwise in the image (the subject's left eye goes up).
 
-The pose is found from the points that expressions hardly move (`POSE_POINTS`: the
-eye corners and nostrils) by `cv2.solvePnP`: SQPnP on a first frame, then the
-iterative Levenberg-Marquardt refinement from the previous frame's pose.
+The pose is found from the points that expressions hardly move (`POSE_POINTS`) as
+the least reprojection error (a perspective-n-point problem) by Gauss-Newton
+(`_pose_kernels.refine_pose`, numba): from the head facing the camera on a first
+frame, from the previous frame's pose after it.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from streamface.points import POINT_INDEX
@@ -44,6 +44,10 @@ POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
 #: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
 #: pitch r 0.21 -> 0.78 from 1 to 2; 3 gives no more), and the target is turned with it.
 POSE_RELIEF = 2.0
+#: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
+#: pixels (so the same at any face size): a flat face's pose from a few noisy points has
+#: a second, flipped solution and slides between them; this keeps it on the near one.
+PRIOR_WEIGHT = 0.01
 
 # model axes (y up, z toward the viewer) <-> OpenCV's camera axes (y down, z forward)
 _FLIP = np.diag([1.0, -1.0, -1.0])
@@ -124,7 +128,17 @@ class PoseEstimator:
         self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
         self._t: np.ndarray | None = None
         self.iterations = 3
+        #: The rotation the turn and nod are drawn toward (OpenCV axes; None: facing
+        #: the camera), and how hard: PRIOR_WEIGHT per squared eye distance in pixels.
+        self.prior_rotation: np.ndarray | None = None
+        self.prior_weight = PRIOR_WEIGHT
         self.max_rms_px = 0.1 * camera.focal
+
+    def _prior(self, t: np.ndarray) -> tuple[np.ndarray, float]:
+        """The prior rotation and its weight (pixels^2 per radian^2) at distance t[2]."""
+        prior = self.prior_rotation if self.prior_rotation is not None else _FLIP
+        px_per_unit = self.camera.focal / max(float(t[2]), 1e-9)
+        return prior, self.prior_weight * px_per_unit ** 2
 
     def reset(self) -> None:
         """Forget the previous frame's pose (the next one is solved from scratch)."""
@@ -139,19 +153,40 @@ class PoseEstimator:
             self.reset()
             return None
         obj, img = np.ascontiguousarray(self._obj[ok]), np.ascontiguousarray(img[ok])
+        iterations = self.iterations
         if self._R is None:
-            good, rvec, tvec = cv2.solvePnP(obj, img, self._K, None, flags=cv2.SOLVEPNP_SQPNP)
-            if not good:
-                return None
-            self._R, self._t = cv2.Rodrigues(rvec)[0], tvec[:, 0].astype(float)
+            self._R, self._t = facing_pose(obj, img, self.camera)
+            iterations = 4 * self.iterations
         R, t = self._R.copy(), self._t.copy()
         c = self.camera
-        rms = refine_pose(obj, img, c.focal, c.cx, c.cy, R, t, self.iterations, 1e-9)
+        prior, weight = self._prior(t)
+        rms = refine_pose(obj, img, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight)
         if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
             self.reset()
             return None
         self._R, self._t = R, t
         return HeadPose(_FLIP @ R, _FLIP @ t)
+
+
+def facing_pose(obj: np.ndarray, img: np.ndarray, camera: Camera) -> tuple[np.ndarray, np.ndarray]:
+    """A first guess (R, t), OpenCV's axes, for points obj (K, 3) seen at img (K, 2):
+    the head facing the camera, its roll, distance and place from the 2-D similarity
+    of the model's x, y onto the image (so the refinement starts on the right side of
+    the near-planar face's two-fold ambiguity)."""
+    a = obj[:, :2] - obj[:, :2].mean(axis=0)
+    b = np.c_[img[:, 0], -img[:, 1]]
+    b = b - b.mean(axis=0)
+    num = (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum()
+    den = (a * b).sum()
+    roll = np.arctan2(num, den)
+    s = np.hypot(num, den) / max((a ** 2).sum(), 1e-12)            # pixels per model unit
+    z = camera.focal / max(s, 1e-9)
+    c, sn = np.cos(roll), np.sin(roll)
+    R = _FLIP @ np.array([[c, -sn, 0.0], [sn, c, 0.0], [0.0, 0.0, 1.0]])
+    centre = img.mean(axis=0)                                       # the image of the points' mean
+    mean_cam = np.array([(centre[0] - camera.cx) * z / camera.focal, (centre[1] - camera.cy) * z / camera.focal, z])
+    t = mean_cam - R @ obj.mean(axis=0)
+    return R, t
 
 
 def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, camera: Camera) -> np.ndarray:
@@ -169,6 +204,27 @@ def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, cam
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = (np.asarray(model_points, float)[:, 2] - o[2]) / d[:, 2]
     return o[:2] + lam[:, None] * d[:, :2]
+
+
+def unrotate(points: np.ndarray, rotation: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """§4.3-normalised points (26, 2) of a head turned by `rotation` (3, 3) -> the
+    points of the unturned head (26, 2), model units.
+
+    Orthographic: the normalisation has already taken out the translation and the
+    scale (eye distance 1) and laid the eye line flat; what the turn adds is each
+    point's depth `depth` (26,) (relative to the outer eye corners') moved across the
+    image and the face foreshortened. Both are undone here, exactly for the eye
+    corners, so a roll alone changes nothing and a frontal head gives the points back.
+    """
+    e = rotation[:2, 0]                          # the eye line, turned, as the image sees it
+    s = float(np.hypot(*e))
+    A = rotation[:2, :2]
+    if s < 1e-6 or abs(np.linalg.det(A)) < 1e-3:  # turned edge-on: nothing to undo with
+        return np.asarray(points, float).copy()
+    c, sn = e / s
+    seen = s * np.asarray(points, float) @ np.array([[c, -sn], [sn, c]]).T
+    rhs = seen - np.outer(np.asarray(depth, float), rotation[:2, 2])
+    return np.linalg.solve(A, rhs.T).T
 
 
 def head_pose_quaternion(pose: HeadPose) -> np.ndarray:
@@ -220,16 +276,22 @@ class HeadTracker:
 
         self.camera = camera
         model = np.c_[normalize_points(neutral_points), depth]
-        model[~np.isfinite(model).all(axis=1), :2] = 0.0          # missing points: unused below
-        self.estimator = PoseEstimator(model, camera)
+        known = np.isfinite(model).all(axis=1)
+        model[~known, :2] = 0.0
+        # a point the neutral lacks has no place on the model: never solved from
+        self.use = tuple(i for i in POSE_POINTS if known[i])
+        self.estimator = PoseEstimator(model, camera, self.use)
         neutral = self.estimator.estimate(neutral_points)
         if neutral is None:
             raise ValueError("the neutral frame's head pose could not be solved")
         front = frontalise(neutral_points, neutral, model, camera)
         model[:, :2] = np.where(np.isfinite(front), front, model[:, :2])
         self.model_points = model
-        self.estimator = PoseEstimator(model, camera)
+        self.estimator = PoseEstimator(model, camera, self.use)
         self.neutral = self.estimator.estimate(neutral_points)
+        for _ in range(4):        # drawn toward the neutral: its pose, the fixed point of that pull
+            self.estimator.prior_rotation = _FLIP @ self.neutral.rotation
+            self.neutral = self.estimator.estimate(neutral_points)
 
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The frame's absolute pose (see `PoseEstimator.estimate`)."""
@@ -241,14 +303,15 @@ class HeadTracker:
 
 
 def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int] | None,
-                 relief: float = POSE_RELIEF) -> HeadTracker | None:
+                 focal: float | None = None, relief: float = POSE_RELIEF) -> HeadTracker | None:
     """The HeadTracker of a subject (neutral points (26, 2) pixels, the generic
-    `FaceModel`'s depth times `relief`) in frames of frame_size (width, height), or
+    `FaceModel`'s depth times `relief`) in frames of frame_size (width, height) seen
+    with a focal length `focal` pixels (default: the width), or
     None without a frame size or when the neutral's pose cannot be solved."""
     if frame_size is None:
         return None
     z = generic.vertices[generic.feature_points, 2] * relief
     try:
-        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size))
+        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal))
     except ValueError:            # DegenerateFrame included
         return None

@@ -1,0 +1,98 @@
+"""How much a head turn or nod counts as expression: 2-D (thesis §4.3) against 3-D
+normalisation (the points taken back into the head's frame by its pose).
+
+    python benchmarks/pose_leak.py [--target PHOTO] [--size 384]
+
+A NEUTRAL face (the shaded generic model, or a photo target) is rendered frontal and
+then turned, nodded and tilted with the target renderer's own pose (`render.posed`);
+each render's points are extracted, and solved against the frontal one as the
+neutral with `--pose-normalise 2d` and `3d`. Printed per pose: the mean and the
+largest |parameter| of the 22 channels (a perfect normalisation gives 0: the face
+never changes its expression).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from streamface import params as P
+from streamface.model.face import load_generic
+from streamface.solve.frame import FrameSolver
+from streamface.synth_cmd import SynthRenderer
+from streamface.vision.extract import Extractor
+
+#: The renders are orthographic: the pose is solved for a camera this many frame widths of
+#: focal length away (far, but not so far that the distance is lost in the solve).
+FOCAL_WIDTHS = 5.0
+POSES = [(0, 0, 0), (10, 0, 0), (-10, 0, 0), (20, 0, 0), (-20, 0, 0), (0, 8, 0), (0, -8, 0),
+         (0, 15, 0), (0, -15, 0), (0, 0, 15), (15, 10, 5)]
+
+
+def points_of(rgb: np.ndarray, ex: Extractor | None = None) -> np.ndarray | None:
+    fp = (ex or Extractor(smooth=False)).process(np.ascontiguousarray(rgb[:, :, ::-1]))
+    return fp.points if fp.found else None
+
+
+def turn(synth, ypr, steps: int = 8) -> list:
+    """The points of a neutral face turning from frontal to ypr in `steps` frames, as
+    on video: the extractor warps each frame upright by the previous one's similarity."""
+    ex = Extractor(smooth=False)
+    return [points_of(synth.render(P.zeros(), np.r_[np.multiply(ypr, k / steps), 0.0, 0.0, 1.0]), ex)
+            for k in range(steps + 1)]
+
+
+def solved_turn(solver: FrameSolver, frames: list) -> np.ndarray:
+    """|params| (22,) at the end of a turn, every frame of it solved in order (the pose
+    follows from frame to frame); NaN if the last frame has no face."""
+    if solver.head is not None:
+        solver.head.estimator.reset()
+    r = None
+    for pts in frames:
+        r = solver.solve(pts) if pts is not None else None
+    return np.abs(r.params) if r is not None and frames[-1] is not None else np.full(P.N_CHANNELS, np.nan)
+
+
+def leak_table(target=None, size: int = 384, poses=POSES) -> list[dict]:
+    """Per pose (yaw, pitch, roll degrees): mean and max |params| with each normalisation."""
+    synth = SynthRenderer((size, size), target, samples=4)
+    neutral = turn(synth, (0, 0, 0))[-1]
+    if neutral is None:
+        raise RuntimeError("no face found in the frontal render")
+    generic = load_generic()
+    # the renders are orthographic: a camera far away
+    solvers = {m: FrameSolver(neutral, generic, "lsq", m, (size, size), focal=FOCAL_WIDTHS * size) for m in ("2d", "3d")}
+    rows = []
+    for ypr in poses:
+        frames = turn(synth, ypr)
+        row = {"pose": ypr}
+        for m, s in solvers.items():
+            p = solved_turn(s, frames)
+            row[m] = (float(p.mean()), float(p.max()))
+        rows.append(row)
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--target", type=Path, help="a photo target (default: the shaded generic model)")
+    ap.add_argument("--size", type=int, default=384)
+    a = ap.parse_args(argv)
+    target = None
+    if a.target:
+        from streamface.target import load_target
+        target = load_target(a.target)
+    rows = leak_table(target, a.size)
+    print(f"{'yaw,pitch,roll':>16}  {'2d mean':>8} {'2d max':>7}  {'3d mean':>8} {'3d max':>7}")
+    for r in rows:
+        print(f"{str(r['pose']):>16}  {r['2d'][0]:8.3f} {r['2d'][1]:7.3f}  {r['3d'][0]:8.3f} {r['3d'][1]:7.3f}")
+    turned = [r for r in rows if r["pose"] != (0, 0, 0)]
+    for m in ("2d", "3d"):
+        print(f"{m}: mean |param| over the turned poses {np.nanmean([r[m][0] for r in turned]):.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
