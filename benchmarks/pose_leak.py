@@ -1,14 +1,16 @@
 """How much a head turn or nod counts as expression: 2-D (thesis §4.3) against 3-D
 normalisation (the points taken back into the head's frame by its pose).
 
-    python benchmarks/pose_leak.py [--target PHOTO] [--size 384]
+    python benchmarks/pose_leak.py [--target PHOTO] [--size 384] [--exact]
 
 A NEUTRAL face (the shaded generic model, or a photo target) is rendered frontal and
 then turned, nodded and tilted with the target renderer's own pose (`render.posed`);
 each render's points are extracted, and solved against the frontal one as the
 neutral with `--pose-normalise 2d` and `3d`. Printed per pose: the mean and the
 largest |parameter| of the 22 channels (a perfect normalisation gives 0: the face
-never changes its expression).
+never changes its expression). `--exact` takes the points where the renderer draws
+the model's feature points instead of extracting them: the normalisation alone,
+without the extractor's errors.
 """
 from __future__ import annotations
 
@@ -44,6 +46,21 @@ def turn(synth, ypr, steps: int = 8) -> list:
             for k in range(steps + 1)]
 
 
+def exact_turn(synth, ypr, steps: int = 8) -> list:
+    """As `turn`, the points where the renderer draws the feature points (pixels)."""
+    from streamface.render.posed import head_matrix
+
+    model, view = synth.deformer.model, synth.renderer.view
+    a = np.asarray(view.affine) if view.affine is not None else \
+        np.array([[view.scale, 0, view.ox], [0, -view.scale, view.oy]])
+    out = []
+    for k in range(steps + 1):
+        m = head_matrix(np.r_[np.multiply(ypr, k / steps), 0.0, 0.0, 1.0])
+        xy = (model.vertices[model.feature_points] @ m[:3, :3].T + m[:3, 3])[:, :2]
+        out.append(xy @ a[:, :2].T + a[:, 2])
+    return out
+
+
 def solved_turn(solver: FrameSolver, frames: list) -> np.ndarray:
     """|params| (22,) at the end of a turn, every frame of it solved in order (the pose
     follows from frame to frame); NaN if the last frame has no face."""
@@ -55,10 +72,11 @@ def solved_turn(solver: FrameSolver, frames: list) -> np.ndarray:
     return np.abs(r.params) if r is not None and frames[-1] is not None else np.full(P.N_CHANNELS, np.nan)
 
 
-def leak_table(target=None, size: int = 384, poses=POSES) -> list[dict]:
+def leak_table(target=None, size: int = 384, poses=POSES, exact: bool = False) -> list[dict]:
     """Per pose (yaw, pitch, roll degrees): mean and max |params| with each normalisation."""
     synth = SynthRenderer((size, size), target, samples=4)
-    neutral = turn(synth, (0, 0, 0))[-1]
+    points_of_turn = exact_turn if exact else turn
+    neutral = points_of_turn(synth, (0, 0, 0))[-1]
     if neutral is None:
         raise RuntimeError("no face found in the frontal render")
     generic = load_generic()
@@ -66,7 +84,7 @@ def leak_table(target=None, size: int = 384, poses=POSES) -> list[dict]:
     solvers = {m: FrameSolver(neutral, generic, "lsq", m, (size, size), focal=FOCAL_WIDTHS * size) for m in ("2d", "3d")}
     rows = []
     for ypr in poses:
-        frames = turn(synth, ypr)
+        frames = points_of_turn(synth, ypr)
         row = {"pose": ypr}
         for m, s in solvers.items():
             p = solved_turn(s, frames)
@@ -79,12 +97,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--target", type=Path, help="a photo target (default: the shaded generic model)")
     ap.add_argument("--size", type=int, default=384)
+    ap.add_argument("--exact", action="store_true", help="the drawn feature points, not extracted ones")
     a = ap.parse_args(argv)
     target = None
     if a.target:
         from streamface.target import load_target
         target = load_target(a.target)
-    rows = leak_table(target, a.size)
+    rows = leak_table(target, a.size, exact=a.exact)
     print(f"{'yaw,pitch,roll':>16}  {'2d mean':>8} {'2d max':>7}  {'3d mean':>8} {'3d max':>7}")
     for r in rows:
         print(f"{str(r['pose']):>16}  {r['2d'][0]:8.3f} {r['2d'][1]:7.3f}  {r['3d'][0]:8.3f} {r['3d'][1]:7.3f}")

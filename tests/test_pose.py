@@ -128,3 +128,33 @@ def test_the_pose_from_our_points_follows_the_pose_from_the_reference_points():
         series.append(np.array([ht.estimate(p).relative_to(ht.neutral).euler_deg() for p in pts]))
     r = [np.corrcoef(series[0][:, k], series[1][:, k])[0, 1] for k in range(3)]
     assert r[2] > 0.9 and r[0] > 0.5 and r[1] > 0.4, r
+
+
+def test_a_turned_neutral_face_solves_to_little_expression_with_3d_and_not_with_2d():
+    """Where the renderer draws a neutral generic face's feature points, turned and
+    nodded with the target renderer's pose (orthographic: a far camera)."""
+    from streamface.render.posed import head_matrix
+    from streamface.render.renderer import View
+    from streamface.solve.frame import FrameSolver
+
+    view = View.fit(GENERIC.vertices, 384, 384)
+
+    def drawn(ypr):
+        m = head_matrix(np.r_[ypr, 0.0, 0.0, 1.0])
+        xy = (GENERIC.vertices[GENERIC.feature_points] @ m[:3, :3].T + m[:3, 3])[:, :2]
+        return np.c_[view.ox + view.scale * xy[:, 0], view.oy - view.scale * xy[:, 1]]
+
+    leak = {}
+    for mode in ("2d", "3d"):
+        s = FrameSolver(drawn((0, 0, 0)), GENERIC, "lsq", mode, (384, 384), focal=5 * 384)
+        assert np.abs(s.solve(drawn((0, 0, 0))).params).max() < 1e-6
+        rows = []
+        for ypr in [(20, 0, 0), (-20, 0, 0), (0, 12, 0), (0, -12, 0)]:
+            s.head.estimator.reset()
+            for k in range(1, 7):                        # turned in steps, as on video
+                r = s.solve(drawn(np.multiply(ypr, k / 6)))
+            rows.append(np.abs(r.params).mean())
+        leak[mode] = np.mean(rows)
+        s.head.estimator.reset()
+        assert np.abs(s.solve(drawn((0, 0, 20))).params).mean() < 0.02          # a roll is no expression
+    assert leak["3d"] < 0.4 * leak["2d"] and leak["2d"] > 0.05, leak

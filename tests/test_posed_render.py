@@ -1,0 +1,97 @@
+"""The target rendered with a head pose: the model matrix, its limits, the skirt of photo."""
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface import params as P
+from streamface.render.posed import PIVOT, PoseLimits, Skirt, head_matrix
+from streamface.solve.pose import POSE_RELIEF, euler_deg
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+
+
+def test_the_neutral_pose_leaves_the_model_where_it_is_and_a_turn_pivots_behind_the_eyes():
+    m = head_matrix(np.array([0, 0, 0, 0, 0, 1.0]))
+    assert np.allclose(m[:2], np.eye(4)[:2]) and np.isclose(m[2, 2], POSE_RELIEF)   # x, y as drawn before
+    m = head_matrix(np.array([20, 0, 0, 0, 0, 1.0]), relief=1.0)
+    assert np.allclose(euler_deg(m[:3, :3]), [20, 0, 0])
+    assert np.allclose(m[:3, :3] @ PIVOT + m[:3, 3], PIVOT)                  # the pivot stays
+    nose = np.array([0.0, -0.45, 0.3])
+    assert (m[:3, :3] @ nose + m[:3, 3])[0] > 0.3       # positive yaw: the face turns to the image's right
+
+
+def test_the_limits_clip_what_a_photo_cannot_show():
+    lim = PoseLimits()
+    p = lim.clip(np.array([50, -40, 10, 2.0, -0.1, 1.5]))
+    assert np.allclose(p, [lim.yaw, -lim.pitch, 10, lim.shift, -0.1, lim.scale[1]])
+    assert np.allclose(lim.clip(np.full(6, np.nan)), [0, 0, 0, 0, 0, 1])
+
+
+class _Model:
+    def __init__(self):
+        a = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+        self.vertices = np.c_[0.8 * np.cos(a), np.sin(a) - 0.3, np.zeros(24)]
+        self.rows = {"outline": np.arange(24)}
+
+
+def test_the_skirt_is_tied_to_the_posed_outline_inside_and_to_the_photo_outside():
+    model = _Model()
+    skirt = Skirt(model, lambda xy: xy * 0.1 + 0.5)
+    moved = model.vertices[:, :2] + [0.2, -0.1]
+    v = skirt.vertices(moved)
+    n = len(model.vertices)
+    assert np.allclose(v[:n, :2], moved)                                      # inner ring: on the face
+    assert np.allclose(v[-n:, :2], skirt.rest[-1])                           # outer ring: where it was
+    assert skirt.triangles.max() == skirt.n_vertices - 1 and len(skirt.texcoords) == skirt.n_vertices
+
+
+@needs_data
+def test_a_turned_photo_target_stays_whole_and_unchanged_far_from_the_face():
+    from streamface.synth_cmd import SynthRenderer
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    r = SynthRenderer((256, 256), target, samples=0)
+    still = r.render(P.zeros()).astype(int)
+    turned = r.render(P.zeros(), np.array([25, 10, 5, 0, 0, 1.0])).astype(int)
+    bg = np.array(r.renderer.background) * 255
+    assert not (np.abs(turned - bg).max(axis=2) < 3).any()                  # no hole shows the clear colour
+    # the skirt's outer ring, in pixels: beyond it the photo is untouched
+    m = target.to_image.matrix() * [[256 / target.image.shape[1]], [256 / target.image.shape[0]]]
+    ring = r.head.skirt.rest[-1] @ m[:, :2].T + m[:, 2]
+    yy, xx = np.mgrid[:256, :256]
+    c = ring.mean(axis=0)
+    far = np.hypot(xx - c[0], yy - c[1]) > np.hypot(*(ring - c).T).max() + 2
+    assert np.abs(turned - still)[far].max() <= 2
+    near = np.hypot(xx - c[0], yy - c[1]) < 0.3 * np.hypot(*(ring - c).T).max()
+    assert np.abs(turned - still)[near].mean() > 5                             # and the face did turn
+
+
+def test_recordings_carry_the_pose_and_old_ones_play_with_a_still_head(tmp_path):
+    from streamface.io.params_csv import POSE_COLUMNS, ParamsCsvWriter, read_params_csv
+    from streamface.synth_cmd import run_play
+
+    new, old = tmp_path / "new.csv", tmp_path / "old.csv"
+    with ParamsCsvWriter(new, POSE_COLUMNS) as w:
+        for i in range(6):
+            w.write(i, i / 25, True, P.zeros(), (4.0 * i, 0.0, 0.0, 0.0, 0.0, 1.0))
+    with ParamsCsvWriter(old) as w:
+        for i in range(6):
+            w.write(i, i / 25, True, P.zeros())
+    assert np.allclose(read_params_csv(new).pose[:, 0], 4.0 * np.arange(6))
+    assert read_params_csv(old).pose is None
+    for name, path, pose in (("new", new, True), ("old", old, True), ("still", new, False)):
+        out = tmp_path / f"{name}.mp4"
+        assert run_play([path], out, size=(96, 96), fps=25, pose=pose, progress=False)["frames"] == 6
+
+    def last(p):
+        cap = cv2.VideoCapture(str(p))
+        frames = []
+        while True:
+            ok, f = cap.read()
+            if not ok:
+                return frames[-1].astype(int)
+            frames.append(f)
+    assert np.abs(last(tmp_path / "new.mp4") - last(tmp_path / "old.mp4")).mean() > 2       # turned 20 degrees
+    assert np.abs(last(tmp_path / "still.mp4") - last(tmp_path / "old.mp4")).mean() < 1     # --no-pose
