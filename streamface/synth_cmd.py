@@ -137,7 +137,8 @@ def run_play(recordings: list[Path], out: Path, target_photo: Path | None = None
 def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
               progress: bool | None = None, zones: str = "exclusive") -> dict:
-    """One frame per row of a parameter CSV; fps from its time_s unless given."""
+    """One frame per row of a parameter CSV (with its head pose, if recorded); fps from
+    its time_s unless given."""
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)
@@ -146,5 +147,5 @@ def run_synth(params_csv: Path, out: Path, target_photo: Path | None = None,
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
-    frames = write_video(track.params, out, synth, fps, "synth", progress)
+    frames = write_video(track.params, out, synth, fps, "synth", progress, track.pose)
     return {"frames": frames, "problems": track.problems, "fps": fps, "size": synth.size}

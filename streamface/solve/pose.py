@@ -44,6 +44,11 @@ POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
 #: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
 #: pitch r 0.21 -> 0.78 from 1 to 2; 3 gives no more), and the target is turned with it.
 POSE_RELIEF = 2.0
+#: ... and with the nostrils this much further forward (eye distances): the generic
+#: nose is flat there (nostrils at the cheeks' depth); with it the pitch's slope on
+#: franck falls from 1.69 to 1.23 and on cap12 from 1.32 to 0.95, yaw r 0.82 -> 0.84
+#: and 0.63 -> 0.72.
+NOSTRIL_FORWARD = 0.15
 #: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
 #: pixels (so the same at any face size): a flat face's pose from a few noisy points has
 #: a second, flipped solution and slides between them; this keeps it on the near one.
@@ -90,6 +95,15 @@ class HeadPose:
     def euler_deg(self) -> np.ndarray:
         """(yaw, pitch, roll) degrees, see the module's conventions."""
         return euler_deg(self.rotation)
+
+    def seen(self) -> "HeadPose":
+        """The pose with its rotation as seen along the line of sight: a head off the
+        camera's axis that faces the camera is seen frontal, as a viewer (and a 2-D
+        tracker) sees it, and as a photo target, drawn without perspective, shows it.
+        (On franck against the observer: yaw r 0.74 -> 0.82, pitch 0.80 -> 0.85.)"""
+        x, y, z = self.translation / max(float(np.linalg.norm(self.translation)), 1e-12)
+        ray = rotation_from_euler(-np.degrees(np.arctan2(x, -z)), -np.degrees(np.arctan2(-y, np.hypot(x, z))), 0.0)
+        return HeadPose(ray.T @ self.rotation, self.translation)
 
     def apply(self, points: np.ndarray) -> np.ndarray:
         """Model points (K, 3) -> camera space (K, 3)."""
@@ -311,6 +325,7 @@ def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int
     if frame_size is None:
         return None
     z = generic.vertices[generic.feature_points, 2] * relief
+    z[[POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]] += NOSTRIL_FORWARD
     try:
         return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal))
     except ValueError:            # DegenerateFrame included

@@ -3,7 +3,8 @@
     motion = HeadMotion(neutral_pose)
     pose6 = motion.update(pose, time_s)      # HeadPose | None -> (6,)
 
-pose6 = (yaw, pitch, roll) degrees (`streamface.solve.pose` conventions), (x, y) the
+pose6 = (yaw, pitch, roll) degrees (`streamface.solve.pose` conventions; the rotation
+as seen along the line of sight, `HeadPose.seen`), (x, y) the
 eye midpoint's shift in eye distances (x right, y up), and the apparent scale (the
 calibration's distance over the frame's: above 1 when the head comes closer). A One
 Euro filter per component keeps a still head still and lets a turn through without
@@ -27,7 +28,7 @@ NEUTRAL6 = np.array(NEUTRAL_POSE)
 
 def pose6(pose: HeadPose, neutral: HeadPose) -> np.ndarray:
     """(6,) of a frame's absolute pose relative to the neutral (calibration) pose."""
-    rel = pose.relative_to(neutral)
+    rel = pose.seen().relative_to(neutral.seen())
     d0, d = -neutral.translation[2], -pose.translation[2]
     return np.r_[rel.euler_deg(), rel.translation[:2], d0 / d if d > 1e-9 else 1.0]
 
