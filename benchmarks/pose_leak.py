@@ -23,7 +23,7 @@ import numpy as np
 from streamface import params as P
 from streamface.model.face import load_generic
 from streamface.solve.frame import FrameSolver
-from streamface.synth_cmd import SynthRenderer
+from streamface.render.target_renderer import TargetRenderer
 from streamface.vision.extract import Extractor
 
 #: The renders are orthographic: the pose is solved for a camera this many frame widths of
@@ -74,7 +74,7 @@ def solved_turn(solver: FrameSolver, frames: list) -> np.ndarray:
 
 def leak_table(target=None, size: int = 384, poses=POSES, exact: bool = False) -> list[dict]:
     """Per pose (yaw, pitch, roll degrees): mean and max |params| with each normalisation."""
-    synth = SynthRenderer((size, size), target, samples=4)
+    synth = TargetRenderer((size, size), target, samples=4)
     points_of_turn = exact_turn if exact else turn
     neutral = points_of_turn(synth, (0, 0, 0))[-1]
     if neutral is None:

@@ -48,11 +48,11 @@ def test_the_skirt_is_tied_to_the_posed_outline_inside_and_to_the_photo_outside(
 
 @needs_data
 def test_a_turned_photo_target_stays_whole_and_unchanged_far_from_the_face():
-    from streamface.synth_cmd import SynthRenderer
+    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
 
     target = load_target(D.DATA / "photos" / "astronaut.png")
-    r = SynthRenderer((256, 256), target, samples=0)
+    r = TargetRenderer((256, 256), target, samples=0)
     still = r.render(P.zeros()).astype(int)
     turned = r.render(P.zeros(), np.array([25, 10, 5, 0, 0, 1.0])).astype(int)
     bg = np.array(r.renderer.background) * 255
@@ -70,7 +70,7 @@ def test_a_turned_photo_target_stays_whole_and_unchanged_far_from_the_face():
 
 def test_recordings_carry_the_pose_and_old_ones_play_with_a_still_head(tmp_path):
     from streamface.io.params_csv import POSE_COLUMNS, ParamsCsvWriter, read_params_csv
-    from streamface.synth_cmd import run_play
+    from streamface.commands.play import run_play
 
     new, old = tmp_path / "new.csv", tmp_path / "old.csv"
     with ParamsCsvWriter(new, POSE_COLUMNS) as w:

@@ -23,7 +23,7 @@ from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.head_motion import NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
-from streamface.timing import Timings
+from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.overlay import draw_points
 
@@ -68,7 +68,7 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, pose: bool = True, pose_normalise: str = "3d"):
-        """renderer: a SynthRenderer (target or generic) with .render(params, pose) -> RGB.
+        """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn.
         pose: render the target with the source's head pose (False: the head stays
