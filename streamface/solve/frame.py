@@ -63,7 +63,7 @@ class FrameSolver:
         self.normalise = normalise if self.head is not None else "2d"
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
-            self.neutral_points = unrotate(self.neutral_points, self.head.neutral.seen().rotation, self._depth)
+            self.neutral_points = unrotate(self.neutral_points, self.head.neutral.seen.rotation, self._depth)
         self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
@@ -79,7 +79,7 @@ class FrameSolver:
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
-            return unrotate(q, self.last_pose.seen().rotation, self._depth)
+            return unrotate(q, self.last_pose.seen.rotation, self._depth)
         return q
 
     def solve(self, points: np.ndarray | None) -> SolveResult:

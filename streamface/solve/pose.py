@@ -26,7 +26,9 @@ frame, from the previous frame's pose after it.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -96,18 +98,18 @@ class HeadPose:
         """(yaw, pitch, roll) degrees, see the module's conventions."""
         return euler_deg(self.rotation)
 
+    @cached_property
     def seen(self) -> "HeadPose":
         """The pose with its rotation as seen along the line of sight: a head off the
         camera's axis that faces the camera is seen frontal, as a viewer (and a 2-D
         tracker) sees it, and as a photo target, drawn without perspective, shows it.
         (On franck against the observer: yaw r 0.74 -> 0.82, pitch 0.80 -> 0.85.)"""
-        x, y, z = self.translation / max(float(np.linalg.norm(self.translation)), 1e-12)
-        ray = rotation_from_euler(-np.degrees(np.arctan2(x, -z)), -np.degrees(np.arctan2(-y, np.hypot(x, z))), 0.0)
-        return HeadPose(ray.T @ self.rotation, self.translation)
-
-    def apply(self, points: np.ndarray) -> np.ndarray:
-        """Model points (K, 3) -> camera space (K, 3)."""
-        return np.asarray(points, float) @ self.rotation.T + self.translation
+        x, y, z = (float(v) for v in self.translation)
+        yaw, pitch = math.atan2(x, -z), math.atan2(-y, math.hypot(x, z))
+        cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+        # the line of sight's rotation Ry(-yaw) Rx(-pitch), transposed: Rx(pitch) Ry(yaw)
+        ray_t = np.array([[cy, 0.0, sy], [sp * sy, cp, -sp * cy], [-cp * sy, sp, cp * cy]])
+        return HeadPose(ray_t @ self.rotation, self.translation)
 
 
 IDENTITY = HeadPose(np.eye(3), np.zeros(3))
@@ -233,12 +235,14 @@ def unrotate(points: np.ndarray, rotation: np.ndarray, depth: np.ndarray) -> np.
     e = rotation[:2, 0]                          # the eye line, turned, as the image sees it
     s = float(np.hypot(*e))
     A = rotation[:2, :2]
-    if s < 1e-6 or abs(np.linalg.det(A)) < 1e-3:  # turned edge-on: nothing to undo with
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    if s < 1e-6 or abs(det) < 1e-3:              # turned edge-on: nothing to undo with
         return np.asarray(points, float).copy()
     c, sn = e / s
     seen = s * np.asarray(points, float) @ np.array([[c, -sn], [sn, c]]).T
     rhs = seen - np.outer(np.asarray(depth, float), rotation[:2, 2])
-    return np.linalg.solve(A, rhs.T).T
+    inv = np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
+    return rhs @ inv.T
 
 
 def head_pose_quaternion(pose: HeadPose) -> np.ndarray:

@@ -28,7 +28,7 @@ NEUTRAL6 = np.array(NEUTRAL_POSE)
 
 def pose6(pose: HeadPose, neutral: HeadPose) -> np.ndarray:
     """(6,) of a frame's absolute pose relative to the neutral (calibration) pose."""
-    rel = pose.seen().relative_to(neutral.seen())
+    rel = pose.seen.relative_to(neutral.seen)
     d0, d = -neutral.translation[2], -pose.translation[2]
     return np.r_[rel.euler_deg(), rel.translation[:2], d0 / d if d > 1e-9 else 1.0]
 
