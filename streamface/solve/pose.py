@@ -111,6 +111,10 @@ class HeadPose:
         ray_t = np.array([[cy, 0.0, sy], [sp * sy, cp, -sp * cy], [-cp * sy, sp, cp * cy]])
         return HeadPose(ray_t @ self.rotation, self.translation)
 
+    def apply(self, points: np.ndarray) -> np.ndarray:
+        """Model points (K, 3) -> camera space (K, 3)."""
+        return np.asarray(points, float) @ self.rotation.T + self.translation
+
 
 IDENTITY = HeadPose(np.eye(3), np.zeros(3))
 
