@@ -29,9 +29,12 @@ from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
 #: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
 PIVOT = np.array([0.0, -0.5, -1.0])
 #: How far out the skirt's rings reach (times the outline's distance from the face's
-#: centre) and how much of the outline's motion each ring follows.
+#: centre) and how much of the outline's motion each ring follows: the hair and ears,
+#: just outside the outline, move with the head (a falling-off skirt there stretched
+#: franck's ear and hair when he tilted his head); the neck, shoulders and background
+#: further out bend and then stay.
 RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
-RING_FOLLOW = (1.0, 0.86, 0.64, 0.4, 0.2, 0.07, 0.0)
+RING_FOLLOW = (1.0, 1.0, 0.97, 0.85, 0.55, 0.2, 0.0)
 
 
 @dataclass(frozen=True)
