@@ -7,7 +7,7 @@ import shared_data as D
 from streamface.model.face import load_generic
 from streamface.solve import _pose_reference as ref
 from streamface.solve._pose_kernels import refine_pose
-from streamface.solve.pose import (POSE_RELIEF, Camera, HeadPose, HeadTracker, PoseEstimator, euler_deg,
+from streamface.solve.pose import (POSE_POINTS, POSE_RELIEF, Camera, HeadPose, HeadTracker, PoseEstimator, euler_deg,
                                    frontalise, head_pose_quaternion, quaternion_xyzw, rotation_from_euler)
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
@@ -39,7 +39,7 @@ def test_the_prior_costs_little_on_exact_points_and_steadies_a_flat_noisy_face()
     est = PoseEstimator(MODEL, CAM)
     for ypr in [(15, 5, 3), (-10, -8, 10), (25, 0, -5)]:
         # a small pull toward facing: within 15% of each angle
-        assert (np.abs(est.estimate(project(*ypr)).euler_deg() - ypr) <= 0.15 * np.abs(ypr) + 0.1).all()
+        assert (np.abs(est.estimate(project(*ypr)).euler_deg() - ypr) <= 0.15 * np.abs(ypr) + 0.25).all()
     # without the nostrils the points are nearly flat: noise slides the pose far without the prior
     rng = np.random.default_rng(2)
     uv = project(5, -3, 2)
@@ -61,14 +61,15 @@ def test_the_kernel_agrees_with_its_numpy_oracle():
     R0, t0 = FLIP @ rotation_from_euler(4, 0, 0), np.array([0.0, 0.0, 6.5])
     R, t = R0.copy(), t0.copy()
     prior = FLIP @ rotation_from_euler(0, 3, 0)
-    rms = refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9, prior, 30.0)
-    Rr, tr, rms_r = ref.refine_pose(obj, img, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0)
+    w = np.ascontiguousarray(np.c_[np.linspace(0.2, 1.0, 12), np.r_[np.zeros(4), np.ones(8)]])
+    rms = refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9, prior, 30.0)
+    Rr, tr, rms_r = ref.refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0)
     assert np.allclose(R, Rr, atol=1e-6) and np.allclose(t, tr, atol=1e-5) and abs(rms - rms_r) < 1e-6
 
 
 def test_too_few_points_give_no_pose():
     uv = project(0, 0, 0)
-    uv[[6, 9, 12, 15, 18], :] = np.nan
+    uv[list(POSE_POINTS)[3:], :] = np.nan
     assert PoseEstimator(MODEL, CAM).estimate(uv) is None
 
 

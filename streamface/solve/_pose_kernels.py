@@ -53,16 +53,17 @@ def _solve6(A, b):
 
 
 @njit(cache=True)
-def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
+def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_weight):
     """Gauss-Newton refinement of a pose (OpenCV camera axes: x right, y down, z
-    forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels
+    forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels,
+    each coordinate's squared error times weight (K, 2) (0: that coordinate unused),
     plus prior_weight (pixels^2 per radian^2) times the squared turn and nod away from
     the rotation `prior` (3, 3) (the rotation about the camera's x and y axes, as
     sin(angle) times the axis of R prior^T; the roll is left free).
 
     R (3, 3) and t (3,) are updated in place (R <- exp([w]x) R, t <- t + dt);
     `damping` is added to the normal equations' diagonal. Returns the final RMS
-    reprojection error in pixels."""
+    reprojection error in pixels (weighted)."""
     K = obj.shape[0]
     for it in range(iters + 1):
         JtJ = np.zeros((6, 6))
@@ -88,20 +89,21 @@ def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
             q2 = R[2, 0] * obj[k, 0] + R[2, 1] * obj[k, 1] + R[2, 2] * obj[k, 2]
             p0, p1, p2 = q0 + t[0], q1 + t[1], q2 + t[2]
             iz = 1.0 / p2
+            wu, wv = weight[k, 0], weight[k, 1]
             ru = cx + f * p0 * iz - img[k, 0]
             rv = cy + f * p1 * iz - img[k, 1]
-            err += ru * ru + rv * rv
+            err += wu * ru * ru + wv * rv * rv
             # d(u, v)/dP, then dP/dw = -[q]x and dP/dt = I
             a0, a2 = f * iz, -f * p0 * iz * iz
             b1, b2 = f * iz, -f * p1 * iz * iz
             ju = np.array([a2 * q1, a0 * q2 - a2 * q0, -a0 * q1, a0, 0.0, a2])
             jv = np.array([-b1 * q2 + b2 * q1, -b2 * q0, b1 * q0, 0.0, b1, b2])
             for i in range(6):
-                Jtr[i] += ju[i] * ru + jv[i] * rv
+                Jtr[i] += wu * ju[i] * ru + wv * jv[i] * rv
                 for j in range(6):
-                    JtJ[i, j] += ju[i] * ju[j] + jv[i] * jv[j]
+                    JtJ[i, j] += wu * ju[i] * ju[j] + wv * jv[i] * jv[j]
         if it == iters:
-            return math.sqrt(err / K)
+            return math.sqrt(err / max(weight.sum() / 2.0, 1e-12))
         for i in range(6):
             JtJ[i, i] += damping
         d = _solve6(JtJ, -Jtr)

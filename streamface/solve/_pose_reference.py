@@ -16,7 +16,7 @@ def _expm(w):
     return np.eye(3) + np.sin(th) * k + (1 - np.cos(th)) * k @ k
 
 
-def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
+def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_weight):
     """As `_pose_kernels.refine_pose`, with a numerical Jacobian: returns (R, t, rms)."""
     R, t = R.copy(), t.copy()
     k = len(obj)
@@ -26,7 +26,8 @@ def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
         P = obj @ Rw.T + (t + dt)
         D = Rw @ prior.T
         turn = 0.5 * np.array([D[2, 1] - D[1, 2], D[0, 2] - D[2, 0]])
-        return np.r_[cx + f * P[:, 0] / P[:, 2] - img[:, 0], cy + f * P[:, 1] / P[:, 2] - img[:, 1],
+        return np.r_[np.sqrt(weight[:, 0]) * (cx + f * P[:, 0] / P[:, 2] - img[:, 0]),
+                     np.sqrt(weight[:, 1]) * (cy + f * P[:, 1] / P[:, 2] - img[:, 1]),
                      np.sqrt(prior_weight) * turn]
 
     for _ in range(iters):
@@ -39,4 +40,4 @@ def refine_pose(obj, img, f, cx, cy, R, t, iters, damping, prior, prior_weight):
         d = np.linalg.solve(J.T @ J + damping * np.eye(6), -J.T @ r0)
         R, t = _expm(d[:3]) @ R, t + d[3:]
     r = residual(np.zeros(3), np.zeros(3))[:2 * k]
-    return R, t, float(np.sqrt((r ** 2).sum() / k))
+    return R, t, float(np.sqrt((r ** 2).sum() / max(weight.sum() / 2.0, 1e-12)))

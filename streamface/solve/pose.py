@@ -36,11 +36,18 @@ from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import refine_pose
 
 #: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
-#: and the mouth corners (measured on franck against the observer: with them the yaw's
-#: slope rises from 0.63 to 0.92 at the same r).
+#: the mouth corners (measured on franck against the observer: with them the yaw's
+#: slope rises from 0.63 to 0.92 at the same r), and the brows across only (their
+#: height is expression; `POINT_WEIGHTS`).
+BROWS = tuple(POINT_INDEX[f"brow_{s}_{p}"] for s in "rl" for p in ("inner", "mid", "outer"))
 POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
     "eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer", "nostril_r", "nostril_l",
-    "mouth_r_corner", "mouth_l_corner"))
+    "mouth_r_corner", "mouth_l_corner")) + BROWS
+#: Per point, the weights of its x and y errors in the pose solve (points not named: 1, 1):
+#: the brows' x at half weight, their y not at all (a raised brow is no nod). With them
+#: the yaw's r against the observer rises on cap12 from 0.72 to 0.83 (franck 0.84 ->
+#: 0.85), its slope falls on franck from 0.84 to 0.69 (cap12 0.68 -> 0.67).
+POINT_WEIGHTS: dict[int, tuple[float, float]] = {i: (0.5, 0.0) for i in BROWS}
 #: The generic model's depth is shallow at the feature points (the nostrils 0.135 eye
 #: distances in front of the outer eye corners; about 0.3 in people): the pose is
 #: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
@@ -51,6 +58,8 @@ POSE_RELIEF = 2.0
 #: franck falls from 1.69 to 1.23 and on cap12 from 1.32 to 0.95, yaw r 0.82 -> 0.84
 #: and 0.63 -> 0.72.
 NOSTRIL_FORWARD = 0.15
+#: The brows keep the generic depth (not doubled: deeper, they shrink the yaw further).
+BROW_RELIEF = 1.0
 #: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
 #: pixels (so the same at any face size): a flat face's pose from a few noisy points has
 #: a second, flipped solution and slides between them; this keeps it on the near one.
@@ -140,9 +149,11 @@ class PoseEstimator:
 
     def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS):
         """model_points (26, 3) model units: the subject's feature points in 3-D (x, y of
-        the personal neutral model, z of the generic model); use: which points to solve from."""
+        the personal neutral model, z of the generic model); use: which points to solve
+        from (each coordinate weighted by `POINT_WEIGHTS`, else 1)."""
         self.camera = camera
         self.use = np.asarray(use)
+        self._weight = np.array([POINT_WEIGHTS.get(int(i), (1.0, 1.0)) for i in self.use], float)
         self._obj = np.ascontiguousarray(np.asarray(model_points, float)[self.use])
         self._K = camera.matrix()
         self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
@@ -172,7 +183,7 @@ class PoseEstimator:
         if ok.sum() < 4:
             self.reset()
             return None
-        obj, img = np.ascontiguousarray(self._obj[ok]), np.ascontiguousarray(img[ok])
+        obj, img, w = (np.ascontiguousarray(a[ok]) for a in (self._obj, img, self._weight))
         iterations = self.iterations
         if self._R is None:
             self._R, self._t = facing_pose(obj, img, self.camera)
@@ -180,7 +191,7 @@ class PoseEstimator:
         R, t = self._R.copy(), self._t.copy()
         c = self.camera
         prior, weight = self._prior(t)
-        rms = refine_pose(obj, img, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight)
+        rms = refine_pose(obj, img, w, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight)
         if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
             self.reset()
             return None
@@ -334,6 +345,7 @@ def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int
         return None
     z = generic.vertices[generic.feature_points, 2] * relief
     z[[POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]] += NOSTRIL_FORWARD
+    z[list(BROWS)] *= BROW_RELIEF / relief
     try:
         return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal))
     except ValueError:            # DegenerateFrame included
