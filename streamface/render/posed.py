@@ -103,15 +103,22 @@ class Skirt:
         return self._out
 
 
+#: Depth relief of the rendered head when it turns (times the model's z). The pose is
+#: solved on a deeper nose and brows than the rendered model has, so the target drawn
+#: with the pose solve's relief (2) looked turned less than the source to the observer
+#: (yaw slope 0.51 franck -> franck_neutral, 0.50 cap12 -> astronaut); with 3: 0.84 and
+#: 0.80, pitch 1.37 and 1.12.
+RENDER_RELIEF = 3.0
+
+
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
     def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(),
-                 relief: float = POSE_RELIEF):
+                 relief: float = RENDER_RELIEF):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
-        relief: the model's depth scale when it turns (that of the pose solve, so a
-        turn moves the nose across the face as much as the source's did)."""
+        relief: the model's depth scale when it turns (`RENDER_RELIEF`)."""
         self.limits, self.relief = limits, relief
         self.skirt = None
         if target is not None:
