@@ -4,12 +4,12 @@ import cv2
 import numpy as np
 import pytest
 
-import shared_data as D
+from cli_runner import run_cli
 from streamface import expressions as E
 from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
-from cli_runner import run_cli
+from streamface.samples import PHOTO as SAMPLE_PHOTO
 
 
 def write_rows(path, header, rows):
@@ -55,14 +55,6 @@ def test_reader_rejects_unusable_files(tmp_path, content, message):
 
 
 
-def count_frames(path):
-    cap = cv2.VideoCapture(str(path))
-    n = 0
-    while cap.read()[0]:
-        n += 1
-    return n
-
-
 @pytest.mark.parametrize("zones", ["exclusive", "overlap"])
 def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     params = tmp_path / "p.csv"
@@ -70,12 +62,12 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     with ParamsCsvWriter(params) as w:
         for i, p in enumerate(truth):
             w.write(i, i / 25, True, p)
-    video = tmp_path / "actor.mp4"
-    res = run_cli("synth", str(params), "--out", str(video), "--size", "384", "--zones", zones)
+    frames = tmp_path / "actor"            # lossless PNG frames: the solver, not a codec, is measured here
+    res = run_cli("synth", str(params), "--out", f"{frames}/", "--size", "384", "--zones", zones)
     assert res.returncode == 0, res.stderr
-    assert count_frames(video) == len(truth)
+    assert len(list(frames.glob("frame_*.png"))) == len(truth)
     out = tmp_path / "solved.csv"
-    res = run_cli("solve", str(video), "--out", str(out), "--zones", zones)
+    res = run_cli("solve", str(frames), "--out", str(out), "--zones", zones)
     assert res.returncode == 0, res.stderr
     rows = list(csv.reader(out.open()))
     assert rows[0] == HEADER and len(rows) == len(truth) + 1
@@ -86,19 +78,18 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     assert got[3:6, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3       # brows raised
 
 
-@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 def test_synth_on_a_target_photo(tmp_path):
     params = tmp_path / "p.csv"
     with ParamsCsvWriter(params) as w:
         for i, name in enumerate(["neutral", "blink", "mouth_open"]):
             w.write(i, i / 25, True, E.preset(name))
     video = tmp_path / "astro.mp4"
-    res = run_cli("synth", str(params), "--out", str(video), "--target", str(D.DATA / "photos" / "astronaut.png"))
+    res = run_cli("synth", str(params), "--out", str(video), "--target", str(SAMPLE_PHOTO), "--framing", "photo")
     assert res.returncode == 0, res.stderr
     cap = cv2.VideoCapture(str(video))
     frames = [cap.read()[1] for _ in range(3)]
     assert frames[0].shape == (512, 512, 3)
-    photo = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
+    photo = cv2.imread(str(SAMPLE_PHOTO))
     assert np.abs(frames[0].astype(int) - photo.astype(int)).mean() < 12     # the face sits in its photo
     assert np.abs(frames[2].astype(int) - frames[0].astype(int)).sum() > 0
 

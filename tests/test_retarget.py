@@ -78,7 +78,9 @@ def test_a_source_blink_closes_the_targets_eyes():
         results += rt.push(i, i / 24, f)
     results += rt.flush()
     assert [r.index for r in results] == list(range(180))
-    assert sum(r.blink.all() for r in results[163:172]) >= 5       # the labelled blink, both eyes
+    # the labelled blink, both eyes: flagged from the lids' fall until they reopen (the
+    # label also spans the slower opening, to frame 171)
+    assert sum(r.blink.all() for r in results[163:172]) >= 4
     # the target's eye region, from its lid rows mapped into the output frame
     m = target.to_image.matrix() * [[512 / target.image.shape[1]], [512 / target.image.shape[0]]]
     ids = np.r_[target.model.rows["lid_upper_r"], target.model.rows["lid_lower_r"]]
@@ -90,11 +92,11 @@ def test_a_source_blink_closes_the_targets_eyes():
     assert blink_diff > 2 * open_diff + 2
 
 
-@needs_data
-def test_retarget_a_shared_clip_side_by_side(tmp_path):
+def test_retarget_a_real_clip_side_by_side(tmp_path):
+    from streamface.samples import CLIP, PHOTO
+
     out = tmp_path / "sbs.mp4"
-    res = run_cli("retarget", str(D.clip_path("sbia1a")), "--target", str(D.DATA / "photos" / "franck_neutral.png"),
-                  "--out", str(out), "--side-by-side")
+    res = run_cli("retarget", str(CLIP), "--target", str(PHOTO), "--out", str(out), "--side-by-side")
     assert res.returncode == 0, res.stderr
     frames = read_video(out)
     assert len(frames) == 75 and frames[0].shape[1] > frames[0].shape[0]
@@ -218,7 +220,8 @@ def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
         ["retarget", str(D.clip_path("franck")), "--out", str(out), "--params-out", str(rec), "--size", "128",
          "--msaa", "0"], rec, 20000, signal.SIGINT)
     assert code == 130, stderr
-    n = int(stdout.split("(")[1].split()[0])
+    assert "wrote" not in stdout
+    n = int(stderr.split("interrupted after ")[1].split()[0])
     assert 24 < n < 4800
     assert len(read_video(out)) == n
     assert len(list(csv.reader(rec.open()))) == n + 1

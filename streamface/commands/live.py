@@ -11,6 +11,7 @@ import numpy as np
 from streamface import params as P
 from streamface.io.live import LatestFrameSource
 from streamface.io.sources import open_source
+from streamface.io.vmc import VmcSender, send_result, vmc_summary
 from streamface.pipeline.loop import Lane, live_arrivals, run_loop
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
@@ -21,8 +22,8 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
-             warmup_s: float = 0.0, zones: str = "exclusive", pose: bool = True,
-             pose_normalise: str = "3d") -> dict:
+             warmup_s: float = 0.0, zones: str = "exclusive", framing: str = "photo",
+             vmc: str | None = None, pose: bool = True, pose_normalise: str = "3d") -> dict:
     """A camera (or a file paced at its frame rate) drives the target in a window.
 
     Keys in the window: space or c recalibrates the neutral, q or Esc quits.
@@ -31,7 +32,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     ----------
     source : str
         A camera index, or a video file standing in for a camera.
-    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, pose, pose_normalise
+    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, framing, vmc, pose, pose_normalise
         As for `run_retarget`.
     max_seconds : float or None
         Stop after this long.
@@ -49,22 +50,25 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     -------
     dict
         shown, dropped, latency_p50_ms / p95 / p99 / max (arrival to display),
-        measured (frames in the latency figures), seconds, source_failure.
+        measured (frames in the latency figures), seconds, source_failure, interrupted
+        (Ctrl-C), vmc (the sender's counts, or None).
     """
     from streamface.render.window import Window
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones)
-    w, h = TargetRenderer.output_size(size, target)
+    w, h = TargetRenderer.output_size(size, target, framing)
     win = Window(w * (2 if side_by_side else 1), h, "streamface live") if window else None
-    renderer = TargetRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones)
+    renderer = TargetRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones,
+                              framing=framing)
     src = open_source(source)
     live = LatestFrameSource(src, pace=not source.isdigit())
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),
                     side_by_side=side_by_side, live=True, pose=pose, pose_normalise=pose_normalise)
     view = LiveView(rt, renderer.render(P.zeros()).copy(), win, live)
     try:
-        with ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder:
+        with ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder, \
+                VmcSender(vmc) if vmc else nullcontext() as view.sender:
             report = run_loop(live_arrivals(live), [Lane(rt, view)], max_seconds=max_seconds, warmup_s=warmup_s,
                               flush=params_out is not None)
     finally:
@@ -75,11 +79,12 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     return {"shown": view.shown, "dropped": live.dropped, "latency_p50_ms": float(np.percentile(lat, 50)),
             "latency_p95_ms": float(np.percentile(lat, 95)), "latency_p99_ms": float(np.percentile(lat, 99)),
             "latency_max_ms": float(lat.max()), "measured": len(report.latencies_s), "seconds": report.wall_s,
-            "source_failure": src.failure}
+            "source_failure": src.failure, "interrupted": report.interrupted, "vmc": vmc_summary(view.sender)}
 
 
 class LiveView:
-    """The live command's sink: records the results, shows the newest with a readout, reads keys.
+    """The live command's sink: records the results (and sends them over VMC), shows the
+    newest with a readout, reads keys.
 
     Parameters
     ----------
@@ -96,14 +101,17 @@ class LiveView:
     def __init__(self, retargeter, neutral_view, window, live):
         self.retargeter, self.neutral_view, self.window, self.live = retargeter, neutral_view, window, live
         self.recorder = None
+        self.sender = None                         # a VmcSender, or None
         self.shown = 0
         self._last_show = time.monotonic()
 
     def __call__(self, results, arrival) -> bool:
         """Take one pushed frame's results; True when the user asks to quit."""
-        if self.recorder is not None:
-            for r in results:
+        for r in results:
+            if self.recorder is not None:
                 self.recorder.write(r)
+            if self.sender is not None:
+                send_result(self.sender, r)
         if arrival is None:                        # the end: frames still calibrating, recorded
             return False
         image = results[-1].image if results else self.neutral_view

@@ -11,6 +11,7 @@ import numpy as np
 
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
+from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.posed import PosedHead
 from streamface.render.renderer import Renderer, View
 
@@ -21,7 +22,8 @@ class TargetRenderer:
     Parameters
     ----------
     size : (int, int) or None
-        Output (width, height) in pixels; default: the target photo's, else 512x512.
+        Output (width, height) in pixels; default: the target photo's with photo
+        framing, else 512x512.
     target : Target or None
         The personal model and its photo (`streamface.target`); None: the generic model.
     samples : int
@@ -31,12 +33,17 @@ class TargetRenderer:
     zones : str
         "exclusive" or "overlap": the generic model's zones when there is no target
         (a target's model has its own).
+    framing : str
+        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop, fixed
+        from the neutral fitted model; see `render.framing`). `crop` is the part of
+        the photo shown, photo pixels (x0, y0, x1, y1), None without a target.
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "exclusive"):
+                 zones: str = "exclusive", framing: str = "photo"):
         self.target = target
-        w, h = self.output_size(size, target)
+        self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
+        w, h = self.output_size(size, target, framing)
         if target is None:
             model = load_generic(zones)
             self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
@@ -45,8 +52,11 @@ class TargetRenderer:
             ih, iw = target.image.shape[:2]
             self.renderer = Renderer(model, w, h, samples=samples, ctx=ctx)
             self.renderer.set_texture(target.image, target.texcoords, target.part_texcoords)
-            m = target.to_image.matrix() * [[w / iw], [h / ih]]
-            self.renderer.set_view(View.from_affine(m))
+            crop = (0.0, 0.0, iw, ih) if framing == "photo" else \
+                face_crop(target.to_image.to_image(np.zeros((1, 2)))[0], target.to_image.scale, (iw, ih), (w, h))
+            self.renderer.set_view(View.from_affine(crop_affine(crop, (w, h), target.to_image.matrix())))
+            self.renderer.set_background_rect(texture_rect(crop, (iw, ih)))
+            self.crop = crop
         self.head = PosedHead(model, self.renderer, target)
         self.size = (w, h)
         self.deformer = Deformer(model)
@@ -58,11 +68,11 @@ class TargetRenderer:
         return self.deformer.model.zones
 
     @staticmethod
-    def output_size(size, target) -> tuple[int, int]:
-        """The frame size: `size`, else the target photo's, else 512x512."""
+    def output_size(size, target, framing: str = "photo") -> tuple[int, int]:
+        """The frame size: `size`, else the target photo's (photo framing), else 512x512."""
         if size:
             return tuple(size)
-        if target is not None:
+        if target is not None and framing == "photo":
             return target.image.shape[1], target.image.shape[0]
         return 512, 512
 
