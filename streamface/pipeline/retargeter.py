@@ -103,7 +103,7 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "3d"):
+                 pose_normalise: str = "2d"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn.
@@ -134,14 +134,18 @@ class Retargeter:
             self.solver = self._solver_for(neutral_points)
             self.calibration.fixed(neutral_points)
         self._pending: list[tuple] = []
+        self._raw_calib: list[np.ndarray] = []      # the calibration frames' own pixels (head pose)
         self._last = P.zeros()
         self._last_image: np.ndarray | None = None
         self.errors = 0
         self.last_error = ""
         self.timings = Timings()
 
-    def _solver_for(self, neutral_points: np.ndarray) -> FrameSolver:
-        solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size)
+    def _solver_for(self, neutral_points: np.ndarray, pose_neutral: np.ndarray | None = None) -> FrameSolver:
+        """pose_neutral: the neutral in this source's own pixels, for the head pose (the
+        calibration's neutral is in normalised units)."""
+        solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
+                             pose_neutral_points=pose_neutral)
         self._motion = HeadMotion(solver.head.neutral) if solver.head is not None else None
         return solver
 
@@ -150,6 +154,7 @@ class Retargeter:
         now, so their median is the neutral, not re-estimated later."""
         self.solver = None
         self.calibration.reset(trusted=True)
+        self._raw_calib = []
 
     def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
         """Feed one frame; returns the frames that are ready (none while calibrating)."""
@@ -167,6 +172,8 @@ class Retargeter:
         self._pending.append((index, time_s, image if self.side_by_side else None, fp))
         if fp.found:
             self.calibration.add(fp.points)
+            if self.solver is None:
+                self._raw_calib.append(fp.points)
         if self.solver is None:
             if not self.calibration.ready or not self._start_solver():
                 return []
@@ -187,7 +194,9 @@ class Retargeter:
         """The solver of the calibration's first estimate; False (and calibrating
         again) if that neutral cannot be normalised."""
         try:
-            self.solver = self._solver_for(self.calibration.neutral_pixels())
+            raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
+            self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
+            self._raw_calib = []
         except DegenerateFrame:
             self.calibration.reset(self.calibration.trusted)
             return False
@@ -211,7 +220,7 @@ class Retargeter:
         solved = self.solver is not None and fp.found
         raw = None
         if solved:
-            r = self.solver.solve(self.calibration.correct(fp.points, time_s))
+            r = self.solver.solve(self.calibration.correct(fp.points, time_s), pose_points=fp.points)
             raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:

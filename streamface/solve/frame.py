@@ -57,8 +57,8 @@ class FrameSolver:
     """
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
-                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
-                 focal: float | None = None):
+                 method: str = "lsq", normalise: str = "2d", frame_size: tuple[int, int] | None = None,
+                 focal: float | None = None, pose_neutral_points: np.ndarray | None = None):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -72,7 +72,9 @@ class FrameSolver:
         generic = generic or load_generic()
         self.method = method
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
-        self.head = head_tracker(neutral_points, generic, frame_size, focal)
+        # the head pose needs the neutral where the camera saw it (its own pixels)
+        pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
+        self.head = head_tracker(pose_neutral, generic, frame_size, focal)
         self.normalise = normalise if self.head is not None else "2d"
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
@@ -85,17 +87,18 @@ class FrameSolver:
         self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
         self.last_pose_s = 0.0
 
-    def _normalised(self, points: np.ndarray) -> np.ndarray:
+    def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
         t0 = time.perf_counter()
-        self.last_pose = self.head.estimate(points) if self.head is not None else None
+        self.last_pose = self.head.estimate(points if pose_points is None else pose_points) \
+            if self.head is not None else None
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
             return unrotate(q, self.last_pose.seen.rotation, self._depth)
         return q
 
-    def solve(self, points: np.ndarray | None) -> SolveResult:
+    def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None) -> SolveResult:
         """The muscle parameters of one frame.
 
         The time of the expression fit is kept in `last_fit_s` (seconds).
@@ -104,6 +107,9 @@ class FrameSolver:
         ----------
         points : ndarray, shape (26, 2), or None
             The frame's feature points, image pixels; NaN = missing; None = no face.
+        pose_points : ndarray, shape (26, 2), or None
+            The frame's points as the camera saw them, for the head pose, where
+            `points` were corrected (by the adaptive neutral); None: `points`.
 
         Returns
         -------
@@ -115,7 +121,7 @@ class FrameSolver:
         if points is None:
             return zero
         try:
-            q = self._normalised(points)
+            q = self._normalised(points, pose_points)
         except DegenerateFrame:
             return zero
         conf = np.ones(P.N_CHANNELS)
