@@ -10,10 +10,9 @@ def add_pose(p) -> None:
 
 def add_pose_normalise(p) -> None:
     """--pose-normalise 3d|2d: how expressions are measured free of the head's pose."""
-    p.add_argument("--pose-normalise", choices=("3d", "2d"), default="2d",
-                   help="the thesis's 2-D normalisation of roll and scale (2d, default), or expression "
-                        "measured in the head's own frame, its turn and nod undone (3d; not yet with the "
-                        "adaptive neutral, see --fixed-neutral)")
+    p.add_argument("--pose-normalise", choices=("3d", "2d"), default="3d",
+                   help="expression measured in the head's own frame, its turn and nod undone (3d, "
+                        "default), or by the thesis's 2-D normalisation of roll and scale only (2d)")
 
 
 def add_pose_options(p) -> None:

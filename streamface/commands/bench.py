@@ -68,7 +68,7 @@ def parse_compare(text: str) -> tuple[str, str]:
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
-              pose_normalise: str = "2d") -> dict:
+              pose_normalise: str = "3d") -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters

@@ -23,7 +23,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
              warmup_s: float = 0.0, zones: str = "exclusive", framing: str = "photo",
-             vmc: str | None = None, pose: bool = True, pose_normalise: str = "2d") -> dict:
+             vmc: str | None = None, pose: bool = True, pose_normalise: str = "3d") -> dict:
     """A camera (or a file paced at its frame rate) drives the target in a window.
 
     Keys in the window: space or c recalibrates the neutral, q or Esc quits.

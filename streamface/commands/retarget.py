@@ -24,7 +24,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "exclusive", framing: str = "photo",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True,
-                 pose_normalise: str = "2d") -> dict:
+                 pose_normalise: str = "3d") -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not

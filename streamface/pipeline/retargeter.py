@@ -103,7 +103,7 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "2d"):
+                 pose_normalise: str = "3d"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn.

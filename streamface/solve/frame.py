@@ -57,7 +57,7 @@ class FrameSolver:
     """
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
-                 method: str = "lsq", normalise: str = "2d", frame_size: tuple[int, int] | None = None,
+                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
