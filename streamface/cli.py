@@ -87,10 +87,12 @@ def _target_size(p) -> None:
 
 
 def _zones(p) -> None:
-    p.add_argument("--zones", choices=("exclusive", "overlap"), default="exclusive",
-                   help="muscle zones of the face model: exclusive (default; the thesis's, one "
-                        "muscle per vertex) or overlap (Waters': muscles add up where their "
-                        "sectors meet, so more channels show in the feature points)")
+    p.add_argument("--zones", choices=("shared", "exclusive", "overlap"), default="shared",
+                   help="muscle zones of the face model: shared (default; the thesis's exclusive "
+                        "zones, with the angular depressors, the corrugators and the radial mouth "
+                        "also acting beyond them, so the corners can fall, the brows lower and the "
+                        "mouth narrow or widen), exclusive (the thesis's, one muscle per vertex) or "
+                        "overlap (Waters': muscles add up where their sectors meet)")
 
 
 def _folder_fps(p) -> None:
@@ -322,7 +324,6 @@ def _run_retarget(args) -> int:
 
 def _run_play(args) -> int:
     from streamface.commands.play import run_play
-
     mode = "average" if args.average else "blend" if args.blend is not None else "first"
     if mode == "first" and len(args.recordings) > 1:
         raise StreamfaceError("several recordings need --average or --blend")
@@ -348,7 +349,6 @@ def _run_plot(args) -> int:
 
 def _run_live(args) -> int:
     from streamface.commands.live import run_live
-
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,

@@ -17,7 +17,7 @@ from streamface.vision.image_points import points_of_image
 
 
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
-              fps: float | None = None, progress: bool | None = None, zones: str = "exclusive") -> dict:
+              fps: float | None = None, progress: bool | None = None, zones: str = "shared") -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     Parameters
@@ -35,7 +35,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
     progress : bool or None
         Show a progress bar (None: when stderr is a terminal).
     zones : str
-        The model variant solved for, "exclusive" or "overlap" (see `load_generic`).
+        The model variant solved for, "shared", "exclusive" or "overlap" (see `load_generic`).
 
     Returns
     -------

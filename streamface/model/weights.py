@@ -103,3 +103,14 @@ def radial_weights(p, centre, inner, outer, slope=0.0):
     u[:, 0] = -c
     u[:, 1] = -s
     return w, u, d
+
+
+def radial_scale(p, centre, inner, slope=0.0):
+    """Share of the radial gain along each vertex's ray: R1(ray) / a1, where R1(ray) is
+    the inner ellipse's radius along it. The inner ellipse then shrinks or grows evenly
+    (a pucker narrows the mouth by its full gain at the corners, and its flat rays
+    toward the lips' midpoints move the lips hardly at all). Returns (N,)."""
+    dx, dy = centre_offsets(p, centre, slope)
+    d = np.maximum(np.hypot(dx, dy), 1e-12)
+    a1, b1 = _half_axes(dy, inner)
+    return 1 / np.sqrt((dx / d / a1) ** 2 + (dy / d / b1) ** 2) / a1

@@ -128,7 +128,7 @@ class Retargeter:
         self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
-        self._generic = load_generic(getattr(renderer, "zones", "exclusive"))
+        self._generic = load_generic(getattr(renderer, "zones", "shared"))
         self._neutral_given = neutral_points
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)

@@ -31,7 +31,7 @@ class TargetRenderer:
     ctx : moderngl.Context or None
         An OpenGL context to render in (a window's); default: a headless one.
     zones : str
-        "exclusive" or "overlap": the generic model's zones when there is no target
+        "shared", "shared", "exclusive" or "overlap": the generic model's zones when there is no target
         (a target's model has its own).
     framing : str
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop, fixed
@@ -40,7 +40,7 @@ class TargetRenderer:
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "exclusive", framing: str = "photo"):
+                 zones: str = "shared", framing: str = "photo"):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -64,7 +64,7 @@ class TargetRenderer:
 
     @property
     def zones(self) -> str:
-        """The model's zones ("exclusive" or "overlap")."""
+        """The model's zones ("shared", "shared", "shared", "exclusive" or "overlap")."""
         return self.deformer.model.zones
 
     @staticmethod
