@@ -11,7 +11,7 @@ from pathlib import Path
 os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
-from streamface import __version__
+from streamface import __version__, cli_pose
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
                                    report_vmc, warn_about_stream, warn_if_no_face)
 from streamface.errors import StreamfaceError
@@ -127,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    drive = _options(_target, _target_size, _zones, add_framing)  # render a target: synth, play, retarget, live
+    drive = _options(_target, _target_size, _zones, add_framing, cli_pose.add_pose)  # render a target: synth, play, ...
     tracked = _options(_source, _folder_fps)                    # read a SOURCE: extract, solve, retarget
     _add_file_commands(sub, drive, tracked)
     _add_stream_commands(sub, drive, tracked)
@@ -197,7 +197,8 @@ def _add_file_commands(sub, drive, tracked) -> None:
 
 def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
-    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc),
+    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc,
+                                                                      cli_pose.add_pose_normalise),
                                              _msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
@@ -224,7 +225,8 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
     rt.set_defaults(run=_run_retarget)
 
-    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs, add_vmc), _msaa(0)],
+    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs, add_vmc,
+                                                         cli_pose.add_pose_normalise), _msaa(0)],
                         help="a camera drives a target face in a window",
                         description="Show the target face driven live by a camera (or by a video file "
                                     "played at its own frame rate, standing in for one) in a window, with "
@@ -235,7 +237,7 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
     lv.set_defaults(run=_run_live)
 
-    be = sub.add_parser("bench", parents=[_options(_source, _target), _msaa(0)],
+    be = sub.add_parser("bench", parents=[_options(_source, _target, cli_pose.add_pose_options), _msaa(0)],
                         help="where every millisecond of a frame goes",
                         description="Run the retargeting pipeline on SOURCE into a null sink and print "
                                     "p50/p95/p99/max per stage, the throughput, the machine and versions, "
@@ -292,8 +294,8 @@ def _run_solve(args) -> int:
 
 def _run_synth(args) -> int:
     from streamface.commands.synth import run_synth
-
-    r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones, framing=args.framing)
+    r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones, framing=args.framing,
+                  pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {args.params}: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -311,7 +313,7 @@ def _run_retarget(args) -> int:
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc,
-                     fixed_neutral=args.fixed_neutral)
+                     fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)
@@ -322,13 +324,12 @@ def _run_retarget(args) -> int:
 
 def _run_play(args) -> int:
     from streamface.commands.play import run_play
-
     mode = "average" if args.average else "blend" if args.blend is not None else "first"
     if mode == "first" and len(args.recordings) > 1:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
                  args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones,
-                 framing=args.framing, vmc=args.vmc)
+                 framing=args.framing, vmc=args.vmc, pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
     report_vmc(r["vmc"])
@@ -348,11 +349,10 @@ def _run_plot(args) -> int:
 
 def _run_live(args) -> int:
     from streamface.commands.live import run_live
-
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
-                 zones=args.zones, framing=args.framing, vmc=args.vmc)
+                 zones=args.zones, framing=args.framing, vmc=args.vmc, **cli_pose.pose_kwargs(args))
     report_vmc(r["vmc"])
     live_summary(r)
     return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
@@ -364,7 +364,7 @@ def _run_bench(args) -> int:
     if args.compare:
         parse_compare(args.compare)
     r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
-                  args.sink_delay_ms, msaa=args.msaa)
+                  args.sink_delay_ms, msaa=args.msaa, **cli_pose.pose_kwargs(args))
     print(format_report(r))
     if args.json:
         print(f"wrote {args.json}")

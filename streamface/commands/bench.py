@@ -22,7 +22,8 @@ from streamface import __version__
 from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
-                "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob")}
+                "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
+                "pose_normalise": ("3d", "2d")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -67,7 +68,8 @@ def parse_compare(text: str) -> tuple[str, str]:
 
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
-              sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq") -> dict:
+              sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
+              pose_normalise: str = "3d") -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -94,6 +96,10 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         Multisampling of the render.
     solver : str
         "lsq" or "thesis".
+    pose : bool
+        Render the target with the source's head pose (False: its head stays still).
+    pose_normalise : str
+        "3d" (expression in the head's frame) or "2d" (thesis §4.3); see `FrameSolver`.
 
     Returns
     -------
@@ -103,7 +109,8 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         throughput_fps, and latency / compare when asked for.
     """
     t_start = time.perf_counter()
-    startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime)
+    startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime,
+                                     {"pose": "on" if pose else "off", "pose_normalise": pose_normalise})
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
     from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
@@ -141,9 +148,10 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     return report
 
 
-def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
+def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, defaults):
     """The retargeters of configuration A (and B with --compare), with the start-up
-    costs timed apart: (startup {name: ms}, numba cache warm?, {"A": Retargeter, ...})."""
+    costs timed apart: (startup {name: ms}, numba cache warm?, {"A": Retargeter, ...}).
+    defaults: of the keys a --compare may change where the command's options set them."""
     startup = {}
     t = time.perf_counter()
     from streamface.model.face import load_generic
@@ -163,11 +171,13 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime):
 
     def configure(overrides: dict):
         s = overrides.get("smooth", "on")
+        overrides = {**defaults, **overrides}
         zones = overrides.get("zones", "shared")
         tgt = target if zones == "shared" or target_photo is None else load_target(target_photo, zones)
         renderer = TargetRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
-                        Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime)
+                        Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
+                        pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"])
         if "lids" in overrides:                   # the eyes' own windows or the patch finder's lids
             rt.extractor = Extractor(lids=overrides["lids"])
         return rt

@@ -15,7 +15,7 @@ from streamface.temporal.tracks import combine
 def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
              progress: bool | None = None, zones: str = "shared", framing: str = "photo",
-             vmc: str | None = None) -> dict:
+             vmc: str | None = None, pose: bool = True) -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps.
 
     Parameters
@@ -45,6 +45,8 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     vmc : str or None
         HOST:PORT of an avatar app: each frame is sent there too (VMC protocol),
         and the playback is paced at fps.
+    pose : bool
+        Render the recorded head pose (where every recording has one; else still).
 
     Returns
     -------
@@ -58,8 +60,10 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
     target = load_target(target_photo, zones) if target_photo else None
     renderer = TargetRenderer(size, target, zones=zones, framing=framing)
+    poses = combine(tracks, fps, mode, blend, "pose") if pose and all(tr.pose is not None for tr in tracks) \
+        else None
     with VmcSender(vmc) if vmc else nullcontext() as sender:
-        played = write_video(rows, out, renderer, fps, "play", progress, vmc=sender)
+        played = write_video(rows, out, renderer, fps, "play", progress, vmc=sender, poses=poses)
     problems = [f"{r}: {line}" for r, tr in zip(recordings, tracks) for line in tr.problems]
     return {"frames": played.frames, "interrupted": played.interrupted, "problems": problems, "fps": fps,
             "size": renderer.size, "vmc": vmc_summary(sender)}

@@ -12,8 +12,9 @@ from streamface.render.target_renderer import TargetRenderer
 
 def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, zones: str = "shared", framing: str = "photo") -> dict:
-    """Render a parameter CSV, one frame per row, into a video.
+              progress: bool | None = None, zones: str = "shared", framing: str = "photo",
+              pose: bool = True) -> dict:
+    """Render a parameter CSV, one frame per row (with its head pose, if recorded), into a video.
 
     Parameters
     ----------
@@ -47,6 +48,6 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
-    played = write_video(track.params, out, renderer, fps, "synth", progress)
+    played = write_video(track.params, out, renderer, fps, "synth", progress, poses=track.pose if pose else None)
     return {"frames": played.frames, "interrupted": played.interrupted, "problems": track.problems, "fps": fps,
             "size": renderer.size}

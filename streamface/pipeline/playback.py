@@ -21,7 +21,7 @@ class PlaybackReport:
 
 
 def write_video(rows: np.ndarray, out: str | Path, renderer: TargetRenderer, fps: float, label: str,
-                progress: bool | None = None, vmc=None) -> PlaybackReport:
+                progress: bool | None = None, vmc=None, poses: np.ndarray | None = None) -> PlaybackReport:
     """Render each parameter row into a sink (a video file, PNG folder, vcam or null).
 
     Ctrl-C stops after the current frame; the file stays playable.
@@ -42,6 +42,8 @@ def write_video(rows: np.ndarray, out: str | Path, renderer: TargetRenderer, fps
         Show the progress bar (None: when stderr is a terminal).
     vmc : VmcSender or None
         Also send each row to an avatar app; the playback is then paced at `fps`.
+    poses : ndarray, shape (K, 6), or None
+        The head pose of each frame (see `streamface.render.posed`); None: still.
 
     Returns
     -------
@@ -58,6 +60,6 @@ def write_video(rows: np.ndarray, out: str | Path, renderer: TargetRenderer, fps
                 if wait > 0:
                     time.sleep(wait)
                 vmc.send(k / fps, p)
-            sink.write(renderer.render(p))
+            sink.write(renderer.render(p, poses[k] if poses is not None else None))
             bar.update()
         return PlaybackReport(sink.frames, stop.requested)

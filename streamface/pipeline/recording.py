@@ -3,11 +3,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from streamface.io.params_csv import ParamsCsvWriter
+from streamface.io.params_csv import POSE_COLUMNS, ParamsCsvWriter
 from streamface.pipeline.retargeter import FrameResult
 
-# the columns a recording has after the 22 channels: both eye aspect ratios and blink flags
-RECORDING_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l")
+# the columns a recording has after the 22 channels: both eye aspect ratios and blink
+# flags, and the head pose (see `streamface.temporal.head_motion`)
+RECORDING_EXTRA = ("ear_r", "ear_l", "blink_r", "blink_l", *POSE_COLUMNS)
 
 
 class ParamsRecorder:
@@ -23,8 +24,8 @@ class ParamsRecorder:
         self.csv = ParamsCsvWriter(path, RECORDING_EXTRA)
 
     def write(self, r: FrameResult) -> None:
-        """Append one frame's row (its parameters, EAR and blink flags)."""
-        self.csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink))
+        """Append one frame's row (its parameters, EAR, blink flags and head pose)."""
+        self.csv.write(r.index, r.time_s, r.found, r.params, (*r.ear, *r.blink, *r.pose))
 
     def close(self) -> None:
         """Close the file (every row is already on disk)."""

@@ -11,7 +11,7 @@ buffered, so a file gives exactly one output frame per input frame. Each stage i
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -23,6 +23,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.calibrate import NeutralCalibration
+from streamface.temporal.head_motion import NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
@@ -85,6 +86,7 @@ class FrameResult:
     image: np.ndarray | None          # None for a frame solved but not drawn (live catch-up)
     points: FacePoints
     solved: np.ndarray | None = None  # the solver's own output (22,), before gain and smoothing
+    pose: np.ndarray = field(default_factory=lambda: NEUTRAL6.copy())   # (6,), see temporal.head_motion
 
 
 class Retargeter:
@@ -100,13 +102,19 @@ class Retargeter:
     def __init__(self, renderer, method: str = "lsq", smoothing: Smoothing | None = None,
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
-                 live: bool = False, adaptive_neutral: bool = True):
-        """renderer: a TargetRenderer (target or generic) with .render(params) -> RGB.
+                 live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
+                 pose_normalise: str = "3d"):
+        """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB.
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn.
         adaptive_neutral: re-estimate the neutral as the stream goes on (see
-        `NeutralCalibration`); never for an explicit `neutral_points`."""
+        `NeutralCalibration`); never for an explicit `neutral_points`.
+        pose: render the target with the source's head pose (False: the head stays
+        still); pose_normalise: "3d" or "2d", see `FrameSolver`."""
         self.live = live
+        self.pose, self.pose_normalise = pose, pose_normalise
+        self._frame_size: tuple[int, int] | None = None
+        self._motion: HeadMotion | None = None
         self.renderer = renderer
         self.method = method
         self.extractor = Extractor()
@@ -121,27 +129,39 @@ class Retargeter:
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(getattr(renderer, "zones", "shared"))
+        self._neutral_given = neutral_points
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)
             self.calibration.fixed(neutral_points)
         self._pending: list[tuple] = []
+        self._raw_calib: list[np.ndarray] = []      # the calibration frames' own pixels (head pose)
         self._last = P.zeros()
         self._last_image: np.ndarray | None = None
         self.errors = 0
         self.last_error = ""
         self.timings = Timings()
 
-    def _solver_for(self, neutral_points: np.ndarray) -> FrameSolver:
-        return FrameSolver(neutral_points, self._generic, self.method)
+    def _solver_for(self, neutral_points: np.ndarray, pose_neutral: np.ndarray | None = None) -> FrameSolver:
+        """pose_neutral: the neutral in this source's own pixels, for the head pose (the
+        calibration's neutral is in normalised units)."""
+        solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
+                             pose_neutral_points=pose_neutral)
+        self._motion = HeadMotion(solver.head.neutral) if solver.head is not None else None
+        return solver
 
     def recalibrate(self) -> None:
         """Take the subject's neutral again from the next frames: the user is neutral
         now, so their median is the neutral, not re-estimated later."""
         self.solver = None
         self.calibration.reset(trusted=True)
+        self._raw_calib = []
 
     def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
         """Feed one frame; returns the frames that are ready (none while calibrating)."""
+        if self._frame_size is None and getattr(image, "ndim", 0) >= 2:
+            self._frame_size = (image.shape[1], image.shape[0])
+            if self._neutral_given is not None and self.solver is not None:   # now with a pose
+                self.solver = self._solver_for(self._neutral_given)
         t0 = time.perf_counter()
         fp = self.extractor.process(image, time_s)
         acquire = self.extractor.last_acquire_s
@@ -152,6 +172,8 @@ class Retargeter:
         self._pending.append((index, time_s, image if self.side_by_side else None, fp))
         if fp.found:
             self.calibration.add(fp.points)
+            if self.solver is None:
+                self._raw_calib.append(fp.points)
         if self.solver is None:
             if not self.calibration.ready or not self._start_solver():
                 return []
@@ -172,7 +194,9 @@ class Retargeter:
         """The solver of the calibration's first estimate; False (and calibrating
         again) if that neutral cannot be normalised."""
         try:
-            self.solver = self._solver_for(self.calibration.neutral_pixels())
+            raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
+            self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
+            self._raw_calib = []
         except DegenerateFrame:
             self.calibration.reset(self.calibration.trusted)
             return False
@@ -196,15 +220,20 @@ class Retargeter:
         solved = self.solver is not None and fp.found
         raw = None
         if solved:
-            r = self.solver.solve(self.calibration.correct(fp.points, time_s))
+            r = self.solver.solve(self.calibration.correct(fp.points, time_s), pose_points=fp.points)
             raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:
             params = self._last                       # no face: hold the last expression
         t1 = time.perf_counter()
+        pose = self._motion.update(self.solver.last_pose if solved else None, time_s) \
+            if self._motion is not None else NEUTRAL6.copy()
+        t1b = time.perf_counter()
         if solved:
             self.timings.add("fit", self.solver.last_fit_s)
-            self.timings.add("solve", t1 - t0 - self.solver.last_fit_s)
+            self.timings.add("pose", self.solver.last_pose_s + t1b - t1)
+            self.timings.add("solve", t1 - t0 - self.solver.last_fit_s - self.solver.last_pose_s)
+        t1 = t1b
         params = P.clamp(params * self.gain)
         if self._filter is not None:
             params = P.clamp(self._filter(params, time_s))
@@ -213,7 +242,8 @@ class Retargeter:
             params[EYES] = closure                    # closing, shut, or opened wider
         self._last = params
         t2 = time.perf_counter()
-        rendered = self.renderer.render(params) if render else None
+        rendered = (self.renderer.render(params, pose) if self.pose else self.renderer.render(params)) \
+            if render else None
         t3 = time.perf_counter()
         if self.side_by_side and rendered is not None:
             rendered = side_by_side(image, fp, rendered)
@@ -226,7 +256,7 @@ class Retargeter:
             self.timings.add("readback", readback)
         if rendered is not None:
             self._last_image = rendered
-        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp, raw)
+        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp, raw, pose)
 
 
 def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:

@@ -12,6 +12,7 @@ import numpy as np
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.framing import crop_affine, face_crop, texture_rect
+from streamface.render.posed import PosedHead
 from streamface.render.renderer import Renderer, View
 
 
@@ -56,6 +57,7 @@ class TargetRenderer:
             self.renderer.set_view(View.from_affine(crop_affine(crop, (w, h), target.to_image.matrix())))
             self.renderer.set_background_rect(texture_rect(crop, (iw, ih)))
             self.crop = crop
+        self.head = PosedHead(model, self.renderer, target)
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
@@ -74,7 +76,7 @@ class TargetRenderer:
             return target.image.shape[1], target.image.shape[0]
         return 512, 512
 
-    def render(self, params: np.ndarray) -> np.ndarray:
+    def render(self, params: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
         """Draw the target deformed by one parameter vector.
 
         The deformation's time is kept in `last_deform_s` (seconds).
@@ -83,6 +85,9 @@ class TargetRenderer:
         ----------
         params : ndarray, shape (22,)
             Muscle parameters, normalised as in `streamface.params`.
+        pose : ndarray, shape (6,), or None
+            The head's yaw, pitch, roll (degrees), x, y (eye distances) and scale (see
+            `streamface.render.posed`); None: the head as in the photo.
 
         Returns
         -------
@@ -93,6 +98,8 @@ class TargetRenderer:
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
         self.last_deform_s = time.perf_counter() - t0
+        m, backdrop = self.head.frame(self._verts, pose)
         if self.target is None:
-            return self.renderer.render(self._verts)
-        return self.renderer.render(self._verts, mode="textured", background_image=True)
+            return self.renderer.render(self._verts, model_matrix=m)
+        return self.renderer.render(self._verts, mode="textured", background_image=True,
+                                    model_matrix=m, backdrop=backdrop)

@@ -19,7 +19,8 @@ from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS
-from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
+from streamface.solve.pose import HeadPose, head_tracker, unrotate
 from streamface.solve.solvers import MuscleSolver, SolveResult
 
 #: Which part's points each channel depends on.
@@ -38,6 +39,9 @@ _PART_POINTS = {part: list(idx) for part, idx in PARTS.items()}
 _PART_CHANNELS = {part: np.array([part in CHANNEL_PARTS[n] for n in P.CHANNELS]) for part in PARTS}
 
 
+NORMALISATIONS = ("3d", "2d")
+
+
 class FrameSolver:
     """One subject's frames to muscle parameters, against its neutral.
 
@@ -53,17 +57,48 @@ class FrameSolver:
     """
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
-                 method: str = "lsq"):
-        """neutral_points (26, 2) image pixels of the subject's neutral face."""
+                 method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
+                 focal: float | None = None, pose_neutral_points: np.ndarray | None = None):
+        """neutral_points (26, 2) image pixels of the subject's neutral face.
+
+        frame_size (width, height) pixels: the frames' size, for the head pose (see
+        `streamface.solve.pose`; None: no pose); focal: the camera's focal length
+        in pixels (default: the frame width). normalise: "3d" takes each frame's
+        points back into the head's own frame by its pose before fitting, so turns and
+        nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
+        also used where the pose is not known."""
+        if normalise not in NORMALISATIONS:
+            raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
+        generic = generic or load_generic()
         self.method = method
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
-        self.neutral: FaceModel = fit_neutral(generic or load_generic(), self.neutral_points)
+        # the head pose needs the neutral where the camera saw it (its own pixels)
+        pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
+        self.head = head_tracker(pose_neutral, generic, frame_size, focal)
+        self.normalise = normalise if self.head is not None else "2d"
+        if self.normalise == "3d":
+            self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
+            self.neutral_points = unrotate(self.neutral_points, self.head.neutral.seen.rotation, self._depth)
+        self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         self._verts = np.empty_like(self.neutral.vertices)
         self.last_fit_s = 0.0
+        self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
+        self.last_pose_s = 0.0
 
-    def solve(self, points: np.ndarray | None) -> SolveResult:
+    def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
+        """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
+        t0 = time.perf_counter()
+        self.last_pose = self.head.estimate(points if pose_points is None else pose_points) \
+            if self.head is not None else None
+        self.last_pose_s = time.perf_counter() - t0
+        q = normalize_points(points)
+        if self.normalise == "3d" and self.last_pose is not None:
+            return unrotate(q, self.last_pose.seen.rotation, self._depth)
+        return q
+
+    def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None) -> SolveResult:
         """The muscle parameters of one frame.
 
         The time of the expression fit is kept in `last_fit_s` (seconds).
@@ -72,6 +107,9 @@ class FrameSolver:
         ----------
         points : ndarray, shape (26, 2), or None
             The frame's feature points, image pixels; NaN = missing; None = no face.
+        pose_points : ndarray, shape (26, 2), or None
+            The frame's points as the camera saw them, for the head pose, where
+            `points` were corrected (by the adaptive neutral); None: `points`.
 
         Returns
         -------
@@ -83,7 +121,7 @@ class FrameSolver:
         if points is None:
             return zero
         try:
-            q = normalize_points(points)
+            q = self._normalised(points, pose_points)
         except DegenerateFrame:
             return zero
         conf = np.ones(P.N_CHANNELS)

@@ -26,7 +26,7 @@ def resample(time_s: np.ndarray, params: np.ndarray, fps: float) -> np.ndarray:
     return np.stack([np.interp(t, time_s, params[:, c]) for c in range(params.shape[1])], axis=1)
 
 
-def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.ndarray:
+def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5, attr: str = "params") -> np.ndarray:
     """The applications of thesis ch. 6 on recordings, resampled to `fps`.
 
     Parameters
@@ -41,10 +41,12 @@ def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.n
         of two); the last two over the recordings' common time span.
     blend : float
         The weight of the second recording in "blend".
+    attr : str
+        The tracks' rows to combine: "params", or "pose" (where every track has one).
 
     Returns
     -------
-    ndarray, shape (K, 22)
+    ndarray, shape (K, 22) (or (K, 6) for "pose")
 
     Raises
     ------
@@ -52,14 +54,14 @@ def combine(tracks, fps: float, mode: str = "first", blend: float = 0.5) -> np.n
         The recordings share no time span, or "blend" was given other than two.
     """
     if mode == "first":
-        return resample(tracks[0].time_s, tracks[0].params, fps)
+        return resample(tracks[0].time_s, getattr(tracks[0], attr), fps)
     start = max(tr.time_s[0] for tr in tracks)
     end = min(tr.time_s[-1] for tr in tracks)
     if end < start:
         raise StreamfaceError("the recordings share no time span to combine")
     t = np.arange(start, end + 0.5 / fps, 1.0 / fps)
-    rows = [np.stack([np.interp(t, tr.time_s, tr.params[:, c]) for c in range(tr.params.shape[1])], axis=1)
-            for tr in tracks]
+    rows = [np.stack([np.interp(t, tr.time_s, getattr(tr, attr)[:, c]) for c in range(getattr(tr, attr).shape[1])],
+                     axis=1) for tr in tracks]
     if mode == "average":
         return np.mean(rows, axis=0)
     if mode == "blend":

@@ -1,0 +1,26 @@
+"""The head-pose options of the commands that drive a target (argparse option adders)."""
+from __future__ import annotations
+
+
+def add_pose(p) -> None:
+    """--no-pose: the target's head stays still."""
+    p.add_argument("--no-pose", action="store_true",
+                   help="keep the target's head still (default: it turns, nods and tilts with the source's)")
+
+
+def add_pose_normalise(p) -> None:
+    """--pose-normalise 3d|2d: how expressions are measured free of the head's pose."""
+    p.add_argument("--pose-normalise", choices=("3d", "2d"), default="3d",
+                   help="expression measured in the head's own frame, its turn and nod undone (3d, "
+                        "default), or by the thesis's 2-D normalisation of roll and scale only (2d)")
+
+
+def add_pose_options(p) -> None:
+    """Both: --no-pose and --pose-normalise."""
+    add_pose(p)
+    add_pose_normalise(p)
+
+
+def pose_kwargs(args) -> dict:
+    """The parsed pose options as keyword arguments of run_retarget, run_live, run_bench."""
+    return {"pose": not args.no_pose, "pose_normalise": args.pose_normalise}

@@ -1,0 +1,352 @@
+"""Head pose from the tracked points and the subject's 3-D face shape.
+
+    cam = Camera.for_frame(360, 288)                       # focal length = image width
+    est = PoseEstimator(model_points, cam)                 # (26, 3) model units
+    pose = est.estimate(points)                            # (26, 2) pixels -> HeadPose | None
+    rel = pose.relative_to(neutral_pose)                   # the head's motion since calibration
+    q = frontalise(points, pose, model_points, cam)        # (26, 2) model units, pose undone
+
+Conventions (as the model's, see `streamface.model.face`): x toward the subject's
+left (image right), y up, z toward the viewer; unit = the outer-eye-corner distance;
+origin = the midpoint of the outer eye corners. A `HeadPose` maps model points into
+the camera's space expressed in those same axes (x right, y up, z toward the
+viewer, so a head in front of the camera has a negative z):
+
+    X_camera = rotation @ X_model + translation
+
+Euler angles (degrees) decompose a rotation as R = Rz(roll) Ry(yaw) Rx(pitch), all
+right-handed about the model's axes: yaw > 0 turns the face toward the image's right
+(the subject's left), pitch > 0 tilts it down (a nod), roll > 0 tilts the head
+counter-clockwise in the image (the subject's left eye goes up).
+
+The pose is found from the points that expressions hardly move (`POSE_POINTS`) as
+the least reprojection error (a perspective-n-point problem) by Gauss-Newton
+(`_pose_kernels.refine_pose`, numba): from the head facing the camera on a first
+frame, from the previous frame's pose after it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from streamface.points import POINT_INDEX
+from streamface.solve._pose_kernels import refine_pose
+
+#: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
+#: the mouth corners (measured on franck against the observer: with them the yaw's
+#: slope rises from 0.63 to 0.92 at the same r), and the brows across only (their
+#: height is expression; `POINT_WEIGHTS`).
+BROWS = tuple(POINT_INDEX[f"brow_{s}_{p}"] for s in "rl" for p in ("inner", "mid", "outer"))
+POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
+    "eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer", "nostril_r", "nostril_l",
+    "mouth_r_corner", "mouth_l_corner")) + BROWS
+#: Per point, the weights of its x and y errors in the pose solve (points not named: 1, 1):
+#: the brows' x at half weight, their y not at all (a raised brow is no nod). With them
+#: the yaw's r against the observer rises on cap12 from 0.72 to 0.83 (franck 0.84 ->
+#: 0.85), its slope falls on franck from 0.84 to 0.69 (cap12 0.68 -> 0.67).
+POINT_WEIGHTS: dict[int, tuple[float, float]] = {i: (0.5, 0.0) for i in BROWS}
+#: The generic model's depth is shallow at the feature points (the nostrils 0.135 eye
+#: distances in front of the outer eye corners; about 0.3 in people): the pose is
+#: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
+#: pitch r 0.21 -> 0.78 from 1 to 2; 3 gives no more), and the target is turned with it.
+POSE_RELIEF = 2.0
+#: ... and with the nostrils this much further forward (eye distances): the generic
+#: nose is flat there (nostrils at the cheeks' depth); with it the pitch's slope on
+#: franck falls from 1.69 to 1.23 and on cap12 from 1.32 to 0.95, yaw r 0.82 -> 0.84
+#: and 0.63 -> 0.72.
+NOSTRIL_FORWARD = 0.15
+#: The brows keep the generic depth (not doubled: deeper, they shrink the yaw further).
+BROW_RELIEF = 1.0
+#: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
+#: pixels (so the same at any face size): a flat face's pose from a few noisy points has
+#: a second, flipped solution and slides between them; this keeps it on the near one.
+PRIOR_WEIGHT = 0.01
+
+# model axes (y up, z toward the viewer) <-> OpenCV's camera axes (y down, z forward)
+_FLIP = np.diag([1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole camera: focal length and principal point, pixels."""
+    focal: float
+    cx: float
+    cy: float
+
+    @staticmethod
+    def for_frame(width: int, height: int, focal: float | None = None) -> "Camera":
+        """The camera of a width x height frame; focal length = the width unless given."""
+        return Camera(float(focal or width), width / 2.0, height / 2.0)
+
+    def matrix(self) -> np.ndarray:
+        """The 3x3 intrinsic matrix K."""
+        return np.array([[self.focal, 0.0, self.cx], [0.0, self.focal, self.cy], [0.0, 0.0, 1.0]])
+
+    def project(self, points: np.ndarray) -> np.ndarray:
+        """Camera-space points (K, 3), model axes (z toward the viewer) -> pixels (K, 2)."""
+        p = np.asarray(points, float)
+        z = -p[:, 2]
+        return np.c_[self.cx + self.focal * p[:, 0] / z, self.cy - self.focal * p[:, 1] / z]
+
+
+@dataclass(frozen=True)
+class HeadPose:
+    """rotation (3, 3) and translation (3,) model units, model axes: X_cam = R X + t."""
+    rotation: np.ndarray
+    translation: np.ndarray
+
+    def relative_to(self, reference: "HeadPose") -> "HeadPose":
+        """The motion from `reference` to this pose: R = R_self R_ref^T, t = t_self - t_ref
+        (the eye midpoint's displacement)."""
+        return HeadPose(self.rotation @ reference.rotation.T, self.translation - reference.translation)
+
+    def euler_deg(self) -> np.ndarray:
+        """(yaw, pitch, roll) degrees, see the module's conventions."""
+        return euler_deg(self.rotation)
+
+    @cached_property
+    def seen(self) -> "HeadPose":
+        """The pose with its rotation as seen along the line of sight: a head off the
+        camera's axis that faces the camera is seen frontal, as a viewer (and a 2-D
+        tracker) sees it, and as a photo target, drawn without perspective, shows it.
+        (On franck against the observer: yaw r 0.74 -> 0.82, pitch 0.80 -> 0.85.)"""
+        x, y, z = (float(v) for v in self.translation)
+        yaw, pitch = math.atan2(x, -z), math.atan2(-y, math.hypot(x, z))
+        cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+        # the line of sight's rotation Ry(-yaw) Rx(-pitch), transposed: Rx(pitch) Ry(yaw)
+        ray_t = np.array([[cy, 0.0, sy], [sp * sy, cp, -sp * cy], [-cp * sy, sp, cp * cy]])
+        return HeadPose(ray_t @ self.rotation, self.translation)
+
+    def apply(self, points: np.ndarray) -> np.ndarray:
+        """Model points (K, 3) -> camera space (K, 3)."""
+        return np.asarray(points, float) @ self.rotation.T + self.translation
+
+
+IDENTITY = HeadPose(np.eye(3), np.zeros(3))
+
+
+def rotation_from_euler(yaw: float, pitch: float, roll: float) -> np.ndarray:
+    """R = Rz(roll) Ry(yaw) Rx(pitch) from degrees (3, 3)."""
+    y, p, r = np.radians([yaw, pitch, roll])
+    rx = np.array([[1, 0, 0], [0, np.cos(p), -np.sin(p)], [0, np.sin(p), np.cos(p)]])
+    ry = np.array([[np.cos(y), 0, np.sin(y)], [0, 1, 0], [-np.sin(y), 0, np.cos(y)]])
+    rz = np.array([[np.cos(r), -np.sin(r), 0], [np.sin(r), np.cos(r), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def euler_deg(rotation: np.ndarray) -> np.ndarray:
+    """(yaw, pitch, roll) degrees of R = Rz(roll) Ry(yaw) Rx(pitch)."""
+    R = np.asarray(rotation, float)
+    return np.degrees([np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)), np.arctan2(R[2, 1], R[2, 2]),
+                       np.arctan2(R[1, 0], R[0, 0])])
+
+
+class PoseEstimator:
+    """The head pose of each frame from its points and a fixed 3-D model of the face."""
+
+    def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS):
+        """model_points (26, 3) model units: the subject's feature points in 3-D (x, y of
+        the personal neutral model, z of the generic model); use: which points to solve
+        from (each coordinate weighted by `POINT_WEIGHTS`, else 1)."""
+        self.camera = camera
+        self.use = np.asarray(use)
+        self._weight = np.array([POINT_WEIGHTS.get(int(i), (1.0, 1.0)) for i in self.use], float)
+        self._obj = np.ascontiguousarray(np.asarray(model_points, float)[self.use])
+        self._K = camera.matrix()
+        self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
+        self._t: np.ndarray | None = None
+        self.iterations = 3
+        #: The rotation the turn and nod are drawn toward (OpenCV axes; None: facing
+        #: the camera), and how hard: PRIOR_WEIGHT per squared eye distance in pixels.
+        self.prior_rotation: np.ndarray | None = None
+        self.prior_weight = PRIOR_WEIGHT
+        self.max_rms_px = 0.1 * camera.focal
+
+    def _prior(self, t: np.ndarray) -> tuple[np.ndarray, float]:
+        """The prior rotation and its weight (pixels^2 per radian^2) at distance t[2]."""
+        prior = self.prior_rotation if self.prior_rotation is not None else _FLIP
+        px_per_unit = self.camera.focal / max(float(t[2]), 1e-9)
+        return prior, self.prior_weight * px_per_unit ** 2
+
+    def reset(self) -> None:
+        """Forget the previous frame's pose (the next one is solved from scratch)."""
+        self._R = self._t = None
+
+    def estimate(self, points: np.ndarray) -> HeadPose | None:
+        """The pose of points (26, 2) pixels, or None when fewer than 4 pose points
+        are found or the solution is implausible (behind the camera, far off the points)."""
+        img = np.asarray(points, float)[self.use]
+        ok = np.isfinite(img).all(axis=1)
+        if ok.sum() < 4:
+            self.reset()
+            return None
+        obj, img, w = (np.ascontiguousarray(a[ok]) for a in (self._obj, img, self._weight))
+        iterations = self.iterations
+        if self._R is None:
+            self._R, self._t = facing_pose(obj, img, self.camera)
+            iterations = 4 * self.iterations
+        R, t = self._R.copy(), self._t.copy()
+        c = self.camera
+        prior, weight = self._prior(t)
+        rms = refine_pose(obj, img, w, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight)
+        if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
+            self.reset()
+            return None
+        self._R, self._t = R, t
+        return HeadPose(_FLIP @ R, _FLIP @ t)
+
+
+def facing_pose(obj: np.ndarray, img: np.ndarray, camera: Camera) -> tuple[np.ndarray, np.ndarray]:
+    """A first guess (R, t), OpenCV's axes, for points obj (K, 3) seen at img (K, 2):
+    the head facing the camera, its roll, distance and place from the 2-D similarity
+    of the model's x, y onto the image (so the refinement starts on the right side of
+    the near-planar face's two-fold ambiguity)."""
+    a = obj[:, :2] - obj[:, :2].mean(axis=0)
+    b = np.c_[img[:, 0], -img[:, 1]]
+    b = b - b.mean(axis=0)
+    num = (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum()
+    den = (a * b).sum()
+    roll = np.arctan2(num, den)
+    s = np.hypot(num, den) / max((a ** 2).sum(), 1e-12)            # pixels per model unit
+    z = camera.focal / max(s, 1e-9)
+    c, sn = np.cos(roll), np.sin(roll)
+    R = _FLIP @ np.array([[c, -sn, 0.0], [sn, c, 0.0], [0.0, 0.0, 1.0]])
+    centre = img.mean(axis=0)                                       # the image of the points' mean
+    mean_cam = np.array([(centre[0] - camera.cx) * z / camera.focal, (centre[1] - camera.cy) * z / camera.focal, z])
+    t = mean_cam - R @ obj.mean(axis=0)
+    return R, t
+
+
+def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, camera: Camera) -> np.ndarray:
+    """Image points (26, 2) pixels -> model units (26, 2) with the head's pose undone.
+
+    Each point's viewing ray is cut with the plane z = z_k of the model (its own
+    depth, `model_points` (26, 3)) in the head's frame: the x, y where the ray meets
+    it. NaN rows stay NaN."""
+    p = np.asarray(points, float)
+    rays = np.c_[(p[:, 0] - camera.cx) / camera.focal, -(p[:, 1] - camera.cy) / camera.focal,
+                 -np.ones(len(p))]                          # camera space, model axes
+    Rt = pose.rotation.T
+    d = rays @ Rt.T                                          # the rays in the head's frame
+    o = -Rt @ pose.translation                               # the camera centre there
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = (np.asarray(model_points, float)[:, 2] - o[2]) / d[:, 2]
+    return o[:2] + lam[:, None] * d[:, :2]
+
+
+def unrotate(points: np.ndarray, rotation: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """§4.3-normalised points (26, 2) of a head turned by `rotation` (3, 3) -> the
+    points of the unturned head (26, 2), model units.
+
+    Orthographic: the normalisation has already taken out the translation and the
+    scale (eye distance 1) and laid the eye line flat; what the turn adds is each
+    point's depth `depth` (26,) (relative to the outer eye corners') moved across the
+    image and the face foreshortened. Both are undone here, exactly for the eye
+    corners, so a roll alone changes nothing and a frontal head gives the points back.
+    """
+    e = rotation[:2, 0]                          # the eye line, turned, as the image sees it
+    s = float(np.hypot(*e))
+    A = rotation[:2, :2]
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    if s < 1e-6 or abs(det) < 1e-3:              # turned edge-on: nothing to undo with
+        return np.asarray(points, float).copy()
+    c, sn = e / s
+    seen = s * np.asarray(points, float) @ np.array([[c, -sn], [sn, c]]).T
+    rhs = seen - np.outer(np.asarray(depth, float), rotation[:2, 2])
+    inv = np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
+    return rhs @ inv.T
+
+
+def head_pose_quaternion(pose: HeadPose) -> np.ndarray:
+    """A pose as (x, y, z, qx, qy, qz, qw): position in model units and the rotation
+    as a unit quaternion, both in Unity's left-handed axes (x right, y up, z forward,
+    away from the viewer) as a VMC `/VMC/Ext/Bone/Pos` Head bone expects. A head
+    facing the camera is the identity quaternion; seen from the camera, the rotation
+    is mirrored the way an avatar facing its user mirrors him."""
+    R = _FLIP_Z @ pose.rotation @ _FLIP_Z                    # right-handed -> left-handed (z flipped)
+    pos = _FLIP_Z @ pose.translation
+    return np.r_[pos, quaternion_xyzw(R)]
+
+
+_FLIP_Z = np.diag([1.0, 1.0, -1.0])
+
+
+def quaternion_xyzw(R: np.ndarray) -> np.ndarray:
+    """(qx, qy, qz, qw) of a 3x3 rotation matrix, qw >= 0 (Shepperd's method)."""
+    R = np.asarray(R, float)
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * np.sqrt(1.0 + tr)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
+        q[i], q[j], q[k] = 0.25 * s, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
+    q = np.array(q)
+    return q if q[3] >= 0 else -q
+
+
+class HeadTracker:
+    """The head pose of a subject relative to a neutral (calibration) frame, and the
+    frame's points with that pose undone.
+
+    The subject's 3-D points are the neutral frame's normalised points (§4.3) with the
+    generic model's depth; the neutral's own pose is solved once, and the neutral's
+    points frontalised with it become the model's x, y, so a frame identical to the
+    neutral frontalises exactly onto the model.
+    """
+
+    def __init__(self, neutral_points: np.ndarray, depth: np.ndarray, camera: Camera):
+        """neutral_points (26, 2) pixels; depth (26,) model units (z of the feature
+        points); camera: of the frames. Raises DegenerateFrame without eye corners,
+        ValueError if the neutral's pose cannot be solved."""
+        from streamface.solve.normalize import normalize_points
+
+        self.camera = camera
+        model = np.c_[normalize_points(neutral_points), depth]
+        known = np.isfinite(model).all(axis=1)
+        model[~known, :2] = 0.0
+        # a point the neutral lacks has no place on the model: never solved from
+        self.use = tuple(i for i in POSE_POINTS if known[i])
+        self.estimator = PoseEstimator(model, camera, self.use)
+        neutral = self.estimator.estimate(neutral_points)
+        if neutral is None:
+            raise ValueError("the neutral frame's head pose could not be solved")
+        front = frontalise(neutral_points, neutral, model, camera)
+        model[:, :2] = np.where(np.isfinite(front), front, model[:, :2])
+        self.model_points = model
+        self.estimator = PoseEstimator(model, camera, self.use)
+        self.neutral = self.estimator.estimate(neutral_points)
+        for _ in range(4):        # drawn toward the neutral: its pose, the fixed point of that pull
+            self.estimator.prior_rotation = _FLIP @ self.neutral.rotation
+            self.neutral = self.estimator.estimate(neutral_points)
+
+    def estimate(self, points: np.ndarray) -> HeadPose | None:
+        """The frame's absolute pose (see `PoseEstimator.estimate`)."""
+        return self.estimator.estimate(points)
+
+    def frontalise(self, points: np.ndarray, pose: HeadPose) -> np.ndarray:
+        """The frame's points (26, 2) in the head's frame, model units."""
+        return frontalise(points, pose, self.model_points, self.camera)
+
+
+def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int] | None,
+                 focal: float | None = None, relief: float = POSE_RELIEF) -> HeadTracker | None:
+    """The HeadTracker of a subject (neutral points (26, 2) pixels, the generic
+    `FaceModel`'s depth times `relief`) in frames of frame_size (width, height) seen
+    with a focal length `focal` pixels (default: the width), or
+    None without a frame size or when the neutral's pose cannot be solved."""
+    if frame_size is None:
+        return None
+    z = generic.vertices[generic.feature_points, 2] * relief
+    z[[POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]] += NOSTRIL_FORWARD
+    z[list(BROWS)] *= BROW_RELIEF / relief
+    try:
+        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal))
+    except ValueError:            # DegenerateFrame included
+        return None
