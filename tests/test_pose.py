@@ -4,11 +4,12 @@ import numpy as np
 import pytest
 
 import shared_data as D
+from streamface.io.vmc import quaternion_xyzw
 from streamface.model.face import load_generic
 from streamface.solve import _pose_reference as ref
 from streamface.solve._pose_kernels import refine_pose
 from streamface.solve.pose import (POSE_POINTS, POSE_RELIEF, Camera, HeadPose, HeadTracker, PoseEstimator, euler_deg,
-                                   frontalise, head_pose_quaternion, quaternion_xyzw, rotation_from_euler)
+                                   frontalise, rotation_from_euler)
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 CAM = Camera.for_frame(360, 288)
@@ -96,14 +97,9 @@ def test_the_tracker_frontalises_its_neutral_onto_its_model_and_measures_relativ
 def test_euler_round_trip_and_quaternions():
     for ypr in [(10, 20, 30), (-35, 5, -60), (0, 0, 0)]:
         assert np.allclose(euler_deg(rotation_from_euler(*ypr)), ypr)
-    # 90 degrees about +y: (0, sin 45, 0, cos 45)
+    # 90 degrees of yaw is a turn about +y: (0, sin 45, 0, cos 45) (the VMC Head bone's quaternion)
     assert np.allclose(quaternion_xyzw(rotation_from_euler(90, 0, 0)), [0, np.sqrt(0.5), 0, np.sqrt(0.5)])
-    q = quaternion_xyzw(rotation_from_euler(180, 0, 0))
-    assert np.allclose(np.abs(q), [0, 1, 0, 0])
-    # Unity is left-handed (z flipped): a yaw keeps its axis and reverses its sign, the z of a position flips
-    v = head_pose_quaternion(HeadPose(rotation_from_euler(30, 0, 0), np.array([0.1, 0.2, -5.0])))
-    assert np.allclose(v[:3], [0.1, 0.2, 5.0])
-    assert np.allclose(v[3:], [0, -np.sin(np.radians(15)), 0, np.cos(np.radians(15))])
+    assert np.allclose(np.abs(quaternion_xyzw(rotation_from_euler(0, 90, 0))), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
 
 
 @needs_data

@@ -139,3 +139,26 @@ def test_osc_encoding_matches_python_osc():
     assert [m.address for m in decoded] == ["/a", "/b"]
     with pytest.raises(TypeError):
         message("/a", True)
+
+
+def test_a_turned_head_reaches_the_receiver_as_the_head_bone():
+    from streamface.io.vmc import send_result
+    from streamface.pipeline.retargeter import FrameResult
+    from streamface.solve.pose import rotation_from_euler
+
+    rx = Receiver()
+    try:
+        with VmcSender(rx.address) as tx:
+            for yaw in (0.0, 20.0):
+                pose = np.array([yaw, -5.0, 3.0, 0.0, 0.0, 1.0])
+                result = FrameResult(0, 0.0, True, P.zeros(), np.full(2, np.nan), np.zeros(2, bool), None,
+                                     None, pose=pose)
+                assert send_result(tx, result)
+        still, turned = rx.bundles(2)
+    finally:
+        rx.close()
+    head = [m for m in turned if m.address == "/VMC/Ext/Bone/Pos"][0].params[1:]
+    assert head[3:] == pytest.approx(head_bone(rotation_from_euler(20.0, -5.0, 3.0))[3:], abs=1e-6)
+    assert abs(head[4]) == pytest.approx(np.sin(np.radians(10)), abs=0.01)   # about half the yaw's angle
+    still_head = [m for m in still if m.address == "/VMC/Ext/Bone/Pos"][0].params[1:]
+    assert abs(still_head[4]) < 0.01                                          # no yaw: hardly any y turn

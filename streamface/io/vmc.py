@@ -143,5 +143,5 @@ def vmc_summary(sender: "VmcSender | None") -> dict | None:
 
 def send_result(sender: VmcSender, result) -> bool:
     """Send one retargeted frame (a `FrameResult`: time_s, params, blink, and a
-    `head_rotation` (3, 3) once results carry a head pose)."""
+    `head_rotation` (3, 3), the identity for results without one)."""
     return sender.send(result.time_s, result.params, result.blink, getattr(result, "head_rotation", None))

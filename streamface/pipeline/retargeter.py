@@ -20,6 +20,7 @@ from streamface import params as P
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
+from streamface.solve.pose import rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.calibrate import NeutralCalibration
@@ -87,6 +88,12 @@ class FrameResult:
     points: FacePoints
     solved: np.ndarray | None = None  # the solver's own output (22,), before gain and smoothing
     pose: np.ndarray = field(default_factory=lambda: NEUTRAL6.copy())   # (6,), see temporal.head_motion
+
+    @property
+    def head_rotation(self) -> np.ndarray:
+        """The head's rotation since calibration, (3, 3) in the model's axes, from the
+        pose's yaw, pitch and roll (what a VMC Head bone sends)."""
+        return rotation_from_euler(*self.pose[:3])
 
 
 class Retargeter:

@@ -260,37 +260,6 @@ def unrotate(points: np.ndarray, rotation: np.ndarray, depth: np.ndarray) -> np.
     return rhs @ inv.T
 
 
-def head_pose_quaternion(pose: HeadPose) -> np.ndarray:
-    """A pose as (x, y, z, qx, qy, qz, qw): position in model units and the rotation
-    as a unit quaternion, both in Unity's left-handed axes (x right, y up, z forward,
-    away from the viewer) as a VMC `/VMC/Ext/Bone/Pos` Head bone expects. A head
-    facing the camera is the identity quaternion; seen from the camera, the rotation
-    is mirrored the way an avatar facing its user mirrors him."""
-    R = _FLIP_Z @ pose.rotation @ _FLIP_Z                    # right-handed -> left-handed (z flipped)
-    pos = _FLIP_Z @ pose.translation
-    return np.r_[pos, quaternion_xyzw(R)]
-
-
-_FLIP_Z = np.diag([1.0, 1.0, -1.0])
-
-
-def quaternion_xyzw(R: np.ndarray) -> np.ndarray:
-    """(qx, qy, qz, qw) of a 3x3 rotation matrix, qw >= 0 (Shepperd's method)."""
-    R = np.asarray(R, float)
-    tr = np.trace(R)
-    if tr > 0:
-        s = 2.0 * np.sqrt(1.0 + tr)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
-    else:
-        i = int(np.argmax(np.diag(R)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
-        q[i], q[j], q[k] = 0.25 * s, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
-    q = np.array(q)
-    return q if q[3] >= 0 else -q
-
-
 class HeadTracker:
     """The head pose of a subject relative to a neutral (calibration) frame, and the
     frame's points with that pose undone.
