@@ -11,6 +11,7 @@ from streamface.interrupt import StopOnSigint
 from streamface.io.sinks import open_sink
 from streamface.progress import Progress
 from streamface.render.target_renderer import TargetRenderer
+from streamface.solve.pose import rotation_from_euler
 
 
 @dataclass(frozen=True)
@@ -59,7 +60,8 @@ def write_video(rows: np.ndarray, out: str | Path, renderer: TargetRenderer, fps
                 wait = k / fps - (time.monotonic() - clock0)
                 if wait > 0:
                     time.sleep(wait)
-                vmc.send(k / fps, p)
+                turn = None if poses is None else rotation_from_euler(*poses[k][:3])
+                vmc.send(k / fps, p, head_rotation=turn)
             sink.write(renderer.render(p, poses[k] if poses is not None else None))
             bar.update()
         return PlaybackReport(sink.frames, stop.requested)
