@@ -88,12 +88,13 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
               adaptive: bool = True):
     """One pipeline pass over a clip, rendering its first target into `out_video`.
 
-    Returns a dict of (K, ...) arrays: points (pixels), params (delivered), solved (the
+    Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
+    (the head pose the target was drawn with), solved (the
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     target = load_target(first_target)
     renderer = TargetRenderer(None, target, samples=4)
-    pts, delivered, solved, reproj = [], [], [], []
+    pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
         rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)),
@@ -105,12 +106,14 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
                     video.write(r.image)
                     pts.append(r.points.points)
                     delivered.append(r.params)
+                    poses.append(r.pose)
                     raw = np.full(P.N_CHANNELS, np.nan) if r.solved is None else r.solved
                     solved.append(raw)
                     reproj.append(reprojection(rt, deformers, raw))
 
             run_loop(file_arrivals(src), [Lane(rt, emit)], max_frames=frames, flush=True)
     return {"points": np.array(pts), "params": np.array(delivered), "solved": np.array(solved),
+            "poses": np.array(poses),
             "reprojected": np.array(reproj), "fps": src.fps, "wall_s": time.perf_counter() - t0,
             "errors": rt.errors}
 
@@ -206,7 +209,8 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         target = load_target(D.DATA / "photos" / RUNS[name][1])
         if name != runs[0] and not (args.reuse and video.is_file()):
             synth = TargetRenderer(None, target, samples=4)
-            write_video(res["params"], video, synth, float(res["fps"]), name, progress=False)
+            write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
+                        poses=res.get("poses"))              # the same head motion as the first target
         model_scores = target_model_scores(clip, res, target)
         t2 = time.perf_counter()
         observed = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \
