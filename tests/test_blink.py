@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from streamface.temporal.blink import BlinkTracker
 
@@ -66,3 +67,14 @@ def test_a_wink_is_one_eye_and_a_lagging_eye_joins_a_blink():
     assert flags[50:55, 1].all() and not flags[50:55, 0].any()
     assert flags[120:125].all()
     assert len(events) == 1 and abs(events[0].start_s - 120 / 25) < 1e-9   # both eyes: the blink only
+
+
+def test_closure_shuts_fully_at_the_closed_ratio_and_draws_partial_closures_less_closed():
+    from streamface.temporal.blink import CLOSED_RATIO, closure_of
+    ratios = np.linspace(0.0, 1.5, 151)
+    c = np.array([closure_of(r) for r in ratios])
+    assert closure_of(CLOSED_RATIO) == 1.0 and closure_of(0.0) == 1.0 and closure_of(1.0) == 0.0
+    assert np.all(np.diff(c) <= 1e-12)                       # less open, more closed: monotone
+    assert closure_of(1.3) == pytest.approx(-0.3)            # wider than the baseline opens the lids
+    linear = (1 - 0.6) / (1 - CLOSED_RATIO)
+    assert 0.0 < closure_of(0.6) < 0.75 * linear             # a squint is not drawn as a half blink
