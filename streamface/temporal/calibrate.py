@@ -147,6 +147,7 @@ class NeutralCalibration:
         self.ramp_s = float(ramp_s)
         self._window = np.empty((max(self.initial_frames, int(window_frames)), N_POINTS, 2))
         self._count = 0                  # frames in the window (a ring buffer)
+        self._added: tuple[np.ndarray, np.ndarray] | None = None   # the last frame added, normalised
         self.reset(trusted=not adaptive)
 
     def reset(self, trusted: bool = False) -> None:
@@ -178,12 +179,14 @@ class NeutralCalibration:
 
     def add(self, points: np.ndarray) -> None:
         """One found frame's (26, 2) pixels; frames that cannot be normalised are ignored."""
+        self._added = None
+        if self.ready and (self._trusted or not self.adaptive):
+            return
         try:
             q = normalize_points(points)
         except DegenerateFrame:
             return
-        if self.ready and (self._trusted or not self.adaptive):
-            return
+        self._added = (points, q)          # `correct` of the same frame reuses it
         self._window[self._count % len(self._window)] = q
         self._count += 1
         if not self.ready:
@@ -230,10 +233,13 @@ class NeutralCalibration:
             a = 1.0 - np.exp(-dt / self.ramp_s) if self.ramp_s > 0 else 1.0
             self._in_use = np.where(np.isfinite(self._target), self._in_use + a * (self._target - self._in_use),
                                     self._in_use)
-        try:
-            q = normalize_points(points)
-        except DegenerateFrame:
-            return points
+        if self._added is not None and self._added[0] is points:
+            q = self._added[1]
+        else:
+            try:
+                q = normalize_points(points)
+            except DegenerateFrame:
+                return points
         shift = np.nan_to_num(self.solver_neutral - self._in_use)
         return as_pixels(q + shift)
 
