@@ -21,6 +21,10 @@ OPENING_ABOVE, OPENING_BELOW = 0.04, 0.10 # where the least red row between the 
 LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
 LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
 MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
+LIP_EDGE_CONTRAST = 4.0                   # a lip's redness above the skin beyond it (Lab a* levels)
+WINDOW_BELOW = 0.30                       # the colour window reaches this far below the lower lip
+LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked for; the skin beyond it
+CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
 
 
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
@@ -73,10 +77,12 @@ def _dark_line(gray, mean, v0, v1):
                           0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE)
 
 
-def mouth_window(expect: np.ndarray = MEAN_UV):
-    """(row0, row1, col0, col1) of the mouth's colour window in the patch."""
+def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
+    """(row0, row1, col0, col1) of the mouth's colour window in the patch: the lips'
+    window (`below` = 0.12, what the colour blob and the opening read) and, by default,
+    the skin under the lower lip (`lip_edge`)."""
     mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
-    return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + 0.12 * S)
+    return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + below * S)
 
 
 def _lip_blob(redness, expect):
@@ -85,8 +91,8 @@ def _lip_blob(redness, expect):
     `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
     mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
                        "lip_upper_inner", "lip_lower_inner")]
-    r0, r1, c0, c1 = mouth_window(expect)
-    sub = np.ascontiguousarray(255 - redness)
+    r0, r1, c0, c1 = mouth_window(expect, 0.12)
+    sub = np.ascontiguousarray(255 - redness[:r1 - r0])
     if sub.size < 100:
         return None, r0, c0
     thr = K.ptile_threshold(sub, 0.17)
@@ -105,16 +111,19 @@ def _lip_blob(redness, expect):
     return kept[labels], r0, c0
 
 
-def _opening(redness, col, row):
+def _opening(redness, col, row, gray=None):
     """Rows (top, bottom) of the opening between the lips at window column `col`: the
     run around row `row`, between the two lips' reddest rows, that is less red than
     both lips (the teeth, the inside), cut halfway between its redness and the paler
     lip's; None if the column is as red there as the lips (closed lips) or the window
-    misses it. redness: the mouth window's Lab a*."""
+    misses it. redness: the mouth window's Lab a*; gray: its luminance (same shape),
+    with which the run also takes in the dark inside next to it (`_dark_inside`).
+    """
     h, w = redness.shape
     if not (0 < row < h - 1 and 0 <= col < w):
         return None
-    red = redness[:, max(col - OPENING_HALF_W, 0):col + OPENING_HALF_W + 1].astype(np.float64).mean(axis=1)
+    cols = slice(max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    red = redness[:, cols].astype(np.float64).mean(axis=1)
     up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
     lip = min(red[up], red[down])                              # the paler lip
     near = slice(max(row - 1, 0), row + 2)
@@ -123,7 +132,58 @@ def _opening(redness, col, row):
         return None
     start = max(row - 1, 0) + int(np.argmin(red[near]))
     a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
-    return (a + up, b + up) if b - a >= 2 else None
+    a, b = a + up, b + up
+    if gray is not None and b > a:
+        a, b = _dark_inside(gray[:, cols].astype(np.float64).mean(axis=1), a, b, up, down)
+    return (a, b) if b - a >= 2 else None
+
+
+def _dark_inside(lum, a, b, up, down):
+    """The opening rows a..b-1 widened by the dark inside of the mouth that touches
+    them: a wide-open mouth's inside is dark but about as red as pale lips, so the
+    redness alone stops inside it (franck laughing: the lower lip found halfway down
+    the gap). The darkest row of the run, if it is CAVITY_CONTRAST below both lips'
+    brightness (at their reddest rows `up`, `down`), is walked out on each side while
+    the column stays darker than halfway to that lip. lum: the column's luminance."""
+    dark = a + int(np.argmin(lum[a:b]))
+    if min(lum[up], lum[down]) - lum[dark] < CAVITY_CONTRAST:
+        return a, b
+    prof = np.ascontiguousarray(lum[up:down + 1])
+    top, _ = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[up]))
+    _, bottom = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[down]))
+    return min(a, top + up), max(b, bottom + up)
+
+
+def lip_edge(redness, col, row, step):
+    """Patch row of a lip's outer edge at window column `col`: from the lip's inner edge
+    at window row `row`, going `step` (+1 down, the lower lip; -1 up), the lip's
+    reddest row within its thickest extent, then outward to where the redness is
+    halfway down to the skin's (the median of the rows beyond the lip); None if the lip
+    is not LIP_EDGE_CONTRAST redder than that skin or the window misses it. A
+    profile's edge, not the lips' colour blob, whose bottom wandered into the chin's
+    shading on pale lips (franck's lower lip thickness: r -0.02 against the reference).
+    """
+    h, w = redness.shape
+    if not (0 <= row < h and 0 <= col < w):
+        return None
+    red = redness[:, max(col - OPENING_HALF_W, 0):col + OPENING_HALF_W + 1].astype(np.float64).mean(axis=1)
+    rows = np.arange(row, h) if step > 0 else np.arange(row, -1, -1)
+    near = rows[:int(LIP_REACH * S)]
+    if near.size < 3:
+        return None
+    lip = near[int(np.argmax(red[near]))]
+    far = np.abs(rows - lip)
+    beyond = rows[(far >= int(SKIN_BEYOND * S)) & (far < int((SKIN_BEYOND + 0.1) * S))]
+    if beyond.size < 3:
+        return None
+    skin = float(np.median(red[beyond]))
+    if red[lip] - skin < LIP_EDGE_CONTRAST:
+        return None
+    level = 0.5 * (red[lip] + skin)
+    k = int(np.flatnonzero(rows == lip)[0])
+    while k + 1 < rows.size and red[rows[k + 1]] > level:
+        k += 1
+    return float(rows[k]) + (1.0 if step > 0 else 0.0)
 
 
 def _inner_lips(gray, redness, col, vc, r0, c0):
@@ -134,11 +194,12 @@ def _inner_lips(gray, redness, col, vc, r0, c0):
     row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
     if row < 0:
         row = vc
-    gaps = [_opening(redness, col - c0, int(row) - r0)]
+    win_gray = gray[r0:r0 + redness.shape[0], c0:c0 + redness.shape[1]]
+    gaps = [_opening(redness, col - c0, int(row) - r0, win_gray)]
     lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
     if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
         band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
-        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band))))
+        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band)), win_gray))
     gaps = [g for g in gaps if g is not None]
     if not gaps:
         return row + 0.5, row + 0.5
@@ -161,7 +222,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     mean = expect[_idx(*names)]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
+    below = redness                              # with the skin under the lower lip
     lips, r0, c0 = _lip_blob(redness, expect)
+    redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
     def corners_ok(a, b):          # a mouth's width, and its corners level in the upright patch
@@ -211,6 +274,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     thick_up = (mean[4, 1] - mean[2, 1])
     thick_lo = (mean[3, 1] - mean[5, 1])
     out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
+    edge = lip_edge(below, col - c0, int(lower_in) - r0, +1)
+    if edge is not None:
+        bot = edge + r0
     out[3] = (uc, bot if bot is not None and bot > lower_in + 0.02 * S else lower_in + thick_lo)
     out[4], out[5] = (uc, upper_in), (uc, lower_in)
     conf[2:6] = 0.6
