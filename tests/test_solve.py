@@ -79,8 +79,9 @@ def test_neutral_against_itself_gives_zero(model, method):
 def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
     # lsq observes the feature points only: every channel that moves one comes back,
     # and the feature points re-projected from the solution are the observed ones (with
-    # a light ridge: the default's 5e-2 trades exactness for stillness on noisy points)
-    s = MuscleSolver(model, ridge=1e-3)
+    # a light ridge: the default's 5e-2 trades exactness for stillness on noisy points;
+    # every point weighed alike: the default's light outer lips trade it too)
+    s = MuscleSolver(model, ridge=1e-3, point_weights=np.ones(len(POINT_INDEX)))
     fp = model.feature_points
     J = deformer.jacobian()[fp, :2, :].reshape(-1, P.N_CHANNELS)
     seen = np.abs(J).max(axis=0) > 1e-9
@@ -91,6 +92,28 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
         r = s.solve(v, "lsq").params
         assert np.abs(r - p)[seen].max() < 0.02, name
         assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, name
+
+
+def test_default_point_weights_still_reproduce_the_presets(model, deformer):
+    s = MuscleSolver(model, ridge=1e-3)
+    fp = model.feature_points
+    for name in ("happiness", "surprise", "anger", "mouth_open", "pucker"):
+        v = deformer.apply(E.preset(name))
+        r = s.solve(v, "lsq").params
+        assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 1e-2, name
+
+
+def test_outer_lips_alone_hardly_open_the_solved_mouth(model):
+    # thicker-looking lips (the outer lip points apart, the inner lips still): with
+    # light outer lips the mouth opens less than when every point weighs alike
+    v = model.vertices.copy()
+    fp = model.feature_points
+    v[fp[POINT_INDEX["lip_upper_outer"]], 1] += 0.03
+    v[fp[POINT_INDEX["lip_lower_outer"]], 1] -= 0.06
+    k = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
+    light = MuscleSolver(model).solve(v, "lsq").params[k]
+    even = MuscleSolver(model, point_weights=np.ones(len(POINT_INDEX))).solve(v, "lsq").params[k]
+    assert even > 0.1 and light < 0.5 * even
 
 
 def test_thesis_solver_is_exact_for_positive_linear_muscles(model, deformer):

@@ -24,12 +24,23 @@ import numpy as np
 from streamface import params as P
 from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
+from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
 SPHINCTERS = tuple(range(P.N_LINEAR, P.N_CHANNELS))
 FD_STEP = 0.02
+#: The lsq solve's weight of each feature point's displacement (26,): the outer lip
+#: points count OUTER_LIP_WEIGHT. Their edges are the least certain of the mouth's
+#: (pale lips fade into the skin: franck's extracted lower-lip thickness has 4x the
+#: reference's spread and r -0.1 with it), and the vertical mouth channel moves the
+#: inner and outer lips together, so with equal weights the solved opening followed
+#: the outer lips' noise (re-projected mouth open r 0.60 against the extracted inner
+#: lips on franck, and it opened where the inner lips stayed shut).
+OUTER_LIP_WEIGHT = 0.3
+POINT_WEIGHTS = np.ones(len(POINT_NAMES))
+POINT_WEIGHTS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
 METHODS = ("thesis", "lsq")
 
 
@@ -52,7 +63,10 @@ class MuscleSolver:
         The lsq solver's regularisation weight (toward 0, the neutral).
     """
 
-    def __init__(self, neutral: FaceModel, ridge: float = 5e-2):
+    def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None):
+        """point_weights (26,): how much each feature point's displacement counts in the
+        lsq solve (default `POINT_WEIGHTS`; ones weigh every point alike, the thesis's
+        equal footing)."""
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -64,8 +78,10 @@ class MuscleSolver:
         # expression model are the fitting's interpolation between them, and weighing
         # them in pulled the solution away from the points (re-projected corner lift on
         # franck's reference track, exclusive zones: slope 0.42 with them, 0.52 without)
-        self.observed = np.unique(neutral.feature_points)
-        A = J[self.observed].reshape(-1, P.N_CHANNELS)                  # (2K, 22)
+        self.observed, first = np.unique(neutral.feature_points, return_index=True)
+        weights = POINT_WEIGHTS if point_weights is None else np.asarray(point_weights, float)
+        self._w = np.repeat(weights[first], 2)                          # (2K,) per x and y row
+        A = self._w[:, None] * J[self.observed].reshape(-1, P.N_CHANNELS)   # (2K, 22)
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale
@@ -93,7 +109,7 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
-            b = d[self.observed].reshape(-1)
+            b = self._w * d[self.observed].reshape(-1)
             h = self._A.T @ b
             self._c[:] = 0.0
             K.box_ridge(self._G, h, self._lower, self._upper, self._c, 200)
@@ -104,7 +120,7 @@ class MuscleSolver:
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
         self._deformer.apply(c, out=self._verts)
-        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
+        return self._w * (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
 
     def _refine(self, b: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
