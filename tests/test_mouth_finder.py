@@ -1,0 +1,67 @@
+"""The mouth finder's profile pieces: the lower lip's outer edge, the dark inside of an
+open mouth, a parted mouth's corner wedges (synthetic windows), and the corners of
+the shared smiling target photo."""
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface.vision import mouth
+from streamface.vision.parts import S
+
+needs_data = pytest.mark.skipif(not D.available(), reason="no ../shared/data")
+
+
+def column(values, width=9):
+    """A window whose every column is the profile `values` (rows)."""
+    return np.repeat(np.asarray(values, np.uint8)[:, None], width, axis=1)
+
+
+def test_the_lower_lip_ends_halfway_down_to_the_skin():
+    # inner edge at row 5, lip reddest at rows 8-13, skin from row 16 on
+    red = np.r_[np.full(5, 140), np.full(3, 158), np.full(6, 164), 160, 158, np.full(40, 154)]
+    edge = mouth.lip_edge(column(red), 4, 5, +1)
+    assert edge == pytest.approx(15.0)           # row 14 (160) is above halfway (159), row 15 not
+    # a lip no redder than the skin gives no edge
+    assert mouth.lip_edge(column(np.full(60, 154)), 4, 5, +1) is None
+
+
+def test_the_dark_inside_widens_an_opening_found_by_redness():
+    # teeth (rows 10-15) found by redness; the dark inside below them (16-21) is as red
+    # as a pale lip, the lower lip bright from row 22
+    lum = np.r_[np.full(10, 130), np.full(6, 165), np.full(6, 40), np.full(10, 140)].astype(float)
+    a, b = mouth._dark_inside(lum, 10, 18, 5, 26)     # the redness run reached 2 rows in
+    assert (a, b) == (10, 22)
+    # no dark inside (a closed mouth's faint line): unchanged
+    lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(16, 135)].astype(float)
+    assert mouth._dark_inside(lum, 10, 16, 5, 26) == (10, 16)
+
+
+def test_a_parted_mouths_corner_goes_out_to_its_dark_wedge():
+    gray = np.full((int(1.2 * S), int(2 * S)), 170, np.uint8)
+    v = int(0.6 * S)
+    gray[v - 8:v + 8, 64:110] = 235                       # teeth
+    gray[v - 3:v - 1, 55:64] = 40                         # the dark corner wedge, a little higher
+    gray[v - 3:v - 1, 30:55] = 150                        # faint shading on into the cheek
+    found = (60.5, v + 6.5)                               # where the lips' colour ended
+    u, w = mouth.corner_wedge(gray, found, -1, 48)
+    assert u == pytest.approx(55.5, abs=1) and abs(w - (v - 2)) <= 1.5
+    # not beyond the lips' colour: the limit stops it
+    assert mouth.corner_wedge(gray, found, -1, 58)[0] == pytest.approx(58.5, abs=0.6)
+    # no wedge: the corner stays
+    plain = np.full_like(gray, 170)
+    assert mouth.corner_wedge(plain, found, -1, 48) == found
+
+
+@needs_data
+def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
+    # MediaPipe's corners (61, 291) on the photo (static mode, refined landmarks), pixels;
+    # her eye distance is 61 px. The lips' colour ends short of them: our corners were
+    # 4-6 px inside and 6-8 px low before the wedges.
+    from streamface.points import POINT_INDEX
+    from streamface.vision.extract import Extractor
+    mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
+    img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
+    fp = Extractor(smooth=False).process(img)
+    for name, xy in mediapipe.items():
+        assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
