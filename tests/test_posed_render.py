@@ -95,3 +95,24 @@ def test_recordings_carry_the_pose_and_old_ones_play_with_a_still_head(tmp_path)
             frames.append(f)
     assert np.abs(last(tmp_path / "new.mp4") - last(tmp_path / "old.mp4")).mean() > 2       # turned 20 degrees
     assert np.abs(last(tmp_path / "still.mp4") - last(tmp_path / "old.mp4")).mean() < 1     # --no-pose
+
+
+@needs_data
+@pytest.mark.parametrize("samples", [0, 4])
+def test_the_cached_background_gives_the_pixels_of_the_quad_drawn_each_frame(samples):
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    cached, drawn = (TargetRenderer((200, 160), target, samples=samples) for _ in range(2))
+    drawn.renderer.cache_background = False
+    rng = np.random.default_rng(1)
+    for k in range(4):
+        params, pose = rng.uniform(0, 0.6, P.N_CHANNELS), np.r_[rng.uniform(-20, 20, 3), 0.05, -0.05, 1.0]
+        a, b = cached.render(params, pose), drawn.render(params, pose)
+        assert np.array_equal(a, b)
+        assert np.abs(a.astype(int) - cached.render(P.zeros()).astype(int)).max() > 50   # the face moved
+        if k == 1:                                    # a new texture replaces the cached background
+            for r in (cached, drawn):
+                r.renderer.set_texture(target.image[::-1].copy(), target.texcoords, target.part_texcoords)
+    assert cached.renderer._bg_fbo is not None and drawn.renderer._bg_fbo is None
