@@ -112,6 +112,7 @@ class Renderer:
         self._fitted = {"front": self.view}
         ctx = self.ctx
         self._prog = ctx.program(vertex_shader=shaders.SURFACE_VS, fragment_shader=shaders.SURFACE_FS)
+        self._tex_prog = ctx.program(vertex_shader=shaders.TEXTURED_VS, fragment_shader=shaders.TEXTURED_FS)
         self._line_prog = ctx.program(vertex_shader=shaders.LINE_VS, fragment_shader=shaders.LINE_FS)
         self._bg_prog = ctx.program(vertex_shader=shaders.BACKGROUND_VS, fragment_shader=shaders.BACKGROUND_FS)
 
@@ -127,7 +128,9 @@ class Renderer:
         ibo = ctx.buffer(self._tris.tobytes())
         self._skin = ctx.vertex_array(self._prog, [
             (self._pos_buf, "3f", "in_pos"), (self._nrm_buf, "3f", "in_normal"),
-            (self._col_buf, "3f", "in_color"), (self._uv_buf, "2f", "in_uv")], ibo)
+            (self._col_buf, "3f", "in_color")], ibo)
+        self._skin_textured = ctx.vertex_array(self._tex_prog, [
+            (self._pos_buf, "3f", "in_pos"), (self._uv_buf, "2f", "in_uv")], ibo)
         edges = np.unique(np.sort(np.r_[self._tris[:, [0, 1]], self._tris[:, [1, 2]],
                                         self._tris[:, [2, 0]]], axis=1), axis=0).astype(np.int32)
         self._edges = ctx.vertex_array(self._line_prog, [(self._pos_buf, "3f", "in_pos")],
@@ -141,11 +144,12 @@ class Renderer:
                 pn = -pn                                  # seen from inside
             uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
             uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
+            pos, part_ibo = ctx.buffer(pv.tobytes()), ctx.buffer(part.triangles.astype(np.int32).tobytes())
             vao = ctx.vertex_array(self._prog, [
-                (ctx.buffer(pv.tobytes()), "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
-                (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color"),
-                (uv, "2f", "in_uv")], ctx.buffer(part.triangles.astype(np.int32).tobytes()))
-            self._parts[name] = (vao, uv)
+                (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
+                (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
+            self._parts[name] = (vao, uv, ctx.vertex_array(self._tex_prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv")],
+                                                            part_ibo))
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
@@ -168,7 +172,7 @@ class Renderer:
         light = np.array([-0.35, 0.45, 0.82])
         self._prog["light_dir"].value = tuple(light / np.linalg.norm(light))
         self._prog["ambient"].value = 0.28
-        self._prog["tex"].value = 0
+        self._tex_prog["tex"].value = 0
         self._bg_prog["tex"].value = 0
         self.set_background_rect((0.0, 0.0, 1.0, 1.0))
 
@@ -228,9 +232,10 @@ class Renderer:
             raise ValueError("textured mode needs set_texture() first")
         v = self._view_for(view)
         np.copyto(self._pos32, vertices, casting="same_kind")
-        K.vertex_normals(self._pos32, self._tris, self._normals)
         self._pos_buf.write(self._pos32)
-        self._nrm_buf.write(self._normals)
+        if not textured:                     # the textured skin is unlit
+            K.vertex_normals(self._pos32, self._tris, self._normals)
+            self._nrm_buf.write(self._normals)
 
         ctx = self.ctx
         ctx.disable(moderngl.CULL_FACE)
@@ -250,11 +255,10 @@ class Renderer:
             mvp, normal_rot = self._posed_matrices(v, model_matrix)
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
-        for name, (vao, _) in self._parts.items():
-            self._prog["use_texture"].value = int(textured and name in self._textured_parts)
-            vao.render()
-        self._prog["use_texture"].value = int(textured)
-        self._skin.render()
+        self._tex_prog["mvp"].write(mvp)
+        for name, (lit, _, tex) in self._parts.items():
+            (tex if textured and name in self._textured_parts else lit).render()
+        (self._skin_textured if textured else self._skin).render()
         if wireframe:
             self._line_prog["mvp"].write(mvp)
             self._line_prog["color"].value = (0.1, 0.1, 0.1) if not textured else (0.2, 0.9, 0.3)
@@ -328,19 +332,13 @@ class Renderer:
         mode): triangles (T, 3) int, texcoords (K, 2); positions come with each frame."""
         tc = np.ascontiguousarray(texcoords, np.float32)
         self._backdrop_pos = self.ctx.buffer(reserve=len(tc) * 12, dynamic=True)
-        vbo = [(self._backdrop_pos, "3f", "in_pos"),
-               (self.ctx.buffer(np.tile([0.0, 0.0, 1.0], (len(tc), 1)).astype(np.float32).tobytes()), "3f", "in_normal"),
-               (self.ctx.buffer(np.ones((len(tc), 3), np.float32).tobytes()), "3f", "in_color"),
-               (self.ctx.buffer(tc.tobytes()), "2f", "in_uv")]
-        self._backdrop = self.ctx.vertex_array(self._prog, vbo, self.ctx.buffer(
+        vbo = [(self._backdrop_pos, "3f", "in_pos"), (self.ctx.buffer(tc.tobytes()), "2f", "in_uv")]
+        self._backdrop = self.ctx.vertex_array(self._tex_prog, vbo, self.ctx.buffer(
             np.ascontiguousarray(triangles, np.int32).tobytes()))
 
     def _draw_backdrop(self, positions: np.ndarray, v: View) -> None:
         self._backdrop_pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
-        mvp, normal_rot = self._matrices(v)
-        self._prog["mvp"].write(mvp)
-        self._prog["normal_rot"].write(normal_rot)
-        self._prog["use_texture"].value = 1
+        self._tex_prog["mvp"].write(self._matrices(v)[0])
         self._backdrop.render()
 
     def _view_for(self, view) -> View:

@@ -7,15 +7,12 @@ uniform mat3 normal_rot;
 in vec3 in_pos;
 in vec3 in_normal;
 in vec3 in_color;
-in vec2 in_uv;
 out vec3 v_normal;
 out vec3 v_color;
-out vec2 v_uv;
 void main() {
     gl_Position = mvp * vec4(in_pos, 1.0);
     v_normal = normal_rot * in_normal;
     v_color = in_color;
-    v_uv = in_uv;
 }
 """
 
@@ -23,23 +20,39 @@ SURFACE_FS = """
 #version 330
 uniform vec3 light_dir;      // toward the light, view space
 uniform float ambient;
-uniform int use_texture;     // 0 vertex colours, lit; 1 texture, unlit
-uniform sampler2D tex;
 in vec3 v_normal;
 in vec3 v_color;
-in vec2 v_uv;
 out vec4 f_color;
 void main() {
-    if (use_texture == 1) {
-        f_color = vec4(texture(tex, v_uv).rgb, 1.0);
-        return;
-    }
     vec3 n = normalize(v_normal);
     float diffuse = abs(dot(n, light_dir));          // two-sided
     vec3 h = normalize(light_dir + vec3(0.0, 0.0, 1.0));
     float spec = pow(abs(dot(n, h)), 24.0) * 0.12;
     f_color = vec4(v_color * (ambient + (1.0 - ambient) * diffuse) + spec, 1.0);
 }
+"""
+
+# The textured surfaces (a target's skin, its eyes and mouth, the backdrop): the
+# texture, unlit, and nothing else interpolated (llvmpipe interpolates every varying
+# of every fragment: with the lit program's normal and colour it cost 12% more).
+TEXTURED_VS = """
+#version 330
+uniform mat4 mvp;
+in vec3 in_pos;
+in vec2 in_uv;
+out vec2 v_uv;
+void main() {
+    gl_Position = mvp * vec4(in_pos, 1.0);
+    v_uv = in_uv;
+}
+"""
+
+TEXTURED_FS = """
+#version 330
+uniform sampler2D tex;
+in vec2 v_uv;
+out vec4 f_color;
+void main() { f_color = vec4(texture(tex, v_uv).rgb, 1.0); }
 """
 
 LINE_VS = """
