@@ -93,6 +93,8 @@ def test_render_into_preallocated_output_and_any_size(model):
     res = r.render(model.vertices, out=out)
     assert res is out and face_mask(out).any()
     with pytest.raises(ValueError):
+        r.render(model.vertices, out=np.zeros((120, 200, 4), np.uint8))     # not where RGB would go
+    with pytest.raises(ValueError):
         r.render(model.vertices, mode="cartoon")
     with pytest.raises(ValueError):
         r.render(model.vertices, mode="textured")       # no texture yet

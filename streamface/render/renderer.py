@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import cv2
 import moderngl
 import numpy as np
 
@@ -162,6 +163,7 @@ class Renderer:
         self._uniforms: dict[View, tuple[bytes, bytes]] = {}
 
         self._samples = int(samples)
+        self._rgba = np.empty((self.height, self.width, 4), np.uint8)
         color = ctx.renderbuffer((self.width, self.height), 4, samples=self._samples)
         depth = ctx.depth_renderbuffer((self.width, self.height), samples=self._samples)
         self._fbo = ctx.framebuffer(color, depth)
@@ -267,8 +269,13 @@ class Renderer:
             ctx.copy_framebuffer(self._resolve, self._fbo)
         if out is None:
             out = np.empty((self.height, self.width, 3), np.uint8)
+        elif out.shape != (self.height, self.width, 3) or out.dtype != np.uint8 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous ({self.height}, {self.width}, 3) uint8 array")
         t0 = time.perf_counter()
-        self._resolve.read_into(out, components=3, alignment=1)     # waits for the GPU to finish
+        # RGBA is Mesa's memcpy (0.07 ms at 512x512), RGB its converting path (0.5 ms);
+        # OpenCV drops the alpha in 0.12 ms
+        self._resolve.read_into(self._rgba, components=4, alignment=1)     # waits for the GPU to finish
+        cv2.cvtColor(self._rgba, cv2.COLOR_RGBA2RGB, dst=out)
         self.last_readback_s = time.perf_counter() - t0
         return out
 
