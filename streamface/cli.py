@@ -12,55 +12,10 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__, cli_pose
+from streamface.cli_types import parse_pair, parse_size, positive_float, positive_int
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
                                    report_vmc, warn_about_stream, warn_if_no_face)
 from streamface.errors import StreamfaceError
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
-    try:
-        parts = [int(p) for p in text.lower().split("x")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size must be N or WxH, got {text!r}") from None
-    if len(parts) == 1:
-        parts = parts * 2
-    if len(parts) != 2 or not all(16 <= p <= 8192 for p in parts):
-        raise argparse.ArgumentTypeError(f"size must be N or WxH with 16..8192 pixels per side, got {text!r}")
-    return parts[0], parts[1]
-
-
-def positive_float(text: str) -> float:
-    """An argparse type: a number in (0, 1000]."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (0 < v <= 1000):
-        raise argparse.ArgumentTypeError(f"expected a number in (0, 1000], got {text!r}")
-    return v
-
-
-def positive_int(text: str) -> int:
-    """An argparse type: a whole number >= 1."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return v
-
-
-def parse_pair(text: str) -> tuple[float, float]:
-    """'1.0,0.5' -> (1.0, 0.5), both positive (min cutoff in Hz, beta)."""
-    try:
-        a, b = (float(x) for x in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected two numbers as HZ,BETA, got {text!r}") from None
-    if not (a > 0 and b >= 0):
-        raise argparse.ArgumentTypeError(f"expected a positive cutoff and a beta >= 0, got {text!r}")
-    return a, b
 
 
 def _options(*adders) -> argparse.ArgumentParser:
@@ -101,6 +56,17 @@ def _folder_fps(p) -> None:
 
 def _source(p) -> None:
     p.add_argument("source", metavar="SOURCE")
+
+
+def _neutral(p) -> None:
+    p.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
+                                                 "expressive frames of the first --calibration seconds, "
+                                                 "re-estimated as the clip goes on)")
+    p.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
+                   help="window of the first neutral estimate (default: 10 for a file, 1 for a camera)")
+    p.add_argument("--fixed-neutral", action="store_true",
+                   help="the neutral as the plain median of the first --calibration (default 1) seconds, "
+                        "never re-estimated (the earlier behaviour)")
 
 
 def _solver(p) -> None:
@@ -159,14 +125,13 @@ def _add_file_commands(sub, drive, tracked) -> None:
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
 
-    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones)],
+    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones, _neutral, cli_pose.add_pose_normalise)],
                         help="muscle parameters of every frame of a source",
                         description="Track a face through SOURCE (video, image, folder of frames or "
                                     "camera index) and write one row of raw (unsmoothed) muscle "
-                                    "parameters per frame. The subject's neutral is the first frame "
-                                    "with a face unless --neutral names an image.")
+                                    "parameters per frame, with the eye aspect ratios, blink flags and "
+                                    "head pose. The subject's neutral is found as retarget finds it.")
     so.add_argument("--out", type=Path, required=True, help="parameter CSV to write")
-    so.add_argument("--neutral", type=Path, help="an image of the subject's neutral face")
     so.set_defaults(run=_run_solve)
 
     sy = sub.add_parser("synth", parents=[drive], help="render a parameter stream as an actor video",
@@ -198,7 +163,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
 def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
     rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc,
-                                                                      cli_pose.add_pose_normalise),
+                                                                      _neutral, cli_pose.add_pose_normalise),
                                              _msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
@@ -206,14 +171,6 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                                     "a textured personal model of --target PHOTO, or the shaded generic "
                                     "model. One output frame per input frame.")
     rt.add_argument("--out", required=True, help=OUT_HELP)
-    rt.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
-                                                  "expressive frames of the first --calibration seconds, "
-                                                  "re-estimated as the clip goes on)")
-    rt.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
-                    help="window of the first neutral estimate (default: 10 for a file, 1 for a camera)")
-    rt.add_argument("--fixed-neutral", action="store_true",
-                    help="the neutral as the plain median of the first --calibration (default 1) seconds, "
-                         "never re-estimated (the earlier behaviour)")
     rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
     rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
                     help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
@@ -286,7 +243,9 @@ def _run_extract(args) -> int:
 def _run_solve(args) -> int:
     from streamface.commands.solve import run_solve
 
-    r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones)
+    r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones,
+                  calibration_s=args.calibration, fixed_neutral=args.fixed_neutral,
+                  pose_normalise=args.pose_normalise)
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
     return _exit_code(args.source, r)

@@ -9,6 +9,7 @@ from streamface import expressions as E
 from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
+from streamface.pipeline.recording import RECORDING_EXTRA
 from streamface.samples import PHOTO as SAMPLE_PHOTO
 
 
@@ -67,11 +68,13 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     assert res.returncode == 0, res.stderr
     assert len(list(frames.glob("frame_*.png"))) == len(truth)
     out = tmp_path / "solved.csv"
-    res = run_cli("solve", str(frames), "--out", str(out), "--zones", zones)
+    # the solving is measured here, from the true neutral (finding it: the next test)
+    res = run_cli("solve", str(frames), "--out", str(out), "--zones", zones,
+                  "--neutral", str(frames / "frame_000000.png"))
     assert res.returncode == 0, res.stderr
     rows = list(csv.reader(out.open()))
-    assert rows[0] == HEADER and len(rows) == len(truth) + 1
-    got = np.array([[float(c) for c in r[3:]] for r in rows[1:]])
+    assert rows[0] == HEADER + list(RECORDING_EXTRA) and len(rows) == len(truth) + 1
+    got = np.array([[float(c) for c in r[3:3 + P.N_CHANNELS]] for r in rows[1:]])
     mouth = np.array([n.startswith(("zygomatic", "angular", "orbicularis_oris")) for n in P.CHANNELS])
     assert np.abs(got[:3][:, ~mouth]).max() < 0.15  # the neutral itself, within the extraction noise
     # with shared or overlapping zones the corners' every motion has a channel (width:
@@ -82,6 +85,26 @@ def test_synth_then_solve_recovers_the_expression(tmp_path, zones):
     v = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
     assert got[6:, v].mean() > 0.5                                           # mouth opening found
     assert got[3:6, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3       # brows raised
+
+
+def test_solve_finds_the_neutral_when_the_clip_starts_smiling(tmp_path):
+    params = tmp_path / "p.csv"
+    truth = [E.preset("happiness")] * 4 + [P.zeros()] * 8 + [E.preset("surprise")] * 3
+    with ParamsCsvWriter(params) as w:
+        for i, p in enumerate(truth):
+            w.write(i, i / 25, True, p)
+    frames = tmp_path / "actor"
+    assert run_cli("synth", str(params), "--out", f"{frames}/", "--size", "384").returncode == 0
+    out = tmp_path / "solved.csv"
+    res = run_cli("solve", str(frames), "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    got = read_params_csv(out).params
+    smile = [P.CHANNEL_INDEX[f"zygomatic_major_{s}"] for s in "rl"]
+    # a first-frame neutral would read the smile as rest and the rest as its opposite
+    # (the tracker's point smoothing takes a few frames to follow a step)
+    assert got[:4, smile].mean() > 0.5
+    assert np.abs(got[8:12]).max() < 0.2
+    assert got[13:, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3
 
 
 def test_synth_on_a_target_photo(tmp_path):

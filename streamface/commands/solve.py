@@ -5,20 +5,28 @@ from pathlib import Path
 
 import numpy as np
 
-from streamface.interrupt import StopOnSigint
+from streamface.io.live import LatestFrameSource
 from streamface.io.params_csv import ParamsCsvWriter
-from streamface.io.sources import frames_until_failure, open_source
-from streamface.model.face import load_generic
+from streamface.io.sources import open_source
+from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+from streamface.pipeline.recording import RECORDING_EXTRA
+from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
-from streamface.solve.frame import FrameSolver
-from streamface.solve.normalize import DegenerateFrame
-from streamface.vision.extract import Extractor
+from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
 
 
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
-              fps: float | None = None, progress: bool | None = None, zones: str = "shared") -> dict:
+              fps: float | None = None, progress: bool | None = None, zones: str = "shared",
+              calibration_s: float | None = None, fixed_neutral: bool = False,
+              pose_normalise: str = "3d") -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
+
+    The subject's neutral is found as in `streamface retarget` (the least expressive
+    frames, kept up to date; see `temporal.calibrate`) unless `neutral_image` is given;
+    expression is measured in the head's own frame. Rows are a recording's columns
+    (`pipeline.recording.RECORDING_EXTRA`: EAR, blink flags, head pose) with the
+    solver's own 22 channels: no gain, no smoothing, the lids as solved.
 
     Parameters
     ----------
@@ -27,7 +35,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
     out : Path
         The parameter CSV to write (one flushed row per frame).
     neutral_image : Path or None
-        The subject's neutral face; default: the first frame with a face.
+        The subject's neutral face; default: estimated from the stream.
     method : str
         "lsq" or "thesis".
     fps : float or None
@@ -36,30 +44,43 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         Show a progress bar (None: when stderr is a terminal).
     zones : str
         The model variant solved for, "shared", "exclusive" or "overlap" (see `load_generic`).
+    calibration_s : float or None
+        Window of the first neutral estimate, seconds (default: `first_window_s`).
+    fixed_neutral : bool
+        The plain median of the first second as the neutral, never re-estimated.
+    pose_normalise : str
+        "3d" (the head's turn and nod undone) or "2d" (the thesis's roll and scale only).
 
     Returns
     -------
     dict
         frames, found (frames with parameters), interrupted, source_failure.
     """
-    generic = load_generic(zones)
-    fs = FrameSolver(points_of_image(neutral_image), generic, method) if neutral_image is not None else None
-    ex = Extractor()
-    found = 0
-    with open_source(source, fps) as src, ParamsCsvWriter(out) as csv, StopOnSigint() as stop, \
+    neutral = points_of_image(neutral_image) if neutral_image is not None else None
+    camera = source.isdigit()
+    with open_source(source, fps) as src, ParamsCsvWriter(out, RECORDING_EXTRA) as csv, \
             Progress(src.n_frames, "solve", enabled=progress) as bar:
-        for frame in frames_until_failure(src):
-            if stop.requested:
-                break
-            fp = ex.process(frame.image, frame.time_s)
-            if fs is None and fp.found:
-                try:
-                    fs = FrameSolver(fp.points, generic, method)
-                except DegenerateFrame:
-                    fs = None
-            r = fs.solve(fp.points if fp.found else None) if fs is not None else None
-            ok = fp.found and r is not None and bool(r.confidence.any())
-            csv.write(frame.index, frame.time_s, ok, r.params if r is not None else np.zeros(22))
-            found += ok
-            bar.update()
-        return {"frames": csv.rows, "found": found, "interrupted": stop.requested, "source_failure": src.failure}
+        calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
+        rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
+                        max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
+                        adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones)
+        write = _RowWriter(csv, bar)
+        arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src)
+        report = run_loop(arrivals, [Lane(rt, write)], flush=True)
+        return {"frames": csv.rows, "found": write.found, "interrupted": report.interrupted,
+                "source_failure": src.failure}
+
+
+class _RowWriter:
+    """solve's sink in the frame loop: each result's raw parameters as a CSV row."""
+
+    def __init__(self, csv: ParamsCsvWriter, bar: Progress):
+        self.csv, self.bar, self.found = csv, bar, 0
+
+    def __call__(self, results, arrival) -> None:
+        for r in results:
+            ok = r.found and r.solved is not None
+            self.csv.write(r.index, r.time_s, ok, r.solved if ok else np.zeros(22),
+                           (*r.ear, *r.blink, *r.pose))
+            self.found += ok
+            self.bar.update()

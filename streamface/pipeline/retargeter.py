@@ -110,8 +110,10 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "3d"):
-        """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB.
+                 pose_normalise: str = "3d", zones: str | None = None):
+        """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
+        or None to solve without drawing (`streamface solve`); zones: the model variant
+        solved for (default: the renderer's, else "shared").
         live: of frames released together (at the end of calibration) only the newest is
         rendered; the others are solved, so the filters see them, but not drawn.
         adaptive_neutral: re-estimate the neutral as the stream goes on (see
@@ -135,7 +137,7 @@ class Retargeter:
         self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
-        self._generic = load_generic(getattr(renderer, "zones", "shared"))
+        self._generic = load_generic(zones or getattr(renderer, "zones", "shared"))
         self._neutral_given = neutral_points
         if neutral_points is not None:
             self.solver = self._solver_for(neutral_points)
@@ -185,7 +187,9 @@ class Retargeter:
             if not self.calibration.ready or not self._start_solver():
                 return []
         n = len(self._pending)
-        out = [self._finish(*item, render=not self.live or k == n - 1) for k, item in enumerate(self._pending)]
+        draws = self.renderer is not None
+        out = [self._finish(*item, render=draws and (not self.live or k == n - 1))
+               for k, item in enumerate(self._pending)]
         self._pending = []
         return out
 
@@ -193,7 +197,7 @@ class Retargeter:
         """At the end of a source: frames still waiting for calibration, as neutral."""
         if self.solver is None and self.calibration.estimate_now():
             self._start_solver()
-        out = [self._finish(*item) for item in self._pending]
+        out = [self._finish(*item, render=self.renderer is not None) for item in self._pending]
         self._pending = []
         return out
 
@@ -217,7 +221,7 @@ class Retargeter:
         except Exception as e:  # one bad frame must not end the stream
             self.errors += 1
             self.last_error = f"frame {index}: {type(e).__name__}: {e}"
-            if self._last_image is None:
+            if self._last_image is None and render:
                 self._last_image = self.renderer.render(self._last)
             return FrameResult(index, time_s, False, self._last.copy(), np.full(2, np.nan),
                                np.zeros(2, bool), self._last_image if render else None, fp)

@@ -1,0 +1,50 @@
+"""argparse value types of the command line: sizes, positive numbers, HZ,BETA pairs."""
+from __future__ import annotations
+
+import argparse
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """'512' or '640x360' -> (width, height), 16..8192 pixels per side."""
+    try:
+        parts = [int(p) for p in text.lower().split("x")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be N or WxH, got {text!r}") from None
+    if len(parts) == 1:
+        parts = parts * 2
+    if len(parts) != 2 or not all(16 <= p <= 8192 for p in parts):
+        raise argparse.ArgumentTypeError(f"size must be N or WxH with 16..8192 pixels per side, got {text!r}")
+    return parts[0], parts[1]
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a number in (0, 1000]."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (0 < v <= 1000):
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1000], got {text!r}")
+    return v
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return v
+
+
+def parse_pair(text: str) -> tuple[float, float]:
+    """'1.0,0.5' -> (1.0, 0.5), both positive (min cutoff in Hz, beta)."""
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers as HZ,BETA, got {text!r}") from None
+    if not (a > 0 and b >= 0):
+        raise argparse.ArgumentTypeError(f"expected a positive cutoff and a beta >= 0, got {text!r}")
+    return a, b
