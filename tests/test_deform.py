@@ -9,6 +9,7 @@ from hypothesis.extra.numpy import arrays
 from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
+from streamface.model.deform import Deformer
 from streamface.model.face import MUSCLES, N_MUSCLES
 from streamface.model.zones import SHARED_LINEAR, shared_zones
 from streamface.points import POINT_INDEX, POINT_NAMES
@@ -27,6 +28,23 @@ def one(name, value=1.0):
                                                   st.sampled_from([np.nan, np.inf, -np.inf]))))
 def test_kernel_equals_numpy_oracle(model, deformer, p):
     assert np.allclose(deformer.apply(p), ref.deform(model, p), atol=1e-12)
+
+
+def test_a_restricted_deformer_gives_the_whole_models_rows_bit_for_bit(model, deformer):
+    from streamface.model.face import load_generic
+    from streamface.solve.frame import FrameSolver
+    personal = FrameSolver(model.vertices[model.feature_points, :2] * [90, -90] + [200, 150],
+                           load_generic("overlap")).neutral            # a personal model, overlapping zones
+    rng = np.random.default_rng(5)
+    for d in (deformer, Deformer(personal)):
+        ids = rng.permutation(len(d.model.vertices))[:40]
+        sub = d.restricted(ids)
+        assert sub.n_entries < d.n_entries / 5
+        for _ in range(20):
+            p = rng.uniform(P.LOWER - 0.3, P.UPPER + 0.3)           # past the limits too
+            assert np.array_equal(sub.apply(p), d.apply(p)[ids])
+    with pytest.raises(ValueError):
+        deformer.restricted([3, 3])
 
 
 def test_falloff_matches_eq_2_1():

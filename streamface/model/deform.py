@@ -97,6 +97,31 @@ class Deformer:
         np.add.at(J, (self._ev, slice(None), self._ech), self._evec)
         return J
 
+    def restricted(self, vertices: np.ndarray) -> "Deformer":
+        """The same deformation of only some vertices: its `apply` gives (K, 3), row k
+        equal (bit for bit: the same sums in the same order) to row vertices[k] of the
+        whole model's, at the cost of the K vertices' basis entries alone.
+
+        Parameters
+        ----------
+        vertices : (K,) int
+            Distinct vertex indices.
+        """
+        ids = np.asarray(vertices, np.int64)
+        local = np.full(len(self._base), -1, np.int64)
+        local[ids] = np.arange(len(ids))
+        if len(np.unique(ids)) != len(ids):
+            raise ValueError("restricted() takes distinct vertex indices")
+        keep = np.flatnonzero(local[self._ev] >= 0)
+        sub = object.__new__(Deformer)
+        sub.model = self.model
+        sub._base = np.ascontiguousarray(self._base[ids])
+        sub._ev = local[self._ev[keep]].astype(self._ev.dtype)
+        sub._ech, sub._elim = self._ech[keep], self._elim[keep]
+        sub._evec = np.ascontiguousarray(self._evec[keep])
+        sub._lower, sub._upper = self._lower, self._upper
+        return sub
+
     def apply(self, params: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Deformed vertices (N, 3) float64 for a parameter vector (22,)."""
         if out is None:

@@ -70,7 +70,9 @@ class MuscleSolver:
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale
         self._G = np.ascontiguousarray(A.T @ A + self._ridge * np.eye(P.N_CHANNELS))
-        self._verts = np.empty_like(neutral.vertices)
+        self._observed_deformer = self._deformer.restricted(self.observed)   # refine's 18 applies
+        self._observed_xy = self._xy[self.observed]
+        self._verts = np.empty((len(self.observed), 3))
         self._lower = np.ascontiguousarray(P.LOWER, np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, np.float64)
         self._c = np.zeros(P.N_CHANNELS)
@@ -103,8 +105,8 @@ class MuscleSolver:
         return SolveResult(P.clamp(out), conf, mouth)
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
-        self._deformer.apply(c, out=self._verts)
-        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
+        self._observed_deformer.apply(c, out=self._verts)
+        return (self._verts[:, :2] - self._observed_xy).reshape(-1)
 
     def _refine(self, b: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
