@@ -140,6 +140,25 @@ def test_frame_solver_missing_points_and_degenerate_frames(model, deformer):
     assert not fs.solve(same).confidence.any()
 
 
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000))
+def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
+    from streamface.solve.solvers import FD_STEP, SPHINCTERS
+    rng = np.random.default_rng(seed)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE + rng.normal(0, 0.01, MEAN_SHAPE.shape)))
+    truth = rng.uniform(P.LOWER, P.UPPER) * (rng.random(P.N_CHANNELS) < 0.5)
+    b = s._observed_displacement(truth) + rng.normal(0, 0.002, 2 * len(s.observed))
+    start = np.clip(truth + rng.normal(0, 0.1, P.N_CHANNELS), P.LOWER, P.UPPER)   # near the limits too
+    lo, hi = P.LOWER.astype(float), P.UPPER.astype(float)
+    c_kernel, c_numpy = start.copy(), start.copy()
+    s._c = c_kernel
+    s._refine(b)
+    R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo, hi, FD_STEP, SPHINCTERS[0],
+                        lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200))
+    assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
+    assert np.allclose(c_kernel, c_numpy, atol=1e-9)
+
+
 @settings(max_examples=50, deadline=None)
 @given(st.integers(0, 10_000))
 def test_solver_kernels_match_oracles(seed):

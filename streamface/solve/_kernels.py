@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
+
+from streamface.model._kernels import apply_basis
 
 
 @njit(cache=True)
@@ -44,3 +47,56 @@ def box_ridge(G, h, lower, upper, c, sweeps):
         if step < 1e-10:
             break
     return step
+
+
+@njit(cache=True)
+def observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, c, verts, out):
+    """out (2K,) = the restricted model's vertices at parameters c less their neutral
+    xy (K, 2), x and y interleaved; base, ev, ech, evec, elim, lower, upper as
+    `model._kernels.apply_basis` takes them; verts (K, 3) is scratch."""
+    apply_basis(base, ev, ech, evec, elim, lower, upper, c, verts)
+    for i in range(xy.shape[0]):
+        out[2 * i] = verts[i, 0] - xy[i, 0]
+        out[2 * i + 1] = verts[i, 1] - xy[i, 1]
+
+
+@njit(cache=True)
+def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, A0, ridge, b, c, fd_step, first_fd, sweeps):
+    """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
+    place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
+    differences of step fd_step (within the bounds), then the box-bounded ridge
+    problem min |A dc - (b - model(c))|^2 + ridge |c + dc|^2 solved for c + dc. The
+    oracle is `_reference.gauss_newton_step`."""
+    m, n = A0.shape
+    k = xy.shape[0]
+    verts = np.empty((k, 3))
+    model = np.empty(m)
+    plus = np.empty(m)
+    minus = np.empty(m)
+    observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, c, verts, model)
+    A = A0.copy()
+    cp = c.copy()
+    for ch in range(first_fd, n):
+        lo, hi = max(c[ch] - fd_step, lower[ch]), min(c[ch] + fd_step, upper[ch])
+        cp[ch] = hi
+        observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, cp, verts, plus)
+        cp[ch] = lo
+        observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, cp, verts, minus)
+        cp[ch] = c[ch]
+        for i in range(m):
+            A[i, ch] = (plus[i] - minus[i]) / (hi - lo)
+    r = b - model
+    for i in range(m):
+        for j in range(n):
+            r[i] += A[i, j] * c[j]
+    G = np.zeros((n, n))
+    h = np.zeros(n)
+    for i in range(m):
+        for j in range(n):
+            a = A[i, j]
+            h[j] += a * r[i]
+            for q in range(n):
+                G[j, q] += a * A[i, q]
+    for j in range(n):
+        G[j, j] += ridge
+    box_ridge(G, h, lower, upper, c, sweeps)

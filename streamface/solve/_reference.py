@@ -23,3 +23,19 @@ def kkt_violation(G, h, lower, upper, c):
     v[at_lo] = np.maximum(-g[at_lo], 0)
     v[at_hi] = np.maximum(g[at_hi], 0)
     return float(v.max()) if v.size else 0.0
+
+
+def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, first_fd, solve_box):
+    """NumPy version of `_kernels.gauss_newton_step` (the solver's former `_refine`):
+    displacement(c) -> (2K,) the observed vertices' displacement; solve_box(G, h, c)
+    solves the bounded ridge problem into c. Updates c in place."""
+    model = displacement(c)
+    A = A0.copy()
+    for ch in range(first_fd, len(c)):
+        lo, hi = max(c[ch] - fd_step, lower[ch]), min(c[ch] + fd_step, upper[ch])
+        cp, cm = c.copy(), c.copy()
+        cp[ch], cm[ch] = hi, lo
+        A[:, ch] = (displacement(cp) - displacement(cm)) / (hi - lo)
+    G = A.T @ A + ridge * np.eye(len(c))
+    h = A.T @ (b - model + A @ c)
+    solve_box(G, h, c)

@@ -105,21 +105,18 @@ class MuscleSolver:
         return SolveResult(P.clamp(out), conf, mouth)
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
-        self._observed_deformer.apply(c, out=self._verts)
-        return (self._verts[:, :2] - self._observed_xy).reshape(-1)
+        """The observed vertices' displacement (2K,) at parameters c (x, y interleaved)."""
+        d = self._observed_deformer
+        out = np.empty(2 * len(self.observed))
+        K.observed_displacement(d._base, d._ev, d._ech, d._evec, d._elim, d._lower, d._upper,
+                                self._observed_xy, np.ascontiguousarray(c, np.float64), self._verts, out)
+        return out
 
     def _refine(self, b: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
-        are re-measured at the current estimate by central differences."""
-        c = self._c
-        model = self._observed_displacement(c)
-        A = self._A.copy()
-        for ch in SPHINCTERS:
-            lo, hi = max(c[ch] - FD_STEP, P.LOWER[ch]), min(c[ch] + FD_STEP, P.UPPER[ch])
-            cp, cm = c.copy(), c.copy()
-            cp[ch], cm[ch] = hi, lo
-            A[:, ch] = (self._observed_displacement(cp) - self._observed_displacement(cm)) / (hi - lo)
-        G = A.T @ A + self._ridge * np.eye(P.N_CHANNELS)
-        h = A.T @ (b - model + A @ c)
-        K.box_ridge(G, h, self._lower, self._upper, c, 200)
+        are re-measured at the current estimate by central differences (one numba
+        kernel; `_reference.gauss_newton_step` is its oracle)."""
+        d = self._observed_deformer
+        K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, self._lower, self._upper,
+                            self._observed_xy, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200)
