@@ -182,7 +182,9 @@ class Extractor:
             lids = _LID_UPPER + _LID_LOWER
             conf[lids] = np.where(np.isfinite(named[lids]).all(axis=1), 0.8, 0.0)
         pts = self.similarity.to_image(named)
-        return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+        # with the filter on, `process` computes the EAR from the filtered points
+        ear = eye_aspect_ratio(pts) if self._filter is None else np.full(2, np.nan)
+        return FacePoints(pts, conf, True, ear)
 
     def _named(self, model: np.ndarray) -> np.ndarray:
         """The finders' points (26, 2) model units -> the named points: the constant
@@ -273,7 +275,8 @@ class Extractor:
         except ValueError:
             return None, np.inf
         resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
-        return new, float(np.nanmedian(resid))
+        resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
+        return new, float(np.median(resid)) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
         new, resid = self._fit_rigid(pts, conf)
