@@ -65,3 +65,12 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     fp = Extractor(smooth=False).process(img)
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
+
+
+def test_an_opening_on_bright_teeth_starts_at_the_lips_shadowed_edge():
+    # the upper lip's reddest row at 4, its dark edge at 7, teeth from 9
+    lum = np.r_[np.full(4, 125), 120, 110, 100, 90, 120, np.full(8, 165)].astype(float)
+    assert mouth._above_the_teeth(lum, 9, 4) == 7
+    # no teeth (the opening's top no brighter than the lip): unchanged
+    dark = np.r_[np.full(4, 125), 120, 110, 100, 90, 60, np.full(8, 40)].astype(float)
+    assert mouth._above_the_teeth(dark, 9, 4) == 9

@@ -29,6 +29,7 @@ WEDGE_COLS, WEDGE_ROWS = 0.12, 0.12       # where a parted mouth's dark corner i
 WEDGE_OUT = 0.00                          # how far beyond the corner found its darkest column may lie
 WEDGE_KEEP = 0.7                          # the wedge is walked while this share of its darkness holds
 WEDGE_CONTRAST = 30.0                     # how dark (gray levels below its column's median) a corner wedge is
+TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
 
 
@@ -139,8 +140,22 @@ def _opening(redness, col, row, gray=None):
     a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
     a, b = a + up, b + up
     if gray is not None and b > a:
-        a, b = _dark_inside(gray[:, cols].astype(np.float64).mean(axis=1), a, b, up, down)
+        lum = gray[:, cols].astype(np.float64).mean(axis=1)
+        a, b = _dark_inside(lum, a, b, up, down)
+        a = _above_the_teeth(lum, a, up)
     return (a, b) if b - a >= 2 else None
+
+
+def _above_the_teeth(lum, a, up):
+    """The opening's top row `a` moved up to the upper lip's edge where it opens on
+    bright teeth: the darkest row between the lip's reddest row `up` and the teeth, if
+    it is TEETH_CONTRAST darker than the teeth (the lip's shadowed edge, which
+    MediaPipe's inner lip follows); else `a`. lum: the column's luminance."""
+    top = max(up, a - int(TEETH_GAP * S))
+    if top >= a or lum[a] - lum[up] < TEETH_CONTRAST:
+        return a
+    k = top + int(np.argmin(lum[top:a]))
+    return k if lum[a] - lum[k] >= TEETH_CONTRAST else a
 
 
 def _dark_inside(lum, a, b, up, down):
