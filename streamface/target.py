@@ -81,6 +81,12 @@ def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> n
     y0, y1 = float(xy[:, 1].min()), float(xy[:, 1].max())
     t = (xy[:, 1] - y0) / max(y1 - y0, 1e-9)                  # 0 at the cavity's bottom, 1 at its top
     mid, half = 0.5 * (up + lo), 0.5 * share * (up - lo)
+    # toward the corners the photo's opening narrows to its corners (a smile's curve up):
+    # the band follows it, so the corners show the photo's dark corners, not its teeth
+    r, l = points[POINT_INDEX["mouth_r_corner"]], points[POINT_INDEX["mouth_l_corner"]]
+    toward = np.clip(np.abs(xy[:, 0] - 0.5 * (r[0] + l[0])) / max(0.5 * abs(l[0] - r[0]), 1e-9), 0.0, 1.0)
+    mid = mid + (0.5 * (r[1] + l[1]) - mid) * toward
+    half = half * (1.0 - toward)
     return np.c_[xy[:, 0], mid - half + 2 * half * t]
 
 

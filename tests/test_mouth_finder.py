@@ -74,3 +74,19 @@ def test_an_opening_on_bright_teeth_starts_at_the_lips_shadowed_edge():
     # no teeth (the opening's top no brighter than the lip): unchanged
     dark = np.r_[np.full(4, 125), 120, 110, 100, 90, 60, np.full(8, 40)].astype(float)
     assert mouth._above_the_teeth(dark, 9, 4) == 9
+
+
+def test_the_mouth_cavity_shows_the_photos_own_corners_at_its_corners():
+    # a smiling photo's points: corners 0.05 above the inner lips' middle
+    from streamface.points import POINT_INDEX
+    from streamface.target import inside_the_lips
+    from streamface.vision.shape import MEAN_SHAPE
+    pts = MEAN_SHAPE.copy()
+    pts[POINT_INDEX["lip_upper_inner"]] = (0.0, -0.70)
+    pts[POINT_INDEX["lip_lower_inner"]] = (0.0, -0.80)
+    pts[POINT_INDEX["mouth_r_corner"]] = (-0.3, -0.70)
+    pts[POINT_INDEX["mouth_l_corner"]] = (0.3, -0.70)
+    cavity = np.array([[-0.3, -0.74], [0.0, -0.70], [0.0, -0.80], [0.3, -0.74]])
+    uv = inside_the_lips(cavity, pts)
+    assert np.allclose(uv[[0, 3], 1], -0.70)                 # the photo's corners
+    assert -0.80 < uv[2, 1] < uv[1, 1] < -0.70                # the middle: inside the opening
