@@ -94,8 +94,9 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
         assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, name
 
 
-def test_default_point_weights_still_reproduce_the_presets(model, deformer):
-    s = MuscleSolver(model, ridge=1e-3)
+def test_light_outer_lips_still_reproduce_the_presets(model, deformer):
+    from streamface.solve.solvers import LIGHT_OUTER_LIPS
+    s = MuscleSolver(model, ridge=1e-3, point_weights=LIGHT_OUTER_LIPS)
     fp = model.feature_points
     for name in ("happiness", "surprise", "anger", "mouth_open", "pucker"):
         v = deformer.apply(E.preset(name))
@@ -111,7 +112,8 @@ def test_outer_lips_alone_hardly_open_the_solved_mouth(model):
     v[fp[POINT_INDEX["lip_upper_outer"]], 1] += 0.03
     v[fp[POINT_INDEX["lip_lower_outer"]], 1] -= 0.06
     k = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
-    light = MuscleSolver(model).solve(v, "lsq").params[k]
+    from streamface.solve.solvers import LIGHT_OUTER_LIPS
+    light = MuscleSolver(model, point_weights=LIGHT_OUTER_LIPS).solve(v, "lsq").params[k]
     even = MuscleSolver(model, point_weights=np.ones(len(POINT_INDEX))).solve(v, "lsq").params[k]
     assert even > 0.1 and light < 0.5 * even
 

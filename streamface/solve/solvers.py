@@ -31,16 +31,18 @@ VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
 SPHINCTERS = tuple(range(P.N_LINEAR, P.N_CHANNELS))
 FD_STEP = 0.02
-#: The lsq solve's weight of each feature point's displacement (26,): the outer lip
-#: points count OUTER_LIP_WEIGHT. Their edges are the least certain of the mouth's
-#: (pale lips fade into the skin: franck's extracted lower-lip thickness has 4x the
-#: reference's spread and r -0.1 with it), and the vertical mouth channel moves the
-#: inner and outer lips together, so with equal weights the solved opening followed
-#: the outer lips' noise (re-projected mouth open r 0.60 against the extracted inner
-#: lips on franck, and it opened where the inner lips stayed shut).
+#: The lsq solve's weight of each feature point's displacement (26,): all 1 by default.
+#: LIGHT_OUTER_LIPS weighs the outer lip points OUTER_LIP_WEIGHT instead: their edges
+#: are the least certain of the mouth's and the vertical mouth channel moves them with
+#: the inner lips, so with equal weights the solved opening follows their noise
+#: (re-projected mouth open r against the extracted inner lips, franck: 0.60 -> 0.75),
+#: but the observer then saw the target's mouth open less (franck -> astronaut, slope
+#: 0.42 -> 0.28): our inner lips under-read the opening and the outer lips made up for
+#: it. Selectable with MuscleSolver(point_weights=LIGHT_OUTER_LIPS).
 OUTER_LIP_WEIGHT = 0.3
 POINT_WEIGHTS = np.ones(len(POINT_NAMES))
-POINT_WEIGHTS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
+LIGHT_OUTER_LIPS = POINT_WEIGHTS.copy()
+LIGHT_OUTER_LIPS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
 METHODS = ("thesis", "lsq")
 
 
@@ -65,8 +67,8 @@ class MuscleSolver:
 
     def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None):
         """point_weights (26,): how much each feature point's displacement counts in the
-        lsq solve (default `POINT_WEIGHTS`; ones weigh every point alike, the thesis's
-        equal footing)."""
+        lsq solve (default `POINT_WEIGHTS`, all ones: every point alike, the thesis's
+        equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips)."""
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
