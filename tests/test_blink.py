@@ -78,3 +78,23 @@ def test_closure_shuts_fully_at_the_closed_ratio_and_draws_partial_closures_less
     assert closure_of(1.3) == pytest.approx(-0.3)            # wider than the baseline opens the lids
     linear = (1 - 0.6) / (1 - CLOSED_RATIO)
     assert 0.0 < closure_of(0.6) < 0.75 * linear             # a squint is not drawn as a half blink
+
+
+def test_slow_narrowing_reaches_the_lids_and_the_event_baseline_does_not_take_it_out():
+    """The eyes narrow by 15% over 40 s (as over cap12): the closure follows against the
+    slow open level, while the event baseline (3 s) has followed the EAR."""
+    from streamface.temporal.blink import CLOSED_RATIO, CLOSURE_POWER
+    t = np.arange(1500) / 25
+    ear = np.full((1500, 2), 0.28)
+    ear[250:1250] = np.linspace(0.28, 0.238, 1000)[:, None]
+    ear[1250:] = 0.238
+    bt = BlinkTracker()
+    closure = np.array([bt.update(e, ti)[0] for e, ti in zip(ear, t)])
+    # at the ramp's end the level has followed by about a quarter of the 15%
+    assert closure[1249, 0] > 0.5 * ((1 - 0.238 / 0.265) / (1 - CLOSED_RATIO)) ** CLOSURE_POWER
+    assert closure[1249, 0] < ((1 - 0.238 / 0.28) / (1 - CLOSED_RATIO)) ** CLOSURE_POWER + 1e-9
+    assert not any(e.events for e in bt.eyes)                        # and it is no blink
+    old = BlinkTracker(level_tau_s=None)
+    before = np.array([old.update(e, ti)[0] for e, ti in zip(ear, t)])
+    assert before[-1, 0] < 1e-3 < closure[-1, 0]                    # the 3 s baseline took it out
+    assert abs(bt.eyes[0].level.value - 0.238) < abs(0.28 - 0.238)  # the level does follow, slowly

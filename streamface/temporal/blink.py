@@ -1,14 +1,18 @@
 """Eyelid closure and blink events from the eye aspect ratio, one eye at a time
 (winks stay winks).
 
-Each eye's open-eye baseline adapts to the person: it follows the EAR slowly while
-the eye is open and freezes while it closes. The ratio of the EAR to it gives
+Each eye has two open-eye levels that adapt to the person, both frozen while the eye
+closes. The ratio of the EAR to them gives
 
-* the closure, in [-1, 1] (`closure_of`): 0 at the baseline, 1 at CLOSED_RATIO of it,
-  linear in between, so a lowered lid (looking down, a squint) lowers the target's lid
-  as much, and below 0 for an eye opened wider; it drives `orbicularis_oculi_*`
-  directly, unsmoothed, so blinks stay crisp;
-* blink events: the ratio falls below CLOSE_AT having dropped by DROP or more within
+* the closure, in [-1, 1] (`closure_of`), against the open level: the median of the
+  first LEVEL_S, then following the open EAR with a time constant of LEVEL_TAU_S: 0 at
+  the level, 1 at CLOSED_RATIO of it, so a lowered lid (looking down, a squint) lowers
+  the target's lid, and below 0 for an eye opened wider; it drives
+  `orbicularis_oculi_*` directly, unsmoothed, so blinks stay crisp. The level is slow
+  because an eye's openness changes slowly too (cap12's median EAR falls 15% over its
+  53 s): the event baseline's 3 s time constant took those changes out of the target's
+  lids (`level_tau_s=None` in `BlinkTracker` draws against the event baseline, as before);
+* blink events, against the baseline (time constant BASELINE_TAU_S): the ratio falls below CLOSE_AT having dropped by DROP or more within
   FALL_S (a blink shuts fast; a glance down lowers the lids more slowly), and the
   eye reopens (the ratio back above OPEN_AT, or risen by REOPEN from its lowest,
   as when a blink ends in a downcast gaze) within MAX_BLINK_S; a longer closure is
@@ -34,6 +38,8 @@ BASELINE_TAU_S = 3.0                   # time constant of the baseline while the
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
 MAX_BLINK_S = 0.5                      # a blink reopens within this of its fall
+LEVEL_S = 1.0                          # the closure's open level: the median of this first stretch,
+LEVEL_TAU_S = 60.0                     # then this time constant while the eye is open
 
 
 def closure_of(ratio: float) -> float:
@@ -59,12 +65,35 @@ class BlinkEvent:
     end_s: float
 
 
+class OpenLevel:
+    """The open-eye EAR the closure is drawn against: the median of the first LEVEL_S,
+    then an exponential follower (time constant `tau_s`) of the EAR while the eye is open."""
+
+    def __init__(self, tau_s: float = LEVEL_TAU_S) -> None:
+        self.tau_s = tau_s
+        self.value: float | None = None
+        self._first: list[float] = []
+        self._t0: float | None = None
+
+    def update(self, ear: float, t: float, dt: float, is_open: bool) -> None:
+        """Take this frame's EAR (finite) at time t (s), dt after the last frame."""
+        if self._t0 is None:
+            self._t0 = t
+        if t - self._t0 < LEVEL_S:
+            self._first.append(ear)
+            self.value = float(np.median(self._first))
+        elif is_open:
+            self.value += (1.0 - math.exp(-dt / self.tau_s)) * (ear - self.value)
+
+
 class EyeBlink:
     """One eye: ratio(ear, t) and step(ratio, t) -> closure; `.blinking` the event
-    flag; `.events` the blinks that have ended."""
+    flag; `.events` the blinks that have ended. level_tau_s: the closure's open level
+    (`OpenLevel`), or None to draw the closure against the event baseline."""
 
-    def __init__(self) -> None:
+    def __init__(self, level_tau_s: float | None = LEVEL_TAU_S) -> None:
         self.baseline: float | None = None
+        self.level = OpenLevel(level_tau_s) if level_tau_s is not None else None
         self.closed = False                 # below CLOSE_AT, not yet reopened
         self.blinking = False
         self.events: list[BlinkEvent] = []
@@ -88,9 +117,15 @@ class EyeBlink:
         dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
         self._t = t
         self._events(ratio, t)
-        if not self.closed and ratio > CLOSE_AT and math.isfinite(ear):
+        closure = closure_of(ratio)
+        is_open = not self.closed and ratio > CLOSE_AT and math.isfinite(ear)
+        if self.level is not None and math.isfinite(ear):
+            if self.level.value is not None:           # the same eye state in the level's units
+                closure = closure_of(ratio * self.baseline / max(self.level.value, 1e-6))
+            self.level.update(ear, t, dt, is_open)
+        if is_open:
             self.baseline += (1.0 - math.exp(-dt / BASELINE_TAU_S)) * (ear - self.baseline)
-        return closure_of(ratio)
+        return closure
 
     def update(self, ear: float, t: float) -> float:
         """Closure in [-1, 1] for this frame's EAR at time t (s), this eye alone."""
@@ -118,10 +153,11 @@ class EyeBlink:
 
 
 class BlinkTracker:
-    """Both eyes: update(ear (2,), t) -> (closure (2,), blinking (2,) bool)."""
+    """Both eyes: update(ear (2,), t) -> (closure (2,), blinking (2,) bool).
+    level_tau_s: see `EyeBlink` (None: the closure against the event baseline, as before)."""
 
-    def __init__(self) -> None:
-        self.eyes = (EyeBlink(), EyeBlink())
+    def __init__(self, level_tau_s: float | None = LEVEL_TAU_S) -> None:
+        self.eyes = (EyeBlink(level_tau_s), EyeBlink(level_tau_s))
 
     def update(self, ear: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Closure and blink flags of [right, left] for this frame's EARs at time t (s)."""
