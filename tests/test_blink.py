@@ -70,12 +70,13 @@ def test_a_wink_is_one_eye_and_a_lagging_eye_joins_a_blink():
 
 
 def test_closure_shuts_fully_at_the_closed_ratio_and_draws_partial_closures_less_closed():
-    from streamface.temporal.blink import CLOSED_RATIO, closure_of
+    from streamface.temporal.blink import CLOSED_RATIO, WIDEN_GAIN, closure_of
     ratios = np.linspace(0.0, 1.5, 151)
     c = np.array([closure_of(r) for r in ratios])
     assert closure_of(CLOSED_RATIO) == 1.0 and closure_of(0.0) == 1.0 and closure_of(1.0) == 0.0
     assert np.all(np.diff(c) <= 1e-12)                       # less open, more closed: monotone
-    assert closure_of(1.3) == pytest.approx(-0.3)            # wider than the baseline opens the lids
+    assert closure_of(1.3) == pytest.approx(-0.3 * WIDEN_GAIN)   # wider than the baseline opens the lids
+    assert closure_of(3.0) == -1.0
     linear = (1 - 0.6) / (1 - CLOSED_RATIO)
     assert 0.0 < closure_of(0.6) < 0.75 * linear             # a squint is not drawn as a half blink
 

@@ -34,6 +34,7 @@ import numpy as np
 CLOSE_AT, OPEN_AT = 0.6, 0.8           # fractions of the open-eye baseline
 CLOSED_RATIO = 0.35                    # the EAR, as a fraction of the baseline, at full closure
 CLOSURE_POWER = 1.9                    # partial closures drawn less closed (see `closure_of`)
+WIDEN_GAIN = 1.5                       # an eye opened wider: the channel per unit of EAR ratio (see `closure_of`)
 BASELINE_TAU_S = 3.0                   # time constant of the baseline while the eye is open
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
@@ -44,8 +45,10 @@ LEVEL_TAU_S = 60.0                     # then this time constant while the eye i
 
 def closure_of(ratio: float) -> float:
     """The eyelid channel for an EAR `ratio` to the open-eye baseline, in [-1, 1]: 0 at
-    the baseline, 1 (shut) at CLOSED_RATIO, and below 0 for an eye opened wider (-x
-    opens the target's lids by x of their opening, as the source's EAR grew).
+    the baseline, 1 (shut) at CLOSED_RATIO, and below 0 for an eye opened wider:
+    WIDEN_GAIN times the ratio's excess (the model's lids open by 1.1 of their opening
+    per unit of the channel, but the observer saw a photo target's eyes widen by only
+    0.16-0.19 at -0.5, so a gain of 1 drew webcam widening too small).
 
     Between the two the closure rises as a power (CLOSURE_POWER) of the linear share:
     the source's EAR floor (CLOSED_RATIO) is well above a drawn lid's, so a linear map
@@ -53,7 +56,7 @@ def closure_of(ratio: float) -> float:
     franck's frames against the source's 6.7%; with the power, 8.8% (the observer,
     franck -> astronaut; eye openness r 0.78 / 0.75 -> 0.78 / 0.79)."""
     if ratio >= 1.0:
-        return max(1.0 - ratio, -1.0)
+        return max(WIDEN_GAIN * (1.0 - ratio), -1.0)
     c = min((1.0 - ratio) / (1.0 - CLOSED_RATIO), 1.0)
     return c ** CLOSURE_POWER
 
