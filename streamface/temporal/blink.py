@@ -9,13 +9,14 @@ closes. The ratio of the EAR to them gives
   the level, 1 at CLOSED_RATIO of it, so a lowered lid (looking down, a squint) lowers
   the target's lid, and below 0 for an eye opened wider; it drives
   `orbicularis_oculi_*` directly, unsmoothed, so blinks stay crisp. The level is slow
-  because an eye's openness changes slowly too (cap12's median EAR falls 15% over its
+  because an eye's openness changes slowly too (cap12's median EAR falls 11-15% over its
   53 s): the event baseline's 3 s time constant took those changes out of the target's
   lids (`level_tau_s=None` in `BlinkTracker` draws against the event baseline, as before);
-* blink events, against the baseline (time constant BASELINE_TAU_S): the ratio falls below CLOSE_AT having dropped by DROP or more within
-  FALL_S (a blink shuts fast; a glance down lowers the lids more slowly), and the
-  eye reopens (the ratio back above OPEN_AT, or risen by REOPEN from its lowest,
-  as when a blink ends in a downcast gaze) within MAX_BLINK_S; a longer closure is
+* blink events, against the baseline (time constant BASELINE_TAU_S): the ratio falls
+  below CLOSE_AT having dropped by DROP or more within FALL_S (a blink shuts fast; a
+  glance down lowers the lids more slowly), and the eye reopens (the ratio back above
+  OPEN_AT, or risen by REOPEN from its lowest, as when a blink ends in a downcast
+  gaze) within MAX_BLINK_S; a longer closure is
   lowered lids, not a blink. The per-frame flag is on from the fall until the eye
   reopens or MAX_BLINK_S has passed; `events` lists the blinks, once each has ended.
 
@@ -34,7 +35,7 @@ import numpy as np
 CLOSE_AT, OPEN_AT = 0.6, 0.8           # fractions of the open-eye baseline
 CLOSED_RATIO = 0.35                    # the EAR, as a fraction of the baseline, at full closure
 CLOSURE_POWER = 1.9                    # partial closures drawn less closed (see `closure_of`)
-WIDEN_GAIN = 1.5                       # an eye opened wider: the channel per unit of EAR ratio (see `closure_of`)
+WIDEN_GAIN = 1.5                       # an eye opened wider: channel per unit of EAR ratio (`closure_of`)
 BASELINE_TAU_S = 3.0                   # time constant of the baseline while the eye is open
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
