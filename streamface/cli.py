@@ -206,6 +206,8 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                     help="pace the file at its frame rate through the live path: latency and dropped frames")
     be.add_argument("--compare", metavar="KEY=VALUE",
                     help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, zones=overlap, ...")
+    be.add_argument("--read-ahead", type=int, metavar="N",
+                    help="decode a file up to N frames ahead in a thread (default: as retarget does, 2; 0: in the loop)")
     be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
     be.set_defaults(run=_run_bench)
 
@@ -323,7 +325,7 @@ def _run_bench(args) -> int:
     if args.compare:
         parse_compare(args.compare)
     r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
-                  args.sink_delay_ms, msaa=args.msaa, **cli_pose.pose_kwargs(args))
+                  args.sink_delay_ms, msaa=args.msaa, read_ahead=args.read_ahead, **cli_pose.pose_kwargs(args))
     print(format_report(r))
     if args.json:
         print(f"wrote {args.json}")

@@ -114,3 +114,26 @@ def test_a_variable_frame_rate_file_keeps_its_timestamps(tmp_path):
     frames = list(frames_until_failure(src))
     assert [round(f.time_s * 1000) for f in frames] == times_ms
     assert src.failure == ""            # the container's length estimate is no cut
+
+
+def test_reading_ahead_gives_the_same_frames_and_failure_and_stops_its_thread_when_left(tmp_path):
+    import threading
+
+    from streamface.io.sources import read_ahead
+
+    def readers():
+        return [t for t in threading.enumerate() if t.name == "streamface-read-ahead"]
+
+    whole = write_avi(tmp_path / "a.avi", 30)
+    cut_file = cut(whole, 0.6, tmp_path / "cut.avi")
+    for path in (whole, cut_file):
+        plain_src, ahead_src = open_source(str(path)), open_source(str(path))
+        plain, ahead = list(frames_until_failure(plain_src)), list(read_ahead(ahead_src, 3))
+        assert [f.index for f in ahead] == [f.index for f in plain] and len(plain) > 5
+        assert all(np.array_equal(a.image, b.image) and a.time_s == b.time_s for a, b in zip(ahead, plain))
+        assert ahead_src.failure == plain_src.failure
+    assert ahead_src.failure                                        # the cut file failed, in both
+    it = read_ahead(open_source(str(whole)), 2)
+    assert next(it).index == 0 and readers()
+    it.close()                                                      # left after one frame: the thread ends
+    assert not readers()

@@ -69,7 +69,7 @@ def parse_compare(text: str) -> tuple[str, str]:
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
-              pose_normalise: str = "3d") -> dict:
+              pose_normalise: str = "3d", read_ahead: int | None = None) -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -100,6 +100,8 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         Render the target with the source's head pose (False: its head stays still).
     pose_normalise : str
         "3d" (expression in the head's frame) or "2d" (thesis §4.3); see `FrameSolver`.
+    read_ahead : int or None
+        Frames decoded ahead in a thread (0: in the loop; None: retarget's `READ_AHEAD`).
 
     Returns
     -------
@@ -113,7 +115,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
                                      {"pose": "on" if pose else "off", "pose_normalise": pose_normalise})
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
-    from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+    from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
     from streamface.render.context import renderer_string
 
     gl = renderer_string(configs["A"].renderer.renderer.ctx)
@@ -124,17 +126,15 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
 
     with open_source(source) as src:
         live = LatestFrameSource(src, pace=True) if realtime else None
-        arrivals = file_arrivals(src) if live is None else live_arrivals(live)
+        arrivals = live_arrivals(live) if live is not None else \
+            file_arrivals(src, ahead=READ_AHEAD if read_ahead is None else read_ahead)
         loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
                         max_frames=warmup + frames, warmup_frames=warmup)
     if loop.frames <= warmup:
         got = f"delivered {loop.frames} frames in real time (the others were dropped)" if realtime \
             else f"has {loop.frames} frames"
         raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
-    startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
-    startup["first_frame_kernels_ms"] = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
-    startup["time_to_first_output_ms"] = \
-        None if loop.first_output_at is None else 1000 * (loop.first_output_at - t_start)
+    _first_frames(startup, warm, loop, t_start)
     report = {
         "source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
         "machine": machine_info(gl), "versions": versions(), "startup": startup,
@@ -189,6 +189,15 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         configs["B"] = configure({key: value})
     startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
     return startup, warm, configs
+
+
+def _first_frames(startup: dict, warm: bool, loop, t_start: float) -> None:
+    """Add the numba cache state, the first frame's kernels and the time to the first
+    output (ms, from `t_start`, a perf_counter time) of a `LoopReport` to `startup`."""
+    startup["numba_cache"] = "warm" if warm else "cold (kernels compiled on first use)"
+    startup["first_frame_kernels_ms"] = None if loop.first_frame_s is None else 1000 * loop.first_frame_s
+    startup["time_to_first_output_ms"] = \
+        None if loop.first_output_at is None else 1000 * (loop.first_output_at - t_start)
 
 
 def _add_rates(report: dict, latencies_s: list[float], dropped: int | None) -> None:

@@ -8,7 +8,7 @@ from streamface.io.live import LatestFrameSource
 from streamface.io.sinks import open_sink
 from streamface.io.sources import open_source
 from streamface.io.vmc import VmcSender, send_result, vmc_summary
-from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
@@ -91,7 +91,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                         gain, side_by_side, adaptive_neutral=not fixed_neutral, pose=pose,
                         pose_normalise=pose_normalise)
         write = ResultWriter(sink, recorder, sender, bar)
-        arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime)
+        arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime, READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
         return {"frames": sink.frames, "found": write.found, "interrupted": report.interrupted,
                 "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,

@@ -8,7 +8,7 @@ import numpy as np
 from streamface.io.live import LatestFrameSource
 from streamface.io.params_csv import ParamsCsvWriter
 from streamface.io.sources import open_source
-from streamface.pipeline.loop import Lane, file_arrivals, live_arrivals, run_loop
+from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
 from streamface.pipeline.recording import RECORDING_EXTRA
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
@@ -65,7 +65,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
                         max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones)
         write = _RowWriter(csv, bar)
-        arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src)
+        arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
         return {"frames": csv.rows, "found": write.found, "interrupted": report.interrupted,
                 "source_failure": src.failure}

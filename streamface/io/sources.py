@@ -13,6 +13,8 @@ delivering, a file cut short of the length its container promises) raises
 """
 from __future__ import annotations
 
+import queue
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -283,3 +285,51 @@ def frames_until_failure(source: FrameSource) -> Iterator[Frame]:
             source.failure = str(e) if isinstance(e, SourceFailure) else f"{type(e).__name__}: {e}"
             return
         yield frame
+
+
+_END = object()
+
+
+def read_ahead(source: FrameSource, depth: int = 2) -> Iterator[Frame]:
+    """`frames_until_failure(source)`, decoded up to `depth` frames ahead in a thread
+    of its own: a file's decoding overlaps the work on the frames before it.
+
+    Closing the iterator (or leaving a loop over it) stops the thread; a failure ends
+    the frames and stays in `source.failure`, as there.
+
+    Parameters
+    ----------
+    source : FrameSource
+        Read only by the thread from now on.
+    depth : int
+        Frames decoded and waiting at most.
+
+    Yields
+    ------
+    Frame
+    """
+    waiting: queue.Queue = queue.Queue(maxsize=max(1, int(depth)))
+    stop = threading.Event()
+
+    def read() -> None:
+        try:
+            for frame in frames_until_failure(source):
+                waiting.put(frame)
+                if stop.is_set():
+                    return
+        finally:
+            waiting.put(_END)
+
+    reader = threading.Thread(target=read, name="streamface-read-ahead", daemon=True)
+    reader.start()
+    try:
+        while (frame := waiting.get()) is not _END:
+            yield frame
+    finally:
+        stop.set()
+        while reader.is_alive():           # make room for a put the reader is blocked in
+            try:
+                waiting.get(timeout=0.05)
+            except queue.Empty:
+                pass
+        reader.join()

@@ -17,7 +17,7 @@ from typing import Callable, Iterable, Iterator
 
 from streamface.interrupt import StopOnSigint
 from streamface.io.live import LatestFrameSource
-from streamface.io.sources import Frame, FrameSource, frames_until_failure
+from streamface.io.sources import Frame, FrameSource, frames_until_failure, read_ahead
 from streamface.pipeline.retargeter import FrameResult, Retargeter
 
 
@@ -40,7 +40,11 @@ class Arrival:
     decode_s: float
 
 
-def file_arrivals(source: FrameSource, realtime: bool = False) -> Iterator[Arrival]:
+#: Frames a file is decoded ahead of the loop by retarget, solve and bench (`file_arrivals`).
+READ_AHEAD = 2
+
+
+def file_arrivals(source: FrameSource, realtime: bool = False, ahead: int = 0) -> Iterator[Arrival]:
     """A source's frames as fast as they decode, or paced at their timestamps.
 
     Parameters
@@ -50,6 +54,9 @@ def file_arrivals(source: FrameSource, realtime: bool = False) -> Iterator[Arriv
     realtime : bool
         Wait until each frame's `time_s` (since the first read) before yielding it;
         the wait does not count as decoding.
+    ahead : int
+        Decode up to this many frames ahead in a thread (`io.sources.read_ahead`; not
+        with `realtime`): "decode" is then the wait for the next decoded frame.
 
     Yields
     ------
@@ -57,15 +64,19 @@ def file_arrivals(source: FrameSource, realtime: bool = False) -> Iterator[Arriv
     """
     clock0 = time.monotonic()
     t_arrival = time.perf_counter()
-    for frame in frames_until_failure(source):
-        t_decoded = time.perf_counter()
-        if realtime:
-            wait = frame.time_s - (time.monotonic() - clock0)
-            if wait > 0:
-                time.sleep(wait)
-                t_arrival = t_decoded = time.perf_counter()
-        yield Arrival(frame, t_arrival, t_decoded - t_arrival)
-        t_arrival = time.perf_counter()
+    frames = read_ahead(source, ahead) if ahead > 0 and not realtime else frames_until_failure(source)
+    try:
+        for frame in frames:
+            t_decoded = time.perf_counter()
+            if realtime:
+                wait = frame.time_s - (time.monotonic() - clock0)
+                if wait > 0:
+                    time.sleep(wait)
+                    t_arrival = t_decoded = time.perf_counter()
+            yield Arrival(frame, t_arrival, t_decoded - t_arrival)
+            t_arrival = time.perf_counter()
+    finally:
+        frames.close()
 
 
 def live_arrivals(live: LatestFrameSource) -> Iterator[Arrival]:
