@@ -5,8 +5,8 @@ import pytest
 
 import shared_data as D
 from streamface import params as P
-from streamface.render.posed import PIVOT, PoseLimits, Skirt, head_matrix
-from streamface.solve.pose import POSE_RELIEF, euler_deg
+from streamface.render.posed import PIVOT, PoseLimits, Skirt, head_matrix, photo_roll
+from streamface.solve.pose import POSE_RELIEF, euler_deg, rotation_from_euler
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -19,6 +19,34 @@ def test_the_neutral_pose_leaves_the_model_where_it_is_and_a_turn_pivots_behind_
     assert np.allclose(m[:3, :3] @ PIVOT + m[:3, 3], PIVOT)                  # the pivot stays
     nose = np.array([0.0, -0.45, 0.3])
     assert (m[:3, :3] @ nose + m[:3, 3])[0] > 0.3       # positive yaw: the face turns to the image's right
+
+
+def test_a_model_tilted_in_its_photo_turns_about_the_images_axes():
+    tilt = 8.7                                            # franck_neutral.png's eye line
+    to_image = rotation_from_euler(0, 0, tilt)            # the model as drawn, camera axes
+    for ypr in ([15, 0, 0], [0, 10, 0], [0, 0, 12], [10, -6, 5]):
+        m = head_matrix(np.r_[ypr, 0.3, -0.2, 1.0], relief=1.0, photo_roll=tilt)
+        assert np.allclose(euler_deg(to_image @ m[:3, :3] @ to_image.T), ypr)
+        assert np.allclose((to_image @ m[:3, 3])[:2] - (to_image @ (PIVOT - m[:3, :3] @ PIVOT))[:2], [0.3, -0.2])
+    plain = head_matrix(np.r_[0, 10, 0, 0, 0, 1.0], relief=1.0)      # untilted: a nod shows as yaw too
+    assert abs(euler_deg(to_image @ plain[:3, :3] @ to_image.T)[0]) > 1.0
+
+
+def test_the_photo_roll_is_read_from_the_models_placement_in_its_photo():
+    class _Placement:
+        def __init__(self, deg):
+            c, s = 60 * np.cos(np.radians(deg)), 60 * np.sin(np.radians(deg))
+            self._m = np.array([[c, s, 100.0], [s, -c, 80.0]])    # model y up -> image y down, tilted
+
+        def matrix(self):
+            return self._m
+
+    class _Target:
+        def __init__(self, deg):
+            self.to_image = _Placement(deg)
+
+    # the eye line rising to the image's right (counter-clockwise on screen) is a positive roll
+    assert np.isclose(photo_roll(_Target(-5.0)), 5.0) and np.isclose(photo_roll(_Target(3.0)), -3.0)
 
 
 def test_the_limits_clip_what_a_photo_cannot_show():

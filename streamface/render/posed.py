@@ -56,18 +56,32 @@ class PoseLimits:
 
 
 def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
-                pivot: np.ndarray = PIVOT) -> np.ndarray:
+                pivot: np.ndarray = PIVOT, photo_roll: float = 0.0) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
-    by `relief` first (that of the pose solve). limits None: the pose as given."""
+    by `relief` first (that of the pose solve). limits None: the pose as given.
+
+    The pose is the source's motion in the camera's axes; a model drawn into its photo
+    turned by `photo_roll` degrees (the photo's eye line against the image's, see
+    `photo_roll`) gets that motion in its own axes, R_model = Rz(-roll) R Rz(roll), so
+    a turn about the image's vertical stays one (unconjugated, franck_neutral.png's
+    8.7-degree tilt made the observer read 0.20 degrees of yaw per degree of nod)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
-    R = rotation_from_euler(*p[:3])
+    into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
+    R = into_model @ rotation_from_euler(*p[:3]) @ into_model.T
     S = np.diag([1.0, 1.0, relief])
     A = p[5] * R @ S
     m = np.eye(4)
     m[:3, :3] = A
-    m[:3, 3] = pivot - A @ pivot + np.r_[p[3], p[4], 0.0]
+    m[:3, 3] = pivot - A @ pivot + into_model @ np.r_[p[3], p[4], 0.0]
     return m
+
+
+def photo_roll(target) -> float:
+    """The roll (degrees, counter-clockwise in the image) of a target's model as drawn
+    into its photo (`target.to_image`, model x right, y up -> image x right, y down)."""
+    m = np.asarray(target.to_image.matrix(), float)
+    return float(np.degrees(np.arctan2(-m[1, 0], m[0, 0])))
 
 
 class Skirt:
@@ -121,6 +135,7 @@ class PosedHead:
         relief: the model's depth scale when it turns (`RENDER_RELIEF`)."""
         self.limits, self.relief = limits, relief
         self.skirt = None
+        self.photo_roll = photo_roll(target) if target is not None else 0.0
         if target is not None:
             h, w = target.image.shape[:2]
             self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])
@@ -131,7 +146,7 @@ class PosedHead:
         deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
         if pose is None:
             return None, None
-        m = head_matrix(pose, self.limits, self.relief)
+        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
