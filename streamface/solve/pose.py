@@ -43,11 +43,19 @@ BROWS = tuple(POINT_INDEX[f"brow_{s}_{p}"] for s in "rl" for p in ("inner", "mid
 POSE_POINTS: tuple[int, ...] = tuple(POINT_INDEX[n] for n in (
     "eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer", "nostril_r", "nostril_l",
     "mouth_r_corner", "mouth_l_corner")) + BROWS
-#: Per point, the weights of its x and y errors in the pose solve (points not named: 1, 1):
-#: the brows' x at half weight, their y not at all (a raised brow is no nod). With them
-#: the yaw's r against the observer rises on cap12 from 0.72 to 0.83 (franck 0.84 ->
-#: 0.85), its slope falls on franck from 0.84 to 0.69 (cap12 0.68 -> 0.67).
-POINT_WEIGHTS: dict[int, tuple[float, float]] = {i: (0.5, 0.0) for i in BROWS}
+#: Per point, the weights of its x and y errors in the pose solve (points not named: 1, 1).
+#: The outer eye corners and the nostrils carry the pose: alone, each nostril's x (in
+#: eye distances from the eye midpoint) follows the observer's yaw with r 0.82-0.94 on
+#: franck, cap12 and cap13, the inner eye corners' 0.31-0.62 (found less well than the
+#: reference's, 0.57-0.80) and the mouth corners' 0.06-0.70 (a smile moves them), so
+#: those two pairs count 0.3. The brows' x is where the tracker's template puts it,
+#: not measured (a quarter), their y not at all (a raised brow is no nod). Against the
+#: observer, r yaw / pitch / roll: franck 0.85 / 0.88 / 0.98 -> 0.88 / 0.90 / 0.99,
+#: cap12 0.82 / 0.80 / 0.79 -> 0.84 / 0.81 / 0.79, cap13 0.93 / 0.82 / 0.88 -> 0.95 /
+#: 0.85 / 0.93 (brows 0.5, the rest 1 before).
+MINOR_POINTS = tuple(POINT_INDEX[n] for n in ("eye_r_inner", "eye_l_inner", "mouth_r_corner", "mouth_l_corner"))
+POINT_WEIGHTS: dict[int, tuple[float, float]] = {**{i: (0.25, 0.0) for i in BROWS},
+                                                 **{i: (0.3, 0.3) for i in MINOR_POINTS}}
 #: The generic model's depth is shallow at the feature points (the nostrils 0.135 eye
 #: distances in front of the outer eye corners; about 0.3 in people): the pose is
 #: solved with its z times this (franck against the observer, yaw r 0.38 -> 0.74 and
@@ -291,7 +299,7 @@ class HeadTracker:
         self.model_points = model
         self.estimator = PoseEstimator(model, camera, self.use)
         self.neutral = self.estimator.estimate(neutral_points)
-        for _ in range(4):        # drawn toward the neutral: its pose, the fixed point of that pull
+        for _ in range(8):        # drawn toward the neutral: its pose, the fixed point of that pull
             self.estimator.prior_rotation = _FLIP @ self.neutral.rotation
             self.neutral = self.estimator.estimate(neutral_points)
 
