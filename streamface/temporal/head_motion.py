@@ -19,8 +19,11 @@ from streamface.solve.pose import HeadPose
 from streamface.temporal.one_euro import OneEuro
 
 #: One Euro settings: min cutoff (Hz) and beta (Hz per unit/s) for the angles
-#: (degrees), the shift (eye distances) and the scale.
-ANGLE_FILTER = (1.0, 0.05)
+#: (degrees), the shift (eye distances) and the scale. The angles' (1.5, 0.2), against
+#: (1, 0.05) before: r against the observer's yaw / pitch / roll on cap13 0.94 / 0.84 /
+#: 0.89 -> 0.95 / 0.84 / 0.91 (unfiltered 0.95 / 0.85 / 0.93), cap12's roll 0.77 ->
+#: 0.78, franck's unchanged; a still head's median step on franck 0.047 -> 0.062 degrees.
+ANGLE_FILTER = (1.5, 0.2)
 SHIFT_FILTER = (1.0, 2.0)
 
 NEUTRAL6 = np.array(NEUTRAL_POSE)
