@@ -5,7 +5,7 @@ import pytest
 
 import shared_data as D
 from streamface import params as P
-from streamface.render.posed import PIVOT, PoseLimits, Skirt, head_matrix, photo_roll
+from streamface.render.posed import PIVOT, PoseLimits, Skirt, depth_slant, head_matrix, photo_roll
 from streamface.solve.pose import POSE_RELIEF, euler_deg, rotation_from_euler
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
@@ -30,6 +30,29 @@ def test_a_model_tilted_in_its_photo_turns_about_the_images_axes():
         assert np.allclose((to_image @ m[:3, 3])[:2] - (to_image @ (PIVOT - m[:3, :3] @ PIVOT))[:2], [0.3, -0.2])
     plain = head_matrix(np.r_[0, 10, 0, 0, 0, 1.0], relief=1.0)      # untilted: a nod shows as yaw too
     assert abs(euler_deg(to_image @ plain[:3, :3] @ to_image.T)[0]) > 1.0
+
+
+def test_the_relief_deepens_the_face_about_its_slant_and_keeps_the_slant():
+    rng = np.random.default_rng(1)
+    xy = rng.uniform(-1, 1, (200, 2))
+    flat = np.c_[xy, 0.1 * xy[:, 0] - 0.05 * xy[:, 1] - 0.2]            # a slanted plane
+    slant = depth_slant(flat)
+    assert np.allclose(slant, [0.1, -0.05])
+    still = head_matrix(np.r_[0, 0, 0, 0, 0, 1.0], relief=3.0, slant=slant)
+    z = flat @ still[:3, :3].T + still[:3, 3]
+    # on the plane the depth keeps its slant: only the offset is deepened
+    assert np.allclose(z[:, 2] - z[0, 2], flat[:, 2] - flat[0, 2])
+    bump = flat + [0, 0, 0.1]                                             # 0.1 in front of it
+    zb = bump @ still[:3, :3].T + still[:3, 3]
+    assert np.allclose(zb[:, 2] - z[:, 2], 0.3)                           # deepened 3 times
+    # turned, a point's place across depends on its height by the slant's own amount,
+    # not three times it (which draws the midline tilted)
+    def across_per_height(m):
+        x = (flat @ m[:3, :3].T + m[:3, 3])[:, 0]
+        return np.linalg.lstsq(np.c_[np.ones(len(flat)), flat[:, :2]], x, rcond=None)[0][2]
+    s20 = np.sin(np.radians(20))
+    assert np.isclose(across_per_height(head_matrix(np.r_[20, 0, 0, 0, 0, 1.0], relief=3.0, slant=slant)), s20 * -0.05)
+    assert np.isclose(across_per_height(head_matrix(np.r_[20, 0, 0, 0, 0, 1.0], relief=3.0)), 3 * s20 * -0.05)
 
 
 def test_the_photo_roll_is_read_from_the_models_placement_in_its_photo():

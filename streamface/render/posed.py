@@ -56,10 +56,17 @@ class PoseLimits:
 
 
 def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
-                pivot: np.ndarray = PIVOT, photo_roll: float = 0.0) -> np.ndarray:
+                pivot: np.ndarray = PIVOT, photo_roll: float = 0.0,
+                slant: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
     by `relief` first (that of the pose solve). limits None: the pose as given.
+
+    `slant` (dz/dx, dz/dy) is the model's mean depth gradient (`depth_slant`): the
+    relief deepens the face about that slanted plane and keeps the slant itself, so a
+    chin a little in front of the forehead is not pushed three times as far forward
+    (a turn of a face slanted so draws its midline tilted, which the observer reads as
+    roll: 0.13-0.15 degrees per degree of yaw on the astronaut with relief 3).
 
     The pose is the source's motion in the camera's axes; a model drawn into its photo
     turned by `photo_roll` degrees (the photo's eye line against the image's, see
@@ -70,11 +77,20 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
     R = into_model @ rotation_from_euler(*p[:3]) @ into_model.T
     S = np.diag([1.0, 1.0, relief])
+    S[2, :2] = -(relief - 1.0) * np.asarray(slant, float)
     A = p[5] * R @ S
     m = np.eye(4)
     m[:3, :3] = A
     m[:3, 3] = pivot - A @ pivot + into_model @ np.r_[p[3], p[4], 0.0]
     return m
+
+
+def depth_slant(vertices: np.ndarray) -> tuple[float, float]:
+    """The least-squares plane z = c + gx x + gy y through a model's vertices (N, 3):
+    (gx, gy), its depth per unit across and up."""
+    v = np.asarray(vertices, float)
+    coef, *_ = np.linalg.lstsq(np.c_[np.ones(len(v)), v[:, 0], v[:, 1]], v[:, 2], rcond=None)
+    return float(coef[1]), float(coef[2])
 
 
 def photo_roll(target) -> float:
@@ -136,6 +152,7 @@ class PosedHead:
         self.limits, self.relief = limits, relief
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
+        self.slant = depth_slant(model.vertices)
         if target is not None:
             h, w = target.image.shape[:2]
             self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])
@@ -146,7 +163,7 @@ class PosedHead:
         deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
         if pose is None:
             return None, None
-        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll)
+        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll, slant=self.slant)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
