@@ -14,7 +14,7 @@ from streamface.target import load_target
 pytestmark = pytest.mark.skipif(not screen.available(), reason="Xvfb and xwd (x11-apps) are not installed")
 
 
-def _still_clip(path, image_rgb, seconds=12, fps=25):
+def _still_clip(path, image_rgb, seconds=20, fps=25):
     h, w = image_rgb.shape[:2]
     out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
     bgr = cv2.cvtColor(image_rgb, cv2.COLOR_RGB2BGR)
@@ -33,15 +33,23 @@ def _correlation(a, b):
     return float(np.corrcoef(ga.ravel(), gb.ravel())[0, 1])
 
 
-def _capture_live(args, wait_s=6.0):
+def _capture_live(args, shows, wait_s=15.0):
+    """The live window's picture once `shows(picture)` holds (checked each second,
+    after calibration and the first draws) or, failing that, after `wait_s` seconds:
+    a loaded machine may take several seconds to show the target."""
+    import time
+
     with screen.XScreen() as x:
-        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "20"),
+        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "30"),
                                 env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             x.capture_window("streamface live")                  # the window exists
-            import time
-            time.sleep(wait_s)                                   # calibration over, the target drawn
-            shot = x.capture_window("streamface live")
+            deadline = time.monotonic() + wait_s
+            while True:
+                time.sleep(1.0)
+                shot = x.capture_window("streamface live")
+                if shows(shot) or time.monotonic() > deadline:
+                    break
         finally:
             proc.terminate()
             out, err = proc.communicate(timeout=60)
@@ -52,7 +60,8 @@ def test_live_window_shows_the_generic_face(tmp_path):
     size = 256
     neutral = TargetRenderer((size, size), None, samples=0).render(P.zeros())
     clip = _still_clip(tmp_path / "still.mp4", neutral)
-    shot, err = _capture_live(["--source", str(clip), "--size", str(size)])
+    shot, err = _capture_live(["--source", str(clip), "--size", str(size)],
+                              lambda shot: shot.max() > 0 and _correlation(shot, neutral) >= 0.5)
     assert shot.shape[:2] == (size, size), err
     assert shot.max() > 0, "the window is black"
     assert _correlation(shot, neutral) >= 0.5
@@ -65,8 +74,10 @@ def test_live_window_shows_the_target_photo(tmp_path):
     assert ok
     face = cv2.cvtColor(first, cv2.COLOR_BGR2RGB)
     clip = _still_clip(tmp_path / "still.mp4", face)
-    shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"])
     target = cv2.cvtColor(cv2.imread(str(photo)), cv2.COLOR_BGR2RGB)
     x0, y0, x1, y1 = (round(c) for c in TargetRenderer((256, 256), load_target(photo), samples=0,
                                                        framing="face").crop)     # live's default framing
-    assert _correlation(shot, target[y0:y1, x0:x1]) >= 0.5, err
+    face_crop = target[y0:y1, x0:x1]
+    shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"],
+                              lambda shot: _correlation(shot, face_crop) >= 0.5)
+    assert _correlation(shot, face_crop) >= 0.5, err
