@@ -43,6 +43,11 @@ _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
+#: a face this many times larger than the patch (image pixels per patch pixel) is first
+#: shrunk by area averaging: sampled straight down, the patch aliases (obama.jpg, 150 px
+#: between the eyes: the same frame gave brows 0.15 eye distances apart from one frame
+#: to the next as the similarity moved by a pixel)
+PREFILTER_ABOVE = 1.25
 SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
 
 
@@ -63,6 +68,32 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     if frame.shape[2] == 1:
         return cv2.cvtColor(frame[:, :, 0], cv2.COLOR_GRAY2BGR)
     return frame if frame.shape[2] == 3 else None
+
+
+def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
+                above: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The image to warp a patch from, and the patch-to-it map: where the 2x3 map `m`
+    (patch pixels -> image pixels) shrinks the image by more than `above`, the region
+    the patch covers, area-averaged down to the patch's scale, and `m` onto it; else
+    `bgr` and `m` themselves. size: the patch's (width, height); default `parts`'."""
+    scale = float(np.sqrt(abs(np.linalg.det(m[:, :2]))))     # image pixels per patch pixel
+    above = PREFILTER_ABOVE if above is None else above
+    if scale <= above:
+        return bgr, m
+    w, h = size if size[0] else (parts.PATCH_W, parts.PATCH_H)
+    corners = np.array([[0, 0], [w, 0], [0, h], [w, h]], float) @ m[:, :2].T + m[:, 2]
+    x0, y0 = np.maximum(np.floor(corners.min(axis=0)) - 2, 0).astype(int)
+    x1, y1 = np.minimum(np.ceil(corners.max(axis=0)) + 2, (bgr.shape[1], bgr.shape[0])).astype(int)
+    if x1 - x0 < 4 or y1 - y0 < 4:
+        return bgr, m
+    sw, sh = max(int(round((x1 - x0) / scale)), 2), max(int(round((y1 - y0) / scale)), 2)
+    small = cv2.resize(bgr[y0:y1, x0:x1], (sw, sh), interpolation=cv2.INTER_AREA)
+    k = np.array([sw / (x1 - x0), sh / (y1 - y0)])
+    # small pixel centres: (x - x0 + 0.5) * k - 0.5
+    m_small = np.empty((2, 3))
+    m_small[:, :2] = m[:, :2] * k[:, None]
+    m_small[:, 2] = (m[:, 2] - (x0, y0) + 0.5) * k - 0.5
+    return small, m_small
 
 
 def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
@@ -244,7 +275,8 @@ class Extractor:
     def _measure(self, bgr: np.ndarray, sim: Similarity, tracking: bool = True):
         m = self.patch_matrix(sim)
         expect = self._expected(sim) if tracking else parts.MEAN_UV
-        patch = cv2.warpAffine(bgr, m, (parts.PATCH_W, parts.PATCH_H),
+        src, m_src = prefiltered(bgr, m)
+        patch = cv2.warpAffine(src, m_src, (parts.PATCH_W, parts.PATCH_H),
                                flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
         gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
         r0, r1, c0, c1 = mouth.mouth_window(expect)
