@@ -123,8 +123,10 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shar
     """Part (b): frames rendered by synth (textured target), through the extractor; and,
     to separate the extractor's share of the error, the same fitting and solving from
     the frames' true feature points (the deformed model's, projected into the frame)."""
+    from streamface.solve.dense import DenseFrameSolver
     from streamface.solve.frame import FrameSolver
     from streamface.render.target_renderer import TargetRenderer
+    from streamface.vision.skin import SkinTracker
     from streamface.target import load_target
     from streamface.vision.extract import Extractor
 
@@ -139,21 +141,33 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shar
 
     truth = random_vectors(n, seed)
     ex = Extractor(smooth=False)
+    neutral = synth.render(P.zeros())[:, :, ::-1].copy()
     for _ in range(3):                                     # acquire on the neutral face
-        fp0 = ex.process(synth.render(P.zeros())[:, :, ::-1].copy())
+        fp0 = ex.process(neutral)
     kinds = {("extracted", m): FrameSolver(fp0.points, model, method=m) for m in ("thesis", "lsq")}
+    dense = DenseFrameSolver(fp0.points, model)            # + skin points tracked from the neutral
+    skin = SkinTracker()
+    skin.start(neutral, dense.skin_image_points, dense.rigid, dense.eye_px)
+    est_dense, dense_s = np.zeros_like(truth), []
     if target is not None:
         kinds.update({("projected", m): FrameSolver(projected(P.zeros()), model, method=m)
                       for m in ("thesis", "lsq")})
     est = {k: np.zeros_like(truth) for k in kinds}
     found = 0
     for i, p in enumerate(truth):
-        fp = ex.process(synth.render(p)[:, :, ::-1].copy())
+        frame = synth.render(p)[:, :, ::-1].copy()
+        fp = ex.process(frame)
         found += fp.found
+        t0 = time.perf_counter()
+        est_dense[i] = dense.solve(fp.points if fp.found else None, skin.track(frame)).params
+        dense_s.append(time.perf_counter() - t0)
         true_pts = projected(p)
         for (kind, m), fs in kinds.items():
             pts = (fp.points if fp.found else None) if kind == "extracted" else true_pts
             est[(kind, m)][i] = fs.solve(pts).params
+    est[("extracted", "dense")] = est_dense
+    print(f"dense: {len(dense.vertices)} skin points ({dense.rigid.sum()} rigid); track + solve "
+          f"{1000 * np.median(dense_s):.2f} ms per frame (median)")
     return {k: np.abs(e - truth).mean(axis=0) for k, e in est.items()}, found / n
 
 

@@ -14,7 +14,7 @@ from streamface.model.fitting import fit_neutral
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.extract import Extractor, as_bgr
-from streamface.vision.shape import Similarity
+from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re-exported)
 
 
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
@@ -29,13 +29,6 @@ class Target:
     to_image: Similarity
     texcoords: np.ndarray
     part_texcoords: dict
-
-
-def eye_similarity(points: np.ndarray) -> Similarity:
-    """The similarity taking normalised model units back to the image of these points."""
-    r, l = points[POINT_INDEX["eye_r_outer"]], points[POINT_INDEX["eye_l_outer"]]
-    v = l - r
-    return Similarity(float(np.hypot(*v)), float(np.arctan2(v[1], v[0])), *((r + l) / 2))
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,

@@ -98,6 +98,16 @@ class FrameSolver:
             return unrotate(q, self.last_pose.seen.rotation, self._depth)
         return q
 
+    def missing_parts(self, q: np.ndarray) -> np.ndarray:
+        """Hold each part of normalised points q (26, 2) that was not found (NaN) at
+        the neutral, in place; returns the channels' confidence (22,), 0 for those parts'."""
+        conf = np.ones(P.N_CHANNELS)
+        for part, idx in _PART_POINTS.items():
+            if not np.isfinite(q[idx]).all():       # a part that was not found stays neutral
+                conf[_PART_CHANNELS[part]] = 0.0
+                q[idx] = self.neutral_points[idx]
+        return conf
+
     def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None) -> SolveResult:
         """The muscle parameters of one frame.
 
@@ -124,11 +134,7 @@ class FrameSolver:
             q = self._normalised(points, pose_points)
         except DegenerateFrame:
             return zero
-        conf = np.ones(P.N_CHANNELS)
-        for part, idx in _PART_POINTS.items():
-            if not np.isfinite(q[idx]).all():       # a part that was not found stays neutral
-                conf[_PART_CHANNELS[part]] = 0.0
-                q[idx] = self.neutral_points[idx]
+        conf = self.missing_parts(q)
         t0 = time.perf_counter()
         self.fitter.fit(q, out=self._verts)
         t1 = time.perf_counter()                    # the caller times the whole call

@@ -23,8 +23,16 @@ def normalize_points(points: np.ndarray) -> np.ndarray:
 
     Raises DegenerateFrame if an outer eye corner is missing or they coincide.
     """
+    return normalize_with(points, points)
+
+
+def normalize_with(points: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Any points (K, 2) image pixels -> model units by the normalisation of
+    `reference` (26, 2) pixels (its outer eye corners); raises DegenerateFrame as
+    `normalize_points`."""
     p = np.asarray(points, float)
-    r, l = p[R_OUTER], p[L_OUTER]
+    ref = np.asarray(reference, float)
+    r, l = ref[R_OUTER], ref[L_OUTER]
     v = l - r
     d = float(np.hypot(*v)) if np.isfinite(v).all() else 0.0
     if d < 1e-6:

@@ -50,9 +50,15 @@ class MuscleSolver:
         The subject's personal neutral model.
     ridge : float
         The lsq solver's regularisation weight (toward 0, the neutral).
+    extra : ndarray of int, shape (E,), or None
+        Vertices observed besides the feature points (tracked skin points, see
+        `streamface.solve.dense`); their displacements are passed to `solve`.
+    extra_weight : float
+        The weight of each extra vertex's rows against a feature point's (1).
     """
 
-    def __init__(self, neutral: FaceModel, ridge: float = 5e-2):
+    def __init__(self, neutral: FaceModel, ridge: float = 5e-2, extra: np.ndarray | None = None,
+                 extra_weight: float = 1.0):
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -74,13 +80,20 @@ class MuscleSolver:
         self._lower = np.ascontiguousarray(P.LOWER, np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, np.float64)
         self._c = np.zeros(P.N_CHANNELS)
+        self.extra = np.zeros(0, np.int64) if extra is None else np.asarray(extra, np.int64)
+        self._extra_weight = float(extra_weight)
+        self._A_extra = np.ascontiguousarray(J[self.extra].reshape(-1, P.N_CHANNELS))
+        self._w = None                   # this frame's row weights with extra rows, else None
 
     def solve(self, expression: np.ndarray, method: str = "lsq", mouth: str = "vertical",
-              confidence: np.ndarray | None = None, refine: int = 2) -> SolveResult:
+              confidence: np.ndarray | None = None, refine: int = 2,
+              extra_displacement: np.ndarray | None = None) -> SolveResult:
         """Parameters of an expression model's vertices (N, 2 or 3), neutral = zero.
 
         `mouth` is the §4.2 decision ("vertical" or "radial"; used by the thesis solver);
-        `confidence` (22,) defaults to 1 for every channel.
+        `confidence` (22,) defaults to 1 for every channel. extra_displacement (E, 2)
+        model units: the `extra` vertices' observed displacements (NaN rows: not
+        observed this frame), lsq only.
         """
         if method not in METHODS:
             raise ValueError(f"solver must be one of {METHODS}, got {method!r}")
@@ -92,7 +105,11 @@ class MuscleSolver:
         if method == "thesis":
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
+        elif extra_displacement is not None and len(self.extra):
+            self._solve_with_extra(d[self.observed].reshape(-1), np.asarray(extra_displacement, float), refine)
+            out[:] = self._c
         else:
+            self._w = None
             b = d[self.observed].reshape(-1)
             h = self._A.T @ b
             self._c[:] = 0.0
@@ -102,9 +119,22 @@ class MuscleSolver:
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
 
+    def _solve_with_extra(self, b: np.ndarray, extra: np.ndarray, refine: int) -> None:
+        """lsq over the feature points' rows and the extra vertices' observed rows."""
+        seen = np.repeat(np.isfinite(extra).all(axis=1), 2)
+        self._w = np.concatenate([np.ones(len(b)), self._extra_weight * seen])
+        b = np.concatenate([b, np.where(seen, np.nan_to_num(extra).reshape(-1), 0.0)])
+        A = np.vstack([self._A, self._A_extra]) * self._w[:, None]
+        G = A.T @ A + self._ridge * np.eye(P.N_CHANNELS)
+        self._c[:] = 0.0
+        K.box_ridge(np.ascontiguousarray(G), A.T @ (self._w * b), self._lower, self._upper, self._c, 200)
+        for _ in range(refine):
+            self._refine(b)
+
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
         self._deformer.apply(c, out=self._verts)
-        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
+        rows = self.observed if self._w is None else np.concatenate([self.observed, self.extra])
+        return (self._verts[rows, :2] - self._xy[rows]).reshape(-1)
 
     def _refine(self, b: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
@@ -112,12 +142,15 @@ class MuscleSolver:
         are re-measured at the current estimate by central differences."""
         c = self._c
         model = self._observed_displacement(c)
-        A = self._A.copy()
+        A = self._A.copy() if self._w is None else np.vstack([self._A, self._A_extra])
         for ch in SPHINCTERS:
             lo, hi = max(c[ch] - FD_STEP, P.LOWER[ch]), min(c[ch] + FD_STEP, P.UPPER[ch])
             cp, cm = c.copy(), c.copy()
             cp[ch], cm[ch] = hi, lo
             A[:, ch] = (self._observed_displacement(cp) - self._observed_displacement(cm)) / (hi - lo)
+        r = b - model + A @ c
+        if self._w is not None:                  # the extra rows weighted, the unseen ones 0
+            A, r = A * self._w[:, None], r * self._w
         G = A.T @ A + self._ridge * np.eye(P.N_CHANNELS)
-        h = A.T @ (b - model + A @ c)
+        h = A.T @ r
         K.box_ridge(G, h, self._lower, self._upper, c, 200)

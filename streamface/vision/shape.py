@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from streamface.points import POINT_NAMES
+from streamface.points import POINT_INDEX, POINT_NAMES
 
 #: The mean face: the average position of each named point, model units, y up:
 #: medians of the reference tracks of the shared clips, symmetrised (see DESIGN.md).
@@ -94,3 +94,11 @@ def fit_similarity(model_pts: np.ndarray, image_pts: np.ndarray, weights: np.nda
     scale, angle = float(abs(z)), float(np.angle(z))
     t = mb - np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]) @ ma * scale
     return Similarity(scale, angle, float(t[0]), float(t[1]))
+
+
+def eye_similarity(points: np.ndarray) -> Similarity:
+    """The similarity taking normalised model units (thesis §4.3: outer eye corners at
+    x = -0.5 and 0.5, y up) back to the image of these points (26, 2) pixels."""
+    r, l = points[POINT_INDEX["eye_r_outer"]], points[POINT_INDEX["eye_l_outer"]]
+    v = l - r
+    return Similarity(float(np.hypot(*v)), float(np.arctan2(v[1], v[0])), *((r + l) / 2))
