@@ -32,7 +32,7 @@ def grid_points(x0, x1, y0, y1, n=6):
 
 
 def test_window_scales_with_the_face_and_stays_odd():
-    assert window_px(150) == 11 and window_px(40) == 7 and window_px(300) % 2 == 1
+    assert window_px(150) == 11 and window_px(40) == 5 and window_px(300) % 2 == 1
 
 
 def test_tracker_follows_a_shift_and_aligns_the_frame_back():

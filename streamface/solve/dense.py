@@ -20,8 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from streamface import params as P
 from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
+from streamface.points import N_POINTS
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import normalize_with
 from streamface.solve.solvers import MuscleSolver, SolveResult
@@ -41,7 +43,7 @@ def skin_vertices(model: FaceModel, stride: int = STRIDE) -> tuple[np.ndarray, n
     flow loses them), the outline (it borders the background) and the feature points."""
     J = Deformer(model).jacobian()[:, :2]
     reach = np.abs(J).max(axis=(1, 2))
-    rows = [v for k, v in model.rows.items() if k.startswith(("lid", "lip")) or k == "outline"]
+    rows = [v for k, v in model.rows.items() if k.startswith(("lid", "lip_upper_inner", "lip_lower_inner")) or k == "outline"]
     skip = np.zeros(model.n_vertices, bool)
     skip[np.concatenate(rows)] = True
     skip[model.feature_points] = True
@@ -82,16 +84,19 @@ class DenseFrameSolver:
 
     def solve(self, points: np.ndarray | None, skin: SkinObservation | None) -> SolveResult:
         """The muscle parameters of one frame: points (26, 2) pixels (NaN = missing,
-        None = no face) and its tracked skin; without an alignment (too few rigid
+        None = no face found) and its tracked skin. A part the finders missed (or all
+        of them) is left to the skin points; without an alignment (too few rigid
         points kept) the 26 points alone, as `FrameSolver` (2-D)."""
-        if points is None or skin is None or skin.to_reference is None:
+        if skin is None or skin.to_reference is None:
             return self.frame.solve(points)
         m = skin.to_reference
-        q = normalize_with(apply_affine(m, points), self._neutral_px)
+        pts = np.full((N_POINTS, 2), np.nan) if points is None else np.asarray(points, float)
+        q = normalize_with(apply_affine(m, pts), self._neutral_px)
+        unseen = np.flatnonzero(~np.isfinite(q).all(axis=1))
         fs = self.frame
-        conf = fs.missing_parts(q)
+        fs.missing_parts(q)
         fs.fitter.fit(q, out=fs._verts)
         tracked = normalize_with(apply_affine(m, skin.points[self._moved]), self._neutral_px)
         d = np.where(skin.ok[self._moved, None], tracked - self._skin0, np.nan)
-        r = self.solver.solve(fs._verts, "lsq", extra_displacement=d)
-        return SolveResult(r.params, conf, "vertical")
+        r = self.solver.solve(fs._verts, "lsq", extra_displacement=d, unseen=unseen)
+        return SolveResult(r.params, np.ones(P.N_CHANNELS), "vertical")

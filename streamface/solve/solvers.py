@@ -87,13 +87,14 @@ class MuscleSolver:
 
     def solve(self, expression: np.ndarray, method: str = "lsq", mouth: str = "vertical",
               confidence: np.ndarray | None = None, refine: int = 2,
-              extra_displacement: np.ndarray | None = None) -> SolveResult:
+              extra_displacement: np.ndarray | None = None, unseen: np.ndarray | None = None) -> SolveResult:
         """Parameters of an expression model's vertices (N, 2 or 3), neutral = zero.
 
         `mouth` is the §4.2 decision ("vertical" or "radial"; used by the thesis solver);
         `confidence` (22,) defaults to 1 for every channel. extra_displacement (E, 2)
         model units: the `extra` vertices' observed displacements (NaN rows: not
-        observed this frame), lsq only.
+        observed this frame), lsq only; with them, `unseen` (indices of the 26 feature
+        points) are feature points not observed this frame (their rows weigh 0).
         """
         if method not in METHODS:
             raise ValueError(f"solver must be one of {METHODS}, got {method!r}")
@@ -106,7 +107,8 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         elif extra_displacement is not None and len(self.extra):
-            self._solve_with_extra(d[self.observed].reshape(-1), np.asarray(extra_displacement, float), refine)
+            self._solve_with_extra(d[self.observed].reshape(-1), np.asarray(extra_displacement, float), refine,
+                                   unseen)
             out[:] = self._c
         else:
             self._w = None
@@ -119,10 +121,13 @@ class MuscleSolver:
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
 
-    def _solve_with_extra(self, b: np.ndarray, extra: np.ndarray, refine: int) -> None:
+    def _solve_with_extra(self, b: np.ndarray, extra: np.ndarray, refine: int, unseen=None) -> None:
         """lsq over the feature points' rows and the extra vertices' observed rows."""
         seen = np.repeat(np.isfinite(extra).all(axis=1), 2)
-        self._w = np.concatenate([np.ones(len(b)), self._extra_weight * seen])
+        fw = np.ones(len(self.observed))
+        if unseen is not None and len(unseen):
+            fw[np.searchsorted(self.observed, self.neutral.feature_points[np.asarray(unseen, int)])] = 0.0
+        self._w = np.concatenate([np.repeat(fw, 2), self._extra_weight * seen])
         b = np.concatenate([b, np.where(seen, np.nan_to_num(extra).reshape(-1), 0.0)])
         A = np.vstack([self._A, self._A_extra]) * self._w[:, None]
         G = A.T @ A + self._ridge * np.eye(P.N_CHANNELS)

@@ -28,7 +28,7 @@ import cv2
 import numpy as np
 
 WINDOW_ED = 0.07        # the flow window's width, eye distances
-MIN_WINDOW = 7          # pixels
+MIN_WINDOW = 5          # pixels
 FB_PX = 0.5             # forward-backward tolerance, pixels
 LEVELS = 3
 MIN_RIGID = 6           # fewer rigid points kept than this: the frame is not aligned
