@@ -147,7 +147,8 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shar
     kinds = {("extracted", m): FrameSolver(fp0.points, model, method=m) for m in ("thesis", "lsq")}
     dense = DenseFrameSolver(fp0.points, model)            # + skin points tracked from the neutral
     skin = SkinTracker()
-    skin.start(neutral, dense.skin_image_points, dense.rigid, dense.eye_px)
+    skin.start(neutral, ex.similarity, dense.skin_image_points, dense.rigid)
+    sim = ex.similarity
     est_dense, dense_s = np.zeros_like(truth), []
     if target is not None:
         kinds.update({("projected", m): FrameSolver(projected(P.zeros()), model, method=m)
@@ -159,7 +160,8 @@ def run_rendered(n: int, seed: int, target_photo: str | None, zones: str = "shar
         fp = ex.process(frame)
         found += fp.found
         t0 = time.perf_counter()
-        est_dense[i] = dense.solve(fp.points if fp.found else None, skin.track(frame)).params
+        sim = ex.similarity or sim                         # the face's, where the extractor lost it: the last
+        est_dense[i] = dense.solve(fp.points if fp.found else None, skin.track(frame, sim)).params
         dense_s.append(time.perf_counter() - t0)
         true_pts = projected(p)
         for (kind, m), fs in kinds.items():

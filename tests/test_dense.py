@@ -15,7 +15,8 @@ from streamface.solve.solvers import MuscleSolver
 from streamface.target import load_target
 from streamface.vision import parts
 from streamface.vision.extract import Extractor, prefiltered
-from streamface.vision.skin import SkinTracker, window_px
+from streamface.vision.shape import Similarity
+from streamface.vision.skin import SkinTracker
 
 
 def textured(shape=(240, 320), seed=0):
@@ -31,10 +32,6 @@ def grid_points(x0, x1, y0, y1, n=6):
     return np.stack([xs.ravel(), ys.ravel()], axis=1)
 
 
-def test_window_scales_with_the_face_and_stays_odd():
-    assert window_px(150) == 11 and window_px(40) == 5 and window_px(300) % 2 == 1
-
-
 def test_tracker_follows_a_shift_and_aligns_the_frame_back():
     ref = textured()
     shift = np.array([3.3, -2.1])
@@ -42,8 +39,9 @@ def test_tracker_follows_a_shift_and_aligns_the_frame_back():
                          flags=cv2.INTER_CUBIC, borderMode=cv2.BORDER_REFLECT)
     pts = grid_points(80, 240, 60, 180)
     t = SkinTracker()
-    t.start(ref, pts, np.ones(len(pts), bool), eye_px=100)
-    obs = t.track(cur)
+    sim = Similarity(100.0, 0.0, 160.0, 100.0)
+    t.start(ref, sim, pts, np.ones(len(pts), bool))
+    obs = t.track(cur, sim)
     assert obs.ok.mean() > 0.9
     err = np.hypot(*(obs.points[obs.ok] - (pts[obs.ok] + shift)).T)
     assert np.median(err) < 0.08 and err.max() < 0.3                  # pixels
@@ -59,8 +57,9 @@ def test_points_whose_skin_is_covered_fail_the_forward_backward_check():
     covered = (pts[:, 0] > 140) & (pts[:, 0] < 200) & (pts[:, 1] > 100) & (pts[:, 1] < 160)
     far = (np.maximum(np.abs(pts[:, 0] - 170) - 30, 0) + np.maximum(np.abs(pts[:, 1] - 130) - 30, 0)) > 30
     t = SkinTracker()
-    t.start(ref, pts, far, eye_px=100)
-    obs = t.track(cur)
+    sim = Similarity(100.0, 0.0, 160.0, 100.0)
+    t.start(ref, sim, pts, far)
+    obs = t.track(cur, sim)
     assert covered.sum() == 6 and not obs.ok[covered].any()
     assert far.sum() > 12 and obs.ok[far].mean() > 0.9
 
@@ -121,11 +120,11 @@ def test_skin_points_recover_rendered_expressions_better_than_the_26(astronaut_f
         fp0 = ex.process(frames[0])
     dense, plain = DenseFrameSolver(fp0.points, model), FrameSolver(fp0.points, model, normalise="2d")
     tracker = SkinTracker()
-    tracker.start(frames[0], dense.skin_image_points, dense.rigid, dense.eye_px)
+    tracker.start(frames[0], ex.similarity, dense.skin_image_points, dense.rigid)
     err_dense, err_plain = [], []
     for frame, p in zip(frames[1:], truth):
         fp = ex.process(frame)
-        err_dense.append(np.abs(dense.solve(fp.points, tracker.track(frame)).params - p).mean())
+        err_dense.append(np.abs(dense.solve(fp.points, tracker.track(frame, ex.similarity)).params - p).mean())
         err_plain.append(np.abs(plain.solve(fp.points).params - p).mean())
     assert np.mean(err_dense) < 0.1
     assert np.mean(err_dense) < 0.7 * np.mean(err_plain)

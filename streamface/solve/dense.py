@@ -1,8 +1,8 @@
 """Muscle parameters from the 26 points AND tracked skin points (denser observations).
 
     ds = DenseFrameSolver(neutral_points)            # (26, 2) pixels of the neutral frame
-    tracker.start(neutral_frame, ds.skin_image_points, ds.rigid, ds.eye_px)
-    r = ds.solve(points, tracker.track(frame))       # SolveResult
+    tracker.start(neutral_frame, neutral_sim, ds.skin_image_points, ds.rigid)
+    r = ds.solve(points, tracker.track(frame, sim))  # SolveResult (sim: the extractor's)
 
 The thesis solves from the 26 feature points' displacements, each frame normalised by
 its two outer eye corners (§4.3). On frames rendered from known parameters
@@ -75,7 +75,6 @@ class DenseFrameSolver:
         self.rigid = np.arange(len(self.vertices)) < len(rigid)
         self._neutral_px = np.asarray(neutral_points, float)
         to_image = eye_similarity(self._neutral_px)
-        self.eye_px = to_image.scale
         #: (K, 2) where the tracked vertices lie in the neutral frame, pixels
         self.skin_image_points = to_image.to_image(neutral.vertices[self.vertices, :2])
         self._moved = ~self.rigid
