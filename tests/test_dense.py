@@ -128,3 +128,23 @@ def test_skin_points_recover_rendered_expressions_better_than_the_26(astronaut_f
         err_plain.append(np.abs(plain.solve(fp.points).params - p).mean())
     assert np.mean(err_dense) < 0.1
     assert np.mean(err_dense) < 0.7 * np.mean(err_plain)
+
+
+def test_the_patch_follows_the_face_by_its_own_alignment():
+    """A face drifting 36 px over 12 frames, far beyond one flow's reach from where it
+    started: without a similarity given, the patch follows the last frame's alignment."""
+    ref = textured((300, 400))
+    pts = grid_points(140, 260, 100, 200)
+    sim = Similarity(100.0, 0.0, 200.0, 150.0)
+    t = SkinTracker()
+    t.start(ref, sim, pts, np.ones(len(pts), bool))
+    for k in range(1, 13):
+        cur = cv2.warpAffine(ref, np.array([[1, 0, 3.0 * k], [0, 1, 0]]), ref.shape[::-1],
+                             flags=cv2.INTER_CUBIC, borderMode=cv2.BORDER_REFLECT)
+        obs = t.track(cur)
+    assert obs.to_reference is not None and obs.ok.mean() > 0.9
+    assert np.median(np.hypot(*(obs.points[obs.ok] - (pts[obs.ok] + (36.0, 0.0))).T)) < 0.1
+    lost = SkinTracker()
+    lost.follow = False
+    lost.start(ref, sim, pts, np.ones(len(pts), bool))
+    assert lost.track(cur).ok.mean() < 0.5               # from the start, out of the flow's reach

@@ -16,8 +16,9 @@ the current frame back onto the reference, fitted robustly (least median of squa
 with which every point, the 26 as well, is compared with the neutral.
 
 The flow runs in a face patch: each frame warped upright at `SCALE` pixels per eye
-distance by the face's similarity (the extractor's), area-averaged first where the
-face is larger (`extract.prefiltered`), so its cost and its window do not grow with
+distance, placed by the last frame's alignment onto the reference (`follow`; the
+extractor's similarity before there is one), area-averaged first where the face is
+larger (`extract.prefiltered`), so its cost and its window do not grow with
 the face, and the flow sees only what the similarity leaves: the expression and
 the similarity's own error, which the rigid points then take out. The window is
 `WINDOW` patch pixels (0.0625 eye distances): motion is local (a levator moves a few
@@ -78,8 +79,12 @@ class SkinTracker:
                  levels: int = LEVELS):
         """scale: the patch's pixels per eye distance; window: the flow's, patch pixels;
         fb_px: the forward-backward tolerance, patch pixels (None: no check, half the
-        cost); levels: pyramid levels above the patch."""
+        cost); levels: pyramid levels above the patch. `follow` (True): place each
+        frame's patch by the last frame's alignment rather than by the similarity
+        given to `track` (on the rendered astronaut, 200 frames of seed 1: mean
+        parameter error 0.068 against 0.135 by the extractor's similarity)."""
         self.scale, self.fb_px = scale, fb_px
+        self.follow = True
         self._lk = dict(winSize=(window, window), maxLevel=levels, flags=cv2.OPTFLOW_USE_INITIAL_FLOW,
                         criteria=(cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 20, 0.01))
         self._ref: np.ndarray | None = None
@@ -91,15 +96,18 @@ class SkinTracker:
         """Whether a reference frame is set."""
         return self._ref is not None
 
-    def _patch(self, frame: np.ndarray, sim: Similarity) -> tuple[np.ndarray, np.ndarray]:
-        """The frame's skin patch (gray) and its patch-to-image 2x3 map."""
+    def _map(self, sim: Similarity) -> np.ndarray:
+        """The patch-to-image 2x3 map of a face with similarity `sim` (model -> pixels)."""
         s = self.scale
         to_model = np.array([[1 / s, 0, self._corner[0]], [0, -1 / s, self._corner[1]], [0, 0, 1]])
-        m = sim.matrix() @ to_model
+        return sim.matrix() @ to_model
+
+    def _patch(self, frame: np.ndarray, m: np.ndarray) -> np.ndarray:
+        """The frame's skin patch (gray) through the patch-to-image 2x3 map m."""
         src, m_src = prefiltered(frame, m, self._size)
         patch = cv2.warpAffine(src, m_src, self._size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                                borderMode=cv2.BORDER_REPLICATE)
-        return to_gray(patch), m
+        return to_gray(patch)
 
     def start(self, reference: np.ndarray, sim: Similarity, points: np.ndarray, rigid: np.ndarray) -> None:
         """Set the reference frame (BGR or gray, uint8) and the face's similarity in it
@@ -108,17 +116,25 @@ class SkinTracker:
         lo, hi = xy.min(axis=0) - MARGIN, xy.max(axis=0) + MARGIN
         self._corner = (lo[0], hi[1])                  # the patch's top-left, model units
         self._size = (int(np.ceil((hi[0] - lo[0]) * self.scale)), int(np.ceil((hi[1] - lo[1]) * self.scale)))
-        self._ref, m = self._patch(reference, sim)
+        m = self._map(sim)
+        self._ref = self._patch(reference, m)
+        self._last_to_ref: np.ndarray | None = None
         self._p0 = np.ascontiguousarray(apply_affine(cv2.invertAffineTransform(m), points), np.float32)
         self._guess = self._p0.copy()
         self._ref_map = m
         self._rigid = np.asarray(rigid, bool)
 
-    def track(self, frame: np.ndarray, sim: Similarity) -> SkinObservation:
-        """The skin points in `frame`, whose face has the similarity `sim` (model -> pixels)."""
+    def track(self, frame: np.ndarray, sim: Similarity | None = None) -> SkinObservation:
+        """The skin points in `frame`. The patch follows the face by the last frame's
+        alignment onto the reference; before one (or after a frame without one) by
+        `sim`, the face's similarity (model -> pixels) if given, else the reference's."""
         if self._ref is None:
             raise RuntimeError("SkinTracker.track before start")
-        cur, m = self._patch(frame, sim)
+        if self.follow and self._last_to_ref is not None:
+            m = compose(cv2.invertAffineTransform(self._last_to_ref), self._ref_map)
+        else:
+            m = self._map(sim) if sim is not None else self._ref_map
+        cur = self._patch(frame, m)
         p1, st, _ = cv2.calcOpticalFlowPyrLK(self._ref, cur, self._p0, self._guess.copy(), **self._lk)
         ok = st[:, 0] == 1
         if self.fb_px is not None:
@@ -130,9 +146,15 @@ class SkinTracker:
         if rig.sum() >= MIN_RIGID:
             t, _ = cv2.estimateAffinePartial2D(p1[rig], self._p0[rig], method=cv2.LMEDS)
         if t is None:
+            self._last_to_ref = None
+            self._guess = self._p0.copy()
             return SkinObservation(apply_affine(m, p1), ok, None)
-        self._guess = np.where(ok[:, None], p1, apply_affine(cv2.invertAffineTransform(t), self._p0)
-                               ).astype(np.float32)
+        if self.follow:      # the next patch is this one aligned onto the reference
+            self._guess = np.where(ok[:, None], apply_affine(t, p1), self._p0).astype(np.float32)
+        else:
+            self._guess = np.where(ok[:, None], p1, apply_affine(cv2.invertAffineTransform(t), self._p0)
+                                   ).astype(np.float32)
         # current pixels -> current patch -> reference patch -> reference pixels
         to_ref = compose(self._ref_map, compose(t, cv2.invertAffineTransform(m)))
+        self._last_to_ref = to_ref
         return SkinObservation(apply_affine(m, p1), ok, to_ref)
