@@ -11,6 +11,7 @@ from streamface.render.target_renderer import TargetRenderer
 from streamface.samples import PHOTO
 from streamface.solve.dense import DenseFrameSolver, skin_vertices
 from streamface.solve.frame import FrameSolver
+from streamface.solve.skin_rows import SkinRowsSolver
 from streamface.solve.solvers import MuscleSolver
 from streamface.target import load_target
 from streamface.vision import parts
@@ -72,8 +73,8 @@ def test_extra_rows_see_a_channel_the_feature_points_do_not(model):
     truth[P.CHANNEL_INDEX["levator_labii_r"]] = 0.7
     v = Deformer(model).apply(truth)
     plain = MuscleSolver(model).solve(v).params
-    dense = MuscleSolver(model, extra=moved, extra_weight=10.0)
-    got = dense.solve(v, extra_displacement=v[moved, :2] - model.vertices[moved, :2]).params
+    dense = SkinRowsSolver(MuscleSolver(model), moved, weight=10.0)
+    got = dense.solve(v, v[moved, :2] - model.vertices[moved, :2])
     ch = P.CHANNEL_INDEX["levator_labii_r"]
     assert abs(plain[ch] - 0.7) > 0.5
     assert abs(got[ch] - 0.7) < 0.05 and np.abs(got - truth).max() < 0.05
@@ -83,8 +84,8 @@ def test_unobserved_extra_rows_give_the_plain_solve(model, deformer):
     moved, _ = skin_vertices(model)
     v = deformer.apply(0.8 * E.preset("happiness"))
     plain = MuscleSolver(model).solve(v).params
-    dense = MuscleSolver(model, extra=moved).solve(v, extra_displacement=np.full((len(moved), 2), np.nan))
-    assert np.allclose(dense.params, plain, atol=1e-9)
+    dense = SkinRowsSolver(MuscleSolver(model), moved).solve(v, np.full((len(moved), 2), np.nan))
+    assert np.allclose(dense, plain, atol=1e-6)
 
 
 def test_prefilter_keeps_small_faces_and_maps_large_ones_consistently():

@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import cv2
 import moderngl
 import numpy as np
 
@@ -112,6 +113,7 @@ class Renderer:
         self._fitted = {"front": self.view}
         ctx = self.ctx
         self._prog = ctx.program(vertex_shader=shaders.SURFACE_VS, fragment_shader=shaders.SURFACE_FS)
+        self._tex_prog = ctx.program(vertex_shader=shaders.TEXTURED_VS, fragment_shader=shaders.TEXTURED_FS)
         self._line_prog = ctx.program(vertex_shader=shaders.LINE_VS, fragment_shader=shaders.LINE_FS)
         self._bg_prog = ctx.program(vertex_shader=shaders.BACKGROUND_VS, fragment_shader=shaders.BACKGROUND_FS)
 
@@ -127,7 +129,9 @@ class Renderer:
         ibo = ctx.buffer(self._tris.tobytes())
         self._skin = ctx.vertex_array(self._prog, [
             (self._pos_buf, "3f", "in_pos"), (self._nrm_buf, "3f", "in_normal"),
-            (self._col_buf, "3f", "in_color"), (self._uv_buf, "2f", "in_uv")], ibo)
+            (self._col_buf, "3f", "in_color")], ibo)
+        self._skin_textured = ctx.vertex_array(self._tex_prog, [
+            (self._pos_buf, "3f", "in_pos"), (self._uv_buf, "2f", "in_uv")], ibo)
         edges = np.unique(np.sort(np.r_[self._tris[:, [0, 1]], self._tris[:, [1, 2]],
                                         self._tris[:, [2, 0]]], axis=1), axis=0).astype(np.int32)
         self._edges = ctx.vertex_array(self._line_prog, [(self._pos_buf, "3f", "in_pos")],
@@ -141,21 +145,25 @@ class Renderer:
                 pn = -pn                                  # seen from inside
             uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
             uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
+            pos, part_ibo = ctx.buffer(pv.tobytes()), ctx.buffer(part.triangles.astype(np.int32).tobytes())
             vao = ctx.vertex_array(self._prog, [
-                (ctx.buffer(pv.tobytes()), "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
-                (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color"),
-                (uv, "2f", "in_uv")], ctx.buffer(part.triangles.astype(np.int32).tobytes()))
-            self._parts[name] = (vao, uv)
+                (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
+                (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
+            self._parts[name] = (vao, uv, ctx.vertex_array(self._tex_prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv")],
+                                                            part_ibo))
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
         self._texture = None
+        self._bg_fbo = None               # the background image drawn once, copied each frame
+        self.cache_background = True      # False: draw the background quad every frame
         self._backdrop = None
         self._textured_parts: set[str] = set()
         self.last_readback_s = 0.0
         self._uniforms: dict[View, tuple[bytes, bytes]] = {}
 
         self._samples = int(samples)
+        self._rgba = np.empty((self.height, self.width, 4), np.uint8)
         color = ctx.renderbuffer((self.width, self.height), 4, samples=self._samples)
         depth = ctx.depth_renderbuffer((self.width, self.height), samples=self._samples)
         self._fbo = ctx.framebuffer(color, depth)
@@ -166,7 +174,7 @@ class Renderer:
         light = np.array([-0.35, 0.45, 0.82])
         self._prog["light_dir"].value = tuple(light / np.linalg.norm(light))
         self._prog["ambient"].value = 0.28
-        self._prog["tex"].value = 0
+        self._tex_prog["tex"].value = 0
         self._bg_prog["tex"].value = 0
         self.set_background_rect((0.0, 0.0, 1.0, 1.0))
 
@@ -179,6 +187,7 @@ class Renderer:
         """The part of the texture image drawn behind the face (`background_image`):
         (u0, v0, u1, v1) in texture coordinates, (0, 0, 1, 1) the whole image."""
         self._bg_prog["uv_rect"].value = tuple(float(c) for c in rect)
+        self._drop_background()
 
     def set_texture(self, image: np.ndarray, texcoords: np.ndarray,
                     part_texcoords: dict[str, np.ndarray] | None = None) -> None:
@@ -193,6 +202,7 @@ class Renderer:
             raise ValueError(f"texcoords must be ({self.model.n_vertices}, 2), got {tc.shape}")
         if self._texture is not None:
             self._texture.release()
+        self._drop_background()
         self._texture = self.ctx.texture((img.shape[1], img.shape[0]), 3, img.tobytes(), alignment=1)
         self._texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self._texture.repeat_x = self._texture.repeat_y = False
@@ -224,20 +234,21 @@ class Renderer:
             raise ValueError("textured mode needs set_texture() first")
         v = self._view_for(view)
         np.copyto(self._pos32, vertices, casting="same_kind")
-        K.vertex_normals(self._pos32, self._tris, self._normals)
         self._pos_buf.write(self._pos32)
-        self._nrm_buf.write(self._normals)
+        if not textured:                     # the textured skin is unlit
+            K.vertex_normals(self._pos32, self._tris, self._normals)
+            self._nrm_buf.write(self._normals)
 
         ctx = self.ctx
-        self._fbo.use()
-        ctx.viewport = (0, 0, self.width, self.height)
-        ctx.clear(*self.background, 1.0, depth=1.0)
         ctx.disable(moderngl.CULL_FACE)
+        if textured and background_image:
+            self._clear_to_background()
+        else:
+            self._fbo.use()
+            ctx.viewport = (0, 0, self.width, self.height)
+            ctx.clear(*self.background, 1.0, depth=1.0)
         if textured:
             self._texture.use(0)
-            if background_image:
-                ctx.disable(moderngl.DEPTH_TEST)
-                self._bg.render()
             if backdrop is not None and self._backdrop is not None:
                 self._draw_backdrop(backdrop, v)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -246,11 +257,10 @@ class Renderer:
             mvp, normal_rot = self._posed_matrices(v, model_matrix)
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
-        for name, (vao, _) in self._parts.items():
-            self._prog["use_texture"].value = int(textured and name in self._textured_parts)
-            vao.render()
-        self._prog["use_texture"].value = int(textured)
-        self._skin.render()
+        self._tex_prog["mvp"].write(mvp)
+        for name, (lit, _, tex) in self._parts.items():
+            (tex if textured and name in self._textured_parts else lit).render()
+        (self._skin_textured if textured else self._skin).render()
         if wireframe:
             self._line_prog["mvp"].write(mvp)
             self._line_prog["color"].value = (0.1, 0.1, 0.1) if not textured else (0.2, 0.9, 0.3)
@@ -259,10 +269,53 @@ class Renderer:
             ctx.copy_framebuffer(self._resolve, self._fbo)
         if out is None:
             out = np.empty((self.height, self.width, 3), np.uint8)
+        elif out.shape != (self.height, self.width, 3) or out.dtype != np.uint8 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous ({self.height}, {self.width}, 3) uint8 array")
         t0 = time.perf_counter()
-        self._resolve.read_into(out, components=3, alignment=1)     # waits for the GPU to finish
+        # RGBA is Mesa's memcpy (0.07 ms at 512x512), RGB its converting path (0.5 ms);
+        # OpenCV drops the alpha in 0.12 ms
+        self._resolve.read_into(self._rgba, components=4, alignment=1)     # waits for the GPU to finish
+        cv2.cvtColor(self._rgba, cv2.COLOR_RGBA2RGB, dst=out)
         self.last_readback_s = time.perf_counter() - t0
         return out
+
+    def _clear_to_background(self) -> None:
+        """The framebuffer cleared (depth 1) to the background colour with the texture
+        image over it (`set_background_rect`). The image is drawn once into a framebuffer
+        of its own and copied from there each frame: in llvmpipe the copy is a memcpy
+        (0.2 ms of CPU at 512x512), texturing the quad again 2.3 ms. The same pixels
+        either way; `cache_background = False` draws the quad every frame."""
+        ctx = self.ctx
+        key = (self.background, self._samples)
+        if self._bg_fbo is None or self._bg_fbo[0] != key or not self.cache_background:
+            self._drop_background()
+            fbo = self._fbo
+            if self.cache_background:
+                size = (self.width, self.height)
+                fbo = ctx.framebuffer(ctx.renderbuffer(size, 4, samples=self._samples),
+                                      ctx.depth_renderbuffer(size, samples=self._samples))
+            fbo.use()
+            ctx.viewport = (0, 0, self.width, self.height)
+            ctx.clear(*self.background, 1.0, depth=1.0)
+            self._texture.use(0)
+            ctx.disable(moderngl.DEPTH_TEST)
+            self._bg.render()
+            if not self.cache_background:
+                return
+            self._bg_fbo = (key, fbo)
+        ctx.copy_framebuffer(self._fbo, self._bg_fbo[1])     # colour and depth
+        self._fbo.use()
+        ctx.viewport = (0, 0, self.width, self.height)
+        ctx.disable(moderngl.DEPTH_TEST)
+
+    def _drop_background(self) -> None:
+        """Forget the cached background (the texture or its rectangle changed)."""
+        bg = getattr(self, "_bg_fbo", None)
+        if bg is not None:
+            for att in bg[1].color_attachments + (bg[1].depth_attachment,):
+                att.release()
+            bg[1].release()
+        self._bg_fbo = None
 
     def _matrices(self, v: View) -> tuple[bytes, bytes]:
         """The view's projection and normal rotation as shader uniforms, built once per view."""
@@ -286,19 +339,13 @@ class Renderer:
         mode): triangles (T, 3) int, texcoords (K, 2); positions come with each frame."""
         tc = np.ascontiguousarray(texcoords, np.float32)
         self._backdrop_pos = self.ctx.buffer(reserve=len(tc) * 12, dynamic=True)
-        vbo = [(self._backdrop_pos, "3f", "in_pos"),
-               (self.ctx.buffer(np.tile([0.0, 0.0, 1.0], (len(tc), 1)).astype(np.float32).tobytes()), "3f", "in_normal"),
-               (self.ctx.buffer(np.ones((len(tc), 3), np.float32).tobytes()), "3f", "in_color"),
-               (self.ctx.buffer(tc.tobytes()), "2f", "in_uv")]
-        self._backdrop = self.ctx.vertex_array(self._prog, vbo, self.ctx.buffer(
+        vbo = [(self._backdrop_pos, "3f", "in_pos"), (self.ctx.buffer(tc.tobytes()), "2f", "in_uv")]
+        self._backdrop = self.ctx.vertex_array(self._tex_prog, vbo, self.ctx.buffer(
             np.ascontiguousarray(triangles, np.int32).tobytes()))
 
     def _draw_backdrop(self, positions: np.ndarray, v: View) -> None:
         self._backdrop_pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
-        mvp, normal_rot = self._matrices(v)
-        self._prog["mvp"].write(mvp)
-        self._prog["normal_rot"].write(normal_rot)
-        self._prog["use_texture"].value = 1
+        self._tex_prog["mvp"].write(self._matrices(v)[0])
         self._backdrop.render()
 
     def _view_for(self, view) -> View:
@@ -314,6 +361,7 @@ class Renderer:
 
     def close(self) -> None:
         """Release the GL objects (the context too, if this renderer created it)."""
+        self._drop_background()
         self._fbo.release()
         if self._texture is not None:
             self._texture.release()

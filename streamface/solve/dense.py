@@ -12,7 +12,7 @@ every other point, and 26 points see 16 of the 22 channels. Here the personal ne
 model's skin vertices are followed in the image (`streamface.vision.skin`): the rigid
 ones (no muscle moves them) align each frame onto the neutral frame, the others are
 observed beside the feature points, each vertex's displacement against its own
-column of the model's Jacobian (`MuscleSolver(extra=...)`). Frames are compared in the
+column of the model's Jacobian (`skin_rows.SkinRowsSolver`). Frames are compared in the
 neutral frame's normalisation (its eye corners), 2-D: a turned head is taken out by
 the rigid points' similarity only.
 """
@@ -26,7 +26,8 @@ from streamface.model.face import FaceModel
 from streamface.points import N_POINTS
 from streamface.solve.frame import FrameSolver
 from streamface.solve.normalize import normalize_with
-from streamface.solve.solvers import MuscleSolver, SolveResult
+from streamface.solve.skin_rows import SkinRowsSolver
+from streamface.solve.solvers import SolveResult
 from streamface.vision.shape import eye_similarity
 from streamface.vision.skin import SkinObservation, apply_affine
 
@@ -78,7 +79,7 @@ class DenseFrameSolver:
         #: (K, 2) where the tracked vertices lie in the neutral frame, pixels
         self.skin_image_points = to_image.to_image(neutral.vertices[self.vertices, :2])
         self._moved = ~self.rigid
-        self.solver = MuscleSolver(neutral, extra=moved, extra_weight=weight)
+        self.solver = SkinRowsSolver(self.frame.solver, moved, weight)
         self._skin0 = neutral.vertices[moved, :2]
 
     def solve(self, points: np.ndarray | None, skin: SkinObservation | None) -> SolveResult:
@@ -97,5 +98,4 @@ class DenseFrameSolver:
         fs.fitter.fit(q, out=fs._verts)
         tracked = normalize_with(apply_affine(m, skin.points[self._moved]), self._neutral_px)
         d = np.where(skin.ok[self._moved, None], tracked - self._skin0, np.nan)
-        r = self.solver.solve(fs._verts, "lsq", extra_displacement=d, unseen=unseen)
-        return SolveResult(r.params, np.ones(P.N_CHANNELS), "vertical")
+        return SolveResult(self.solver.solve(fs._verts, d, unseen), np.ones(P.N_CHANNELS), "vertical")
