@@ -124,6 +124,7 @@ class Skirt:
 
     @property
     def n_vertices(self) -> int:
+        """The skirt's vertex count (its rings times the outline's points)."""
         return len(self._out)
 
     def vertices(self, posed_outline_xy: np.ndarray) -> np.ndarray:

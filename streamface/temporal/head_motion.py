@@ -37,6 +37,16 @@ def pose6(pose: HeadPose, neutral: HeadPose) -> np.ndarray:
 
 
 class HeadMotion:
+    """A stream of head poses as the filtered (6,) motion since calibration.
+
+    Parameters
+    ----------
+    neutral : HeadPose
+        The calibration's pose: motion is measured from it.
+    smooth : bool
+        One Euro filter each component (`ANGLE_FILTER`, `SHIFT_FILTER`); False: raw.
+    """
+
     def __init__(self, neutral: HeadPose, smooth: bool = True):
         self.neutral = neutral
         mc = np.array([ANGLE_FILTER[0]] * 3 + [SHIFT_FILTER[0]] * 3)
