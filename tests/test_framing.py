@@ -25,10 +25,11 @@ def eye_fraction(rgb):
     return np.hypot(*(l - r)) / rgb.shape[1]
 
 
-@pytest.mark.parametrize("size", [(512, 512), (800, 450), (360, 480)])
+@pytest.mark.parametrize("size", [(512, 512), (640, 360), (800, 450), (360, 480)])
 def test_face_framing_shows_the_eyes_a_quarter_of_the_width_apart(astronaut, size):
-    """Measured by the extractor on the rendered frame. (At 640x360 the eye finder misplaces
-    the corners on this frame, 0.18 of the width, while 800x450, the same aspect, gives 0.31.)"""
+    """Measured by the extractor on the rendered frame. (At 640x360 the eye finder misplaced
+    the corners on this frame, 0.18 of the width, until a large face was area-averaged
+    before the patch was warped.)"""
     frame = TargetRenderer(size, astronaut, samples=0, framing="face").render(P.zeros())
     assert frame.shape == (size[1], size[0], 3)
     assert eye_fraction(frame) >= 0.25
