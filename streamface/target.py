@@ -77,9 +77,11 @@ def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> n
     # toward the corners the photo's opening narrows to its corners (a smile's curve up):
     # the band follows it, so the corners show the photo's dark corners, not its teeth
     r, l = points[POINT_INDEX["mouth_r_corner"]], points[POINT_INDEX["mouth_l_corner"]]
-    toward = np.clip(np.abs(xy[:, 0] - 0.5 * (r[0] + l[0])) / max(0.5 * abs(l[0] - r[0]), 1e-9), 0.0, 1.0)
-    mid = mid + (0.5 * (r[1] + l[1]) - mid) * toward
-    half = half * (1.0 - toward)
+    reach = 0.5 * abs(l[0] - r[0])
+    if np.isfinite(reach) and reach > 1e-6 and np.isfinite(r[1] + l[1]):     # corners known
+        toward = np.clip(np.abs(xy[:, 0] - 0.5 * (r[0] + l[0])) / reach, 0.0, 1.0)
+        mid = mid + (0.5 * (r[1] + l[1]) - mid) * toward
+        half = half * (1.0 - toward)
     return np.c_[xy[:, 0], mid - half + 2 * half * t]
 
 
