@@ -9,6 +9,7 @@ from hypothesis.extra.numpy import arrays
 from streamface import params as P
 from streamface.model import _kernels as K
 from streamface.model import _reference as ref
+from streamface.model.brows import SHEET_CHANNELS, brow_sheet
 from streamface.model.face import MUSCLES, N_MUSCLES
 from streamface.model.zones import SHARED_LINEAR, shared_zones
 from streamface.points import POINT_INDEX, POINT_NAMES
@@ -63,6 +64,8 @@ def test_zero_parameters_leave_the_mesh_unchanged(model, deformer):
 def test_vertices_outside_every_zone_never_move(model, deformer):
     rng = np.random.default_rng(1)
     free = model.owner < 0
+    for _, ids, _ in brow_sheet(model):          # the brow sheet moves some forehead vertices no muscle owns
+        free[ids] = False
     assert free.sum() > 50
     for _ in range(20):
         v = deformer.apply(rng.uniform(P.LOWER, P.UPPER))
@@ -71,6 +74,7 @@ def test_vertices_outside_every_zone_never_move(model, deformer):
 
 def test_each_muscle_moves_only_its_own_zone_and_its_shared_one(model, deformer):
     shared = dict(shared_zones(model))
+    sheet = {ch: ids for ch, ids, _ in brow_sheet(model)}
     assert {MUSCLES[m] for m in shared} == set(SHARED_LINEAR) | {"orbicularis_oris"}
     radial = P.CHANNEL_INDEX["orbicularis_oris_radial"]
     for ch in range(P.N_CHANNELS):
@@ -81,6 +85,10 @@ def test_each_muscle_moves_only_its_own_zone_and_its_shared_one(model, deformer)
         allowed = np.zeros(len(moved), bool)
         if ch in shared or ch == radial:
             allowed[shared[m]] = True
+        if SHEET_CHANNELS[ch]:                   # the frontalis move the brow sheet, not their sectors
+            allowed[sheet[ch]] = True
+            assert moved[sheet[ch]].any() and not (moved & ~allowed).any(), P.CHANNELS[ch]
+            continue
         assert not (beyond & ~allowed).any(), P.CHANNELS[ch]
         assert beyond.any() == (ch in SHARED_INDEX or ch == radial), P.CHANNELS[ch]
 

@@ -5,6 +5,8 @@ from hypothesis import strategies as st
 
 from streamface import expressions as E
 from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral, tps_weights
 from streamface.points import PARTS, POINT_INDEX
 from streamface.solve import _kernels as K
@@ -93,7 +95,11 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
         assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, name
 
 
-def test_thesis_solver_is_exact_for_positive_linear_muscles(model, deformer):
+def test_thesis_solver_is_exact_for_positive_linear_muscles():
+    # the thesis's method on the thesis's zones (the shared zones' brow sheet lets a
+    # frontalis move its neighbours' muscle points a little)
+    model = load_generic("exclusive")
+    deformer = Deformer(model)
     p = E.preset("surprise")
     r = MuscleSolver(model).solve(deformer.apply(p), "thesis", "vertical")
     assert np.abs(r.params - p).max() < 1e-6

@@ -36,7 +36,8 @@ def test_members_cover_the_exclusive_zones(exclusive, overlap):
     assert overlap.members[:, : P.N_LINEAR].sum(axis=1).max() > 1      # some vertices have two
 
 
-def test_a_muscle_moves_its_own_zone_as_before_and_more(model, deformer, overlap):
+def test_a_muscle_moves_its_own_zone_as_before_and_more(exclusive, overlap):
+    model, deformer = exclusive, Deformer(exclusive)
     d_over = Deformer(overlap)
     for m in range(P.N_LINEAR):
         p = np.zeros(P.N_CHANNELS)

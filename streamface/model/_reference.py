@@ -35,12 +35,15 @@ def deform(model, params: np.ndarray) -> np.ndarray:
     """
     from streamface import params as P
 
+    from streamface.model.brows import SHEET_CHANNELS, brow_sheet
+
     c = P.clamp(params)
     v0 = model.vertices
     out = v0.copy()
+    sheet = model.zones == "shared"
     for m in range(model.n_muscles):
         idx = np.flatnonzero(model.owner == m)
-        if idx.size == 0:
+        if idx.size == 0 or (sheet and m < P.N_LINEAR and SHEET_CHANNELS[m]):
             continue
         p = v0[idx]
         if m < P.N_LINEAR:
@@ -64,6 +67,8 @@ def deform(model, params: np.ndarray) -> np.ndarray:
         if m < P.N_LINEAR:
             w, u = linear_weights(v0[extra], lm.fixed[m], lm.skin[m], lm.beta[m], lm.r1[m], lm.r2[m])
             out[extra] += displacement(c[m], lm.scale[m], w, u)
+    for ch, ids, vec in (brow_sheet(model) if sheet else []):   # the frontalis' brow sheet
+        out[ids] += c[ch] * vec
     for s in range(len(sp.centre)):               # radial models: own zone and beyond
         if sp.radial_gain[s] == 0.0:
             continue

@@ -13,6 +13,7 @@ import numpy as np
 
 from streamface import params as P
 from streamface.model import _kernels as K
+from streamface.model.brows import SHEET_CHANNELS, brow_sheet
 from streamface.model.face import FaceModel
 from streamface.model.zones import shared_zones
 
@@ -54,6 +55,10 @@ class Deformer:
             extra = np.full(n, -1, np.int32)
             extra[ids] = m
             add(extra, np.zeros_like(sp.vertical_gain) if m >= P.N_LINEAR else sp.vertical_gain)
+        if source.zones == "shared":           # the frontalis lift the brow as one sheet
+            chunks = [tuple(a[~SHEET_CHANNELS[c[1]]] for a in c) for c in chunks]
+            for ch, ids, vec in brow_sheet(source):
+                chunks.append((ids.astype(np.int32), np.full(len(ids), ch, np.int32), vec, np.full(len(ids), np.inf)))
         self._base = np.ascontiguousarray(model.vertices, dtype=np.float64)
         self._ev = np.concatenate([c[0] for c in chunks])
         self._ech = np.concatenate([c[1] for c in chunks])

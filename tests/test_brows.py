@@ -1,0 +1,68 @@
+"""The brow sheet: the frontalis muscles lift the whole brow smoothly (shared zones)."""
+import numpy as np
+import pytest
+
+from streamface import params as P
+from streamface.model.brows import SHEET, SHEET_CHANNELS, brow_sheet
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.points import POINT_INDEX
+
+
+def lift(deformer, values):
+    return deformer.apply(P.from_dict(values)) - deformer.model.vertices
+
+
+def brow_band(model, side, sign):
+    """Vertices within 0.02 of the brow line between the inner and outer brow points."""
+    v, fp = model.vertices, model.feature_points
+    pts = np.array([v[fp[POINT_INDEX[f"brow_{side}_{k}"]], :2] for k in ("inner", "mid", "outer")])
+    ax = sign * v[:, 0]
+    on = (ax >= abs(pts[0, 0])) & (ax <= abs(pts[2, 0]))
+    return np.flatnonzero(on & (np.abs(v[:, 1] - np.interp(ax, np.abs(pts[:, 0]), pts[:, 1])) < 0.02))
+
+
+@pytest.mark.parametrize("side, sign", [("r", -1.0), ("l", 1.0)])
+def test_equal_frontalis_lift_the_whole_brow_evenly(side, sign):
+    """All three frontalis of a side at 0.6: every vertex on the brow line rises by
+    nearly the same height (the thesis's sectors left the vertices between them still)."""
+    model = load_generic("shared")
+    band = brow_band(model, side, sign)
+    assert len(band) >= 6
+    up = lift(Deformer(model), {f"{m}_{side}": 0.6 for m in SHEET})[band, 1]
+    assert up.min() > 0.8 * up.max() > 0.04
+    old = lift(Deformer(load_generic("exclusive")), {f"{m}_{side}": 0.6 for m in SHEET})[band, 1]
+    assert old.min() < 0.2 * old.max()            # the sectors' gaps, for comparison
+
+
+def test_the_lids_and_the_face_below_the_eyes_stay():
+    model = load_generic("shared")
+    v = model.vertices
+    d = lift(Deformer(model), {f"{m}_{s}": 1.0 for m in SHEET for s in "rl"})
+    lids = np.concatenate([model.rows[f"lid_upper_{s}"] for s in "rl"])
+    assert np.abs(d[v[:, 1] < -0.05]).max() == 0.0
+    assert np.abs(d[lids]).max() < 1e-9
+    assert d[:, 1].max() > 0.08
+
+
+def test_the_sheet_is_mirror_symmetric(mirror_index):
+    model = load_generic("shared")
+    sheet = {ch: (ids, vec) for ch, ids, vec in brow_sheet(model)}
+    for m in SHEET:
+        r, l = P.CHANNEL_INDEX[f"{m}_r"], P.CHANNEL_INDEX[f"{m}_l"]
+        dr = np.zeros((model.n_vertices, 3))
+        dl = np.zeros((model.n_vertices, 3))
+        dr[sheet[r][0]] = sheet[r][1]
+        dl[sheet[l][0]] = sheet[l][1]
+        assert np.allclose(dl[mirror_index] * [-1, 1, 1], dr, atol=1e-12)
+
+
+def test_only_the_shared_zones_have_the_sheet():
+    """The thesis's zones (and Waters' overlapping ones) keep the frontalis' sectors."""
+    assert SHEET_CHANNELS.sum() == 6
+    m = P.CHANNEL_INDEX["frontalis_major_l"]
+    for zones in ("exclusive", "overlap"):
+        model = load_generic(zones)
+        moving = np.abs(lift(Deformer(model), {"frontalis_major_l": 1.0})).sum(axis=1) > 0
+        own = model.owner == m if zones == "exclusive" else model.members[:, m]
+        assert moving.any() and not (moving & ~own).any()
