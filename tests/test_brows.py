@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from streamface import params as P
-from streamface.model.brows import SHEET, SHEET_CHANNELS, brow_sheet
+from streamface.model.brows import LOWERER, LOWERER_OUTER, SHEET, SHEET_CHANNELS, brow_sheet
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.points import POINT_INDEX
@@ -59,10 +59,24 @@ def test_the_sheet_is_mirror_symmetric(mirror_index):
 
 def test_only_the_shared_zones_have_the_sheet():
     """The thesis's zones (and Waters' overlapping ones) keep the frontalis' sectors."""
-    assert SHEET_CHANNELS.sum() == 6
+    assert SHEET_CHANNELS.sum() == 8
     m = P.CHANNEL_INDEX["frontalis_major_l"]
     for zones in ("exclusive", "overlap"):
         model = load_generic(zones)
         moving = np.abs(lift(Deformer(model), {"frontalis_major_l": 1.0})).sum(axis=1) > 0
         own = model.owner == m if zones == "exclusive" else model.members[:, m]
         assert moving.any() and not (moving & ~own).any()
+
+
+@pytest.mark.parametrize("side", ["r", "l"])
+def test_the_lowerer_lowers_the_whole_brow(side):
+    """The corrugator lowers the middle and outer brow too (the thesis's channels
+    could only lower the inner brow), the inner one most and pulled in."""
+    model = load_generic("shared")
+    fp = model.feature_points
+    d = lift(Deformer(model), {f"{LOWERER}_{side}": 1.0})
+    inner, mid, outer = (d[fp[POINT_INDEX[f"brow_{side}_{k}"]]] for k in ("inner", "mid", "outer"))
+    full = model.linear.scale[P.CHANNEL_INDEX[f"{LOWERER}_{side}"]]
+    assert mid[1] == pytest.approx(-LOWERER_OUTER * full) and outer[1] == pytest.approx(-LOWERER_OUTER * full)
+    assert np.hypot(*inner[:2]) == pytest.approx(full) and abs(inner[0]) > 0.5 * full
+    assert np.sign(inner[0]) == (1.0 if side == "r" else -1.0)          # toward the midline

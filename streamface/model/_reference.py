@@ -64,7 +64,7 @@ def deform(model, params: np.ndarray) -> np.ndarray:
     sp, lm = model.sphincters, model.linear
     shared = dict(shared_zones(model))
     for m, extra in shared.items():               # linear muscles beyond their own zone
-        if m < P.N_LINEAR:
+        if m < P.N_LINEAR and not (sheet and SHEET_CHANNELS[m]):
             w, u = linear_weights(v0[extra], lm.fixed[m], lm.skin[m], lm.beta[m], lm.r1[m], lm.r2[m])
             out[extra] += displacement(c[m], lm.scale[m], w, u)
     for ch, ids, vec in (brow_sheet(model) if sheet else []):   # the frontalis' brow sheet

@@ -9,7 +9,8 @@ three frontalis at 0.7: the brow points rose 0.061 eye distances, the rendered b
 brow between them by a partition of unity along the brow (smooth steps between their
 brow points, so equal contractions lift the brow evenly); across it, the brow band
 moves whole, the forehead above follows and fades out toward the hairline, and the
-skin below stretches down to the upper lid, which stays put.
+skin below stretches down to the upper lid, which stays put. The corrugator, the
+brow's lowerer here, pulls the same sheet down (and, at the inner brow, in).
 
 `brow_sheet` gives the basis entries that replace those muscles' sector entries in
 the "shared" zones (`Deformer`); "exclusive" (the thesis) and "overlap" (Waters) keep
@@ -25,6 +26,14 @@ from streamface.points import POINT_INDEX
 
 #: The channels of the sheet, per side, from the midline outward.
 SHEET = ("frontalis_inner", "frontalis_major", "frontalis_outer")
+#: The brow's lowerer: the corrugator pulls the inner brow down and in, and, on the
+#: sheet, the rest of the brow down (with the thesis's channels nothing lowered the
+#: middle and outer brow: franck's re-projected brows followed the lower half of his
+#: brow motion with slope 0.09-0.16, the upper half with 0.71-0.87).
+LOWERER = "corrugator"
+#: The lowerer's share of its full pull from the middle brow point outward (1 at the
+#: inner one).
+LOWERER_OUTER = 0.7
 #: Half the brow's thickness (eye distances): the band that moves whole about its line.
 BAND = 0.04
 #: Above the band the forehead follows, fading to nothing this far above the brow line.
@@ -79,8 +88,9 @@ def brow_sheet(model: FaceModel) -> list[tuple[int, np.ndarray, np.ndarray]]:
     Returns
     -------
     list of (channel, vertices (K,) int, displacement at parameter 1 (K, 3))
-        One item per frontalis channel (inner, major, outer, both sides); each moves
-        its vertices toward its fixed end (in x, y), by up to its `scale`.
+        One item per frontalis channel (inner, major, outer, both sides), each moving
+        its vertices toward its fixed end (in x, y) by up to its `scale`; and per side
+        the lowerer (`LOWERER`), down the whole brow.
     """
     v = np.asarray(model.vertices, float)
     fp = model.feature_points
@@ -97,15 +107,31 @@ def brow_sheet(model: FaceModel) -> list[tuple[int, np.ndarray, np.ndarray]]:
         vertical = _vertical_weights(v, brow_y, _upper_lid(v, model, side_index))
         for k, name in enumerate(SHEET):
             ch = P.CHANNEL_INDEX[f"{name}_{side}"]
-            pull = model.linear.fixed[ch, :2] - model.linear.skin[ch, :2]
-            pull = pull / np.linalg.norm(pull) * model.linear.scale[ch]
-            w = lateral[k] * vertical
-            ids = np.flatnonzero(w > 1e-4)
-            vec = np.zeros((len(ids), 3))
-            vec[:, :2] = w[ids, None] * pull
-            out.append((ch, ids, vec))
+            out.append(_entries(ch, lateral[k] * vertical, _pull(model, ch)[None, :]))
+        ch = P.CHANNEL_INDEX[f"{LOWERER}_{side}"]
+        inner = lateral[0] / np.where(mid, 0.5, 1.0)           # 1 to the inner point, 0 from the mid one
+        down = np.array([0.0, -model.linear.scale[ch]])
+        pull = inner[:, None] * _pull(model, ch) + (1.0 - inner[:, None]) * down
+        pull[:, 0] *= _smoothstep(np.abs(v[:, 0]) / xs[0])     # no pull across the midline: the skin there would fold
+        share = (LOWERER_OUTER + (1.0 - LOWERER_OUTER) * inner) * lateral.sum(axis=0)
+        out.append(_entries(ch, share * vertical, pull))
     return out
 
 
+def _pull(model: FaceModel, ch: int) -> np.ndarray:
+    """(2,) a linear muscle's full pull at its skin end: toward its fixed end, `scale` long."""
+    pull = model.linear.fixed[ch, :2] - model.linear.skin[ch, :2]
+    return pull / np.linalg.norm(pull) * model.linear.scale[ch]
+
+
+def _entries(ch: int, w: np.ndarray, pull: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """One channel's entries: the vertices with weight w (N,) > 1e-4, moved by w times
+    pull ((1, 2) or (N, 2)) at parameter 1."""
+    ids = np.flatnonzero(w > 1e-4)
+    vec = np.zeros((len(ids), 3))
+    vec[:, :2] = w[ids, None] * np.broadcast_to(pull, (len(w), 2))[ids]
+    return ch, ids, vec
+
+
 #: The channels `brow_sheet` drives (22,) bool.
-SHEET_CHANNELS = np.array([n.rsplit("_", 1)[0] in SHEET for n in P.CHANNELS])
+SHEET_CHANNELS = np.array([n.rsplit("_", 1)[0] in SHEET + (LOWERER,) for n in P.CHANNELS])
