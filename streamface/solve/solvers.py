@@ -8,7 +8,8 @@
   sign is lost), vertical-line models (eyes, mouth opening) by the y component with
   its sign. Only the mouth model chosen by the §4.2 decision is solved.
 * "lsq": all 22 channels at once, by ridge-regularised least squares over the
-  displacements of the feature points (F.P.), with the channel ranges as
+  displacements of the feature points (F.P.; of the brow points only their height,
+  the one coordinate the extractor measures), with the channel ranges as
   bounds; it uses the model's linearity in c (eq. 2.1, 2.2), keeps signs, and fits
   both mouth models together. Two Gauss-Newton steps on the real model then account
   for the sphincters' limits (lids that have met, lips that have closed).
@@ -24,6 +25,7 @@ import numpy as np
 from streamface import params as P
 from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
+from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
@@ -65,7 +67,13 @@ class MuscleSolver:
         # them in pulled the solution away from the points (re-projected corner lift on
         # franck's reference track, exclusive zones: slope 0.42 with them, 0.52 without)
         self.observed = np.unique(neutral.feature_points)
-        A = J[self.observed].reshape(-1, P.N_CHANNELS)                  # (2K, 22)
+        # the brows' x is not measured (the extractor finds each brow point's height in a
+        # fixed column of the face patch), so it does not count
+        brows = neutral.feature_points[[POINT_INDEX[n] for n in POINT_NAMES if n.startswith("brow_")]]
+        self._weight = np.ones((len(self.observed), 2))
+        self._weight[np.isin(self.observed, brows), 0] = 0.0
+        self._weight = self._weight.reshape(-1)
+        A = J[self.observed].reshape(-1, P.N_CHANNELS) * self._weight[:, None]     # (2K, 22)
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale
@@ -93,7 +101,7 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
-            b = d[self.observed].reshape(-1)
+            b = d[self.observed].reshape(-1) * self._weight
             h = self._A.T @ b
             self._c[:] = 0.0
             K.box_ridge(self._G, h, self._lower, self._upper, self._c, 200)
@@ -104,7 +112,7 @@ class MuscleSolver:
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
         self._deformer.apply(c, out=self._verts)
-        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1)
+        return (self._verts[self.observed, :2] - self._xy[self.observed]).reshape(-1) * self._weight
 
     def _refine(self, b: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
