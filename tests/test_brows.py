@@ -80,3 +80,21 @@ def test_the_lowerer_lowers_the_whole_brow(side):
     assert mid[1] == pytest.approx(-LOWERER_OUTER * full) and outer[1] == pytest.approx(-LOWERER_OUTER * full)
     assert np.hypot(*inner[:2]) == pytest.approx(full) and abs(inner[0]) > 0.5 * full
     assert np.sign(inner[0]) == (1.0 if side == "r" else -1.0)          # toward the midline
+
+
+def test_the_solver_weighs_only_the_brows_height():
+    """The lsq solver's brow-x rows are zero, and no sphincter moves a brow point (so
+    its Gauss-Newton step, which re-measures the sphincters' columns unweighted, adds
+    nothing there): a frame whose brow points moved sideways only solves to rest."""
+    from streamface.solve.solvers import MuscleSolver
+
+    model = load_generic("shared")
+    brows = model.feature_points[[POINT_INDEX[f"brow_{s}_{k}"] for s in "rl" for k in ("inner", "mid", "outer")]]
+    J = Deformer(model).jacobian()
+    assert np.abs(J[brows][:, :, P.N_LINEAR:]).max() == 0.0
+    moved = model.vertices.copy()
+    moved[brows, 0] += 0.03
+    assert np.abs(MuscleSolver(model).solve(moved).params).max() < 1e-9
+    lifted = model.vertices.copy()
+    lifted[brows, 1] += 0.03
+    assert MuscleSolver(model).solve(lifted).params[SHEET_CHANNELS].max() > 0.1
