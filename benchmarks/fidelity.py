@@ -16,6 +16,11 @@ slope of a follower's series against a leader's over the whole clip:
 * (c') target model: the target's own model points deformed by the delivered
   parameters against the reference's points (what the target does before it is
   rendered; no observer needed);
+* (b*), (c'*): (b)'s re-projection and (c')'s target model against the observer's own
+  series of the source (`observer_series.py`: its frames aligned to their calibration
+  pose, so a nod does not count, as in (c)); the reference's 2-D points keep the nod,
+  which moves the brows' height (franck: the reference's brows against the observer's,
+  r 0.75 / 0.62);
 * (c) target: the rendered target against the source, by the independent observer
   ``../shared/tools/fidelity.py`` in its own venv (``observer-venv.sh``), called as a
   subprocess; without that venv (c) is skipped with a note.
@@ -142,12 +147,23 @@ def reference_measures(clip: str, n: int) -> np.ndarray:
     return expression_measures(normalised(D.reference_points(D.reference(clip), POINT_NAMES)[:n].astype(float)))
 
 
-def target_model_scores(clip: str, res: dict, target) -> dict:
-    """(c') the target's own model points, deformed by the delivered parameters, against
-    the reference's points: what the target does before it is rendered and observed."""
+def target_model_measures(res: dict, target) -> np.ndarray:
+    """(K, 7) measures of the target's own model points deformed by the delivered parameters."""
     deformer, model = Deformer(target.model), target.model
-    pts = np.array([deformer.apply(p)[model.feature_points, :2] for p in res["params"]])
-    return agreement(reference_measures(clip, len(pts)), expression_measures(pts))
+    return expression_measures(np.array([deformer.apply(p)[model.feature_points, :2] for p in res["params"]]))
+
+
+def observed_source(py: Path, clip: str, n: int, work: Path) -> np.ndarray | None:
+    """(n, 7) the observer's own measures of the source clip (its frames aligned to their
+    calibration pose, as it scores them), in `MEASURES` order; None if it fails."""
+    out = work / f"{clip}.observer-series.npz"
+    done = subprocess.run([str(py), str(Path(__file__).with_name("observer_series.py")), str(D.clip_path(clip)),
+                           str(out)], capture_output=True, text=True)
+    if done.returncode != 0 or not out.is_file():
+        return None
+    z = np.load(out)
+    keys = [str(k) for k in z["keys"]]
+    return z["measures"][:n, [keys.index(m) for m in MEASURES]]
 
 
 def stage_scores(clip: str, res: dict) -> dict:
@@ -202,6 +218,12 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
+    # the brows' height depends on the head's nod, which the observer takes out and the
+    # reference's 2-D points keep: the solve and the target model against the observer's
+    # own source series too
+    seen = observed_source(py, clip, stages["frames"], work) if py else None
+    if seen is not None:
+        stages["solve_vs_observer"] = agreement(seen, expression_measures(res["reprojected"]))
     out = {}
     for name in runs:
         video = work / f"{name}.mp4"
@@ -211,10 +233,13 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
             synth = TargetRenderer(None, target, samples=4)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
                         poses=res.get("poses"))              # the same head motion as the first target
-        model_scores = target_model_scores(clip, res, target)
+        model_m = target_model_measures(res, target)
+        model_scores = agreement(reference_measures(clip, len(model_m)), model_m)
         t2 = time.perf_counter()
         observed = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \
             {"skipped": "observer venv not built (../shared/tools/observer-venv.sh)"}
+        if seen is not None:
+            stages = {**stages, "target_model_vs_observer": agreement(seen, model_m)}
         out[name] = {"clip": clip, "target": RUNS[name][1], **stages, "target_model": model_scores,
                      "target_scores": observed,
                      "render_s": t2 - t1, "observe_s": time.perf_counter() - t2}
@@ -242,7 +267,12 @@ def print_table(results: dict) -> None:
     for name, res in results.items():
         target = res["target_scores"]
         for stage, scores in (("(a) extract", res["extract"]), ("(b) solve", res["solve"]),
-                              ("(c') target model", res["target_model"]), ("(c) target", target)):
+                              ("(b*) solve vs observer", res.get("solve_vs_observer")),
+                              ("(c') target model", res["target_model"]),
+                              ("(c'*) target model vs observer", res.get("target_model_vs_observer")),
+                              ("(c) target", target)):
+            if scores is None:
+                continue
             if "error" in scores or "skipped" in scores:
                 print(f"| {name} | {stage} | {scores.get('error') or scores.get('skipped')} |")
                 continue
