@@ -85,9 +85,16 @@ def _msaa(default: int) -> argparse.ArgumentParser:
         help=f"multisampling of the render (0 fastest; default {default})"))
 
 
+class OneLineErrors(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (the usage block is --help's)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The `streamface` argument parser: one sub-command per job, shared options from parents."""
-    ap = argparse.ArgumentParser(
+    ap = OneLineErrors(
         prog="streamface",
         description="Retarget facial expressions through a Waters-style muscle face model.")
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")

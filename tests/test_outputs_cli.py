@@ -94,6 +94,9 @@ def test_an_unsendable_vmc_target_does_not_stop_the_stream():
     (["--out", "null", "--vmc", "host:port"], "--vmc: expected HOST:PORT"),
     (["--out", "null", "--params-out", "missing/p.csv"], "folder missing does not exist"),
     (["--out", "vcam"], "vcam"),
+    (["--out", "missing/frames/"], "folder missing does not exist"),      # frames: not made with parents
+    (["--out", "null", "--gain", "abc"], "--gain: expected a number"),     # argparse's errors: one line too
+    (["--out", "null", "--msaa", "3"], "invalid choice"),
 ])
 def test_output_errors_are_one_line(tmp_path, args, message):
     res = run_cli("retarget", CLIP, "--size", "64", "--msaa", "0", *args, cwd=tmp_path)

@@ -75,12 +75,15 @@ class VideoSink(Sink):
 
 
 class PngSink(Sink):
-    """frame_000000.png, frame_000001.png, ... in a folder (created if missing)."""
+    """frame_000000.png, frame_000001.png, ... in a folder (created if missing; the folder
+    it is in must exist, as for a file output)."""
 
     def __init__(self, folder: Path):
         self.folder = folder
+        if not folder.parent.is_dir():
+            raise StreamfaceError(f"cannot write frames into {folder}: folder {folder.parent} does not exist")
         try:
-            folder.mkdir(parents=True, exist_ok=True)
+            folder.mkdir(exist_ok=True)
         except OSError as e:
             raise StreamfaceError(f"cannot write frames into {folder}: {e.strerror}") from None
 
