@@ -5,6 +5,8 @@ from hypothesis import strategies as st
 
 from streamface import expressions as E
 from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral, tps_weights
 from streamface.points import PARTS, POINT_INDEX
 from streamface.solve import _kernels as K
@@ -118,7 +120,11 @@ def test_outer_lips_alone_hardly_open_the_solved_mouth(model):
     assert even > 0.1 and light < 0.5 * even
 
 
-def test_thesis_solver_is_exact_for_positive_linear_muscles(model, deformer):
+def test_thesis_solver_is_exact_for_positive_linear_muscles():
+    # the thesis's method on the thesis's zones (the shared zones' brow sheet lets a
+    # frontalis move its neighbours' muscle points a little)
+    model = load_generic("exclusive")
+    deformer = Deformer(model)
     p = E.preset("surprise")
     r = MuscleSolver(model).solve(deformer.apply(p), "thesis", "vertical")
     assert np.abs(r.params - p).max() < 1e-6

@@ -8,7 +8,8 @@
   sign is lost), vertical-line models (eyes, mouth opening) by the y component with
   its sign. Only the mouth model chosen by the §4.2 decision is solved.
 * "lsq": all 22 channels at once, by ridge-regularised least squares over the
-  displacements of the feature points (F.P.), with the channel ranges as
+  displacements of the feature points (F.P.; of the brow points only their height,
+  the one coordinate the extractor measures), with the channel ranges as
   bounds; it uses the model's linearity in c (eq. 2.1, 2.2), keeps signs, and fits
   both mouth models together. Two Gauss-Newton steps on the real model then account
   for the sphincters' limits (lids that have met, lips that have closed).
@@ -82,7 +83,12 @@ class MuscleSolver:
         # franck's reference track, exclusive zones: slope 0.42 with them, 0.52 without)
         self.observed, first = np.unique(neutral.feature_points, return_index=True)
         weights = POINT_WEIGHTS if point_weights is None else np.asarray(point_weights, float)
-        self._w = np.repeat(weights[first], 2)                          # (2K,) per x and y row
+        # the brows' x is not measured (the extractor finds each brow point's height in a
+        # fixed column of the face patch), so it does not count
+        brows = neutral.feature_points[[POINT_INDEX[n] for n in POINT_NAMES if n.startswith("brow_")]]
+        w = np.repeat(weights[first][:, None], 2, axis=1)
+        w[np.isin(self.observed, brows), 0] = 0.0
+        self._w = w.reshape(-1)                                         # (2K,) per x and y row
         A = self._w[:, None] * J[self.observed].reshape(-1, P.N_CHANNELS)   # (2K, 22)
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
@@ -124,7 +130,7 @@ class MuscleSolver:
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
         """The observed vertices' displacement (2K,) at parameters c (x, y interleaved),
-        each row times its point's weight."""
+        each row times its weight (the points' weights; the brows' x rows are 0)."""
         d = self._observed_deformer
         out = np.empty(2 * len(self.observed))
         K.observed_displacement(d._base, d._ev, d._ech, d._evec, d._elim, d._lower, d._upper,
