@@ -149,3 +149,20 @@ def test_the_patch_follows_the_face_by_its_own_alignment():
     lost.follow = False
     lost.start(ref, sim, pts, np.ones(len(pts), bool))
     assert lost.track(cur).ok.mean() < 0.5               # from the start, out of the flow's reach
+
+
+@pytest.mark.parametrize("ratio", [1.3, 1.6, 1.9, 2.0, 2.7])
+def test_area_average_agrees_with_opencvs_area_resampling(ratio):
+    """The fast path (bilinear to twice the size, then a whole halving) against
+    INTER_AREA itself, on a real face region."""
+    from streamface.vision.extract import area_average
+
+    img = cv2.imread(str(PHOTO))[100:400, 100:430]
+    size = (round(img.shape[1] / ratio), round(img.shape[0] / ratio))
+    fast = area_average(img, size).astype(float)
+    exact = cv2.resize(img, size, interpolation=cv2.INTER_AREA).astype(float)
+    plain = cv2.resize(img, size, interpolation=cv2.INTER_LINEAR).astype(float)   # no averaging
+    assert fast.shape == exact.shape
+    assert np.abs(fast - exact).mean() < 0.7
+    if ratio < 2:                      # the two-step path: nearer the average than plain bilinear
+        assert np.abs(fast - exact).mean() < np.abs(plain - exact).mean()

@@ -70,6 +70,20 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     return frame if frame.shape[2] == 3 else None
 
 
+def area_average(img: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """`img` (H, W[, C]) uint8 shrunk to `size` (width, height) by area averaging.
+
+    OpenCV's INTER_AREA is fast only at whole ratios (about 1.2 ms at 1.6 on a
+    300x330 face region, 0.07 ms at 2): a ratio under 2 is taken as a bilinear
+    enlargement to twice `size` and a whole halving; whole ratios directly."""
+    w, h = size
+    rx, ry = img.shape[1] / w, img.shape[0] / h
+    if rx >= 2 or ry >= 2 or (rx.is_integer() and ry.is_integer()):
+        return cv2.resize(img, (w, h), interpolation=cv2.INTER_AREA)
+    twice = cv2.resize(img, (2 * w, 2 * h), interpolation=cv2.INTER_LINEAR)
+    return cv2.resize(twice, (w, h), interpolation=cv2.INTER_AREA)
+
+
 def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
                 above: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The image to warp a patch from, and the patch-to-it map: where the 2x3 map `m`
@@ -87,7 +101,7 @@ def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
     if x1 - x0 < 4 or y1 - y0 < 4:
         return bgr, m
     sw, sh = max(int(round((x1 - x0) / scale)), 2), max(int(round((y1 - y0) / scale)), 2)
-    small = cv2.resize(bgr[y0:y1, x0:x1], (sw, sh), interpolation=cv2.INTER_AREA)
+    small = area_average(bgr[y0:y1, x0:x1], (sw, sh))
     k = np.array([sw / (x1 - x0), sh / (y1 - y0)])
     # small pixel centres: (x - x0 + 0.5) * k - 0.5
     m_small = np.empty((2, 3))
