@@ -334,6 +334,9 @@ def _run_bench(args) -> int:
     r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
                   args.sink_delay_ms, msaa=args.msaa, read_ahead=args.read_ahead, **cli_pose.pose_kwargs(args))
     print(format_report(r))
+    if r["frames"] < args.frames and not args.realtime:        # (paced, frames are dropped, not run out)
+        print(f"streamface: warning: {args.source} ran out after {r['frames']} measured frames of the "
+              f"{args.frames} asked for (after {args.warmup} warm-up); the figures are over those", file=sys.stderr)
     if args.json:
         print(f"wrote {args.json}")
     return 0

@@ -60,7 +60,8 @@ def test_bench_bad_arguments(tmp_path, clip):
     res = run_cli("bench", str(clip), "--compare", "solver=fast")
     assert res.returncode == 2 and "--compare takes" in res.stderr
     res = run_cli("bench", str(clip), "--frames", "500", "--warmup", "20")
-    assert res.returncode == 0                               # a short clip measures what it has
+    assert res.returncode == 0                               # a short clip measures what it has ...
+    assert "ran out after 70 measured frames of the 500" in res.stderr, res.stderr     # ... and says so
     res = run_cli("bench", str(clip), "--frames", "10", "--warmup", "200")
     assert res.returncode == 2 and "warm-up" in res.stderr
 
