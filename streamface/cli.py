@@ -89,6 +89,7 @@ class OneLineErrors(argparse.ArgumentParser):
     """An argument parser whose errors are one line (the usage block is --help's)."""
 
     def error(self, message: str):
+        """Print `prog: error: message (see prog --help)` and exit 2."""
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 

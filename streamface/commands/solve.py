@@ -3,13 +3,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from streamface.io.live import LatestFrameSource
-from streamface.io.params_csv import ParamsCsvWriter
 from streamface.io.sources import open_source
 from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
-from streamface.pipeline.recording import RECORDING_EXTRA
+from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
 from streamface.temporal.calibrate import first_window_s
@@ -58,29 +55,26 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
     """
     neutral = points_of_image(neutral_image) if neutral_image is not None else None
     camera = source.isdigit()
-    with open_source(source, fps) as src, ParamsCsvWriter(out, RECORDING_EXTRA) as csv, \
+    with open_source(source, fps) as src, ParamsRecorder(out, raw=True) as rec, \
             Progress(src.n_frames, "solve", enabled=progress) as bar:
         calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
         rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
                         max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones)
-        write = _RowWriter(csv, bar)
+        write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
-        return {"frames": csv.rows, "found": write.found, "interrupted": report.interrupted,
+        return {"frames": rec.rows, "found": write.found, "interrupted": report.interrupted,
                 "source_failure": src.failure}
 
 
 class _RowWriter:
-    """solve's sink in the frame loop: each result's raw parameters as a CSV row."""
+    """solve's sink in the frame loop: each result's raw parameters as a recording row."""
 
-    def __init__(self, csv: ParamsCsvWriter, bar: Progress):
-        self.csv, self.bar, self.found = csv, bar, 0
+    def __init__(self, recorder: ParamsRecorder, bar: Progress):
+        self.recorder, self.bar, self.found = recorder, bar, 0
 
     def __call__(self, results, arrival) -> None:
         for r in results:
-            ok = r.found and r.solved is not None
-            self.csv.write(r.index, r.time_s, ok, r.solved if ok else np.zeros(22),
-                           (*r.ear, *r.blink, *r.pose))
-            self.found += ok
+            self.found += self.recorder.write(r)
             self.bar.update()
