@@ -1,7 +1,7 @@
 """How much a head turn or nod counts as expression: 2-D (thesis §4.3) against 3-D
 normalisation (the points taken back into the head's frame by its pose).
 
-    python benchmarks/pose_leak.py [--target PHOTO] [--size 384] [--exact]
+    python benchmarks/pose_leak.py [--target PHOTO] [--size 384] [--exact] [--expressions]
 
 A NEUTRAL face (the shaded generic model, or a photo target) is rendered frontal and
 then turned, nodded and tilted with the target renderer's own pose (`render.posed`);
@@ -11,6 +11,13 @@ largest |parameter| of the 22 channels (a perfect normalisation gives 0: the fac
 never changes its expression). `--exact` takes the points where the renderer draws
 the model's feature points instead of extracting them: the normalisation alone,
 without the extractor's errors.
+
+`--expressions` measures the other way round, how much an expression counts as head
+pose: a still, frontal face is rendered through each of `EXPRESSIONS` (a mouth
+opening, a smile, a one-sided smile, raised brows, a frown), its points extracted
+(or `--exact`) and its head pose solved against the neutral render's: printed per
+expression, the yaw, pitch and roll (degrees) read at its full strength (0 would be
+no leak).
 """
 from __future__ import annotations
 
@@ -29,6 +36,15 @@ from streamface.vision.extract import Extractor
 #: The renders are orthographic: the pose is solved for a camera this many frame widths of
 #: focal length away (far, but not so far that the distance is lost in the solve).
 FOCAL_WIDTHS = 5.0
+#: Expressions of a still head (channel: value), for `--expressions`.
+EXPRESSIONS = {
+    "mouth open": {"orbicularis_oris_vertical": 1.0},
+    "smile": {"zygomatic_major_r": 1.0, "zygomatic_major_l": 1.0},
+    "smile, one side": {"zygomatic_major_l": 1.0},
+    "brows raised": {"frontalis_inner_r": 1.0, "frontalis_inner_l": 1.0, "frontalis_major_r": 1.0,
+                     "frontalis_major_l": 1.0},
+    "frown": {"corrugator_r": 1.0, "corrugator_l": 1.0, "angular_depressor_r": 0.6, "angular_depressor_l": 0.6},
+}
 POSES = [(0, 0, 0), (10, 0, 0), (-10, 0, 0), (20, 0, 0), (-20, 0, 0), (0, 8, 0), (0, -8, 0),
          (0, 15, 0), (0, -15, 0), (0, 0, 15), (15, 10, 5)]
 
@@ -93,16 +109,66 @@ def leak_table(target=None, size: int = 384, poses=POSES, exact: bool = False) -
     return rows
 
 
+def expression_points(synth, values: dict, exact: bool, steps: int = 8) -> list:
+    """The points of a still, frontal face going from neutral to the expression `values`
+    (channel: value) in `steps` frames (drawn or extracted, as `exact_turn` / `turn`)."""
+    ex = Extractor(smooth=False)
+    out = []
+    for k in range(steps + 1):
+        params = P.from_dict({n: v * k / steps for n, v in values.items()})
+        if exact:
+            out.append(_drawn_points(synth, synth.deformer.apply(params)))
+        else:
+            out.append(points_of(synth.render(params, np.r_[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]), ex))
+    return out
+
+
+def _drawn_points(synth, vertices) -> np.ndarray:
+    """Where the renderer draws the model's feature points (pixels), of deformed `vertices`."""
+    model, view = synth.deformer.model, synth.renderer.view
+    a = np.asarray(view.affine) if view.affine is not None else \
+        np.array([[view.scale, 0, view.ox], [0, -view.scale, view.oy]])
+    return np.asarray(vertices)[model.feature_points, :2] @ a[:, :2].T + a[:, 2]
+
+
+def expression_pose_table(target=None, size: int = 384, exact: bool = False) -> list[dict]:
+    """Per expression: the head pose (yaw, pitch, roll degrees) a still head is read with
+    at its full strength, relative to the neutral render's."""
+    from streamface.solve.pose import head_tracker
+    from streamface.temporal.head_motion import pose6
+
+    synth = TargetRenderer((size, size), target, samples=4)
+    neutral = expression_points(synth, {}, exact, steps=0)[0]
+    if neutral is None:
+        raise RuntimeError("no face found in the frontal render")
+    head = head_tracker(neutral, load_generic(), (size, size), focal=FOCAL_WIDTHS * size)
+    rows = []
+    for name, values in EXPRESSIONS.items():
+        head.estimator.reset()
+        pose = None
+        for pts in expression_points(synth, values, exact):
+            pose = head.estimate(pts) if pts is not None else None
+        ypr = pose6(pose, head.neutral)[:3] if pose is not None else np.full(3, np.nan)
+        rows.append({"expression": name, "ypr": ypr})
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--target", type=Path, help="a photo target (default: the shaded generic model)")
     ap.add_argument("--size", type=int, default=384)
     ap.add_argument("--exact", action="store_true", help="the drawn feature points, not extracted ones")
+    ap.add_argument("--expressions", action="store_true", help="expression read as head pose, not the other way")
     a = ap.parse_args(argv)
     target = None
     if a.target:
         from streamface.target import load_target
         target = load_target(a.target)
+    if a.expressions:
+        print(f"{'expression':>16}  {'yaw':>6} {'pitch':>6} {'roll':>6}  (degrees read on a still head)")
+        for r in expression_pose_table(target, a.size, a.exact):
+            print(f"{r['expression']:>16}  " + " ".join(f"{v:6.2f}" for v in r["ypr"]))
+        return 0
     rows = leak_table(target, a.size, exact=a.exact)
     print(f"{'yaw,pitch,roll':>16}  {'2d mean':>8} {'2d max':>7}  {'3d mean':>8} {'3d max':>7}")
     for r in rows:

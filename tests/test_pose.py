@@ -161,3 +161,89 @@ def test_a_turned_neutral_face_solves_to_little_expression_with_3d_and_not_with_
     # goes; since the brows move as one sheet and are solved by their height only, 2d
     # leaks 0.178 and 3d 0.111: 3d below 0.6 of 2d before, 0.62 now)
     assert leak["3d"] < 0.7 * leak["2d"] and leak["2d"] > 0.05, leak
+
+
+def test_a_point_whose_height_moves_as_a_deeper_one_is_solved_at_its_nod_depth():
+    """The nostril finder's dark centre rises and falls with a nod as a point 0.21 eye
+    distances deeper would (`NOSTRIL_NOD_DEPTH`): solved with that depth for their
+    height only, the pose is exact; solved as one rigid point, the nod is over-read."""
+    from streamface.points import POINT_INDEX
+
+    nos = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
+    deeper = MODEL.copy()
+    deeper[nos, 2] += 0.2
+
+    def seen(ypr):
+        uv = project(*ypr)
+        uv[nos, 1] = project(*ypr, model=deeper)[nos, 1]
+        return uv
+
+    split = PoseEstimator(MODEL, CAM, nod_depth={i: MODEL[i, 2] + 0.2 for i in nos})
+    rigid = PoseEstimator(MODEL, CAM)
+    for est in (split, rigid):
+        est.prior_weight = 0.0
+    for ypr in [(10, 8, 3), (-15, -6, -4)]:
+        assert np.abs(split.estimate(seen(ypr)).euler_deg() - ypr).max() < 0.01
+        assert abs(rigid.estimate(seen(ypr)).euler_deg()[1] - ypr[1]) > 0.2
+
+
+def test_the_pose_model_is_selectable_and_the_measured_one_fits_a_face_of_that_shape():
+    """head_tracker's "measured" model (`POSE_DEPTH`) against the generic model's
+    doubled depth ("generic"), on a face with the measured depths: the generic model
+    reads a turn 6.5 degrees short of 18, the measured one 1.2 (its x, y are the
+    neutral's, frontalised at the generic depth)."""
+    from streamface.points import POINT_INDEX
+    from streamface.solve.pose import NOSTRIL_NOD_DEPTH, POSE_DEPTH, head_tracker
+
+    face = MODEL.copy()
+    for name, depth in POSE_DEPTH.items():
+        face[POINT_INDEX[name], 2] = depth
+    nos = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
+    nodded = face.copy()
+    nodded[nos, 2] += NOSTRIL_NOD_DEPTH
+
+    def seen(ypr):
+        uv = project(*ypr, model=face)
+        uv[nos, 1] = project(*ypr, model=nodded)[nos, 1]
+        return uv
+
+    errors = {}
+    for model in ("measured", "generic"):
+        ht = head_tracker(seen((0, 0, 0)), GENERIC, (360, 288), pose_model=model)
+        ht.estimator.prior_weight = 0.0
+        rel = ht.estimate(seen((18, 0, 0))).relative_to(ht.neutral).euler_deg()
+        errors[model] = abs(rel[0] - 18)
+    assert errors["measured"] < 1.5 and errors["generic"] > 3 * errors["measured"], errors
+    with pytest.raises(ValueError):
+        head_tracker(seen((0, 0, 0)), GENERIC, (360, 288), pose_model="flat")
+
+
+def test_an_expression_on_a_still_head_is_read_as_little_pose():
+    """The generic model's feature points deformed by an expression, seen still and
+    frontal: a mouth opening moves no pose point at all; a smile's raised corners (they
+    count 0.3) are read as 2.4 degrees of nod, a one-sided smile and a frown as at most
+    1.1 (without the corners' height the nod's r against the observer falls by 0.05 on
+    each clip: they are kept). `benchmarks/pose_leak.py --expressions` measures the
+    same on renders."""
+    from streamface import params as P
+    from streamface.model.deform import Deformer
+    from streamface.solve.pose import head_tracker
+
+    deformer = Deformer(GENERIC)
+
+    def seen(values):
+        verts = deformer.apply(P.from_dict(values))
+        return project(0, 0, 0, model=verts[GENERIC.feature_points] * [1, 1, POSE_RELIEF])
+
+    ht = head_tracker(seen({}), GENERIC, (360, 288))
+    read = {}
+    for name, values in {"open": {"orbicularis_oris_vertical": 1.0},
+                         "smile": {"zygomatic_major_r": 1.0, "zygomatic_major_l": 1.0},
+                         "half smile": {"zygomatic_major_l": 1.0},
+                         "frown": {"corrugator_r": 1.0, "corrugator_l": 1.0, "angular_depressor_r": 0.6,
+                                   "angular_depressor_l": 0.6}}.items():
+        ht.estimator.reset()
+        read[name] = np.abs(ht.estimate(seen(values)).relative_to(ht.neutral).euler_deg())
+    assert read["open"].max() < 0.05, read
+    assert read["smile"].max() < 3.0 and read["smile"][[0, 2]].max() < 0.1, read
+    assert max(read["half smile"].max(), read["frown"].max()) < 1.5, read

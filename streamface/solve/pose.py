@@ -68,6 +68,32 @@ POSE_RELIEF = 2.0
 NOSTRIL_FORWARD = 0.15
 #: The brows keep the generic depth (not doubled: deeper, they shrink the yaw further).
 BROW_RELIEF = 1.0
+#: The pose points' depth (eye distances in front of the outer eye corners' midpoint),
+#: measured: the reference tracker's 3-D landmarks (MediaPipe's face mesh, `z` in the
+#: units of `x`) of the neutral frames of franck and of the webcam subject (cap12,
+#: cap13), mirrored pairs averaged, the two subjects averaged (they differ by 0.03 at
+#: most, the mouth corners 0.09). Against the generic model's doubled depth
+#: (`POSE_RELIEF`, `NOSTRIL_FORWARD`) the inner eye corners are 0.064 in front of the
+#: outer ones, not level, and the nostrils 0.28 deep, not 0.42: too deep, they read a
+#: turn short (yaw slope against the observer 0.72 with the reference's own 2-D points,
+#: 1.02 with these; the third subject measured on the other one only).
+POSE_DEPTH: dict[str, float] = {
+    "eye_r_outer": 0.0, "eye_l_outer": 0.0, "eye_r_inner": 0.064, "eye_l_inner": 0.064,
+    "nostril_r": 0.276, "nostril_l": 0.276, "mouth_r_corner": 0.165, "mouth_l_corner": 0.165,
+    "brow_r_inner": 0.24, "brow_l_inner": 0.24, "brow_r_mid": 0.15, "brow_l_mid": 0.15,
+    "brow_r_outer": 0.01, "brow_l_outer": 0.01,
+}
+#: What the nostril finder tracks (the dark openings' centre, `vision.parts`) rises and
+#: falls with a nod more than the alar base does: 0.0037 eye distances per degree of
+#: pitch beyond it (median of both nostrils on franck, cap12 and cap13: 3.1-4.4 x 1e-3,
+#: against the reference tracker's alar points), as a point 0.21 deeper would; across
+#: it follows a turn as the alar base does (0.2-1.5 x 1e-3 per degree). So the nostrils'
+#: height is solved at their depth plus this (`PoseEstimator`'s nod_depth).
+NOSTRIL_NOD_DEPTH = 0.21
+#: The pose's 3-D model: "measured" (`POSE_DEPTH`, `NOSTRIL_NOD_DEPTH`) or "generic"
+#: (the generic model's depth times `POSE_RELIEF`, the nostrils `NOSTRIL_FORWARD`
+#: further forward, as before).
+POSE_MODELS = ("measured", "generic")
 #: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
 #: pixels (so the same at any face size): a flat face's pose from a few noisy points has
 #: a second, flipped solution and slides between them; this keeps it on the near one.
@@ -155,14 +181,30 @@ def euler_deg(rotation: np.ndarray) -> np.ndarray:
 class PoseEstimator:
     """The head pose of each frame from its points and a fixed 3-D model of the face."""
 
-    def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS):
+    def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS,
+                 nod_depth: dict[int, float] | None = None):
         """model_points (26, 3) model units: the subject's feature points in 3-D (x, y of
         the personal neutral model, z of the generic model); use: which points to solve
-        from (each coordinate weighted by `POINT_WEIGHTS`, else 1)."""
+        from (each coordinate weighted by `POINT_WEIGHTS`, else 1); nod_depth: per point,
+        the depth its height is solved with where that differs from its z (see
+        `NOD_DEPTH`; None: none)."""
         self.camera = camera
-        self.use = np.asarray(use)
-        self._weight = np.array([POINT_WEIGHTS.get(int(i), (1.0, 1.0)) for i in self.use], float)
-        self._obj = np.ascontiguousarray(np.asarray(model_points, float)[self.use])
+        model = np.asarray(model_points, float)
+        rows, obj, weight = [], [], []
+        for i in (int(i) for i in use):
+            wx, wy = POINT_WEIGHTS.get(i, (1.0, 1.0))
+            if nod_depth and i in nod_depth:
+                # across and up at two depths: two rows, one for each coordinate
+                rows += [i, i]
+                obj += [model[i], (model[i, 0], model[i, 1], nod_depth[i])]
+                weight += [(wx, 0.0), (0.0, wy)]
+            else:
+                rows.append(i)
+                obj.append(model[i])
+                weight.append((wx, wy))
+        self.use = np.asarray(rows, int)
+        self._weight = np.array(weight, float)
+        self._obj = np.ascontiguousarray(np.array(obj, float))
         self._K = camera.matrix()
         self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
         self._t: np.ndarray | None = None
@@ -188,7 +230,7 @@ class PoseEstimator:
         are found or the solution is implausible (behind the camera, far off the points)."""
         img = np.asarray(points, float)[self.use]
         ok = np.isfinite(img).all(axis=1)
-        if ok.sum() < 4:
+        if len(np.unique(self.use[ok])) < 4:
             self.reset()
             return None
         obj, img, w = (np.ascontiguousarray(a[ok]) for a in (self._obj, img, self._weight))
@@ -278,30 +320,39 @@ class HeadTracker:
     neutral frontalises exactly onto the model.
     """
 
-    def __init__(self, neutral_points: np.ndarray, depth: np.ndarray, camera: Camera):
+    def __init__(self, neutral_points: np.ndarray, depth: np.ndarray, camera: Camera,
+                 pose_depth: np.ndarray | None = None, nod_depth: dict[int, float] | None = None):
         """neutral_points (26, 2) pixels; depth (26,) model units (z of the feature
-        points); camera: of the frames. Raises DegenerateFrame without eye corners,
-        ValueError if the neutral's pose cannot be solved."""
+        points, what the points are frontalised at); camera: of the frames; pose_depth
+        (26,) model units: the z the pose is solved with (None: depth); nod_depth: see
+        `PoseEstimator`. Raises DegenerateFrame without eye corners, ValueError if the
+        neutral's pose cannot be solved."""
         from streamface.solve.normalize import normalize_points
 
         self.camera = camera
+        self._pose_depth = np.asarray(depth if pose_depth is None else pose_depth, float)
+        self._nod_depth = nod_depth
         model = np.c_[normalize_points(neutral_points), depth]
         known = np.isfinite(model).all(axis=1)
         model[~known, :2] = 0.0
         # a point the neutral lacks has no place on the model: never solved from
         self.use = tuple(i for i in POSE_POINTS if known[i])
-        self.estimator = PoseEstimator(model, camera, self.use)
+        self.estimator = self._estimator(model)
         neutral = self.estimator.estimate(neutral_points)
         if neutral is None:
             raise ValueError("the neutral frame's head pose could not be solved")
         front = frontalise(neutral_points, neutral, model, camera)
         model[:, :2] = np.where(np.isfinite(front), front, model[:, :2])
         self.model_points = model
-        self.estimator = PoseEstimator(model, camera, self.use)
+        self.estimator = self._estimator(model)
         self.neutral = self.estimator.estimate(neutral_points)
         for _ in range(8):        # drawn toward the neutral: its pose, the fixed point of that pull
             self.estimator.prior_rotation = _FLIP @ self.neutral.rotation
             self.neutral = self.estimator.estimate(neutral_points)
+
+    def _estimator(self, model: np.ndarray) -> PoseEstimator:
+        """The pose solver of the model's x, y at the pose's depth."""
+        return PoseEstimator(np.c_[model[:, :2], self._pose_depth], self.camera, self.use, self._nod_depth)
 
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The frame's absolute pose (see `PoseEstimator.estimate`)."""
@@ -313,17 +364,27 @@ class HeadTracker:
 
 
 def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int] | None,
-                 focal: float | None = None, relief: float = POSE_RELIEF) -> HeadTracker | None:
-    """The HeadTracker of a subject (neutral points (26, 2) pixels, the generic
-    `FaceModel`'s depth times `relief`) in frames of frame_size (width, height) seen
-    with a focal length `focal` pixels (default: the width), or
-    None without a frame size or when the neutral's pose cannot be solved."""
+                 focal: float | None = None, relief: float = POSE_RELIEF,
+                 pose_model: str = "measured") -> HeadTracker | None:
+    """The HeadTracker of a subject (neutral points (26, 2) pixels, frontalised at the
+    generic `FaceModel`'s depth times `relief`, the pose solved on `pose_model`'s
+    depth, see `POSE_MODELS`) in frames of frame_size (width, height) seen with a focal
+    length `focal` pixels (default: the width), or None without a frame size or when
+    the neutral's pose cannot be solved."""
+    if pose_model not in POSE_MODELS:
+        raise ValueError(f"pose_model must be one of {POSE_MODELS}, got {pose_model!r}")
     if frame_size is None:
         return None
     z = generic.vertices[generic.feature_points, 2] * relief
     z[[POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]] += NOSTRIL_FORWARD
     z[list(BROWS)] *= BROW_RELIEF / relief
+    pose_z, nod = z, None
+    if pose_model == "measured":
+        pose_z = z.copy()
+        for name, depth in POSE_DEPTH.items():
+            pose_z[POINT_INDEX[name]] = depth
+        nod = {POINT_INDEX[n]: POSE_DEPTH[n] + NOSTRIL_NOD_DEPTH for n in ("nostril_r", "nostril_l")}
     try:
-        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal))
+        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal), pose_z, nod)
     except ValueError:            # DegenerateFrame included
         return None
