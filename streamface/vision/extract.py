@@ -222,6 +222,8 @@ class Extractor:
         self._last_centre = (self.similarity.tx, self.similarity.ty)
         self._prev_model = self.similarity.to_model(pts)
         named = self._named(self._prev_model)
+        # a point found but of no confidence (a faint far nostril) does not move the next search
+        self._prev_model[_NOSE] = np.where((conf[_NOSE] > 0)[:, None], self._prev_model[_NOSE], np.nan)
         if self._eyes is not None:
             named = self._eyes.place_lids(bgr, self.similarity, named)
             lids = _LID_UPPER + _LID_LOWER
@@ -320,7 +322,8 @@ class Extractor:
             new = fit_similarity(MEAN_SHAPE, pts, w)
         except ValueError:
             return None, np.inf
-        resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
+        used = [i for i in RIGID if w[i] > 0]            # a point of no confidence is not judged either
+        resid = np.linalg.norm(new.to_model(pts[used]) - MEAN_SHAPE[used], axis=1)
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
         return new, float(np.median(resid)) if resid.size else np.nan
 

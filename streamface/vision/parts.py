@@ -24,6 +24,13 @@ PATCH_W, PATCH_H = int(2.1 * S), int(1.84 * S)
 #: From a nostril's dark centre to the named nostril point (the alar base), model units:
 #: (outward, down). Measured as the median offset on the shared clips' reference tracks.
 NOSTRIL_TO_ALA = (0.08, 0.05)
+#: The share of the nostrils' window taken as dark (p-tile), both nostrils together (a
+#: nostril missed there is looked for in its own half at half of it, `find_nostrils`).
+NOSTRIL_PTILE = 0.06
+#: ... there, only a share this many grey levels darker than the half's median is a
+#: nostril (smooth skin's darkest share is shading; franck's faint far nostrils are
+#: 12-22 levels below the skin around them).
+NOSTRIL_HALF_CONTRAST = 8
 BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
 
 
@@ -116,11 +123,17 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     return out, conf
 
 
-def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
+def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV, own_half: bool = True):
     """Both nostril points: the darkest blob near each nostril's expected dark centre
     (p-tile threshold and labelling), moved to the alar base (`NOSTRIL_TO_ALA`).
 
-    The window spans the nostrils only, not the nasolabial folds beside the nose."""
+    The window spans the nostrils only, not the nasolabial folds beside the nose.
+    own_half: a nostril not found in the window's darkest `NOSTRIL_PTILE` is looked for
+    in its own half of the window at half that share (a turned head's far nostril is
+    fainter than the near one, whose dark pixels fill the whole window's darkest
+    share: on franck it was missed on 34% of the frames, the ones turned furthest);
+    such a nostril has confidence 0, so the tracking's similarity (`Extractor`) is
+    fitted as without it. False: the one threshold only."""
     mean = expect[_idx("nostril_r", "nostril_l")]
     out = np.full((2, 2), np.nan)
     conf = np.zeros(2)
@@ -128,24 +141,46 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
     centres = mean + [[dx, -dy], [-dx, -dy]]             # expected dark centres
     r0, r1, c0, c1 = _window(centres[0, 0] - 0.09 * S, centres[1, 0] + 0.09 * S,
                              centres[:, 1].mean() - 0.09 * S, centres[:, 1].mean() + 0.07 * S)
-    sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
-    if sub.size < 50:
+    if (r1 - r0) * (c1 - c0) < 50:
         return out, conf
-    thr = K.ptile_threshold(sub, 0.06)
+    mid = centres[:, 0].mean()
+    split = int(round(mid))
+    for slot, sign in ((0, -1), (1, 1)):
+        found = _darkest_blob(gray[r0:r1, c0:c1], centres[slot] - (c0, r0), mid - c0, sign, NOSTRIL_PTILE)
+        trust = 0.7
+        if found is not None:
+            found = found + (c0, r0)
+        elif own_half and c0 < split < c1:
+            h0, h1 = (c0, split) if sign < 0 else (split, c1)
+            found = _darkest_blob(gray[r0:r1, h0:h1], centres[slot] - (h0, r0), mid - h0, sign, NOSTRIL_PTILE / 2,
+                                  NOSTRIL_HALF_CONTRAST)
+            found = None if found is None else found + (h0, r0)
+            trust = 0.0           # a point, but not one to steer the tracking by
+        if found is not None:
+            out[slot] = (found[0] + sign * dx, found[1] + dy)
+            conf[slot] = trust
+    return out, conf
+
+
+def _darkest_blob(window: np.ndarray, target: np.ndarray, mid: float, sign: int, fraction: float,
+                  contrast: float = 0.0):
+    """The centre (2,) of the dark blob (the window's darkest `fraction`, labelled) nearest
+    `target` (window pixels) and largest, on the `sign` side of column `mid`; or None,
+    also when that share is not at least `contrast` grey levels below the window's median."""
+    sub = np.ascontiguousarray(window)
+    if sub.size < 25:
+        return None
+    thr = K.ptile_threshold(sub, fraction)
+    if contrast > 0 and thr > K.ptile_threshold(sub, 0.5) - contrast:
+        return None
     labels = np.empty(sub.shape, np.int32)
     n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
-    mid = centres[:, 0].mean() - c0
-    for slot, sign in ((0, -1), (1, 1)):
-        target = centres[slot] - (c0, r0)
-        best, best_score = -1, 0.0
-        for k in range(1, n + 1):
-            if sign * (cent[k, 0] - mid) <= 0.02 * S or stats[k, 4] < 3:
-                continue
-            d = np.hypot(*(cent[k] - target))
-            score = stats[k, 4] * np.exp(-(d / (0.06 * S)) ** 2)
-            if score > best_score:
-                best, best_score = k, score
-        if best > 0:
-            out[slot] = (cent[best, 0] + c0 + sign * dx, cent[best, 1] + r0 + dy)
-            conf[slot] = 0.7
-    return out, conf
+    best, best_score = -1, 0.0
+    for k in range(1, n + 1):
+        if sign * (cent[k, 0] - mid) <= 0.02 * S or stats[k, 4] < 3:
+            continue
+        d = np.hypot(*(cent[k] - target))
+        score = stats[k, 4] * np.exp(-(d / (0.06 * S)) ** 2)
+        if score > best_score:
+            best, best_score = k, score
+    return cent[best] if best > 0 else None
