@@ -23,7 +23,7 @@ from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
-                "pose_normalise": ("3d", "2d")}
+                "pose_normalise": ("3d", "2d"), "brows": ("track", "band")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -178,8 +178,9 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
                         pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"])
-        if "lids" in overrides:                   # the eyes' own windows or the patch finder's lids
-            rt.extractor = Extractor(lids=overrides["lids"])
+        if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
+            rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
+                                     brows=overrides.get("brows", "track"))         # brows or the band
         return rt
 
     t = time.perf_counter()

@@ -22,6 +22,7 @@ import numpy as np
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
+from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
@@ -125,7 +126,8 @@ class Extractor:
 
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
-                 offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window"):
+                 offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
+                 brows: str = "track"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -134,9 +136,16 @@ class Extractor:
         (defaults `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the
         finders' own points). lids: "window" places the lids from each eye's
         openness in its own window (`eyes.EyeOpenness`); "blob" keeps the patch
-        finder's lids (the lash line and the dark run through the iris)."""
+        finder's lids (the lash line and the dark run through the iris). brows: "track"
+        measures each brow's height as its profile's shift against the face's own first
+        frames (`brow_tracking.BrowTracker`); "band" keeps the patch finder's band centre
+        of every frame."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
+        if brows not in ("track", "band"):
+            raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
+        self._brows = BrowTracker() if brows == "track" else None
+        self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -165,6 +174,8 @@ class Extractor:
         self._misses = 0
         if self._filter is not None:
             self._filter.reset()
+        if self._brows is not None:
+            self._brows.reset()
 
     # ------------------------------------------------------------------ frame
     def process(self, frame: np.ndarray, t: float | None = None) -> FacePoints:
@@ -216,6 +227,8 @@ class Extractor:
                 self._miss()
                 return FacePoints.missing()
             self.similarity = new
+        if self._brows is not None:
+            self._track_brows(pts)
         self._misses = 0
         self._previous = self._measured
         self._measured = self._last_good = self.similarity
@@ -230,6 +243,15 @@ class Extractor:
         # with the filter on, `process` computes the EAR from the filtered points
         ear = eye_aspect_ratio(pts) if self._filter is None else np.full(2, np.nan)
         return FacePoints(pts, conf, True, ear)
+
+    def _track_brows(self, pts: np.ndarray) -> None:
+        """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
+        in the last measured patch."""
+        gray, m, uv = self._patch
+        brows = _BROW_R + _BROW_L
+        rows, _ = self._brows.rows(gray, uv[brows, 1])
+        moved = np.stack([parts.MEAN_UV[brows, 0], rows], axis=1)
+        pts[brows] = moved @ m[:, :2].T + m[:, 2]
 
     def _named(self, model: np.ndarray) -> np.ndarray:
         """The finders' points (26, 2) model units -> the named points: the constant
@@ -309,6 +331,7 @@ class Extractor:
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
         uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect)
         pts = uv @ m[:, :2].T + m[:, 2]
+        self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2
 
     @staticmethod
