@@ -12,7 +12,7 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__, cli_pose
-from streamface.cli_types import parse_pair, parse_size, positive_float, positive_int
+from streamface.cli_types import parse_pair, parse_size, positive_float, positive_int, unit_fraction
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
                                    report_vmc, warn_about_stream, warn_if_no_face)
 from streamface.errors import StreamfaceError
@@ -158,7 +158,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
     pl.add_argument("recordings", type=Path, nargs="+", metavar="FILE.csv")
     how = pl.add_mutually_exclusive_group()
     how.add_argument("--average", action="store_true", help="the average expression of several recordings")
-    how.add_argument("--blend", type=float, metavar="T",
+    how.add_argument("--blend", type=unit_fraction, metavar="T",
                      help="in-between expressions of two recordings: (1 - T) first + T second")
     pl.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1)")
     pl.add_argument("--out", required=True, help=OUT_HELP)
@@ -287,7 +287,7 @@ def _run_retarget(args) -> int:
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}, {rate:.0f} fps overall; "
-                                                     f"median {t}")
+                                                     f"median {t}", also=args.params_out)
     return _exit_code(args.source, r)
 
 

@@ -44,13 +44,16 @@ def add_plot_parser(sub) -> argparse.ArgumentParser:
     return pt
 
 
-def finished(out, frames: int, interrupted: bool, detail: str) -> int:
+def finished(out, frames: int, interrupted: bool, detail: str, also=None) -> int:
     """The closing line of a command that writes frames, and its exit code: after Ctrl-C
-    "interrupted" and 130 (every command alike), else "wrote ..." and 0."""
+    "interrupted" and 130 (every command alike), else "wrote ..." and 0. `also` is a second
+    file written alongside (retarget's --params-out), named in both lines."""
+    outs = f"{out} and {also}" if also else f"{out}"
     if interrupted:
-        print(f"streamface: interrupted after {frames} frames; {out} holds them", file=sys.stderr)
+        print(f"streamface: interrupted after {frames} frames; {outs} {'hold' if also else 'holds'} them",
+              file=sys.stderr)
         return 130
-    print(f"wrote {out} ({frames} frames, {detail})")
+    print(f"wrote {outs} ({frames} frames, {detail})")
     return 0
 
 

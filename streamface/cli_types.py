@@ -28,6 +28,17 @@ def positive_float(text: str) -> float:
     return v
 
 
+def unit_fraction(text: str) -> float:
+    """An argparse type: a number in [0, 1] (play's --blend weight)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (0 <= v <= 1):
+        raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
+    return v
+
+
 def positive_int(text: str) -> int:
     """An argparse type: a whole number >= 1."""
     try:

@@ -42,6 +42,9 @@ def test_bad_arguments_give_one_line_errors(tmp_path):
     assert res.stderr.strip().count("\n") == 0 and "does not exist" in res.stderr
     res = run_cli("demo", "--out", str(tmp_path / "x.gif"), "--frames", "2")
     assert res.returncode == 2 and "endings" in res.stderr
+    for t in ("1.5", "-0.1"):
+        res = run_cli("play", "a.csv", "b.csv", "--blend", t, "--out", "null")
+        assert res.returncode == 2 and "[0, 1]" in res.stderr and res.stderr.strip().count("\n") == 0
 
 
 def test_timeline_tours_the_presets_with_blinks():

@@ -125,7 +125,7 @@ def test_synth_on_a_target_photo(tmp_path):
 
 def test_commands_report_bad_inputs_in_one_line(tmp_path):
     res = run_cli("synth", str(tmp_path / "none.csv"), "--out", str(tmp_path / "x.mp4"))
-    assert res.returncode == 2 and "cannot read" in res.stderr and "Traceback" not in res.stderr
+    assert res.returncode == 2 and "no such recording" in res.stderr and "Traceback" not in res.stderr
     empty = tmp_path / "e.csv"
     empty.write_text("")
     res = run_cli("synth", str(empty), "--out", str(tmp_path / "x.mp4"))

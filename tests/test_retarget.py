@@ -223,6 +223,7 @@ def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
     assert "wrote" not in stdout
     n = int(stderr.split("interrupted after ")[1].split()[0])
     assert 24 < n < 4800
+    assert f"{out} and {rec} hold them" in stderr
     assert len(read_video(out)) == n
     assert len(list(csv.reader(rec.open()))) == n + 1
 

@@ -86,6 +86,8 @@ class ParamsTrack:
 def read_params_csv(path: str | Path) -> ParamsTrack:
     """Read a parameter CSV; raises StreamfaceError only if nothing usable is in it."""
     path = Path(path)
+    if not path.exists():
+        raise StreamfaceError(f"no such recording: {path}")
     try:
         text = path.read_text(errors="replace")
     except OSError as e:

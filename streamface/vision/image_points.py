@@ -30,7 +30,9 @@ def points_of_image(path: Path, what: str = "neutral image") -> np.ndarray:
     StreamfaceError
         The file cannot be read or shows no face (a one-line message).
     """
-    img = read_image(path) if path.is_file() else None
+    if not path.is_file():
+        raise StreamfaceError(f"no such {what}: {path}")
+    img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the {what} {path}")
     fp = Extractor(smooth=False).process(img)
