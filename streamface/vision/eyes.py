@@ -22,6 +22,7 @@ import cv2
 import numpy as np
 
 from streamface.points import POINT_INDEX
+from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -44,9 +45,7 @@ def eye_names(side: str) -> list[str]:
 def _eye_blob(sub, p, cx, cy, labels):
     """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
     (label, stats) or (-1, None)."""
-    thr = K.ptile_threshold(sub, p)
-    mask = (sub <= thr).astype(np.uint8) * 255
-    n, stats, cent = K.label_components(mask, labels)
+    n, stats, cent = FK.label_dark(sub, K.ptile_threshold(sub, p), labels)
     if n == 0:
         return -1, None
     return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
@@ -84,22 +83,15 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         break
     else:
         return out, conf
-    blob = (labels == k).astype(np.uint8)
-    cols = np.flatnonzero(blob.any(axis=0))
-    ul, ur = cols[0], cols[-1]
-
-    def corner(col):
-        rows = np.flatnonzero(blob[:, col])
-        return col + c0 + 0.5 * (1 if col == ul else -1), rows.mean() + r0
-
-    pl, pr = corner(ul), corner(ur)
+    ul, ur, row_l, row_r = FK.column_ends(labels, k)       # the blob's end columns, their mean rows
+    pl, pr = (ul + c0 + 0.5, row_l + r0), (ur + c0 + (0.5 if ur == ul else -0.5), row_r + r0)
     # a blob cut by the window's temple-side edge (hair or the socket's shadow joined
     # it) has no outer corner there: place it from the inner one
     span = mean[3] - mean[0]                           # expected outer -> inner corner
     left_span = span if side == "r" else -span         # expected left -> right corner
-    if side == "r" and ul == 0 and ur < blob.shape[1] - 1:          # right eye's outer corner
+    if side == "r" and ul == 0 and ur < sub.shape[1] - 1:          # right eye's outer corner
         pl = (pr[0] - left_span[0], pr[1] - left_span[1])
-    elif side == "l" and ur == blob.shape[1] - 1 and ul > 0:       # left eye's outer corner
+    elif side == "l" and ur == sub.shape[1] - 1 and ul > 0:       # left eye's outer corner
         pr = (pl[0] + left_span[0], pl[1] + left_span[1])
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
@@ -55,19 +56,7 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
     if contrast[ic] < 6:
         return None
     strong = contrast > keep * contrast[ic]
-    ends = []
-    for step in (-1, 1):
-        i, last, gap = ic, ic, 0
-        while 0 <= i + step < len(cols):
-            i += step
-            if strong[i] and abs(rows[i] - rows[last]) < max_step * S * (1 + gap):
-                last, gap = i, 0
-            else:
-                gap += 1
-                if gap > max_gap:
-                    break
-        ends.append(last)
-    a, b = ends
+    a, b = FK.walk_band(strong, rows, int(ic), max_gap, max_step * S)
     if end_share > 0:
         # each end back to the outermost column still at end_share of that side's
         # darkest: the band fades out past its ends (a mouth's line into the cheeks)
@@ -103,7 +92,7 @@ def _lip_blob(redness, expect):
         return None, r0, c0
     thr = K.ptile_threshold(sub, 0.17)
     labels = np.empty(sub.shape, np.int32)
-    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    n, stats, cent = FK.label_dark(sub, thr, labels)
     if n == 0:
         return None, r0, c0
     centre = mean.mean(axis=0) - (c0, r0)
@@ -128,8 +117,8 @@ def _opening(redness, col, row, gray=None):
     h, w = redness.shape
     if not (0 < row < h - 1 and 0 <= col < w):
         return None
-    cols = slice(max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
-    red = redness[:, cols].astype(np.float64).mean(axis=1)
+    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    red = FK.column_means(redness, *cols)
     up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
     lip = min(red[up], red[down])                              # the paler lip
     near = slice(max(row - 1, 0), row + 2)
@@ -140,7 +129,7 @@ def _opening(redness, col, row, gray=None):
     a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
     a, b = a + up, b + up
     if gray is not None and b > a:
-        lum = gray[:, cols].astype(np.float64).mean(axis=1)
+        lum = FK.column_means(gray, *cols)
         a, b = _dark_inside(lum, a, b, up, down)
         a = _above_the_teeth(lum, a, up)
     return (a, b) if b - a >= 2 else None
@@ -186,7 +175,7 @@ def lip_edge(redness, col, row, step):
     h, w = redness.shape
     if not (0 <= row < h and 0 <= col < w):
         return None
-    red = redness[:, max(col - OPENING_HALF_W, 0):col + OPENING_HALF_W + 1].astype(np.float64).mean(axis=1)
+    red = FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
     rows = np.arange(row, h) if step > 0 else np.arange(row, -1, -1)
     near = rows[:int(LIP_REACH * S)]
     if near.size < 3:
@@ -258,6 +247,12 @@ def _inner_lips(gray, redness, col, vc, r0, c0):
     return a + r0, b + r0
 
 
+def _cols(img, start, stop):
+    """(first, stop) of the columns `img[:, start:stop]` takes (Python's slicing)."""
+    first, stop, _ = slice(start, stop).indices(img.shape[1])
+    return first, max(stop, first)
+
+
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
     """Mouth corners and the four midline lip points.
 
@@ -281,12 +276,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     def corners_ok(a, b):          # a mouth's width, and its corners level in the upright patch
         return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
     blob_ends = None
-    if lips is not None and lips.any():
-        cols = np.flatnonzero(lips.any(axis=0))
-        ends = []
-        for col in (cols[0], cols[-1]):
-            rows = np.flatnonzero(lips[:, col])
-            ends.append((col + c0 + 0.5, rows.mean() + r0 + 0.5))
+    lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
+    if lip_c0 >= 0:                                # the colour's end columns and their mean rows
+        ends = [(lip_c0 + c0 + 0.5, lip_v0 + r0 + 0.5), (lip_c1 + c0 + 0.5, lip_v1 + r0 + 0.5)]
         if corners_ok(*ends):
             blob_ends = ends
     # the colour gives the corners when it holds both lips: lip colour above and below
@@ -294,9 +286,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     both_lips = False
     if blob_ends is not None:
         uc = int(round(0.5 * (blob_ends[0][0] + blob_ends[1][0]))) - c0
-        rows = np.flatnonzero(lips[:, max(uc - 1, 0):uc + 2].any(axis=1)) + r0
+        first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(uc - 1, 0), uc + 2))
         v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
-        both_lips = rows.size > 0 and rows[0] < v_gap - 0.03 * S and rows[-1] > v_gap + 0.03 * S
+        both_lips = n_rows > 0 and first + r0 < v_gap - 0.03 * S and last + r0 > v_gap + 0.03 * S
     if blob_ends is not None and both_lips and line is not None and corners_ok(*line):
         # and the colour's corners must lie near the line between the lips: with weak
         # colour the reddest pixels can be one lip and the chin
@@ -314,16 +306,14 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     col = int(round(uc))
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0)
-    if lower_in - upper_in >= PARTED * S and lips is not None and lips.any():
-        lip_cols = np.flatnonzero(lips.any(axis=0)) + c0     # no corner beyond the lips' colour
-        out[0] = corner_wedge(gray, out[0], -1, lip_cols[0])
-        out[1] = corner_wedge(gray, out[1], +1, lip_cols[-1] + 1)
+    if lower_in - upper_in >= PARTED * S and lip_c0 >= 0:     # no corner beyond the lips' colour
+        out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
+        out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
     top = bot = None
     if lips is not None:
-        mid = lips[:, max(col - c0 - 1, 0):col - c0 + 2].any(axis=1)
-        rows = np.flatnonzero(mid)
-        if rows.size >= 3:
-            top, bot = rows[0] + r0, rows[-1] + 1 + r0
+        first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))
+        if n_rows >= 3:
+            top, bot = first + r0, last + 1 + r0
     # outer lips: the colour's top and bottom, if they lie on the right side of the gap;
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.points import POINT_INDEX
+from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision.shape import MEAN_SHAPE
 
@@ -133,7 +134,7 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV):
         return out, conf
     thr = K.ptile_threshold(sub, 0.06)
     labels = np.empty(sub.shape, np.int32)
-    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    n, stats, cent = FK.label_dark(sub, thr, labels)
     mid = centres[:, 0].mean() - c0
     for slot, sign in ((0, -1), (1, 1)):
         target = centres[slot] - (c0, r0)

@@ -1,0 +1,120 @@
+"""Numba kernels of the finders' small mask and profile loops (eyes, mouth, nostrils).
+
+Each replaces a few NumPy calls on a small array whose Python overhead outweighed
+the arithmetic; each gives the same numbers as the NumPy expression it replaces,
+kept in `_finder_reference.py` as its test oracle (tests/test_finder_kernels.py):
+
+* `label_dark`     labelling of the pixels at or below a threshold
+* `column_ends`    a mask's first and last columns and the mean row of each
+* `row_span`       the first and last rows a mask covers in a band of columns
+* `column_means`   the per-row mean of a band of columns, as float64
+* `walk_band`      the walk of `mouth.walk_dark_band` out from its darkest column
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from streamface.vision._kernels import label_components
+
+
+@njit(cache=True)
+def label_dark(img, thr, labels):
+    """`label_components` of the pixels of `img` (H, W) uint8 at or below `thr`.
+
+    Returns (n, stats, centroids) as `label_components`; fills labels (H, W) int32."""
+    h, w = img.shape
+    binary = np.empty((h, w), np.uint8)
+    for i in range(h):
+        for j in range(w):
+            binary[i, j] = 255 if img[i, j] <= thr else 0
+    return label_components(binary, labels)
+
+
+@njit(cache=True)
+def column_ends(img, value):
+    """The first and last columns of `img` (H, W) holding `value`, and the mean row
+    of those pixels in each: (first, last, mean row in first, mean row in last), or
+    (-1, -1, nan, nan) if no pixel holds it."""
+    h, w = img.shape
+    first, last = -1, -1
+    for j in range(w):
+        for i in range(h):
+            if img[i, j] == value:
+                if first < 0:
+                    first = j
+                last = j
+                break
+    if first < 0:
+        return -1, -1, np.nan, np.nan
+    return first, last, _mean_row(img, value, first), _mean_row(img, value, last)
+
+
+@njit(cache=True)
+def _mean_row(img, value, col):
+    s, n = 0, 0
+    for i in range(img.shape[0]):
+        if img[i, col] == value:
+            s += i
+            n += 1
+    return s / n
+
+
+@njit(cache=True)
+def row_span(img, value, col0, col1):
+    """The first and last rows of `img` (H, W) with `value` in columns col0..col1-1
+    (clipped to the image), and how many rows have it: (first, last, count), (-1, -1, 0)
+    if none."""
+    h, w = img.shape
+    c0, c1 = max(col0, 0), min(col1, w)
+    first, last, count = -1, -1, 0
+    for i in range(h):
+        for j in range(c0, c1):
+            if img[i, j] == value:
+                if first < 0:
+                    first = i
+                last = i
+                count += 1
+                break
+    return first, last, count
+
+
+@njit(cache=True)
+def column_means(img, col0, col1):
+    """The mean of columns col0..col1-1 (clipped to the image) of each row of `img`
+    (H, W): (H,) float64; the sums of uint8 values are exact, so it equals NumPy's
+    `img[:, max(col0, 0):col1].astype(float).mean(axis=1)` for col1 >= 0."""
+    h, w = img.shape
+    c0, c1 = max(col0, 0), min(col1, w)
+    out = np.full(h, np.nan)                  # no columns: NaN, as NumPy's mean of nothing
+    if c1 <= c0:
+        return out
+    for i in range(h):
+        s = 0.0
+        for j in range(c0, c1):
+            s += img[i, j]
+        out[i] = s / (c1 - c0)
+    return out
+
+
+@njit(cache=True)
+def walk_band(strong, rows, ic, max_gap, max_step):
+    """Ends (a, b) of a band walked from index `ic` to each side over columns whose
+    `strong` (n,) bool holds and whose darkest row `rows` (n,) moves less than
+    `max_step` (rows) times one more than the gap since the last such column, allowing
+    gaps of up to `max_gap` columns (see `mouth.walk_dark_band`)."""
+    n = strong.shape[0]
+    ends = np.empty(2, np.int64)
+    for s in range(2):
+        step = -1 if s == 0 else 1
+        i, last, gap = ic, ic, 0
+        while 0 <= i + step < n:
+            i += step
+            if strong[i] and abs(rows[i] - rows[last]) < max_step * (1 + gap):
+                last, gap = i, 0
+            else:
+                gap += 1
+                if gap > max_gap:
+                    break
+        ends[s] = last
+    return ends[0], ends[1]

@@ -1,0 +1,45 @@
+"""Plain NumPy versions of the kernels in `_finder_kernels.py` (test oracles): the
+expressions the finders used before the kernels replaced them."""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.vision._kernels import label_components
+
+
+def label_dark(img, thr, labels):
+    return label_components((img <= thr).astype(np.uint8) * 255, labels)
+
+
+def column_ends(img, value):
+    blob = img == value
+    cols = np.flatnonzero(blob.any(axis=0))
+    if cols.size == 0:
+        return -1, -1, np.nan, np.nan
+    first, last = cols[0], cols[-1]
+    return first, last, np.flatnonzero(blob[:, first]).mean(), np.flatnonzero(blob[:, last]).mean()
+
+
+def row_span(img, value, col0, col1):
+    rows = np.flatnonzero((img[:, max(col0, 0):col1] == value).any(axis=1))
+    return (rows[0], rows[-1], rows.size) if rows.size else (-1, -1, 0)
+
+
+def column_means(img, col0, col1):
+    return img[:, max(col0, 0):col1].astype(np.float64).mean(axis=1)
+
+
+def walk_band(strong, rows, ic, max_gap, max_step):
+    ends = []
+    for step in (-1, 1):
+        i, last, gap = ic, ic, 0
+        while 0 <= i + step < len(strong):
+            i += step
+            if strong[i] and abs(rows[i] - rows[last]) < max_step * (1 + gap):
+                last, gap = i, 0
+            else:
+                gap += 1
+                if gap > max_gap:
+                    break
+        ends.append(last)
+    return tuple(ends)

@@ -1,0 +1,65 @@
+"""The finders' mask and profile kernels against their NumPy oracles (`_finder_reference.py`)."""
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from streamface.vision import _finder_kernels as FK
+from streamface.vision import _finder_reference as REF
+
+gray_images = arrays(np.uint8, st.tuples(st.integers(1, 30), st.integers(1, 30)))
+label_images = arrays(np.int32, st.tuples(st.integers(1, 25), st.integers(1, 25)), elements=st.integers(0, 3))
+
+
+@settings(max_examples=80, deadline=None)
+@given(gray_images, st.integers(0, 255))
+def test_label_dark_is_labelling_the_thresholded_image(img, thr):
+    img = np.ascontiguousarray(img)
+    a, b = np.empty(img.shape, np.int32), np.empty(img.shape, np.int32)
+    na, sa, ca = FK.label_dark(img, thr, a)
+    nb, sb, cb = REF.label_dark(img, thr, b)
+    assert na == nb and np.array_equal(a, b) and np.array_equal(sa, sb) and np.array_equal(ca, cb)
+    assert np.array_equal(a > 0, img <= thr)
+
+
+@settings(max_examples=100, deadline=None)
+@given(label_images, st.integers(0, 3))
+def test_column_ends_match(labels, k):
+    got, want = FK.column_ends(labels, k), REF.column_ends(labels, k)
+    assert got[:2] == tuple(int(x) for x in want[:2])
+    assert np.array_equal(np.array(got[2:]), np.array(want[2:], float), equal_nan=True)
+    on_mask = FK.column_ends(labels == k, True)              # a bool mask, as the mouth passes it
+    assert on_mask[:2] == got[:2] and np.array_equal(np.array(on_mask[2:]), np.array(got[2:]), equal_nan=True)
+
+
+@settings(max_examples=100, deadline=None)
+@given(label_images, st.integers(0, 3), st.integers(0, 30), st.integers(0, 30))
+def test_row_span_matches(labels, k, c0, c1):
+    assert FK.row_span(labels, k, c0, c1) == tuple(int(x) for x in REF.row_span(labels, k, c0, c1))
+
+
+@settings(max_examples=100, deadline=None)
+@given(gray_images, st.integers(-3, 30), st.integers(0, 35))
+def test_column_means_equal_numpys(img, c0, c1):
+    want = REF.column_means(img, c0, c1) if c1 > max(c0, 0) and max(c0, 0) < img.shape[1] else \
+        np.full(img.shape[0], np.nan)
+    assert np.array_equal(FK.column_means(img, c0, c1), want, equal_nan=True)
+    view = img[:, ::-1]                                          # a strided view, as the mouth window is
+    if c1 > max(c0, 0) and max(c0, 0) < img.shape[1]:
+        assert np.array_equal(FK.column_means(view, c0, c1), REF.column_means(view, c0, c1))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data(), st.integers(3, 40), st.integers(0, 4), st.floats(0.5, 6.0))
+def test_walk_band_matches(data, n, max_gap, max_step):
+    strong = np.array(data.draw(st.lists(st.booleans(), min_size=n, max_size=n)))
+    rows = np.array(data.draw(st.lists(st.floats(0, 30), min_size=n, max_size=n)))
+    ic = data.draw(st.integers(0, n - 1))
+    assert FK.walk_band(strong, rows, ic, max_gap, max_step) == REF.walk_band(strong, rows, ic, max_gap, max_step)
+
+
+def test_walk_band_follows_a_band_across_a_gap():
+    strong = np.array([0, 1, 1, 0, 1, 1, 1, 0, 0, 0, 0, 1], bool)
+    rows = np.array([5, 5, 5, 5, 6, 6, 7, 7, 7, 7, 7, 7], float)
+    assert FK.walk_band(strong, rows, 5, 1, 2.0) == (1, 6)      # the far column is beyond a gap of 4
+    assert FK.walk_band(strong, rows, 5, 4, 2.0) == (1, 11)
