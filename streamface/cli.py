@@ -358,6 +358,9 @@ def main(argv: list[str] | None = None) -> int:
         failed mid-stream, 130 interrupted.
     """
     args = build_parser().parse_args(argv)
+    from streamface import compile_notice
+
+    compile_notice.install()
     try:
         return args.run(args)
     except StreamfaceError as e:
