@@ -63,3 +63,12 @@ def test_walk_band_follows_a_band_across_a_gap():
     rows = np.array([5, 5, 5, 5, 6, 6, 7, 7, 7, 7, 7, 7], float)
     assert FK.walk_band(strong, rows, 5, 1, 2.0) == (1, 6)      # the far column is beyond a gap of 4
     assert FK.walk_band(strong, rows, 5, 4, 2.0) == (1, 11)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(-1e6, 1e6), min_size=1, max_size=12))
+def test_median_of_is_numpys_median(values):
+    from streamface.vision.median import median_of
+
+    assert median_of(values) == float(np.median(values))
+    assert median_of(np.array(values)) == float(np.median(values))

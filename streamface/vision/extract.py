@@ -23,6 +23,7 @@ from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_rati
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
+from streamface.vision.median import median_of
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
 RIGID = [POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
@@ -48,6 +49,8 @@ ADAPT = 0.06          # how far (model units) a search window may follow its par
 #: between the eyes: the same frame gave brows 0.15 eye distances apart from one frame
 #: to the next as the similarity moved by a pixel)
 PREFILTER_ABOVE = 1.25
+#: canonical patch pixels -> model units (x, y up), (3, 3)
+_PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
 
 
@@ -274,8 +277,7 @@ class Extractor:
 
     def patch_matrix(self, sim: Similarity) -> np.ndarray:
         """2x3 affine map from canonical patch pixels to image pixels."""
-        to_model = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
-        return sim.matrix() @ to_model
+        return sim.matrix() @ _PATCH_TO_MODEL
 
     def _expected(self, sim: Similarity) -> np.ndarray:
         """Where to look in the patch: the previous frame's points (in model units) where
@@ -322,7 +324,7 @@ class Extractor:
             return None, np.inf
         resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
-        return new, float(np.median(resid)) if resid.size else np.nan
+        return new, median_of(resid) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
         new, resid = self._fit_rigid(pts, conf)

@@ -25,6 +25,7 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
+from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 from streamface.vision.shape import MEAN_SHAPE, Similarity
 
@@ -137,7 +138,7 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     lash = min(lashes) if lashes else 0.0
     # lids on the lash line's middle: a closed eye's lids meet, an open eye's are the
     # dark run's length less one lash line apart
-    opening = max(float(np.median(runs)) - lash, 0.0)
+    opening = max(median_of(runs) - lash, 0.0)
     out[[1, 2], 1] += 0.5 * lash
     # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
     fr = dict(zip((1, 2, 4, 5), frac))
@@ -182,11 +183,14 @@ LID_X_FROM_CORNERS = 0.5
 LID_MIDLINE_DROP = (0.0134, 0.0205)
 
 
+#: eye-window pixels -> model units (x, y up), per eye, (3, 3)
+_WINDOW_TO_MODEL = {side: np.array([[1 / WINDOW_SCALE, 0, EYE_CENTRES[side] - WINDOW_HALF[0]],
+                                    [0, -1 / WINDOW_SCALE, WINDOW_HALF[1]], [0, 0, 1]]) for side in "rl"}
+
+
 def window_matrix(sim: Similarity, side: str) -> np.ndarray:
     """2x3 affine map from eye-window pixels of eye `side` to image pixels."""
-    hw, hh = WINDOW_HALF
-    to_model = np.array([[1 / WINDOW_SCALE, 0, EYE_CENTRES[side] - hw], [0, -1 / WINDOW_SCALE, hh], [0, 0, 1]])
-    return (sim.matrix() @ to_model)[:2]
+    return (sim.matrix() @ _WINDOW_TO_MODEL[side])[:2]
 
 
 def eye_window(bgr: np.ndarray, sim: Similarity, side: str) -> np.ndarray:

@@ -12,6 +12,7 @@ import numpy as np
 
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
+from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
@@ -185,7 +186,7 @@ def lip_edge(redness, col, row, step):
     beyond = rows[(far >= int(SKIN_BEYOND * S)) & (far < int((SKIN_BEYOND + 0.1) * S))]
     if beyond.size < 3:
         return None
-    skin = float(np.median(red[beyond]))
+    skin = median_of(red[beyond])
     if red[lip] - skin < LIP_EDGE_CONTRAST:
         return None
     level = 0.5 * (red[lip] + skin)

@@ -6,6 +6,7 @@ corners, x toward the subject's left (image right), y UP. Image: pixels, y down.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -57,19 +58,27 @@ class Similarity:
     ty: float
 
     def matrix(self) -> np.ndarray:
-        """2x3 affine matrix of model (x, y up) -> image."""
+        """2x3 affine matrix of model (x, y up) -> image (a new array each call)."""
+        return self._matrix.copy()
+
+    @cached_property
+    def _matrix(self) -> np.ndarray:
+        # computed once per similarity: the tracker asks for it several times a frame
         c, s = np.cos(self.angle) * self.scale, np.sin(self.angle) * self.scale
         return np.array([[c, s, self.tx], [s, -c, self.ty]])
 
+    @cached_property
+    def _inverse_linear(self) -> np.ndarray:
+        return np.linalg.inv(self._matrix[:, :2])
+
     def to_image(self, pts: np.ndarray) -> np.ndarray:
         """(K, 2) model -> (K, 2) image pixels."""
-        m = self.matrix()
+        m = self._matrix
         return pts @ m[:, :2].T + m[:, 2]
 
     def to_model(self, pts: np.ndarray) -> np.ndarray:
         """(K, 2) image pixels -> (K, 2) model units."""
-        m = self.matrix()
-        return (pts - m[:, 2]) @ np.linalg.inv(m[:, :2]).T
+        return (pts - self._matrix[:, 2]) @ self._inverse_linear.T
 
 
 def fit_similarity(model_pts: np.ndarray, image_pts: np.ndarray, weights: np.ndarray | None = None) -> Similarity:
