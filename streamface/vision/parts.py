@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.points import POINT_INDEX
+from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision.shape import MEAN_SHAPE
 
@@ -145,15 +146,16 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV, own_half: bool
         return out, conf
     mid = centres[:, 0].mean()
     split = int(round(mid))
+    blobs = _dark_blobs(gray[r0:r1, c0:c1], NOSTRIL_PTILE)
     for slot, sign in ((0, -1), (1, 1)):
-        found = _darkest_blob(gray[r0:r1, c0:c1], centres[slot] - (c0, r0), mid - c0, sign, NOSTRIL_PTILE)
+        found = _best_blob(blobs, centres[slot] - (c0, r0), mid - c0, sign)
         trust = 0.7
         if found is not None:
             found = found + (c0, r0)
         elif own_half and c0 < split < c1:
             h0, h1 = (c0, split) if sign < 0 else (split, c1)
-            found = _darkest_blob(gray[r0:r1, h0:h1], centres[slot] - (h0, r0), mid - h0, sign, NOSTRIL_PTILE / 2,
-                                  NOSTRIL_HALF_CONTRAST)
+            half = _dark_blobs(gray[r0:r1, h0:h1], NOSTRIL_PTILE / 2, NOSTRIL_HALF_CONTRAST)
+            found = _best_blob(half, centres[slot] - (h0, r0), mid - h0, sign)
             found = None if found is None else found + (h0, r0)
             trust = 0.0           # a point, but not one to steer the tracking by
         if found is not None:
@@ -162,11 +164,10 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV, own_half: bool
     return out, conf
 
 
-def _darkest_blob(window: np.ndarray, target: np.ndarray, mid: float, sign: int, fraction: float,
-                  contrast: float = 0.0):
-    """The centre (2,) of the dark blob (the window's darkest `fraction`, labelled) nearest
-    `target` (window pixels) and largest, on the `sign` side of column `mid`; or None,
-    also when that share is not at least `contrast` grey levels below the window's median."""
+def _dark_blobs(window: np.ndarray, fraction: float, contrast: float = 0.0):
+    """The labelled dark blobs (n, stats, centres) of a window: its darkest `fraction`;
+    None when the window is too small or that share is not at least `contrast` grey
+    levels below the window's median."""
     sub = np.ascontiguousarray(window)
     if sub.size < 25:
         return None
@@ -174,7 +175,15 @@ def _darkest_blob(window: np.ndarray, target: np.ndarray, mid: float, sign: int,
     if contrast > 0 and thr > K.ptile_threshold(sub, 0.5) - contrast:
         return None
     labels = np.empty(sub.shape, np.int32)
-    n, stats, cent = K.label_components((sub <= thr).astype(np.uint8) * 255, labels)
+    return FK.label_dark(sub, thr, labels)
+
+
+def _best_blob(blobs, target: np.ndarray, mid: float, sign: int):
+    """The centre (2,) of the blob nearest `target` (window pixels) and largest, on the
+    `sign` side of column `mid`; or None."""
+    if blobs is None:
+        return None
+    n, stats, cent = blobs
     best, best_score = -1, 0.0
     for k in range(1, n + 1):
         if sign * (cent[k, 0] - mid) <= 0.02 * S or stats[k, 4] < 3:
