@@ -13,7 +13,7 @@ from streamface.solve.normalize import normalize_points
 from streamface.vision import _brow_reference as R
 from streamface.vision import parts
 from streamface.vision._brow_kernels import profile_shift
-from streamface.vision.brow_tracking import BROWS, MAX_SHIFT, BrowTracker, profile_columns
+from streamface.vision.brow_tracking import BROWS, MAX_SHIFT, BrowTracker, profile_columns, template_levels
 from streamface.vision.extract import Extractor
 
 MAX = int(round(MAX_SHIFT * parts.S))
@@ -129,3 +129,15 @@ def test_extracted_brow_heights_follow_moved_brows_under_changing_light():
     rest, raised, dim_rest = np.median(h[30:50]), np.median(h[50:60]), np.median(h[60:70])
     assert raised - rest == pytest.approx(0.04, abs=0.01)
     assert abs(dim_rest - rest) < 0.006
+
+
+def test_a_point_missed_in_most_template_frames_is_placed_by_its_brow():
+    mean_v = parts.MEAN_UV[BROWS, 1]
+    rows = np.tile(mean_v + 2.0, (10, 1))               # every point 2 rows below the mean shape
+    rows[:, 2] = np.nan                                 # the right outer brow found in 3 frames of 10,
+    rows[:3, 2] = mean_v[2] - 9.0                       # and there on the hair
+    rows[:, 3:] = np.nan                                # the left brow never
+    level = template_levels(rows)
+    assert np.allclose(level[:2], mean_v[:2] + 2.0)
+    assert level[2] == pytest.approx(mean_v[2] + 2.0)   # by the inner and middle points, not the hits
+    assert np.isnan(level[3:]).all()

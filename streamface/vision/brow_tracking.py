@@ -17,7 +17,8 @@ so brightness and contrast changes do not count. A point's height is the median 
 the finder's rows over the template frames plus that shift. The outer brow's profile
 is taken half-way toward the middle one (at the mean shape's outer brow column the
 brow's faint tail, the temple's edge or the hair is what moves), and placed at the
-outer column. Measured offline on the extractor's own patches (the same constants on
+outer column. A point the finder missed in most template frames takes its level
+from its brow's other points by the mean shape (`template_levels`). Measured offline on the extractor's own patches (the same constants on
 all three clips with reference points; r of the brow height against the reference's
 in the patch frame, right / left inner, middle, outer): franck 0.80 / 0.58 / 0.64,
 0.39 / 0.84 / 0.73 -> 0.97 / 0.95 / 0.85, 0.93 / 0.86 / 0.67; cap13 0.59 / 0.27 /
@@ -49,6 +50,36 @@ def profile_columns() -> np.ndarray:
     for outer, mid in ((2, 1), (5, 4)):
         u[outer] = u[mid] + OUTER_AT * (u[outer] - u[mid])
     return u
+
+
+def template_levels(finder_rows: np.ndarray) -> np.ndarray:
+    """Each brow point's level over the template frames.
+
+    Parameters
+    ----------
+    finder_rows : (F, 6) float
+        The finder's patch rows of the six brow points in F frames (NaN: not found).
+
+    Returns
+    -------
+    (6,) float
+        Patch rows: a point's median where the finder found it in most frames; else
+        placed from its brow's other such points by the mean shape (a level from a
+        few hits is no level); NaN if its brow has none.
+    """
+    finder_rows = np.asarray(finder_rows, float)
+    mean_v = parts.MEAN_UV[BROWS, 1]
+    found = 2 * np.isfinite(finder_rows).sum(axis=0) > len(finder_rows)
+    level = np.full(len(BROWS), np.nan)
+    for j in np.flatnonzero(found):
+        level[j] = np.median(finder_rows[np.isfinite(finder_rows[:, j]), j])
+    for side in (slice(0, 3), slice(3, 6)):
+        idx = np.arange(len(BROWS))[side]
+        ok = idx[found[idx]]
+        for j in idx[~found[idx]]:
+            if ok.size:
+                level[j] = np.mean(level[ok] + mean_v[j] - mean_v[ok])
+    return level
 
 
 class BrowTracker:
@@ -113,10 +144,7 @@ class BrowTracker:
             self._finder_rows.append(np.asarray(finder_rows, float))
             stack = np.array(self._profiles)
             self._template = np.median(stack, axis=0)[:, self._max:self._max + self._n]
-            # a point's level: the finder's median row, where it found the point in most frames
-            found = np.array(self._finder_rows)
-            self._base = np.array([np.median(c[np.isfinite(c)]) if 2 * np.isfinite(c).sum() > len(c) else np.nan
-                                   for c in found.T])
+            self._base = template_levels(np.array(self._finder_rows))
         rows = np.asarray(finder_rows, float).copy()
         score = np.full(len(BROWS), np.nan)
         if len(self._profiles) == 1:             # this frame is the template: nothing has moved
