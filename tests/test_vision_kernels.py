@@ -129,3 +129,21 @@ def test_opening_bounds_spans_the_teeth_between_the_lips():
     profile = np.array([140, 158, 160, 131, 129, 128, 133, 157, 159, 141], float)   # skin lip teeth lip skin
     assert tuple(K.opening_bounds(profile, 4, 145.0)) == (3, 7)
     assert tuple(K.opening_bounds(profile, 1, 145.0)) == (1, 1)                         # on a lip: closed
+
+
+@settings(max_examples=150, deadline=None)
+@given(arrays(np.uint8, st.tuples(st.integers(1, 30), st.integers(1, 30))), st.data())
+def test_band_minima_give_each_columns_own_search_exactly(img, data):
+    """column_band_minima shares its sums between columns: the numbers stay those of
+    column_profile_min column by column, bit for bit, windows off the image included."""
+    img = np.ascontiguousarray(img)
+    h, w = img.shape
+    c0 = data.draw(st.integers(-4, w + 2))
+    c1 = data.draw(st.integers(c0, c0 + w + 4))
+    r0 = data.draw(st.integers(-3, h + 1))
+    r1 = data.draw(st.integers(r0, r0 + h + 3))
+    half = data.draw(st.integers(0, 3))
+    rows, contrast = np.empty(c1 - c0), np.empty(c1 - c0)
+    K.column_band_minima(img, c0, c1, half, r0, r1, rows, contrast)
+    want = [K.column_profile_min(img, c, half, r0, r1) for c in range(c0, c1)]
+    assert [(float(a), float(b)) for a, b in zip(rows, contrast)] == [(float(a), float(b)) for a, b in want]

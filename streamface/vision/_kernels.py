@@ -221,9 +221,60 @@ def dark_run(gray, col, top, bottom, max_gap=0):
 
 @njit(cache=True)
 def column_band_minima(img, col0, col1, half_w, row0, row1, rows, contrast):
-    """`column_profile_min` for every column col0..col1-1, into rows and contrast (n,)."""
-    for k in range(col1 - col0):
-        rows[k], contrast[k] = column_profile_min(img, col0 + k, half_w, row0, row1)
+    """`column_profile_min` for every column col0..col1-1, into rows and contrast (n,).
+
+    The same numbers, from integer sums shared between neighbouring columns (each
+    3-row sum is taken once; the uint8 sums are exact, so the profile is too)."""
+    h, w = img.shape
+    r0, r1 = max(row0, 1), min(row1, h - 1)
+    n = r1 - r0
+    lo, hi = max(col0 - half_w, 0), min(col1 + half_w, w)       # the columns any window reads
+    if n <= 0 or hi <= lo:
+        for k in range(col1 - col0):
+            rows[k], contrast[k] = column_profile_min(img, col0 + k, half_w, row0, row1)
+        return
+    tall = np.zeros((n, hi - lo + 1), np.int64)                 # prefix sums along each row of 3-row sums
+    for k in range(n):
+        acc = 0
+        for c in range(lo, hi):
+            acc += np.int64(img[r0 + k - 1, c]) + img[r0 + k, c] + img[r0 + k + 1, c]
+            tall[k, c - lo + 1] = acc
+    prof = np.empty(n)
+    srt = np.empty(n)
+    for j in range(col1 - col0):
+        col = col0 + j
+        c0, c1 = max(col - half_w, 0), min(col + half_w + 1, w)
+        if c1 <= c0:
+            rows[j], contrast[j] = -1.0, 0.0
+            continue
+        den = 3 * (c1 - c0)
+        for k in range(n):
+            prof[k] = float(tall[k, c1 - lo] - tall[k, c0 - lo]) / den
+        rows[j], contrast[j] = _profile_minimum(prof, srt, r0)
+
+
+@njit(cache=True)
+def _profile_minimum(prof, srt, r0):
+    """`column_profile_min`'s result from its profile prof (n,) (srt: scratch (n,))."""
+    n = prof.shape[0]
+    best = 0
+    for k in range(1, n):
+        if prof[k] < prof[best]:
+            best = k
+    off = 0.0
+    if 0 < best < n - 1:
+        a, b, c = prof[best - 1], prof[best], prof[best + 1]
+        den = a - 2 * b + c
+        if den > 1e-9:
+            off = 0.5 * (a - c) / den
+    for k in range(n):                   # insertion sort: short profiles, no call
+        v = prof[k]
+        i = k
+        while i > 0 and srt[i - 1] > v:
+            srt[i] = srt[i - 1]
+            i -= 1
+        srt[i] = v
+    return r0 + best + off, srt[n // 2] - prof[best]
 
 
 @njit(cache=True)
