@@ -162,19 +162,7 @@ def column_profile_min(img, col, half_w, row0, row1):
             for c in range(c0, c1):
                 s += img[r, c]
         prof[k] = s / (3 * (c1 - c0))
-    best = 0
-    for k in range(1, n):
-        if prof[k] < prof[best]:
-            best = k
-    # sub-pixel: parabola through the minimum and its neighbours
-    off = 0.0
-    if 0 < best < n - 1:
-        a, b, c = prof[best - 1], prof[best], prof[best + 1]
-        den = a - 2 * b + c
-        if den > 1e-9:
-            off = 0.5 * (a - c) / den
-    srt = np.sort(prof)
-    return r0 + best + off, srt[n // 2] - prof[best]
+    return _profile_minimum(prof, np.empty(n), r0)
 
 
 @njit(cache=True)
@@ -255,7 +243,9 @@ def column_band_minima(img, col0, col1, half_w, row0, row1, rows, contrast):
 
 @njit(cache=True)
 def _profile_minimum(prof, srt, r0):
-    """`column_profile_min`'s result from its profile prof (n,) (srt: scratch (n,))."""
+    """`column_profile_min`'s result from its profile prof (n,): the darkest row of
+    rows r0.. with a sub-pixel parabola through it and its neighbours, and the
+    profile's median less its minimum (srt: scratch (n,))."""
     n = prof.shape[0]
     best = 0
     for k in range(1, n):
