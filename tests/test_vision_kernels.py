@@ -147,3 +147,9 @@ def test_band_minima_give_each_columns_own_search_exactly(img, data):
     K.column_band_minima(img, c0, c1, half, r0, r1, rows, contrast)
     want = [K.column_profile_min(img, c, half, r0, r1) for c in range(c0, c1)]
     assert [(float(a), float(b)) for a, b in zip(rows, contrast)] == [(float(a), float(b)) for a, b in want]
+
+
+@settings(max_examples=150, deadline=None)
+@given(arrays(np.float64, st.integers(1, 40), elements=st.floats(-1e3, 1e3)))
+def test_middle_value_is_the_sorted_middle(prof):
+    assert K._middle_value(prof, np.empty(prof.size)) == np.sort(prof)[prof.size // 2]

@@ -179,7 +179,7 @@ def dark_run(gray, col, top, bottom, max_gap=0):
         return -1.0, -1.0
     prof = _column_profile(gray, r0, r1, c0, c1)
     lo = prof.min()
-    med = np.sort(prof)[n // 2]
+    med = _middle_value(prof, np.empty(n))
     if med - lo < 4.0:
         return -1.0, -1.0
     t = lo + 0.5 * (med - lo)
@@ -257,14 +257,22 @@ def _profile_minimum(prof, srt, r0):
         den = a - 2 * b + c
         if den > 1e-9:
             off = 0.5 * (a - c) / den
-    for k in range(n):                   # insertion sort: short profiles, no call
+    return r0 + best + off, _middle_value(prof, srt) - prof[best]
+
+
+@njit(cache=True)
+def _middle_value(prof, srt):
+    """`np.sort(prof)[n // 2]` of a short profile (n,) by insertion sort into srt
+    (scratch (n,)): the same value without the sort call's overhead."""
+    n = prof.shape[0]
+    for k in range(n):
         v = prof[k]
         i = k
         while i > 0 and srt[i - 1] > v:
             srt[i] = srt[i - 1]
             i -= 1
         srt[i] = v
-    return r0 + best + off, srt[n // 2] - prof[best]
+    return srt[n // 2]
 
 
 @njit(cache=True)
@@ -306,7 +314,7 @@ def dark_band_centre(img, col, half_w, row0, row1):
         return -1.0, 0.0
     prof = _column_profile(img, r0, r1, c0, c1)
     best = _band_row(prof)
-    med = np.sort(prof)[n // 2]
+    med = _middle_value(prof, np.empty(n))
     t = prof[best] + 0.5 * (med - prof[best])
     a = best
     while a > 0 and prof[a - 1] < t:
