@@ -103,21 +103,22 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     """The patch finder's lids between the corners out[0], out[3] (patch pixels): the
     lash line, and the dark run through the iris less the lash line's thickness.
     Fills out (6, 2) and conf (6,) in place and returns them."""
-    outer, inner = out[0], out[3]
+    # plain floats: the same arithmetic as on NumPy scalars, without their overhead
+    ox, oy, ix, iy = (float(x) for x in (out[0, 0], out[0, 1], out[3, 0], out[3, 1]))
+    m0, span = float(mean[0, 0]), float(mean[3, 0] - mean[0, 0])
     # the upper lid: where each lid column first turns dark (the lash line)
-    frac = (mean[[1, 2, 4, 5], 0] - mean[0, 0]) / (mean[3, 0] - mean[0, 0])
-    line = 0.5 * (outer[1] + inner[1])
+    frac = {slot: (float(mean[slot, 0]) - m0) / span for slot in (1, 2, 4, 5)}
+    line = 0.5 * (oy + iy)
     top, bottom = int(line - 0.10 * S), int(line + 0.10 * S)
-    for slot, f in ((1, frac[0]), (2, frac[1])):
-        u = outer[0] + f * (inner[0] - outer[0])
+    for slot in (1, 2):
+        u = ox + frac[slot] * (ix - ox)
         a, _ = K.dark_run(gray, int(round(u)), top, bottom)
         if a >= 0:
             out[slot] = (u, a)
     # the opening: the dark run from the lash line through the iris at the pupil's column
     # (the darkest of the eye's middle); a closed eye leaves only the lash line
-    cols = np.arange(int(outer[0] + 0.25 * (inner[0] - outer[0])), int(outer[0] + 0.75 * (inner[0] - outer[0])) + 1,
-                     1 if inner[0] > outer[0] else -1)
-    if cols.size == 0 or not np.isfinite(out[[1, 2]]).all():
+    cols = np.arange(int(ox + 0.25 * (ix - ox)), int(ox + 0.75 * (ix - ox)) + 1, 1 if ix > ox else -1)
+    if cols.size == 0 or not np.isfinite(out[1:3]).all():
         return out, conf
     darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
     runs = []
@@ -131,23 +132,21 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # where only the lash line is dark; a closed eye's opening is then about 0
     lashes = []
     for f in (0.15, 0.85):
-        u = int(round(outer[0] + f * (inner[0] - outer[0])))
-        a, b = K.dark_run(gray, u, top, bottom, 0)
+        a, b = K.dark_run(gray, int(round(ox + f * (ix - ox))), top, bottom, 0)
         if a >= 0:
             lashes.append(b - a)
     lash = min(lashes) if lashes else 0.0
     # lids on the lash line's middle: a closed eye's lids meet, an open eye's are the
     # dark run's length less one lash line apart
     opening = max(median_of(runs) - lash, 0.0)
-    out[[1, 2], 1] += 0.5 * lash
+    out[1:3, 1] += 0.5 * lash
     # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
-    fr = dict(zip((1, 2, 4, 5), frac))
-    ref_uv = MEAN_UV[_idx(*names)]
-    gaps = {5: ref_uv[5, 1] - ref_uv[1, 1], 4: ref_uv[4, 1] - ref_uv[2, 1]}
+    gaps = _MEAN_LID_GAPS.get(tuple(names)) or _mean_lid_gaps(names)
     scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
+    xs, ys = sorted_xy(out[1], out[2])
     for slot in (4, 5):
-        u = outer[0] + fr[slot] * (inner[0] - outer[0])
-        out[slot] = (u, np.interp(u, *sorted_xy(out[1], out[2])) + gaps[slot] * scale)
+        u = ox + frac[slot] * (ix - ox)
+        out[slot] = (u, np.interp(u, xs, ys) + gaps[slot] * scale)
     conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
     return out, conf
 
@@ -155,6 +154,17 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
 def sorted_xy(p, q):
     """(xs, ys) of two points ordered by x, for np.interp."""
     return ([p[0], q[0]], [p[1], q[1]]) if p[0] <= q[0] else ([q[0], p[0]], [q[1], p[1]])
+
+
+def _mean_lid_gaps(names) -> dict:
+    """The mean eye's lower-minus-upper lid gaps (patch pixels) at slots 5 and 4 of
+    the eye whose six EAR point names are `names`."""
+    ref_uv = MEAN_UV[_idx(*names)]
+    return {5: ref_uv[5, 1] - ref_uv[1, 1], 4: ref_uv[4, 1] - ref_uv[2, 1]}
+
+
+#: `_mean_lid_gaps` of both eyes, by their names (computed once, not per frame)
+_MEAN_LID_GAPS = {tuple(eye_names(side)): _mean_lid_gaps(eye_names(side)) for side in "rl"}
 
 
 # ----------------------------------------------------------------- the eye windows
