@@ -90,6 +90,10 @@ class Deformer:
         self._evec[eye] *= ratio[:, None]
         self._elim[eye] = dist
 
+    def moved_by(self, channel: int) -> np.ndarray:
+        """The vertices (sorted, int) that `channel` moves (its nonzero basis entries)."""
+        return np.unique(self._ev[self._ech == channel])
+
     @property
     def n_entries(self) -> int:
         """The number of nonzero (vertex, channel) entries of the deformation basis."""

@@ -126,6 +126,8 @@ class Renderer:
         self._col_buf = ctx.buffer(np.ascontiguousarray(model.colors, np.float32).tobytes())
         self._uv_buf = ctx.buffer(reserve=n * 8, dynamic=True)
         self._uv_buf.write(np.zeros((n, 2), np.float32).tobytes())
+        self.skin_positions, self.skin_texcoords = self._pos_buf, self._uv_buf   # for layers
+        self.layers: list = []            # drawn over the textured skin: .draw(mvp), .release()
         ibo = ctx.buffer(self._tris.tobytes())
         self._skin = ctx.vertex_array(self._prog, [
             (self._pos_buf, "3f", "in_pos"), (self._nrm_buf, "3f", "in_normal"),
@@ -261,6 +263,8 @@ class Renderer:
         for name, (lit, _, tex) in self._parts.items():
             (tex if textured and name in self._textured_parts else lit).render()
         (self._skin_textured if textured else self._skin).render()
+        for layer in self.layers if textured else ():
+            layer.draw(mvp)
         if wireframe:
             self._line_prog["mvp"].write(mvp)
             self._line_prog["color"].value = (0.1, 0.1, 0.1) if not textured else (0.2, 0.9, 0.3)
@@ -363,6 +367,8 @@ class Renderer:
         """Release the GL objects (the context too, if this renderer created it)."""
         self._drop_background()
         self._fbo.release()
+        for layer in self.layers:
+            layer.release()
         if self._texture is not None:
             self._texture.release()
         if self._own_ctx:

@@ -91,3 +91,35 @@ in vec2 v_uv;
 out vec4 f_color;
 void main() { f_color = vec4(texture(tex, v_uv).rgb, 1.0); }
 """
+
+# A photo target's shut-eye layer (`render/shut_layer.py`): the skin around the eyes
+# drawn again over itself, fading from the photo (in_uv) to the shut-eye image looked
+# up where the skin now lies (in_uv_shut) by in_weight.
+SHUT_VS = """
+#version 330
+uniform mat4 mvp;
+in vec3 in_pos;
+in vec2 in_uv;
+in vec2 in_uv_shut;
+in float in_weight;
+out vec2 v_uv;
+out vec2 v_uv_shut;
+out float v_weight;
+void main() {
+    gl_Position = mvp * vec4(in_pos, 1.0);
+    v_uv = in_uv;
+    v_uv_shut = in_uv_shut;
+    v_weight = in_weight;
+}
+"""
+
+SHUT_FS = """
+#version 330
+uniform sampler2D tex;
+uniform sampler2D shut;
+in vec2 v_uv;
+in vec2 v_uv_shut;
+in float v_weight;
+out vec4 f_color;
+void main() { f_color = vec4(mix(texture(tex, v_uv).rgb, texture(shut, v_uv_shut).rgb, v_weight), 1.0); }
+"""

@@ -12,7 +12,9 @@ import numpy as np
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.framing import crop_affine, face_crop, texture_rect
+from streamface.render.closed_lids import ShutLids
 from streamface.render.posed import PosedHead
+from streamface.render.shut_layer import ShutLayer
 from streamface.render.renderer import Renderer, View
 
 
@@ -37,10 +39,13 @@ class TargetRenderer:
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop, fixed
         from the neutral fitted model; see `render.framing`). `crop` is the part of
         the photo shown, photo pixels (x0, y0, x1, y1), None without a target.
+    shut_eyes : bool
+        A photo target's closing lids fade to the photo's eyes shut (`render.closed_lids`);
+        False: the photo's lids stretched over the opening only, as before.
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "shared", framing: str = "photo"):
+                 zones: str = "shared", framing: str = "photo", shut_eyes: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -61,6 +66,11 @@ class TargetRenderer:
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
+        self.shut_lids = None
+        if target is not None and shut_eyes:
+            self.shut_lids = ShutLids(target, self.deformer)
+            self._shut_layer = ShutLayer(self.renderer, self.shut_lids.image, self.shut_lids.triangles)
+            self.renderer.layers.append(self._shut_layer)
 
     @property
     def zones(self) -> str:
@@ -98,6 +108,11 @@ class TargetRenderer:
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
         self.last_deform_s = time.perf_counter() - t0
+        if self.shut_lids is not None:
+            if self.shut_lids.update(params, self._verts):
+                self._shut_layer.write(self.shut_lids.weights, self.shut_lids.uv)
+            else:
+                self._shut_layer.active = False
         m, backdrop = self.head.frame(self._verts, pose)
         if self.target is None:
             return self.renderer.render(self._verts, model_matrix=m)

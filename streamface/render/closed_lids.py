@@ -1,0 +1,186 @@
+"""Closed lids on a photo target: the photo's own eyes, shut.
+
+A photo shows open eyes only. Closing the model's lids stretches the photo's lid
+margins, creases and lashes over the opening, and where the fitted lids lie inside
+the photo's eye (a corner found short, a lid found low) the stretched skin carries
+sclera and iris with it: the observer read such shut lids as 0.18-0.71 of the open
+eye (a real blink: 0.11-0.21). So a photo target also gets a shut-eye image: the
+photo with each eye's opening filled in from the skin around it (`cv2.inpaint`) and
+a lash line drawn where the model's lids meet. As an eye's channel rises from
+`FADE_FROM` to 1 the skin of its sphincter zone fades from the deformed photo to
+that image, looked up where the skin is drawn (not where it came from), so a fully
+shut eye is the photo's own face with the eye shut, its crease and brow where they
+were.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from streamface import params as P
+
+#: The shut-eye image fades in from this eyelid channel to 1 (full).
+FADE_FROM = 0.5
+#: The filled-in region: the fitted opening scaled about its middle by (x, y) and
+#: widened by MASK_MARGIN eye distances (fitted lids miss the photo's by up to about
+#: 0.03 eye distances, corners by more).
+MASK_SCALE = (1.2, 1.6)
+MASK_MARGIN = 0.02
+#: The box searched for the photo's own eye beyond the fitted one: this far (eye
+#: distances, x and y) around the fitted opening; and how unlike the skin (Lab
+#: distance, OpenCV's 8-bit scale) an eye pixel is.
+BOX_REACH = (0.08, 0.03)
+SKIN_DISTANCE = 22.0
+#: The lash line of a shut eye: thickness (eye distances) and darkness (the share of
+#: the way from the skin to the eye region's darkest pixels).
+LASH_WIDTH = 0.014
+LASH_DARKNESS = 0.8
+LASH_SAG = 0.025
+EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
+
+
+def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float) -> np.ndarray:
+    """(H, W) uint8 mask (255 inside) of one eye's region to fill in.
+
+    The fitted opening `contour_px` (K, 2) photo pixels scaled by MASK_SCALE about its
+    middle, joined by the pixels near it unlike the skin around it (the sclera and
+    iris a short fitted corner leaves out: Lab distance over SKIN_DISTANCE from the
+    median of a box's border, in the components that touch the opening), widened by
+    MASK_MARGIN eye distances. image: the RGB photo; eye_px: its eye distance, pixels."""
+    h, w = image.shape[:2]
+    mid = 0.5 * (contour_px.min(axis=0) + contour_px.max(axis=0))
+    grown = mid + (contour_px - mid) * np.array(MASK_SCALE)
+    mask = np.zeros((h, w), np.uint8)
+    cv2.fillPoly(mask, [np.round(grown).astype(np.int32)], 255)
+    lo = np.floor(contour_px.min(axis=0) - [BOX_REACH[0] * eye_px, BOX_REACH[1] * eye_px]).astype(int)
+    hi = np.ceil(contour_px.max(axis=0) + [BOX_REACH[0] * eye_px, BOX_REACH[1] * eye_px]).astype(int)
+    x0, y0 = np.maximum(lo, 0)
+    x1, y1 = min(hi[0], w - 1) + 1, min(hi[1], h - 1) + 1
+    if x1 - x0 > 2 and y1 - y0 > 2:
+        lab = cv2.cvtColor(np.ascontiguousarray(image[y0:y1, x0:x1]), cv2.COLOR_RGB2LAB).astype(np.float32)
+        border = np.r_[lab[0], lab[-1], lab[:, 0], lab[:, -1]]
+        unlike = (np.linalg.norm(lab - np.median(border, axis=0), axis=2) > SKIN_DISTANCE).astype(np.uint8)
+        n, labels = cv2.connectedComponents(unlike, connectivity=8)
+        touching = np.unique(labels[(mask[y0:y1, x0:x1] > 0) & (unlike > 0)])
+        mask[y0:y1, x0:x1] |= np.isin(labels, touching[touching > 0]).astype(np.uint8) * 255
+    r = max(int(round(MASK_MARGIN * eye_px)), 1)
+    return cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+
+
+def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
+                   eye_px: float) -> np.ndarray:
+    """The photo with its eyes shut.
+
+    Parameters
+    ----------
+    image : (H, W, 3) uint8
+        The photo (any channel order; kept).
+    contours_px : list of (K, 2) arrays
+        Each eye's fitted opening, photo pixels.
+    lash_lines_px : list of (M, 2) arrays
+        Where each shut eye's lashes lie (`lash_line`), photo pixels.
+    eye_px : float
+        The outer-eye-corner distance, photo pixels.
+
+    Returns
+    -------
+    (H, W, 3) uint8: each eye's region filled in from the skin around it, with a dark
+    antialiased lash line.
+    """
+    out = image.copy()
+    gray = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+    for contour, line in zip(contours_px, lash_lines_px):
+        mask = eye_mask(image, contour, eye_px)
+        if not mask.any():
+            continue
+        thick = LASH_WIDTH * eye_px
+        radius = max(3, int(round(0.05 * eye_px)))
+        out = cv2.inpaint(out, mask, radius, cv2.INPAINT_TELEA)
+        inside = mask > 0
+        dark = image[inside][gray[inside] <= np.percentile(gray[inside], 5)].mean(axis=0)
+        lash = np.zeros(image.shape[:2], np.uint8)
+        scale = 16                                    # sub-pixel line: drawn at 1/16 px
+        pts = np.round(line * scale).astype(np.int32)
+        cv2.polylines(lash, [pts], False, 255, max(int(round(thick)), 1), cv2.LINE_AA, shift=4)
+        if thick < 1.0:                               # thinner than a pixel: fainter
+            lash = (lash * thick).astype(np.uint8)
+        a = (LASH_DARKNESS * lash.astype(np.float32) / 255.0)[..., None]
+        out = np.clip(out * (1.0 - a) + dark * a, 0, 255).astype(np.uint8)
+    return out
+
+
+class ShutLids:
+    """A photo target's shut-eye image and, per frame, how much of it each skin
+    vertex shows and where it looks it up.
+
+    Parameters
+    ----------
+    target : streamface.target.Target
+        The photo target (its model, photo and model-to-photo map).
+    deformer : streamface.model.deform.Deformer
+        The target model's deformer (which vertices its eye sphincters move).
+    """
+
+    def __init__(self, target, deformer) -> None:
+        model, sim = target.model, target.to_image
+        self.to_uv = lambda xy: sim.to_image(xy) / [target.image.shape[1], target.image.shape[0]]  # noqa: E731
+        contours, lines = [], []
+        for side in "rl":
+            up, lo = model.rows[f"lid_upper_{side}"], model.rows[f"lid_lower_{side}"]
+            contours.append(sim.to_image(model.vertices[np.r_[up, lo[::-1]], :2]))
+            lines.append(sim.to_image(lash_line(model.vertices[up, :2])))
+        self.image = shut_eye_image(target.image, contours, lines, sim.scale)
+        self.side = eye_regions(model, deformer)
+        self.vertices = np.flatnonzero(self.side >= 0)
+        tris = model.triangles
+        self.triangles = tris[(self.side[tris] >= 0).any(axis=1)].astype(np.int32)
+        self.weights = np.zeros(model.n_vertices, np.float32)
+        self.uv = np.ascontiguousarray(target.texcoords, np.float32).copy()
+
+    def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
+        """This frame's `weights` (N,) and `uv` (N, 2) from the eyelid channels of
+        `params` (22,) and the deformed `vertices` (N, 3) (before any head pose);
+        returns whether any vertex shows the shut-eye image."""
+        fade = np.array([fade_weight(params[ch]) for ch in EYE_CHANNELS], np.float32)
+        idx = self.vertices
+        self.weights[idx] = fade[self.side[idx]]
+        if not fade.any():
+            return False
+        self.uv[idx] = self.to_uv(vertices[idx, :2])
+        return True
+
+
+def lash_line(upper: np.ndarray, samples: int = 24) -> np.ndarray:
+    """(samples, 2) model units: the line a shut eye's lashes make, an arc from corner
+    to corner (the ends of `upper`, (K, 2), the open upper lid's row) sagging LASH_SAG
+    eye distances below their chord in the middle, as a shut upper lid rests on the
+    lower lid's curve."""
+    a, b = upper[np.argmin(upper[:, 0])], upper[np.argmax(upper[:, 0])]
+    t = np.linspace(0.0, 1.0, samples)[:, None]
+    return a + t * (b - a) - [0.0, LASH_SAG] * np.sin(np.pi * t)
+
+
+def eye_regions(model, deformer) -> np.ndarray:
+    """(N,) int: for each skin vertex the eye (0 right, 1 left) whose sphincter moves
+    it (`deformer`'s basis) or whose outer half-ellipse holds it (the band through the
+    corners does not move), else -1: the region the shut-eye image fades in over."""
+    sp = model.sphincters
+    side = np.full(model.n_vertices, -1)
+    for k, ch in enumerate(EYE_CHANNELS):
+        side[deformer.moved_by(ch)] = k
+    for k in range(2):
+        d = model.vertices[:, :2] - sp.centre[k]
+        dy = d[:, 1] - sp.slope[k] * d[:, 0]
+        a, b_up, b_down = sp.outer[k]
+        inside = (d[:, 0] / a) ** 2 + (dy / np.where(dy > 0, b_up, b_down)) ** 2 <= 1.0
+        side[inside & (side < 0)] = k
+    return side
+
+
+def fade_weight(channel: float) -> float:
+    """How much of the shut-eye image an eye's skin shows at eyelid `channel`: 0 up to
+    FADE_FROM, rising smoothly (smoothstep) to 1 at 1; non-finite counts as 0."""
+    if not np.isfinite(channel):
+        return 0.0
+    t = min(max((float(channel) - FADE_FROM) / (1.0 - FADE_FROM), 0.0), 1.0)
+    return t * t * (3.0 - 2.0 * t)

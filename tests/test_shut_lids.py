@@ -1,0 +1,89 @@
+"""A photo target's shut eyes: the photo's own eyes filled in with skin and a lash line."""
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface import params as P
+from streamface.render.closed_lids import FADE_FROM, eye_mask, fade_weight, lash_line, shut_eye_image
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+SKIN = np.array([200, 160, 140], np.uint8)
+
+
+def drawn_eye(fitted_short: float = 0.0):
+    """A skin-coloured 200x120 image with one eye (white sclera, dark iris) 100 px wide,
+    and its fitted contour, the inner corner found `fitted_short` px inside the eye."""
+    import cv2
+    img = np.tile(SKIN, (120, 200, 1))
+    cv2.ellipse(img, (100, 60), (50, 14), 0, 0, 360, (245, 245, 240), -1)
+    cv2.circle(img, (100, 60), 12, (60, 40, 30), -1)
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    contour = np.c_[100 + 50 * np.cos(t), 60 + 14 * np.sin(t)]
+    contour[:, 0] = np.minimum(contour[:, 0], 150 - fitted_short)
+    return img, contour
+
+
+def test_fade_weight_rises_from_fade_from_to_full_at_one():
+    assert fade_weight(0.0) == 0.0 and fade_weight(FADE_FROM) == 0.0 and fade_weight(-1.0) == 0.0
+    assert fade_weight(1.0) == 1.0 and fade_weight(2.0) == 1.0
+    assert fade_weight(float("nan")) == 0.0
+    w = [fade_weight(c) for c in np.linspace(FADE_FROM, 1.0, 11)]
+    assert (np.diff(w) > 0).all()
+
+
+def test_a_shut_eye_shows_skin_and_a_lash_line_not_the_eye():
+    """Where the fitted corner falls 20 px short of the photo's, the sclera beyond it is
+    filled in too (the astronaut's left eye kept a white wedge there); the skin away from
+    the eye is the photo's."""
+    img, contour = drawn_eye(fitted_short=20.0)
+    eye_px = 200.0
+    upper = contour[contour[:, 1] <= 60]
+    line = lash_line(np.c_[upper[:, 0], -upper[:, 1]])          # lash_line works y up
+    line[:, 1] *= -1
+    out = shut_eye_image(img, [contour], [line], eye_px)
+    eye = (slice(48, 73), slice(52, 149))
+    diff = np.abs(out[eye].astype(int) - SKIN.astype(int)).max(axis=2)
+    white = (out[eye].min(axis=2) > 230).mean()
+    assert white == 0.0
+    # skin but for a thin dark line: in each column at most the lash line's 3 px (and
+    # its antialiased edges) differ much from the skin
+    assert (diff > 40).sum(axis=0).max() <= 6
+    assert out[eye].min() < 120                                  # the lash line is there
+    assert np.array_equal(out[:, :20], img[:, :20]) and np.array_equal(out[:30, :], img[:30, :])
+
+
+def test_the_mask_covers_the_eye_beyond_a_short_fitted_corner():
+    img, contour = drawn_eye(fitted_short=20.0)
+    mask = eye_mask(img, contour, 200.0)
+    assert mask[60, 145] > 0 and mask[60, 55] > 0
+    assert mask[5, 100] == 0 and mask[60, 190] == 0
+
+
+@needs_data
+@pytest.mark.parametrize("photo", ["astronaut.png", "obama.jpg"])
+def test_shut_lids_draw_the_shut_eye_image_and_open_lids_are_unchanged(photo):
+    """At channel 0 the render is the same with or without the shut-eye layer; at 1 the
+    eyes are drawn as the shut-eye image (the photo's eyes filled in), not the photo's
+    lids stretched over them."""
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    t = load_target(D.DATA / "photos" / photo)
+    shut_p = P.zeros()
+    shut_p[P.CHANNEL_INDEX["orbicularis_oculi_r"]] = shut_p[P.CHANNEL_INDEX["orbicularis_oculi_l"]] = 1.0
+    images = []
+    for shut_eyes in (True, False):             # one headless context at a time
+        r = TargetRenderer(None, t, samples=0, shut_eyes=shut_eyes)
+        images.append((r.render(P.zeros()).copy(), r.render(shut_p).astype(int)))
+        want = r.shut_lids.image.astype(int) if shut_eyes else want
+        r.renderer.close()
+    (rest_on, shut), (rest_off, stretched) = images
+    assert np.array_equal(rest_on, rest_off)
+    for side in "rl":
+        rows = np.r_[t.model.rows[f"lid_upper_{side}"], t.model.rows[f"lid_lower_{side}"]]
+        xy = t.to_image.to_image(t.model.vertices[rows, :2])
+        x0, y0 = np.floor(xy.min(axis=0)).astype(int) - 2
+        x1, y1 = np.ceil(xy.max(axis=0)).astype(int) + 3
+        box = (slice(y0, y1), slice(x0, x1))
+        assert np.abs(shut[box] - want[box]).mean() < 4, side
+        assert np.abs(stretched[box] - want[box]).mean() > 8, side
