@@ -24,7 +24,7 @@ FADE_FROM = 0.5
 #: The filled-in region: the fitted opening scaled about its middle by (x, y) and
 #: widened by MASK_MARGIN eye distances (fitted lids miss the photo's by up to about
 #: 0.03 eye distances, corners by more).
-MASK_SCALE = (1.2, 1.6)
+MASK_SCALE = (1.1, 1.3)
 MASK_MARGIN = 0.02
 #: The box searched for the photo's own eye beyond the fitted one: this far (eye
 #: distances, x and y) around the fitted opening; and how unlike the skin (Lab
