@@ -22,7 +22,9 @@ import numpy as np
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
+from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
+from streamface.vision.median import median_of
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
 RIGID = [POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
@@ -48,6 +50,8 @@ ADAPT = 0.06          # how far (model units) a search window may follow its par
 #: between the eyes: the same frame gave brows 0.15 eye distances apart from one frame
 #: to the next as the similarity moved by a pixel)
 PREFILTER_ABOVE = 1.25
+#: canonical patch pixels -> model units (x, y up), (3, 3)
+_PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
 
 
@@ -125,7 +129,8 @@ class Extractor:
 
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
-                 offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window"):
+                 offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
+                 brows: str = "track"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -134,9 +139,16 @@ class Extractor:
         (defaults `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the
         finders' own points). lids: "window" places the lids from each eye's
         openness in its own window (`eyes.EyeOpenness`); "blob" keeps the patch
-        finder's lids (the lash line and the dark run through the iris)."""
+        finder's lids (the lash line and the dark run through the iris). brows: "track"
+        measures each brow's height as its profile's shift against the face's own first
+        frames (`brow_tracking.BrowTracker`); "band" keeps the patch finder's band centre
+        of every frame."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
+        if brows not in ("track", "band"):
+            raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
+        self._brows = BrowTracker() if brows == "track" else None
+        self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -165,6 +177,8 @@ class Extractor:
         self._misses = 0
         if self._filter is not None:
             self._filter.reset()
+        if self._brows is not None:
+            self._brows.reset()
 
     # ------------------------------------------------------------------ frame
     def process(self, frame: np.ndarray, t: float | None = None) -> FacePoints:
@@ -216,6 +230,8 @@ class Extractor:
                 self._miss()
                 return FacePoints.missing()
             self.similarity = new
+        if self._brows is not None:
+            self._track_brows(pts)
         self._misses = 0
         self._previous = self._measured
         self._measured = self._last_good = self.similarity
@@ -230,6 +246,15 @@ class Extractor:
         # with the filter on, `process` computes the EAR from the filtered points
         ear = eye_aspect_ratio(pts) if self._filter is None else np.full(2, np.nan)
         return FacePoints(pts, conf, True, ear)
+
+    def _track_brows(self, pts: np.ndarray) -> None:
+        """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
+        in the last measured patch."""
+        gray, m, uv = self._patch
+        brows = _BROW_R + _BROW_L
+        rows, _ = self._brows.rows(gray, uv[brows, 1])
+        moved = np.stack([parts.MEAN_UV[brows, 0], rows], axis=1)
+        pts[brows] = moved @ m[:, :2].T + m[:, 2]
 
     def _named(self, model: np.ndarray) -> np.ndarray:
         """The finders' points (26, 2) model units -> the named points: the constant
@@ -274,8 +299,7 @@ class Extractor:
 
     def patch_matrix(self, sim: Similarity) -> np.ndarray:
         """2x3 affine map from canonical patch pixels to image pixels."""
-        to_model = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
-        return sim.matrix() @ to_model
+        return sim.matrix() @ _PATCH_TO_MODEL
 
     def _expected(self, sim: Similarity) -> np.ndarray:
         """Where to look in the patch: the previous frame's points (in model units) where
@@ -309,6 +333,7 @@ class Extractor:
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
         uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect)
         pts = uv @ m[:, :2].T + m[:, 2]
+        self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2
 
     @staticmethod
@@ -322,7 +347,7 @@ class Extractor:
             return None, np.inf
         resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
-        return new, float(np.median(resid)) if resid.size else np.nan
+        return new, median_of(resid) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
         new, resid = self._fit_rigid(pts, conf)
