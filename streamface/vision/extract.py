@@ -36,6 +36,7 @@ _EYE_L = [POINT_INDEX[f"eye_l_{s}"] for s in ("outer", "upper_outer", "upper_inn
 _BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
 _BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
 _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
+_RIGID_IDX = np.array(RIGID)
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                    "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
 #: (upper, lower) lid point pairs of each eye column
@@ -238,6 +239,8 @@ class Extractor:
         self._last_centre = (self.similarity.tx, self.similarity.ty)
         self._prev_model = self.similarity.to_model(pts)
         named = self._named(self._prev_model)
+        # a point found but of no confidence (a faint far nostril) does not move the next search
+        self._prev_model[_NOSE] = np.where((conf[_NOSE] > 0)[:, None], self._prev_model[_NOSE], np.nan)
         if self._eyes is not None:
             named = self._eyes.place_lids(bgr, self.similarity, named)
             lids = _LID_UPPER + _LID_LOWER
@@ -345,7 +348,8 @@ class Extractor:
             new = fit_similarity(MEAN_SHAPE, pts, w)
         except ValueError:
             return None, np.inf
-        resid = np.linalg.norm(new.to_model(pts[RIGID]) - MEAN_SHAPE[RIGID], axis=1)
+        used = _RIGID_IDX[w[_RIGID_IDX] > 0]              # a point of no confidence is not judged either
+        resid = np.linalg.norm(new.to_model(pts[used]) - MEAN_SHAPE[used], axis=1)
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
         return new, median_of(resid) if resid.size else np.nan
 
