@@ -24,15 +24,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
+from observer_angles import observer_angles  # noqa: E402
 from streamface.model.face import load_generic  # noqa: E402
 from streamface.solve.frame import FrameSolver  # noqa: E402
 from streamface.temporal.head_motion import HeadMotion  # noqa: E402
 from streamface.vision.extract import Extractor  # noqa: E402
-
-# the observer's rigid points (MediaPipe indices) and its sign convention against ours
-RIGID = [10, 151, 9, 8, 168, 6, 197, 195, 5, 4, 1, 133, 362, 33, 263, 234, 454, 127, 356]
-OBSERVER_SIGN = np.array([-1.0, 1.0, -1.0])
-
 
 def our_pose(clip: str) -> tuple[np.ndarray, float]:
     """(n_frames, 3) filtered yaw, pitch, roll (degrees; NaN before a face), and the fps."""
@@ -56,23 +52,10 @@ def our_pose(clip: str) -> tuple[np.ndarray, float]:
     return out, fps
 
 
-def _umeyama_rotation(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
-    a, b = src - src.mean(0), dst - dst.mean(0)
-    U, _, Vt = np.linalg.svd(b.T @ a / len(src))
-    return U @ np.diag([1, 1, np.sign(np.linalg.det(U @ Vt))]) @ Vt
-
-
 def observer_pose(path: Path, k: int) -> np.ndarray:
     """The observer's (n_frames, 3) yaw, pitch, roll in our signs, from its landmark cache."""
     rows, _ = pickle.load(open(path, "rb"))
-    ref = np.median(np.array([r for r in rows[:k] if r is not None]), 0)
-    out = np.full((len(rows), 3), np.nan)
-    for i, r in enumerate(rows):
-        if r is not None:
-            R = _umeyama_rotation(r[RIGID], ref[RIGID]).T
-            out[i] = np.degrees([np.arcsin(np.clip(-R[2, 0], -1, 1)), np.arctan2(R[2, 1], R[2, 2]),
-                                 np.arctan2(R[1, 0], R[0, 0])]) * OBSERVER_SIGN
-    return out
+    return observer_angles(rows, k)
 
 
 def main(argv=None) -> int:

@@ -167,3 +167,30 @@ def test_the_cached_background_gives_the_pixels_of_the_quad_drawn_each_frame(sam
             for r in (cached, drawn):
                 r.renderer.set_texture(target.image[::-1].copy(), target.texcoords, target.part_texcoords)
     assert cached.renderer._bg_fbo is not None and drawn.renderer._bg_fbo is None
+
+
+def test_a_nod_is_drawn_on_the_pitch_relief_and_a_turn_on_the_full_relief():
+    from streamface.render.posed import relief_matrix
+    slant = (0.1, -0.05)
+    # deepened by k and then by relief / k: deepened by relief, about the same plane
+    assert np.allclose(relief_matrix(1.5, slant) @ relief_matrix(2.0, slant), relief_matrix(3.0, slant))
+    point = np.array([0.0, -0.5, 0.4])                    # a nose, in front of the eyes
+    def drawn(pose, **kw):
+        m = head_matrix(np.r_[pose, 0, 0, 1.0], None, relief=3.0, slant=slant, **kw)
+        return m[:3, :3] @ point + m[:3, 3]
+    nod = np.r_[0.0, -12.0, 0.0]
+    flat = point - [0, 0, point[2] - slant[0] * point[0] - slant[1] * point[1]]   # its twin on the slant plane
+    def lift(k, p):     # how far the nod moves p up the image
+        m = head_matrix(np.r_[nod, 0, 0, 1.0], None, relief=3.0, slant=slant, pitch_relief=k)
+        m0 = head_matrix(np.r_[0, 0, 0, 0, 0, 1.0], None, relief=3.0, slant=slant, pitch_relief=k)
+        return (m[:3, :3] @ p + m[:3, 3])[1] - (m0[:3, :3] @ p + m0[:3, 3])[1]
+    # the nose's lift beyond its flat twin's: its height above the plane deepened k times
+    bump = [lift(k, point) - lift(k, flat) for k in (1.0, 2.0, 3.0)]
+    assert bump[0] > 0.02 and np.allclose(bump, np.array([1.0, 2.0, 3.0]) * bump[0])
+    # a turn, a tilt and the shift are drawn as without it; None or the relief itself: as before
+    for pose in (np.r_[20.0, 0, 0], np.r_[0, 0, 15.0], np.r_[-10.0, 0, 8.0]):
+        assert np.allclose(drawn(pose, pitch_relief=2.0), drawn(pose, pitch_relief=3.0))
+    mixed = np.r_[15.0, -10.0, 5.0]
+    assert np.allclose(drawn(mixed, pitch_relief=3.0), drawn(mixed))
+    assert np.allclose(drawn(mixed, pitch_relief=9.0), drawn(mixed))      # at most the relief
+    assert not np.allclose(drawn(mixed, pitch_relief=2.0), drawn(mixed))

@@ -57,7 +57,7 @@ class PoseLimits:
 
 def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
                 pivot: np.ndarray = PIVOT, photo_roll: float = 0.0,
-                slant: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+                slant: tuple[float, float] = (0.0, 0.0), pitch_relief: float | None = None) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
     by `relief` first (that of the pose solve). limits None: the pose as given.
@@ -72,17 +72,31 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     turned by `photo_roll` degrees (the photo's eye line against the image's, see
     `photo_roll`) gets that motion in its own axes, R_model = Rz(-roll) R Rz(roll), so
     a turn about the image's vertical stays one (unconjugated, franck_neutral.png's
-    8.7-degree tilt made the observer read 0.20 degrees of yaw per degree of nod)."""
+    8.7-degree tilt made the observer read 0.20 degrees of yaw per degree of nod).
+
+    `pitch_relief` (None: `relief`; at most `relief`) is the depth scale a nod is drawn
+    with: the face is nodded deepened by it, then deepened to `relief` and turned
+    (`PITCH_RELIEF`)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
-    R = into_model @ rotation_from_euler(*p[:3]) @ into_model.T
-    S = np.diag([1.0, 1.0, relief])
-    S[2, :2] = -(relief - 1.0) * np.asarray(slant, float)
-    A = p[5] * R @ S
+    turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
+    nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
+    k = relief if pitch_relief is None else min(pitch_relief, relief)
+    # the nod sees the face deepened by k; the deepening after it (to `relief` in all)
+    # moves points along the line of sight only, unseen until the head also turns
+    A = p[5] * turn @ relief_matrix(relief / k, slant) @ nod @ relief_matrix(k, slant)
     m = np.eye(4)
     m[:3, :3] = A
     m[:3, 3] = pivot - A @ pivot + into_model @ np.r_[p[3], p[4], 0.0]
     return m
+
+
+def relief_matrix(k: float, slant: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """(3, 3): the depth scaled by k about the plane of depth gradient `slant`
+    (dz/dx, dz/dy), which stays; x and y unchanged."""
+    S = np.diag([1.0, 1.0, k])
+    S[2, :2] = -(k - 1.0) * np.asarray(slant, float)
+    return S
 
 
 def depth_slant(vertices: np.ndarray) -> tuple[float, float]:
@@ -140,17 +154,25 @@ class Skirt:
 #: (yaw slope 0.51 franck -> franck_neutral, 0.50 cap12 -> astronaut); with 3: 0.84 and
 #: 0.80, pitch 1.37 and 1.12.
 RENDER_RELIEF = 3.0
+#: ... and when it nods (`head_matrix`'s pitch_relief): nodded on the face deepened
+#: 3 times, the nose's underside slid up over its bridge, a pig's snout at 8-15 degrees
+#: back (franck -> franck_neutral.png frames 1196 and 2427, the head 8 and 14 degrees
+#: back to the observer). At 2.5 the nose stays on the face; what the observer reads per
+#: degree of a pure nod of a neutral photo (`benchmarks/pose_sweep.py`), relief 3 ->
+#: 2.5 (-> 2): franck_neutral.png 1.04 -> 0.86 (0.70), obama.jpg 1.17 -> 0.99 (0.80).
+PITCH_RELIEF = 2.5
 
 
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
     def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(),
-                 relief: float = RENDER_RELIEF):
+                 relief: float = RENDER_RELIEF, pitch_relief: float = PITCH_RELIEF):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
-        relief: the model's depth scale when it turns (`RENDER_RELIEF`)."""
-        self.limits, self.relief = limits, relief
+        relief: the model's depth scale when it turns (`RENDER_RELIEF`); pitch_relief:
+        when it nods (`PITCH_RELIEF`; `relief` draws it as before)."""
+        self.limits, self.relief, self.pitch_relief = limits, relief, pitch_relief
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
         self.slant = depth_slant(model.vertices)
@@ -164,7 +186,8 @@ class PosedHead:
         deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
         if pose is None:
             return None, None
-        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll, slant=self.slant)
+        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll, slant=self.slant,
+                        pitch_relief=self.pitch_relief)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
