@@ -194,3 +194,15 @@ def test_a_nod_is_drawn_on_the_pitch_relief_and_a_turn_on_the_full_relief():
     assert np.allclose(drawn(mixed, pitch_relief=3.0), drawn(mixed))
     assert np.allclose(drawn(mixed, pitch_relief=9.0), drawn(mixed))      # at most the relief
     assert not np.allclose(drawn(mixed, pitch_relief=2.0), drawn(mixed))
+
+
+def test_the_eyes_swing_on_the_pivots_own_arm_whatever_the_relief():
+    eyes = np.zeros(3)                                   # the outer eye corners' midpoint
+    for relief in (1.0, 2.0, 3.0):
+        for pose in ([20.0, 0, 0], [0, -14.0, 0], [15.0, -14.0, -19.0]):
+            m = head_matrix(np.r_[pose, 0, 0, 1.0], None, relief=relief, slant=(0.1, -0.05))
+            moved = (m[:3, :3] @ eyes + m[:3, 3])[:2]
+            plain = rotation_from_euler(*pose)           # the eyes turned about the pivot, depth as is
+            assert np.allclose(moved, (plain @ (eyes - PIVOT) + PIVOT)[:2], atol=0.02 * relief), (relief, pose)
+    m = head_matrix(np.r_[20.0, 0, 0, 0, 0, 1.0], None, relief=3.0)
+    assert np.isclose((m[:3, :3] @ eyes + m[:3, 3])[0], -PIVOT[2] * np.sin(np.radians(20)))

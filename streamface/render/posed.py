@@ -68,6 +68,11 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     (a turn of a face slanted so draws its midline tilted, which the observer reads as
     roll: 0.13-0.15 degrees per degree of yaw on the astronaut with relief 3).
 
+    The pivot is a point of the deepened face (`pivot` after the relief; 1 eye distance
+    behind the eyes): the model's own points, deepened, turn about it (pivot itself
+    deepened, the eyes swung on a 3-eye-distance arm: a 15-degree turn and a 14-degree
+    nod moved franck_neutral.png's eyes 0.8 and 0.7 eye distances, off the frame).
+
     The pose is the source's motion in the camera's axes; a model drawn into its photo
     turned by `photo_roll` degrees (the photo's eye line against the image's, see
     `photo_roll`) gets that motion in its own axes, R_model = Rz(-roll) R Rz(roll), so
@@ -87,7 +92,10 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     A = p[5] * turn @ relief_matrix(relief / k, slant) @ nod @ relief_matrix(k, slant)
     m = np.eye(4)
     m[:3, :3] = A
-    m[:3, 3] = pivot - A @ pivot + into_model @ np.r_[p[3], p[4], 0.0]
+    # the pivot is where it is on the deepened face (the point the relief takes there):
+    # the eyes swing on an arm of |pivot| eye distances, not relief times it
+    on_model = np.linalg.solve(relief_matrix(relief, slant), pivot)
+    m[:3, 3] = pivot - A @ on_model + into_model @ np.r_[p[3], p[4], 0.0]
     return m
 
 
