@@ -162,13 +162,15 @@ class Skirt:
 #: (yaw slope 0.51 franck -> franck_neutral, 0.50 cap12 -> astronaut); with 3: 0.84 and
 #: 0.80, pitch 1.37 and 1.12.
 RENDER_RELIEF = 3.0
-#: ... and when it nods (`head_matrix`'s pitch_relief): nodded on the face deepened
-#: 3 times, the nose's underside slid up over its bridge, a pig's snout at 8-15 degrees
-#: back (franck -> franck_neutral.png frames 1196 and 2427, the head 8 and 14 degrees
-#: back to the observer). At 2.5 the nose stays on the face; what the observer reads per
-#: degree of a pure nod of a neutral photo (`benchmarks/pose_sweep.py`), relief 3 ->
-#: 2.5 (-> 2): franck_neutral.png 1.04 -> 0.86 (0.70), obama.jpg 1.17 -> 0.99 (0.80).
-PITCH_RELIEF = 2.5
+#: ... and when it nods (`head_matrix`'s pitch_relief). Nodded on the face deepened 3
+#: times, the nose's underside slides up over its bridge (a snout at 8-15 degrees back,
+#: franck -> franck_neutral.png frames 1196 and 2427); at 2.5 it stays on the face, but
+#: the observer reads the nod short: per degree of a pure nod of a neutral photo
+#: (`benchmarks/pose_sweep.py`) 3 -> 2.5 (-> 2): franck_neutral.png 1.04 -> 0.86 (0.70),
+#: obama.jpg 1.17 -> 0.99 (0.80); whole clips (`benchmarks/fidelity.py`, with the pivot
+#: on the deepened face) cap13-obama's pitch r / slope 0.74 / 0.84 -> 0.71 / 0.66, below
+#: the issue's 0.7, franck-self's 0.86 / 1.27 -> 0.84 / 0.98. So the nod keeps relief 3.
+PITCH_RELIEF = RENDER_RELIEF
 
 
 class PosedHead:
@@ -179,7 +181,7 @@ class PosedHead:
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
         relief: the model's depth scale when it turns (`RENDER_RELIEF`); pitch_relief:
-        when it nods (`PITCH_RELIEF`; `relief` draws it as before)."""
+        when it nods (`PITCH_RELIEF`, as `relief`; lower: the nod drawn shallower)."""
         self.limits, self.relief, self.pitch_relief = limits, relief, pitch_relief
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
