@@ -2,6 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
+                                  [--mouth teeth|squeezed]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -90,14 +91,14 @@ def normalised(points: np.ndarray) -> np.ndarray:
 
 
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True):
+              adaptive: bool = True, mouth: str = "teeth"):
     """One pipeline pass over a clip, rendering its first target into `out_video`.
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
     (the head pose the target was drawn with), solved (the
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
-    target = load_target(first_target)
+    target = load_target(first_target, mouth=mouth)
     renderer = TargetRenderer(None, target, samples=4)
     pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
@@ -214,7 +215,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral)
+                        not args.fixed_neutral, args.mouth)
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -228,7 +229,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     for name in runs:
         video = work / f"{name}.mp4"
         t1 = time.perf_counter()
-        target = load_target(D.DATA / "photos" / RUNS[name][1])
+        target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
         if name != runs[0] and not (args.reuse and video.is_file()):
             synth = TargetRenderer(None, target, samples=4)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
@@ -300,6 +301,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--mouth", choices=("teeth", "squeezed"), default="teeth",
+                    help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")

@@ -50,6 +50,13 @@ def _zones(p) -> None:
                         "overlap (Waters': muscles add up where their sectors meet)")
 
 
+def _mouth(p) -> None:
+    p.add_argument("--mouth", choices=("teeth", "squeezed"), default="teeth",
+                   help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
+                        "from them over a dark inside (teeth, default), or squeezed onto the cavity "
+                        "behind the lips (squeezed, the earlier way)")
+
+
 def _folder_fps(p) -> None:
     p.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
 
@@ -101,7 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    drive = _options(_target, _target_size, _zones, add_framing, cli_pose.add_pose)  # render a target: synth, play, ...
+    drive = _options(_target, _target_size, _zones, _mouth, add_framing, cli_pose.add_pose)  # render a target: synth, play, ...
     tracked = _options(_source, _folder_fps)                    # read a SOURCE: extract, solve, retarget
     _add_file_commands(sub, drive, tracked)
     _add_stream_commands(sub, drive, tracked)
@@ -264,7 +271,7 @@ def _run_solve(args) -> int:
 def _run_synth(args) -> int:
     from streamface.commands.synth import run_synth
     r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones, framing=args.framing,
-                  pose=not args.no_pose)
+                  mouth=args.mouth, pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {args.params}: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -281,8 +288,8 @@ def _run_retarget(args) -> int:
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
-                     realtime=args.realtime, zones=args.zones, framing=args.framing, vmc=args.vmc,
-                     fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
+                     realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
+                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)
@@ -298,7 +305,7 @@ def _run_play(args) -> int:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
                  args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones,
-                 framing=args.framing, vmc=args.vmc, pose=not args.no_pose)
+                 framing=args.framing, mouth=args.mouth, vmc=args.vmc, pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
     report_vmc(r["vmc"])
@@ -321,7 +328,8 @@ def _run_live(args) -> int:
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
-                 zones=args.zones, framing=args.framing, vmc=args.vmc, **cli_pose.pose_kwargs(args))
+                 zones=args.zones, framing=args.framing, mouth=args.mouth, vmc=args.vmc,
+                 **cli_pose.pose_kwargs(args))
     report_vmc(r["vmc"])
     live_summary(r)
     return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})

@@ -1,7 +1,7 @@
 """A target identity: a person's personal neutral model, textured with their photo."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import cv2
@@ -11,32 +11,47 @@ from streamface.errors import StreamfaceError
 from streamface.io.sources import read_image
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import fit_neutral
+from streamface.model.teeth import TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.extract import Extractor, as_bgr
+from streamface.vision.photo_mouth import photo_inner_lips
 from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re-exported)
 
 
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
+#: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
+#: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips,
+#: `model.teeth`, over the dark cavity bowl, which follows the corners,
+#: `render.cavity`) or "squeezed" (the earlier way: the inner lips fitted at the
+#: midline only, the photo's opening squeezed onto the static bowl, `inside_the_lips`).
+MOUTH_MODES = ("teeth", "squeezed")
 
 
 @dataclass(frozen=True)
 class Target:
     """model: personal neutral model (model units); image: the photo (H, W, 3) RGB;
-    to_image: model (x, y up) -> photo pixels; texcoords (N, 2) and part_texcoords."""
+    to_image: model (x, y up) -> photo pixels; texcoords (N, 2) and part_texcoords;
+    teeth: the photo's opening as bands hanging from the lips (`streamface.model.teeth`;
+    also `model.parts["teeth"]`), None where the photo's lips are closed."""
     model: FaceModel
     image: np.ndarray
     to_image: Similarity
     texcoords: np.ndarray
     part_texcoords: dict
+    teeth: TeethBands | None = None
+    mouth: str = "squeezed"
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
-                      zones: str = "shared") -> Target:
+                      zones: str = "shared", mouth: str = "teeth") -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
-    points (26, 2): the face's points in the photo, if already known (else extracted)."""
+    points (26, 2): the face's points in the photo, if already known (else extracted);
+    mouth: one of `MOUTH_MODES`."""
+    if mouth not in MOUTH_MODES:
+        raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
     if img is None:
         raise StreamfaceError(f"cannot use {name} as a target: not an image")
@@ -58,9 +73,67 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     # through an opening mouth)
     textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
     parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
-    if "mouth_cavity" in parts:
+    teeth = None
+    if "mouth_cavity" in parts and mouth == "teeth":
+        model = _with_photo_inner_lips(img, sim, pts, model)
+        teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model))
+        model = replace(model, parts={**model.parts, "teeth": teeth.part})
+        parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
+        parts["teeth"] = uv(teeth.part.vertices[:, :2])
+    elif "mouth_cavity" in parts:
         parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
-    return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts)
+    return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts, teeth,
+                  mouth)
+
+
+def _with_photo_inner_lips(img: np.ndarray, sim: Similarity, pts: np.ndarray, model: FaceModel) -> FaceModel:
+    """A fitted model with its inner lip rows where the photo shows its inner lips
+    (`photo_inner_lips`) and the lips' middle rows moved half as far, each inner row
+    kept 0.005 inside its middle row; the outer rows, the feature points and the rest
+    of the face stay (the lips are these six rows)."""
+    v = model.vertices.copy()
+    up, lo = (np.asarray(model.rows[n]) for n in ("lip_upper_inner", "lip_lower_inner"))
+    heights = photo_inner_lips(img, sim, pts, v[up, :2], v[lo, :2])
+    for k, (side, sign) in enumerate((("upper", 1.0), ("lower", -1.0))):
+        inner, middle = np.asarray(model.rows[f"lip_{side}_inner"]), np.asarray(model.rows[f"lip_{side}_mid"])
+        # the middle row moves half as far: the inner one stays inside it while
+        # h <= 2 mid - inner (upper; mirrored for the lower), less a margin
+        bound = 2.0 * v[middle, 1] - v[inner, 1] - sign * 0.01
+        h = np.minimum(heights[:, k], bound) if sign > 0 else np.maximum(heights[:, k], bound)
+        heights[1:-1, k] = h[1:-1]
+        moved = heights[:, k] - v[inner, 1]
+        v[middle[1:-1], 1] += 0.5 * moved[1:-1]           # the rows' ends are the corners
+        v[inner[1:-1], 1] = heights[1:-1, k]
+    return replace(model, vertices=v)
+
+
+#: Where the photo's opening is cut between the bands that hang from the upper and the
+#: lower lip: the darkest row of each column in the lower part of the opening (this span
+#: of the way down: the gap under the upper teeth; the upper lip's shadowed edge above
+#: the teeth is darker still, and cut there the upper teeth went down with the lower
+#: lip), and where no row there is this much darker than the column's median (gray
+#: levels), the lower lip (the teeth all stay with the upper lip).
+SPLIT_SPAN, SPLIT_CONTRAST = (0.4, 1.0), 20.0
+
+
+def opening_split(gray: np.ndarray, sim: Similarity, model: FaceModel, samples: int = 32) -> np.ndarray:
+    """Per column of the model's inner lip rows, where the photo's opening is darkest
+    between them: the share (C,) of the way from the upper inner lip to the lower.
+
+    gray: the photo (H, W) uint8; sim: model -> photo pixels; samples: rows per column."""
+    up = model.vertices[model.rows["lip_upper_inner"], :2]
+    lo = model.vertices[model.rows["lip_lower_inner"], :2]
+    t = np.linspace(0.0, 1.0, samples)
+    xy = up[:, None] + t[None, :, None] * (lo - up)[:, None]                # (C, S, 2) model units
+    px = sim.to_image(xy.reshape(-1, 2)).astype(np.float32).reshape(len(up), samples, 2)
+    lum = cv2.remap(cv2.GaussianBlur(gray, (3, 3), 0).astype(np.float32), px[..., 0], px[..., 1],
+                    cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    span = (t >= SPLIT_SPAN[0]) & (t <= SPLIT_SPAN[1])
+    k = np.flatnonzero(span)[np.argmin(lum[:, span], axis=1)]
+    dark = lum[np.arange(len(up)), k]
+    split = np.where(np.median(lum[:, span], axis=1) - dark >= SPLIT_CONTRAST, t[k], 1.0)
+    padded = np.r_[split[:1], split, split[-1:]]                             # a 3-column median
+    return np.median(np.stack([padded[:-2], padded[1:-1], padded[2:]]), axis=0)
 
 
 
@@ -91,7 +164,7 @@ def lips_parted(points: np.ndarray) -> bool:
     return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
-def load_target(path: str | Path, zones: str = "shared") -> Target:
+def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -100,6 +173,8 @@ def load_target(path: str | Path, zones: str = "shared") -> Target:
         The photo (any image OpenCV reads).
     zones : str
         "shared", "exclusive" or "overlap": the model variant to fit.
+    mouth : str
+        How its open mouth is drawn, one of `MOUTH_MODES`.
 
     Returns
     -------
@@ -116,20 +191,23 @@ def load_target(path: str | Path, zones: str = "shared") -> Target:
     img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
-    return target_from_image(img, str(path), zones=zones)
+    return target_from_image(img, str(path), zones=zones, mouth=mouth)
 
 
-def target_of(photo: Path | None, video: Path | None, zones: str = "shared") -> "Target | None":
+def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"
+              ) -> "Target | None":
     """The target of a command's --target PHOTO or --target-video CLIP, or None for
-    the generic model."""
+    the generic model; mouth: one of `MOUTH_MODES`."""
     if video is not None:
-        return load_target_video(video, zones=zones)
-    return load_target(photo, zones) if photo is not None else None
+        return load_target_video(video, zones=zones, mouth=mouth)
+    return load_target(photo, zones, mouth) if photo is not None else None
 
 
-def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "shared") -> Target:
+def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "shared", mouth: str = "teeth"
+                      ) -> Target:
     """A target from a clip: the neutral is the median of the points of its first
-    `seconds`, the texture the frame whose points lie nearest to that median."""
+    `seconds`, the texture the frame whose points lie nearest to that median; mouth:
+    one of `MOUTH_MODES`."""
     from streamface.io.sources import open_source
 
     ex = Extractor()
@@ -148,4 +226,4 @@ def load_target_video(path: str | Path, seconds: float = 1.0, zones: str = "shar
     pts = np.array(points)
     neutral = np.median(pts, axis=0)
     best = int(np.argmin(np.nanmean(np.linalg.norm(pts - neutral, axis=2), axis=1)))
-    return target_from_image(frames[best], str(path), pts[best], zones)
+    return target_from_image(frames[best], str(path), pts[best], zones, mouth)

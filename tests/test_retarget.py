@@ -233,8 +233,10 @@ def test_a_smiling_photo_keeps_its_teeth_and_a_closed_mouth_its_dark_cavity():
     from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     astro = load_target(D.DATA / "photos" / "astronaut.png")          # an open smile
-    assert "mouth_cavity" in astro.part_texcoords
-    assert "mouth_cavity" not in load_target(D.DATA / "photos" / "franck_neutral.png").part_texcoords
+    assert "teeth" in astro.part_texcoords and astro.teeth is not None
+    assert "mouth_cavity" in load_target(D.DATA / "photos" / "astronaut.png", mouth="squeezed").part_texcoords
+    closed = load_target(D.DATA / "photos" / "franck_neutral.png")
+    assert not {"mouth_cavity", "teeth"} & set(closed.part_texcoords) and closed.teeth is None
     # at rest the rendered mouth is the photo's: teeth, not a dark slit
     rest = TargetRenderer(None, astro, samples=0).render(P.zeros()).astype(int)
     pts = astro.to_image.to_image(astro.model.vertices[astro.model.feature_points, :2])

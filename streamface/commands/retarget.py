@@ -22,7 +22,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "shared", framing: str = "photo",
+                 realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True,
                  pose_normalise: str = "3d") -> dict:
     """A source's expressions onto a target, one output frame per input frame.
@@ -52,18 +52,17 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     gain, calibration_s : float
         Scale of the expressions; the first neutral estimate's window, seconds
         (default: `first_window_s`).
-    fps : float or None
-        Frame rate of a folder of frames.
-    smoothing : Smoothing or None
-        One Euro settings per channel group (None: the defaults).
+    fps : float or None; smoothing : Smoothing or None
+        Frame rate of a folder of frames; One Euro settings per channel group (None: the defaults).
     progress : bool or None; msaa : int
         Show a progress bar; multisampling of the render.
     realtime : bool
         Pace a file source by its timestamps instead of reading it as fast as possible.
     zones : str
         The model variant of the target and of the subject's solver (see `load_generic`).
-    framing : str
-        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
+    framing, mouth : str
+        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop); how a
+        photo target's open mouth is drawn (`streamface.target.MOUTH_MODES`).
     vmc : str or None
         HOST:PORT of an avatar app to send each frame's expression to (VMC protocol, `io.vmc`).
     fixed_neutral : bool
@@ -79,7 +78,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     """
     from streamface.target import target_of
 
-    target = target_of(target_photo, target_video, zones)
+    target = target_of(target_photo, target_video, zones, mouth)
     renderer = TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)

@@ -12,7 +12,7 @@ from streamface.render.target_renderer import TargetRenderer
 
 def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, zones: str = "shared", framing: str = "photo",
+              progress: bool | None = None, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
               pose: bool = True) -> dict:
     """Render a parameter CSV, one frame per row (with its head pose, if recorded), into a video.
 
@@ -34,6 +34,9 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
         "shared", "exclusive" or "overlap".
     framing : str
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
+    mouth : str
+        How a photo target's open mouth is drawn: "teeth" or "squeezed" (the earlier
+        way; see `streamface.target.MOUTH_MODES`).
 
     Returns
     -------
@@ -43,7 +46,7 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
     from streamface.target import load_target
 
     track = read_params_csv(params_csv)
-    target = load_target(target_photo, zones) if target_photo else None
+    target = load_target(target_photo, zones, mouth) if target_photo else None
     renderer = TargetRenderer(size, target, zones=zones, framing=framing)
     if fps is None:
         dt = np.diff(track.time_s)

@@ -46,9 +46,8 @@ def _tps_u(r2: np.ndarray) -> np.ndarray:
         return np.where(r2 > 0, r2 * np.log(r2), 0.0)
 
 
-def tps_weights(controls: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """W (T, K) such that the TPS interpolation of control displacements D (K, 2)
-    at the targets is W @ D. controls (K, 2), targets (T, 2)."""
+def tps_inverse(controls: np.ndarray) -> np.ndarray:
+    """The inverse (K + 3, K + 3) of the TPS system of controls (K, 2), for `tps_weights`."""
     k = len(controls)
     d2 = ((controls[:, None] - controls[None]) ** 2).sum(-1)
     P = np.c_[np.ones(k), controls]
@@ -56,7 +55,15 @@ def tps_weights(controls: np.ndarray, targets: np.ndarray) -> np.ndarray:
     L[:k, :k] = _tps_u(d2)
     L[:k, k:] = P
     L[k:, :k] = P.T
-    Linv = np.linalg.pinv(L)
+    return np.linalg.pinv(L)
+
+
+def tps_weights(controls: np.ndarray, targets: np.ndarray, inverse: np.ndarray | None = None) -> np.ndarray:
+    """W (T, K) such that the TPS interpolation of control displacements D (K, 2)
+    at the targets is W @ D. controls (K, 2), targets (T, 2); inverse: the controls'
+    `tps_inverse`, if already known (a fit moves many point sets by one spline)."""
+    k = len(controls)
+    Linv = tps_inverse(controls) if inverse is None else inverse
     t2 = ((targets[:, None] - controls[None]) ** 2).sum(-1)
     B = np.c_[_tps_u(t2), np.ones(len(targets)), targets]
     return B @ Linv[:, :k]
@@ -79,8 +86,8 @@ def apply_tps(W, base, disp, out):
         out[i, 2] = base[i, 2]
 
 
-def _move(xy: np.ndarray, controls: np.ndarray, disp: np.ndarray) -> np.ndarray:
-    return xy + tps_weights(controls, xy) @ disp
+def _move(xy: np.ndarray, controls: np.ndarray, disp: np.ndarray, inverse: np.ndarray | None = None) -> np.ndarray:
+    return xy + tps_weights(controls, xy, inverse) @ disp
 
 
 def fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
@@ -107,13 +114,14 @@ def _fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
     v[:, 1] = sy * v[:, 1] + ty
     ctrl = v[fp, :2]
     disp = np.where(np.isfinite(points), points - ctrl, 0.0)
-    W = tps_weights(ctrl, v[:, :2])
+    inverse = tps_inverse(ctrl)
+    W = tps_weights(ctrl, v[:, :2], inverse)
     out = np.empty_like(v)
     apply_tps(W, v, disp, out)
 
     def moved(xy):
         pre = np.c_[sx * xy[:, 0] + tx, sy * xy[:, 1] + ty]
-        return _move(pre, ctrl, disp)
+        return _move(pre, ctrl, disp, inverse)
 
     lm = generic.linear
     s_mean = 0.5 * (abs(sx) + abs(sy))

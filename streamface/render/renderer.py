@@ -137,6 +137,7 @@ class Renderer:
         self._edges = ctx.vertex_array(self._line_prog, [(self._pos_buf, "3f", "in_pos")],
                                        ctx.buffer(edges.tobytes()), mode=moderngl.LINES)
         self._parts = {}
+        self._part_pos = {}                   # each part's position buffer (`move_part`)
         for name, part in model.parts.items():
             pv = part.vertices.astype(np.float32)
             pn = np.zeros_like(pv)
@@ -145,7 +146,8 @@ class Renderer:
                 pn = -pn                                  # seen from inside
             uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
             uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
-            pos, part_ibo = ctx.buffer(pv.tobytes()), ctx.buffer(part.triangles.astype(np.int32).tobytes())
+            pos, part_ibo = ctx.buffer(pv.tobytes(), dynamic=True), ctx.buffer(part.triangles.astype(np.int32).tobytes())
+            self._part_pos[name] = pos
             vao = ctx.vertex_array(self._prog, [
                 (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
                 (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
@@ -211,6 +213,15 @@ class Renderer:
         for name, uv in (part_texcoords or {}).items():
             self._parts[name][1].write(np.asarray(uv, np.float32).tobytes())
             self._textured_parts.add(name)
+
+    def move_part(self, name: str, vertices: np.ndarray) -> None:
+        """Draw part `name` at new positions (K, 3), model units, from the next frame on
+        (its normals stay those of its rest shape)."""
+        buf = self._part_pos[name]
+        v = np.ascontiguousarray(vertices, np.float32)
+        if v.nbytes != buf.size:
+            raise ValueError(f"part {name} has {buf.size // 12} vertices, got shape {v.shape}")
+        buf.write(v.tobytes())
 
     # ------------------------------------------------------------------ frame
     def render(self, vertices: np.ndarray, *, mode: str = "shaded", wireframe: bool = False,

@@ -11,6 +11,7 @@ import numpy as np
 
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
+from streamface.render.cavity import FollowingCavity
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.posed import PosedHead
 from streamface.render.renderer import Renderer, View
@@ -37,6 +38,10 @@ class TargetRenderer:
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop, fixed
         from the neutral fitted model; see `render.framing`). `crop` is the part of
         the photo shown, photo pixels (x0, y0, x1, y1), None without a target.
+
+    A target whose `mouth` is "teeth" (`streamface.target.MOUTH_MODES`) has its
+    cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
+    hung from the lips each frame; else the parts stay where the model was built.
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
@@ -61,6 +66,9 @@ class TargetRenderer:
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
+        follow = target is not None and target.mouth == "teeth" and "mouth_cavity" in model.parts
+        self.cavity = FollowingCavity(model) if follow else None
+        self.teeth = target.teeth if target is not None else None
 
     @property
     def zones(self) -> str:
@@ -97,6 +105,10 @@ class TargetRenderer:
         """
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
+        if self.cavity is not None:
+            self.renderer.move_part("mouth_cavity", self.cavity.vertices(self._verts))
+        if self.teeth is not None:
+            self.renderer.move_part("teeth", self.teeth.vertices(self._verts))
         self.last_deform_s = time.perf_counter() - t0
         m, backdrop = self.head.frame(self._verts, pose)
         if self.target is None:
