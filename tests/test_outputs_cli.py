@@ -19,27 +19,38 @@ osc_bundle = pytest.importorskip("pythonosc.osc_bundle")
 
 
 class Collector(threading.Thread):
-    """A UDP receiver on 127.0.0.1 that keeps every datagram until `quiet_s` pass without one."""
+    """A UDP receiver on 127.0.0.1 that keeps every datagram until `quiet_s` pass without one,
+    or until `stop` and every datagram already queued has been read (a loaded machine can
+    leave some in the socket after the sender has exited)."""
 
     def __init__(self, quiet_s=20.0):
         super().__init__(daemon=True)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
-        self.sock.settimeout(quiet_s)
+        self.sock.settimeout(0.2)
+        self.quiet_s = quiet_s
+        self.stopping = threading.Event()
         self.address = f"127.0.0.1:{self.sock.getsockname()[1]}"
         self.datagrams = []
         self.start()
 
     def run(self):
-        try:
-            while True:
+        quiet = 0.0
+        while quiet < self.quiet_s:
+            try:
                 self.datagrams.append(self.sock.recvfrom(65536)[0])
-        except (socket.timeout, OSError):
-            pass
+                quiet = 0.0
+            except socket.timeout:
+                if self.stopping.is_set():
+                    return
+                quiet += 0.2
+            except OSError:
+                return
 
     def stop(self):
+        self.stopping.set()
+        self.join(30)
         self.sock.close()
-        self.join(5)
 
 
 def test_the_readme_example_retargets_the_samples(tmp_path):
