@@ -126,6 +126,8 @@ class Renderer:
         self._col_buf = ctx.buffer(np.ascontiguousarray(model.colors, np.float32).tobytes())
         self._uv_buf = ctx.buffer(reserve=n * 8, dynamic=True)
         self._uv_buf.write(np.zeros((n, 2), np.float32).tobytes())
+        self.skin_positions, self.skin_texcoords = self._pos_buf, self._uv_buf   # for layers
+        self.layers: list = []            # drawn over the textured skin: .draw(mvp), .release()
         ibo = ctx.buffer(self._tris.tobytes())
         self._skin = ctx.vertex_array(self._prog, [
             (self._pos_buf, "3f", "in_pos"), (self._nrm_buf, "3f", "in_normal"),
@@ -137,7 +139,6 @@ class Renderer:
         self._edges = ctx.vertex_array(self._line_prog, [(self._pos_buf, "3f", "in_pos")],
                                        ctx.buffer(edges.tobytes()), mode=moderngl.LINES)
         self._parts = {}
-        self._part_pos = {}                   # each part's position buffer (`move_part`)
         for name, part in model.parts.items():
             pv = part.vertices.astype(np.float32)
             pn = np.zeros_like(pv)
@@ -147,12 +148,11 @@ class Renderer:
             uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
             uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
             pos, part_ibo = ctx.buffer(pv.tobytes(), dynamic=True), ctx.buffer(part.triangles.astype(np.int32).tobytes())
-            self._part_pos[name] = pos
             vao = ctx.vertex_array(self._prog, [
                 (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
                 (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
             self._parts[name] = (vao, uv, ctx.vertex_array(self._tex_prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv")],
-                                                            part_ibo))
+                                                            part_ibo), pos)
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
@@ -217,7 +217,7 @@ class Renderer:
     def move_part(self, name: str, vertices: np.ndarray) -> None:
         """Draw part `name` at new positions (K, 3), model units, from the next frame on
         (its normals stay those of its rest shape)."""
-        buf = self._part_pos[name]
+        buf = self._parts[name][3]              # its position buffer
         v = np.ascontiguousarray(vertices, np.float32)
         if v.nbytes != buf.size:
             raise ValueError(f"part {name} has {buf.size // 12} vertices, got shape {v.shape}")
@@ -269,9 +269,11 @@ class Renderer:
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
         self._tex_prog["mvp"].write(mvp)
-        for name, (lit, _, tex) in self._parts.items():
+        for name, (lit, _, tex, _) in self._parts.items():
             (tex if textured and name in self._textured_parts else lit).render()
         (self._skin_textured if textured else self._skin).render()
+        for layer in self.layers if textured else ():
+            layer.draw(mvp)
         if wireframe:
             self._line_prog["mvp"].write(mvp)
             self._line_prog["color"].value = (0.1, 0.1, 0.1) if not textured else (0.2, 0.9, 0.3)
@@ -374,6 +376,8 @@ class Renderer:
         """Release the GL objects (the context too, if this renderer created it)."""
         self._drop_background()
         self._fbo.release()
+        for layer in self.layers:
+            layer.release()
         if self._texture is not None:
             self._texture.release()
         if self._own_ctx:
