@@ -55,6 +55,9 @@ def _mouth(p) -> None:
                    help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
                         "from them over a dark inside (teeth, default), or squeezed onto the cavity "
                         "behind the lips (squeezed, the earlier way)")
+    p.add_argument("--lids", choices=("shut", "stretched"), default="shut",
+                   help="a photo target's closing eyes: fading to the photo's own eyes shut (shut, "
+                        "default) or its lids stretched over them (stretched, the earlier way)")
 
 
 def _folder_fps(p) -> None:
@@ -271,7 +274,7 @@ def _run_solve(args) -> int:
 def _run_synth(args) -> int:
     from streamface.commands.synth import run_synth
     r = run_synth(args.params, args.out, args.target, args.size, args.fps, zones=args.zones, framing=args.framing,
-                  mouth=args.mouth, pose=not args.no_pose)
+                  mouth=args.mouth, lids=args.lids, pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {args.params}: {line}", file=sys.stderr)
     w, h = r["size"]
@@ -289,6 +292,7 @@ def _run_retarget(args) -> int:
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
+                     lids=args.lids,
                      vmc=args.vmc, fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
@@ -305,7 +309,7 @@ def _run_play(args) -> int:
         raise StreamfaceError("several recordings need --average or --blend")
     r = run_play(args.recordings, args.out, args.target, args.size, args.fps, mode,
                  args.blend if args.blend is not None else 0.5, args.gain, zones=args.zones,
-                 framing=args.framing, mouth=args.mouth, vmc=args.vmc, pose=not args.no_pose)
+                 framing=args.framing, mouth=args.mouth, lids=args.lids, vmc=args.vmc, pose=not args.no_pose)
     for line in r["problems"][:10]:
         print(f"streamface: {line}", file=sys.stderr)
     report_vmc(r["vmc"])
@@ -328,7 +332,7 @@ def _run_live(args) -> int:
     r = run_live(args.source or args.camera, args.target, target_video=args.target_video,
                  size=args.size, side_by_side=args.side_by_side,
                  max_seconds=args.max_seconds, params_out=args.params_out, msaa=args.msaa,
-                 zones=args.zones, framing=args.framing, mouth=args.mouth, vmc=args.vmc,
+                 zones=args.zones, framing=args.framing, mouth=args.mouth, lids=args.lids, vmc=args.vmc,
                  **cli_pose.pose_kwargs(args))
     report_vmc(r["vmc"])
     live_summary(r)

@@ -87,3 +87,28 @@ def test_shut_lids_draw_the_shut_eye_image_and_open_lids_are_unchanged(photo):
         box = (slice(y0, y1), slice(x0, x1))
         assert np.abs(shut[box] - want[box]).mean() < 4, side
         assert np.abs(stretched[box] - want[box]).mean() > 8, side
+
+
+def test_lids_option_chooses_the_shut_eye_image_or_the_stretched_lids(tmp_path):
+    """synth --lids: a blink row differs between shut (default) and stretched; a rest row
+    renders the same either way."""
+    import cv2
+    from streamface import expressions as E
+    from streamface.commands.synth import run_synth
+    from streamface.io.params_csv import ParamsCsvWriter
+    from streamface.samples import PHOTO
+
+    rec = tmp_path / "p.csv"
+    with ParamsCsvWriter(rec) as w:
+        w.write(0, 0.0, True, P.zeros())
+        w.write(1, 0.04, True, E.preset("blink"))
+    frames = {}
+    for lids in ("shut", "stretched"):
+        out = tmp_path / lids
+        out.mkdir()
+        run_synth(rec, f"{out}/", PHOTO, size=(256, 256), lids=lids, pose=False)
+        frames[lids] = [cv2.imread(str(p)).astype(int) for p in sorted(out.glob("*.png"))]
+    rest = np.abs(frames["shut"][0] - frames["stretched"][0])
+    blink = np.abs(frames["shut"][1] - frames["stretched"][1])
+    assert rest.max() == 0
+    assert (blink.max(axis=2) > 40).sum() > 50

@@ -22,7 +22,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              size=None, side_by_side: bool = False,
              max_seconds: float | None = None, params_out: Path | None = None, calibration_s: float = 1.0,
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
-             warmup_s: float = 0.0, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
+             warmup_s: float = 0.0, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
              vmc: str | None = None, pose: bool = True, pose_normalise: str = "3d") -> dict:
     """A camera (or a file paced at its frame rate) drives the target in a window.
 
@@ -32,7 +32,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     ----------
     source : str
         A camera index, or a video file standing in for a camera.
-    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, framing, mouth, vmc, pose, pose_normalise
+    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, framing, mouth, lids, vmc, pose, pose_normalise
         As for `run_retarget`.
     max_seconds : float or None
         Stop after this long.
@@ -60,7 +60,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     w, h = TargetRenderer.output_size(size, target, framing)
     win = Window(w * (2 if side_by_side else 1), h, "streamface live") if window else None
     renderer = TargetRenderer((w, h), target, samples=msaa, ctx=win.ctx if win else None, zones=zones,
-                              framing=framing)
+                              framing=framing, shut_eyes=lids == "shut")
     src = open_source(source)
     live = LatestFrameSource(src, pace=not source.isdigit())
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),

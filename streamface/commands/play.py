@@ -14,7 +14,7 @@ from streamface.temporal.tracks import combine
 
 def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None = None, size=None,
              fps: float = 30.0, mode: str = "first", blend: float = 0.5, gain: float = 1.0,
-             progress: bool | None = None, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
+             progress: bool | None = None, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
              vmc: str | None = None, pose: bool = True) -> dict:
     """Render one recording, the average of several, or a blend of two, resampled to fps.
 
@@ -45,6 +45,9 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     mouth : str
         How a photo target's open mouth is drawn: "teeth" or "squeezed" (the earlier
         way; see `streamface.target.MOUTH_MODES`).
+    lids : str
+        How a photo target's eyes shut: "shut" (fading to the photo's eyes shut) or
+        "stretched" (its lids stretched over them, the earlier way).
     vmc : str or None
         HOST:PORT of an avatar app: each frame is sent there too (VMC protocol),
         and the playback is paced at fps.
@@ -62,7 +65,7 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     tracks = [read_params_csv(p) for p in recordings]
     rows = P.clamp(combine(tracks, fps, mode, blend) * gain)
     target = load_target(target_photo, zones, mouth) if target_photo else None
-    renderer = TargetRenderer(size, target, zones=zones, framing=framing)
+    renderer = TargetRenderer(size, target, zones=zones, framing=framing, shut_eyes=lids == "shut")
     poses = combine(tracks, fps, mode, blend, "pose") if pose and all(tr.pose is not None for tr in tracks) \
         else None
     with VmcSender(vmc) if vmc else nullcontext() as sender:

@@ -22,7 +22,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  params_out: Path | None = None, side_by_side: bool = False, size=None, method: str = "lsq",
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
-                 realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
+                 realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True,
                  pose_normalise: str = "3d") -> dict:
     """A source's expressions onto a target, one output frame per input frame.
@@ -60,9 +60,9 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         Pace a file source by its timestamps instead of reading it as fast as possible.
     zones : str
         The model variant of the target and of the subject's solver (see `load_generic`).
-    framing, mouth : str
-        "photo" (the whole photo) or "face" (a steady head-and-shoulders crop); how a
-        photo target's open mouth is drawn (`streamface.target.MOUTH_MODES`).
+    framing, mouth, lids : str
+        "photo" or "face" (a steady head-and-shoulders crop); a photo target's open mouth
+        (`target.MOUTH_MODES`); its eyes shut: "shut" (`render.closed_lids`) or "stretched".
     vmc : str or None
         HOST:PORT of an avatar app to send each frame's expression to (VMC protocol, `io.vmc`).
     fixed_neutral : bool
@@ -79,7 +79,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     from streamface.target import target_of
 
     target = target_of(target_photo, target_video, zones, mouth)
-    renderer = TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing)
+    renderer = TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing, shut_eyes=lids == "shut")
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \

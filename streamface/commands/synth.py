@@ -12,7 +12,7 @@ from streamface.render.target_renderer import TargetRenderer
 
 def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = None,
               size: tuple[int, int] | None = None, fps: float | None = None,
-              progress: bool | None = None, zones: str = "shared", framing: str = "photo", mouth: str = "teeth",
+              progress: bool | None = None, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
               pose: bool = True) -> dict:
     """Render a parameter CSV, one frame per row (with its head pose, if recorded), into a video.
 
@@ -37,6 +37,9 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
     mouth : str
         How a photo target's open mouth is drawn: "teeth" or "squeezed" (the earlier
         way; see `streamface.target.MOUTH_MODES`).
+    lids : str
+        How a photo target's eyes shut: "shut" (fading to the photo's eyes shut) or
+        "stretched" (its lids stretched over them, the earlier way).
 
     Returns
     -------
@@ -47,7 +50,7 @@ def run_synth(params_csv: Path, out: str | Path, target_photo: Path | None = Non
 
     track = read_params_csv(params_csv)
     target = load_target(target_photo, zones, mouth) if target_photo else None
-    renderer = TargetRenderer(size, target, zones=zones, framing=framing)
+    renderer = TargetRenderer(size, target, zones=zones, framing=framing, shut_eyes=lids == "shut")
     if fps is None:
         dt = np.diff(track.time_s)
         fps = float(1.0 / np.median(dt)) if dt.size and np.median(dt) > 0 else 25.0
