@@ -147,12 +147,12 @@ class Renderer:
                 pn = -pn                                  # seen from inside
             uv = ctx.buffer(reserve=len(pv) * 8, dynamic=True)
             uv.write(np.zeros((len(pv), 2), np.float32).tobytes())
-            pos, part_ibo = ctx.buffer(pv.tobytes()), ctx.buffer(part.triangles.astype(np.int32).tobytes())
+            pos, part_ibo = ctx.buffer(pv.tobytes(), dynamic=True), ctx.buffer(part.triangles.astype(np.int32).tobytes())
             vao = ctx.vertex_array(self._prog, [
                 (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
                 (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
             self._parts[name] = (vao, uv, ctx.vertex_array(self._tex_prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv")],
-                                                            part_ibo))
+                                                            part_ibo), pos)
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
@@ -214,6 +214,15 @@ class Renderer:
             self._parts[name][1].write(np.asarray(uv, np.float32).tobytes())
             self._textured_parts.add(name)
 
+    def move_part(self, name: str, vertices: np.ndarray) -> None:
+        """Draw part `name` at new positions (K, 3), model units, from the next frame on
+        (its normals stay those of its rest shape)."""
+        buf = self._parts[name][3]              # its position buffer
+        v = np.ascontiguousarray(vertices, np.float32)
+        if v.nbytes != buf.size:
+            raise ValueError(f"part {name} has {buf.size // 12} vertices, got shape {v.shape}")
+        buf.write(v.tobytes())
+
     # ------------------------------------------------------------------ frame
     def render(self, vertices: np.ndarray, *, mode: str = "shaded", wireframe: bool = False,
                view: str | View | None = None, background_image: bool = False,
@@ -260,7 +269,7 @@ class Renderer:
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
         self._tex_prog["mvp"].write(mvp)
-        for name, (lit, _, tex) in self._parts.items():
+        for name, (lit, _, tex, _) in self._parts.items():
             (tex if textured and name in self._textured_parts else lit).render()
         (self._skin_textured if textured else self._skin).render()
         for layer in self.layers if textured else ():
