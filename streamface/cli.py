@@ -73,9 +73,10 @@ def _neutral(p) -> None:
                                                  "expressive frames of the first --calibration seconds, "
                                                  "re-estimated as the clip goes on)")
     p.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
-                   help="window of the first neutral estimate (default: 10 for a file, 1 for a camera)")
+                   help="window of the first neutral estimate (default: 10 for a file, 1 for a camera or "
+                        "with --fixed-neutral)")
     p.add_argument("--fixed-neutral", action="store_true",
-                   help="the neutral as the plain median of the first --calibration (default 1) seconds, "
+                   help="the neutral as the plain median of the first --calibration seconds (default 1 here), "
                         "never re-estimated (the earlier behaviour)")
 
 

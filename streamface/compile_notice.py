@@ -10,7 +10,7 @@ import sys
 
 from numba.core import event
 
-MESSAGE = "streamface: compiling kernels (first run only)..."
+MESSAGE = "streamface: compiling kernels (once; numba caches them)..."
 
 
 class CompileNotice(event.Listener):
