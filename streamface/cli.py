@@ -65,7 +65,8 @@ def _folder_fps(p) -> None:
 
 
 def _source(p) -> None:
-    p.add_argument("source", metavar="SOURCE")
+    p.add_argument("source", metavar="SOURCE",
+                   help="a video file, an image, a folder of frames (sorted by name) or a camera index (0, 1, ...)")
 
 
 def _neutral(p) -> None:
