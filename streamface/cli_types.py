@@ -17,12 +17,17 @@ def parse_size(text: str) -> tuple[int, int]:
     return parts[0], parts[1]
 
 
-def positive_float(text: str) -> float:
-    """An argparse type: a number in (0, 1000]."""
+def _number(text: str) -> float:
+    """`text` as a float, or argparse's error naming it."""
     try:
-        v = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a number in (0, 1000]."""
+    v = _number(text)
     if not (0 < v <= 1000):
         raise argparse.ArgumentTypeError(f"expected a number in (0, 1000], got {text!r}")
     return v
@@ -30,10 +35,7 @@ def positive_float(text: str) -> float:
 
 def unit_fraction(text: str) -> float:
     """An argparse type: a number in [0, 1] (play's --blend weight)."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    v = _number(text)
     if not (0 <= v <= 1):
         raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
     return v
