@@ -172,3 +172,21 @@ def test_a_part_moved_with_the_wrong_vertex_count_is_refused():
     r.move_part("mouth_cavity", model.parts["mouth_cavity"].vertices + [0.0, 0.0, -0.01])
     with pytest.raises(ValueError, match="vertices"):
         r.move_part("mouth_cavity", np.zeros((n - 1, 3)))
+
+
+def test_the_inner_lip_rows_are_smoothed_from_corner_to_corner():
+    from streamface.vision.photo_mouth import smooth_rows
+    xs = np.linspace(-HALF, HALF, 15)
+    rows = np.c_[upper_inner(xs), lower_inner(xs)]
+    # a smile's opening (a quartic through the corners) comes back as it was
+    assert np.allclose(smooth_rows(xs, rows, 7), rows, atol=1e-9)
+    # columns where a finder saw the lips meet (the lower row on the upper) beside the
+    # open ones: the opening no longer drops to nothing from one column to the next
+    jagged = rows.copy()
+    jagged[[1, 2, 12, 13], 1] = jagged[[1, 2, 12, 13], 0]
+    out = smooth_rows(xs, jagged, 7)
+    gap = out[:, 0] - out[:, 1]
+    assert np.allclose(out[[0, -1]], rows[[0, -1]])                  # the corners stay
+    true = rows[:, 0] - rows[:, 1]
+    assert (gap >= 0).all() and gap[1] > 0.2 * true[1] and gap[13] > 0.2 * true[13]
+    assert np.abs(np.diff(gap)).max() < 0.5 * np.abs(np.diff(jagged[:, 0] - jagged[:, 1])).max()

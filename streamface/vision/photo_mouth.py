@@ -74,7 +74,7 @@ def photo_inner_lips(bgr: np.ndarray, sim: Similarity, points: np.ndarray, upper
     (upper, lower), model units, for the rows' rest positions `upper`, `lower` (C, 2);
     the end columns (the corners) and the middle one (the named inner lip points) keep
     theirs, and no column opens wider than 1.2 times the middle, nor strays more than
-    the middle's opening from the lips' line."""
+    the middle's opening from the lips' line; the rows then smoothed (`smooth_rows`)."""
     xs = 0.5 * (upper[:, 0] + lower[:, 0])
     found = inner_lip_rows(bgr, sim, points, xs, 0.5 * (upper[:, 1] + lower[:, 1]))
     keep = np.c_[upper[:, 1], lower[:, 1]]
@@ -86,4 +86,48 @@ def photo_inner_lips(bgr: np.ndarray, sim: Similarity, points: np.ndarray, upper
     ok = np.isfinite(found).all(axis=1) & ~fixed & (found[:, 0] - found[:, 1] <= 1.2 * gap + 1e-9) \
         & (found[:, 0] - line <= gap + 0.02) & (line - found[:, 1] <= gap + 0.02)
     keep[ok] = found[ok]
-    return keep
+    return smooth_rows(xs, keep, mid)
+
+
+#: How much more the middle column (the extractor's named inner lip points) counts
+#: than each other column in `smooth_rows`.
+MIDDLE_WEIGHT = 4.0
+
+
+def smooth_rows(xs: np.ndarray, heights: np.ndarray, mid: int) -> np.ndarray:
+    """The inner lip rows as smooth curves from corner to corner.
+
+    Column by column the measured rows jump (a column where the finder saw the lips
+    meet beside one where it saw the teeth): drawn, the opening's edge was a jagged
+    line, and as the mouth opened the dark inside showed as a jagged band under the
+    teeth. Each row is fitted, by least squares over its inner columns (the middle
+    one `MIDDLE_WEIGHT` times), as the line between its ends (the corners, kept) plus
+    (1 - s^2)(c0 + c1 s + c2 s^2), s from -1 at one corner to 1 at the other: a
+    quartic through the corners that can bow, tilt and flatten like a smile's
+    opening. The lower row is kept on or below the upper.
+
+    Parameters
+    ----------
+    xs : ndarray, shape (C,)
+        The columns' x, model units, corner to corner (C >= 3).
+    heights : ndarray, shape (C, 2)
+        (upper, lower) inner lip y per column, model units.
+    mid : int
+        The middle column.
+
+    Returns
+    -------
+    ndarray, shape (C, 2)
+    """
+    s = 2.0 * (xs - xs[0]) / (xs[-1] - xs[0]) - 1.0
+    w = np.ones(len(xs))
+    w[mid] = MIDDLE_WEIGHT
+    basis = (1.0 - s[:, None] ** 2) * s[:, None] ** np.arange(3)
+    out = np.array(heights, float)
+    inner = slice(1, -1)
+    for k in range(2):
+        base = out[0, k] + (out[-1, k] - out[0, k]) * 0.5 * (s + 1.0)
+        c = np.linalg.lstsq(basis[inner] * w[inner, None], (out[inner, k] - base[inner]) * w[inner], rcond=None)[0]
+        out[inner, k] = base[inner] + basis[inner] @ c
+    out[:, 1] = np.minimum(out[:, 1], out[:, 0])
+    return out
