@@ -15,6 +15,7 @@ from streamface.model.teeth import TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.extract import Extractor, as_bgr
+from streamface.vision.photo_brows import photo_brows
 from streamface.vision.photo_mouth import photo_inner_lips
 from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re-exported)
 
@@ -44,12 +45,14 @@ class Target:
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
-                      zones: str = "shared", mouth: str = "teeth") -> Target:
+                      zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
     points (26, 2): the face's points in the photo, if already known (else extracted);
-    mouth: one of `MOUTH_MODES`."""
+    mouth: one of `MOUTH_MODES`; fringe_brows: brow points found on the edge of a
+    fringe of hair are looked for again below it (`vision.photo_brows`; False: as
+    the extractor found them)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -61,6 +64,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points
     try:
+        if fringe_brows:
+            points = photo_brows(img, points)
         pts = normalize_points(points)
     except DegenerateFrame:
         raise StreamfaceError(f"the target {name}'s eyes could not be located") from None

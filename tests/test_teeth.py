@@ -158,8 +158,9 @@ def test_an_opening_mouth_on_the_astronaut_shows_her_teeth_under_her_lip_and_dar
     gray = cv2.cvtColor(opened.astype(np.uint8), cv2.COLOR_RGB2GRAY)[:, x - 3:x + 4].mean(axis=1)
     deformed = synth.deformer.apply(P.from_dict({"orbicularis_oris_vertical": 1.0}))
     lo_now = astro.to_image.to_image(deformed[astro.model.feature_points[POINT_INDEX["lip_lower_inner"]], None, :2])[0, 1]
+    assert lo_now > y_lo + 6                                        # the lower lip dropped
     teeth = gray[y_up + 1:y_up + 4].mean()                         # just under the upper lip: her teeth
-    inside = gray[int(lo_now) - 4:int(lo_now) - 1].mean()          # just above the dropped lower lip: dark
+    inside = gray[y_lo + 1:y_lo + 4].mean()                        # under where her teeth end: dark
     assert teeth > 180 and inside < 80, (teeth, inside)
 
 

@@ -17,14 +17,8 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.vision import mouth, parts
-from streamface.vision.extract import prefiltered
+from streamface.vision.photo_patch import canonical_patch, patch_to_image  # noqa: F401 (re-exported)
 from streamface.vision.shape import Similarity
-
-
-def patch_to_image(sim: Similarity) -> np.ndarray:
-    """2x3 affine map from canonical patch pixels to image pixels, for `sim` (model -> image)."""
-    to_model = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
-    return sim.matrix() @ to_model
 
 
 def inner_lip_rows(bgr: np.ndarray, sim: Similarity, points: np.ndarray, xs: np.ndarray,
@@ -49,10 +43,7 @@ def inner_lip_rows(bgr: np.ndarray, sim: Similarity, points: np.ndarray, xs: np.
         (upper, lower) inner lip y per column, model units (equal where the lips
         meet); NaN where the column lies outside the mouth's window.
     """
-    m = patch_to_image(sim)
-    src, m_src = prefiltered(bgr, m)
-    patch = cv2.warpAffine(src, m_src, (parts.PATCH_W, parts.PATCH_H),
-                           flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+    patch = canonical_patch(bgr, sim)
     gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
     expect = parts.to_patch(points)
     r0, r1, c0, c1 = mouth.mouth_window(expect, 0.12)
