@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--no-shut-eyes] [--mouth teeth|squeezed]
+                                  [--no-shut-eyes] [--mouth teeth|upper-teeth|squeezed]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -301,7 +301,7 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
-    ap.add_argument("--mouth", choices=("teeth", "squeezed"), default="teeth",
+    ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")

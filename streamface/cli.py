@@ -51,10 +51,11 @@ def _zones(p) -> None:
 
 
 def _mouth(p) -> None:
-    p.add_argument("--mouth", choices=("teeth", "squeezed"), default="teeth",
+    p.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
                    help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
-                        "from them over a dark inside (teeth, default), or squeezed onto the cavity "
-                        "behind the lips (squeezed, the earlier way)")
+                        "from them over a dark inside, lower teeth rising behind the lower lip (teeth, "
+                        "default); the same without the lower teeth (upper-teeth); or squeezed onto the "
+                        "cavity behind the lips (squeezed, the earlier way)")
     p.add_argument("--lids", choices=("shut", "stretched"), default="shut",
                    help="a photo target's closing eyes: fading to the photo's own eyes shut (shut, "
                         "default) or its lids stretched over them (stretched, the earlier way)")

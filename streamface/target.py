@@ -11,7 +11,7 @@ from streamface.errors import StreamfaceError
 from streamface.io.sources import read_image
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import fit_neutral
-from streamface.model.teeth import TeethBands, teeth_bands
+from streamface.model.teeth import LOWER_TEETH, TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.extract import Extractor, as_bgr
@@ -22,11 +22,13 @@ from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re
 
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
-#: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips,
-#: `model.teeth`, over the dark cavity bowl, which follows the corners,
-#: `render.cavity`) or "squeezed" (the earlier way: the inner lips fitted at the
-#: midline only, the photo's opening squeezed onto the static bowl, `inside_the_lips`).
-MOUTH_MODES = ("teeth", "squeezed")
+#: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
+#: band of lower teeth rising behind the lower lip, `model.teeth`, over the dark cavity
+#: bowl, which follows the corners, `render.cavity`), "upper-teeth" (the same without
+#: the lower teeth: the dark inside reaches from the upper teeth down to the lip) or
+#: "squeezed" (the earlier way: the inner lips fitted at the midline only, the photo's
+#: opening squeezed onto the static bowl, `inside_the_lips`).
+MOUTH_MODES = ("teeth", "upper-teeth", "squeezed")
 
 
 @dataclass(frozen=True)
@@ -79,12 +81,13 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     textured = [n for n in model.parts if n.startswith("eyeball") or (n == "mouth_cavity" and lips_parted(pts))]
     parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured}
     teeth = None
-    if "mouth_cavity" in parts and mouth == "teeth":
+    if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
-        teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model))
+        teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
+                            lower_teeth=LOWER_TEETH if mouth == "teeth" else 0.0)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
-        parts["teeth"] = uv(teeth.part.vertices[:, :2])
+        parts["teeth"] = uv(teeth.texture_xy)
     elif "mouth_cavity" in parts:
         parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts, teeth,

@@ -108,14 +108,14 @@ def test_the_teeth_bands_hang_from_the_lips_and_meet_at_rest():
     model = fit_neutral(load_generic(), MEAN_SHAPE)
     up, lo = (np.asarray(model.rows[n]) for n in ("lip_upper_inner", "lip_lower_inner"))
     bands = teeth_bands(model, np.full(len(up), 0.7))
-    rest = bands.vertices(model.vertices).reshape(len(up), 6, 3)
+    rest = bands.vertices(model.vertices)[:6 * len(up)].reshape(len(up), 6, 3)
     assert np.allclose(rest[:, 2, :2], rest[:, 3, :2])             # the two bands meet at the cut
     assert np.allclose(rest[:, 1, :2], model.vertices[up, :2]) and np.allclose(rest[:, 4, :2], model.vertices[lo, :2])
     moved = model.vertices.copy()
     inner = slice(1, -1)                                           # the rows share their end vertices, the corners
     moved[lo[inner], 1] -= 0.1                                     # the lower lip drops
     moved[up[inner], 0] += 0.02                                    # the upper lip shifts
-    now = bands.vertices(moved).reshape(len(up), 6, 3)
+    now = bands.vertices(moved)[:6 * len(up)].reshape(len(up), 6, 3)
     assert np.allclose(now[inner, :3, :2] - rest[inner, :3, :2], [0.02, 0.0])
     assert np.allclose(now[inner, 3:, :2] - rest[inner, 3:, :2], [0.0, -0.1])
     assert (rest[:, :, 2] < model.vertices[np.r_[up, lo], 2].min()).all()   # behind the lips
@@ -161,7 +161,32 @@ def test_an_opening_mouth_on_the_astronaut_shows_her_teeth_under_her_lip_and_dar
     assert lo_now > y_lo + 6                                        # the lower lip dropped
     teeth = gray[y_up + 1:y_up + 4].mean()                         # just under the upper lip: her teeth
     inside = gray[y_lo + 1:y_lo + 4].mean()                        # under where her teeth end: dark
-    assert teeth > 180 and inside < 80, (teeth, inside)
+    lower_teeth = gray[int(lo_now) - 3:int(lo_now) - 1].mean()     # just above the dropped lower lip: teeth
+    assert teeth > 180 and inside < 80 and lower_teeth > 180, (teeth, inside, lower_teeth)
+
+
+def test_the_lower_teeth_rise_above_the_lower_lip_as_it_drops():
+    from streamface.model.face import load_generic
+    from streamface.model.fitting import fit_neutral
+    from streamface.model.teeth import LOWER_TEETH_FOLLOW, teeth_bands
+    model = fit_neutral(load_generic(), MEAN_SHAPE)
+    up, lo = (np.asarray(model.rows[n]) for n in ("lip_upper_inner", "lip_lower_inner"))
+    model.vertices[up[1:-1], 1] += 0.06                            # an opening to hold teeth
+    bands = teeth_bands(model, np.ones(len(up)))                   # all the photo's teeth are upper ones
+    c = len(up)
+    rest = bands.vertices(model.vertices)[6 * c:].reshape(c, 2, 3)
+    assert np.allclose(rest[:, 0, :2], model.vertices[lo, :2])     # at rest behind the lower lip, top on its edge
+    height = rest[:, 0, 1] - rest[:, 1, 1]
+    opening = model.vertices[up, 1] - model.vertices[lo, 1]
+    assert np.allclose(height, 0.5 * opening) and (height[1:-1] > 0.03).all()     # half the upper teeth's
+    tex = bands.texture_xy[6 * c:].reshape(c, 2, 2)                # upside down: the top shows the teeth's edge
+    assert np.allclose(tex[:, 0], model.vertices[lo, :2]) and (tex[1:-1, 1, 1] > tex[1:-1, 0, 1]).all()
+    moved = model.vertices.copy()
+    moved[lo[1:-1], 1] -= 0.1
+    now = bands.vertices(moved)[6 * c:].reshape(c, 2, 3)
+    assert np.allclose(now[1:-1, 0, 1] - rest[1:-1, 0, 1], -0.1 * LOWER_TEETH_FOLLOW)   # the top lags the lip
+    assert np.allclose(now[1:-1, 1, 1] - rest[1:-1, 1, 1], -0.1)                        # the bottom goes with it
+    assert len(teeth_bands(model, np.ones(c), lower_teeth=0.0).part.triangles) == 8 * (c - 1)
 
 
 def test_a_part_moved_with_the_wrong_vertex_count_is_refused():

@@ -14,8 +14,18 @@ photo where they lie), and as the mouth opens the upper teeth go with the upper 
 the lower teeth with the lower lip, and the dark cavity bowl behind shows between them;
 the bands narrow to the skin's corners wherever those go.
 
-    bands = teeth_bands(model, split)            # rest geometry, texture by its own positions
+Behind them a third band stands for the lower teeth, which a smiling photo hides
+behind its lower lip: at rest it lies behind that lip (from the lower inner lip down,
+`LOWER_TEETH` of the upper teeth's height), drawn with the photo's upper teeth
+upside down (its top edge is their biting edge); its top follows the lower lip only
+`LOWER_TEETH_FOLLOW` of the way, as a jaw's teeth lag the lip that opens over them,
+its bottom all the way. So an opening shows the lower teeth's edges rising above the
+lower lip and the dark inside between them and the upper teeth, not a black band
+from the upper teeth down to the lip (`teeth_bands(..., lower_teeth=0)` leaves it out).
+
+    bands = teeth_bands(model, split)            # rest geometry
     part_vertices = bands.vertices(deformed)     # (K, 3) per frame
+    photo_xy = bands.texture_xy                  # (K, 2) where each vertex shows the photo
 """
 from __future__ import annotations
 
@@ -30,6 +40,10 @@ from streamface.model.face import FaceModel, Part
 BEHIND_THE_LIP = 0.04
 #: The bands' colour where they are drawn untextured (shaded mode).
 TEETH_COLOUR = (0.85, 0.82, 0.76)
+#: The lower teeth's band: its height, a share of the photo's upper teeth at each column
+#: (less what the photo shows of its lower teeth there); how much of the lower lip's
+#: motion its top edge follows; how far behind the other bands it lies (model units).
+LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.6, 0.01
 
 
 @dataclass(frozen=True)
@@ -40,22 +54,32 @@ class TeethBands:
         Rest vertices (K, 3), model units, triangles (T, 3), colours (K, 3).
     anchors : ndarray, shape (K,)
         The skin vertex (an inner-lip vertex) each band vertex hangs from.
-    offsets : ndarray, shape (K, 2)
-        Each band vertex's offset from its anchor at rest, model units.
+    follow : ndarray, shape (K,)
+        The share of its anchor's motion each vertex follows (1: all of it).
+    texture_xy : ndarray, shape (K, 2)
+        Where each vertex shows the photo, model units (its rest place, but on the
+        lower teeth's band).
+    rest_anchors : ndarray, shape (K, 2)
+        The anchors' rest positions, model units.
     """
     part: Part
     anchors: np.ndarray
-    offsets: np.ndarray
+    follow: np.ndarray
+    texture_xy: np.ndarray
+    rest_anchors: np.ndarray
 
     def vertices(self, deformed: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """The bands' vertices (K, 3) on the skin's deformed vertices (N, 3), model units."""
+        """The bands' vertices (K, 3) on the skin's deformed vertices (N, 3), model units
+        (`part.vertices` with the skin at rest)."""
         out = self.part.vertices.copy() if out is None else out
-        out[:, :2] = deformed[self.anchors, :2] + self.offsets
+        moved = deformed[self.anchors, :2] - self.rest_anchors
+        out[:, :2] = self.part.vertices[:, :2] + self.follow[:, None] * moved
         return out
 
 
-def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_LIP) -> TeethBands:
-    """The two bands of a model's opening (see the module's docstring).
+def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_LIP,
+                lower_teeth: float = LOWER_TEETH) -> TeethBands:
+    """The bands of a model's opening (see the module's docstring).
 
     Parameters
     ----------
@@ -67,6 +91,8 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
         inner lip down to the lower (0 the upper lip, 1 the lower).
     behind : float
         How far each band reaches behind its lip, model units.
+    lower_teeth : float
+        The lower teeth's band's height, a share of the upper teeth's (0: no band).
 
     Returns
     -------
@@ -82,17 +108,32 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
     # per column, six vertices: upper band (behind the lip, on it, the cut), lower band (the cut, on it, behind)
     xy = np.stack([u0 + up, u0, cut, cut, l0, l0 - up], axis=1)                 # (C, 6, 2)
     anchors = np.stack([upper, upper, upper, lower, lower, lower], axis=1)      # (C, 6)
-    offsets = xy - model.vertices[anchors, :2]
     c = len(upper)
     idx = np.arange(c * 6).reshape(c, 6)
+    strips = [(0, 1), (1, 2), (3, 4), (4, 5)]
+    # the lower teeth: two more vertices per column, the top (on the lower inner lip,
+    # showing the upper teeth's edge) and the bottom (behind the lower lip, showing them
+    # `height` up from their edge)
+    teeth, shown = u0[:, 1] - cut[:, 1], cut[:, 1] - l0[:, 1]          # the photo's upper, lower band
+    height = np.maximum(lower_teeth * teeth - shown, 0.0)
+    low_xy = np.stack([l0, l0 - height[:, None] * [0.0, 1.0]], axis=1)          # (C, 2, 2)
+    low_tex = np.stack([cut, cut + height[:, None] * [0.0, 1.0]], axis=1)
+    low_idx = c * 6 + np.arange(c * 2).reshape(c, 2)
     tris = []
     for j in range(c - 1):
-        for a, b in ((0, 1), (1, 2), (3, 4), (4, 5)):
+        for a, b in strips:
             tris += [(idx[j, a], idx[j + 1, a], idx[j + 1, b]), (idx[j, a], idx[j + 1, b], idx[j, b])]
+        if lower_teeth > 0:
+            a, b = low_idx[j], low_idx[j + 1]
+            tris += [(a[0], b[0], b[1]), (a[0], b[1], a[1])]
     z = _depth(model)
-    verts = np.c_[xy.reshape(-1, 2), np.full(c * 6, z)]
-    part = Part(verts, np.array(tris, np.int32), np.tile(np.float32(TEETH_COLOUR), (c * 6, 1)))
-    return TeethBands(part, anchors.reshape(-1).astype(np.int64), offsets.reshape(-1, 2))
+    flat = np.r_[xy.reshape(-1, 2), low_xy.reshape(-1, 2)]
+    verts = np.c_[flat, np.r_[np.full(c * 6, z), np.full(c * 2, z - LOWER_TEETH_BACK)]]
+    part = Part(verts, np.array(tris, np.int32), np.tile(np.float32(TEETH_COLOUR), (len(verts), 1)))
+    all_anchors = np.r_[anchors.reshape(-1), np.repeat(lower, 2)].astype(np.int64)
+    follow = np.r_[np.ones(c * 6), np.tile([LOWER_TEETH_FOLLOW, 1.0], c)]
+    return TeethBands(part, all_anchors, follow, np.r_[flat[:c * 6], low_tex.reshape(-1, 2)],
+                      model.vertices[all_anchors, :2].copy())
 
 
 def _depth(model: FaceModel) -> float:

@@ -44,7 +44,7 @@ class TargetRenderer:
         A photo target's closing lids fade to the photo's eyes shut (`render.closed_lids`);
         False: the photo's lids stretched over the opening only, as before.
 
-    A target whose `mouth` is "teeth" (`streamface.target.MOUTH_MODES`) has its
+    A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
     hung from the lips each frame; else the parts stay where the model was built.
     """
@@ -71,7 +71,7 @@ class TargetRenderer:
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
-        follow = target is not None and target.mouth == "teeth" and "mouth_cavity" in model.parts
+        follow = target is not None and target.mouth != "squeezed" and "mouth_cavity" in model.parts
         self.cavity = FollowingCavity(model) if follow else None
         self.teeth = target.teeth if target is not None else None
         self.shut_lids = None
