@@ -2,7 +2,8 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--no-shut-eyes] [--mouth teeth|upper-teeth|squeezed]
+                                  [--no-shut-eyes] [--no-lip-carry]
+                                  [--mouth teeth|upper-teeth|squeezed]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -91,7 +92,7 @@ def normalised(points: np.ndarray) -> np.ndarray:
 
 
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True, shut_eyes: bool = True, mouth: str = "teeth"):
+              adaptive: bool = True, shut_eyes: bool = True, mouth: str = "teeth", lip_carry: bool = True):
     """One pipeline pass over a clip, rendering its first target into `out_video`.
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
@@ -99,7 +100,7 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     target = load_target(first_target, mouth=mouth)
-    renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes)
+    renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, lip_carry=lip_carry)
     pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
@@ -215,7 +216,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral, not args.no_shut_eyes, args.mouth)
+                        not args.fixed_neutral, not args.no_shut_eyes, args.mouth, not args.no_lip_carry)
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -231,7 +232,8 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         t1 = time.perf_counter()
         target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
         if name != runs[0] and not (args.reuse and video.is_file()):
-            synth = TargetRenderer(None, target, samples=4, shut_eyes=not args.no_shut_eyes)
+            synth = TargetRenderer(None, target, samples=4, shut_eyes=not args.no_shut_eyes,
+                                   lip_carry=not args.no_lip_carry)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
                         poses=res.get("poses"))              # the same head motion as the first target
         model_m = target_model_measures(res, target)
@@ -308,6 +310,8 @@ def main(argv=None) -> int:
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")
     ap.add_argument("--no-shut-eyes", action="store_true",
                     help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
+    ap.add_argument("--no-lip-carry", action="store_true",
+                    help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")
     ap.add_argument("--json", default=None, help="write every score here")
     args = ap.parse_args(argv)

@@ -12,6 +12,7 @@ import numpy as np
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.cavity import FollowingCavity
+from streamface.render.lip_carry import LipCarry
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.closed_lids import ShutLids
 from streamface.render.posed import PosedHead
@@ -43,6 +44,9 @@ class TargetRenderer:
     shut_eyes : bool
         A photo target's closing lids fade to the photo's eyes shut (`render.closed_lids`);
         False: the photo's lids stretched over the opening only, as before.
+    lip_carry : bool
+        A photo target's outer lip rows are drawn carried with the mouth's corners
+        (`render.lip_carry`); False: as the muscles alone move them, as before.
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -50,7 +54,7 @@ class TargetRenderer:
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "shared", framing: str = "photo", shut_eyes: bool = True):
+                 zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -74,6 +78,7 @@ class TargetRenderer:
         follow = target is not None and target.mouth != "squeezed" and "mouth_cavity" in model.parts
         self.cavity = FollowingCavity(model) if follow else None
         self.teeth = target.teeth if target is not None else None
+        self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
@@ -115,6 +120,8 @@ class TargetRenderer:
         """
         t0 = time.perf_counter()
         self.deformer.apply(params, out=self._verts)
+        if self.lip_carry is not None:
+            self.lip_carry.apply(self._verts)
         if self.cavity is not None:
             self.renderer.move_part("mouth_cavity", self.cavity.vertices(self._verts))
         if self.teeth is not None:

@@ -1,0 +1,66 @@
+"""The lips' outer rows carried with the mouth's corners where a target is drawn.
+
+The mouth muscles move the corners and the inner lip rows; the lips' middle and
+outer rows (the red lips' outline) hardly follow: stretched, the model's corner
+points moved 0.075 eye distances out and the outer rows' next vertex 0.010-0.027,
+so the drawn lips grew thin spikes to the corners while their outline stayed. An
+observer (MediaPipe on the rendered photo, still frames) read the mouth's width change
+at 0.45-0.54 of the model's on the astronaut and 0.18-0.45 on franck's photo
+(pucker, stretch). Here those rows' vertices move at least as the corners do, spread
+along the mouth: across, the linear blend of the two corners' motion (the right one's
+at the right corner, the left one's at the left); up and down, each corner's own,
+falling off linearly to nothing at the mouth's middle, as `render.cavity` moves the
+cavity. Per axis a vertex keeps its own motion where that goes further the same way
+(a lower lip dropping as the mouth opens), and adds the corners' where the two
+disagree. The model's feature points (the corners and the lips' middle) are not
+moved, only how the lips between them are drawn: with it, the observer read 0.58-0.72
+of the model's width change on the astronaut, 0.35-0.59 on franck's photo.
+
+    carry = LipCarry(model)
+    carry.apply(deformed)              # (N, 3) in place, each frame after the deformation
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+from streamface.points import POINT_INDEX
+
+#: The rows carried: the lips' middle and outer rows (without their ends, the corners).
+CARRIED_ROWS = ("lip_upper_mid", "lip_upper_outer", "lip_lower_mid", "lip_lower_outer")
+
+
+class LipCarry:
+    """Carries a model's outer lip rows with its mouth corners (see the module's docstring).
+
+    Parameters
+    ----------
+    model : FaceModel
+        The model drawn, at rest; needs the rows `CARRIED_ROWS` and the mouth corners.
+    """
+
+    def __init__(self, model: FaceModel):
+        fp = model.feature_points
+        self._corners = (int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]]))
+        self._rest = np.asarray(model.vertices[:, :2], float).copy()
+        r, l = self._rest[self._corners[0]], self._rest[self._corners[1]]
+        if not abs(l[0] - r[0]) > 1e-6:
+            raise ValueError("the model's mouth corners coincide: no lips to carry")
+        idx = np.unique(np.concatenate([np.asarray(model.rows[n])[1:-1] for n in CARRIED_ROWS]))
+        idx = idx[~np.isin(idx, fp)]                                    # the feature points stay
+        self.vertices = idx
+        s = np.clip((self._rest[idx, 0] - r[0]) / (l[0] - r[0]), 0.0, 1.0)   # 0 right corner, 1 left
+        self._s = s
+        self._toward_r = np.clip(1.0 - 2.0 * s, 0.0, 1.0)
+        self._toward_l = np.clip(2.0 * s - 1.0, 0.0, 1.0)
+
+    def apply(self, deformed: np.ndarray) -> np.ndarray:
+        """Move the carried vertices of `deformed` (N, 3), model units, in place; returns it."""
+        dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
+        dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
+        rest = self._rest[self.vertices]
+        carried = np.c_[(1.0 - self._s) * dr[0] + self._s * dl[0], self._toward_r * dr[1] + self._toward_l * dl[1]]
+        own = deformed[self.vertices, :2] - rest
+        further = np.where(np.abs(own) > np.abs(carried), own, carried)
+        deformed[self.vertices, :2] = rest + np.where(own * carried >= 0.0, further, own + carried)
+        return deformed
