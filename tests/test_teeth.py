@@ -184,7 +184,7 @@ def test_the_lower_teeth_rise_above_the_lower_lip_as_it_drops():
     moved = model.vertices.copy()
     moved[lo[1:-1], 1] -= 0.1
     now = bands.vertices(moved)[6 * c:].reshape(c, 2, 3)
-    assert np.allclose(now[1:-1, 0, 1] - rest[1:-1, 0, 1], -0.1 * LOWER_TEETH_FOLLOW)   # the top lags the lip
+    assert np.allclose(now[1:-1, 0, 1] - rest[1:-1, 0, 1], -0.1 * LOWER_TEETH_FOLLOW) and LOWER_TEETH_FOLLOW < 1   # the top lags the lip
     assert np.allclose(now[1:-1, 1, 1] - rest[1:-1, 1, 1], -0.1)                        # the bottom goes with it
     assert len(teeth_bands(model, np.ones(c), lower_teeth=0.0).part.triangles) == 8 * (c - 1)
 

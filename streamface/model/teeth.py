@@ -43,7 +43,7 @@ TEETH_COLOUR = (0.85, 0.82, 0.76)
 #: The lower teeth's band: its height, a share of the photo's upper teeth at each column
 #: (less what the photo shows of its lower teeth there); how much of the lower lip's
 #: motion its top edge follows; how far behind the other bands it lies (model units).
-LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.6, 0.01
+LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.75, 0.01
 
 
 @dataclass(frozen=True)
