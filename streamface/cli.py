@@ -82,8 +82,10 @@ def _neutral(p) -> None:
 
 
 def _solver(p) -> None:
-    p.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
-                   help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
+    p.add_argument("--solver", choices=("lsq", "lsq-anchored", "thesis"), default="lsq",
+                   help="lsq (default: joint bounded least squares, the mouth's points in the mouth's own frame), "
+                        "lsq-anchored (the earlier lsq: the mouth's height under the eyes counts too) "
+                        "or thesis (eq. 4.1-4.4 as published)")
 
 
 def _live_outputs(p) -> None:

@@ -83,7 +83,9 @@ def test_extra_rows_see_a_channel_the_feature_points_do_not(model):
 def test_unobserved_extra_rows_give_the_plain_solve(model, deformer):
     moved, _ = skin_vertices(model)
     v = deformer.apply(0.8 * E.preset("happiness"))
-    plain = MuscleSolver(model).solve(v).params
+    # the skin rows' solve reads the feature points as "lsq-anchored" does (the mouth's
+    # height counts: the tracked skin around it says where it is)
+    plain = MuscleSolver(model).solve(v, "lsq-anchored").params
     dense = SkinRowsSolver(MuscleSolver(model), moved).solve(v, np.full((len(moved), 2), np.nan))
     assert np.allclose(dense, plain, atol=1e-6)
 

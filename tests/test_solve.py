@@ -83,6 +83,8 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
     # and the feature points re-projected from the solution are the observed ones (with
     # a light ridge: the default's 5e-2 trades exactness for stillness on noisy points;
     # every point weighed alike: the default's light outer lips trade it too)
+    # ("lsq" takes the mouth's common vertical shift out: one observation fewer, so the
+    # light ridge pulls the corner channels a little further, up to 0.034 on surprise)
     s = MuscleSolver(model, ridge=1e-3, point_weights=np.ones(len(POINT_INDEX)))
     fp = model.feature_points
     J = deformer.jacobian()[fp, :2, :].reshape(-1, P.N_CHANNELS)
@@ -91,9 +93,10 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
     for name in ("happiness", "sadness", "surprise", "fear", "anger", "disgust", "mouth_open", "pucker"):
         p = E.preset(name)
         v = deformer.apply(p)
-        r = s.solve(v, "lsq").params
-        assert np.abs(r - p)[seen].max() < 0.02, name
-        assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, name
+        for method, tol in (("lsq-anchored", 0.02), ("lsq", 0.04)):
+            r = s.solve(v, method).params
+            assert np.abs(r - p)[seen].max() < tol, (name, method)
+            assert np.abs(deformer.apply(r)[fp, :2] - v[fp, :2]).max() < 2e-3, (name, method)
 
 
 def test_light_outer_lips_still_reproduce_the_presets(model, deformer):
@@ -181,13 +184,36 @@ def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
     b = s._observed_displacement(truth) + rng.normal(0, 0.002, 2 * len(s.observed))
     start = np.clip(truth + rng.normal(0, 0.1, P.N_CHANNELS), P.LOWER, P.UPPER)   # near the limits too
     lo, hi = P.LOWER.astype(float), P.UPPER.astype(float)
-    c_kernel, c_numpy = start.copy(), start.copy()
-    s._c = c_kernel
-    s._refine(b)
-    R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo, hi, FD_STEP, SPHINCTERS[0],
-                        lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200))
-    assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
-    assert np.allclose(c_kernel, c_numpy, atol=1e-9)
+    for proj in (s._proj, None):                              # "lsq", "lsq-anchored"
+        c_kernel, c_numpy = start.copy(), start.copy()
+        s._c = c_kernel
+        s._refine(b, s._no_proj if proj is None else proj)
+        R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo, hi, FD_STEP, SPHINCTERS[0],
+                            lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200), proj)
+        assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
+        assert np.allclose(c_kernel, c_numpy, atol=1e-9)
+
+
+def test_a_shifted_mouth_is_not_an_expression_but_its_shape_is(model, deformer):
+    # all six mouth points 0.03 eye distances lower (what is left of a nod, say):
+    # "lsq" reads no mouth channel from it, "lsq-anchored" (the earlier lsq) opens the mouth
+    from streamface.solve.solvers import MOUTH_POINTS
+    fp = model.feature_points
+    s = MuscleSolver(model)
+    v = model.vertices.copy()
+    v[fp[list(MOUTH_POINTS)], 1] -= 0.03
+    k = P.CHANNEL_INDEX["orbicularis_oris_vertical"]
+    assert s.solve(v, "lsq-anchored").params[k] > 0.1
+    mouth = [i for i, n in enumerate(P.CHANNELS) if not n.startswith(("frontalis", "corrugator", "orbicularis_oculi"))]
+    assert np.abs(s.solve(v, "lsq").params[mouth]).max() < 0.02
+    # ...and the same shift on top of an opened, smiling mouth leaves its reading alone
+    p = E.preset("happiness") + E.preset("mouth_open")
+    opened = deformer.apply(P.clamp(p))
+    moved = opened.copy()
+    moved[fp[list(MOUTH_POINTS)], 1] -= 0.03
+    a, b = s.solve(opened, "lsq").params, s.solve(moved, "lsq").params
+    assert np.abs(a - b)[mouth].max() < 0.02
+    assert a[k] > 0.3
 
 
 @settings(max_examples=50, deadline=None)

@@ -61,13 +61,16 @@ def observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, c, verts,
 
 
 @njit(cache=True)
-def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge, b, c, fd_step, first_fd, sweeps):
+def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge, b, c, fd_step, first_fd, sweeps,
+                      proj):
     """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
     place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
     differences of step fd_step (within the bounds), then the box-bounded ridge
-    problem min |A dc - (b - model(c))|^2 + ridge |c + dc|^2 solved for c + dc. Each
+    problem min |P (A dc - (b - model(c)))|^2 + ridge |c + dc|^2 solved for c + dc. Each
     row of the model's displacement is weighted by w (2K,), as A0 and b already are.
-    The oracle is `_reference.gauss_newton_step`."""
+    proj: P (2K, 2K), a projection taking out what the solve must not read (see
+    `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
+    `_reference.gauss_newton_step`."""
     m, n = A0.shape
     k = xy.shape[0]
     verts = np.empty((k, 3))
@@ -92,6 +95,8 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     for i in range(m):
         for j in range(n):
             r[i] += A[i, j] * c[j]
+    if proj.shape[0] > 0:
+        A, r = _project(proj, A, r)
     G = np.zeros((n, n))
     h = np.zeros(n)
     for i in range(m):
@@ -103,3 +108,19 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     for j in range(n):
         G[j, j] += ridge
     box_ridge(G, h, lower, upper, c, sweeps)
+
+
+@njit(cache=True)
+def _project(proj, A, r):
+    """(P A, P r) for a projection P (m, m), A (m, n), r (m,)."""
+    m, n = A.shape
+    pa = np.zeros((m, n))
+    pr = np.zeros(m)
+    for i in range(m):
+        for k in range(m):
+            p = proj[i, k]
+            if p != 0.0:
+                pr[i] += p * r[k]
+                for j in range(n):
+                    pa[i, j] += p * A[k, j]
+    return pa, pr

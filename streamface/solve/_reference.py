@@ -25,11 +25,12 @@ def kkt_violation(G, h, lower, upper, c):
     return float(v.max()) if v.size else 0.0
 
 
-def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, first_fd, solve_box):
+def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, first_fd, solve_box, proj=None):
     """NumPy version of `_kernels.gauss_newton_step` (the solver's former `_refine`):
     displacement(c) -> (2K,) the observed vertices' displacement (weighted as A0 and b
     are); solve_box(G, h, c)
-    solves the bounded ridge problem into c. Updates c in place."""
+    solves the bounded ridge problem into c; proj (2K, 2K) or None: the projection
+    applied to the rows. Updates c in place."""
     model = displacement(c)
     A = A0.copy()
     for ch in range(first_fd, len(c)):
@@ -37,6 +38,9 @@ def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, firs
         cp, cm = c.copy(), c.copy()
         cp[ch], cm[ch] = hi, lo
         A[:, ch] = (displacement(cp) - displacement(cm)) / (hi - lo)
+    r = b - model + A @ c
+    if proj is not None:
+        A, r = proj @ A, proj @ r
     G = A.T @ A + ridge * np.eye(len(c))
-    h = A.T @ (b - model + A @ c)
+    h = A.T @ r
     solve_box(G, h, c)

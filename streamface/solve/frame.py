@@ -53,7 +53,8 @@ class FrameSolver:
     generic : FaceModel or None
         The generic model to fit (default: the shipped one, exclusive zones).
     method : str
-        "lsq" (joint bounded least squares) or "thesis" (eq. 4.1-4.4).
+        "lsq" (joint bounded least squares, the mouth in its own frame), "lsq-anchored" (the
+        earlier lsq) or "thesis" (eq. 4.1-4.4).
     """
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,

@@ -8,7 +8,8 @@ vertex adds its own two rows, against its column of the model's Jacobian, `weigh
 times a feature point's, and a row not observed this frame (NaN: the flow lost the
 point; `unseen`: a feature point the finders missed) weighs 0. The same bounded ridge
 solve and Gauss-Newton steps on the real model (the sphincters' limits) follow, over
-all the rows, weighted.
+all the rows, weighted. The feature points' rows are read as `MuscleSolver`'s
+"lsq-anchored" reads them (the mouth's height counts: the skin around it is tracked).
 """
 from __future__ import annotations
 

@@ -12,7 +12,13 @@
   the one coordinate the extractor measures), with the channel ranges as
   bounds; it uses the model's linearity in c (eq. 2.1, 2.2), keeps signs, and fits
   both mouth models together. Two Gauss-Newton steps on the real model then account
-  for the sphincters' limits (lids that have met, lips that have closed).
+  for the sphincters' limits (lids that have met, lips that have closed). The
+  mouth's points are compared in the mouth's own frame: a shift of the whole mouth
+  up or down is taken out of their rows before the solve (`mouth_shift_rows`), so
+  the channels read the mouth's shape (lips apart, corners up or down against the
+  lips, corner to corner), the three things the observer measures, not where the
+  mouth sits under the eyes.
+* "lsq-anchored": "lsq" without that (the mouth's height under the eyes counts).
 
 Displacements are in model units (normalised faces, eye distance 1), x and y only.
 """
@@ -44,7 +50,49 @@ OUTER_LIP_WEIGHT = 0.3
 POINT_WEIGHTS = np.ones(len(POINT_NAMES))
 LIGHT_OUTER_LIPS = POINT_WEIGHTS.copy()
 LIGHT_OUTER_LIPS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
-METHODS = ("thesis", "lsq")
+METHODS = ("thesis", "lsq", "lsq-anchored")
+#: The points whose common vertical shift the lsq solve does not read as expression.
+MOUTH_POINTS = tuple(POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
+                                               "lip_lower_outer", "lip_upper_inner", "lip_lower_inner"))
+
+
+def mouth_shift_rows(observed: np.ndarray, feature_points: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The projection (2K, 2K) that takes a common vertical shift of the mouth's
+    points out of the solve's weighted rows (x, y interleaved per observed vertex).
+
+    Why: the model's mouth channels move the lips against the corners and against each
+    other (the vertical channel drops the lower lip 4.7 times as far as it lifts the
+    upper one); nothing in it moves the whole mouth up or down. Real faces do, and so
+    does what is left of a nod after the pose is taken out: the upper lip lifted in a
+    laugh with the teeth showing, or all six points 0.02 eye distances lower on a nod,
+    were read as the mouth closing or opening (the lower lips outweigh the upper ones
+    in the vertical channel's column). Measured against the observer's own series of
+    the source (re-projected on the personal model, `benchmarks/fidelity.py`, stage
+    b*), mouth open r: franck 0.59 -> 0.82, cap12 0.81 -> 0.93 (see docs/fidelity.md).
+
+    Parameters
+    ----------
+    observed : (K,) int
+        The solve's observed vertices, in row order.
+    feature_points : (26,) int
+        The model's feature-point vertices.
+    w : (2K,) float
+        The rows' weights.
+
+    Returns
+    -------
+    (2K, 2K) float
+        I - u u', u the unit vector of the mouth points' y rows, weighted.
+    """
+    rows = [2 * int(np.searchsorted(observed, feature_points[i])) + 1 for i in MOUTH_POINTS]
+    u = np.zeros(len(w))
+    u[rows] = w[rows]
+    norm = np.linalg.norm(u)
+    proj = np.eye(len(w))
+    if norm > 0:
+        u /= norm
+        proj -= np.outer(u, u)
+    return proj
 
 
 @dataclass(frozen=True)
@@ -94,6 +142,11 @@ class MuscleSolver:
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale
         self._G = np.ascontiguousarray(A.T @ A + self._ridge * np.eye(P.N_CHANNELS))
+        # "lsq": the same rows with the mouth's common vertical shift taken out
+        self._proj = np.ascontiguousarray(mouth_shift_rows(self.observed, neutral.feature_points, self._w))
+        self._PA = np.ascontiguousarray(self._proj @ A)
+        self._PG = np.ascontiguousarray(self._PA.T @ self._PA + self._ridge * np.eye(P.N_CHANNELS))
+        self._no_proj = np.zeros((0, 0))
         self._observed_deformer = self._deformer.restricted(self.observed)   # refine's 18 applies
         self._observed_xy = self._xy[self.observed]
         self._verts = np.empty((len(self.observed), 3))
@@ -119,12 +172,15 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
+            anchored = method == "lsq-anchored"
             b = self._w * d[self.observed].reshape(-1)
-            h = self._A.T @ b
             self._c[:] = 0.0
-            K.box_ridge(self._G, h, self._lower, self._upper, self._c, 200)
+            if anchored:
+                K.box_ridge(self._G, self._A.T @ b, self._lower, self._upper, self._c, 200)
+            else:                                     # (P A)' b = A' P b: P is a projection
+                K.box_ridge(self._PG, self._PA.T @ b, self._lower, self._upper, self._c, 200)
             for _ in range(refine):
-                self._refine(b)
+                self._refine(b, self._no_proj if anchored else self._proj)
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
 
@@ -137,11 +193,13 @@ class MuscleSolver:
                                 self._observed_xy, np.ascontiguousarray(c, np.float64), self._verts, out)
         return self._w * out
 
-    def _refine(self, b: np.ndarray) -> None:
+    def _refine(self, b: np.ndarray, proj: np.ndarray | None = None) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
         are re-measured at the current estimate by central differences (one numba
-        kernel; `_reference.gauss_newton_step` is its oracle)."""
+        kernel; `_reference.gauss_newton_step` is its oracle). proj (2K, 2K): the
+        rows' projection (default: the mouth's shift taken out, as "lsq")."""
         d = self._observed_deformer
         K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, self._lower, self._upper,
-                            self._observed_xy, self._w, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200)
+                            self._observed_xy, self._w, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200,
+                            self._proj if proj is None else proj)
