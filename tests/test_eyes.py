@@ -128,3 +128,33 @@ def test_no_drift_over_franck():
     for e in range(2):
         ok = np.isfinite(ear[:, e])
         assert np.corrcoef(ear[ok, e], ref["ear"][: len(ear)][ok, e])[0, 1] > 0.55
+
+
+def _face_with_eye(opening_px: float, drop: float, seed: int = 0):
+    """A 3-channel frame holding a synthetic right eye `drop` model units below the
+    eye line of the similarity returned with it (100 px per eye distance, upright)."""
+    sim = Similarity(eyes.WINDOW_SCALE, 0.0, 160.0, 100.0)
+    frame = np.full((200, 320), 170.0, np.float32)
+    x0 = int(round(sim.tx + (eyes.EYE_CENTRES["r"] - eyes.WINDOW_HALF[0]) * eyes.WINDOW_SCALE))
+    y0 = int(round(sim.ty - (eyes.WINDOW_HALF[1] - drop) * eyes.WINDOW_SCALE))
+    frame[y0:y0 + H, x0:x0 + W] = synthetic_eye(opening_px, seed=seed)
+    return cv2.cvtColor(np.clip(frame, 0, 255).astype(np.uint8), cv2.COLOR_GRAY2BGR), sim
+
+
+def test_the_window_follows_an_eye_below_the_eye_line():
+    """An eye 0.09 below the tracked eye line (as on the webcam clips) sits near the
+    fixed window's lower edge; the window follows it until the band's middle is at
+    BAND_ROW, and the eye then reads as open as the same eye on the line."""
+    on_line, below = eyes.EyeOpenness(), eyes.EyeOpenness()
+    for k in range(60):
+        v0, c0, _ = on_line.measure_eye(*_face_with_eye(11.0, 0.0, seed=k), "r")
+        v1, c1, _ = below.measure_eye(*_face_with_eye(11.0, 0.09, seed=k), "r")
+    assert abs(below.centre["r"] - on_line.centre["r"] + 0.09) < 0.01
+    assert abs((c1 - c0) + 0.09) < 0.01            # the measured eye height moved with the eye
+    win = eyes.eye_window(*_face_with_eye(11.0, 0.09), "r", below.centre["r"])
+    rows = measure(win)
+    assert abs(0.5 * (rows[0] + rows[1]) - eyes.BAND_ROW * H) < 1.0
+    # then a half-closed eye below the line reads as the same half-closed eye on it
+    a = on_line.measure_eye(*_face_with_eye(5.0, 0.0, seed=99), "r")[0]
+    b = below.measure_eye(*_face_with_eye(5.0, 0.09, seed=99), "r")[0]
+    assert abs(a - b) < 0.1, (a, b)

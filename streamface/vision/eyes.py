@@ -193,20 +193,34 @@ LID_X_FROM_CORNERS = 0.5
 LID_MIDLINE_DROP = (0.0134, 0.0205)
 
 
-#: eye-window pixels -> model units (x, y up), per eye, (3, 3)
-_WINDOW_TO_MODEL = {side: np.array([[1 / WINDOW_SCALE, 0, EYE_CENTRES[side] - WINDOW_HALF[0]],
-                                    [0, -1 / WINDOW_SCALE, WINDOW_HALF[1]], [0, 0, 1]]) for side in "rl"}
+#: Where the band's middle is kept in a window (share of its height from the top): the
+#: window follows each eye's own height (`EyeOpenness`), since the tracked face's eye
+#: line sits 0.05-0.09 eye distances above the eyes on the webcam clips (cap12, cap13).
+BAND_ROW = 0.45
+#: Per frame the window's centre moves this share of the way to where the open eye's
+#: band middle would sit at BAND_ROW (a time constant of about 10 frames).
+CENTRE_RATE = 0.1
+#: The window's centre stays within this of the eye line (model units).
+MAX_CENTRE_SHIFT = 0.15
 
 
-def window_matrix(sim: Similarity, side: str) -> np.ndarray:
-    """2x3 affine map from eye-window pixels of eye `side` to image pixels."""
-    return (sim.matrix() @ _WINDOW_TO_MODEL[side])[:2]
+def _window_to_model(side: str, dy: float) -> np.ndarray:
+    """Eye-window pixels -> model units (x, y up), (3, 3), the window centred dy above the eye line."""
+    return np.array([[1 / WINDOW_SCALE, 0, EYE_CENTRES[side] - WINDOW_HALF[0]],
+                     [0, -1 / WINDOW_SCALE, WINDOW_HALF[1] + dy], [0, 0, 1]])
 
 
-def eye_window(bgr: np.ndarray, sim: Similarity, side: str) -> np.ndarray:
-    """The eye window of `side`: (H, W) float32 gray levels, the eye upright, temple left for 'r'."""
+def window_matrix(sim: Similarity, side: str, dy: float = 0.0) -> np.ndarray:
+    """2x3 affine map from eye-window pixels of eye `side` (centred dy model units above
+    the eye line) to image pixels."""
+    return (sim.matrix() @ _window_to_model(side, dy))[:2]
+
+
+def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> np.ndarray:
+    """The eye window of `side`, centred dy model units above the eye line: (H, W)
+    float32 gray levels, the eye upright, temple left for 'r'."""
     size = (int(2 * WINDOW_HALF[0] * WINDOW_SCALE), int(2 * WINDOW_HALF[1] * WINDOW_SCALE))
-    patch = cv2.warpAffine(bgr, window_matrix(sim, side), size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+    patch = cv2.warpAffine(bgr, window_matrix(sim, side, dy), size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                            borderMode=cv2.BORDER_REPLICATE)
     return cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY).astype(np.float32)
 
@@ -267,14 +281,18 @@ class EyeOpenness:
     """Both eyes' openness from their eye windows, adapted to the subject: each eye's
     open levels are running medians of its measures while it is open."""
 
-    def __init__(self) -> None:
+    def __init__(self, follow: bool = True) -> None:
+        """follow: each window follows its eye's height (False: centred on the eye line, as before)."""
         self.levels = {side: [_OpenLevel() for _ in range(3)] for side in "rl"}
+        self.centre = {side: 0.0 for side in "rl"}      # each window's centre above the eye line
+        self.follow = follow
         self._rows = np.zeros(5)
 
     def measure_eye(self, bgr: np.ndarray, sim: Similarity, side: str) -> tuple[float, float, float]:
         """(openness, eye-line height of the band's middle, open lid gap) of one eye;
         heights in model units (y up); NaN where the window could not be measured."""
-        eye_opening(eye_window(bgr, sim, side), self._rows)
+        dy = self.centre[side]
+        eye_opening(eye_window(bgr, sim, side, dy), self._rows)
         m = measures(self._rows)
         if not (np.isfinite(self._rows).all() and min(m) > 0):
             return np.nan, np.nan, np.nan
@@ -283,7 +301,10 @@ class EyeOpenness:
         v = openness(self._rows, levels)
         for x, mi in zip(lv, m):
             x.update(mi, v > BLEND[1])
-        centre = WINDOW_HALF[1] - 0.5 * (self._rows[0] + self._rows[1]) / WINDOW_SCALE
+        centre = dy + WINDOW_HALF[1] - 0.5 * (self._rows[0] + self._rows[1]) / WINDOW_SCALE
+        if self.follow and v > BLEND[1]:
+            aim = centre - WINDOW_HALF[1] + 2 * WINDOW_HALF[1] * BAND_ROW
+            self.centre[side] = min(max(dy + CENTRE_RATE * (aim - dy), -MAX_CENTRE_SHIFT), MAX_CENTRE_SHIFT)
         return v, centre, GAP_PER_EDGE * lv[1].value() / WINDOW_SCALE
 
     def place_lids(self, bgr: np.ndarray, sim: Similarity, model: np.ndarray) -> np.ndarray:
