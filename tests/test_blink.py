@@ -81,10 +81,20 @@ def test_closure_shuts_fully_at_the_closed_ratio_and_draws_partial_closures_less
     assert 0.0 < closure_of(0.6) < 0.75 * linear             # a squint is not drawn as a half blink
 
 
+def test_a_small_narrowing_is_drawn_as_much_as_a_small_widening():
+    """One slope through the open level: 0.9 of it closes the lids as far as 1.1 opens
+    them (the power alone drew 0.03 against 0.15), up to NARROW_CAP; 0 keeps the power alone."""
+    from streamface.temporal.blink import CLOSED_RATIO, CLOSURE_POWER, NARROW_CAP, closure_of
+    for d in (0.02, 0.05, 0.1, 0.15):
+        assert closure_of(1 - d) == pytest.approx(-closure_of(1 + d))
+    assert closure_of(0.6) == pytest.approx(max(NARROW_CAP, (0.4 / (1 - CLOSED_RATIO)) ** CLOSURE_POWER))
+    assert closure_of(0.9, narrow_cap=0.0) == pytest.approx((0.1 / (1 - CLOSED_RATIO)) ** CLOSURE_POWER)
+
+
 def test_slow_narrowing_reaches_the_lids_and_the_event_baseline_does_not_take_it_out():
     """The eyes narrow by 15% over 40 s (as over cap12): the closure follows against the
     slow open level, while the event baseline (3 s) has followed the EAR."""
-    from streamface.temporal.blink import CLOSED_RATIO, CLOSURE_POWER
+    from streamface.temporal.blink import closure_of
     t = np.arange(1500) / 25
     ear = np.full((1500, 2), 0.28)
     ear[250:1250] = np.linspace(0.28, 0.238, 1000)[:, None]
@@ -92,8 +102,8 @@ def test_slow_narrowing_reaches_the_lids_and_the_event_baseline_does_not_take_it
     bt = BlinkTracker()
     closure = np.array([bt.update(e, ti)[0] for e, ti in zip(ear, t)])
     # at the ramp's end the level has followed by about a quarter of the 15%
-    assert closure[1249, 0] > 0.5 * ((1 - 0.238 / 0.265) / (1 - CLOSED_RATIO)) ** CLOSURE_POWER
-    assert closure[1249, 0] < ((1 - 0.238 / 0.28) / (1 - CLOSED_RATIO)) ** CLOSURE_POWER + 1e-9
+    assert closure[1249, 0] > 0.5 * closure_of(0.238 / 0.265)
+    assert closure[1249, 0] < closure_of(0.238 / 0.28) + 1e-9
     assert not any(e.events for e in bt.eyes)                        # and it is no blink
     old = BlinkTracker(level_tau_s=None)
     before = np.array([old.update(e, ti)[0] for e, ti in zip(ear, t)])

@@ -36,6 +36,7 @@ CLOSE_AT, OPEN_AT = 0.6, 0.8           # fractions of the open-eye baseline
 CLOSED_RATIO = 0.35                    # the EAR, as a fraction of the baseline, at full closure
 CLOSURE_POWER = 1.9                    # partial closures drawn less closed (see `closure_of`)
 WIDEN_GAIN = 1.5                       # an eye opened wider: channel per unit of EAR ratio (`closure_of`)
+NARROW_CAP = 0.3                       # a narrowing is drawn at least as WIDEN_GAIN times it, up to this
 BASELINE_TAU_S = 3.0                   # time constant of the baseline while the eye is open
 DROP, FALL_S = 0.35, 0.25              # a blink's fall: this share of the baseline within this time
 REOPEN = 0.25                          # risen this much from its lowest, a closed eye has reopened
@@ -44,7 +45,7 @@ LEVEL_S = 1.0                          # the closure's open level: the median of
 LEVEL_TAU_S = 60.0                     # then this time constant while the eye is open
 
 
-def closure_of(ratio: float) -> float:
+def closure_of(ratio: float, narrow_cap: float = NARROW_CAP) -> float:
     """The eyelid channel for an EAR `ratio` to the open-eye baseline, in [-1, 1]: 0 at
     the baseline, 1 (shut) at CLOSED_RATIO, and below 0 for an eye opened wider:
     WIDEN_GAIN times the ratio's excess (the model's lids open by 1.1 of their opening
@@ -55,11 +56,17 @@ def closure_of(ratio: float) -> float:
     the source's EAR floor (CLOSED_RATIO) is well above a drawn lid's, so a linear map
     drew a squint as a half-closed lid, and the target read as closed in 12.2% of
     franck's frames against the source's 6.7%; with the power, 8.8% (the observer,
-    franck -> astronaut; eye openness r 0.78 / 0.75 -> 0.78 / 0.79)."""
+    franck -> astronaut; eye openness r 0.78 / 0.75 -> 0.78 / 0.79).
+
+    The power alone drew a small narrowing as almost nothing (a ratio of 0.9 as 0.03,
+    while 1.1 widens by 0.15), and the webcam clips' eye motion is mostly that: a
+    narrowing is drawn at least as the widening is, WIDEN_GAIN times it, up to
+    `narrow_cap` (0: the power alone, as before), so the mapping has one slope
+    through the open level and still draws a squint short of a blink."""
     if ratio >= 1.0:
         return max(WIDEN_GAIN * (1.0 - ratio), -1.0)
     c = min((1.0 - ratio) / (1.0 - CLOSED_RATIO), 1.0)
-    return c ** CLOSURE_POWER
+    return max(c ** CLOSURE_POWER, min(WIDEN_GAIN * (1.0 - ratio), narrow_cap))
 
 
 @dataclass(frozen=True)
