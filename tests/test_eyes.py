@@ -158,3 +158,34 @@ def test_the_window_follows_an_eye_below_the_eye_line():
     a = on_line.measure_eye(*_face_with_eye(5.0, 0.0, seed=99), "r")[0]
     b = below.measure_eye(*_face_with_eye(5.0, 0.09, seed=99), "r")[0]
     assert abs(a - b) < 0.1, (a, b)
+
+
+def test_the_ear_reads_the_lids_over_the_steady_eye_width():
+    """A corner found 10% too far out no longer reads as a narrower eye: the lid gaps
+    are scaled with the found width, so the EAR is the gap over the steady width."""
+    from streamface.points import eye_aspect_ratio
+    scale = 80.0
+    pts = eyes.MEAN_SHAPE * [scale, -scale] + [320.0, 200.0]
+    steady = np.array([np.hypot(*(eyes.MEAN_SHAPE[i] - eyes.MEAN_SHAPE[j]))
+                       for i, j in (eyes._idx("eye_r_outer", "eye_r_inner"), eyes._idx("eye_l_outer", "eye_l_inner"))])
+    ear0 = eye_aspect_ratio(eyes.lids_over_steady_width(pts, steady, scale))
+    np.testing.assert_allclose(ear0, eye_aspect_ratio(pts))          # at the steady width: unchanged
+    wide = pts.copy()
+    o, i = eyes._idx("eye_r_outer", "eye_r_inner")
+    wide[o] += 0.1 * (wide[o] - wide[i])                                 # the outer corner found too far out
+    assert eye_aspect_ratio(wide)[0] < 0.93 * ear0[0]                      # plain EAR: narrower
+    ear = eye_aspect_ratio(eyes.lids_over_steady_width(wide, steady, scale))
+    np.testing.assert_allclose(ear, ear0, rtol=1e-9)
+
+
+def test_a_catchlight_in_the_iris_does_not_split_the_dark_band():
+    """A bright speck in the iris (a catchlight) cut the band at its row; cleared
+    first, the band of the lit eye is the unlit eye's."""
+    plain = synthetic_eye(11.0, seed=5)
+    lit = plain.copy()
+    cy, cx = H // 2 + 2, W // 2
+    lit[cy - 1:cy + 2, cx - 1:cx + 2] = 230.0
+    band = lambda rows: rows[1] - rows[0]  # noqa: E731
+    assert band(measure(lit)) < 0.8 * band(measure(plain))                 # the speck splits it
+    assert abs(band(measure(eyes.without_specks(lit))) - band(measure(plain))) < 1.0
+    assert abs(band(measure(eyes.without_specks(plain))) - band(measure(plain))) < 1.0

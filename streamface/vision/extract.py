@@ -151,6 +151,7 @@ class Extractor:
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
+        self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
@@ -197,7 +198,7 @@ class Extractor:
                     return fp
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
-                pts = unfiltered_lid_gaps(pts, fp.points)
+                pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
                 fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
@@ -247,8 +248,17 @@ class Extractor:
             conf[lids] = np.where(np.isfinite(named[lids]).all(axis=1), 0.8, 0.0)
         pts = self.similarity.to_image(named)
         # with the filter on, `process` computes the EAR from the filtered points
-        ear = eye_aspect_ratio(pts) if self._filter is None else np.full(2, np.nan)
-        return FacePoints(pts, conf, True, ear)
+        if self._filter is not None:
+            return FacePoints(pts, conf, True, np.full(2, np.nan))
+        pts = self._steady_lids(pts)
+        return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+
+    def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
+        """The output points (26, 2) image pixels with the lids' gaps over each eye's
+        steady width (`eyes.lids_over_steady_width`; the window lids only)."""
+        if self._eyes is None or not self.steady_width:
+            return pts
+        return eyes.lids_over_steady_width(pts, self._eyes.open_widths(), self.similarity.scale)
 
     def _track_brows(self, pts: np.ndarray) -> None:
         """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows

@@ -197,6 +197,11 @@ LID_MIDLINE_DROP = (0.0134, 0.0205)
 #: window follows each eye's own height (`EyeOpenness`), since the tracked face's eye
 #: line sits 0.05-0.09 eye distances above the eyes on the webcam clips (cap12, cap13).
 BAND_ROW = 0.45
+#: A grey opening (erosion then dilation) by this box, (rows, columns), clears the
+#: window of bright specks smaller than it: the catchlight in the iris split the dark
+#: band at its row (cap13's right eye read 0.4 open, wide open, frames 36-48).
+SPECK_BOX = (5, 3)
+_SPECK_KERNEL = np.ones(SPECK_BOX, np.uint8)
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -223,6 +228,12 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
     patch = cv2.warpAffine(bgr, window_matrix(sim, side, dy), size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                            borderMode=cv2.BORDER_REPLICATE)
     return cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY).astype(np.float32)
+
+
+def without_specks(win: np.ndarray) -> np.ndarray:
+    """The window (H, W) float32 with bright specks smaller than SPECK_BOX cleared (a
+    grey opening); a new array."""
+    return cv2.morphologyEx(win, cv2.MORPH_OPEN, _SPECK_KERNEL, borderType=cv2.BORDER_REPLICATE)
 
 
 class _OpenLevel:
@@ -281,9 +292,12 @@ class EyeOpenness:
     """Both eyes' openness from their eye windows, adapted to the subject: each eye's
     open levels are running medians of its measures while it is open."""
 
-    def __init__(self, follow: bool = True) -> None:
-        """follow: each window follows its eye's height (False: centred on the eye line, as before)."""
+    def __init__(self, follow: bool = True, clear_specks: bool = True) -> None:
+        """follow: each window follows its eye's height (False: centred on the eye line,
+        as before); clear_specks: the window's catchlights are cleared (`SPECK_BOX`)."""
+        self.clear_specks = clear_specks
         self.levels = {side: [_OpenLevel() for _ in range(3)] for side in "rl"}
+        self.widths = {side: _OpenLevel() for side in "rl"}    # each eye's corner distance, model units
         self.centre = {side: 0.0 for side in "rl"}      # each window's centre above the eye line
         self.follow = follow
         self._rows = np.zeros(5)
@@ -292,7 +306,8 @@ class EyeOpenness:
         """(openness, eye-line height of the band's middle, open lid gap) of one eye;
         heights in model units (y up); NaN where the window could not be measured."""
         dy = self.centre[side]
-        eye_opening(eye_window(bgr, sim, side, dy), self._rows)
+        win = eye_window(bgr, sim, side, dy)
+        eye_opening(without_specks(win) if self.clear_specks else win, self._rows)
         m = measures(self._rows)
         if not (np.isfinite(self._rows).all() and min(m) > 0):
             return np.nan, np.nan, np.nan
@@ -313,11 +328,40 @@ class EyeOpenness:
         out = model.copy()
         for side in "rl":
             v, centre, gap = self.measure_eye(bgr, sim, side)
+            idx = _idx(*eye_names(side))
+            width = float(np.hypot(*(model[idx[0]] - model[idx[3]])))
+            if np.isfinite(width) and width > 0:
+                self.widths[side].update(width, v > BLEND[1])
             place_lids(out, side, v * gap, centre)
         return out
 
+    def open_widths(self) -> np.ndarray:
+        """Each eye's steady corner distance (2,) [right, left], model units: the running
+        median of the found ones while the eye is open; NaN before the first frame."""
+        return np.array([w.value() if w.level is not None or w.first else np.nan
+                         for w in (self.widths["r"], self.widths["l"])])
+
 
 _MEAN_EYE = {side: MEAN_SHAPE[_idx(*eye_names(side))] for side in "rl"}
+
+
+def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: float) -> np.ndarray:
+    """`points` (26, 2) image pixels with each eye's lid pairs scaled about their middles
+    by that eye's corner distance over its steady one (`open_widths` (2,) model units,
+    times `scale` pixels per unit), so the eye aspect ratio reads the lids' gap over
+    the eye's steady width: the found corners' frame-to-frame noise (which ran against
+    the openness on the webcam clips) stays out of it. A new array."""
+    out = np.array(points, float)
+    for k, side in enumerate("rl"):
+        idx = _idx(*eye_names(side))
+        width = float(np.hypot(*(out[idx[0]] - out[idx[3]])))
+        steady = open_widths[k] * scale
+        if not (np.isfinite(width) and np.isfinite(steady) and steady > 0):
+            continue
+        for up, low in ((idx[1], idx[5]), (idx[2], idx[4])):
+            mid, half = 0.5 * (out[up] + out[low]), 0.5 * (out[up] - out[low]) * (width / steady)
+            out[up], out[low] = mid + half, mid - half
+    return out
 
 
 def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
