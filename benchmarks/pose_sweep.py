@@ -1,16 +1,25 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K]
-    $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4
+                                                     [--expression CHANNEL=VALUE,...] [--expressions]
+    $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
 
 `render` draws a NEUTRAL photo target (no expression) through `SCHEDULE`: a still
 second (the observer's calibration), then pure turns, pure nods and pure tilts, each
 a slow sine; `--pitch-relief` sets `render.posed.head_matrix`'s pitch_relief (default:
-the renderer's own). `observe` (in the observer's venv: MediaPipe) reads the video's
-head rotation as `../shared/tools/fidelity.py` does (Umeyama on its rigid points, away
-from the first second) and regresses each observed angle on the three commanded
-ones: per degree commanded, the degrees read (the diagonal is the render's gain, the
-rest its crosstalk; a faithful render gives the identity).
+the renderer's own); `--expression` holds the target in an expression throughout
+(channels of `streamface.params`, e.g. zygomatic_major_r=0.8,zygomatic_major_l=0.8:
+does an expression change what a turn reads as?). `observe` (in the observer's
+venv: MediaPipe) reads the video's head rotation as `../shared/tools/fidelity.py`
+does (Umeyama on its rigid points, away from the first second) and regresses each
+observed angle on the three commanded ones: per degree commanded, the degrees read
+(the diagonal is the render's gain, the rest its crosstalk; a faithful render gives
+the identity).
+
+`--expressions` (give it to both) measures the other way round: a still, frontal
+photo target through each of `EXPRESSION_SWEEPS` (a half sine to full strength and
+back), and per expression the degrees of yaw, pitch and roll the observer reads per
+unit of it (0 would be no leak: the head never moved).
 """
 from __future__ import annotations
 
@@ -23,6 +32,26 @@ import numpy as np
 FPS = 25
 #: (angle index, amplitude degrees, frames) of each sweep after the still second.
 SWEEPS = ((0, 20.0, 100), (1, 15.0, 100), (2, 20.0, 100))
+#: (name, channels) of each expression sweep of `--expressions`, EXPRESSION_FRAMES long.
+EXPRESSION_SWEEPS = (("smile", ("zygomatic_major_r", "zygomatic_major_l")),
+                     ("eyes shut", ("orbicularis_oculi_r", "orbicularis_oculi_l")),
+                     ("mouth open", ("orbicularis_oris_vertical",)),
+                     ("brows raised", ("frontalis_inner_r", "frontalis_inner_l", "frontalis_major_r",
+                                       "frontalis_major_l")),
+                     ("frown", ("corrugator_r", "corrugator_l")))
+EXPRESSION_FRAMES = 60
+
+
+def expression_amplitude() -> np.ndarray:
+    """(n_frames, len(EXPRESSION_SWEEPS)): each expression's strength per frame."""
+    rows = [np.zeros((FPS, len(EXPRESSION_SWEEPS)))]
+    for k in range(len(EXPRESSION_SWEEPS)):
+        s = np.zeros((EXPRESSION_FRAMES, len(EXPRESSION_SWEEPS)))
+        s[:, k] = np.sin(np.pi * np.arange(EXPRESSION_FRAMES) / EXPRESSION_FRAMES)
+        rows.append(s)
+    return np.vstack(rows)
+
+
 def schedule() -> np.ndarray:
     """(n_frames, 3) commanded yaw, pitch, roll, degrees."""
     rows = [np.zeros((FPS, 3))]
@@ -33,8 +62,31 @@ def schedule() -> np.ndarray:
     return np.vstack(rows)
 
 
+def frames(args, P) -> list[tuple[np.ndarray, np.ndarray]] | None:
+    """The (params (22,), pose (6,)) of each frame; None (and a message) on a bad --expression."""
+    expression = P.zeros()
+    for item in filter(None, (args.expression or "").split(",")):
+        name, _, value = item.partition("=")
+        try:
+            expression[P.CHANNEL_INDEX[name.strip()]] = float(value)
+        except (KeyError, ValueError):
+            print(f"pose_sweep: --expression wants CHANNEL=NUMBER items, got {item!r}; channels: "
+                  f"{', '.join(P.CHANNELS)}", file=sys.stderr)
+            return None
+    if not args.expressions:
+        return [(expression, np.r_[ypr, 0.0, 0.0, 1.0]) for ypr in schedule()]
+    out = []
+    for amp in expression_amplitude():
+        prm = expression.copy()
+        for a, (_, channels) in zip(amp, EXPRESSION_SWEEPS):
+            for c in channels:
+                prm[P.CHANNEL_INDEX[c]] += a
+        out.append((prm, np.array([0, 0, 0, 0.0, 0.0, 1.0])))
+    return out
+
+
 def render(args) -> int:
-    """Write the sweep video of a neutral target."""
+    """Write the sweep video of a photo target."""
     import cv2
 
     import streamface.render.posed as posed
@@ -44,11 +96,16 @@ def render(args) -> int:
     if args.pitch_relief is not None:
         plain = posed.head_matrix
         posed.head_matrix = lambda *a, **kw: plain(*a, **{**kw, "pitch_relief": args.pitch_relief})
+    from streamface import params as P
+
+    todo = frames(args, P)
+    if todo is None:
+        return 2
     synth = TargetRenderer(None, load_target(args.target), samples=4)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
-    for ypr in schedule():
-        out.write(cv2.cvtColor(synth.render(np.zeros(22), np.r_[ypr, 0.0, 0.0, 1.0])[..., :3], cv2.COLOR_RGB2BGR))
+    for prm, pose in todo:
+        out.write(cv2.cvtColor(synth.render(prm, pose)[..., :3], cv2.COLOR_RGB2BGR))
     out.release()
     print(f"wrote {args.video}")
     return 0
@@ -64,9 +121,16 @@ def observe(args) -> int:
 
     rows, _ = observer.track(args.video)
     seen = observer_angles(rows, FPS)
-    cmd = schedule()[:len(seen)]
+    cmd = (expression_amplitude() if args.expressions else schedule())[:len(seen)]
+    seen = seen[:len(cmd)]
     ok = np.isfinite(seen).all(1)
     coef, *_ = np.linalg.lstsq(np.c_[cmd[ok], np.ones(ok.sum())], seen[ok], rcond=None)
+    if args.expressions:
+        print(f"{args.video}: {ok.sum()} of {len(seen)} frames seen; degrees read per unit of each expression")
+        print(f"{'':14s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}")
+        for i, (name, _) in enumerate(EXPRESSION_SWEEPS):
+            print(f"{name:14s} " + " ".join(f"{coef[i, j]:7.3f}" for j in range(3)))
+        return 0
     print(f"{args.video}: {ok.sum()} of {len(seen)} frames seen; observed (rows) per commanded degree (columns)")
     print(f"{'':8s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}")
     for j, name in enumerate(("yaw", "pitch", "roll")):
@@ -81,8 +145,11 @@ def main(argv=None) -> int:
     r.add_argument("video")
     r.add_argument("--target", required=True, help="a target photo")
     r.add_argument("--pitch-relief", type=float, default=None, help="head_matrix's pitch_relief")
+    r.add_argument("--expression", default=None, help="CHANNEL=VALUE,... held throughout (default: neutral)")
+    r.add_argument("--expressions", action="store_true", help="a still head through EXPRESSION_SWEEPS")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
+    o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")
     a = ap.parse_args(argv)
     return render(a) if a.mode == "render" else observe(a)
 
