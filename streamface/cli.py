@@ -228,6 +228,9 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                     help="a second configuration, alternating: solver=thesis, smooth=off, msaa=4, zones=overlap, ...")
     be.add_argument("--read-ahead", type=int, metavar="N",
                     help="decode a file up to N frames ahead in a thread (default: as retarget does, 2; 0: in the loop)")
+    be.add_argument("--decode-anytime", action="store_true",
+                    help="that thread decodes whenever it has room, also while a frame is extracted and solved "
+                         "(the earlier way; default: while the frame renders)")
     be.add_argument("--sink-delay-ms", type=float, default=0.0, help=argparse.SUPPRESS)
     be.set_defaults(run=_run_bench)
 
@@ -343,9 +346,11 @@ def _run_live(args) -> int:
 
 def _run_bench(args) -> int:
     from streamface.commands.bench import format_report, parse_compare, run_bench
+    from streamface.io.decode_gate import DECODING
 
     if args.compare:
         parse_compare(args.compare)
+    DECODING.enabled = not args.decode_anytime
     r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
                   args.sink_delay_ms, msaa=args.msaa, read_ahead=args.read_ahead, **cli_pose.pose_kwargs(args))
     print(format_report(r))

@@ -101,7 +101,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     pose_normalise : str
         "3d" (expression in the head's frame) or "2d" (thesis §4.3); see `FrameSolver`.
     read_ahead : int or None
-        Frames decoded ahead in a thread (0: in the loop; None: retarget's `READ_AHEAD`).
+        Frames decoded ahead in a thread, as `io.decode_gate` lets it (0: in the loop; None: `READ_AHEAD`).
 
     Returns
     -------

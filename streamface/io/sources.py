@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 
 from streamface.errors import StreamfaceError
+from streamface.io.decode_gate import DECODING, DecodeGate
 
 # a file may end this much before the length its container states without counting as cut
 CUT_TOLERANCE_S = 0.25
@@ -290,9 +291,10 @@ def frames_until_failure(source: FrameSource) -> Iterator[Frame]:
 _END = object()
 
 
-def read_ahead(source: FrameSource, depth: int = 2) -> Iterator[Frame]:
+def read_ahead(source: FrameSource, depth: int = 2, gate: DecodeGate = DECODING) -> Iterator[Frame]:
     """`frames_until_failure(source)`, decoded up to `depth` frames ahead in a thread
-    of its own: a file's decoding overlaps the work on the frames before it.
+    of its own: a file's decoding overlaps the work on the frames before it (while
+    `gate` lets it: see `io.decode_gate`).
 
     Closing the iterator (or leaving a loop over it) stops the thread; a failure ends
     the frames and stays in `source.failure`, as there.
@@ -303,20 +305,26 @@ def read_ahead(source: FrameSource, depth: int = 2) -> Iterator[Frame]:
         Read only by the thread from now on.
     depth : int
         Frames decoded and waiting at most.
+    gate : DecodeGate
+        Waited on before each frame is decoded.
 
     Yields
     ------
     Frame
     """
-    waiting: queue.Queue = queue.Queue(maxsize=max(1, int(depth)))
+    waiting: queue.Queue = queue.Queue()
+    room = threading.Semaphore(max(1, int(depth)))    # frames decoded, or being decoded, not yet taken
     stop = threading.Event()
 
     def read() -> None:
         try:
-            for frame in frames_until_failure(source):
-                waiting.put(frame)
-                if stop.is_set():
+            frames = frames_until_failure(source)
+            while room.acquire() and not stop.is_set():
+                gate.wait()                            # room first: no frame is decoded to wait
+                frame = next(frames, _END)
+                if frame is _END:
                     return
+                waiting.put(frame)
         finally:
             waiting.put(_END)
 
@@ -324,12 +332,9 @@ def read_ahead(source: FrameSource, depth: int = 2) -> Iterator[Frame]:
     reader.start()
     try:
         while (frame := waiting.get()) is not _END:
+            room.release()
             yield frame
     finally:
         stop.set()
-        while reader.is_alive():           # make room for a put the reader is blocked in
-            try:
-                waiting.get(timeout=0.05)
-            except queue.Empty:
-                pass
+        room.release()                     # a reader waiting for room wakes and sees stop
         reader.join()

@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 
 from streamface import params as P
+from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
@@ -166,7 +167,19 @@ class Retargeter:
         self._raw_calib = []
 
     def push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
-        """Feed one frame; returns the frames that are ready (none while calibrating)."""
+        """Feed one frame; returns the frames that are ready (none while calibrating).
+
+        Once calibrated, while it extracts and solves a frame it renders, a file's
+        read-ahead thread waits (`io.decode_gate.DECODING`): it decodes during the
+        render instead."""
+        if self.renderer is not None and self.solver is not None:
+            DECODING.hold()
+        try:
+            return self._push(index, time_s, image)
+        finally:
+            DECODING.release()
+
+    def _push(self, index: int, time_s: float, image: np.ndarray) -> list[FrameResult]:
         if self._frame_size is None and getattr(image, "ndim", 0) >= 2:
             self._frame_size = (image.shape[1], image.shape[0])
             if self._neutral_given is not None and self.solver is not None:   # now with a pose
@@ -227,6 +240,8 @@ class Retargeter:
                                np.zeros(2, bool), self._last_image if render else None, fp)
 
     def _finish_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> FrameResult:
+        if render:
+            DECODING.hold()                           # (again, for each frame of a batch)
         t0 = time.perf_counter()
         solved = self.solver is not None and fp.found
         raw = None
@@ -253,6 +268,7 @@ class Retargeter:
             params[EYES] = closure                    # closing, shut, or opened wider
         self._last = params
         t2 = time.perf_counter()
+        DECODING.release()                            # the render's wait: decoding's turn
         rendered = (self.renderer.render(params, pose) if self.pose else self.renderer.render(params)) \
             if render else None
         t3 = time.perf_counter()
