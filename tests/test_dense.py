@@ -13,7 +13,7 @@ from streamface.solve.dense import DenseFrameSolver, skin_vertices
 from streamface.solve.frame import FrameSolver
 from streamface.solve.skin_rows import SkinRowsSolver
 from streamface.solve.solvers import MuscleSolver
-from streamface.target import load_target
+from streamface.target import target_from_image
 from streamface.vision import parts
 from streamface.vision.extract import Extractor, prefiltered
 from streamface.vision.shape import Similarity
@@ -108,7 +108,10 @@ def test_prefilter_keeps_small_faces_and_maps_large_ones_consistently():
 
 @pytest.fixture(scope="module")
 def astronaut_frames():
-    target = load_target(PHOTO)
+    # The fit keeps the extractor's brows: this compares solvers on frames whose points
+    # the extractor reads where the model was fitted. The fringe refit (vision.photo_brows)
+    # puts the astronaut's brows below where the video extractor finds them.
+    target = target_from_image(cv2.imread(str(PHOTO)), fringe_brows=False)
     synth = TargetRenderer((512, 512), target, samples=4)
     rng = np.random.default_rng(3)
     truth = [P.clamp(rng.uniform(0.3, 0.9) * E.preset(n)) for n in ("happiness", "surprise", "sadness", "anger")]
