@@ -49,3 +49,12 @@ def test_an_opening_keeps_the_lower_lip_dropping_and_the_rest_pose_stays(model):
     lower = np.asarray(model.rows["lip_lower_outer"])[1:-1]
     assert np.allclose(carried[lower], opened[lower], atol=1e-6)     # the corners stay: the lip drops as before
     assert set(carry.vertices) <= set(np.concatenate([model.rows[n] for n in CARRIED_ROWS]))
+
+
+def test_carried_across_only_the_rows_keep_their_own_heights(model):
+    smile = Deformer(model).apply(P.from_dict({"zygomatic_major_r": 1.0, "zygomatic_major_l": 1.0}))
+    both = LipCarry(model).apply(smile.copy())
+    across = LipCarry(model, vertical=False).apply(smile.copy())
+    idx = LipCarry(model).vertices
+    assert np.array_equal(across[idx, 1], smile[idx, 1]) and np.allclose(across[idx, 0], both[idx, 0])
+    assert np.abs(both[idx, 1] - smile[idx, 1]).max() > 0.005      # up and down, the rows rise with the corners

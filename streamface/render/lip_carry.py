@@ -28,6 +28,8 @@ from streamface.points import POINT_INDEX
 
 #: The rows carried: the lips' middle and outer rows (without their ends, the corners).
 CARRIED_ROWS = ("lip_upper_mid", "lip_upper_outer", "lip_lower_mid", "lip_lower_outer")
+#: Whether the rows follow the corners up and down too by default (see the module's docstring).
+CARRY_VERTICAL = True
 
 
 class LipCarry:
@@ -37,9 +39,13 @@ class LipCarry:
     ----------
     model : FaceModel
         The model drawn, at rest; needs the rows `CARRIED_ROWS` and the mouth corners.
+    vertical : bool
+        Carry the rows up and down with the corners too (`CARRY_VERTICAL`); False:
+        across only.
     """
 
-    def __init__(self, model: FaceModel):
+    def __init__(self, model: FaceModel, vertical: bool | None = None):
+        self.vertical = CARRY_VERTICAL if vertical is None else bool(vertical)
         fp = model.feature_points
         self._corners = (int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]]))
         self._rest = np.asarray(model.vertices[:, :2], float).copy()
@@ -62,5 +68,7 @@ class LipCarry:
         carried = np.c_[(1.0 - self._s) * dr[0] + self._s * dl[0], self._toward_r * dr[1] + self._toward_l * dl[1]]
         own = deformed[self.vertices, :2] - rest
         further = np.where(np.abs(own) > np.abs(carried), own, carried)
-        deformed[self.vertices, :2] = rest + np.where(own * carried >= 0.0, further, own + carried)
+        moved = rest + np.where(own * carried >= 0.0, further, own + carried)
+        axes = slice(0, 2) if self.vertical else slice(0, 1)
+        deformed[self.vertices, axes] = moved[:, axes]
         return deformed
