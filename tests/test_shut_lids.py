@@ -111,4 +111,8 @@ def test_lids_option_chooses_the_shut_eye_image_or_the_stretched_lids(tmp_path):
     rest = np.abs(frames["shut"][0] - frames["stretched"][0])
     blink = np.abs(frames["shut"][1] - frames["stretched"][1])
     assert rest.max() == 0
-    assert (blink.max(axis=2) > 40).sum() > 50
+    # the two ways differ where the eyes shut (46 pixels on the sample photo since its brows
+    # are fitted below her fringe, which leaves her model's stretched lids more room; 65 before)
+    assert (blink.max(axis=2) > 40).sum() > 35
+    shut = np.abs(frames["shut"][1] - frames["shut"][0]).max(axis=2) > 40
+    assert shut.sum() > 50                                            # and the shut image changes her eyes
