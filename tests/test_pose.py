@@ -247,3 +247,47 @@ def test_an_expression_on_a_still_head_is_read_as_little_pose():
     assert read["open"].max() < 0.05, read
     assert read["smile"].max() < 3.0 and read["smile"][[0, 2]].max() < 0.1, read
     assert max(read["half smile"].max(), read["frown"].max()) < 1.5, read
+
+
+def test_offsets_move_the_models_points_for_the_solve_and_none_restores_them():
+    use = POSE_POINTS
+    est = PoseEstimator(MODEL, CAM, use)
+    est.prior_weight = 0.0
+    offsets = np.zeros((26, 2))
+    offsets[list(use[:3])] = [[0.05, -0.03], [0.0, 0.04], [-0.02, 0.0]]
+    moved = MODEL.copy()
+    moved[:, :2] += offsets
+    pose = HeadPose(rotation_from_euler(8, -5, 3), np.array([0.1, -0.2, -6.0]))
+    img = CAM.project(pose.apply(moved))
+    est.set_offsets(offsets)
+    got = est.estimate(img)
+    assert np.abs(got.euler_deg() - [8, -5, 3]).max() < 0.01
+    est.set_offsets(None)
+    est.reset()
+    assert not np.allclose(est.estimate(img).euler_deg(), [8, -5, 3], atol=0.05)
+    nan_rows = np.full((26, 2), np.nan)                   # a NaN offset counts 0
+    est.set_offsets(nan_rows)
+    assert np.array_equal(est._obj, est._rest)
+
+
+def test_a_smile_is_read_as_less_nod_with_the_last_frames_expression_in_the_pose_model():
+    """FrameSolver's `expression_pose`: the mouth corners solved for the pose where the
+    previous frame's parameters put them on the personal model."""
+    from streamface import params as P
+    from streamface.model.deform import Deformer
+    from streamface.solve.frame import EXPRESSION_POSE_POINTS, FrameSolver
+
+    deformer = Deformer(GENERIC)
+
+    def seen(values):
+        verts = deformer.apply(P.from_dict(values))
+        return project(0, 0, 0, model=verts[GENERIC.feature_points] * [1, 1, POSE_RELIEF])
+
+    smile = seen({"zygomatic_major_r": 1.0, "zygomatic_major_l": 1.0})
+    nod = {}
+    for names in ((), EXPRESSION_POSE_POINTS):
+        fs = FrameSolver(seen({}), GENERIC, "lsq", "3d", (360, 288), expression_pose=names)
+        for _ in range(4):                               # the offsets follow the last frame's solve
+            fs.solve(smile)
+        nod[names] = abs(fs.last_pose.relative_to(fs.head.neutral).euler_deg()[1])
+    assert nod[()] > 1.0 and nod[EXPRESSION_POSE_POINTS] < 0.5 * nod[()], nod

@@ -18,7 +18,7 @@ import numpy as np
 from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
-from streamface.points import PARTS
+from streamface.points import PARTS, POINT_INDEX
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
 from streamface.solve.pose import HeadPose, head_tracker, unrotate
 from streamface.solve.solvers import MuscleSolver, SolveResult
@@ -37,6 +37,13 @@ for _name in P.CHANNELS:
 #: Per part: its point indices, and which channels depend on it (22,) bool.
 _PART_POINTS = {part: list(idx) for part, idx in PARTS.items()}
 _PART_CHANNELS = {part: np.array([part in CHANNEL_PARTS[n] for n in P.CHANNELS]) for part in PARTS}
+#: Pose points that an expression moves, solved for the pose where the last frame's
+#: parameters put them on the personal model (linearly), not at their neutral: the
+#: mouth corners (a smile's corners no longer read as a nod). Against the observer, on
+#: the fa92a9a run's points (r yaw / pitch / roll): cap12 0.831 / 0.814 / 0.775 ->
+#: 0.840 / 0.828 / 0.782, cap13 0.951 / 0.866 / 0.916 -> 0.954 / 0.868 / 0.922, franck
+#: 0.894 / 0.907 / 0.983 -> 0.904 / 0.898 / 0.982. () keeps every pose point neutral.
+EXPRESSION_POSE_POINTS = ("mouth_r_corner", "mouth_l_corner")
 
 
 NORMALISATIONS = ("3d", "2d")
@@ -58,7 +65,8 @@ class FrameSolver:
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
-                 focal: float | None = None, pose_neutral_points: np.ndarray | None = None):
+                 focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
+                 expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -66,7 +74,8 @@ class FrameSolver:
         in pixels (default: the frame width). normalise: "3d" takes each frame's
         points back into the head's own frame by its pose before fitting, so turns and
         nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
-        also used where the pose is not known."""
+        also used where the pose is not known. expression_pose: the pose points taken
+        where the last frame's expression put them (`EXPRESSION_POSE_POINTS`; (): none)."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
@@ -83,9 +92,28 @@ class FrameSolver:
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         self._verts = np.empty_like(self.neutral.vertices)
+        self._moved = self._expression_jacobian(expression_pose)
         self.last_fit_s = 0.0
         self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
         self.last_pose_s = 0.0
+
+    def _expression_jacobian(self, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray] | None:
+        """(point indices (K,), their displacement per parameter (K, 2, 22) on the
+        personal model) of the named pose points, or None without a pose or names."""
+        if self.head is None or not names:
+            return None
+        idx = np.array([POINT_INDEX[n] for n in names])
+        J = self.solver.jacobian()[self.neutral.feature_points[idx]]
+        return idx, np.ascontiguousarray(J)
+
+    def _expression_offsets(self, params: np.ndarray) -> None:
+        """Set the pose model's expression offsets (model units) for the next frame."""
+        if self._moved is None:
+            return
+        idx, J = self._moved
+        off = np.zeros((len(self.neutral_points), 2))
+        off[idx] = J @ params
+        self.head.estimator.set_offsets(off)
 
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
@@ -140,5 +168,6 @@ class FrameSolver:
         t1 = time.perf_counter()                    # the caller times the whole call
         mouth = mouth_model(self.neutral_points, q)
         r = self.solver.solve(self._verts, self.method, mouth)
+        self._expression_offsets(r.params)
         self.last_fit_s = t1 - t0
         return SolveResult(r.params, conf, mouth)

@@ -205,6 +205,7 @@ class PoseEstimator:
         self.use = np.asarray(rows, int)
         self._weight = np.array(weight, float)
         self._obj = np.ascontiguousarray(np.array(obj, float))
+        self._rest = self._obj.copy()             # the model's points before `set_offsets`
         self._K = camera.matrix()
         self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
         self._t: np.ndarray | None = None
@@ -224,6 +225,15 @@ class PoseEstimator:
     def reset(self) -> None:
         """Forget the previous frame's pose (the next one is solved from scratch)."""
         self._R = self._t = None
+
+    def set_offsets(self, offsets: np.ndarray | None) -> None:
+        """Move the model's points across and up by offsets (26, 2) model units (NaN
+        rows: 0) for the next solves, e.g. where the face's expression has taken them;
+        None: back to the model's own."""
+        self._obj[:, :2] = self._rest[:, :2]
+        if offsets is not None:
+            d = np.asarray(offsets, float)[self.use]
+            self._obj[:, :2] += np.where(np.isfinite(d), d, 0.0)
 
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The pose of points (26, 2) pixels, or None when fewer than 4 pose points

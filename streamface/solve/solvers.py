@@ -74,6 +74,7 @@ class MuscleSolver:
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
         J = self._deformer.jacobian()[:, :2, :]                          # (N, 2, 22)
+        self._J = J
         mp = neutral.muscle_points
         self._mp = mp
         self._j_mp = np.ascontiguousarray(J[mp, :, np.arange(P.N_CHANNELS)])   # (22, 2)
@@ -100,6 +101,10 @@ class MuscleSolver:
         self._lower = np.ascontiguousarray(P.LOWER, np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, np.float64)
         self._c = np.zeros(P.N_CHANNELS)
+
+    def jacobian(self) -> np.ndarray:
+        """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
+        return self._J
 
     def solve(self, expression: np.ndarray, method: str = "lsq", mouth: str = "vertical",
               confidence: np.ndarray | None = None, refine: int = 2) -> SolveResult:
