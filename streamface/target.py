@@ -56,7 +56,9 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if img is None:
         raise StreamfaceError(f"cannot use {name} as a target: not an image")
     if points is None:
-        fp = Extractor(smooth=False).process(img)
+        # a photo's corners by the lips' colour first (with the wedges of a smile with
+        # teeth), as its fit was measured; a clip's frames take the dark line's first
+        fp = Extractor(smooth=False, mouth_corners="colour").process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points

@@ -62,7 +62,7 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     from streamface.vision.extract import Extractor
     mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
     img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
-    fp = Extractor(smooth=False).process(img)
+    fp = Extractor(smooth=False, mouth_corners="colour").process(img)      # as target.py fits a photo
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
 
@@ -90,3 +90,24 @@ def test_the_mouth_cavity_shows_the_photos_own_corners_at_its_corners():
     uv = inside_the_lips(cavity, pts)
     assert np.allclose(uv[[0, 3], 1], -0.70)                 # the photo's corners
     assert -0.80 < uv[2, 1] < uv[1, 1] < -0.70                # the middle: inside the opening
+
+
+def test_the_dark_lines_ends_give_the_corners_first_the_colours_where_there_is_none():
+    from streamface.vision import _finder_kernels as FK
+    h, w = int(0.5 * S), int(1.2 * S)
+    v = int(0.25 * S)
+    lips = np.zeros((h, w), bool)
+    lips[v - 6:v + 6, int(0.25 * S):int(0.95 * S)] = True      # both lips' colour, ends 0.25 S / 0.95 S
+    ends = FK.column_ends(lips, True)
+    line = ((0.2 * S, v + 0.5), (1.0 * S, v + 0.5))              # the dark line runs a little further out
+    got = mouth._corners(lips, line, ends, 0, 0, v, "line")
+    assert got[0] == line[0] and got[1] == line[1]
+    got = mouth._corners(lips, line, ends, 0, 0, v, "colour")    # the earlier way: the colour holds both lips
+    assert got[0][0] == pytest.approx(0.25 * S + 0.5) and got[1][0] == pytest.approx(0.95 * S - 0.5)
+    for prefer in mouth.CORNER_CUES:                               # no line: the colour's ends
+        got = mouth._corners(lips, None, ends, 0, 0, v, prefer)
+        assert got[0][0] == pytest.approx(0.25 * S + 0.5)
+    # a line too short for a mouth is not taken
+    short = ((0.5 * S, v + 0.5), (0.6 * S, v + 0.5))
+    assert mouth._corners(lips, short, ends, 0, 0, v, "line")[0][0] == pytest.approx(0.25 * S + 0.5)
+    assert mouth._corners(np.zeros_like(lips), None, (-1, -1, 0.0, 0.0), 0, 0, v, "line") is None

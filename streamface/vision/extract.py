@@ -131,7 +131,7 @@ class Extractor:
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
-                 brows: str = "track"):
+                 brows: str = "track", mouth_corners: str = "line"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -143,16 +143,24 @@ class Extractor:
         finder's lids (the lash line and the dark run through the iris). brows: "track"
         measures each brow's height as its profile's shift against the face's own first
         frames (`brow_tracking.BrowTracker`); "band" keeps the patch finder's band centre
-        of every frame."""
+        of every frame. mouth_corners: which cue gives the mouth's corners first
+        (`mouth.CORNER_CUES`: "line", the dark line between the lips; "colour", the
+        lips' colour, the earlier way, with its own corner offsets)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
             raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
+        if mouth_corners not in mouth.CORNER_CUES:
+            raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
+        self._mouth_corners = mouth_corners
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
+        if mouth_corners == "colour" and offsets is None:
+            self._offsets = self._offsets.copy()
+            self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
         self._beta = beta
@@ -334,7 +342,7 @@ class Extractor:
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
-        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect)
+        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners)
         pts = uv @ m[:, :2].T + m[:, 2]
         self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2

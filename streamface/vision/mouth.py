@@ -33,6 +33,26 @@ WEDGE_KEEP = 0.7                          # the wedge is walked while this share
 WEDGE_CONTRAST = 30.0                     # how dark (gray levels below its column's median) a corner wedge is
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
+#: Which cue gives the corners first. "line": the ends of the dark line between the
+#: lips wherever they make a mouth, the colour's ends only where there is no line. The
+#: colour's ends come from a p-tile of the window's redness, which moves with what
+#: else the window holds (teeth, the opening, the light); the line's ends follow the
+#: corners. Against the reference (r of the mouth width, 14 clips): colour first
+#: 0.29 on mean, line first 0.48 (cap13 0.33 -> 0.56, cap12 0.47 -> 0.51, franck 0.79
+#: -> 0.80); corner lift 0.57 -> 0.65. "colour": the colour's ends first (the earlier way).
+CORNER_CUES = ("line", "colour")
+#: ...unless the line is this much shorter than a colour that holds both lips: a faint
+#: line fading out before the corners (the shaded generic model's mouth: the line
+#: under 0.7 of the colour's width in 95% of its frames, the real clips' in 1-2%, but
+#: swiz3n's 33%). Every switch between the cues jumps the corners (the line's ends lie
+#: about 0.03 eye distances further out), so the threshold is low: at 0.85 cap13's
+#: width r fell from 0.56 to 0.39 with 5% of its frames switched.
+LINE_SPAN = 0.7
+#: The right corner's offset (model units; the left one mirrored) with "colour": its
+#: row of `parts.POINT_OFFSETS` before the line came first (those rows are the line's:
+#: this row moved by the change `accuracy_extract.py --measure-offsets` measured
+#: between the two, (+0.0299, -0.0084): the line's ends lie further out, a little higher).
+COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 
 
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
@@ -253,16 +273,58 @@ def _cols(img, start, stop):
     first, stop, _ = slice(start, stop).indices(img.shape[1])
     return first, max(stop, first)
 
+def _corners_ok(a, b) -> bool:
+    """A mouth's width, and its corners level in the upright patch."""
+    return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
 
-def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV):
+
+def _corners(lips, line, ends, r0, c0, v_line, prefer):
+    """(right corner, left corner, confidence) from the two cues, or None: `line` (the
+    dark line's ends, patch pixels, or None), the lips' colour mask `lips` with its end
+    columns and mean rows `ends` (window pixels; the window's corner at patch (r0, c0)).
+    prefer "line": the line's ends wherever they make a mouth and span the lips'
+    colour (see `CORNER_CUES`, `LINE_SPAN`); "colour": the colour's ends wherever the
+    colour holds both lips."""
+    line_ok = line is not None and _corners_ok(*line)
+    blob_ends = None
+    lip_c0, lip_c1, lip_v0, lip_v1 = ends
+    if lip_c0 >= 0:                                # the colour's end columns and their mean rows
+        cand = [(lip_c0 + c0 + 0.5, lip_v0 + r0 + 0.5), (lip_c1 + c0 + 0.5, lip_v1 + r0 + 0.5)]
+        if _corners_ok(*cand):
+            blob_ends = cand
+    # the colour gives the corners when it holds both lips: lip colour above and below
+    # the line at the midline; otherwise (lips hardly redder than the skin) the line does
+    both_lips = False
+    if blob_ends is not None:
+        uc = int(round(0.5 * (blob_ends[0][0] + blob_ends[1][0]))) - c0
+        first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(uc - 1, 0), uc + 2))
+        v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
+        both_lips = n_rows > 0 and first + r0 < v_gap - 0.03 * S and last + r0 > v_gap + 0.03 * S
+    if blob_ends is not None and both_lips and line_ok:
+        # and the colour's corners must lie near the line between the lips: with weak
+        # colour the reddest pixels can be one lip and the chin
+        both_lips = abs(0.5 * (blob_ends[0][1] + blob_ends[1][1]) - 0.5 * (line[0][1] + line[1][1])) < LIP_ON_LINE * S
+    if prefer == "line" and line_ok and (blob_ends is None or not both_lips or
+                                         line[1][0] - line[0][0] >= LINE_SPAN * (blob_ends[1][0] - blob_ends[0][0])):
+        return line[0], line[1], 0.7
+    if blob_ends is not None and (both_lips or not line_ok):
+        return blob_ends[0], blob_ends[1], 0.7
+    if line_ok:
+        return line[0], line[1], 0.6
+    return None
+
+
+def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line"):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
     the lips' colour (`redness`, the Lab a* channel of `mouth_window`: its reddest
     p-tile, labelled). The corners are the ends of the dark line, or of the lips'
-    colour where the line is not found; the outer lip points are the top and bottom
-    of the lips' colour at the midline; the inner lip points bound the gap between
-    the lips (or sit on the line for a closed mouth).
+    colour where the line is not found (`corners` "line", see `CORNER_CUES`;
+    "colour": the colour's ends first wherever it holds both lips, the earlier way);
+    the outer lip points are the top and bottom of the lips' colour at the midline;
+    the inner lip points bound the gap between the lips (or sit on the line for a
+    closed mouth).
     """
     names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
              "lip_upper_inner", "lip_lower_inner")
@@ -274,34 +336,11 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
-    def corners_ok(a, b):          # a mouth's width, and its corners level in the upright patch
-        return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
-    blob_ends = None
     lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
-    if lip_c0 >= 0:                                # the colour's end columns and their mean rows
-        ends = [(lip_c0 + c0 + 0.5, lip_v0 + r0 + 0.5), (lip_c1 + c0 + 0.5, lip_v1 + r0 + 0.5)]
-        if corners_ok(*ends):
-            blob_ends = ends
-    # the colour gives the corners when it holds both lips: lip colour above and below
-    # the line at the midline; otherwise (lips hardly redder than the skin) the line does
-    both_lips = False
-    if blob_ends is not None:
-        uc = int(round(0.5 * (blob_ends[0][0] + blob_ends[1][0]))) - c0
-        first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(uc - 1, 0), uc + 2))
-        v_gap = line[0][1] * 0.5 + line[1][1] * 0.5 if line is not None else v_line
-        both_lips = n_rows > 0 and first + r0 < v_gap - 0.03 * S and last + r0 > v_gap + 0.03 * S
-    if blob_ends is not None and both_lips and line is not None and corners_ok(*line):
-        # and the colour's corners must lie near the line between the lips: with weak
-        # colour the reddest pixels can be one lip and the chin
-        both_lips = abs(0.5 * (blob_ends[0][1] + blob_ends[1][1]) - 0.5 * (line[0][1] + line[1][1])) < LIP_ON_LINE * S
-    if blob_ends is not None and (both_lips or line is None or not corners_ok(*line)):
-        out[0], out[1] = blob_ends
-        conf[0:2] = 0.7
-    elif line is not None and corners_ok(*line):
-        out[0], out[1] = line
-        conf[0:2] = 0.6
-    else:
+    chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners)
+    if chosen is None:
         return out, conf
+    out[0], out[1], conf[0:2] = chosen[0], chosen[1], chosen[2]
     uc = 0.5 * (out[0, 0] + out[1, 0])
     vc = 0.5 * (out[0, 1] + out[1, 1])
     col = int(round(uc))

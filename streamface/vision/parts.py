@@ -74,8 +74,8 @@ POINT_OFFSETS = np.array([
     (-0.0085, +0.0000),  # eye_l_lower_outer
     (-0.0002, -0.0018),  # nostril_r
     (+0.0002, -0.0018),  # nostril_l
-    (-0.0267, +0.0211),  # mouth_r_corner
-    (+0.0267, +0.0211),  # mouth_l_corner
+    (+0.0032, +0.0127),  # mouth_r_corner (the dark line's ends first, see mouth.CORNER_CUES)
+    (-0.0032, +0.0127),  # mouth_l_corner
     (+0.0000, -0.0113),  # lip_upper_outer
     (+0.0000, +0.0226),  # lip_lower_outer
     (+0.0000, +0.0042),  # lip_upper_inner
