@@ -1,0 +1,175 @@
+"""Where the solve loses the expression, per measure: a fidelity run's points replayed.
+
+    python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
+
+Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
+points (`CLIP.npz`) and the observer's own series of the source
+(`CLIP.observer-series.npz`). The points are fed through the retargeter's solve path
+(`Retargeter` with a stand-in for the extractor, no rendering: the same calibration,
+adaptive neutral, head pose and normalisation as a real run), and three series are
+scored against the observer's, r / slope on its measures:
+
+* solver input: the normalised points the solver is given (pose undone, the
+  neutral's drift corrected), i.e. what the extraction and calibration deliver;
+* re-projection, per method: the personal model's feature points deformed by the
+  solved parameters (the fidelity benchmark's stage b*, which this reproduces);
+* the reference's points, 3-D normalised with our own pose (the ceiling of this
+  normalisation: what a perfect extractor would give).
+
+Without the rendering a clip takes seconds to a minute (franck: 4800 frames).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import shared_data as D  # noqa: E402
+
+from streamface.model.deform import Deformer  # noqa: E402
+from streamface.pipeline.retargeter import Retargeter  # noqa: E402
+from streamface.solve.frame import FrameSolver  # noqa: E402
+from streamface.points import POINT_NAMES, FacePoints, eye_aspect_ratio  # noqa: E402
+from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
+from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points  # noqa: E402
+from streamface.solve.pose import unrotate  # noqa: E402
+from streamface.solve.solvers import MuscleSolver  # noqa: E402
+
+FIVE = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")
+FILE_CALIBRATION_S = 10.0
+
+
+class StoredPoints:
+    """Stands in for the extractor: a clip's stored points, frame by frame."""
+
+    def __init__(self, points: np.ndarray):
+        self.points, self.i, self.last_acquire_s = points, 0, 0.0
+
+    def process(self, image, time_s):
+        """The next frame's FacePoints (image and time are not used)."""
+        p = self.points[self.i]
+        self.i += 1
+        if not np.isfinite(p).any():
+            return FacePoints.missing()
+        return FacePoints(p.copy(), np.ones(len(p)), True, eye_aspect_ratio(p))
+
+
+@contextmanager
+def recording(log: list):
+    """While inside: every FrameSolver.solve appends (solver input (26, 2), head
+    rotation (3, 3)) to `log`, None for a frame it could not normalise; the input is
+    the normalised points the fitter is given (missing parts held at neutral)."""
+    normalised, solve = FrameSolver._normalised, FrameSolver.solve
+
+    def keep_input(self, points, pose_points=None):
+        self._kept = normalised(self, points, pose_points)
+        return self._kept
+
+    def logged(self, points, pose_points=None):
+        self._kept = None
+        r = solve(self, points, pose_points)
+        pose = self.last_pose
+        log.append(None if self._kept is None else
+                   (self._kept.copy(), pose.seen.rotation.copy() if pose is not None else np.eye(3)))
+        return r
+
+    FrameSolver._normalised, FrameSolver.solve = keep_input, logged
+    try:
+        yield
+    finally:
+        FrameSolver._normalised, FrameSolver.solve = normalised, solve
+
+
+def replay(clip: str, work: Path) -> dict:
+    """The clip's stored points through the solve path: (K, 26, 2) solver inputs (NaN
+    where not solved), (K, 3, 3) head rotations and the FrameSolver."""
+    z = np.load(work / f"{clip}.npz")
+    pts, fps = z["points"], float(z["fps"])
+    cap = cv2.VideoCapture(str(D.clip_path(clip)))
+    ok, frame = cap.read()
+    cap.release()
+    image = np.zeros_like(frame)
+    rt = Retargeter(None, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)))
+    rt.extractor = StoredPoints(pts)
+    log, solved = [], []
+    with recording(log):
+        for i in range(len(pts)):
+            solved += [r.index for r in rt.push(i, i / fps, image) if r.solved is not None]
+        solved += [r.index for r in rt.flush() if r.solved is not None]
+    q = np.full(pts.shape, np.nan)
+    rot = np.tile(np.eye(3), (len(pts), 1, 1))
+    if len(log) != len(solved):
+        raise RuntimeError(f"{len(log)} solves logged for {len(solved)} solved frames")
+    for i, entry in zip(solved, log):
+        if entry is not None:
+            q[i], rot[i] = entry
+    return {"q": q, "rotation": rot, "solver": rt.solver}
+
+
+def solve_all(res: dict, method: str) -> np.ndarray:
+    """(K, 26, 2) re-projection of each solved frame's parameters by `method`."""
+    fs = res["solver"]
+    solver, deformer = MuscleSolver(fs.neutral), Deformer(fs.neutral)
+    verts = np.empty_like(fs.neutral.vertices)
+    out = np.full(res["q"].shape, np.nan)
+    for i, q in enumerate(res["q"]):
+        if np.isfinite(q).all():
+            fs.fitter.fit(q, out=verts)
+            r = solver.solve(verts, method, mouth_model(fs.neutral_points, q))     # §4.2's choice, as FrameSolver
+            out[i] = deformer.apply(r.params)[fs.neutral.feature_points, :2]
+    return out
+
+
+def reference_3d(clip: str, res: dict) -> np.ndarray:
+    """The reference's points normalised and un-rotated by our pose (K, 26, 2)."""
+    ref = D.reference_points(D.reference(clip), POINT_NAMES)[:len(res["q"])].astype(float)
+    fs, out = res["solver"], np.full(res["q"].shape, np.nan)
+    depth = getattr(fs, "_depth", None)
+    for i, p in enumerate(ref):
+        try:
+            q = normalize_points(p)
+        except DegenerateFrame:
+            continue
+        out[i] = unrotate(q, res["rotation"][i], depth) if depth is not None and fs.normalise == "3d" else q
+    return out
+
+
+def row(clip: str, label: str, seen: np.ndarray, q: np.ndarray) -> str:
+    """A table row: r / slope of each of the five measures, then their mean r."""
+    a = agreement(seen, expression_measures(q))
+    cells = [f"{a[m]['r']:.2f} / {a[m]['slope']:.2f}" for m in FIVE]
+    return f"| {clip} | {label} | " + " | ".join(cells) + f" | {np.nanmean([a[m]['r'] for m in FIVE]):.2f} |"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--work", required=True, help="a benchmarks/fidelity.py --work folder")
+    ap.add_argument("--clips", default="franck,cap12_edit,cap13_edit2,swiz3n")
+    ap.add_argument("--methods", default="lsq,lsq-anchored,thesis")
+    args = ap.parse_args(argv)
+    work = Path(args.work)
+    print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
+    print("|" + "---|" * (len(FIVE) + 3))
+    for clip in args.clips.split(","):
+        series = work / f"{clip}.observer-series.npz"
+        if not (work / f"{clip}.npz").is_file() or not series.is_file():
+            print(f"solver_stages: {clip}: no points or observer series in {work}", file=sys.stderr)
+            continue
+        z = np.load(series)
+        keys = [str(k) for k in z["keys"]]
+        res = replay(clip, work)
+        seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
+        print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))
+        print(row(clip, "solver input", seen, res["q"]))
+        for method in args.methods.split(","):
+            print(row(clip, f"re-projection, {method}", seen, solve_all(res, method)), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
