@@ -20,7 +20,7 @@ import threading
 MAX_HOLD_S = 0.05
 #: how long `release` waits for a waiting reader to start decoding (seconds): without
 #: that hand-over the reader would wait for the GIL the render holds
-HANDOVER_S = 0.002
+HANDOVER_S = 0.001
 
 
 class DecodeGate:

@@ -34,6 +34,7 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _kernels as K
 from streamface.vision import parts
 from streamface.vision._brow_kernels import profile_shift
+from streamface.vision.median import median_of
 
 #: the six brow points, right then left, inner / mid / outer
 BROWS = [POINT_INDEX[f"brow_{s}_{k}"] for s in "rl" for k in ("inner", "mid", "outer")]
@@ -72,7 +73,7 @@ def template_levels(finder_rows: np.ndarray) -> np.ndarray:
     found = 2 * np.isfinite(finder_rows).sum(axis=0) > len(finder_rows)
     level = np.full(len(BROWS), np.nan)
     for j in np.flatnonzero(found):
-        level[j] = np.median(finder_rows[np.isfinite(finder_rows[:, j]), j])
+        level[j] = median_of(finder_rows[np.isfinite(finder_rows[:, j]), j])
     for side in (slice(0, 3), slice(3, 6)):
         idx = np.arange(len(BROWS))[side]
         ok = idx[found[idx]]
@@ -140,10 +141,9 @@ class BrowTracker:
         if any(p is None for p in profs):
             return np.asarray(finder_rows, float).copy(), np.full(len(BROWS), np.nan)
         if not self.ready:                       # the template grows until it is fixed
-            self._profiles.append(np.array(profs))
+            self._profiles.append(np.array(profs)[:, self._max:self._max + self._n])   # the rows matched
             self._finder_rows.append(np.asarray(finder_rows, float))
-            stack = np.array(self._profiles)
-            self._template = np.median(stack, axis=0)[:, self._max:self._max + self._n]
+            self._template = np.median(np.array(self._profiles), axis=0)
             self._base = template_levels(np.array(self._finder_rows))
         rows = np.asarray(finder_rows, float).copy()
         score = np.full(len(BROWS), np.nan)
