@@ -9,8 +9,8 @@ slowed the extractor by about 0.8 ms a frame (its CPU time unchanged: it waited)
 decoding in another process by about 0.3 ms (`benchmarks/read_ahead_interference.py`);
 the thread started each decode the moment the loop took a frame, that is, as the
 extraction began. Held, the reader decodes while the frame is rendered and read
-back: the loop's thread then waits for llvmpipe. A hold lapses after `MAX_HOLD_S`,
-so a reader never waits long on a loop that did not release it.
+back. A hold lapses after `MAX_HOLD_S`, so a reader never waits long on a loop that
+did not release it.
 """
 from __future__ import annotations
 
@@ -18,9 +18,6 @@ import threading
 
 #: the longest a hold keeps a reader waiting (seconds)
 MAX_HOLD_S = 0.05
-#: how long `release` waits for a waiting reader to start decoding (seconds): without
-#: that hand-over the reader would wait for the GIL the render holds
-HANDOVER_S = 0.001
 
 
 class DecodeGate:
@@ -36,8 +33,6 @@ class DecodeGate:
         self.enabled = enabled
         self._open = threading.Event()
         self._open.set()
-        self._passed = threading.Event()
-        self._waiting = 0
 
     def hold(self) -> None:
         """Hold decoding back from now (if `enabled`) until `release`."""
@@ -45,14 +40,8 @@ class DecodeGate:
             self._open.clear()
 
     def release(self) -> None:
-        """Let decoding go on; a reader waiting at the gate is let through at once
-        (this waits until it has started, at most `HANDOVER_S`)."""
-        if self._open.is_set():
-            return
-        self._passed.clear()
+        """Let decoding go on."""
         self._open.set()
-        if self._waiting:
-            self._passed.wait(HANDOVER_S)
 
     @property
     def held(self) -> bool:
@@ -62,14 +51,7 @@ class DecodeGate:
     def wait(self, timeout: float | None = None) -> bool:
         """The reader's side: block while held, at most `timeout` seconds (default
         `MAX_HOLD_S`); True if released by then."""
-        if self._open.is_set():
-            return True
-        self._waiting += 1
-        try:
-            return self._open.wait(MAX_HOLD_S if timeout is None else timeout)
-        finally:
-            self._waiting -= 1
-            self._passed.set()
+        return self._open.wait(MAX_HOLD_S if timeout is None else timeout)
 
 
 #: the gate of the process's read-ahead threads and retargeters
