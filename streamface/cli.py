@@ -51,10 +51,11 @@ def _zones(p) -> None:
 
 
 def _mouth(p) -> None:
-    p.add_argument("--mouth", choices=("teeth", "squeezed"), default="teeth",
+    p.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
                    help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
-                        "from them over a dark inside (teeth, default), or squeezed onto the cavity "
-                        "behind the lips (squeezed, the earlier way)")
+                        "from them over a dark inside, lower teeth rising behind the lower lip (teeth, "
+                        "default); the same without the lower teeth (upper-teeth); or squeezed onto the "
+                        "cavity behind the lips (squeezed, the earlier way)")
     p.add_argument("--lids", choices=("shut", "stretched"), default="shut",
                    help="a photo target's closing eyes: fading to the photo's own eyes shut (shut, "
                         "default) or its lids stretched over them (stretched, the earlier way)")
@@ -82,8 +83,10 @@ def _neutral(p) -> None:
 
 
 def _solver(p) -> None:
-    p.add_argument("--solver", choices=("lsq", "thesis"), default="lsq",
-                   help="lsq (default: joint bounded least squares) or thesis (eq. 4.1-4.4 as published)")
+    p.add_argument("--solver", choices=("lsq", "lsq-anchored", "thesis"), default="lsq",
+                   help="lsq (default: joint bounded least squares, the mouth's points in the mouth's own frame), "
+                        "lsq-anchored (the earlier lsq: the mouth's height under the eyes counts too) "
+                        "or thesis (eq. 4.1-4.4 as published)")
 
 
 def _live_outputs(p) -> None:
