@@ -189,3 +189,16 @@ def test_a_catchlight_in_the_iris_does_not_split_the_dark_band():
     assert band(measure(lit)) < 0.8 * band(measure(plain))                 # the speck splits it
     assert abs(band(measure(eyes.without_specks(lit))) - band(measure(plain))) < 1.0
     assert abs(band(measure(eyes.without_specks(plain))) - band(measure(plain))) < 1.0
+
+
+def test_the_shape_caps_the_openness_only_below_its_margin():
+    """The dark width flips between the iris alone and the whole eye while the eye stays
+    open: a shape reading a little under its level does not close the eye, a crescent does."""
+    levels = np.array(eyes.measures(measure(synthetic_eye(12.0))))
+    rows = measure(synthetic_eye(12.0))
+    wider = rows.copy()
+    wider[4] = rows[4] / 0.92                                 # the shape at 0.92 of its level
+    assert eyes.openness(wider, levels) > 0.97
+    crescent = rows.copy()
+    crescent[4] = rows[4] / 0.5                               # twice as wide: a long, low crescent
+    assert eyes.openness(crescent, levels) < 0.5 / eyes.SHAPE_MARGIN + 1e-9

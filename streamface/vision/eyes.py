@@ -184,6 +184,10 @@ GAP_PER_EDGE = 0.80
 LEVEL_FRAMES = 25             # the first open-eye levels are the median of this many frames
 LEVEL_STEP = 0.005            # then each frame moves a level by this share toward the frame's value
 MAX_OPENNESS = 1.8
+#: The band's height over the dark width caps the openness only once it falls below this
+#: share of its open level: the dark width flips between the iris alone and the whole
+#: eye (25 and 31 px on the shaded model, 13 and 30 on cap13) while the eye stays open.
+SHAPE_MARGIN = 0.9
 #: The lids' columns lie between the found corners and the mean eye's (equal shares):
 #: a corner found in a shadow drags them less (brbk7n's right outer corner).
 LID_X_FROM_CORNERS = 0.5
@@ -271,14 +275,15 @@ def openness(rows: np.ndarray, levels: np.ndarray) -> float:
     -------
     The lesser of two readings: the lid edges' distance while the band says the eye
     is open, the band's height as it closes (a mix in between); and the dark region's
-    height over its width (a downcast or closed lid's crescent is long and low).
+    height over its width, once under SHAPE_MARGIN of its open level (a downcast or
+    closed lid's crescent is long and low).
     """
     band, edges, shape = measures(rows)
     band_open, edges_open, shape_open = levels
     b = (band - BAND_FLOOR * band_open) / max((1.0 - BAND_FLOOR) * band_open, 1e-6)
     w = min(max((b - BLEND[0]) / (BLEND[1] - BLEND[0]), 0.0), 1.0)
     v = w * edges / max(edges_open, 1e-6) + (1.0 - w) * b
-    v = min(v, shape / max(shape_open, 1e-6))
+    v = min(v, shape / max(SHAPE_MARGIN * shape_open, 1e-6))
     return min(max(v, 0.0), MAX_OPENNESS)
 
 
