@@ -201,11 +201,14 @@ LID_MIDLINE_DROP = (0.0134, 0.0205)
 #: window follows each eye's own height (`EyeOpenness`), since the tracked face's eye
 #: line sits 0.05-0.09 eye distances above the eyes on the webcam clips (cap12, cap13).
 BAND_ROW = 0.45
-#: A grey opening (erosion then dilation) by this box, (rows, columns), clears the
-#: window of bright specks smaller than it: the catchlight in the iris split the dark
-#: band at its row (cap13's right eye read 0.4 open, wide open, frames 36-48).
+#: Grey openings (erosion then dilation) by this box, (rows, columns), and by its
+#: transpose clear the window of bright specks that fit neither: the catchlight in the
+#: iris split the dark band at its row (cap13's right eye read 0.4 open, wide open,
+#: frames 36-48). The larger of the two keeps bright strips of either direction, as the
+#: skin between a shut eye's lash line and crease (the tall box alone filled it in:
+#: franck's shut right eye at frames 165-166 read 0.8 open).
 SPECK_BOX = (5, 3)
-_SPECK_KERNEL = np.ones(SPECK_BOX, np.uint8)
+_SPECK_KERNELS = (np.ones(SPECK_BOX, np.uint8), np.ones(SPECK_BOX[::-1], np.uint8))
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -235,9 +238,10 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
 
 
 def without_specks(win: np.ndarray) -> np.ndarray:
-    """The window (H, W) float32 with bright specks smaller than SPECK_BOX cleared (a
-    grey opening); a new array."""
-    return cv2.morphologyEx(win, cv2.MORPH_OPEN, _SPECK_KERNEL, borderType=cv2.BORDER_REPLICATE)
+    """The window (H, W) float32 with bright specks that fit neither SPECK_BOX nor its
+    transpose cleared (the larger of two grey openings); a new array."""
+    a, b = (cv2.morphologyEx(win, cv2.MORPH_OPEN, k, borderType=cv2.BORDER_REPLICATE) for k in _SPECK_KERNELS)
+    return np.maximum(a, b)
 
 
 class _OpenLevel:
