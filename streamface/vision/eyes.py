@@ -184,6 +184,10 @@ GAP_PER_EDGE = 0.80
 LEVEL_FRAMES = 25             # the first open-eye levels are the median of this many frames
 LEVEL_STEP = 0.005            # then each frame moves a level by this share toward the frame's value
 MAX_OPENNESS = 1.8
+#: The band's height over the dark width caps the openness only once it falls below this
+#: share of its open level: the dark width flips between the iris alone and the whole
+#: eye (25 and 31 px on the shaded model, 13 and 30 on cap13) while the eye stays open.
+SHAPE_MARGIN = 0.9
 #: The lids' columns lie between the found corners and the mean eye's (equal shares):
 #: a corner found in a shadow drags them less (brbk7n's right outer corner).
 LID_X_FROM_CORNERS = 0.5
@@ -197,11 +201,14 @@ LID_MIDLINE_DROP = (0.0134, 0.0205)
 #: window follows each eye's own height (`EyeOpenness`), since the tracked face's eye
 #: line sits 0.05-0.09 eye distances above the eyes on the webcam clips (cap12, cap13).
 BAND_ROW = 0.45
-#: A grey opening (erosion then dilation) by this box, (rows, columns), clears the
-#: window of bright specks smaller than it: the catchlight in the iris split the dark
-#: band at its row (cap13's right eye read 0.4 open, wide open, frames 36-48).
+#: Grey openings (erosion then dilation) by this box, (rows, columns), and by its
+#: transpose clear the window of bright specks that fit neither: the catchlight in the
+#: iris split the dark band at its row (cap13's right eye read 0.4 open, wide open,
+#: frames 36-48). The larger of the two keeps bright strips of either direction, as the
+#: skin between a shut eye's lash line and crease (the tall box alone filled it in:
+#: franck's shut right eye at frames 165-166 read 0.8 open).
 SPECK_BOX = (5, 3)
-_SPECK_KERNEL = np.ones(SPECK_BOX, np.uint8)
+_SPECK_KERNELS = (np.ones(SPECK_BOX, np.uint8), np.ones(SPECK_BOX[::-1], np.uint8))
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -231,9 +238,10 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
 
 
 def without_specks(win: np.ndarray) -> np.ndarray:
-    """The window (H, W) float32 with bright specks smaller than SPECK_BOX cleared (a
-    grey opening); a new array."""
-    return cv2.morphologyEx(win, cv2.MORPH_OPEN, _SPECK_KERNEL, borderType=cv2.BORDER_REPLICATE)
+    """The window (H, W) float32 with bright specks that fit neither SPECK_BOX nor its
+    transpose cleared (the larger of two grey openings); a new array."""
+    a, b = (cv2.morphologyEx(win, cv2.MORPH_OPEN, k, borderType=cv2.BORDER_REPLICATE) for k in _SPECK_KERNELS)
+    return np.maximum(a, b)
 
 
 class _OpenLevel:
@@ -271,14 +279,15 @@ def openness(rows: np.ndarray, levels: np.ndarray) -> float:
     -------
     The lesser of two readings: the lid edges' distance while the band says the eye
     is open, the band's height as it closes (a mix in between); and the dark region's
-    height over its width (a downcast or closed lid's crescent is long and low).
+    height over its width, once under SHAPE_MARGIN of its open level (a downcast or
+    closed lid's crescent is long and low).
     """
     band, edges, shape = measures(rows)
     band_open, edges_open, shape_open = levels
     b = (band - BAND_FLOOR * band_open) / max((1.0 - BAND_FLOOR) * band_open, 1e-6)
     w = min(max((b - BLEND[0]) / (BLEND[1] - BLEND[0]), 0.0), 1.0)
     v = w * edges / max(edges_open, 1e-6) + (1.0 - w) * b
-    v = min(v, shape / max(shape_open, 1e-6))
+    v = min(v, shape / max(SHAPE_MARGIN * shape_open, 1e-6))
     return min(max(v, 0.0), MAX_OPENNESS)
 
 
