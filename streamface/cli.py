@@ -14,7 +14,8 @@ os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 from streamface import __version__, cli_pose
 from streamface.cli_types import parse_pair, parse_size, positive_float, positive_int, unit_fraction
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
-                                   report_vmc, warn_about_stream, warn_if_no_face)
+                                   refuse_overwriting_inputs, report_vmc, warn_about_stream,
+                                   warn_if_no_face)
 from streamface.errors import StreamfaceError
 
 
@@ -384,6 +385,7 @@ def main(argv: list[str] | None = None) -> int:
 
     compile_notice.install()
     try:
+        refuse_overwriting_inputs(args)
         return args.run(args)
     except StreamfaceError as e:
         print(f"streamface: error: {e}", file=sys.stderr)

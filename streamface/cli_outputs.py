@@ -9,8 +9,14 @@ is 130.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+from streamface.errors import StreamfaceError
+
+_INPUTS = ("source", "target", "target_video", "neutral", "params", "recording", "recordings")
+_OUTPUTS = ("out", "params_out", "json")
 
 OUT_HELP = ("where the frames go: a video (.mp4 H.264, .webm VP9, .avi MJPEG), a folder for PNG frames "
             "(ending in /), vcam (a virtual camera: pip install 'streamface[vcam]') or null")
@@ -88,3 +94,26 @@ def report_vmc(summary: dict | None) -> None:
     if summary and summary["send_errors"]:
         print(f"streamface: warning: {summary['send_errors']} VMC datagram(s) to {summary['target']} could not "
               f"be sent (last: {summary['last_error']}); {summary['sent']} were", file=sys.stderr)
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve() or (a.exists() and b.exists() and os.path.samefile(a, b))
+    except OSError:
+        return False
+
+
+def refuse_overwriting_inputs(args: argparse.Namespace) -> None:
+    """Raise `StreamfaceError` before anything is written if an output path (--out,
+    --params-out, --json) names one of the command's inputs or another output."""
+    inputs = []
+    for name in _INPUTS:
+        v = getattr(args, name, None)
+        inputs += [Path(x) for x in (v if isinstance(v, list) else [v]) if x is not None and not str(x).isdigit()]
+    outputs = [(f"--{n.replace('_', '-')}", Path(v)) for n in _OUTPUTS
+               if (v := getattr(args, n, None)) is not None and str(v) not in ("null", "vcam")]
+    for k, (flag, out) in enumerate(outputs):
+        if any(_same_file(out, x) for x in inputs):
+            raise StreamfaceError(f"{flag} {out} is one of the inputs; it would be overwritten")
+        if any(_same_file(out, other) for _, other in outputs[k + 1:]):
+            raise StreamfaceError(f"{flag} {out} is also another output")

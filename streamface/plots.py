@@ -127,6 +127,8 @@ def plot_recording(csv_path: str | Path, out: str | Path, at: str | None = None)
     dict with frames (rows plotted), blinks (frames with a blink on either eye), stretch (first, last frame)
     """
     out = Path(out)
+    if out.suffix.lower() != ".png":
+        raise StreamfaceError(f"cannot write {out}: plot writes a PNG, name it .png")
     if not out.parent.exists():
         raise StreamfaceError(f"cannot write {out}: folder {out.parent} does not exist")
     plt = import_pyplot()

@@ -115,6 +115,23 @@ def test_output_errors_are_one_line(tmp_path, args, message):
     assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.parametrize("outputs,message", [
+    (["--out", "src.mp4"], "--out src.mp4 is one of the inputs"),
+    (["--out", "null", "--params-out", "./src.mp4"], "--params-out src.mp4 is one of the inputs"),
+    (["--out", "null", "--params-out", "photo.jpg"], "--params-out photo.jpg is one of the inputs"),
+    (["--out", "same.mp4", "--params-out", "same.mp4"], "--out same.mp4 is also another output"),
+])
+def test_an_output_never_overwrites_an_input(tmp_path, outputs, message):
+    for name, sample in (("src.mp4", CLIP), ("photo.jpg", PHOTO)):
+        (tmp_path / name).write_bytes(sample.read_bytes())
+    res = run_cli("retarget", "src.mp4", "--target", "photo.jpg", "--size", "64", *outputs, cwd=tmp_path)
+    assert res.returncode == 2 and message in res.stderr, res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    for name, sample in (("src.mp4", CLIP), ("photo.jpg", PHOTO)):
+        assert (tmp_path / name).read_bytes() == sample.read_bytes()
+    assert not (tmp_path / "same.mp4").exists()
+
+
 def test_extract_into_a_missing_folder_is_one_line(tmp_path):
     res = run_cli("extract", CLIP, "--out", tmp_path / "missing" / "p.csv")
     assert res.returncode == 2 and "does not exist" in res.stderr and "Traceback" not in res.stderr

@@ -31,6 +31,8 @@ def test_plot_errors_are_one_line(tmp_path, monkeypatch):
         plot_recording(RECORDING, tmp_path / "a.png", "500")
     with pytest.raises(StreamfaceError, match="does not exist"):
         plot_recording(RECORDING, tmp_path / "missing" / "a.png")
+    with pytest.raises(StreamfaceError, match="plot writes a PNG"):
+        plot_recording(RECORDING, tmp_path / "a.mp4")
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     with pytest.raises(StreamfaceError, match=r"pip install 'streamface\[plot\]'"):
         plot_recording(RECORDING, tmp_path / "a.png")
