@@ -5,8 +5,8 @@ margins, creases and lashes over the opening, and where the fitted lids lie insi
 the photo's eye (a corner found short, a lid found low) the stretched skin carries
 sclera and iris with it: the observer read such shut lids as 0.18-0.71 of the open
 eye (a real blink: 0.11-0.21). So a photo target also gets a shut-eye image: the
-photo with each eye's opening filled in from the skin around it (`cv2.inpaint`) and
-a lash line drawn where the model's lids meet. As an eye's channel rises from
+photo with each eye's opening filled in with the skin around it (`render.skin_fill`;
+`cv2.inpaint` before, selectable) and a lash line drawn where the model's lids meet. As an eye's channel rises from
 `FADE_FROM` to 1 the skin of its sphincter zone fades from the deformed photo to
 that image, looked up where the skin is drawn (not where it came from), so a fully
 shut eye is the photo's own face with the eye shut, its crease and brow where they
@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 
 from streamface import params as P
+from streamface.render.skin_fill import skin_fill
 
 #: The shut-eye image fades in from this eyelid channel to 1 (full).
 FADE_FROM = 0.5
@@ -36,6 +37,8 @@ SKIN_DISTANCE = 22.0
 LASH_WIDTH = 0.014
 LASH_DARKNESS = 0.8
 LASH_SAG = 0.025
+#: How the opening is filled: "skin" (`render.skin_fill`) or "inpaint" (`cv2.inpaint`, Telea).
+FILLS = ("skin", "inpaint")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
@@ -68,7 +71,7 @@ def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float) -> np.nda
 
 
 def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
-                   eye_px: float) -> np.ndarray:
+                   eye_px: float, fill: str = "skin") -> np.ndarray:
     """The photo with its eyes shut.
 
     Parameters
@@ -81,12 +84,16 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
         Where each shut eye's lashes lie (`lash_line`), photo pixels.
     eye_px : float
         The outer-eye-corner distance, photo pixels.
+    fill : str
+        One of `FILLS`: how each eye's region is filled in.
 
     Returns
     -------
     (H, W, 3) uint8: each eye's region filled in from the skin around it, with a dark
     antialiased lash line.
     """
+    if fill not in FILLS:
+        raise ValueError(f"fill must be one of {', '.join(FILLS)}, got {fill!r}")
     out = image.copy()
     gray = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
     for contour, line in zip(contours_px, lash_lines_px):
@@ -95,7 +102,7 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
             continue
         thick = LASH_WIDTH * eye_px
         radius = max(3, int(round(0.05 * eye_px)))
-        out = cv2.inpaint(out, mask, radius, cv2.INPAINT_TELEA)
+        out = skin_fill(out, mask, eye_px) if fill == "skin" else cv2.inpaint(out, mask, radius, cv2.INPAINT_TELEA)
         inside = mask > 0
         dark = image[inside][gray[inside] <= np.percentile(gray[inside], 5)].mean(axis=0)
         lash = np.zeros(image.shape[:2], np.uint8)
@@ -119,9 +126,11 @@ class ShutLids:
         The photo target (its model, photo and model-to-photo map).
     deformer : streamface.model.deform.Deformer
         The target model's deformer (which vertices its eye sphincters move).
+    fill : str
+        How the shut-eye image fills the photo's eyes, one of `FILLS`.
     """
 
-    def __init__(self, target, deformer) -> None:
+    def __init__(self, target, deformer, fill: str = "skin") -> None:
         model, sim = target.model, target.to_image
         self.to_uv = lambda xy: sim.to_image(xy) / [target.image.shape[1], target.image.shape[0]]  # noqa: E731
         contours, lines = [], []
@@ -129,7 +138,7 @@ class ShutLids:
             up, lo = model.rows[f"lid_upper_{side}"], model.rows[f"lid_lower_{side}"]
             contours.append(sim.to_image(model.vertices[np.r_[up, lo[::-1]], :2]))
             lines.append(sim.to_image(lash_line(model.vertices[up, :2])))
-        self.image = shut_eye_image(target.image, contours, lines, sim.scale)
+        self.image = shut_eye_image(target.image, contours, lines, sim.scale, fill)
         self.side = eye_regions(model, deformer)
         self.vertices = np.flatnonzero(self.side >= 0)
         tris = model.triangles
