@@ -108,6 +108,16 @@ class OneLineErrors(argparse.ArgumentParser):
         """Print `prog: error: message (see prog --help)` and exit 2."""
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, but an unrecognised option is reported by the sub-command's
+        parser (`streamface retarget: error: ...`), whose --help lists the options."""
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:
+            subs = [a.choices for a in self._actions if isinstance(a, argparse._SubParsersAction)]
+            sub = subs[0].get(getattr(ns, "command", None)) if subs else None
+            (sub or self).error(f"unrecognized arguments: {' '.join(extra)}")
+        return ns
+
 
 def build_parser() -> argparse.ArgumentParser:
     """The `streamface` argument parser: one sub-command per job, shared options from parents."""

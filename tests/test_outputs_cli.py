@@ -108,6 +108,8 @@ def test_an_unsendable_vmc_target_does_not_stop_the_stream():
     (["--out", "missing/frames/"], "folder missing does not exist"),      # frames: not made with parents
     (["--out", "null", "--gain", "abc"], "--gain: expected a number"),     # argparse's errors: one line too
     (["--out", "null", "--msaa", "3"], "invalid choice"),
+    (["--out", "null", "--side_by_side"], "retarget: error: unrecognized arguments: --side_by_side "
+                                          "(see streamface retarget --help)"),
 ])
 def test_output_errors_are_one_line(tmp_path, args, message):
     res = run_cli("retarget", CLIP, "--size", "64", "--msaa", "0", *args, cwd=tmp_path)
