@@ -12,7 +12,8 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__, cli_pose
-from streamface.cli_types import parse_pair, parse_size, positive_float, positive_int, unit_fraction
+from streamface.cli_types import (OneLineErrors, parse_pair, parse_size, positive_float, positive_int,
+                                  unit_fraction)
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
                                    refuse_overwriting_inputs, report_vmc, warn_about_stream,
                                    warn_if_no_face)
@@ -99,24 +100,6 @@ def _msaa(default: int) -> argparse.ArgumentParser:
     return _options(lambda p: p.add_argument(
         "--msaa", type=int, choices=(0, 2, 4, 8), default=default,
         help=f"multisampling of the render (0 fastest; default {default})"))
-
-
-class OneLineErrors(argparse.ArgumentParser):
-    """An argument parser whose errors are one line (the usage block is --help's)."""
-
-    def error(self, message: str):
-        """Print `prog: error: message (see prog --help)` and exit 2."""
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
-    def parse_args(self, args=None, namespace=None):
-        """As argparse's, but an unrecognised option is reported by the sub-command's
-        parser (`streamface retarget: error: ...`), whose --help lists the options."""
-        ns, extra = self.parse_known_args(args, namespace)
-        if extra:
-            subs = [a.choices for a in self._actions if isinstance(a, argparse._SubParsersAction)]
-            sub = subs[0].get(getattr(ns, "command", None)) if subs else None
-            (sub or self).error(f"unrecognized arguments: {' '.join(extra)}")
-        return ns
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,4 +1,5 @@
-"""argparse value types of the command line: sizes, positive numbers, HZ,BETA pairs."""
+"""argparse value types of the command line (sizes, positive numbers, HZ,BETA pairs) and
+its parser class, whose errors are one line."""
 from __future__ import annotations
 
 import argparse
@@ -61,3 +62,21 @@ def parse_pair(text: str) -> tuple[float, float]:
     if not (a > 0 and b >= 0):
         raise argparse.ArgumentTypeError(f"expected a positive cutoff and a beta >= 0, got {text!r}")
     return a, b
+
+
+class OneLineErrors(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (the usage block is --help's)."""
+
+    def error(self, message: str):
+        """Print `prog: error: message (see prog --help)` and exit 2."""
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, but an unrecognised option is reported by the sub-command's
+        parser (`streamface retarget: error: ...`), whose --help lists the options."""
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:
+            subs = [a.choices for a in self._actions if isinstance(a, argparse._SubParsersAction)]
+            sub = subs[0].get(getattr(ns, "command", None)) if subs else None
+            (sub or self).error(f"unrecognized arguments: {' '.join(extra)}")
+        return ns
