@@ -18,7 +18,7 @@ import cv2
 import numpy as np
 
 from streamface import params as P
-from streamface.render.skin_fill import skin_fill
+from streamface.render.skin_fill import inpaint_radius, skin_fill
 
 #: The shut-eye image fades in from this eyelid channel to 1 (full).
 FADE_FROM = 0.5
@@ -101,8 +101,8 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
         if not mask.any():
             continue
         thick = LASH_WIDTH * eye_px
-        radius = max(3, int(round(0.05 * eye_px)))
-        out = skin_fill(out, mask, eye_px) if fill == "skin" else cv2.inpaint(out, mask, radius, cv2.INPAINT_TELEA)
+        out = (skin_fill(out, mask, eye_px) if fill == "skin"
+               else cv2.inpaint(out, mask, inpaint_radius(eye_px), cv2.INPAINT_TELEA))
         inside = mask > 0
         dark = image[inside][gray[inside] <= np.percentile(gray[inside], 5)].mean(axis=0)
         lash = np.zeros(image.shape[:2], np.uint8)

@@ -28,10 +28,18 @@ SIDE_RAMP = 0.06
 DETAIL = 0.012
 
 
+def inpaint_radius(eye_px: float) -> int:
+    """`cv2.inpaint`'s neighbourhood radius (pixels) for a face `eye_px` pixels between
+    the outer eye corners."""
+    return max(3, int(round(0.05 * eye_px)))
+
+
 def _skin_colour(pixels: np.ndarray, gray: np.ndarray, floor: float | None = None) -> np.ndarray:
     """(3,) float: the mean colour of `pixels` (K, 3) at least `floor` in `gray` (K,)
     (default: the lighter half); NaN if there are none."""
-    keep = gray >= (np.median(gray) if floor is None and len(gray) else floor if floor is not None else 0)
+    if len(gray) == 0:
+        return np.full(3, np.nan, np.float32)
+    keep = gray >= (np.median(gray) if floor is None else floor)
     if not keep.any():
         return np.full(3, np.nan, np.float32)
     return pixels[keep].astype(np.float32).mean(axis=0)
@@ -88,7 +96,8 @@ def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float) -> np.ndarray:
         floor = np.median(gray[b, x]) - SKIN_DROP if bot + 1 < h else 0.0
         above.append(_skin_colour(image[a, x], gray[a, x], floor))
     above, below = np.array(above), np.array(below)
-    above[~np.isfinite(above).all(axis=1)] = below[~np.isfinite(above).all(axis=1)]
+    no_skin = ~np.isfinite(above).all(axis=1)
+    above[no_skin] = below[no_skin]
     sigma = ALONG * eye_px
     above, below = _smooth_along(above, sigma), _smooth_along(below, sigma)
     img = image.astype(np.float32)
@@ -99,7 +108,7 @@ def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float) -> np.ndarray:
         mirrored = np.clip(2 * ys[-1] + 1 - ys, 0, h - 1)            # the skin below, upside down
         filled[ys, x] = (1.0 - t) * ca + t * cb + detail[mirrored, x]
     edge = cv2.inpaint(np.ascontiguousarray(image), inside.astype(np.uint8) * 255,
-                       max(3, int(round(0.05 * eye_px))), cv2.INPAINT_TELEA).astype(np.float32)
+                       inpaint_radius(eye_px), cv2.INPAINT_TELEA).astype(np.float32)
     alpha = _from_the_sides(inside, max(2.0, SIDE_RAMP * eye_px))[..., None]
     blended = edge + alpha * (filled - edge)
     out[inside] = np.clip(blended[inside], 0, 255).astype(np.uint8)
