@@ -78,6 +78,7 @@ class TargetRenderer:
         follow = target is not None and target.mouth != "squeezed" and "mouth_cavity" in model.parts
         self.cavity = FollowingCavity(model) if follow else None
         self.teeth = target.teeth if target is not None else None
+        self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.shut_lids = None
         if target is not None and shut_eyes:
@@ -125,7 +126,7 @@ class TargetRenderer:
         if self.cavity is not None:
             self.renderer.move_part("mouth_cavity", self.cavity.vertices(self._verts))
         if self.teeth is not None:
-            self.renderer.move_part("teeth", self.teeth.vertices(self._verts))
+            self.renderer.move_part("teeth", self.teeth.vertices(self._verts, self._teeth_verts))
         self.last_deform_s = time.perf_counter() - t0
         if self.shut_lids is not None:
             if self.shut_lids.update(params, self._verts):

@@ -98,22 +98,22 @@ class FrameSolver:
         self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
         self.last_pose_s = 0.0
 
-    def _expression_jacobian(self, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray] | None:
+    def _expression_jacobian(self, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """(point indices (K,), their displacement per parameter (K, 2, 22) on the
-        personal model) of the named pose points, or None without a pose or names."""
+        personal model, a (26, 2) buffer of zeros for the offsets) of the named pose
+        points, or None without a pose or names."""
         if self.head is None or not names:
             return None
         idx = np.array([POINT_INDEX[n] for n in names])
         J = self.solver.jacobian()[self.neutral.feature_points[idx]]
-        return idx, np.ascontiguousarray(J)
+        return idx, np.ascontiguousarray(J), np.zeros((len(self.neutral_points), 2))
 
     def _expression_offsets(self, params: np.ndarray) -> None:
         """Set the pose model's expression offsets (model units) for the next frame."""
         if self._moved is None:
             return
-        idx, J = self._moved
-        off = np.zeros((len(self.neutral_points), 2))
-        off[idx] = J @ params
+        idx, J, off = self._moved
+        off[idx] = J @ params                      # (the other rows stay 0)
         self.head.estimator.set_offsets(off)
 
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:

@@ -187,7 +187,7 @@ class PoseEstimator:
         the personal neutral model, z of the generic model); use: which points to solve
         from (each coordinate weighted by `POINT_WEIGHTS`, else 1); nod_depth: per point,
         the depth its height is solved with where that differs from its z (see
-        `NOD_DEPTH`; None: none)."""
+        `NOSTRIL_NOD_DEPTH`; None: none)."""
         self.camera = camera
         model = np.asarray(model_points, float)
         rows, obj, weight = [], [], []
@@ -203,6 +203,7 @@ class PoseEstimator:
                 obj.append(model[i])
                 weight.append((wx, wy))
         self.use = np.asarray(rows, int)
+        self._first = np.r_[True, self.use[1:] != self.use[:-1]]   # a point's first row (a nostril has two)
         self._weight = np.array(weight, float)
         self._obj = np.ascontiguousarray(np.array(obj, float))
         self._rest = self._obj.copy()             # the model's points before `set_offsets`
@@ -240,7 +241,7 @@ class PoseEstimator:
         are found or the solution is implausible (behind the camera, far off the points)."""
         img = np.asarray(points, float)[self.use]
         ok = np.isfinite(img).all(axis=1)
-        if len(np.unique(self.use[ok])) < 4:
+        if (ok & self._first).sum() < 4:                           # fewer than 4 points found
             self.reset()
             return None
         obj, img, w = (np.ascontiguousarray(a[ok]) for a in (self._obj, img, self._weight))

@@ -177,15 +177,13 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
-            anchored = method == "lsq-anchored"
+            G, A, proj = ((self._G, self._A, self._no_proj) if method == "lsq-anchored"
+                          else (self._PG, self._PA, self._proj))   # (P A)' b = A' P b: P is a projection
             b = self._w * d[self.observed].reshape(-1)
             self._c[:] = 0.0
-            if anchored:
-                K.box_ridge(self._G, self._A.T @ b, self._lower, self._upper, self._c, 200)
-            else:                                     # (P A)' b = A' P b: P is a projection
-                K.box_ridge(self._PG, self._PA.T @ b, self._lower, self._upper, self._c, 200)
+            K.box_ridge(G, A.T @ b, self._lower, self._upper, self._c, 200)
             for _ in range(refine):
-                self._refine(b, self._no_proj if anchored else self._proj)
+                self._refine(b, proj)
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
 
@@ -198,13 +196,14 @@ class MuscleSolver:
                                 self._observed_xy, np.ascontiguousarray(c, np.float64), self._verts, out)
         return self._w * out
 
-    def _refine(self, b: np.ndarray, proj: np.ndarray | None = None) -> None:
+    def _refine(self, b: np.ndarray, proj: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
         are re-measured at the current estimate by central differences (one numba
         kernel; `_reference.gauss_newton_step` is its oracle). proj (2K, 2K): the
-        rows' projection (default: the mouth's shift taken out, as "lsq")."""
+        rows' projection (`_proj`, the mouth's shift taken out, as "lsq"; `_no_proj`,
+        (0, 0), none)."""
         d = self._observed_deformer
         K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, self._lower, self._upper,
                             self._observed_xy, self._w, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200,
-                            self._proj if proj is None else proj)
+                            proj)
