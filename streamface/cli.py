@@ -347,9 +347,12 @@ def _run_bench(args) -> int:
 
     if args.compare:
         parse_compare(args.compare)
-    DECODING.enabled = not args.decode_anytime
-    r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
-                  args.sink_delay_ms, msaa=args.msaa, read_ahead=args.read_ahead, **cli_pose.pose_kwargs(args))
+    enabled, DECODING.enabled = DECODING.enabled, not args.decode_anytime
+    try:
+        r = run_bench(args.source, args.target, args.frames, args.warmup, args.json, args.realtime, args.compare,
+                      args.sink_delay_ms, msaa=args.msaa, read_ahead=args.read_ahead, **cli_pose.pose_kwargs(args))
+    finally:
+        DECODING.enabled = enabled                    # (the gate is the process's: as it was for what follows)
     print(format_report(r))
     if r["frames"] < args.frames and not args.realtime:        # (paced, frames are dropped, not run out)
         print(f"streamface: warning: {args.source} ran out after {r['frames']} measured frames of the "

@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 
 from streamface import params as P
+from streamface.expressions import smoothstep
 from streamface.render.skin_fill import inpaint_radius, skin_fill
 
 #: The shut-eye image fades in from this eyelid channel to 1 (full).
@@ -191,5 +192,4 @@ def fade_weight(channel: float) -> float:
     FADE_FROM, rising smoothly (smoothstep) to 1 at 1; non-finite counts as 0."""
     if not np.isfinite(channel):
         return 0.0
-    t = min(max((float(channel) - FADE_FROM) / (1.0 - FADE_FROM), 0.0), 1.0)
-    return t * t * (3.0 - 2.0 * t)
+    return float(smoothstep((float(channel) - FADE_FROM) / (1.0 - FADE_FROM)))

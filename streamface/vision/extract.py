@@ -35,6 +35,8 @@ _EYE_L = [POINT_INDEX[f"eye_l_{s}"] for s in ("outer", "upper_outer", "upper_inn
                                               "lower_inner", "lower_outer")]
 _BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
 _BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
+_BROWS = np.array(_BROW_R + _BROW_L)
+_BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
 _RIGID_IDX = np.array(RIGID)
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
@@ -272,10 +274,9 @@ class Extractor:
         """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
         in the last measured patch."""
         gray, m, uv = self._patch
-        brows = _BROW_R + _BROW_L
-        rows, _ = self._brows.rows(gray, uv[brows, 1])
-        moved = np.stack([parts.MEAN_UV[brows, 0], rows], axis=1)
-        pts[brows] = moved @ m[:, :2].T + m[:, 2]
+        rows, _ = self._brows.rows(gray, uv[_BROWS, 1])
+        moved = np.stack([_BROWS_U, rows], axis=1)
+        pts[_BROWS] = moved @ m[:, :2].T + m[:, 2]
 
     def _named(self, model: np.ndarray) -> np.ndarray:
         """The finders' points (26, 2) model units -> the named points: the constant

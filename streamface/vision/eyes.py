@@ -337,7 +337,7 @@ class EyeOpenness:
         out = model.copy()
         for side in "rl":
             v, centre, gap = self.measure_eye(bgr, sim, side)
-            idx = _idx(*eye_names(side))
+            idx = _EYE_IDX[side]
             width = float(np.hypot(*(model[idx[0]] - model[idx[3]])))
             if np.isfinite(width) and width > 0:
                 self.widths[side].update(width, v > BLEND[1])
@@ -351,7 +351,8 @@ class EyeOpenness:
                          for w in (self.widths["r"], self.widths["l"])])
 
 
-_MEAN_EYE = {side: MEAN_SHAPE[_idx(*eye_names(side))] for side in "rl"}
+_EYE_IDX = {side: _idx(*eye_names(side)) for side in "rl"}      # each eye's six point indices
+_MEAN_EYE = {side: MEAN_SHAPE[_EYE_IDX[side]] for side in "rl"}
 
 
 def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: float) -> np.ndarray:
@@ -362,7 +363,7 @@ def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: f
     the openness on the webcam clips) stays out of it. A new array."""
     out = np.array(points, float)
     for k, side in enumerate("rl"):
-        idx = _idx(*eye_names(side))
+        idx = _EYE_IDX[side]
         width = float(np.hypot(*(out[idx[0]] - out[idx[3]])))
         steady = open_widths[k] * scale
         if not (np.isfinite(width) and np.isfinite(steady) and steady > 0):
@@ -377,7 +378,7 @@ def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
     """Put the four lid points of eye `side` into `model` (26, 2) in place: at the mean
     eye's column fractions between the corners, `gap` apart (model units, scaled per
     column like the mean eye's lids) about the eye line at height `centre`."""
-    idx = _idx(*eye_names(side))
+    idx = _EYE_IDX[side]
     mean = _MEAN_EYE[side]
     w = LID_X_FROM_CORNERS
     outer, inner = w * model[idx[0]] + (1 - w) * mean[0], w * model[idx[3]] + (1 - w) * mean[3]
