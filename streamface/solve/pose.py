@@ -208,8 +208,7 @@ class PoseEstimator:
         self._obj = np.ascontiguousarray(np.array(obj, float))
         self._rest = self._obj.copy()             # the model's points before `set_offsets`
         self._K = camera.matrix()
-        self._R: np.ndarray | None = None          # OpenCV axes, the previous frame's pose
-        self._t: np.ndarray | None = None
+        self.reset()                               # _R, _t: the previous frame's pose, OpenCV axes
         self.iterations = 3
         #: The rotation the turn and nod are drawn toward (OpenCV axes; None: facing
         #: the camera), and how hard: PRIOR_WEIGHT per squared eye distance in pixels.
