@@ -116,3 +116,30 @@ def test_lids_option_chooses_the_shut_eye_image_or_the_stretched_lids(tmp_path):
     assert (blink.max(axis=2) > 40).sum() > 35
     shut = np.abs(frames["shut"][1] - frames["shut"][0]).max(axis=2) > 40
     assert shut.sum() > 50                                            # and the shut image changes her eyes
+
+
+def test_the_lash_line_covers_its_width_and_a_thin_one_comes_out_fainter():
+    from streamface.render.closed_lids import lash_cover
+    line = np.array([[10.0, 20.3], [90.0, 20.3]])
+    for width in (3.0, 2.0, 0.5):
+        cover = lash_cover((40, 100), line, width)
+        col = cover[:, 50]
+        assert abs(col.sum() - width) < 0.15 and col.max() <= min(width, 1.0) + 1e-6
+        assert cover[:, :7].sum() == 0 and cover[:12].sum() == 0 and cover[29:].sum() == 0
+
+
+def test_a_small_photos_lash_line_is_drawn_at_least_lash_min_px_wide():
+    """At 66 px between the eyes LASH_WIDTH is under a pixel: the lit style draws the
+    line LASH_MIN_PX wide (dark), the flat style as thin and faint as before."""
+    from streamface.render.closed_lids import LASH_MIN_PX, LASH_WIDTH
+    img, contour = drawn_eye()
+    line = np.array([[55.0, 62.0], [145.0, 62.0]])
+    eye_px = 66.0
+    assert LASH_WIDTH * eye_px < 1.0 < LASH_MIN_PX
+    darkness = []
+    for style in ("lit", "flat"):
+        out = shut_eye_image(img, [contour], [line], eye_px, style=style).astype(float)
+        darkness.append((SKIN.mean() - out[52:72, 80:120].mean(axis=2)).clip(0).sum(axis=0).mean())
+    assert darkness[0] > 2.0 * darkness[1]
+    with pytest.raises(ValueError, match="style must be one of"):
+        shut_eye_image(img, [contour], [line], eye_px, style="bold")

@@ -51,3 +51,20 @@ def test_an_empty_mask_changes_nothing_and_a_bad_fill_name_is_refused():
     with pytest.raises(ValueError, match="fill must be one of"):
         shut_eye_image(img, [np.array([[60.0, 60], [180, 60], [120, 70]])], [np.array([[60.0, 62], [180, 62]])],
                        150.0, fill="blur")
+
+
+def test_a_shaded_socket_above_fills_the_lid_as_light_as_the_skin_below():
+    """Lid skin above the eye darker than the skin below it (a shaded socket): the lit
+    fill's top is as light as the skin below; the flat one (as before) keeps it dark."""
+    rng = np.random.default_rng(1)
+    g = SKIN + rng.normal(0, 3, (160, 240))
+    g[20:45] = SKIN - 30.0                                     # the shaded socket above the eye
+    cv2.ellipse(g, (120, 60), (60, 10), 0, 0, 360, 60.0, -1)
+    img = np.repeat(np.clip(g, 0, 255).astype(np.uint8)[..., None], 3, axis=2)
+    mask = np.zeros((160, 240), np.uint8)
+    mask[45:75, 50:190] = 255
+    top = (slice(45, 50), slice(70, 170))
+    lit = skin_fill(img, mask, eye_px=150.0)[..., 0].astype(float)
+    flat = skin_fill(img, mask, eye_px=150.0, lit=False)[..., 0].astype(float)
+    assert abs(lit[top].mean() - SKIN) < 6.0
+    assert flat[top].mean() < SKIN - 20.0

@@ -38,8 +38,16 @@ SKIN_DISTANCE = 22.0
 LASH_WIDTH = 0.014
 LASH_DARKNESS = 0.8
 LASH_SAG = 0.025
+#: ... but never thinner than this (pixels): in a small photo (66 px between the eyes)
+#: LASH_WIDTH is under a pixel; drawn that faint the line hardly showed and the observer
+#: read the shut eye by what was left around it (sbia1a's right eye 0.4-0.65 open).
+LASH_MIN_PX = 2.0
 #: How the opening is filled: "skin" (`render.skin_fill`) or "inpaint" (`cv2.inpaint`, Telea).
 FILLS = ("skin", "inpaint")
+#: How the shut lid is drawn: "lit" (the fill's top no darker than the skin below, the
+#: lash line at least LASH_MIN_PX wide) or "flat" (c919dfc's: the fill's top the lid
+#: skin above, the lash line LASH_WIDTH wide however thin).
+STYLES = ("lit", "flat")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
@@ -72,7 +80,7 @@ def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float) -> np.nda
 
 
 def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
-                   eye_px: float, fill: str = "skin") -> np.ndarray:
+                   eye_px: float, fill: str = "skin", style: str = "lit") -> np.ndarray:
     """The photo with its eyes shut.
 
     Parameters
@@ -87,6 +95,8 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
         The outer-eye-corner distance, photo pixels.
     fill : str
         One of `FILLS`: how each eye's region is filled in.
+    style : str
+        One of `STYLES`: how the shut lid is drawn.
 
     Returns
     -------
@@ -95,24 +105,21 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
     """
     if fill not in FILLS:
         raise ValueError(f"fill must be one of {', '.join(FILLS)}, got {fill!r}")
+    if style not in STYLES:
+        raise ValueError(f"style must be one of {', '.join(STYLES)}, got {style!r}")
     out = image.copy()
     gray = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+    lit = style == "lit"
+    thick = max(LASH_WIDTH * eye_px, LASH_MIN_PX if lit else 0.0)
     for contour, line in zip(contours_px, lash_lines_px):
         mask = eye_mask(image, contour, eye_px)
         if not mask.any():
             continue
-        thick = LASH_WIDTH * eye_px
-        out = (skin_fill(out, mask, eye_px) if fill == "skin"
+        out = (skin_fill(out, mask, eye_px, lit=lit) if fill == "skin"
                else cv2.inpaint(out, mask, inpaint_radius(eye_px), cv2.INPAINT_TELEA))
         inside = mask > 0
         dark = image[inside][gray[inside] <= np.percentile(gray[inside], 5)].mean(axis=0)
-        lash = np.zeros(image.shape[:2], np.uint8)
-        scale = 16                                    # sub-pixel line: drawn at 1/16 px
-        pts = np.round(line * scale).astype(np.int32)
-        cv2.polylines(lash, [pts], False, 255, max(int(round(thick)), 1), cv2.LINE_AA, shift=4)
-        if thick < 1.0:                               # thinner than a pixel: fainter
-            lash = (lash * thick).astype(np.uint8)
-        a = (LASH_DARKNESS * lash.astype(np.float32) / 255.0)[..., None]
+        a = (LASH_DARKNESS * lash_cover(image.shape[:2], line, thick))[..., None]
         out = np.clip(out * (1.0 - a) + dark * a, 0, 255).astype(np.uint8)
     return out
 
@@ -129,9 +136,11 @@ class ShutLids:
         The target model's deformer (which vertices its eye sphincters move).
     fill : str
         How the shut-eye image fills the photo's eyes, one of `FILLS`.
+    style : str
+        How its shut lids are drawn, one of `STYLES`.
     """
 
-    def __init__(self, target, deformer, fill: str = "skin") -> None:
+    def __init__(self, target, deformer, fill: str = "skin", style: str = "lit") -> None:
         model, sim = target.model, target.to_image
         self.to_uv = lambda xy: sim.to_image(xy) / [target.image.shape[1], target.image.shape[0]]  # noqa: E731
         contours, lines = [], []
@@ -139,7 +148,7 @@ class ShutLids:
             up, lo = model.rows[f"lid_upper_{side}"], model.rows[f"lid_lower_{side}"]
             contours.append(sim.to_image(model.vertices[np.r_[up, lo[::-1]], :2]))
             lines.append(sim.to_image(lash_line(model.vertices[up, :2])))
-        self.image = shut_eye_image(target.image, contours, lines, sim.scale, fill)
+        self.image = shut_eye_image(target.image, contours, lines, sim.scale, fill, style)
         self.side = eye_regions(model, deformer)
         self.vertices = np.flatnonzero(self.side >= 0)
         tris = model.triangles
@@ -158,6 +167,27 @@ class ShutLids:
             return False
         self.uv[idx] = self.to_uv(vertices[idx, :2])
         return True
+
+
+def lash_cover(shape: tuple[int, int], line: np.ndarray, width: float, samples: int = 200) -> np.ndarray:
+    """(H, W) float in [0, 1]: how much of each pixel a lash line `width` pixels wide
+    along `line` (M, 2) pixels covers: its centre's distance inside the band's edge plus
+    half a pixel, clipped, so a line thinner than a pixel comes out fainter, not wider."""
+    seg = np.linalg.norm(np.diff(line, axis=0), axis=1)
+    s = np.r_[0.0, np.cumsum(seg)]
+    t = np.linspace(0.0, s[-1], samples)
+    pts = np.c_[np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])]
+    cover = np.zeros(shape, np.float32)
+    r = int(np.ceil(width)) + 2
+    x0, y0 = np.maximum(np.floor(pts.min(axis=0)).astype(int) - r, 0)
+    x1 = min(int(np.ceil(pts[:, 0].max())) + r, shape[1] - 1) + 1
+    y1 = min(int(np.ceil(pts[:, 1].max())) + r, shape[0] - 1) + 1
+    if x1 <= x0 or y1 <= y0:
+        return cover
+    gy, gx = np.mgrid[y0:y1, x0:x1].astype(np.float32)
+    d = np.hypot(gx[..., None] - pts[:, 0], gy[..., None] - pts[:, 1]).min(axis=2) - 0.5 * width
+    cover[y0:y1, x0:x1] = np.clip(0.5 - d, 0.0, 1.0)
+    return cover
 
 
 def lash_line(upper: np.ndarray, samples: int = 24) -> np.ndarray:

@@ -62,7 +62,7 @@ def _smooth_along(colours: np.ndarray, sigma: float) -> np.ndarray:
     return np.stack([np.convolve(padded[:, k], kernel, mode="valid") for k in range(3)], axis=1)
 
 
-def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float) -> np.ndarray:
+def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float, lit: bool = True) -> np.ndarray:
     """The image with `mask`'s pixels filled with skin.
 
     Parameters
@@ -73,6 +73,11 @@ def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float) -> np.ndarray:
         The region to fill (nonzero inside), e.g. `closed_lids.eye_mask`.
     eye_px : float
         The face's outer-eye-corner distance, pixels (sets the bands and smoothing).
+    lit : bool
+        The fill's top colour no darker than the skin below it: a shut lid bulges over
+        the eyeball and catches the light, where the skin above the eye (a shaded
+        socket) is darker (the observer read sbia1a's shut right eye, filled from the
+        dark socket, as half open). False: the lid skin above, as before.
 
     Returns
     -------
@@ -98,6 +103,8 @@ def skin_fill(image: np.ndarray, mask: np.ndarray, eye_px: float) -> np.ndarray:
     above, below = np.array(above), np.array(below)
     no_skin = ~np.isfinite(above).all(axis=1)
     above[no_skin] = below[no_skin]
+    if lit:             # a shut lid bulges over the eyeball: no darker than the skin below
+        above = np.where((below.sum(axis=1) > above.sum(axis=1))[:, None], below, above)
     sigma = ALONG * eye_px
     above, below = _smooth_along(above, sigma), _smooth_along(below, sigma)
     img = image.astype(np.float32)
