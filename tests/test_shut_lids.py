@@ -143,3 +143,35 @@ def test_a_small_photos_lash_line_is_drawn_at_least_lash_min_px_wide():
     assert darkness[0] > 2.0 * darkness[1]
     with pytest.raises(ValueError, match="style must be one of"):
         shut_eye_image(img, [contour], [line], eye_px, style="bold")
+
+
+@needs_data
+def test_a_raised_brow_does_not_show_twice_as_the_eyes_shut():
+    """Brows raised, eyes shut: above the eyes the render is the brows-raised render with
+    the eyes open (the shut-eye image moves with the brow); looked up where the skin is
+    drawn (c919dfc) the photo's brow showed again where it was, under the raised one."""
+    from streamface.render.closed_lids import ShutLids
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    t = load_target(D.DATA / "photos" / "obama.jpg")
+    raised = P.zeros()
+    for ch in ("frontalis_inner_r", "frontalis_inner_l", "frontalis_major_r", "frontalis_major_l"):
+        raised[P.CHANNEL_INDEX[ch]] = 1.0
+    shut = raised.copy()
+    shut[P.CHANNEL_INDEX["orbicularis_oculi_r"]] = shut[P.CHANNEL_INDEX["orbicularis_oculi_l"]] = 1.0
+    r = TargetRenderer(None, t, samples=0)
+    brows = t.to_image.to_image(t.model.vertices[np.r_[t.model.rows["brow_r"], t.model.rows["brow_l"]], :2])
+    lids = t.to_image.to_image(t.model.vertices[t.model.rows["lid_upper_r"], :2])
+    x0, x1 = np.floor(brows[:, 0].min()).astype(int), np.ceil(brows[:, 0].max()).astype(int)
+    y0 = int(brows[:, 1].min() - 0.15 * t.to_image.scale)
+    y1 = int(lids[:, 1].min() - 0.04 * t.to_image.scale)              # above the upper lids
+    box = (slice(y0, y1), slice(x0, x1))
+    diff = {}
+    for lookup in ("eyes", "drawn"):
+        r.shut_lids = ShutLids(t, r.deformer, lookup=lookup)
+        diff[lookup] = np.abs(r.render(shut)[box].astype(int) - r.render(raised)[box].astype(int)).mean()
+    r.renderer.close()
+    assert diff["eyes"] < 6.0 and diff["drawn"] > 2.5 * diff["eyes"], diff      # 4.2 and 12.5
+    with pytest.raises(ValueError, match="lookup must be one of"):
+        ShutLids(t, r.deformer, lookup="nowhere")

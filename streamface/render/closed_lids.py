@@ -8,9 +8,9 @@ eye (a real blink: 0.11-0.21). So a photo target also gets a shut-eye image: the
 photo with each eye's opening filled in with the skin around it (`render.skin_fill`;
 `cv2.inpaint` before, selectable) and a lash line drawn where the model's lids meet. As an eye's channel rises from
 `FADE_FROM` to 1 the skin of its sphincter zone fades from the deformed photo to
-that image, looked up where the skin is drawn (not where it came from), so a fully
-shut eye is the photo's own face with the eye shut, its crease and brow where they
-were.
+that image, looked up where the eye channels alone take the skin (not where it came
+from), so a fully shut eye is the photo's own face with the eye shut, its crease and
+brow where they were, or where the other channels moved them.
 """
 from __future__ import annotations
 
@@ -48,6 +48,12 @@ FILLS = ("skin", "inpaint")
 #: lash line at least LASH_MIN_PX wide) or "flat" (c919dfc's: the fill's top the lid
 #: skin above, the lash line LASH_WIDTH wide however thin).
 STYLES = ("lit", "flat")
+#: Where a vertex looks the shut-eye image up: "eyes", where the eye channels alone
+#: take it (so the shut eye stays where the photo's eye is, and what the other
+#: channels move, a raised brow above all, moves in it as in the skin under it: looked
+#: up where it was drawn, a brow that had moved showed twice as the image faded in);
+#: or "drawn", where it is drawn (c919dfc).
+LOOKUPS = ("eyes", "drawn")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
@@ -138,9 +144,13 @@ class ShutLids:
         How the shut-eye image fills the photo's eyes, one of `FILLS`.
     style : str
         How its shut lids are drawn, one of `STYLES`.
+    lookup : str
+        One of `LOOKUPS`: where each vertex looks the shut-eye image up.
     """
 
-    def __init__(self, target, deformer, fill: str = "skin", style: str = "lit") -> None:
+    def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes") -> None:
+        if lookup not in LOOKUPS:
+            raise ValueError(f"lookup must be one of {', '.join(LOOKUPS)}, got {lookup!r}")
         model, sim = target.model, target.to_image
         self.to_uv = lambda xy: sim.to_image(xy) / [target.image.shape[1], target.image.shape[0]]  # noqa: E731
         contours, lines = [], []
@@ -155,17 +165,23 @@ class ShutLids:
         self.triangles = tris[(self.side[tris] >= 0).any(axis=1)].astype(np.int32)
         self.weights = np.zeros(model.n_vertices, np.float32)
         self.uv = np.ascontiguousarray(target.texcoords, np.float32).copy()
+        self._by_eyes = deformer.restricted(self.vertices) if lookup == "eyes" else None
+        self._eyes_params = np.zeros(P.N_CHANNELS)
 
     def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
-        """This frame's `weights` (N,) and `uv` (N, 2) from the eyelid channels of
-        `params` (22,) and the deformed `vertices` (N, 3) (before any head pose);
-        returns whether any vertex shows the shut-eye image."""
+        """This frame's `weights` (N,) and `uv` (N, 2) from `params` (22,) and the
+        deformed `vertices` (N, 3) (before any head pose); returns whether any vertex
+        shows the shut-eye image."""
         fade = np.array([fade_weight(params[ch]) for ch in EYE_CHANNELS], np.float32)
         idx = self.vertices
         self.weights[idx] = fade[self.side[idx]]
         if not fade.any():
             return False
-        self.uv[idx] = self.to_uv(vertices[idx, :2])
+        if self._by_eyes is None:
+            self.uv[idx] = self.to_uv(vertices[idx, :2])
+        else:
+            self._eyes_params[list(EYE_CHANNELS)] = [params[ch] for ch in EYE_CHANNELS]
+            self.uv[idx] = self.to_uv(self._by_eyes.apply(self._eyes_params)[:, :2])
         return True
 
 
