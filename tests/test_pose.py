@@ -8,8 +8,9 @@ from streamface.io.vmc import quaternion_xyzw
 from streamface.model.face import load_generic
 from streamface.solve import _pose_reference as ref
 from streamface.solve._pose_kernels import refine_pose
-from streamface.solve.pose import (POSE_POINTS, POSE_RELIEF, Camera, HeadPose, HeadTracker, PoseEstimator, euler_deg,
-                                   frontalise, rotation_from_euler)
+from streamface.points import POINT_INDEX
+from streamface.solve.pose import (POSE_POINTS, POSE_RELIEF, ROBUST_SCALE, Camera, HeadPose, HeadTracker, PoseEstimator,
+                                   euler_deg, frontalise, rotation_from_euler)
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 CAM = Camera.for_frame(360, 288)
@@ -66,6 +67,43 @@ def test_the_kernel_agrees_with_its_numpy_oracle():
     rms = refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9, prior, 30.0)
     Rr, tr, rms_r = ref.refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0)
     assert np.allclose(R, Rr, atol=1e-6) and np.allclose(t, tr, atol=1e-5) and abs(rms - rms_r) < 1e-6
+
+
+def test_the_robust_kernel_agrees_with_its_numpy_oracle():
+    uv = project(12, -8, 5) + np.random.default_rng(1).normal(0, 0.5, (26, 2))
+    uv[3, 0] += 9.0                                    # one point found well to one side
+    obj, img = np.ascontiguousarray(MODEL[:12]), np.ascontiguousarray(uv[:12])
+    R0, t0 = FLIP @ rotation_from_euler(4, 0, 0), np.array([0.0, 0.0, 6.5])
+    R, t = R0.copy(), t0.copy()
+    prior = FLIP @ rotation_from_euler(0, 3, 0)
+    w = np.ascontiguousarray(np.c_[np.linspace(0.2, 1.0, 12), np.r_[np.zeros(4), np.ones(8)]])
+    rms = refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R, t, 4, 1e-9, prior, 30.0, 2.0)
+    Rr, tr, rms_r = ref.refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0, 2.0)
+    assert np.allclose(R, Rr, atol=1e-6) and np.allclose(t, tr, atol=1e-5) and abs(rms - rms_r) < 1e-6
+    # and it is not the plain solve
+    Rp, _, _ = ref.refine_pose(obj, img, w, CAM.focal, CAM.cx, CAM.cy, R0, t0, 4, 1e-9, prior, 30.0)
+    assert not np.allclose(R, Rp, atol=1e-4)
+
+
+def test_a_point_found_far_to_one_side_moves_the_pose_little_and_a_wrong_height_about_as_before():
+    ypr = np.array([10.0, -5.0, 3.0])
+    mouth = POINT_INDEX["mouth_r_corner"]
+
+    def error(uv, robust_scale):
+        est = PoseEstimator(MODEL, CAM)
+        est.robust_scale = robust_scale
+        est.estimate(project(*ypr))                   # the previous frame: the true pose
+        return np.abs(est.estimate(uv).euler_deg() - ypr)
+
+    px = CAM.focal / 6.0                              # pixels per eye distance at the test's distance
+    across, up = project(*ypr), project(*ypr)
+    across[mouth, 0] += 0.3 * px                      # a one-sided smile's corner, or a misfound one
+    up[mouth, 1] -= 0.1 * px
+    plain, robust = error(across, 0.0), error(across, ROBUST_SCALE)
+    assert plain.max() > 2.0 and robust.max() < 0.4 * plain.max()
+    # heights are weighted plain: a wrong one is not resisted (nor, at this size, read much worse)
+    plain, robust = error(up, 0.0), error(up, ROBUST_SCALE)
+    assert plain.max() > 2.0 and robust.max() < 1.3 * plain.max()
 
 
 def test_too_few_points_give_no_pose():
@@ -182,6 +220,7 @@ def test_a_point_whose_height_moves_as_a_deeper_one_is_solved_at_its_nod_depth()
     rigid = PoseEstimator(MODEL, CAM)
     for est in (split, rigid):
         est.prior_weight = 0.0
+        est.robust_scale = 0.0          # plain least squares: the depth model alone is compared
     for ypr in [(10, 8, 3), (-15, -6, -4)]:
         assert np.abs(split.estimate(seen(ypr)).euler_deg() - ypr).max() < 0.01
         assert abs(rigid.estimate(seen(ypr)).euler_deg()[1] - ypr[1]) > 0.2
@@ -221,10 +260,12 @@ def test_the_pose_model_is_selectable_and_the_measured_one_fits_a_face_of_that_s
 def test_an_expression_on_a_still_head_is_read_as_little_pose():
     """The generic model's feature points deformed by an expression, seen still and
     frontal: a mouth opening moves no pose point at all; a smile's raised corners (they
-    count 0.3) are read as 2.4 degrees of nod, a one-sided smile and a frown as at most
-    1.1 (without the corners' height the nod's r against the observer falls by 0.05 on
-    each clip: they are kept). `benchmarks/pose_leak.py --expressions` measures the
-    same on renders."""
+    count 0.3) are read as 4.1 degrees of nod (2.4 in plain least squares, without the
+    robust weighting across, `ROBUST_SCALE`), a one-sided smile and a frown as at most 1.6 (without the
+    corners' height the nod's r against the observer falls by 0.05 on each clip: they
+    are kept). With the last frame's expression in the pose model, as `FrameSolver`
+    solves, the smile reads 0.3 either way (the next test). `benchmarks/pose_leak.py
+    --expressions` measures the same on renders."""
     from streamface import params as P
     from streamface.model.deform import Deformer
     from streamface.solve.pose import head_tracker
@@ -245,8 +286,8 @@ def test_an_expression_on_a_still_head_is_read_as_little_pose():
         ht.estimator.reset()
         read[name] = np.abs(ht.estimate(seen(values)).relative_to(ht.neutral).euler_deg())
     assert read["open"].max() < 0.05, read
-    assert read["smile"].max() < 3.0 and read["smile"][[0, 2]].max() < 0.1, read
-    assert max(read["half smile"].max(), read["frown"].max()) < 1.5, read
+    assert read["smile"].max() < 4.5 and read["smile"][[0, 2]].max() < 0.1, read
+    assert max(read["half smile"].max(), read["frown"].max()) < 1.7, read
 
 
 def test_offsets_move_the_models_points_for_the_solve_and_none_restores_them():

@@ -53,13 +53,19 @@ def _solve6(A, b):
 
 
 @njit(cache=True)
-def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_weight):
+def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_weight, robust=0.0):
     """Gauss-Newton refinement of a pose (OpenCV camera axes: x right, y down, z
     forward) minimising the reprojection error of obj (K, 3) onto img (K, 2) pixels,
     each coordinate's squared error times weight (K, 2) (0: that coordinate unused),
     plus prior_weight (pixels^2 per radian^2) times the squared turn and nod away from
     the rotation `prior` (3, 3) (the rotation about the camera's x and y axes, as
     sin(angle) times the axis of R prior^T; the roll is left free).
+
+    robust > 0 (pixels): iteratively reweighted across, each step's x weights times
+    the Cauchy factor 1 / (1 + e^2 / robust^2) of that coordinate's error e (pixels)
+    at the step's start, so a point found far to one side of where the others' pose
+    puts it counts little; the heights stay plain (see `pose.ROBUST_SCALE`); 0: plain
+    least squares.
 
     R (3, 3) and t (3,) are updated in place (R <- exp([w]x) R, t <- t + dt);
     `damping` is added to the normal equations' diagonal. Returns the final RMS
@@ -93,6 +99,8 @@ def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_
             ru = cx + f * p0 * iz - img[k, 0]
             rv = cy + f * p1 * iz - img[k, 1]
             err += wu * ru * ru + wv * rv * rv
+            if robust > 0.0:                  # the across error's Cauchy factor
+                wu = wu / (1.0 + ru * ru / (robust * robust))
             # d(u, v)/dP, then dP/dw = -[q]x and dP/dt = I
             a0, a2 = f * iz, -f * p0 * iz * iz
             b1, b2 = f * iz, -f * p1 * iz * iz

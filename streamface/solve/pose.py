@@ -34,6 +34,7 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import refine_pose
+from streamface.solve.unrotate import unrotate  # noqa: F401 (the 3-D normalisation, re-exported)
 
 #: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
 #: the mouth corners (measured on franck against the observer: with them the yaw's
@@ -98,6 +99,15 @@ POSE_MODELS = ("measured", "generic")
 #: pixels (so the same at any face size): a flat face's pose from a few noisy points has
 #: a second, flipped solution and slides between them; this keeps it on the near one.
 PRIOR_WEIGHT = 0.01
+#: The scale (eye distances) of the pose solve's Cauchy weighting of each point's
+#: error across (`_pose_kernels.refine_pose`'s robust; 0: plain least squares): a
+#: point found this far to one side of where the others' pose puts it counts half (a
+#: lone nostril blob between the two, a one-sided smile's corner, a misplaced eye
+#: corner swung franck's and cap12's yaw 10-40 degrees over 15-frame runs). Heights
+#: stay plain: weighted so too, the mouth and inner eye corners' heights that carry a
+#: large nod counted less (cap13's pitch r 0.89 -> 0.85). Scale 0.02 / 0.03 / 0.04 /
+#: 0.06: cap12's yaw r 0.81 -> 0.90 / 0.88 / 0.84 / 0.78 (see docs/pose.md).
+ROBUST_SCALE = 0.03
 
 # model axes (y up, z toward the viewer) <-> OpenCV's camera axes (y down, z forward)
 _FLIP = np.diag([1.0, -1.0, -1.0])
@@ -214,6 +224,8 @@ class PoseEstimator:
         #: the camera), and how hard: PRIOR_WEIGHT per squared eye distance in pixels.
         self.prior_rotation: np.ndarray | None = None
         self.prior_weight = PRIOR_WEIGHT
+        #: The Cauchy scale of a point's error, model units (`ROBUST_SCALE`; 0: plain least squares).
+        self.robust_scale = ROBUST_SCALE
         self.max_rms_px = 0.1 * camera.focal
 
     def _prior(self, t: np.ndarray) -> tuple[np.ndarray, float]:
@@ -251,7 +263,8 @@ class PoseEstimator:
         R, t = self._R.copy(), self._t.copy()
         c = self.camera
         prior, weight = self._prior(t)
-        rms = refine_pose(obj, img, w, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight)
+        robust = self.robust_scale * c.focal / max(float(t[2]), 1e-9)
+        rms = refine_pose(obj, img, w, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight, robust)
         if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
             self.reset()
             return None
@@ -295,29 +308,6 @@ def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, cam
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = (np.asarray(model_points, float)[:, 2] - o[2]) / d[:, 2]
     return o[:2] + lam[:, None] * d[:, :2]
-
-
-def unrotate(points: np.ndarray, rotation: np.ndarray, depth: np.ndarray) -> np.ndarray:
-    """§4.3-normalised points (26, 2) of a head turned by `rotation` (3, 3) -> the
-    points of the unturned head (26, 2), model units.
-
-    Orthographic: the normalisation has already taken out the translation and the
-    scale (eye distance 1) and laid the eye line flat; what the turn adds is each
-    point's depth `depth` (26,) (relative to the outer eye corners') moved across the
-    image and the face foreshortened. Both are undone here, exactly for the eye
-    corners, so a roll alone changes nothing and a frontal head gives the points back.
-    """
-    e = rotation[:2, 0]                          # the eye line, turned, as the image sees it
-    s = float(np.hypot(*e))
-    A = rotation[:2, :2]
-    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-    if s < 1e-6 or abs(det) < 1e-3:              # turned edge-on: nothing to undo with
-        return np.asarray(points, float).copy()
-    c, sn = e / s
-    seen = s * np.asarray(points, float) @ np.array([[c, -sn], [sn, c]]).T
-    rhs = seen - np.outer(np.asarray(depth, float), rotation[:2, 2])
-    inv = np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
-    return rhs @ inv.T
 
 
 class HeadTracker:
