@@ -25,6 +25,7 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
+from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 from streamface.vision.shape import MEAN_SHAPE, Similarity
@@ -309,6 +310,7 @@ class EyeOpenness:
         self.widths = {side: _OpenLevel() for side in "rl"}    # each eye's corner distance, model units
         self.centre = {side: 0.0 for side in "rl"}      # each window's centre above the eye line
         self.follow = follow
+        self.hold = EdgeHold()          # an eye whose edges lie inside its band (`eye_hold`)
         self._rows = np.zeros(5)
 
     def measure_eye(self, bgr: np.ndarray, sim: Similarity, side: str) -> tuple[float, float, float]:
@@ -335,8 +337,12 @@ class EyeOpenness:
         """The named points (26, 2) model units with both eyes' four lid points placed from
         their measured openness, between the eye's corners; returns a new array."""
         out = model.copy()
+        read = {}
         for side in "rl":
-            v, centre, gap = self.measure_eye(bgr, sim, side)
+            read[side] = (self.measure_eye(bgr, sim, side), edges_inside_band(self._rows))
+        for side, other in (("r", "l"), ("l", "r")):
+            (m, inside), (m_other, other_inside) = read[side], read[other]
+            v, centre, gap = self.hold.reading(side, m, inside, m_other[0], other_inside)
             idx = _EYE_IDX[side]
             width = float(np.hypot(*(model[idx[0]] - model[idx[3]])))
             if np.isfinite(width) and width > 0:
