@@ -62,8 +62,11 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         raise StreamfaceError(f"cannot use {name} as a target: not an image")
     if points is None:
         # a photo's corners by the lips' colour first (with the wedges of a smile with
-        # teeth), as its fit was measured; a clip's frames take the dark line's first
-        fp = Extractor(smooth=False, mouth_corners="colour").process(img)
+        # teeth), as its fit was measured; a clip's frames take the dark line's first.
+        # Its brows as the finder's darkest bands, photo_brows then judges them (the
+        # finder's own fringe check left the astronaut's left brow 0.07-0.11 eye
+        # distances above MediaPipe's, photo_brows after the plain finder within 0.05)
+        fp = Extractor(smooth=False, mouth_corners="colour", fringe_brows=False).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points

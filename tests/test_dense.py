@@ -108,10 +108,9 @@ def test_prefilter_keeps_small_faces_and_maps_large_ones_consistently():
 
 @pytest.fixture(scope="module")
 def astronaut_frames():
-    # The fit keeps the extractor's brows: this compares solvers on frames whose points
-    # the extractor reads where the model was fitted. The fringe refit (vision.photo_brows)
-    # puts the astronaut's brows below where the video extractor finds them.
-    target = target_from_image(cv2.imread(str(PHOTO)), fringe_brows=False)
+    # The photo fit's brows below her fringe (vision.photo_brows) and the video
+    # extractor's (parts.find_brow's fringe) are the same brows.
+    target = target_from_image(cv2.imread(str(PHOTO)))
     synth = TargetRenderer((512, 512), target, samples=4)
     rng = np.random.default_rng(3)
     truth = [P.clamp(rng.uniform(0.3, 0.9) * E.preset(n)) for n in ("happiness", "surprise", "sadness", "anger")]

@@ -133,7 +133,7 @@ class Extractor:
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
-                 brows: str = "track", mouth_corners: str = "line"):
+                 brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -147,7 +147,9 @@ class Extractor:
         frames (`brow_tracking.BrowTracker`); "band" keeps the patch finder's band centre
         of every frame. mouth_corners: which cue gives the mouth's corners first
         (`mouth.CORNER_CUES`: "line", the dark line between the lips; "colour", the
-        lips' colour, the earlier way, with its own corner offsets)."""
+        lips' colour, the earlier way, with its own corner offsets). fringe_brows: a brow
+        band found on the edge of hair above it is looked for again below
+        (`parts.find_brow`'s fringe); False: the darkest band wherever it is."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -155,6 +157,7 @@ class Extractor:
         if mouth_corners not in mouth.CORNER_CUES:
             raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
         self._mouth_corners = mouth_corners
+        self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
@@ -351,7 +354,7 @@ class Extractor:
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
-            uv[idx], conf[idx] = parts.find_brow(gray, side, expect)
+            uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
         uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners)
         pts = uv @ m[:, :2].T + m[:, 2]

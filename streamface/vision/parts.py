@@ -33,6 +33,14 @@ NOSTRIL_PTILE = 0.06
 #: 12-22 levels below the skin around them).
 NOSTRIL_HALF_CONTRAST = 8
 BROW_ABOVE = 0.11                         # how far above its expected row a brow is looked for
+#: How much darker (grey levels) the strip above a brow point may be than the strip below
+#: before the point is taken for the edge of a fringe (`on_a_fringe_edge`), and the
+#: strips compared, from this far to this far above and below the point (model units).
+FRINGE_CONTRAST, FRINGE_STRIP = 25.0, (0.05, 0.14)
+#: The search below a fringe's edge starts this far under it and ends this far above the
+#: upper lid (model units); a band whose centre lies within FRINGE_EDGE of the upper end
+#: or below the lower end is refused (`below_a_fringe`).
+BELOW_FRINGE, ABOVE_LID, FRINGE_EDGE = 0.05, 0.08, 0.02
 
 
 def to_patch(xy: np.ndarray) -> np.ndarray:
@@ -95,16 +103,26 @@ def _window(u0, u1, v0, v1):
     return r0, r1, c0, c1
 
 
-def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe: bool = True):
     """The three brow points on the brow's centre line: midway between the upper and
-    lower edge of the darkest band of each point's column."""
+    lower edge of the darkest band of each point's column.
+
+    fringe: a band found on the lower edge of something dark above it (a fringe of
+    hair: `on_a_fringe_edge`) is looked for again below it, down to above the upper
+    lid (`below_a_fringe`); where none is found there the point is left to the shape
+    check (its brow's other points place it). False: the darkest band, wherever it is."""
     names = [f"brow_{side}_{s}" for s in ("inner", "mid", "outer")]
     mean = expect[_idx(*names)]
     out = np.full((3, 2), np.nan)
     conf = np.zeros(3)
+    lid = min(expect[_idx(f"eye_{side}_upper_outer", f"eye_{side}_upper_inner"), 1]) if fringe else np.nan
+    dropped = np.zeros(3, bool)          # on a fringe, with no brow below it
     for i, (u, v) in enumerate(mean):
         row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S),
                                            int(v - BROW_ABOVE * S), int(v + 0.09 * S))
+        if row >= 0 and fringe and on_a_fringe_edge(gray, u, row):
+            row, contrast = below_a_fringe(gray, u, row, lid)
+            dropped[i] = row < 0
         if row >= 0 and contrast > 4:
             out[i] = (u, row)
             conf[i] = min(1.0, contrast / 25.0)
@@ -121,7 +139,45 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         if dev[worst] > 0.07 * S:
             out[worst] = pred[worst]
             conf[worst] = 0.2
+    elif dropped.any() and np.isfinite(out[:, 1]).sum() == 2:
+        # the one point missed is on a fringe with no brow below it: placed by the other two
+        i = int(np.flatnonzero(dropped)[0])
+        j, k = [x for x in range(3) if x != i]
+        out[i] = out[j] + (shape[i] - shape[j]) + 0.5 * ((out[k] - out[j]) - (shape[k] - shape[j]))
+        out[i, 0] = mean[i, 0]
+        conf[i] = 0.2
     return out, conf
+
+
+def on_a_fringe_edge(gray: np.ndarray, u: float, v: float) -> bool:
+    """Whether the patch (H, W) uint8 is darker above patch point (u, v) than below it
+    by `FRINGE_CONTRAST` (mean of 5 columns, over the `FRINGE_STRIP` rows each side): a
+    brow lies on the forehead's skin, at least about as bright above as over the eye's
+    socket below; a band with hair above it is the fringe's edge."""
+    c, r = int(round(u)), int(round(v))
+    col = gray[:, max(c - 2, 0):c + 3].astype(float).mean(axis=1)
+    near, far = int(FRINGE_STRIP[0] * S), int(FRINGE_STRIP[1] * S)
+    above, below = col[max(r - far, 0):max(r - near, 0)], col[r + near:r + far]
+    if above.size == 0 or below.size == 0:
+        return False
+    return bool(above.mean() < below.mean() - FRINGE_CONTRAST)
+
+
+def below_a_fringe(gray: np.ndarray, u: float, v: float, lid: float) -> tuple[float, float]:
+    """(row, contrast) of the darkest band of column `u` centred between `BELOW_FRINGE`
+    under a fringe's edge at row `v` and `ABOVE_LID` over the upper lid's row `lid`
+    (patch pixels; NaN: 0.2 eye distances below the edge), its profile read
+    `FRINGE_EDGE` further down so that a band at the lower end is seen whole; (-1, 0)
+    if there is none, or it lies within `FRINGE_EDGE` of the upper end (the fringe
+    again) or below the lower one (the lid's crease)."""
+    r0 = int(v + BELOW_FRINGE * S)
+    r1 = int(lid - ABOVE_LID * S) if np.isfinite(lid) else int(v + 0.2 * S)
+    if r1 - r0 < 3:
+        return -1.0, 0.0
+    row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S), r0, int(r1 + FRINGE_EDGE * S) + 1)
+    if row >= 0 and r0 + FRINGE_EDGE * S <= row <= r1:
+        return row, contrast
+    return -1.0, 0.0
 
 
 def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV, own_half: bool = True):

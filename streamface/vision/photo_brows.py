@@ -9,7 +9,7 @@ photo): the target's brow channels then move her fringe, and her own brows sit i
 model's upper lids. A brow lies on the forehead's skin: the strip above it is at
 least about as bright as the strip below it, over the eye's socket (on the six other
 shared photos above >= below - 8 grey levels at every point found). A point whose
-strip above is darker than the one below by `FRINGE_CONTRAST` lies on the edge of
+strip above is darker than the one below by `parts.FRINGE_CONTRAST` lies on the edge of
 something dark above (hair), and its brow is looked for again below it, down to
 above the upper lid; a point with no band there moves as its brow's re-found points
 moved (else as the other brow's). Points on skin are left as found.
@@ -27,11 +27,8 @@ from streamface.vision import parts
 from streamface.vision.photo_patch import canonical_patch
 from streamface.vision.shape import eye_similarity
 
-#: How much darker (grey levels) the strip above a brow point may be than the strip below
-#: before the point is taken for the edge of a fringe.
-FRINGE_CONTRAST = 25.0
-#: The strips compared, from this far to this far above and below the point (model units).
-STRIP = (0.05, 0.14)
+#: The fringe test is the video brow finder's (`parts.on_a_fringe_edge`: the strip
+#: 0.05-0.14 eye distances above a point 25 grey levels darker than the one below).
 #: The search below a fringe's edge starts this far under it and ends this far above the
 #: upper lid (model units); a band whose centre lies within EDGE of either end is refused
 #: (it is the fringe, or the lid's crease).
@@ -70,7 +67,7 @@ def photo_brows(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
         lid = np.nanmin([uv[POINT_INDEX[n], 1] for n in UPPER_LID[side]])
         for i in idx:
             u, v = uv[i]
-            if not np.isfinite(v) or not on_a_fringe_edge(gray, u, v):
+            if not np.isfinite(v) or not parts.on_a_fringe_edge(gray, u, v):
                 continue
             on_fringe[i] = True
             r0, r1 = int(v + BELOW_FRINGE * S), int(lid - ABOVE_LID * S) if np.isfinite(lid) else int(v + 0.2 * S)
@@ -88,15 +85,3 @@ def photo_brows(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
         model = np.c_[(new[moved, 0] - parts.U0) / S, (parts.V0 - new[moved, 1]) / S]
         out[moved] = sim.to_image(model)
     return out
-
-
-def on_a_fringe_edge(gray: np.ndarray, u: float, v: float) -> bool:
-    """Whether the patch (H, W) uint8 is darker above patch point (u, v) than below it
-    by `FRINGE_CONTRAST` (mean of 5 columns, over the `STRIP` rows each side)."""
-    S, c, r = parts.S, int(round(u)), int(round(v))
-    col = gray[:, max(c - 2, 0):c + 3].astype(float).mean(axis=1)
-    near, far = int(STRIP[0] * S), int(STRIP[1] * S)
-    above, below = col[max(r - far, 0):max(r - near, 0)], col[r + near:r + far]
-    if above.size == 0 or below.size == 0:
-        return False
-    return bool(above.mean() < below.mean() - FRINGE_CONTRAST)
