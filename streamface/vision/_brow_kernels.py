@@ -57,3 +57,25 @@ def profile_shift(prof, template, max_shift):
         if den < -1e-12:
             off = 0.5 * (a - c) / den
     return best - max_shift + off, scores[best]
+
+
+@njit(cache=True)
+def strip_means(img, c0, c1, a0, a1, b0, b1):
+    """Mean grey level of `img` (H, W) uint8 over columns c0..c1-1 in rows a0..a1-1 and
+    in rows b0..b1-1 (each range clipped to the image): (above, below), NaN for an
+    empty range. The fringe test's two strips (`parts.on_a_fringe_edge`)."""
+    h, w = img.shape
+    c0, c1 = max(c0, 0), min(c1, w)
+    out = np.full(2, np.nan)
+    if c1 <= c0:
+        return out[0], out[1]
+    for k, (r0, r1) in enumerate(((a0, a1), (b0, b1))):
+        r0, r1 = max(r0, 0), min(r1, h)
+        if r1 <= r0:
+            continue
+        s = 0.0
+        for r in range(r0, r1):
+            for c in range(c0, c1):
+                s += img[r, c]
+        out[k] = s / ((r1 - r0) * (c1 - c0))
+    return out[0], out[1]

@@ -28,3 +28,14 @@ def profile_shift(prof, template, max_shift):
         if a - 2 * b + c < -1e-12:
             off = 0.5 * (a - c) / (a - 2 * b + c)
     return best - max_shift + off, float(scores[best])
+
+
+def strip_means(img, c0, c1, a0, a1, b0, b1):
+    """NumPy oracle of `_brow_kernels.strip_means`: the column means of the band's
+    rows, sliced (the fringe test's expression before the kernel)."""
+    band = img[:, max(c0, 0):max(c1, 0)]
+    if band.shape[1] == 0:
+        return np.nan, np.nan
+    col = band.astype(float).mean(axis=1)
+    above, below = col[max(a0, 0):max(a1, 0)], col[max(b0, 0):max(b1, 0)]
+    return (above.mean() if above.size else np.nan), (below.mean() if below.size else np.nan)

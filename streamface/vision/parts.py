@@ -14,6 +14,7 @@ import numpy as np
 from streamface.points import POINT_INDEX
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
+from streamface.vision._brow_kernels import strip_means
 from streamface.vision.shape import MEAN_SHAPE
 
 S = 80.0
@@ -103,49 +104,60 @@ def _window(u0, u1, v0, v1):
     return r0, r1, c0, c1
 
 
+_BROW_IDX = {s: _idx(*[f"brow_{s}_{k}" for k in ("inner", "mid", "outer")]) for s in "rl"}
+_UPPER_LID_IDX = {s: _idx(f"eye_{s}_upper_outer", f"eye_{s}_upper_inner") for s in "rl"}
+#: each brow's mean shape in the patch, as plain floats ((u, v) of inner, mid, outer)
+_BROW_SHAPE = {s: [(float(u), float(v)) for u, v in MEAN_UV[_BROW_IDX[s]]] for s in "rl"}
+
+
+def _placed_by(found, shape, i):
+    """Point i (u, v) where the brow's other two `found` points place it by the mean
+    `shape`: from the first, plus half the second's departure from the shape."""
+    j, k = [x for x in range(3) if x != i]
+    return tuple(found[j][c] + (shape[i][c] - shape[j][c]) + 0.5 * ((found[k][c] - found[j][c]) - (shape[k][c] - shape[j][c]))
+                 for c in (0, 1))
+
+
 def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe: bool = True):
     """The three brow points on the brow's centre line: midway between the upper and
     lower edge of the darkest band of each point's column.
 
     fringe: a band found on the lower edge of something dark above it (a fringe of
     hair: `on_a_fringe_edge`) is looked for again below it, down to above the upper
-    lid (`below_a_fringe`); where none is found there the point is left to the shape
-    check (its brow's other points place it). False: the darkest band, wherever it is."""
-    names = [f"brow_{side}_{s}" for s in ("inner", "mid", "outer")]
-    mean = expect[_idx(*names)]
-    out = np.full((3, 2), np.nan)
+    lid (`below_a_fringe`); where none is found there the point is placed by its
+    brow's other two. False: the darkest band, wherever it is.
+    Returns (points (3, 2) patch pixels, NaN where not found; confidence (3,))."""
+    idx = _BROW_IDX[side]
     conf = np.zeros(3)
-    lid = min(expect[_idx(f"eye_{side}_upper_outer", f"eye_{side}_upper_inner"), 1]) if fringe else np.nan
-    dropped = np.zeros(3, bool)          # on a fringe, with no brow below it
-    for i, (u, v) in enumerate(mean):
+    lid = float(min(expect[_UPPER_LID_IDX[side], 1])) if fringe else np.nan
+    found: list = [None, None, None]     # (u, row) floats
+    dropped = [False, False, False]      # on a fringe, with no brow below it
+    for i in range(3):
+        u, v = float(expect[idx[i], 0]), float(expect[idx[i], 1])
         row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S),
                                            int(v - BROW_ABOVE * S), int(v + 0.09 * S))
         if row >= 0 and fringe and on_a_fringe_edge(gray, u, row):
             row, contrast = below_a_fringe(gray, u, row, lid)
             dropped[i] = row < 0
         if row >= 0 and contrast > 4:
-            out[i] = (u, row)
+            found[i] = (u, row)
             conf[i] = min(1.0, contrast / 25.0)
     # shape check: a point far from where the other two place it (by the mean brow's
     # shape) has found hair or a lid crease; it takes the predicted place instead
-    shape = MEAN_UV[_idx(*names)]
-    if np.isfinite(out).all():
-        pred = np.empty_like(out)
-        for i in range(3):
-            j, k = [x for x in range(3) if x != i]
-            pred[i] = out[j] + (shape[i] - shape[j]) + 0.5 * ((out[k] - out[j]) - (shape[k] - shape[j]))
-        dev = np.abs(out[:, 1] - pred[:, 1])
-        worst = int(np.argmax(dev))
+    shape = _BROW_SHAPE[side]
+    n_found = sum(f is not None for f in found)
+    if n_found == 3:
+        pred = [_placed_by(found, shape, i) for i in range(3)]
+        dev = [abs(found[i][1] - pred[i][1]) for i in range(3)]
+        worst = max(range(3), key=dev.__getitem__)
         if dev[worst] > 0.07 * S:
-            out[worst] = pred[worst]
+            found[worst] = pred[worst]
             conf[worst] = 0.2
-    elif dropped.any() and np.isfinite(out[:, 1]).sum() == 2:
-        # the one point missed is on a fringe with no brow below it: placed by the other two
-        i = int(np.flatnonzero(dropped)[0])
-        j, k = [x for x in range(3) if x != i]
-        out[i] = out[j] + (shape[i] - shape[j]) + 0.5 * ((out[k] - out[j]) - (shape[k] - shape[j]))
-        out[i, 0] = mean[i, 0]
+    elif n_found == 2 and any(dropped):
+        i = dropped.index(True)
+        found[i] = (float(expect[idx[i], 0]), _placed_by(found, shape, i)[1])
         conf[i] = 0.2
+    out = np.array([f if f is not None else (np.nan, np.nan) for f in found], float)
     return out, conf
 
 
@@ -155,12 +167,9 @@ def on_a_fringe_edge(gray: np.ndarray, u: float, v: float) -> bool:
     brow lies on the forehead's skin, at least about as bright above as over the eye's
     socket below; a band with hair above it is the fringe's edge."""
     c, r = int(round(u)), int(round(v))
-    col = gray[:, max(c - 2, 0):c + 3].astype(float).mean(axis=1)
     near, far = int(FRINGE_STRIP[0] * S), int(FRINGE_STRIP[1] * S)
-    above, below = col[max(r - far, 0):max(r - near, 0)], col[r + near:r + far]
-    if above.size == 0 or below.size == 0:
-        return False
-    return bool(above.mean() < below.mean() - FRINGE_CONTRAST)
+    above, below = strip_means(gray, c - 2, c + 3, r - far, max(r - near, 0), r + near, r + far)
+    return bool(above < below - FRINGE_CONTRAST)        # False where a strip is empty (NaN)
 
 
 def below_a_fringe(gray: np.ndarray, u: float, v: float, lid: float) -> tuple[float, float]:
