@@ -119,11 +119,11 @@ def _lip_blob(redness, expect):
     centre = mean.mean(axis=0) - (c0, r0)
     d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
     k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
-    keep = [j for j in range(1, n + 1) if j == k or (
-        stats[j, 4] >= 0.15 * stats[k, 4] and abs(cent[j, 0] - cent[k, 0]) < 0.2 * S
-        and abs(cent[j, 1] - cent[k, 1]) < 0.2 * S)]
+    # with it, the components at least 0.15 of its size and within 0.2 eye distances of it
     kept = np.zeros(n + 1, bool)
-    kept[keep] = True
+    kept[1:] = ((stats[1:n + 1, 4] >= 0.15 * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < 0.2 * S)
+                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < 0.2 * S))
+    kept[k] = True
     return kept[labels], r0, c0
 
 
@@ -196,22 +196,23 @@ def lip_edge(redness, col, row, step):
     h, w = redness.shape
     if not (0 <= row < h and 0 <= col < w):
         return None
-    red = FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
-    rows = np.arange(row, h) if step > 0 else np.arange(row, -1, -1)
+    # plain floats and ranges: the same arithmetic as on the NumPy arrays, without their overhead
+    red = FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1).tolist()
+    rows = range(row, h) if step > 0 else range(row, -1, -1)
     near = rows[:int(LIP_REACH * S)]
-    if near.size < 3:
+    if len(near) < 3:
         return None
-    lip = near[int(np.argmax(red[near]))]
-    far = np.abs(rows - lip)
-    beyond = rows[(far >= int(SKIN_BEYOND * S)) & (far < int((SKIN_BEYOND + 0.1) * S))]
-    if beyond.size < 3:
+    lip = max(near, key=red.__getitem__)             # the first reddest, as np.argmax
+    lo, hi = int(SKIN_BEYOND * S), int((SKIN_BEYOND + 0.1) * S)
+    beyond = [red[r] for r in rows if lo <= abs(r - lip) < hi]
+    if len(beyond) < 3:
         return None
-    skin = median_of(red[beyond])
+    skin = median_of(beyond)
     if red[lip] - skin < LIP_EDGE_CONTRAST:
         return None
     level = 0.5 * (red[lip] + skin)
-    k = int(np.flatnonzero(rows == lip)[0])
-    while k + 1 < rows.size and red[rows[k + 1]] > level:
+    k = rows.index(lip)
+    while k + 1 < len(rows) and red[rows[k + 1]] > level:
         k += 1
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
 
