@@ -82,3 +82,23 @@ def test_a_fringe_above_a_faint_brow_gives_the_brow():
     without, _ = parts.find_brow(gray, "r", parts.MEAN_UV, fringe=False)
     assert np.all(np.abs(with_check[:, 1] - (band + 0.5)) <= 1.0)
     assert np.all(without[:, 1] < band - 0.03 * parts.S)
+
+
+def test_of_two_points_far_apart_by_the_brows_shape_the_fainter_is_dropped():
+    """A synthetic patch: the inner brow point's column dark at its place, the middle
+    one's only on a faint band well above where the mean brow puts it, the outer's
+    skin: the middle point is dropped, the inner kept."""
+    gray = np.full((parts.PATCH_H, parts.PATCH_W), 170, np.uint8)
+    names = [f"brow_l_{s}" for s in ("inner", "mid", "outer")]
+    (ui, vi), (um, vm), _ = parts.MEAN_UV[parts._idx(*names)]
+    gray[int(vi) - 2:int(vi) + 3, int(ui) - 5:int(ui) + 6] = 80           # the inner brow
+    high = int(vm - 0.09 * parts.S)
+    gray[high - 2:high + 3, int(um) - 5:int(um) + 6] = 140                # a faint band above
+    pts, conf = parts.find_brow(gray, "l", parts.MEAN_UV)
+    assert np.isfinite(pts[0]).all() and abs(pts[0, 1] - (int(vi) + 0.5)) <= 1.0 and conf[0] > 0.5
+    assert np.isnan(pts[1:]).all() and (conf[1:] == 0).all()
+    # at its place (no more than 0.07 eye distances off the brow's shape) it is kept
+    gray[high - 2:high + 3, int(um) - 5:int(um) + 6] = 170
+    gray[int(vm) - 2:int(vm) + 3, int(um) - 5:int(um) + 6] = 140
+    pts, conf = parts.find_brow(gray, "l", parts.MEAN_UV)
+    assert np.isfinite(pts[:2]).all() and abs(pts[1, 1] - (int(vm) + 0.5)) <= 1.0

@@ -125,7 +125,9 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe:
     fringe: a band found on the lower edge of something dark above it (a fringe of
     hair: `on_a_fringe_edge`) is looked for again below it, down to above the upper
     lid (`below_a_fringe`); where none is found there the point is placed by its
-    brow's other two. False: the darkest band, wherever it is.
+    brow's other two. False: the darkest band, wherever it is. Shape checks: of
+    three points, one far from where the other two place it takes that place; of
+    two, far apart by the mean brow's shape, the fainter is dropped.
     Returns (points (3, 2) patch pixels, NaN where not found; confidence (3,))."""
     idx = _BROW_IDX[side]
     conf = np.zeros(3)
@@ -153,7 +155,19 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe:
         if dev[worst] > 0.07 * S:
             found[worst] = pred[worst]
             conf[worst] = 0.2
-    elif n_found == 2 and any(dropped):
+    elif n_found == 2 and not any(dropped):
+        # two points whose heights differ from the mean brow's by as much: one has found
+        # hair or a crease, and the fainter band is dropped (the tracker's template then
+        # places it from its brow's other point: on lwbsza the left brow's middle and outer
+        # points, found 0.08-0.17 eye distances above it in some of the first frames and
+        # missed in the rest, had their template level jump by that much when the share
+        # found fell under a half; its brow_l r against the reference -0.84 -> -0.12)
+        j, k = [x for x in range(3) if found[x] is not None]
+        if abs((found[k][1] - found[j][1]) - (shape[k][1] - shape[j][1])) > 0.07 * S:
+            weak = j if conf[j] < conf[k] else k
+            found[weak] = None
+            conf[weak] = 0.0
+    elif n_found == 2:
         i = dropped.index(True)
         found[i] = (float(expect[idx[i], 0]), _placed_by(found, shape, i)[1])
         conf[i] = 0.2
