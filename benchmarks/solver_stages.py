@@ -31,6 +31,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
+from fidelity import NOT_EYES, reference_measures, rest_frames  # noqa: E402  (benchmarks/)
+from streamface import params as P  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
 from streamface.pipeline.retargeter import Retargeter  # noqa: E402
 from streamface.solve.frame import FrameSolver  # noqa: E402
@@ -85,22 +87,30 @@ def recording(log: list):
         FrameSolver._normalised, FrameSolver.solve = normalised, solve
 
 
-def replay(clip: str, work: Path) -> dict:
-    """The clip's stored points through the solve path: (K, 26, 2) solver inputs (NaN
-    where not solved), (K, 3, 3) head rotations and the FrameSolver."""
+def replay(clip: str, work: Path, method: str = "lsq") -> dict:
+    """The clip's stored points through the solve path (the Retargeter solving by
+    `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
+    rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
+    is drawn with) and the FrameSolver."""
     z = np.load(work / f"{clip}.npz")
     pts, fps = z["points"], float(z["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(clip)))
     ok, frame = cap.read()
     cap.release()
     image = np.zeros_like(frame)
-    rt = Retargeter(None, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)))
+    rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)))
     rt.extractor = StoredPoints(pts)
-    log, solved = [], []
+    log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
+
+    def keep(results):
+        for r in results:
+            delivered[r.index] = r.params
+        return [r.index for r in results if r.solved is not None]
+
     with recording(log):
         for i in range(len(pts)):
-            solved += [r.index for r in rt.push(i, i / fps, image) if r.solved is not None]
-        solved += [r.index for r in rt.flush() if r.solved is not None]
+            solved += keep(rt.push(i, i / fps, image))
+        solved += keep(rt.flush())
     q = np.full(pts.shape, np.nan)
     rot = np.tile(np.eye(3), (len(pts), 1, 1))
     if len(log) != len(solved):
@@ -108,21 +118,39 @@ def replay(clip: str, work: Path) -> dict:
     for i, entry in zip(solved, log):
         if entry is not None:
             q[i], rot[i] = entry
-    return {"q": q, "rotation": rot, "solver": rt.solver}
+    return {"q": q, "rotation": rot, "params": delivered, "solver": rt.solver}
 
 
-def solve_all(res: dict, method: str) -> np.ndarray:
-    """(K, 26, 2) re-projection of each solved frame's parameters by `method`."""
+def solve_all(res: dict, method: str) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 26, 2) re-projection of each solved frame's parameters by `method`, and
+    those parameters (K, 22) (NaN where not solved)."""
     fs = res["solver"]
     solver, deformer = MuscleSolver(fs.neutral), Deformer(fs.neutral)
     verts = np.empty_like(fs.neutral.vertices)
     out = np.full(res["q"].shape, np.nan)
+    params = np.full((len(out), P.N_CHANNELS), np.nan)
     for i, q in enumerate(res["q"]):
         if np.isfinite(q).all():
             fs.fitter.fit(q, out=verts)
             r = solver.solve(verts, method, mouth_model(fs.neutral_points, q))     # §4.2's choice, as FrameSolver
+            params[i] = r.params
             out[i] = deformer.apply(r.params)[fs.neutral.feature_points, :2]
-    return out
+    return out, params
+
+
+def rest_row(clip: str, label: str, rest: np.ndarray, params: np.ndarray) -> str:
+    """A row of the rest frames' table: how many, the share read as an expression (a
+    mouth or brow channel above 0.3, as `fidelity.py` counts), the strongest such
+    channel's median and the three channels most often the strongest there."""
+    at_rest = params[rest & np.isfinite(params).all(axis=1)][:, NOT_EYES]
+    if not len(at_rest):
+        return f"| {clip} | {label} | 0 | | | |"
+    largest = np.abs(at_rest).max(axis=1)
+    names, counts = np.unique(np.array(P.CHANNELS)[NOT_EYES][np.abs(at_rest).argmax(axis=1)[largest > 0.3]],
+                              return_counts=True)
+    top = ", ".join(f"{n} {c / len(at_rest):.0%}" for c, n in sorted(zip(counts, names), reverse=True)[:3])
+    return (f"| {clip} | {label} | {len(at_rest)} | {(largest > 0.3).mean():.1%} | {np.median(largest):.2f} "
+            f"| {top} |")
 
 
 def reference_3d(clip: str, res: dict) -> np.ndarray:
@@ -151,8 +179,10 @@ def main(argv=None) -> int:
     ap.add_argument("--work", required=True, help="a benchmarks/fidelity.py --work folder")
     ap.add_argument("--clips", default="franck,cap12_edit,cap13_edit2,swiz3n")
     ap.add_argument("--methods", default="lsq,lsq-anchored,thesis")
+    ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
     args = ap.parse_args(argv)
     work = Path(args.work)
+    rest_rows = []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
     for clip in args.clips.split(","):
@@ -162,12 +192,20 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work)
+        res = replay(clip, work, args.replay_method)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
+        rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))
         print(row(clip, "solver input", seen, res["q"]))
+        rest_rows.append(rest_row(clip, f"delivered, {args.replay_method}", rest, res["params"]))
         for method in args.methods.split(","):
-            print(row(clip, f"re-projection, {method}", seen, solve_all(res, method)), flush=True)
+            reprojected, params = solve_all(res, method)
+            print(row(clip, f"re-projection, {method}", seen, reprojected), flush=True)
+            rest_rows.append(rest_row(clip, f"solved, {method}", rest, params))
+    print("\n| clip | parameters | rest frames (reference) | read as expression (a mouth or brow channel > 0.3) "
+          "| strongest such channel at rest, median | most often the strongest (share of rest frames) |")
+    print("|---|---|---|---|---|---|")
+    print("\n".join(rest_rows))
     return 0
 
 

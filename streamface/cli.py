@@ -85,9 +85,10 @@ def _neutral(p) -> None:
 
 
 def _solver(p) -> None:
-    p.add_argument("--solver", choices=("lsq", "lsq-anchored", "thesis"), default="lsq",
-                   help="lsq (default: joint bounded least squares, the mouth's points in the mouth's own frame), "
-                        "lsq-anchored (the earlier lsq: the mouth's height under the eyes counts too) "
+    p.add_argument("--solver", choices=("lsq", "lsq-vshift", "lsq-anchored", "thesis"), default="lsq",
+                   help="lsq (default: joint bounded least squares, the mouth's points in the mouth's own frame: "
+                        "its shift up, down or sideways taken out), lsq-vshift (only its vertical shift taken "
+                        "out), lsq-anchored (the earlier lsq: where the mouth sits under the eyes counts too) "
                         "or thesis (eq. 4.1-4.4 as published)")
 
 

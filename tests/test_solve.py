@@ -187,9 +187,9 @@ def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
     for proj in (s._proj, None):                              # "lsq", "lsq-anchored"
         c_kernel, c_numpy = start.copy(), start.copy()
         s._c = c_kernel
-        s._refine(b, s._no_proj if proj is None else proj)
+        s._refine(b, s._no_proj if proj is None else proj, np.zeros(P.N_CHANNELS), s._lower, s._upper)
         R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo, hi, FD_STEP, SPHINCTERS[0],
-                            lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200), proj)
+                            lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200, np.zeros(P.N_CHANNELS)), proj)
         assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
         assert np.allclose(c_kernel, c_numpy, atol=1e-9)
 
@@ -230,6 +230,42 @@ def test_solver_kernels_match_oracles(seed):
     G = A.T @ A + 1e-3 * np.eye(22)
     h = A.T @ rng.normal(0, 1, 40)
     c = np.zeros(22)
-    K.box_ridge(G, h, P.LOWER.astype(float), P.UPPER.astype(float), c, 2000)
+    K.box_ridge(G, h, P.LOWER.astype(float), P.UPPER.astype(float), c, 2000, np.zeros(22))
     assert ((c >= P.LOWER - 1e-12) & (c <= P.UPPER + 1e-12)).all()
     assert R.kkt_violation(G, h, P.LOWER, P.UPPER, c) < 1e-5
+    # with an L1 weight (the lsq's dead zone): the optimum of the lasso on the box
+    l1 = rng.uniform(0, 0.5, 22) * np.diag(G)
+    c1 = np.zeros(22)
+    K.box_ridge(G, h, P.LOWER.astype(float), P.UPPER.astype(float), c1, 2000, l1)
+    assert R.kkt_violation(G, h, P.LOWER, P.UPPER, c1, l1) < 1e-5
+
+
+def test_the_dead_zone_shrinks_a_lone_channel_by_its_weight_and_zeroes_less():
+    c = np.zeros(2)
+    lo, hi = np.array([0.0, -1.0]), np.ones(2)
+    G = np.diag([2.0, 2.0])
+    K.box_ridge(G, np.array([1.0, -0.3]), lo, hi, c, 50, np.array([0.4, 0.4]))
+    assert np.allclose(c, [0.3, 0.0])           # (1 - 0.4) / 2; |-0.3| < 0.4 stays 0
+    K.box_ridge(G, np.array([1.0, -0.9]), lo, hi, c, 50, np.array([0.4, 0.4]))
+    assert np.allclose(c, [0.3, -0.25])         # a signed channel shrinks toward 0 both ways
+
+
+def test_a_mouth_shifted_sideways_is_not_an_expression(model, deformer):
+    # all six mouth points 0.03 eye distances toward the subject's left (what is left
+    # of a turn after the pose: the mouth lies in front of the eyes): "lsq" reads no
+    # mouth channel, "lsq-vshift" (only the vertical shift out) pulls one corner out
+    # and lets the other in; a smile shifted so reads as the same smile
+    from streamface.solve.solvers import MOUTH_POINTS
+    fp = model.feature_points
+    s = MuscleSolver(model)
+    v = model.vertices.copy()
+    v[fp[list(MOUTH_POINTS)], 0] += 0.03
+    mouth = [i for i, n in enumerate(P.CHANNELS) if not n.startswith(("frontalis", "corrugator", "orbicularis_oculi"))]
+    assert np.abs(s.solve(v, "lsq").params[mouth]).max() < 0.02
+    assert np.abs(s.solve(v, "lsq-vshift").params[mouth]).max() > 0.1
+    smile = deformer.apply(P.clamp(E.preset("happiness")))
+    moved = smile.copy()
+    moved[fp[list(MOUTH_POINTS)], 0] += 0.03
+    a, b = s.solve(smile, "lsq").params, s.solve(moved, "lsq").params
+    assert np.abs(a - b)[mouth].max() < 0.03
+    assert a[P.CHANNEL_INDEX["zygomatic_major_r"]] > 0.3

@@ -21,7 +21,7 @@ import numpy as np
 from streamface import __version__
 from streamface.errors import StreamfaceError
 
-COMPARE_KEYS = {"solver": ("lsq", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
+COMPARE_KEYS = {"solver": ("lsq", "lsq-vshift", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
                 "pose_normalise": ("3d", "2d"), "brows": ("track", "band")}
 

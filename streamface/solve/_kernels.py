@@ -28,10 +28,12 @@ def thesis_params(j_mp, d_mp, signed_y, out):
 
 
 @njit(cache=True)
-def box_ridge(G, h, lower, upper, c, sweeps):
-    """Minimise 0.5 c'Gc - h'c subject to lower <= c <= upper by cyclic coordinate
-    descent (exact per coordinate, then clipped): G (n, n) positive definite, h (n,).
-    `c` holds the start and receives the solution; returns the last sweep's largest step."""
+def box_ridge(G, h, lower, upper, c, sweeps, l1):
+    """Minimise 0.5 c'Gc - h'c + sum_j l1[j] |c_j| subject to lower <= c <= upper
+    (lower <= 0 <= upper) by cyclic coordinate descent (exact per coordinate: the
+    soft-thresholded step, then clipped): G (n, n) positive definite, h (n,), l1 (n,)
+    >= 0 (zeros: the plain bounded ridge). `c` holds the start and receives the
+    solution; returns the last sweep's largest step."""
     n = h.shape[0]
     step = 0.0
     for _ in range(sweeps):
@@ -41,6 +43,12 @@ def box_ridge(G, h, lower, upper, c, sweeps):
             for k in range(n):
                 if k != j:
                     r -= G[j, k] * c[k]
+            if r > l1[j]:
+                r -= l1[j]
+            elif r < -l1[j]:
+                r += l1[j]
+            else:
+                r = 0.0
             v = min(max(r / G[j, j], lower[j]), upper[j])
             step = max(step, abs(v - c[j]))
             c[j] = v
@@ -62,11 +70,12 @@ def observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, c, verts,
 
 @njit(cache=True)
 def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge, b, c, fd_step, first_fd, sweeps,
-                      proj):
+                      proj, l1):
     """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
     place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
     differences of step fd_step (within the bounds), then the box-bounded ridge
-    problem min |P (A dc - (b - model(c)))|^2 + ridge |c + dc|^2 solved for c + dc. Each
+    problem min |P (A dc - (b - model(c)))|^2 + ridge |c + dc|^2 (+ 2 l1' |c + dc|, l1 (n,)
+    >= 0, see `box_ridge`) solved for c + dc. Each
     row of the model's displacement is weighted by w (2K,), as A0 and b already are.
     proj: P (2K, 2K), a projection taking out what the solve must not read (see
     `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
@@ -84,6 +93,8 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     cp = c.copy()
     for ch in range(first_fd, n):
         lo, hi = max(c[ch] - fd_step, lower[ch]), min(c[ch] + fd_step, upper[ch])
+        if hi <= lo:                      # a channel held at 0: its column as it is
+            continue
         cp[ch] = hi
         observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, cp, verts, plus)
         cp[ch] = lo
@@ -107,7 +118,7 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
                 G[j, q] += a * A[i, q]
     for j in range(n):
         G[j, j] += ridge
-    box_ridge(G, h, lower, upper, c, sweeps)
+    box_ridge(G, h, lower, upper, c, sweeps, l1)
 
 
 @njit(cache=True)

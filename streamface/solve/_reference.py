@@ -12,17 +12,15 @@ def thesis_params(j_mp, d_mp, signed_y):
     return np.where(signed_y.astype(bool), sy, mag)
 
 
-def kkt_violation(G, h, lower, upper, c):
-    """Largest violation of the optimality conditions of the box-constrained quadratic."""
-    g = G @ c - h
-    free = (c > lower + 1e-9) & (c < upper - 1e-9)
-    at_lo = ~free & (c <= lower + 1e-9)
-    at_hi = ~free & (c >= upper - 1e-9)
-    v = np.zeros_like(c)
-    v[free] = np.abs(g[free])
-    v[at_lo] = np.maximum(-g[at_lo], 0)
-    v[at_hi] = np.maximum(g[at_hi], 0)
-    return float(v.max()) if v.size else 0.0
+def kkt_violation(G, h, lower, upper, c, l1=None):
+    """Largest violation of the optimality conditions of 0.5 c'Gc - h'c + l1' |c| over
+    lower <= c <= upper (l1 (n,) >= 0, default none; lower <= 0 <= upper): the
+    proximal-gradient residual |c - prox(c - t grad)| / t, 0 exactly at the minimum."""
+    l1 = np.zeros(len(c)) if l1 is None else np.asarray(l1, float)
+    t = 1.0 / np.linalg.eigvalsh(G).max()
+    x = c - t * (G @ c - h)
+    prox = np.clip(np.sign(x) * np.maximum(np.abs(x) - t * l1, 0.0), lower, upper)
+    return float(np.abs(c - prox).max() / t) if len(c) else 0.0
 
 
 def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, first_fd, solve_box, proj=None):
@@ -35,6 +33,8 @@ def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, firs
     A = A0.copy()
     for ch in range(first_fd, len(c)):
         lo, hi = max(c[ch] - fd_step, lower[ch]), min(c[ch] + fd_step, upper[ch])
+        if hi <= lo:                      # a channel held at 0: its column as it is
+            continue
         cp, cm = c.copy(), c.copy()
         cp[ch], cm[ch] = hi, lo
         A[:, ch] = (displacement(cp) - displacement(cm)) / (hi - lo)

@@ -60,8 +60,9 @@ class FrameSolver:
     generic : FaceModel or None
         The generic model to fit (default: the shipped one, exclusive zones).
     method : str
-        "lsq" (joint bounded least squares, the mouth in its own frame), "lsq-anchored" (the
-        earlier lsq) or "thesis" (eq. 4.1-4.4).
+        "lsq" (joint bounded least squares, the mouth in its own frame), "lsq-vshift" (only
+        the mouth's vertical shift taken out), "lsq-anchored" (the earlier lsq) or "thesis"
+        (eq. 4.1-4.4).
     """
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,

@@ -44,6 +44,7 @@ class SkinRowsSolver:
         self._xy = base._xy[rows]
         self._n_feature = len(base.observed)
         self._c = np.zeros(P.N_CHANNELS)
+        self._l1 = np.zeros(P.N_CHANNELS)      # no dead zone: the plain bounded ridge
 
     def solve(self, expression: np.ndarray, extra_displacement: np.ndarray,
               unseen: np.ndarray | None = None, refine: int = 2) -> np.ndarray:
@@ -62,7 +63,7 @@ class SkinRowsSolver:
         A = self._A * w[:, None]
         G = A.T @ A + b0._ridge * np.eye(P.N_CHANNELS)
         self._c[:] = 0.0
-        K.box_ridge(np.ascontiguousarray(G), A.T @ (w * b), b0._lower, b0._upper, self._c, 200)
+        K.box_ridge(np.ascontiguousarray(G), A.T @ (w * b), b0._lower, b0._upper, self._c, 200, self._l1)
         for _ in range(refine):
             self._refine(b, w)
         return P.clamp(self._c.copy())
@@ -84,4 +85,4 @@ class SkinRowsSolver:
         r = (b - model + A @ c) * w
         A *= w[:, None]
         G = A.T @ A + b0._ridge * np.eye(P.N_CHANNELS)
-        K.box_ridge(np.ascontiguousarray(G), A.T @ r, b0._lower, b0._upper, c, 200)
+        K.box_ridge(np.ascontiguousarray(G), A.T @ r, b0._lower, b0._upper, c, 200, self._l1)

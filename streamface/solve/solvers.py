@@ -14,11 +14,13 @@
   both mouth models together. Two Gauss-Newton steps on the real model then account
   for the sphincters' limits (lids that have met, lips that have closed). The
   mouth's points are compared in the mouth's own frame: a shift of the whole mouth
-  up or down is taken out of their rows before the solve (`mouth_shift_rows`), so
-  the channels read the mouth's shape (lips apart, corners up or down against the
-  lips, corner to corner), the three things the observer measures, not where the
-  mouth sits under the eyes.
-* "lsq-anchored": "lsq" without that (the mouth's height under the eyes counts).
+  up, down or sideways is taken out of their rows before the solve
+  (`mouth_shift_rows`), so the channels read the mouth's shape (lips apart, corners
+  up or down against the lips, corner to corner), the three things the observer
+  measures, not where the mouth sits under the eyes.
+* "lsq-vshift": "lsq" with only the vertical shift taken out (the default before the
+  sideways one, 3670030).
+* "lsq-anchored": "lsq" with neither (the mouth's place under the eyes counts).
 
 Displacements are in model units (normalised faces, eye distance 1), x and y only.
 """
@@ -50,25 +52,44 @@ OUTER_LIP_WEIGHT = 0.3
 POINT_WEIGHTS = np.ones(len(POINT_NAMES))
 LIGHT_OUTER_LIPS = POINT_WEIGHTS.copy()
 LIGHT_OUTER_LIPS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
-METHODS = ("thesis", "lsq", "lsq-anchored")
+METHODS = ("thesis", "lsq", "lsq-vshift", "lsq-anchored")
+#: The lsq solve's dead zone: an L1 weight on each channel of the mouth and brows, in
+#: units of that channel (the weight is DEADZONE times its column's energy, so a
+#: channel acting alone is solved DEADZONE lower and stays 0 until it explains more
+#: than DEADZONE of its range). Why: the least squares with a ridge alone read a face
+#: at rest as several channels pulling against each other (franck at rest: a
+#: zygomatic and the same side's depressor at 0.2 each, the pucker at 0.3, together
+#: moving the corners by less than the extraction's noise); L1 prefers the fewest
+#: channels that explain the points. The eyes' channels have none (their lids come
+#: from the eye aspect ratio). See docs/fidelity.md.
+DEADZONE = 0.0
+LASSO_CHANNELS = np.array([0.0 if n.startswith("orbicularis_oculi") else 1.0 for n in P.CHANNELS])
+#: The lsq methods' mouth shifts taken out of the rows (`mouth_shift_rows` axes).
+SHIFT_AXES = {"lsq": (0, 1), "lsq-vshift": (1,), "lsq-anchored": ()}
 #: The points whose common vertical shift the lsq solve does not read as expression.
 MOUTH_POINTS = tuple(POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                                "lip_lower_outer", "lip_upper_inner", "lip_lower_inner"))
 
 
-def mouth_shift_rows(observed: np.ndarray, feature_points: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """The projection (2K, 2K) that takes a common vertical shift of the mouth's
-    points out of the solve's weighted rows (x, y interleaved per observed vertex).
+def mouth_shift_rows(observed: np.ndarray, feature_points: np.ndarray, w: np.ndarray,
+                     axes: tuple[int, ...] = (0, 1)) -> np.ndarray:
+    """The projection (2K, 2K) that takes a common shift of the mouth's points out of
+    the solve's weighted rows (x, y interleaved per observed vertex), along `axes`
+    (0 sideways, 1 vertical).
 
     Why: the model's mouth channels move the lips against the corners and against each
     other (the vertical channel drops the lower lip 4.7 times as far as it lifts the
-    upper one); nothing in it moves the whole mouth up or down. Real faces do, and so
-    does what is left of a nod after the pose is taken out: the upper lip lifted in a
-    laugh with the teeth showing, or all six points 0.02 eye distances lower on a nod,
-    were read as the mouth closing or opening (the lower lips outweigh the upper ones
-    in the vertical channel's column). Measured against the observer's own series of
-    the source (re-projected on the personal model, `benchmarks/fidelity.py`, stage
-    b*), mouth open r: franck 0.59 -> 0.82, cap12 0.81 -> 0.93 (see docs/fidelity.md).
+    upper one; the zygomatic and the depressor of one side pull that corner out);
+    nothing in it moves the whole mouth up, down or sideways. Real faces do, and so
+    does what is left of a nod or a turn after the pose is taken out (the mouth sits in
+    front of the eyes' plane): the upper lip lifted in a laugh with the teeth showing,
+    or all six points 0.02 eye distances lower on a nod, were read as the mouth closing
+    or opening (the lower lips outweigh the upper ones in the vertical channel's
+    column); the mouth shifted sideways as one corner out and the other in (a
+    zygomatic and the opposite side's depressor together, on a face at rest).
+    Measured against the observer's own series of the source (re-projected on the
+    personal model, `benchmarks/fidelity.py`, stage b*), the vertical shift: mouth open
+    r franck 0.59 -> 0.82, cap12 0.81 -> 0.93; the sideways shift: see docs/fidelity.md.
 
     Parameters
     ----------
@@ -78,20 +99,24 @@ def mouth_shift_rows(observed: np.ndarray, feature_points: np.ndarray, w: np.nda
         The model's feature-point vertices.
     w : (2K,) float
         The rows' weights.
+    axes : tuple of int
+        The shifts taken out: 0 the common x of the six points, 1 their common y.
 
     Returns
     -------
     (2K, 2K) float
-        I - u u', u the unit vector of the mouth points' y rows, weighted.
+        I - sum over axes of u u', u the unit vector of the mouth points' rows of that
+        axis, weighted (the vectors of the two axes are orthogonal: disjoint rows).
     """
-    rows = [2 * int(np.searchsorted(observed, feature_points[i])) + 1 for i in MOUTH_POINTS]
-    u = np.zeros(len(w))
-    u[rows] = w[rows]
-    norm = np.linalg.norm(u)
     proj = np.eye(len(w))
-    if norm > 0:
-        u /= norm
-        proj -= np.outer(u, u)
+    for axis in axes:
+        rows = [2 * int(np.searchsorted(observed, feature_points[i])) + axis for i in MOUTH_POINTS]
+        u = np.zeros(len(w))
+        u[rows] = w[rows]
+        norm = np.linalg.norm(u)
+        if norm > 0:
+            u /= norm
+            proj -= np.outer(u, u)
     return proj
 
 
@@ -114,10 +139,13 @@ class MuscleSolver:
         The lsq solver's regularisation weight (toward 0, the neutral).
     """
 
-    def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None):
+    def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None,
+                 deadzone: float = DEADZONE, relax: bool = True):
         """point_weights (26,): how much each feature point's displacement counts in the
         lsq solve (default `POINT_WEIGHTS`, all ones: every point alike, the thesis's
-        equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips)."""
+        equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips). deadzone: the
+        lsq solve's L1 weight per channel in units of the channel (`DEADZONE`; 0: none);
+        relax: the channels the dead zone keeps are then solved without it."""
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -142,18 +170,24 @@ class MuscleSolver:
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale
-        self._G = np.ascontiguousarray(A.T @ A + self._ridge * np.eye(P.N_CHANNELS))
-        # "lsq": the same rows with the mouth's common vertical shift taken out
-        self._proj = np.ascontiguousarray(mouth_shift_rows(self.observed, neutral.feature_points, self._w))
-        self._PA = np.ascontiguousarray(self._proj @ A)
-        self._PG = np.ascontiguousarray(self._PA.T @ self._PA + self._ridge * np.eye(P.N_CHANNELS))
-        self._no_proj = np.zeros((0, 0))
+        # per lsq method: (G, A, projection) of the rows with its mouth shifts taken out
+        # ((P A)' b = A' P b: P is a projection; an empty (0, 0) projection is none)
+        self._rows = {}
+        for method, axes in SHIFT_AXES.items():
+            proj = mouth_shift_rows(self.observed, neutral.feature_points, self._w, axes)
+            PA = np.ascontiguousarray(proj @ A)
+            G = np.ascontiguousarray(PA.T @ PA + self._ridge * np.eye(P.N_CHANNELS))
+            self._rows[method] = (G, PA, np.ascontiguousarray(proj) if axes else np.zeros((0, 0)),
+                                  deadzone * LASSO_CHANNELS * np.einsum("ij,ij->j", PA, PA))
+        self._proj, self._no_proj = self._rows["lsq"][2], self._rows["lsq-anchored"][2]
         self._observed_deformer = self._deformer.restricted(self.observed)   # refine's 18 applies
         self._observed_xy = self._xy[self.observed]
         self._verts = np.empty((len(self.observed), 3))
         self._lower = np.ascontiguousarray(P.LOWER, np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, np.float64)
         self._c = np.zeros(P.N_CHANNELS)
+        self._no_l1 = np.zeros(P.N_CHANNELS)
+        self.relax = relax
 
     def jacobian(self) -> np.ndarray:
         """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
@@ -177,13 +211,22 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
-            G, A, proj = ((self._G, self._A, self._no_proj) if method == "lsq-anchored"
-                          else (self._PG, self._PA, self._proj))   # (P A)' b = A' P b: P is a projection
+            G, A, proj, l1 = self._rows[method]
             b = self._w * d[self.observed].reshape(-1)
             self._c[:] = 0.0
-            K.box_ridge(G, A.T @ b, self._lower, self._upper, self._c, 200)
+            h = A.T @ b
+            K.box_ridge(G, h, self._lower, self._upper, self._c, 200, l1)
             for _ in range(refine):
-                self._refine(b, proj)
+                self._refine(b, proj, l1, self._lower, self._upper)
+            if self.relax and l1.any():
+                # relaxed: the dead zone chose the channels; they are solved without it
+                # (the channels it left at 0 stay there), so a real expression is not
+                # read smaller by the dead zone
+                keep = (self._c != 0.0) | (l1 == 0.0)
+                lo, hi = np.where(keep, self._lower, 0.0), np.where(keep, self._upper, 0.0)
+                K.box_ridge(G, h, lo, hi, self._c, 200, self._no_l1)
+                for _ in range(refine):
+                    self._refine(b, proj, self._no_l1, lo, hi)
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
 
@@ -196,14 +239,16 @@ class MuscleSolver:
                                 self._observed_xy, np.ascontiguousarray(c, np.float64), self._verts, out)
         return self._w * out
 
-    def _refine(self, b: np.ndarray, proj: np.ndarray) -> None:
+    def _refine(self, b: np.ndarray, proj: np.ndarray, l1: np.ndarray, lower: np.ndarray,
+                upper: np.ndarray) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
         are re-measured at the current estimate by central differences (one numba
         kernel; `_reference.gauss_newton_step` is its oracle). proj (2K, 2K): the
         rows' projection (`_proj`, the mouth's shift taken out, as "lsq"; `_no_proj`,
-        (0, 0), none)."""
+        (0, 0), none); l1 (22,): the channels' L1 weights (`box_ridge`); lower,
+        upper (22,): the bounds (a channel held at 0 has both 0)."""
         d = self._observed_deformer
-        K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, self._lower, self._upper,
+        K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, lower, upper,
                             self._observed_xy, self._w, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200,
-                            proj)
+                            proj, l1)
