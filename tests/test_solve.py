@@ -85,7 +85,8 @@ def test_lsq_recovers_presets_from_the_deformed_model(model, deformer):
     # every point weighed alike: the default's light outer lips trade it too)
     # ("lsq" takes the mouth's common vertical shift out: one observation fewer, so the
     # light ridge pulls the corner channels a little further, up to 0.034 on surprise)
-    s = MuscleSolver(model, ridge=1e-3, point_weights=np.ones(len(POINT_INDEX)))
+    # (no dead zone: it may leave a small channel out by design, see the dead zone's test)
+    s = MuscleSolver(model, ridge=1e-3, point_weights=np.ones(len(POINT_INDEX)), deadzone=0.0)
     fp = model.feature_points
     J = deformer.jacobian()[fp, :2, :].reshape(-1, P.N_CHANNELS)
     seen = np.abs(J).max(axis=0) > 1e-9
@@ -269,3 +270,30 @@ def test_a_mouth_shifted_sideways_is_not_an_expression(model, deformer):
     a, b = s.solve(smile, "lsq").params, s.solve(moved, "lsq").params
     assert np.abs(a - b)[mouth].max() < 0.03
     assert a[P.CHANNEL_INDEX["zygomatic_major_r"]] > 0.3
+
+
+def test_the_dead_zone_reads_noise_at_rest_as_fewer_channels_and_presets_alike(model, deformer):
+    # a face at rest with its points jittered by a few thousandths of the eye distance
+    # (the extraction's noise): without the dead zone the corner muscles answer it
+    # against each other, with it fewer of them move and none far; the relaxed solve
+    # reads whole expressions as the plain lsq does
+    plain, dz = MuscleSolver(model, deadzone=0.0), MuscleSolver(model)
+    fp = model.feature_points
+    rng = np.random.default_rng(3)
+    mouth = [i for i, n in enumerate(P.CHANNELS) if not n.startswith("orbicularis_oculi")]
+    active = {"plain": 0, "dz": 0}
+    largest = {"plain": [], "dz": []}
+    for _ in range(40):
+        v = model.vertices.copy()
+        v[fp, :2] += rng.normal(0, 0.004, (len(fp), 2))
+        for key, s in (("plain", plain), ("dz", dz)):
+            p = np.abs(s.solve(v).params[mouth])
+            active[key] += int((p > 0.05).sum())
+            largest[key].append(p.max())
+    assert active["dz"] < 0.7 * active["plain"]
+    assert np.median(largest["dz"]) < np.median(largest["plain"])
+    for name in ("happiness", "sadness", "surprise", "mouth_open", "pucker"):
+        v = deformer.apply(E.preset(name))
+        a, b = plain.solve(v).params, dz.solve(v).params
+        error = [np.abs(deformer.apply(c)[fp, :2] - v[fp, :2]).max() for c in (a, b)]
+        assert error[1] < error[0] + 5e-3, name

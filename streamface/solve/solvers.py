@@ -18,9 +18,11 @@
   (`mouth_shift_rows`), so the channels read the mouth's shape (lips apart, corners
   up or down against the lips, corner to corner), the three things the observer
   measures, not where the mouth sits under the eyes.
-* "lsq-vshift": "lsq" with only the vertical shift taken out (the default before the
-  sideways one, 3670030).
-* "lsq-anchored": "lsq" with neither (the mouth's place under the eyes counts).
+  A dead zone (`DEADZONE`, an L1 weight, relaxed) keeps the channels that noise
+  alone would move at 0.
+* "lsq-vshift": the lsq of 3670030: only the vertical shift taken out, no dead zone.
+* "lsq-anchored": the earlier lsq: neither shift taken out (the mouth's place under the
+  eyes counts), no dead zone.
 
 Displacements are in model units (normalised faces, eye distance 1), x and y only.
 """
@@ -53,19 +55,25 @@ POINT_WEIGHTS = np.ones(len(POINT_NAMES))
 LIGHT_OUTER_LIPS = POINT_WEIGHTS.copy()
 LIGHT_OUTER_LIPS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
 METHODS = ("thesis", "lsq", "lsq-vshift", "lsq-anchored")
-#: The lsq solve's dead zone: an L1 weight on each channel of the mouth and brows, in
-#: units of that channel (the weight is DEADZONE times its column's energy, so a
-#: channel acting alone is solved DEADZONE lower and stays 0 until it explains more
-#: than DEADZONE of its range). Why: the least squares with a ridge alone read a face
-#: at rest as several channels pulling against each other (franck at rest: a
+#: "lsq"'s dead zone: an L1 weight on each channel of the mouth and brows, in units of
+#: that channel (the weight is DEADZONE times its column's energy, so a channel acting
+#: alone is solved DEADZONE lower and stays 0 until it explains more than DEADZONE of
+#: its range). Relaxed: the channels it keeps are then solved again without it, so an
+#: expression is not read smaller. Why: the least squares with a ridge alone read a
+#: face at rest as several channels pulling against each other (franck at rest: a
 #: zygomatic and the same side's depressor at 0.2 each, the pucker at 0.3, together
 #: moving the corners by less than the extraction's noise); L1 prefers the fewest
 #: channels that explain the points. The eyes' channels have none (their lids come
-#: from the eye aspect ratio). See docs/fidelity.md.
-DEADZONE = 0.0
+#: from the eye aspect ratio). Measured (docs/fidelity.md): 0.03 / 0.06 / 0.1 moved
+#: franck's rest frames read as expression 72% -> 64 / 60 / 49%, cap12's 40% -> 40 / 37
+#: / 36%, cap13's 14% -> 13 / 12 / 12%, at b* within 0.03 r of none (cap13's corner
+#: lift 0.84 -> 0.83 / 0.81 / 0.78).
+DEADZONE = 0.06
 LASSO_CHANNELS = np.array([0.0 if n.startswith("orbicularis_oculi") else 1.0 for n in P.CHANNELS])
-#: The lsq methods' mouth shifts taken out of the rows (`mouth_shift_rows` axes).
+#: The lsq methods' mouth shifts taken out of the rows (`mouth_shift_rows` axes), and
+#: whether the dead zone applies.
 SHIFT_AXES = {"lsq": (0, 1), "lsq-vshift": (1,), "lsq-anchored": ()}
+WITH_DEADZONE = {"lsq": True, "lsq-vshift": False, "lsq-anchored": False}
 #: The points whose common vertical shift the lsq solve does not read as expression.
 MOUTH_POINTS = tuple(POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                                "lip_lower_outer", "lip_upper_inner", "lip_lower_inner"))
@@ -143,9 +151,10 @@ class MuscleSolver:
                  deadzone: float = DEADZONE, relax: bool = True):
         """point_weights (26,): how much each feature point's displacement counts in the
         lsq solve (default `POINT_WEIGHTS`, all ones: every point alike, the thesis's
-        equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips). deadzone: the
-        lsq solve's L1 weight per channel in units of the channel (`DEADZONE`; 0: none);
-        relax: the channels the dead zone keeps are then solved without it."""
+        equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips). deadzone: "lsq"'s
+        L1 weight per channel in units of the channel (`DEADZONE`; 0: none; the other
+        lsq methods have none); relax: the channels the dead zone keeps are then solved
+        without it."""
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -178,7 +187,7 @@ class MuscleSolver:
             PA = np.ascontiguousarray(proj @ A)
             G = np.ascontiguousarray(PA.T @ PA + self._ridge * np.eye(P.N_CHANNELS))
             self._rows[method] = (G, PA, np.ascontiguousarray(proj) if axes else np.zeros((0, 0)),
-                                  deadzone * LASSO_CHANNELS * np.einsum("ij,ij->j", PA, PA))
+                                  deadzone * WITH_DEADZONE[method] * LASSO_CHANNELS * np.einsum("ij,ij->j", PA, PA))
         self._proj, self._no_proj = self._rows["lsq"][2], self._rows["lsq-anchored"][2]
         self._observed_deformer = self._deformer.restricted(self.observed)   # refine's 18 applies
         self._observed_xy = self._xy[self.observed]
