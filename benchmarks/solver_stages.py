@@ -1,6 +1,7 @@
 """Where the solve loses the expression, per measure: a fidelity run's points replayed.
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
+                                       [--replay-method lsq]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
 points (`CLIP.npz`) and the observer's own series of the source
@@ -15,6 +16,14 @@ scored against the observer's, r / slope on its measures:
   solved parameters (the fidelity benchmark's stage b*, which this reproduces);
 * the reference's points, 3-D normalised with our own pose (the ceiling of this
   normalisation: what a perfect extractor would give).
+
+Then each re-projection against the solver input itself (the solve's own loss: the
+fidelity benchmark's stage b compares with the extracted points normalised in 2-D,
+which keep the nod the solver's input has had taken out), and the rest frames'
+table (`fidelity.py`'s: the reference's rest frames, the share where a mouth or brow
+channel is above 0.3) for the parameters the replay delivered (`--replay-method`,
+after gain and smoothing, what the target is drawn with) and each method's own
+solve, with the channels most often the strongest there.
 
 Without the rendering a clip takes seconds to a minute (franck: 4800 frames).
 """
@@ -182,7 +191,7 @@ def main(argv=None) -> int:
     ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
     args = ap.parse_args(argv)
     work = Path(args.work)
-    rest_rows = []
+    rest_rows, own_rows = [], []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
     for clip in args.clips.split(","):
@@ -201,7 +210,12 @@ def main(argv=None) -> int:
         for method in args.methods.split(","):
             reprojected, params = solve_all(res, method)
             print(row(clip, f"re-projection, {method}", seen, reprojected), flush=True)
+            own_rows.append(row(clip, f"re-projection, {method}", expression_measures(res["q"]), reprojected))
             rest_rows.append(rest_row(clip, f"solved, {method}", rest, params))
+    print("\nThe solve's own loss: each re-projection against the solver input (not the observer)\n")
+    print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
+    print("|" + "---|" * (len(FIVE) + 3))
+    print("\n".join(own_rows))
     print("\n| clip | parameters | rest frames (reference) | read as expression (a mouth or brow channel > 0.3) "
           "| strongest such channel at rest, median | most often the strongest (share of rest frames) |")
     print("|---|---|---|---|---|---|")

@@ -277,10 +277,11 @@ def test_the_dead_zone_reads_noise_at_rest_as_fewer_channels_and_presets_alike(m
     # (the extraction's noise): without the dead zone the corner muscles answer it
     # against each other, with it fewer of them move and none far; the relaxed solve
     # reads whole expressions as the plain lsq does
+    from streamface.solve.solvers import LASSO_CHANNELS
     plain, dz = MuscleSolver(model, deadzone=0.0), MuscleSolver(model)
     fp = model.feature_points
     rng = np.random.default_rng(3)
-    mouth = [i for i, n in enumerate(P.CHANNELS) if not n.startswith("orbicularis_oculi")]
+    mouth = np.flatnonzero(LASSO_CHANNELS)            # the corners' muscles
     active = {"plain": 0, "dz": 0}
     largest = {"plain": [], "dz": []}
     for _ in range(40):

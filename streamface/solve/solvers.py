@@ -55,21 +55,22 @@ POINT_WEIGHTS = np.ones(len(POINT_NAMES))
 LIGHT_OUTER_LIPS = POINT_WEIGHTS.copy()
 LIGHT_OUTER_LIPS[[POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_lower_outer"]]] = OUTER_LIP_WEIGHT
 METHODS = ("thesis", "lsq", "lsq-vshift", "lsq-anchored")
-#: "lsq"'s dead zone: an L1 weight on each channel of the mouth and brows, in units of
-#: that channel (the weight is DEADZONE times its column's energy, so a channel acting
-#: alone is solved DEADZONE lower and stays 0 until it explains more than DEADZONE of
-#: its range). Relaxed: the channels it keeps are then solved again without it, so an
-#: expression is not read smaller. Why: the least squares with a ridge alone read a
-#: face at rest as several channels pulling against each other (franck at rest: a
-#: zygomatic and the same side's depressor at 0.2 each, the pucker at 0.3, together
-#: moving the corners by less than the extraction's noise); L1 prefers the fewest
-#: channels that explain the points. The eyes' channels have none (their lids come
-#: from the eye aspect ratio). Measured (docs/fidelity.md): 0.03 / 0.06 / 0.1 moved
-#: franck's rest frames read as expression 72% -> 64 / 60 / 49%, cap12's 40% -> 40 / 37
-#: / 36%, cap13's 14% -> 13 / 12 / 12%, at b* within 0.03 r of none (cap13's corner
-#: lift 0.84 -> 0.83 / 0.81 / 0.78).
+#: "lsq"'s dead zone: an L1 weight on each channel that moves the mouth's corners (the
+#: zygomatic, the depressor, the levators and the radial pucker), in units of that
+#: channel (the weight is DEADZONE times its column's energy, so a channel acting alone
+#: is solved DEADZONE lower and stays 0 until it explains more than DEADZONE of its
+#: range). Relaxed: the channels it keeps are then solved again without it, so an
+#: expression is not read smaller. Why: these channels overlap (each pulls a corner;
+#: a straight lift or drop takes two of them), and the least squares with a ridge alone
+#: read a face at rest as several of them pulling against each other (franck at
+#: rest: a zygomatic and the same side's depressor at 0.2 each, the pucker at 0.3,
+#: together moving the corners by less than the extraction's noise); L1 prefers the
+#: fewest channels that explain the points. The opening, the brows and the eyes have
+#: none (on the brows it cost GRID's small brow motions: swiz3n's brow slopes against
+#: the solver input 0.95 -> 0.83 / 0.63). Measured (docs/fidelity.md).
 DEADZONE = 0.06
-LASSO_CHANNELS = np.array([0.0 if n.startswith("orbicularis_oculi") else 1.0 for n in P.CHANNELS])
+LASSO_CHANNELS = np.array([1.0 if n.startswith(("zygomatic", "angular_depressor", "levator", "orbicularis_oris_radial"))
+                           else 0.0 for n in P.CHANNELS])
 #: The lsq methods' mouth shifts taken out of the rows (`mouth_shift_rows` axes), and
 #: whether the dead zone applies.
 SHIFT_AXES = {"lsq": (0, 1), "lsq-vshift": (1,), "lsq-anchored": ()}
