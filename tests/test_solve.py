@@ -193,6 +193,20 @@ def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
                             lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200, np.zeros(P.N_CHANNELS)), proj)
         assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
         assert np.allclose(c_kernel, c_numpy, atol=1e-9)
+    # the dead zone's steps: an L1 weight, and (the relaxed solve) a sphincter held at 0
+    # by its bounds, whose column the kernel keeps as it is, as the oracle does
+    l1 = rng.uniform(0, 0.05, P.N_CHANNELS) * np.einsum("ij,ij->j", s._A, s._A)
+    held = P.CHANNEL_INDEX["orbicularis_oris_radial"]
+    lo_h, hi_h = lo.copy(), hi.copy()
+    lo_h[held] = hi_h[held] = 0.0
+    c_kernel, c_numpy = start.copy(), start.copy()
+    c_kernel[held] = c_numpy[held] = 0.0
+    s._c = c_kernel
+    s._refine(b, s._proj, l1, lo_h, hi_h)
+    R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo_h, hi_h, FD_STEP, SPHINCTERS[0],
+                        lambda G, h, c: K.box_ridge(G, h, lo_h, hi_h, c, 200, l1), s._proj)
+    assert c_kernel[held] == 0.0
+    assert np.allclose(c_kernel, c_numpy, atol=1e-9)
 
 
 def test_a_shifted_mouth_is_not_an_expression_but_its_shape_is(model, deformer):

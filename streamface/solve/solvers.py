@@ -1,4 +1,4 @@
-"""Muscle parameters from a personal expression model (thesis ch. 4), two solvers.
+"""Muscle parameters from a personal expression model (thesis ch. 4): the thesis's solver and lsq.
 
     s = MuscleSolver(personal_neutral)
     r = s.solve(expression_vertices, method="thesis" | "lsq", mouth="vertical" | "radial")
@@ -75,7 +75,7 @@ LASSO_CHANNELS = np.array([1.0 if n.startswith(("zygomatic", "angular_depressor"
 #: whether the dead zone applies.
 SHIFT_AXES = {"lsq": (0, 1), "lsq-vshift": (1,), "lsq-anchored": ()}
 WITH_DEADZONE = {"lsq": True, "lsq-vshift": False, "lsq-anchored": False}
-#: The points whose common vertical shift the lsq solve does not read as expression.
+#: The points whose common shift (vertical, sideways) the lsq solve does not read as expression.
 MOUTH_POINTS = tuple(POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                                "lip_lower_outer", "lip_upper_inner", "lip_lower_inner"))
 
