@@ -1,13 +1,17 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K]
+    .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
 
-`render` draws a NEUTRAL photo target (no expression) through `SCHEDULE`: a still
+`render` draws a photo target (no expression added) through `SCHEDULE`: a still
 second (the observer's calibration), then pure turns, pure nods and pure tilts, each
 a slow sine; `--pitch-relief` sets `render.posed.head_matrix`'s pitch_relief (default:
-the renderer's own); `--expression` holds the target in an expression throughout
+the renderer's own); a target `CLIP:FRAME` is that frame of a clip (0-based), so one
+person under one camera can be swept as two targets, e.g. franck's neutral first frame
+against a frame where he smiles (does the photo's own expression change what a turn
+reads as?); `--expression` holds the target in an expression throughout
 (channels of `streamface.params`, e.g. zygomatic_major_r=0.8,zygomatic_major_l=0.8:
 does an expression change what a turn reads as?). `observe` (in the observer's
 venv: MediaPipe) reads the video's head rotation as `../shared/tools/fidelity.py`
@@ -85,14 +89,32 @@ def frames(args, P) -> list[tuple[np.ndarray, np.ndarray]] | None:
     return out
 
 
+def load_sweep_target(spec: str):
+    """The `streamface.target.Target` of a photo path or of `CLIP:FRAME` (a clip's frame,
+    0-based, counted by reading as `../shared/data/reference` counts); None (and a message) when the frame cannot be read."""
+    from streamface.target import load_target, target_from_image
+
+    clip, _, frame = spec.rpartition(":")
+    if not (clip and frame.isdigit()):
+        return load_target(spec)
+    import cv2
+
+    cap = cv2.VideoCapture(clip)
+    ok = all(cap.grab() for _ in range(int(frame)))      # frame i = the i-th read(), as the references count
+    ok, bgr = cap.read() if ok else (False, None)
+    cap.release()
+    if not ok:
+        print(f"pose_sweep: cannot read frame {frame} of {clip}", file=sys.stderr)
+        return None
+    return target_from_image(bgr, spec)
+
+
 def render(args) -> int:
     """Write the sweep video of a photo target."""
     import cv2
 
     import streamface.render.posed as posed
     from streamface.render.target_renderer import TargetRenderer
-    from streamface.target import load_target
-
     if args.pitch_relief is not None:
         plain = posed.head_matrix
         posed.head_matrix = lambda *a, **kw: plain(*a, **{**kw, "pitch_relief": args.pitch_relief})
@@ -101,7 +123,10 @@ def render(args) -> int:
     todo = frames(args, P)
     if todo is None:
         return 2
-    synth = TargetRenderer(None, load_target(args.target), samples=4)
+    target = load_sweep_target(args.target)
+    if target is None:
+        return 2
+    synth = TargetRenderer(None, target, samples=4)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -143,7 +168,7 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="mode", required=True)
     r = sub.add_parser("render", help="write the sweep video of a neutral photo target")
     r.add_argument("video")
-    r.add_argument("--target", required=True, help="a target photo")
+    r.add_argument("--target", required=True, help="a target photo, or CLIP:FRAME (a clip's frame, 0-based)")
     r.add_argument("--pitch-relief", type=float, default=None, help="head_matrix's pitch_relief")
     r.add_argument("--expression", default=None, help="CHANNEL=VALUE,... held throughout (default: neutral)")
     r.add_argument("--expressions", action="store_true", help="a still head through EXPRESSION_SWEEPS")
