@@ -10,6 +10,7 @@ import numpy as np
 from streamface.errors import StreamfaceError
 from streamface.io.sources import read_image
 from streamface.model.face import FaceModel, load_generic
+from streamface.model.chin import with_chin
 from streamface.model.fitting import fit_neutral
 from streamface.model.teeth import LOWER_TEETH, TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
@@ -47,14 +48,16 @@ class Target:
 
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
-                      zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True) -> Target:
+                      zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
+                      chin: bool = True) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
     points (26, 2): the face's points in the photo, if already known (else extracted);
     mouth: one of `MOUTH_MODES`; fringe_brows: brow points found on the edge of a
     fringe of hair are looked for again below it (`vision.photo_brows`; False: as
-    the extractor found them)."""
+    the extractor found them); chin: the face below the lower lip kept at least as deep
+    as the generic face's (`with_chin`; False: as the fit leaves it)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -74,6 +77,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     except DegenerateFrame:
         raise StreamfaceError(f"the target {name}'s eyes could not be located") from None
     model = fit_neutral(load_generic(zones), pts)
+    if chin:
+        model = with_chin(model)
     sim = eye_similarity(points)
     h, w = img.shape[:2]
     uv = lambda xy: sim.to_image(xy) / [w, h]   # noqa: E731
@@ -92,6 +97,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         parts["teeth"] = uv(teeth.texture_xy)
     elif "mouth_cavity" in parts:
         parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
+    model = ordered_lip_rows(model)
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts, teeth,
                   mouth)
 
@@ -114,6 +120,33 @@ def _with_photo_inner_lips(img: np.ndarray, sim: Similarity, pts: np.ndarray, mo
         moved = heights[:, k] - v[inner, 1]
         v[middle[1:-1], 1] += 0.5 * moved[1:-1]           # the rows' ends are the corners
         v[inner[1:-1], 1] = heights[1:-1, k]
+    return replace(model, vertices=v)
+
+
+#: The share of a lip's height (inner row to outer row, per column) its middle row keeps
+#: from each of the two in `ordered_lip_rows`.
+MID_ROW_MARGIN = 0.25
+
+
+def ordered_lip_rows(model: FaceModel) -> FaceModel:
+    """The model with each lip's middle row between its inner and outer rows, column by column.
+
+    The fit bends the generic lip rows through the named lip points; where a photo's
+    lip is thin (the astronaut's upper lip over her teeth, 0.011 eye distances at the
+    middle) the middle row passed its outer row there (and the lower lip's middle
+    row its outer one): 10 of her skin triangles lay folded at rest, and the folds
+    grew as the mouth moved (the drawn lips showed dark specks and the bowl behind
+    them). Each middle-row vertex (not the corners) is held within the band from
+    `MID_ROW_MARGIN` of the lip's height above its inner row to as much below its
+    outer row (at the middle of the two where they cross). At rest the photo looks
+    the same: each vertex still shows the photo where it lies."""
+    v = model.vertices.copy()
+    for side in ("upper", "lower"):
+        inner, mid, outer = (np.asarray(model.rows[f"lip_{side}_{k}"])[1:-1] for k in ("inner", "mid", "outer"))
+        a, b = v[inner, 1], v[outer, 1]
+        lo = np.minimum(a, b) + MID_ROW_MARGIN * np.abs(b - a)
+        hi = np.maximum(a, b) - MID_ROW_MARGIN * np.abs(b - a)
+        v[mid, 1] = np.clip(v[mid, 1], lo, hi)
     return replace(model, vertices=v)
 
 

@@ -125,7 +125,7 @@ def test_the_cavity_follows_the_corners():
     from streamface.model.face import load_generic
     from streamface.render.cavity import BOWL_BACK, FollowingCavity
     model = load_generic()
-    cavity = FollowingCavity(model)
+    cavity = FollowingCavity(model, margin=None)                  # as built (the margin: test_target_mesh)
     rest = cavity.vertices(model.vertices).copy()
     r, l = (model.feature_points[POINT_INDEX[n]] for n in ("mouth_r_corner", "mouth_l_corner"))
     moved = model.vertices.copy()

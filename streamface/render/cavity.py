@@ -26,6 +26,13 @@ from streamface.points import POINT_INDEX
 #: zygomatic up to 0.044) and the corners carry the bowl out under the cheeks, where
 #: its rim poked through the skin as dark specks.
 BOWL_BACK, BOWL_GROW = 0.05, 1.1
+#: How far the bowl reaches past the deformed inner lips, up and down (model units):
+#: built under the chin, the bowl lay behind the lower lip's and the cheeks' skin,
+#: and where the deformed skin folds (the lower lip's rows pulled down past the ones
+#: below them) a turned head showed the bowl through the fold as dark streaks and
+#: specks below the mouth (franck frames 700, 3800, 4500 onto the astronaut). Held
+#: within this of the opening, it lies behind the lips only (None: as built).
+BOWL_MARGIN = 0.04
 
 
 class FollowingCavity:
@@ -35,9 +42,12 @@ class FollowingCavity:
     ----------
     model : FaceModel
         The (personal) model drawn; needs a "mouth_cavity" part.
+    margin : float or None
+        How far the bowl reaches past the deformed inner lips (`BOWL_MARGIN`; None:
+        the bowl as built, under the chin).
     """
 
-    def __init__(self, model: FaceModel):
+    def __init__(self, model: FaceModel, margin: float | None = BOWL_MARGIN):
         rest = np.asarray(model.parts["mouth_cavity"].vertices, float)
         fp = model.feature_points
         self._corners = (int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]]))
@@ -54,6 +64,13 @@ class FollowingCavity:
         self._toward_r = np.clip(-side, 0.0, 1.0)                       # share of each corner's rise
         self._toward_l = np.clip(side, 0.0, 1.0)
         self._out = rest.copy()
+        self.margin = margin
+        self._rows = (np.asarray(model.rows["lip_upper_inner"]), np.asarray(model.rows["lip_lower_inner"]))
+        # each bowl vertex's place along the inner lip rows (fractional column, by the
+        # rows' rest x; the rows run corner to corner)
+        cols = np.asarray(model.vertices[self._rows[0], 0], float)
+        order = np.argsort(cols)
+        self._col = np.interp(rest[:, 0], cols[order], order.astype(float))
 
     def vertices(self, deformed: np.ndarray) -> np.ndarray:
         """The cavity's vertices (K, 3), model units, for the skin's deformed vertices (N, 3).
@@ -63,4 +80,11 @@ class FollowingCavity:
         (r0, l0) = self._rest_corners
         self._out[:, 0] = r[0] + self._u * (l[0] - r[0])
         self._out[:, 1] = self._rest[:, 1] + self._toward_r * (r[1] - r0[1]) + self._toward_l * (l[1] - l0[1])
+        if self.margin is not None:
+            k = np.arange(len(self._rows[0]), dtype=float)
+            up = np.interp(self._col, k, deformed[self._rows[0], 1])
+            lo = np.interp(self._col, k, deformed[self._rows[1], 1])
+            top, bottom = np.maximum(up, lo) + self.margin, np.minimum(up, lo) - self.margin
+            np.clip(self._out[:, 1], bottom, top, out=self._out[:, 1])
+            np.clip(self._out[:, 0], min(r[0], l[0]) - self.margin, max(r[0], l[0]) + self.margin, out=self._out[:, 0])
         return self._out

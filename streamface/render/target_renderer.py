@@ -13,6 +13,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.cavity import FollowingCavity
 from streamface.render.lip_carry import LipCarry
+from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.closed_lids import ShutLids
 from streamface.render.posed import PosedHead
@@ -47,6 +48,9 @@ class TargetRenderer:
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
+    unfold : bool
+        A photo target's folded skin triangles are smoothed out before drawing
+        (`render.unfold`); False: drawn folded, as before.
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -54,7 +58,8 @@ class TargetRenderer:
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
-                 zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True):
+                 zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
+                 unfold: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -80,6 +85,7 @@ class TargetRenderer:
         self.teeth = target.teeth if target is not None else None
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
+        self.unfold = Unfold(model) if target is not None and unfold else None
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
@@ -123,6 +129,8 @@ class TargetRenderer:
         self.deformer.apply(params, out=self._verts)
         if self.lip_carry is not None:
             self.lip_carry.apply(self._verts)
+        if self.unfold is not None:
+            self.unfold.apply(self._verts)
         if self.cavity is not None:
             self.renderer.move_part("mouth_cavity", self.cavity.vertices(self._verts))
         if self.teeth is not None:

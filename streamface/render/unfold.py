@@ -1,0 +1,83 @@
+"""Folds of the deformed skin smoothed out before it is drawn.
+
+The muscles move the skin vertex by vertex: where a strong pull (the angular
+depressors on the mouth's corners, the lower lip's rows carried down with them,
+`render.lip_carry`) moves a vertex past its neighbours, the skin's triangles there turn
+over. On a photo target a fold draws the photo twice and squeezed (dark specks beside
+the lower lip), and a turned head sees through it to whatever lies behind the skin
+(the mouth's dark bowl, as dark streaks below the lower lip): franck's clip onto the
+astronaut had a median of 12 skin triangles folded per frame, up to 68. Here each
+vertex of a folded triangle (but the model's feature points, which the muscles place
+and the observer measures) takes the mean displacement of its neighbours, a few
+times over, until no triangle is folded: the pull is spread over the skin around it
+instead of piling up. The rest of the skin is not touched.
+
+    unfold = Unfold(model)
+    unfold.apply(deformed)                # (N, 3) in place, each frame after the deformation
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+
+#: At most this many smoothing passes per frame (each over the folded triangles' vertices).
+PASSES = 6
+
+
+class Unfold:
+    """Smooths a model's folded skin triangles out (see the module's docstring).
+
+    Parameters
+    ----------
+    model : FaceModel
+        The model drawn, at rest: its skin triangles' orientation at rest is unfolded.
+    passes : int
+        At most this many smoothing passes per frame (`PASSES`).
+    """
+
+    def __init__(self, model: FaceModel, passes: int = PASSES):
+        self.passes = int(passes)
+        self._rest = np.asarray(model.vertices, float).copy()
+        self._tris = np.asarray(model.triangles, np.int64)
+        self._sign = np.sign(self._areas(self._rest))
+        n = len(self._rest)
+        edges = np.r_[self._tris[:, [0, 1]], self._tris[:, [1, 2]], self._tris[:, [2, 0]]]
+        edges = np.unique(np.sort(edges, axis=1), axis=0)
+        edges = np.r_[edges, edges[:, ::-1]]
+        degree = np.bincount(edges[:, 0], minlength=n)
+        order = np.argsort(edges[:, 0], kind="stable")
+        width = max(int(degree.max()), 1)
+        # the neighbours of each vertex, padded with itself (weight 0)
+        self._nbr = np.repeat(np.arange(n)[:, None], width, axis=1)
+        slot = np.arange(len(edges)) - np.repeat(np.cumsum(degree) - degree, degree)
+        self._nbr[edges[order, 0], slot] = edges[order, 1]
+        self._weight = (np.arange(width)[None, :] < degree[:, None]) / np.maximum(degree, 1)[:, None]
+        self._fixed = np.zeros(n, bool)
+        self._fixed[np.asarray(model.feature_points)] = True
+        self._fixed[degree == 0] = True
+        self.last_folded = 0                    # folded triangles found on the last frame, before
+
+    def _areas(self, v: np.ndarray) -> np.ndarray:
+        a, b, c = (v[self._tris[:, k], :2] for k in range(3))
+        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+
+    def folded(self, deformed: np.ndarray) -> np.ndarray:
+        """The indices of the skin triangles turned over in `deformed` (N, 3)."""
+        return np.flatnonzero(self._areas(deformed) * self._sign < 0.0)
+
+    def apply(self, deformed: np.ndarray) -> np.ndarray:
+        """Smooth the folds of `deformed` (N, 3), model units, in place; returns it."""
+        bad = self.folded(deformed)
+        self.last_folded = len(bad)
+        for _ in range(self.passes):
+            if not len(bad):
+                break
+            idx = np.unique(self._tris[bad])
+            idx = idx[~self._fixed[idx]]
+            if not len(idx):
+                break
+            moved = deformed - self._rest
+            deformed[idx] = self._rest[idx] + np.einsum("kw,kwd->kd", self._weight[idx], moved[self._nbr[idx]])
+            bad = self.folded(deformed)
+        return deformed
