@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--no-shut-eyes] [--no-lip-carry]
+                                  [--rerender] [--no-shut-eyes] [--no-lip-carry]
                                   [--mouth teeth|upper-teeth|squeezed]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -211,7 +211,8 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     first = work / f"{runs[0]}.mp4"
     cache = work / f"{clip}.npz"
     t0 = time.perf_counter()
-    if args.reuse and cache.is_file() and first.is_file():
+    reused = args.reuse and cache.is_file() and (first.is_file() or args.rerender)
+    if reused:
         res = dict(np.load(cache))
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
@@ -231,7 +232,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         video = work / f"{name}.mp4"
         t1 = time.perf_counter()
         target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
-        if name != runs[0] and not (args.reuse and video.is_file()):
+        if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
             synth = TargetRenderer(None, target, samples=4, shut_eyes=not args.no_shut_eyes,
                                    lip_carry=not args.no_lip_carry)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
@@ -308,6 +309,8 @@ def main(argv=None) -> int:
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")
+    ap.add_argument("--rerender", action="store_true",
+                    help="with --reuse: render every target again from the clip's saved parameter stream")
     ap.add_argument("--no-shut-eyes", action="store_true",
                     help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
     ap.add_argument("--no-lip-carry", action="store_true",

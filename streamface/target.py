@@ -135,8 +135,8 @@ def ordered_lip_rows(model: FaceModel) -> FaceModel:
     lip is thin (the astronaut's upper lip over her teeth, 0.011 eye distances at the
     middle) the middle row passed its outer row there (and the lower lip's middle
     row its outer one): 10 of her skin triangles lay folded at rest, and the folds
-    grew as the mouth moved (the drawn lips showed dark specks and the bowl behind
-    them). Each middle-row vertex (not the corners) is held within the band from
+    grew as the mouth moved (the drawn lips showed dark specks). Each middle-row
+    vertex (not the corners) is held within the band from
     `MID_ROW_MARGIN` of the lip's height above its inner row to as much below its
     outer row (at the middle of the two where they cross). At rest the photo looks
     the same: each vertex still shows the photo where it lies."""

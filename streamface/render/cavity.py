@@ -26,12 +26,13 @@ from streamface.points import POINT_INDEX
 #: zygomatic up to 0.044) and the corners carry the bowl out under the cheeks, where
 #: its rim poked through the skin as dark specks.
 BOWL_BACK, BOWL_GROW = 0.05, 1.1
-#: How far the bowl reaches past the deformed inner lips, up and down (model units):
-#: built under the chin, the bowl lay behind the lower lip's and the cheeks' skin,
-#: and where the deformed skin folds (the lower lip's rows pulled down past the ones
-#: below them) a turned head showed the bowl through the fold as dark streaks and
-#: specks below the mouth (franck frames 700, 3800, 4500 onto the astronaut). Held
-#: within this of the opening, it lies behind the lips only (None: as built).
+#: How far the bowl reaches past the deformed inner lips, up and down and past the
+#: corners (model units): built under the chin, the bowl lay behind the lower lip's
+#: and the chin's skin and reached below the astronaut's fitted face (which ended 0.08
+#: below her lip, `model.chin`), where only the photo's skirt, drawn without depth,
+#: lay in front of it: a turned head showed it as dark streaks and specks below the
+#: mouth (franck frames 700, 3800, 4500 onto her). Held within this of the opening, it
+#: lies behind the lips only (None: as built).
 BOWL_MARGIN = 0.04
 
 

@@ -4,9 +4,9 @@ The muscles move the skin vertex by vertex: where a strong pull (the angular
 depressors on the mouth's corners, the lower lip's rows carried down with them,
 `render.lip_carry`) moves a vertex past its neighbours, the skin's triangles there turn
 over. On a photo target a fold draws the photo twice and squeezed (dark specks beside
-the lower lip), and a turned head sees through it to whatever lies behind the skin
-(the mouth's dark bowl, as dark streaks below the lower lip): franck's clip onto the
-astronaut had a median of 12 skin triangles folded per frame, up to 68. Here each
+the lower lip): franck's clip onto the astronaut had a median of 12 skin triangles
+folded per frame (every 10th frame: p90 22, max 36), most between the lower lip's outer
+row and the skin below it and on the cheeks. Here each
 vertex of a folded triangle (but the model's feature points, which the muscles place
 and the observer measures) takes the mean displacement of its neighbours, a few
 times over, until no triangle is folded: the pull is spread over the skin around it
