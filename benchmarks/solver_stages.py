@@ -48,7 +48,7 @@ from streamface.solve.frame import FrameSolver  # noqa: E402
 from streamface.points import POINT_NAMES, FacePoints, eye_aspect_ratio  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points  # noqa: E402
-from streamface.solve.pose import unrotate  # noqa: E402
+from streamface.solve.unrotate import unrotate  # noqa: E402
 from streamface.solve.solvers import MuscleSolver  # noqa: E402
 
 FIVE = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")

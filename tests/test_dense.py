@@ -109,7 +109,9 @@ def test_prefilter_keeps_small_faces_and_maps_large_ones_consistently():
 @pytest.fixture(scope="module")
 def astronaut_frames():
     # The photo fit's brows below her fringe (vision.photo_brows) and the video
-    # extractor's (parts.find_brow's fringe) are the same brows.
+    # extractor's (parts.find_brow's fringe) are close: her right brow on the brow in
+    # both, her left one up to about 0.1 eye distances apart (the finder's stays on
+    # the fringe's edge).
     target = target_from_image(cv2.imread(str(PHOTO)))
     synth = TargetRenderer((512, 512), target, samples=4)
     rng = np.random.default_rng(3)

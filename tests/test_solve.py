@@ -312,3 +312,24 @@ def test_the_dead_zone_reads_noise_at_rest_as_fewer_channels_and_presets_alike(m
         a, b = plain.solve(v).params, dz.solve(v).params
         error = [np.abs(deformer.apply(c)[fp, :2] - v[fp, :2]).max() for c in (a, b)]
         assert error[1] < error[0] + 5e-3, name
+
+
+def test_a_channel_crossing_the_dead_zone_rises_without_a_jump(model, deformer):
+    # a slow smile's onset: the right zygomatic ramped from 0 in steps of 0.005; the
+    # dead zone keeps it at 0 at first, then it must come in smoothly (a step of at most
+    # a few times the ramp's), not jump from 0 to the dead zone's width in one frame,
+    # and reach the plain solve's reading once well past the edge
+    from streamface.solve.solvers import DEADZONE
+    z = P.CHANNEL_INDEX["zygomatic_major_r"]
+    dz, plain = MuscleSolver(model), MuscleSolver(model, deadzone=0.0)
+    read, full = [], []
+    for x in np.arange(0.0, 0.3, 0.005):
+        c = np.zeros(P.N_CHANNELS)
+        c[z] = x
+        v = deformer.apply(c)
+        read.append(dz.solve(v).params[z])
+        full.append(plain.solve(v).params[z])
+    read, full = np.array(read), np.array(full)
+    assert read[0] == 0.0 and read[:4].max() < 1e-9          # inside the dead zone
+    assert np.abs(np.diff(read)).max() < 0.4 * DEADZONE       # no jump of DEADZONE
+    assert np.abs(read[-10:] - full[-10:]).max() < 0.02       # past it, read as without

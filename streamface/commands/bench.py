@@ -95,7 +95,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     msaa : int
         Multisampling of the render.
     solver : str
-        "lsq" or "thesis".
+        One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     pose : bool
         Render the target with the source's head pose (False: its head stays still).
     pose_normalise : str

@@ -48,7 +48,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     size : (int, int) or None
         Target frame size (default: the photo's with photo framing, else 512x512).
     method : str
-        "lsq" or "thesis".
+        One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     gain, calibration_s : float
         Scale of the expressions; the first neutral estimate's window, seconds
         (default: `first_window_s`).

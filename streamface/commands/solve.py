@@ -34,7 +34,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
     neutral_image : Path or None
         The subject's neutral face; default: estimated from the stream.
     method : str
-        "lsq" or "thesis".
+        One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     fps : float or None
         Frame rate of a folder of frames (default 25).
     progress : bool or None

@@ -44,9 +44,10 @@ LASH_SAG = 0.025
 LASH_MIN_PX = 2.0
 #: How the opening is filled: "skin" (`render.skin_fill`) or "inpaint" (`cv2.inpaint`, Telea).
 FILLS = ("skin", "inpaint")
-#: How the shut lid is drawn: "lit" (the fill's top no darker than the skin below, the
-#: lash line at least LASH_MIN_PX wide) or "flat" (c919dfc's: the fill's top the lid
-#: skin above, the lash line LASH_WIDTH wide however thin).
+#: How the shut lid is drawn: "lit" (with fill "skin", the fill's top no darker than
+#: the skin below; the lash line at least LASH_MIN_PX wide) or "flat" (c919dfc's fill,
+#: the top the lid skin above; the lash line LASH_WIDTH wide however thin, drawn by
+#: `lash_cover` in both styles).
 STYLES = ("lit", "flat")
 #: Where a vertex looks the shut-eye image up: "eyes", where the eye channels alone
 #: take it (so the shut eye stays where the photo's eye is, and what the other
@@ -170,8 +171,9 @@ class ShutLids:
 
     def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
         """This frame's `weights` (N,) and `uv` (N, 2) from `params` (22,) and the
-        deformed `vertices` (N, 3) (before any head pose); returns whether any vertex
-        shows the shut-eye image."""
+        deformed `vertices` (N, 3) (before any head pose; with lookup "eyes" unused,
+        the eye channels alone place the lookup); returns whether any vertex shows the
+        shut-eye image."""
         fade = np.array([fade_weight(params[ch]) for ch in EYE_CHANNELS], np.float32)
         idx = self.vertices
         self.weights[idx] = fade[self.side[idx]]

@@ -68,7 +68,7 @@ class DenseFrameSolver:
 
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
                  weight: float = SKIN_WEIGHT, stride: int = STRIDE):
-        self.frame = FrameSolver(neutral_points, generic, method="lsq", normalise="2d")
+        self.frame = FrameSolver(neutral_points, generic, method="lsq-anchored", normalise="2d")
         neutral = self.frame.neutral
         moved, rigid = skin_vertices(neutral, stride)
         self.vertices = np.concatenate([rigid, moved])

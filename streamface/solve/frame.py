@@ -20,7 +20,8 @@ from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS, POINT_INDEX
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
-from streamface.solve.pose import HeadPose, head_tracker, unrotate
+from streamface.solve.pose import HeadPose, head_tracker
+from streamface.solve.unrotate import unrotate
 from streamface.solve.solvers import MuscleSolver, SolveResult
 
 #: Which part's points each channel depends on.

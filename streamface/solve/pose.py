@@ -20,7 +20,8 @@ right-handed about the model's axes: yaw > 0 turns the face toward the image's r
 counter-clockwise in the image (the subject's left eye goes up).
 
 The pose is found from the points that expressions hardly move (`POSE_POINTS`) as
-the least reprojection error (a perspective-n-point problem) by Gauss-Newton
+the least reprojection error (a perspective-n-point problem; each point's sideways
+error Cauchy-weighted, `ROBUST_SCALE`, so one misplaced point cannot swing the head) by Gauss-Newton
 (`_pose_kernels.refine_pose`, numba): from the head facing the camera on a first
 frame, from the previous frame's pose after it.
 """
@@ -34,7 +35,6 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import refine_pose
-from streamface.solve.unrotate import unrotate  # noqa: F401 (the 3-D normalisation, re-exported)
 
 #: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
 #: the mouth corners (measured on franck against the observer: with them the yaw's

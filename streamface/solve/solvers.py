@@ -1,7 +1,7 @@
 """Muscle parameters from a personal expression model (thesis ch. 4): the thesis's solver and lsq.
 
     s = MuscleSolver(personal_neutral)
-    r = s.solve(expression_vertices, method="thesis" | "lsq", mouth="vertical" | "radial")
+    r = s.solve(expression_vertices, method="lsq" (or another of METHODS), mouth="vertical" | "radial")
 
 * "thesis" (eq. 4.1-4.4, as published): each channel from its own muscle point's
   displacement alone; linear muscles and the radial mouth model by the magnitude (the
@@ -18,8 +18,8 @@
   (`mouth_shift_rows`), so the channels read the mouth's shape (lips apart, corners
   up or down against the lips, corner to corner), the three things the observer
   measures, not where the mouth sits under the eyes.
-  A dead zone (`DEADZONE`, an L1 weight, relaxed) keeps the channels that noise
-  alone would move at 0.
+  A dead zone (`DEADZONE`, an L1 weight, relaxed, with a continuous onset) keeps
+  the channels that noise alone would move at 0.
 * "lsq-vshift": the lsq of 3670030: only the vertical shift taken out, no dead zone.
 * "lsq-anchored": the earlier lsq: neither shift taken out (the mouth's place under the
   eyes counts), no dead zone.
@@ -60,14 +60,16 @@ METHODS = ("thesis", "lsq", "lsq-vshift", "lsq-anchored")
 #: channel (the weight is DEADZONE times its column's energy, so a channel acting alone
 #: is solved DEADZONE lower and stays 0 until it explains more than DEADZONE of its
 #: range). Relaxed: the channels it keeps are then solved again without it, so an
-#: expression is not read smaller. Why: these channels overlap (each pulls a corner;
-#: a straight lift or drop takes two of them), and the least squares with a ridge alone
-#: read a face at rest as several of them pulling against each other (franck at
-#: rest: a zygomatic and the same side's depressor at 0.2 each, the pucker at 0.3,
-#: together moving the corners by less than the extraction's noise); L1 prefers the
-#: fewest channels that explain the points. The opening, the brows and the eyes have
-#: none (on the brows it cost GRID's small brow motions: swiz3n's brow slopes against
-#: the solver input 0.95 -> 0.83 / 0.63). Measured (docs/fidelity.md).
+#: expression is not read smaller, and taken at a factor rising from 0 at the dead
+#: zone's edge to 1 at twice it (`_onset`: no jump of DEADZONE in one frame). Why: these
+#: channels overlap (each pulls a corner; a straight lift or drop takes two of them),
+#: and the least squares with a ridge alone read a face at rest as several of them
+#: pulling against each other (franck at rest: a zygomatic and the same side's depressor
+#: at 0.2 each, the pucker at 0.3, together moving the corners by less than the
+#: extraction's noise); L1 prefers the fewest channels that explain the points. The
+#: opening, the brows and the eyes have none (on the brows it cost GRID's small brow
+#: motions: swiz3n's brow slopes against the solver input 0.95 -> 0.83 / 0.63). Measured
+#: (docs/fidelity.md).
 DEADZONE = 0.06
 LASSO_CHANNELS = np.array([1.0 if n.startswith(("zygomatic", "angular_depressor", "levator", "orbicularis_oris_radial"))
                            else 0.0 for n in P.CHANNELS])
@@ -198,6 +200,7 @@ class MuscleSolver:
         self._c = np.zeros(P.N_CHANNELS)
         self._no_l1 = np.zeros(P.N_CHANNELS)
         self.relax = relax
+        self._deadzone = deadzone
 
     def jacobian(self) -> np.ndarray:
         """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
@@ -234,11 +237,21 @@ class MuscleSolver:
                 # read smaller by the dead zone
                 keep = (self._c != 0.0) | (l1 == 0.0)
                 lo, hi = np.where(keep, self._lower, 0.0), np.where(keep, self._upper, 0.0)
+                onset = self._onset(l1)
                 K.box_ridge(G, h, lo, hi, self._c, 200, self._no_l1)
                 for _ in range(refine):
                     self._refine(b, proj, self._no_l1, lo, hi)
+                self._c *= onset
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
+
+    def _onset(self, l1: np.ndarray) -> np.ndarray:
+        """(22,) the factor each relaxed channel is taken at: a channel with a dead zone
+        comes in over the first DEADZONE of its shrunk value (0 at the dead zone's edge,
+        1 from twice it on; others 1), so a channel crossing the edge rises from 0
+        instead of jumping to DEADZONE in one frame."""
+        ramp = np.minimum(np.abs(self._c) / self._deadzone, 1.0) if self._deadzone > 0 else 1.0
+        return np.where(l1 > 0.0, ramp, 1.0)
 
     def _observed_displacement(self, c: np.ndarray) -> np.ndarray:
         """The observed vertices' displacement (2K,) at parameters c (x, y interleaved),

@@ -149,7 +149,8 @@ class Extractor:
         (`mouth.CORNER_CUES`: "line", the dark line between the lips; "colour", the
         lips' colour, the earlier way, with its own corner offsets). fringe_brows: a brow
         band found on the edge of hair above it is looked for again below
-        (`parts.find_brow`'s fringe); False: the darkest band wherever it is."""
+        (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either way
+        of two points found, one far off the mean brow's shape is dropped)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
