@@ -231,7 +231,8 @@ class MuscleSolver:
             K.box_ridge(G, h, self._lower, self._upper, self._c, 200, l1)
             for _ in range(refine):
                 self._refine(b, proj, l1, self._lower, self._upper)
-            if self.relax and l1.any():
+            # (a dead zone that kept no channel leaves nothing to relax: the same solve)
+            if self.relax and (self._c[l1 > 0.0] != 0.0).any():
                 # relaxed: the dead zone chose the channels; they are solved without it
                 # (the channels it left at 0 stay there), so a real expression is not
                 # read smaller by the dead zone
