@@ -64,9 +64,12 @@ def face_depth(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     ax = np.abs(x)
     z = 0.85 * np.sqrt(np.clip(1.0 - (x / 0.97) ** 2, 0.02, None)) - 0.85
     z -= 0.16 * (y + 0.3) ** 2
-    # nose: a ridge from the bridge to the tip, then a quick fall to the upper lip
+    # nose: a ridge from the bridge to the tip, then a quick fall to the upper lip; above
+    # the bridge the ridge fades out between the brows (it ran up the whole forehead, a
+    # seam in the shading)
     s = np.clip((0.05 - y) / 0.49, 0.0, 1.0) ** 1.4
-    prof = np.where(y > -0.44, 0.05 + 0.27 * s, 0.32 * np.exp(-((y + 0.44) / 0.075) ** 2))
+    bridge = 0.05 * np.exp(-(np.clip(y - 0.05, 0.0, None) / 0.12) ** 2)
+    prof = np.where(y > -0.44, bridge + 0.27 * s, 0.32 * np.exp(-((y + 0.44) / 0.075) ** 2))
     width = 0.06 + 0.045 * s
     z += prof * np.exp(-0.5 * (x / width) ** 2)
     z += 0.05 * np.exp(-(((ax - 0.14) / 0.06) ** 2 + ((y + 0.47) / 0.06) ** 2))      # alae
