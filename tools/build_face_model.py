@@ -59,10 +59,6 @@ OVAL = [(0.0, 0.635), (0.21, 0.627), (0.386, 0.593), (0.55, 0.51), (0.66, 0.39),
 FILL_SPACING = 0.068
 
 
-#: How far (model units) the brows' colour reaches into the skin beside their line.
-BROW_SOFT = 0.035
-
-
 def face_depth(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Surface depth z of the face at (x, y), model units; z = 0 near the cheeks' front."""
     ax = np.abs(x)
@@ -341,18 +337,7 @@ def build() -> dict:
     colors = np.tile([0.80, 0.70, 0.62], (len(xy), 1))
     lip_ids = sorted({i for k, v in rows.items() if k.startswith("lip_") for i in v})
     colors[lip_ids] = [0.72, 0.42, 0.40]
-    # brows: their row of vertices, and the skin near it shaded toward the brow by its
-    # distance from the brow's line (coloured on the row alone, the brow's edges
-    # followed the triangles: a sawtooth)
-    brow_colour = np.array([0.45, 0.35, 0.30])
-    for side in "rl":
-        line = xy[rows[f"brow_{side}"]]
-        seg_a, seg_b = line[:-1], line[1:]
-        ab = seg_b - seg_a
-        t = np.clip(np.einsum("vsk,sk->vs", xy[:, None, :] - seg_a[None], ab) / np.einsum("sk,sk->s", ab, ab), 0, 1)
-        dist = np.linalg.norm(xy[:, None, :] - (seg_a[None] + t[..., None] * ab[None]), axis=2).min(axis=1)
-        w = np.exp(-(dist / BROW_SOFT) ** 2)[:, None]
-        colors = w * brow_colour + (1 - w) * colors
+    colors[[i for s in "rl" for i in rows[f"brow_{s}"]]] = [0.45, 0.35, 0.30]
     # lashes: a dark upper lid margin and a lighter lower one, as real eyes show them
     colors[[i for s in "rl" for i in rows[f"lid_upper_{s}"]]] = [0.16, 0.12, 0.10]
     colors[[i for s in "rl" for i in rows[f"lid_lower_{s}"][1:-1]]] = [0.58, 0.47, 0.42]
