@@ -59,8 +59,9 @@ class Unfold:
         self.last_folded = 0                    # folded triangles found on the last frame, before
 
     def _areas(self, v: np.ndarray) -> np.ndarray:
-        a, b, c = (v[self._tris[:, k], :2] for k in range(3))
-        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+        x, y = v[:, 0], v[:, 1]
+        a, b, c = self._tris.T
+        return (x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a])
 
     def folded(self, deformed: np.ndarray) -> np.ndarray:
         """The indices of the skin triangles turned over in `deformed` (N, 3)."""
@@ -77,7 +78,8 @@ class Unfold:
             idx = idx[~self._fixed[idx]]
             if not len(idx):
                 break
-            moved = deformed - self._rest
-            deformed[idx] = self._rest[idx] + np.einsum("kw,kwd->kd", self._weight[idx], moved[self._nbr[idx]])
+            nbr = self._nbr[idx]
+            moved = deformed[nbr] - self._rest[nbr]             # (K, width, 3): the neighbours' only
+            deformed[idx] = self._rest[idx] + np.einsum("kw,kwd->kd", self._weight[idx], moved)
             bad = self.folded(deformed)
         return deformed
