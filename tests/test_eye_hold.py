@@ -33,3 +33,12 @@ def test_a_rise_passes_and_so_do_blinks_and_the_switched_off_hold():
     off = EdgeHold(enabled=False)
     off.reading("r", (1.0, 0.0, 0.2), False, 1.0, False)
     assert off.reading("r", (0.3, 0.0, 0.2), True, 1.0, False)[0] == 0.3
+
+
+def test_a_reset_forgets_the_last_reading():
+    # a face lost and found again: its first inconsistent frame is not held at the
+    # lost face's reading
+    hold = EdgeHold()
+    hold.reading("l", (1.0, 0.1, 0.2), False, 1.0, False)
+    hold.reset()
+    assert hold.reading("l", (0.5, 0.0, 0.2), True, 1.0, False) == (0.5, 0.0, 0.2)

@@ -195,6 +195,8 @@ class Extractor:
             self._filter.reset()
         if self._brows is not None:
             self._brows.reset()
+        if self._eyes is not None:
+            self._eyes.hold.reset()
 
     # ------------------------------------------------------------------ frame
     def process(self, frame: np.ndarray, t: float | None = None) -> FacePoints:

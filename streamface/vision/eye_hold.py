@@ -37,6 +37,10 @@ class EdgeHold:
         self.enabled = enabled
         self._last: dict = {}
 
+    def reset(self) -> None:
+        """Forget the last readings (a face lost and found again is not held at the old one's)."""
+        self._last.clear()
+
     def reading(self, side: str, this: tuple, this_inside: bool, other_open: float,
                 other_inside: bool) -> tuple:
         """The reading (openness, centre, gap) to use for eye `side`.
