@@ -72,6 +72,7 @@ class FollowingCavity:
         cols = np.asarray(model.vertices[self._rows[0], 0], float)
         order = np.argsort(cols)
         self._col = np.interp(rest[:, 0], cols[order], order.astype(float))
+        self._row_k = np.arange(len(self._rows[0]), dtype=float)
 
     def vertices(self, deformed: np.ndarray) -> np.ndarray:
         """The cavity's vertices (K, 3), model units, for the skin's deformed vertices (N, 3).
@@ -82,9 +83,8 @@ class FollowingCavity:
         self._out[:, 0] = r[0] + self._u * (l[0] - r[0])
         self._out[:, 1] = self._rest[:, 1] + self._toward_r * (r[1] - r0[1]) + self._toward_l * (l[1] - l0[1])
         if self.margin is not None:
-            k = np.arange(len(self._rows[0]), dtype=float)
-            up = np.interp(self._col, k, deformed[self._rows[0], 1])
-            lo = np.interp(self._col, k, deformed[self._rows[1], 1])
+            up = np.interp(self._col, self._row_k, deformed[self._rows[0], 1])
+            lo = np.interp(self._col, self._row_k, deformed[self._rows[1], 1])
             top, bottom = np.maximum(up, lo) + self.margin, np.minimum(up, lo) - self.margin
             np.clip(self._out[:, 1], bottom, top, out=self._out[:, 1])
             np.clip(self._out[:, 0], min(r[0], l[0]) - self.margin, max(r[0], l[0]) + self.margin, out=self._out[:, 0])

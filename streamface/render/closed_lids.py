@@ -168,6 +168,8 @@ class ShutLids:
         self.uv = np.ascontiguousarray(target.texcoords, np.float32).copy()
         self._by_eyes = deformer.restricted(self.vertices) if lookup == "eyes" else None
         self._eyes_params = np.zeros(P.N_CHANNELS)
+        self._eye_channels = np.array(EYE_CHANNELS)
+        self._eye_verts = np.empty((len(self.vertices), 3)) if lookup == "eyes" else None
 
     def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
         """This frame's `weights` (N,) and `uv` (N, 2) from `params` (22,) and the
@@ -182,8 +184,8 @@ class ShutLids:
         if self._by_eyes is None:
             self.uv[idx] = self.to_uv(vertices[idx, :2])
         else:
-            self._eyes_params[list(EYE_CHANNELS)] = [params[ch] for ch in EYE_CHANNELS]
-            self.uv[idx] = self.to_uv(self._by_eyes.apply(self._eyes_params)[:, :2])
+            self._eyes_params[self._eye_channels] = params[self._eye_channels]
+            self.uv[idx] = self.to_uv(self._by_eyes.apply(self._eyes_params, out=self._eye_verts)[:, :2])
         return True
 
 
