@@ -104,10 +104,10 @@ def _window(u0, u1, v0, v1):
     return r0, r1, c0, c1
 
 
-_BROW_IDX = {s: _idx(*[f"brow_{s}_{k}" for k in ("inner", "mid", "outer")]) for s in "rl"}
-_UPPER_LID_IDX = {s: _idx(f"eye_{s}_upper_outer", f"eye_{s}_upper_inner") for s in "rl"}
+BROW_IDX = {s: _idx(*[f"brow_{s}_{k}" for k in ("inner", "mid", "outer")]) for s in "rl"}
+UPPER_LID_IDX = {s: _idx(f"eye_{s}_upper_outer", f"eye_{s}_upper_inner") for s in "rl"}
 #: each brow's mean shape in the patch, as plain floats ((u, v) of inner, mid, outer)
-_BROW_SHAPE = {s: [(float(u), float(v)) for u, v in MEAN_UV[_BROW_IDX[s]]] for s in "rl"}
+_BROW_SHAPE = {s: [(float(u), float(v)) for u, v in MEAN_UV[BROW_IDX[s]]] for s in "rl"}
 
 
 def _placed_by(found, shape, i):
@@ -129,9 +129,9 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe:
     three points, one far from where the other two place it takes that place; of
     two, far apart by the mean brow's shape, the fainter is dropped.
     Returns (points (3, 2) patch pixels, NaN where not found; confidence (3,))."""
-    idx = _BROW_IDX[side]
+    idx = BROW_IDX[side]
     conf = np.zeros(3)
-    lid = float(min(expect[_UPPER_LID_IDX[side], 1])) if fringe else np.nan
+    lid = float(min(expect[UPPER_LID_IDX[side], 1])) if fringe else np.nan
     found: list = [None, None, None]     # (u, row) floats
     dropped = [False, False, False]      # on a fringe, with no brow below it
     for i in range(3):
@@ -186,19 +186,23 @@ def on_a_fringe_edge(gray: np.ndarray, u: float, v: float) -> bool:
     return bool(above < below - FRINGE_CONTRAST)        # False where a strip is empty (NaN)
 
 
-def below_a_fringe(gray: np.ndarray, u: float, v: float, lid: float) -> tuple[float, float]:
+def below_a_fringe(gray: np.ndarray, u: float, v: float, lid: float,
+                   whole_below: bool = True) -> tuple[float, float]:
     """(row, contrast) of the darkest band of column `u` centred between `BELOW_FRINGE`
     under a fringe's edge at row `v` and `ABOVE_LID` over the upper lid's row `lid`
     (patch pixels; NaN: 0.2 eye distances below the edge), its profile read
     `FRINGE_EDGE` further down so that a band at the lower end is seen whole; (-1, 0)
     if there is none, or it lies within `FRINGE_EDGE` of the upper end (the fringe
-    again) or below the lower one (the lid's crease)."""
+    again) or below the lower one (the lid's crease). whole_below False (a photo's
+    fit, `photo_brows`): the profile read to the lower end only, and a band within
+    `FRINGE_EDGE` of it refused too."""
     r0 = int(v + BELOW_FRINGE * S)
     r1 = int(lid - ABOVE_LID * S) if np.isfinite(lid) else int(v + 0.2 * S)
     if r1 - r0 < 3:
         return -1.0, 0.0
-    row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S), r0, int(r1 + FRINGE_EDGE * S) + 1)
-    if row >= 0 and r0 + FRINGE_EDGE * S <= row <= r1:
+    end, highest = (int(r1 + FRINGE_EDGE * S) + 1, r1) if whole_below else (r1, r1 - FRINGE_EDGE * S)
+    row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S), r0, end)
+    if row >= 0 and r0 + FRINGE_EDGE * S <= row <= highest:
         return row, contrast
     return -1.0, 0.0
 

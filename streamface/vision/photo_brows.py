@@ -22,19 +22,16 @@ import cv2
 import numpy as np
 
 from streamface.points import POINT_INDEX
-from streamface.vision import _kernels as K
 from streamface.vision import parts
 from streamface.vision.photo_patch import canonical_patch
 from streamface.vision.shape import eye_similarity
 
-#: The fringe test is the video brow finder's (`parts.on_a_fringe_edge`: the strip
-#: 0.05-0.14 eye distances above a point 25 grey levels darker than the one below).
-#: The search below a fringe's edge starts this far under it and ends this far above the
-#: upper lid (model units); a band whose centre lies within EDGE of either end is refused
-#: (it is the fringe, or the lid's crease).
-BELOW_FRINGE, ABOVE_LID, EDGE = 0.05, 0.08, 0.02
-BROWS = {"r": (0, 1, 2), "l": (3, 4, 5)}
-UPPER_LID = {"r": ("eye_r_upper_outer", "eye_r_upper_inner"), "l": ("eye_l_upper_outer", "eye_l_upper_inner")}
+#: The fringe test and the search below it are the video brow finder's
+#: (`parts.on_a_fringe_edge`: the strip 0.05-0.14 eye distances above a point 25 grey
+#: levels darker than the one below; `parts.below_a_fringe`, a band within its
+#: FRINGE_EDGE of either end refused: the fringe, or the lid's crease), and a band found
+#: there must stand this far (grey levels) above its surround.
+MIN_CONTRAST = 4
 
 
 def photo_brows(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -63,19 +60,18 @@ def photo_brows(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
     S = parts.S
     new = uv.copy()
     on_fringe, refound = np.zeros(6, bool), np.zeros(6, bool)
-    for side, idx in BROWS.items():
-        lid = np.nanmin([uv[POINT_INDEX[n], 1] for n in UPPER_LID[side]])
+    for side, idx in parts.BROW_IDX.items():
+        lid = np.nanmin(uv[parts.UPPER_LID_IDX[side], 1])
         for i in idx:
             u, v = uv[i]
             if not np.isfinite(v) or not parts.on_a_fringe_edge(gray, u, v):
                 continue
             on_fringe[i] = True
-            r0, r1 = int(v + BELOW_FRINGE * S), int(lid - ABOVE_LID * S) if np.isfinite(lid) else int(v + 0.2 * S)
-            row, contrast = K.dark_band_centre(gray, int(round(u)), int(0.035 * S), r0, r1)
-            if row >= 0 and contrast > 4 and r0 + EDGE * S <= row <= r1 - EDGE * S:
+            row, contrast = parts.below_a_fringe(gray, u, v, lid, whole_below=False)
+            if row >= 0 and contrast > MIN_CONTRAST:
                 new[i, 1], refound[i] = row, True
     for i in np.flatnonzero(on_fringe & ~refound):
-        own = [j for j in BROWS["r" if i < 3 else "l"] if refound[j]]
+        own = [j for j in parts.BROW_IDX["r" if i < 3 else "l"] if refound[j]]
         pool = own or list(np.flatnonzero(refound))
         if pool:
             new[i, 1] = uv[i, 1] + np.mean([new[j, 1] - uv[j, 1] for j in pool])
