@@ -1,6 +1,6 @@
 """The eyes over whole clips: openness, closures and blinks against the references.
 
-    python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob]
+    python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob] [--series DIR]
 
 Per clip, over every frame: our eye aspect ratio against the reference's (Pearson r
 per eye, found frames); the share of eye-frames closed (EAR under 0.6 of that eye's
@@ -9,7 +9,8 @@ reference; the share of frames with our blink flag on (either eye); our blink
 events (both eyes, `temporal.blink`) against the reference's closure flags
 (`blink_pseudo` runs) over the whole clip, and on franck.mp4 against the human
 labels of frames 2-289. An event matches one of the other side if they overlap
-(within one frame).
+(within one frame). `--series DIR` also writes each clip's per-frame series
+(`DIR/<clip>.eyes.npz`: our EAR, the reference's, our blink flags) for a closer look.
 """
 from __future__ import annotations
 
@@ -74,11 +75,14 @@ def closed_share(ear: np.ndarray) -> float:
     return float((ear < 0.6 * np.nanmedian(ear, axis=0)).sum() / max(ok.sum(), 1))
 
 
-def score(name: str, lids: str) -> dict:
+def score(name: str, lids: str, series: Path | None = None) -> dict:
     tr = track(name, lids)
     ear, ref = tr["ear"], tr["ref"]
     n = len(ear)
     r_ear = ref["ear"][:n]
+    if series is not None:
+        series.mkdir(parents=True, exist_ok=True)
+        np.savez(series / f"{name}.eyes.npz", ear=ear, ref_ear=r_ear, flag=tr["flag"])
     row = {"clip": name, "frames": n}
     for k, side in enumerate("rl"):
         ok = np.isfinite(ear[:, k]) & np.isfinite(r_ear[:, k])
@@ -98,6 +102,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--clips", default=",".join(CLIPS))
     ap.add_argument("--lids", default="window", choices=("window", "blob"))
+    ap.add_argument("--series", default=None, help="write each clip's per-frame series to this folder")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"shared data not found under {D.DATA}", file=sys.stderr)
@@ -107,7 +112,7 @@ def main(argv=None) -> int:
           "| vs human labels P / R / F1 |")
     print("|---|---|---|---|---|---|---|")
     for name in args.clips.split(","):
-        r = score(name, args.lids)
+        r = score(name, args.lids, Path(args.series) if args.series else None)
         v = r["vs_ref"]
         h = r.get("vs_human")
         human = f"{h['precision']:.2f} / {h['recall']:.2f} / {h['f1']:.2f}" if h else ""

@@ -202,3 +202,35 @@ def test_the_shape_caps_the_openness_only_below_its_margin():
     crescent = rows.copy()
     crescent[4] = rows[4] / 0.5                               # twice as wide: a long, low crescent
     assert eyes.openness(crescent, levels) < 0.5 / eyes.SHAPE_MARGIN + 1e-9
+
+
+def test_a_spread_reading_teaches_no_level_while_the_other_eye_is_closed():
+    """Lid edges far outside the band (a closed eye's crease taken for its lower lid)
+    do not move the eye's open levels while the other eye reads closed; with the other
+    eye open, or edges where an open eye's lie, or `both_open=False`, they do."""
+    def levels_after(m, other_open, both_open=True):
+        eo = eyes.EyeOpenness(both_open=both_open)
+        for x, mi in zip(eo.levels["r"], (10.0, 10.0, 0.8)):
+            x.level = mi                                  # an eye whose open levels are known
+        for _ in range(20):
+            eo.pending["r"] = (m, 0.9)                    # read open (v 0.9)
+            eo.learn_levels("r", other_open)
+        return np.array([x.level for x in eo.levels["r"]])
+
+    spread = (9.5, 9.5 * eyes.EDGE_SPREAD + 2.0, 0.5)     # band, edges, shape
+    usual = (9.5, 9.5, 0.5)
+    assert np.allclose(levels_after(spread, other_open=False), [10.0, 10.0, 0.8])
+    for moved in (levels_after(spread, other_open=True), levels_after(usual, other_open=False),
+                  levels_after(spread, other_open=False, both_open=False)):
+        assert (np.abs(moved - [10.0, 10.0, 0.8]) > 0.05 * np.array([10.0, 10.0, 0.8])).any(), moved
+
+
+def test_place_lids_learns_each_eye_once_a_frame():
+    """Through `place_lids` each eye's open levels take one step a frame, as they did
+    when `measure_eye` learned at once."""
+    eo = eyes.EyeOpenness()
+    frame, sim = _face_with_eye(11.0, 0.0)
+    for _ in range(eyes.LEVEL_FRAMES + 3):
+        eo.place_lids(frame, sim, eyes.MEAN_SHAPE.copy())
+    assert len(eo.levels["r"][0].first) == eyes.LEVEL_FRAMES
+    assert eo.levels["r"][0].level is not None
