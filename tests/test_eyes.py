@@ -234,3 +234,19 @@ def test_place_lids_learns_each_eye_once_a_frame():
         eo.place_lids(frame, sim, eyes.MEAN_SHAPE.copy())
     assert len(eo.levels["r"][0].first) == eyes.LEVEL_FRAMES
     assert eo.levels["r"][0].level is not None
+
+
+def test_a_blob_too_short_for_an_eye_keeps_its_nearer_corner():
+    """A dark blob covering only the inner half of an eye (its outer corner on the
+    iris) keeps the inner corner and gets the outer one from the expected span."""
+    from streamface.vision import eye_blob
+    from streamface.vision.parts import MEAN_UV, _idx
+    mean = MEAN_UV[_idx(*eye_blob.eye_names("r"))]
+    outer, inner = mean[0], mean[3]
+    span = inner - outer
+    found_outer = outer + 0.65 * span            # the blob starts 65% of the way in
+    kept = eye_blob._from_nearer_corner(tuple(found_outer), tuple(inner), mean, "r")
+    assert np.allclose(kept[1], inner) and np.allclose(kept[0], outer, atol=1e-9)
+    # the nearer corner is the one kept, whichever side it is on
+    kept = eye_blob._from_nearer_corner(tuple(outer), tuple(outer + 0.3 * span), mean, "r")
+    assert np.allclose(kept[0], outer) and np.allclose(kept[1], inner)

@@ -20,6 +20,12 @@ EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the ey
 EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
+#: A blob whose end columns lie less than this share of the expected corner distance
+#: apart has one corner inside the eye (cap12's right eye, frame 102: 11 of 27 px, its
+#: outer corner on the iris; the tracked face then swung for 15 frames): the corner
+#: nearer its expected place is kept and the other placed from it (`find_eye(short_eye=False)`
+#: keeps both as found, as before).
+SHORT_EYE = 0.6
 EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
 
 
@@ -37,10 +43,13 @@ def _eye_blob(sub, p, cx, cy, labels):
     return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
 
 
-def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, short_eye: bool = True):
     """The six EAR points of one eye: corners from the extent of the dark eye region
     (p-tile threshold and labelling), lids from the lash line and the dark run
     through the iris, less the lash line's thickness.
+
+    short_eye: a blob shorter than SHORT_EYE of the expected corner distance keeps
+    only its corner nearer the expected one (False: both as found).
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
@@ -79,9 +88,22 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         pl = (pr[0] - left_span[0], pr[1] - left_span[1])
     elif side == "l" and ur == sub.shape[1] - 1 and ul > 0:       # left eye's outer corner
         pr = (pl[0] + left_span[0], pl[1] + left_span[1])
+    elif short_eye and abs(pr[0] - pl[0]) < SHORT_EYE * abs(span[0]):
+        pl, pr = _from_nearer_corner(pl, pr, mean, side)
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner
     return blob_lids(gray, out, conf, mean, names)
+
+
+def _from_nearer_corner(pl, pr, mean: np.ndarray, side: str):
+    """(left, right) corners (patch pixels) of a blob too short for an eye: the one nearer
+    its expected place (`mean` rows 0 outer, 3 inner) kept, the other placed from it by
+    the expected span."""
+    exp_l, exp_r = (mean[0], mean[3]) if side == "r" else (mean[3], mean[0])
+    span = exp_r - exp_l
+    if np.hypot(pl[0] - exp_l[0], pl[1] - exp_l[1]) <= np.hypot(pr[0] - exp_r[0], pr[1] - exp_r[1]):
+        return pl, (pl[0] + span[0], pl[1] + span[1])
+    return (pr[0] - span[0], pr[1] - span[1]), pr
 
 
 def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndarray, names: list[str]):
