@@ -353,7 +353,7 @@ class Extractor:
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = eyes.find_eye(gray, side, expect)
+            p, c = eyes.find_eye(gray, side, expect, short_eye=tracking)   # the expected span: tracked
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):

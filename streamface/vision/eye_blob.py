@@ -49,7 +49,8 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, short_ey
     through the iris, less the lash line's thickness.
 
     short_eye: a blob shorter than SHORT_EYE of the expected corner distance keeps
-    only its corner nearer the expected one (False: both as found).
+    only its corner nearer the expected one (False: both as found; the Extractor
+    passes False when it acquires a face, whose expected corners are the mean face's).
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
