@@ -133,7 +133,8 @@ class Extractor:
     def __init__(self, detector: FaceDetector | None = None, lost_after: int = 3, smooth: bool = True,
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
-                 brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True):
+                 brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
+                 short_eyes: bool = False):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -150,7 +151,9 @@ class Extractor:
         lips' colour, the earlier way, with its own corner offsets). fringe_brows: a brow
         band found on the edge of hair above it is looked for again below
         (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either way
-        of two points found, one far off the mean brow's shape is dropped)."""
+        of two points found, one far off the mean brow's shape is dropped). short_eyes: while
+        tracking, an eye blob too short for the expected eye keeps only its nearer corner
+        (`eye_blob.SHORT_EYE`; off by default: see docs/extraction.md, issue 12 fifth round)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -159,6 +162,7 @@ class Extractor:
             raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
         self._mouth_corners = mouth_corners
         self._fringe_brows = bool(fringe_brows)
+        self._short_eyes = bool(short_eyes)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
@@ -353,7 +357,7 @@ class Extractor:
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = eyes.find_eye(gray, side, expect, short_eye=tracking)   # the expected span: tracked
+            p, c = eyes.find_eye(gray, side, expect, short_eye=tracking and self._short_eyes)
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
