@@ -31,3 +31,39 @@ def test_nan_channels_pass_and_restart():
     y = f(np.array([50.0, 1.0]), 0.066)
     assert y[0] == 50.0                                       # found again: no smoothing from stale state
     assert np.array_equal(f(np.array([3.0, 3.0]), 0.0), [3.0, 3.0])   # time going back resets
+
+
+def _twins(mc, beta, d_cutoff=1.0):
+    return OneEuro(mc, beta, d_cutoff), OneEuro(mc, beta, d_cutoff)
+
+
+def test_the_kernel_gives_the_numpy_steps_numbers_to_the_bit():
+    rng = np.random.default_rng(3)
+    n = 22
+    mc = np.where(rng.random(n) < 0.2, np.inf, rng.uniform(0.1, 3.0, n))     # some channels unfiltered
+    beta = rng.uniform(0.0, 2.0, n)
+    for settings in ((mc, beta, 1.0), (1.0, 0.0, 1.0), (1.5, 0.7, 0.5), (mc, 0.3, 2.0)):
+        kernel, numpy_steps = _twins(*settings)
+        t = 0.0
+        for k in range(300):
+            t += rng.choice([1 / 25, 1 / 30, 0.004, 0.2])
+            if k == 150:
+                t -= 1.0                                   # time going back: both reset
+            x = rng.normal(0, 50, n) * rng.choice([0.01, 1.0, 10.0])
+            x[rng.random(n) < 0.1] = np.nan                # channels lost and found again
+            x[rng.random(n) < 0.02] = np.inf
+            if k % 7 == 0 and hasattr(kernel, "beta"):
+                kernel.beta = numpy_steps.beta = rng.uniform(0, 3)     # as the extractor sets it
+            a, b = kernel(x, t), numpy_steps.step_reference(x, t)
+            assert np.array_equal(a, b, equal_nan=True), (settings, k)
+            assert np.array_equal(kernel._dx, numpy_steps._dx, equal_nan=True)
+
+
+def test_a_sample_of_another_shape_is_refused():
+    f = OneEuro(1.0, 0.0)
+    f(np.zeros(4), 0.0)
+    try:
+        f(np.zeros(3), 0.04)
+    except ValueError:
+        return
+    raise AssertionError("a sample of another shape was filtered")

@@ -15,6 +15,8 @@ import math
 
 import numpy as np
 
+from streamface.temporal._one_euro_kernel import one_euro_step
+
 
 def _alpha(cutoff, dt):
     """Smoothing factor of a first-order low-pass at `cutoff` Hz for a step of dt s."""
@@ -47,6 +49,24 @@ class OneEuro:
         self._x = self._dx = self._t = None
 
     def __call__(self, x: np.ndarray, t: float) -> np.ndarray:
+        """The filtered sample: x (C,) (or any shape, filtered per element) at time t seconds; a new array."""
+        x = np.asarray(x, float)
+        if self._x is None or self._t is None or t <= self._t:
+            self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
+            return x.copy()
+        if x.shape != self._x.shape:
+            raise ValueError(f"a sample of shape {x.shape} for a filter of shape {self._x.shape}")
+        dt = t - self._t
+        a_d = float(_alpha(self.d_cutoff, dt))
+        flat = np.ascontiguousarray(x).reshape(-1)
+        # the state arrays are this filter's own (never handed out): updated in place
+        one_euro_step(flat, self._x.reshape(-1), self._dx.reshape(-1), _per_channel(self.min_cutoff),
+                      _per_channel(self.beta), a_d, dt, self._x.reshape(-1), self._dx.reshape(-1))
+        self._t = t
+        return self._x.copy()
+
+    def step_reference(self, x: np.ndarray, t: float) -> np.ndarray:
+        """`__call__` in NumPy expressions: the test oracle of the kernel (`_one_euro_kernel`)."""
         x = np.asarray(x, float)
         if self._x is None or self._t is None or t <= self._t:
             self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
@@ -64,3 +84,8 @@ class OneEuro:
         self._dx = np.where(fresh, 0.0, self._dx)
         self._x, self._t = y, t
         return y.copy()
+
+
+def _per_channel(v) -> np.ndarray:
+    """A filter setting (a number, or one per channel) as the kernel's 1-D float64 array."""
+    return np.ascontiguousarray(v, np.float64).reshape(-1)

@@ -22,6 +22,7 @@ import numpy as np
 from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
+from streamface.vision._track_kernels import expected_uv
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
@@ -37,6 +38,7 @@ _BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
 _BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
 _BROWS = np.array(_BROW_R + _BROW_L)
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
+_FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
 _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
 _RIGID_IDX = np.array(RIGID)
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
@@ -333,12 +335,9 @@ class Extractor:
         """Where to look in the patch: the previous frame's points (in model units) where
         they were found, kept within ADAPT of the mean shape so that no window drifts
         away from its part; the brows' windows stay on the mean shape."""
-        model = MEAN_SHAPE.copy()
-        if self._prev_model is not None:
-            ok = np.isfinite(self._prev_model).all(axis=1)
-            ok[_BROW_R + _BROW_L] = False
-            model[ok] += np.clip(self._prev_model[ok] - MEAN_SHAPE[ok], -ADAPT, ADAPT)
-        return parts.to_patch(model)
+        prev = self._prev_model
+        return expected_uv(MEAN_SHAPE, MEAN_SHAPE if prev is None else prev, prev is not None, _FROZEN, ADAPT,
+                           parts.S, parts.U0, parts.V0, np.empty((N_POINTS, 2)))
 
     def _measure(self, bgr: np.ndarray, sim: Similarity, tracking: bool = True):
         m = self.patch_matrix(sim)
