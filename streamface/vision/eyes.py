@@ -25,6 +25,7 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
+from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -240,7 +241,13 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
 
 def without_specks(win: np.ndarray) -> np.ndarray:
     """The window (H, W) float32 with bright specks that fit neither SPECK_BOX nor its
-    transpose cleared (the larger of two grey openings); a new array."""
+    transpose cleared (the larger of two grey openings); a new array. In numba
+    (`_morphology_kernels`), the same numbers as `without_specks_cv2`."""
+    return max_of_openings(win, *SPECK_BOX)
+
+
+def without_specks_cv2(win: np.ndarray) -> np.ndarray:
+    """`without_specks` by cv2's openings: its test oracle."""
     a, b = (cv2.morphologyEx(win, cv2.MORPH_OPEN, k, borderType=cv2.BORDER_REPLICATE) for k in _SPECK_KERNELS)
     return np.maximum(a, b)
 
