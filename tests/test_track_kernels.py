@@ -1,9 +1,11 @@
 """The tracker's kernels against their NumPy oracles (`_track_reference.py`)."""
 import numpy as np
 
+from streamface.points import eye_aspect_ratio
 from streamface.vision import _track_kernels as TK
 from streamface.vision import _track_reference as REF
-from streamface.vision import parts
+from streamface.vision import extract as EX
+from streamface.vision import eyes, parts
 from streamface.vision.extract import ADAPT, _FROZEN
 from streamface.vision.shape import MEAN_SHAPE
 
@@ -20,3 +22,30 @@ def test_expected_uv_gives_the_numpy_numbers_to_the_bit():
         assert np.array_equal(got, want)
     assert np.array_equal(TK.expected_uv(MEAN_SHAPE, MEAN_SHAPE, False, _FROZEN, ADAPT, parts.S, parts.U0, parts.V0,
                                          np.empty((len(MEAN_SHAPE), 2))), parts.MEAN_UV)
+
+
+def _points(rng, n=26):
+    p = rng.normal(200, rng.choice([1.0, 30.0]), (n, 2))
+    p[rng.random(n) < 0.08, rng.integers(0, 2)] = np.nan
+    if rng.random() < 0.1:                                   # coinciding corners
+        p[EX._EAR_IDX[0, 3]] = p[EX._EAR_IDX[0, 0]]
+    if rng.random() < 0.1:                                   # a shut eye: lids on each other
+        p[EX._EAR_IDX[1, [1, 2]]] = p[EX._EAR_IDX[1, [5, 4]]]
+    return p
+
+
+def test_the_output_kernels_give_the_numpy_numbers_to_the_bit():
+    rng = np.random.default_rng(7)
+    for _ in range(400):
+        a, b = _points(rng), _points(rng)
+        gain = rng.choice([0.0, 1.4, 3.0])
+        got = TK.named_points(a, parts.POINT_OFFSETS, EX._LID_U, EX._LID_L, gain, np.empty_like(a))
+        want = REF.named_points(a, parts.POINT_OFFSETS, EX._LID_U, EX._LID_L, gain, np.empty_like(a))
+        assert np.array_equal(got, want, equal_nan=True)
+        got = TK.lid_gaps(a, b, EX._LID_U, EX._LID_L, np.empty_like(a))
+        assert np.array_equal(got, REF.lid_gaps(a, b, EX._LID_U, EX._LID_L, np.empty_like(a)), equal_nan=True)
+        widths = rng.choice([np.array([0.9, 1.1]), np.array([np.nan, 0.8]), np.array([0.0, 1.0])])
+        scale = float(rng.uniform(20, 200))
+        got = TK.steady_lids(a, EX._EAR_IDX, widths, scale, np.empty_like(a))
+        assert np.array_equal(got, eyes.lids_over_steady_width(a, widths, scale), equal_nan=True)
+        assert np.array_equal(TK.eye_aspect_ratios(a, EX._EAR_IDX, np.empty(2)), eye_aspect_ratio(a), equal_nan=True)

@@ -26,3 +26,81 @@ def expected_uv(mean, prev, has_prev, frozen, adapt, s, u0, v0, out):
         out[i, 0] = u0 + s * x
         out[i, 1] = v0 - s * y
     return out
+
+
+@njit(cache=True)
+def _nan_max0(d):
+    """np.maximum(d, 0.0): d where d >= 0 or NaN (a -0.0 kept), else 0.0."""
+    return d if (d >= 0.0 or d != d) else 0.0
+
+
+@njit(cache=True)
+def named_points(model, offsets, upper, lower, gain, out):
+    """out (26, 2) = model + offsets, each `lower` lid point moved down by `gain` times
+    its column's opening (its `upper` point's height over it, at least 0); model units."""
+    for i in range(model.shape[0]):
+        out[i, 0] = model[i, 0] + offsets[i, 0]
+        out[i, 1] = model[i, 1] + offsets[i, 1]
+    for k in range(upper.shape[0]):
+        lo = lower[k]
+        out[lo, 1] = out[lo, 1] - gain * _nan_max0(model[upper[k], 1] - model[lo, 1])
+    return out
+
+
+@njit(cache=True)
+def lid_gaps(filtered, raw, upper, lower, out):
+    """out (26, 2) = `filtered` with each (upper, lower) lid pair about its middle
+    there, `raw`'s gap apart (see `extract.unfiltered_lid_gaps`)."""
+    for i in range(filtered.shape[0]):
+        out[i, 0] = filtered[i, 0]
+        out[i, 1] = filtered[i, 1]
+    for k in range(upper.shape[0]):
+        u, lo = upper[k], lower[k]
+        for c in range(2):
+            mid = 0.5 * (filtered[u, c] + filtered[lo, c])
+            half = 0.5 * (raw[u, c] - raw[lo, c])
+            out[u, c] = mid + half
+            out[lo, c] = mid - half
+    return out
+
+
+@njit(cache=True)
+def steady_lids(points, eye_idx, open_widths, scale, out):
+    """out (26, 2) = `points` with each eye's lid pairs scaled about their middles by
+    its corner distance over `open_widths[k] * scale` (see `eyes.lids_over_steady_width`;
+    eye_idx (2, 6): each eye's EAR points, outer, upper outer, upper inner, inner,
+    lower inner, lower outer)."""
+    for i in range(points.shape[0]):
+        out[i, 0] = points[i, 0]
+        out[i, 1] = points[i, 1]
+    for k in range(2):
+        idx = eye_idx[k]
+        width = np.hypot(out[idx[0], 0] - out[idx[3], 0], out[idx[0], 1] - out[idx[3], 1])
+        steady = open_widths[k] * scale
+        if not (np.isfinite(width) and np.isfinite(steady) and steady > 0):
+            continue
+        ratio = width / steady
+        for up, low in ((idx[1], idx[5]), (idx[2], idx[4])):
+            for c in range(2):
+                mid = 0.5 * (out[up, c] + out[low, c])
+                half = 0.5 * (out[up, c] - out[low, c]) * ratio
+                out[up, c] = mid + half
+                out[low, c] = mid - half
+    return out
+
+
+@njit(cache=True)
+def eye_aspect_ratios(points, eye_idx, out):
+    """out (2,) = each eye's EAR (see `points.eye_aspect_ratio`; eye_idx (2, 6) as
+    `steady_lids`), NaN where a point is missing or the corners coincide."""
+    for k in range(2):
+        idx = eye_idx[k]
+        finite = True
+        for j in range(6):
+            if not (np.isfinite(points[idx[j], 0]) and np.isfinite(points[idx[j], 1])):
+                finite = False
+        a = np.hypot(points[idx[1], 0] - points[idx[5], 0], points[idx[1], 1] - points[idx[5], 1])
+        b = np.hypot(points[idx[2], 0] - points[idx[4], 0], points[idx[2], 1] - points[idx[4], 1])
+        c = np.hypot(points[idx[0], 0] - points[idx[3], 0], points[idx[0], 1] - points[idx[3], 1])
+        out[k] = (a + b) / (2.0 * c) if finite and c > 1e-9 else np.nan
+    return out

@@ -13,3 +13,19 @@ def expected_uv(mean, prev, has_prev, frozen, adapt, s, u0, v0, out):
         model[ok] += np.clip(prev[ok] - mean[ok], -adapt, adapt)
     out[:] = np.stack([u0 + s * model[..., 0], v0 - s * model[..., 1]], axis=-1)
     return out
+
+
+def named_points(model, offsets, upper, lower, gain, out):
+    """See `_track_kernels.named_points` (`Extractor._named` before it)."""
+    out[:] = model + offsets
+    out[lower, 1] -= gain * np.maximum(model[upper, 1] - model[lower, 1], 0.0)
+    return out
+
+
+def lid_gaps(filtered, raw, upper, lower, out):
+    """See `_track_kernels.lid_gaps` (`extract.unfiltered_lid_gaps` before it)."""
+    out[:] = filtered
+    mid = 0.5 * (filtered[upper] + filtered[lower])
+    half = 0.5 * (raw[upper] - raw[lower])
+    out[upper], out[lower] = mid + half, mid - half
+    return out

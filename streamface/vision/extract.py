@@ -19,10 +19,10 @@ import time
 import cv2
 import numpy as np
 
-from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
+from streamface.points import EYE_L, EYE_R, N_POINTS, POINT_INDEX, FacePoints
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
-from streamface.vision._track_kernels import expected_uv
+from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
@@ -47,6 +47,8 @@ _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_uppe
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
 _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
+_LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
+_EAR_IDX = np.array([EYE_R, EYE_L])               # each eye's six EAR points, right then left
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -122,11 +124,12 @@ def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
 def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
     """`filtered` (26, 2) with each (upper, lower) lid pair moved to its middle there
     plus half its gap in `raw`: positions filtered, openings not; returns a new array."""
-    out = filtered.copy()
-    mid = 0.5 * (filtered[_LID_UPPER] + filtered[_LID_LOWER])
-    half = 0.5 * (raw[_LID_UPPER] - raw[_LID_LOWER])
-    out[_LID_UPPER], out[_LID_LOWER] = mid + half, mid - half
-    return out
+    return lid_gaps(filtered, raw, _LID_U, _LID_L, np.empty_like(filtered, dtype=float))
+
+
+def _ear(pts: np.ndarray) -> np.ndarray:
+    """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
+    return eye_aspect_ratios(pts, _EAR_IDX, np.empty(2))
 
 
 class Extractor:
@@ -217,7 +220,7 @@ class Extractor:
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
                 pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
-                fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
+                fp = FacePoints(pts, fp.confidence, True, _ear(pts))
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
             self.errors += 1
@@ -269,14 +272,15 @@ class Extractor:
         if self._filter is not None:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
-        return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+        return FacePoints(pts, conf, True, _ear(pts))
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's
         steady width (`eyes.lids_over_steady_width`; the window lids only)."""
         if self._eyes is None or not self.steady_width:
             return pts
-        return eyes.lids_over_steady_width(pts, self._eyes.open_widths(), self.similarity.scale)
+        # `eyes.lids_over_steady_width` in one kernel (its oracle, tests/test_track_kernels.py)
+        return steady_lids(pts, _EAR_IDX, self._eyes.open_widths(), float(self.similarity.scale), np.empty_like(pts))
 
     def _track_brows(self, pts: np.ndarray) -> None:
         """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
@@ -291,9 +295,7 @@ class Extractor:
         offsets, and each lower-lid point moved down by `lid_gain` times the finders'
         opening of its column, so a closed eye stays closed. Output only: tracking
         keeps the finders' own points."""
-        out = model + self._offsets
-        out[_LID_LOWER, 1] -= self._lid_gain * np.maximum(model[_LID_UPPER, 1] - model[_LID_LOWER, 1], 0.0)
-        return out
+        return named_points(model, self._offsets, _LID_U, _LID_L, self._lid_gain, np.empty_like(model))
 
     def _miss(self) -> None:
         self._misses += 1
