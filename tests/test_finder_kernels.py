@@ -1,4 +1,6 @@
 """The finders' mask and profile kernels against their NumPy oracles (`_finder_reference.py`)."""
+import warnings
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -72,3 +74,38 @@ def test_median_of_is_numpys_median(values):
 
     assert median_of(values) == float(np.median(values))
     assert median_of(np.array(values)) == float(np.median(values))
+
+
+@settings(max_examples=150, deadline=None)
+@given(gray_images, st.integers(0, 32), st.integers(0, 32), st.integers(-35, 34), st.integers(-35, 34),
+       st.sampled_from([1, -1]))
+def test_rows_mean_at_equals_numpys(img, r0, r1, c0, c1, step):
+    from streamface.vision.eyes import _resolved
+    img = np.ascontiguousarray(img)
+    cols = np.arange(c0, c1, step)                   # as blob_lids makes them
+    lo, hi, _ = slice(r0, r1).indices(img.shape[0])
+    try:
+        with np.errstate(invalid="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            want = REF.rows_mean_at(img, r0, r1, cols)
+    except IndexError:
+        try:
+            _resolved(cols, img.shape[1])
+        except IndexError:
+            return
+        raise AssertionError("an index NumPy refuses was taken")
+    assert np.array_equal(FK.rows_mean_at(img, lo, hi, _resolved(cols, img.shape[1])), want, equal_nan=True)
+
+
+finite_or_not = st.floats(allow_nan=True, allow_infinity=True, width=64) | st.sampled_from([0.0, -0.0, 1.0, 2.0])
+
+
+@settings(max_examples=400, deadline=None)
+@given(finite_or_not, st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), finite_or_not, finite_or_not)
+def test_interp2_is_numpys_interp(x, a, b, y0, y1):
+    from streamface.vision.eyes import interp2
+    xs = [min(a, b), max(a, b)]
+    for x_ in (x, xs[0], xs[1], 0.5 * (xs[0] + xs[1])):
+        want = float(np.interp(x_, xs, [y0, y1]))
+        got = interp2(x_, xs, [y0, y1])
+        assert (got == want and np.signbit(got) == np.signbit(want)) or (np.isnan(got) and np.isnan(want)), (x_, xs, y0, y1)

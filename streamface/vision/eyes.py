@@ -18,6 +18,8 @@ about the band's middle.
 """
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -120,9 +122,11 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # the opening: the dark run from the lash line through the iris at the pupil's column
     # (the darkest of the eye's middle); a closed eye leaves only the lash line
     cols = np.arange(int(ox + 0.25 * (ix - ox)), int(ox + 0.75 * (ix - ox)) + 1, 1 if ix > ox else -1)
-    if cols.size == 0 or not np.isfinite(out[1:3]).all():
+    if cols.size == 0 or not all(math.isfinite(v) for v in (out[1, 0], out[1, 1], out[2, 0], out[2, 1])):
         return out, conf
-    darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
+    # gray[rows, cols].mean(axis=0) in one kernel (its oracle: `_finder_reference.rows_mean_at`)
+    r_lo, r_hi, _ = slice(max(int(line - 0.05 * S), 0), int(line + 0.05 * S)).indices(gray.shape[0])
+    darkness = FK.rows_mean_at(gray, r_lo, r_hi, _resolved(cols, gray.shape[1]))
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
         a, b = K.dark_run(gray, int(pc), top, bottom, 2)
@@ -145,12 +149,45 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
     gaps = _MEAN_LID_GAPS.get(tuple(names)) or _mean_lid_gaps(names)
     scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
-    xs, ys = sorted_xy(out[1], out[2])
+    xs, ys = sorted_xy(out[1].tolist(), out[2].tolist())
     for slot in (4, 5):
         u = ox + frac[slot] * (ix - ox)
-        out[slot] = (u, np.interp(u, xs, ys) + gaps[slot] * scale)
-    conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
+        out[slot] = (u, interp2(u, xs, ys) + gaps[slot] * scale)
+    conf[:] = [0.8 if math.isfinite(x) and math.isfinite(y) else 0.0 for x, y in out.tolist()]
     return out, conf
+
+
+def _resolved(cols: np.ndarray, width: int) -> np.ndarray:
+    """Column indices `cols` (n,) (an arange: its ends bound it) as NumPy indexing
+    takes them: negative ones from the end; IndexError for one outside [-width, width)."""
+    if cols.size and (min(cols[0], cols[-1]) < -width or max(cols[0], cols[-1]) >= width):
+        raise IndexError(f"column index out of bounds for a patch {width} wide")
+    return np.where(cols < 0, cols + width, cols).astype(np.int64)
+
+
+def interp2(x: float, xs, ys) -> float:
+    """`np.interp(x, xs, ys)` for two points xs[0] <= xs[1] (plain floats), in NumPy's
+    own arithmetic and cases (compiled_base.c: beyond the ends the end values, at a
+    point its value, else slope * (x - xs[0]) + ys[0], from the other end if that is NaN)."""
+    x0, x1 = xs
+    y0, y1 = ys
+    if x != x:
+        return x
+    if x > x1:
+        return y1
+    if x < x0:
+        return y0
+    if x >= x1:
+        return y1
+    if x0 == x:
+        return y0
+    slope = (y1 - y0) / (x1 - x0)
+    y = slope * (x - x0) + y0
+    if y != y:
+        y = slope * (x - x1) + y1
+        if y != y and y0 == y1:
+            y = y0
+    return y
 
 
 def sorted_xy(p, q):
