@@ -49,3 +49,15 @@ def test_the_output_kernels_give_the_numpy_numbers_to_the_bit():
         got = TK.steady_lids(a, EX._EAR_IDX, widths, scale, np.empty_like(a))
         assert np.array_equal(got, eyes.lids_over_steady_width(a, widths, scale), equal_nan=True)
         assert np.array_equal(TK.eye_aspect_ratios(a, EX._EAR_IDX, np.empty(2)), eye_aspect_ratio(a), equal_nan=True)
+
+
+def test_the_windows_fast_bounds_are_numpys():
+    rng = np.random.default_rng(11)
+    for _ in range(2000):
+        u0, u1, v0, v1 = rng.uniform(-50, 250, 4) * rng.choice([1.0, 0.01])
+        u0 = float(rng.choice([u0, -0.0, 0.0, np.floor(u0)]))
+        want = (int(max(np.floor(v0), 0)), int(min(np.ceil(v1), parts.PATCH_H)),
+                int(max(np.floor(u0), 0)), int(min(np.ceil(u1), parts.PATCH_W)))
+        got = parts._window(u0, u1, v0, v1)
+        assert got == want and all(type(x) is int for x in got)
+    assert parts._window(-np.inf, np.inf, 3.5, 7.2) == (3, 8, 0, parts.PATCH_W)     # the NumPy path

@@ -63,8 +63,8 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
-    names = eye_names(side)
-    mean = expect[_idx(*names)]
+    names = _EYE_NAMES[side]
+    mean = expect[_EYE_IDX[side]]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
@@ -401,7 +401,8 @@ class EyeOpenness:
                          for w in (self.widths["r"], self.widths["l"])])
 
 
-_EYE_IDX = {side: _idx(*eye_names(side)) for side in "rl"}      # each eye's six point indices
+_EYE_NAMES = {side: eye_names(side) for side in "rl"}
+_EYE_IDX = {side: _idx(*_EYE_NAMES[side]) for side in "rl"}      # each eye's six point indices
 _MEAN_EYE = {side: MEAN_SHAPE[_EYE_IDX[side]] for side in "rl"}
 
 

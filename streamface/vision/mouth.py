@@ -55,6 +55,11 @@ LINE_SPAN = 0.7
 COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 
 
+#: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
+_MOUTH4 = _idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")
+_MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
+
+
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
                    end_share=0.0):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
@@ -97,7 +102,7 @@ def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
     """(row0, row1, col0, col1) of the mouth's colour window in the patch: the lips'
     window (`below` = 0.12, what the colour blob and the opening read) and, by default,
     the skin under the lower lip (`lip_edge`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
+    mean = expect[_MOUTH4]
     return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + below * S)
 
 
@@ -105,8 +110,7 @@ def _lip_blob(redness, expect):
     """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset.
 
     `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-                       "lip_upper_inner", "lip_lower_inner")]
+    mean = expect[_MOUTH6]
     r0, r1, c0, c1 = mouth_window(expect, 0.12)
     sub = np.ascontiguousarray(255 - redness[:r1 - r0])
     if sub.size < 100:
@@ -327,9 +331,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth).
     """
-    names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-             "lip_upper_inner", "lip_lower_inner")
-    mean = expect[_idx(*names)]
+    mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     below = redness                              # with the skin under the lower lip

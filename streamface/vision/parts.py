@@ -9,6 +9,8 @@ confidence per point in [0, 1].
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from streamface.points import POINT_INDEX
@@ -99,12 +101,16 @@ def _idx(*names):
 
 def _window(u0, u1, v0, v1):
     """Integer window clipped to the patch: (row0, row1, col0, col1)."""
+    if math.isfinite(u0) and math.isfinite(u1) and math.isfinite(v0) and math.isfinite(v1):
+        # math.floor / ceil: np.floor's and np.ceil's values for finite bounds, without their overhead
+        return max(math.floor(v0), 0), min(math.ceil(v1), PATCH_H), max(math.floor(u0), 0), min(math.ceil(u1), PATCH_W)
     c0, c1 = int(max(np.floor(u0), 0)), int(min(np.ceil(u1), PATCH_W))
     r0, r1 = int(max(np.floor(v0), 0)), int(min(np.ceil(v1), PATCH_H))
     return r0, r1, c0, c1
 
 
 BROW_IDX = {s: _idx(*[f"brow_{s}_{k}" for k in ("inner", "mid", "outer")]) for s in "rl"}
+_NOSTRILS = _idx("nostril_r", "nostril_l")
 UPPER_LID_IDX = {s: _idx(f"eye_{s}_upper_outer", f"eye_{s}_upper_inner") for s in "rl"}
 #: each brow's mean shape in the patch, as plain floats ((u, v) of inner, mid, outer)
 _BROW_SHAPE = {s: [(float(u), float(v)) for u, v in MEAN_UV[BROW_IDX[s]]] for s in "rl"}
@@ -218,7 +224,7 @@ def find_nostrils(gray: np.ndarray, expect: np.ndarray = MEAN_UV, own_half: bool
     share: on franck it was missed on 34% of the frames, the ones turned furthest);
     such a nostril has confidence 0, so the tracking's similarity (`Extractor`) is
     fitted as without it. False: the one threshold only."""
-    mean = expect[_idx("nostril_r", "nostril_l")]
+    mean = expect[_NOSTRILS]
     out = np.full((2, 2), np.nan)
     conf = np.zeros(2)
     dx, dy = NOSTRIL_TO_ALA[0] * S, NOSTRIL_TO_ALA[1] * S
