@@ -6,6 +6,7 @@ from streamface.vision import _track_kernels as TK
 from streamface.vision import _track_reference as REF
 from streamface.vision import extract as EX
 from streamface.vision import eyes, parts
+from streamface.vision.brow_tracking import BROWS, BrowTracker
 from streamface.vision.extract import ADAPT, _FROZEN
 from streamface.vision.shape import MEAN_SHAPE
 
@@ -61,3 +62,29 @@ def test_the_windows_fast_bounds_are_numpys():
         got = parts._window(u0, u1, v0, v1)
         assert got == want and all(type(x) is int for x in got)
     assert parts._window(-np.inf, np.inf, 3.5, 7.2) == (3, 8, 0, parts.PATCH_W)     # the NumPy path
+
+
+def _brow_patch(rng, shift):
+    """A patch with a dark band a little above each brow's mean row, `shift` rows down, and noise."""
+    g = rng.normal(170, 8, (parts.PATCH_H, parts.PATCH_W))
+    for j, (u, v) in enumerate(parts.MEAN_UV[BROWS]):
+        r = int(v + shift + rng.integers(-1, 2))
+        g[max(r - 3, 0):r + 3, max(int(u) - 12, 0):int(u) + 12] -= 60
+    return np.clip(g, 0, 255).astype(np.uint8)
+
+
+def test_the_brow_trackers_kernel_gives_its_numpy_rows():
+    rng = np.random.default_rng(4)
+    tracker = BrowTracker(template_frames=10)
+    for k in range(10):
+        tracker.rows(_brow_patch(rng, 0), parts.MEAN_UV[BROWS, 1] + rng.normal(0, 1, 6))
+    assert tracker.ready
+    for k in range(60):
+        patch = _brow_patch(rng, rng.uniform(-6, 6))
+        finder = parts.MEAN_UV[BROWS, 1] + rng.normal(0, 2, 6)
+        finder[rng.random(6) < 0.1] = np.nan
+        got, want = tracker.rows(patch, finder), tracker.rows_reference(patch, finder)
+        assert np.array_equal(got[0], want[0], equal_nan=True) and np.array_equal(got[1], want[1], equal_nan=True)
+    edge = np.zeros((20, parts.PATCH_W), np.uint8)         # too small: the profiles leave it
+    got, want = tracker.rows(edge, finder), tracker.rows_reference(edge, finder)
+    assert np.array_equal(got[0], want[0], equal_nan=True) and np.all(np.isnan(got[1]))

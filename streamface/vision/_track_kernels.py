@@ -5,11 +5,16 @@ element, in the same order, so its numbers are the same to the bit
 (tests/test_track_kernels.py); one call instead of a dozen NumPy calls on (26, 2).
 
 * `expected_uv`   where the finders look: the previous points kept near the mean shape, in patch pixels
+* `named_points`, `lid_gaps`, `steady_lids`, `eye_aspect_ratios`   the output points' bookkeeping
+* `tracked_brow_rows`   the brow tracker's six profiles and matches (its oracle: `BrowTracker.rows_reference`)
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from streamface.vision._brow_kernels import profile_shift
+from streamface.vision._kernels import _column_profile
 
 
 @njit(cache=True)
@@ -104,3 +109,25 @@ def eye_aspect_ratios(points, eye_idx, out):
         c = np.hypot(points[idx[0], 0] - points[idx[3], 0], points[idx[0], 1] - points[idx[3], 1])
         out[k] = (a + b) / (2.0 * c) if finite and c > 1e-9 else np.nan
     return out
+
+
+@njit(cache=True)
+def tracked_brow_rows(gray, r0, cols, half_w, max_shift, n, template, base, rows, score):
+    """`BrowTracker.rows` once its template is fixed, in one call: for each brow point
+    j whose `base` level is finite, its profile (columns cols[j] +- half_w, rows
+    r0[j] - max_shift .. r0[j] + n + max_shift of `gray`, `_kernels._column_profile`)
+    matched to template[j] (`_brow_kernels.profile_shift`); rows[j] = base[j] + the
+    shift, score[j] its NCC. Returns False, touching nothing, if a profile leaves
+    the patch (the tracker then keeps the finder's rows)."""
+    h, w = gray.shape
+    for j in range(r0.shape[0]):
+        if r0[j] - max_shift < 0 or cols[j] - half_w < 0 or r0[j] + n + max_shift > h or cols[j] + half_w + 1 > w:
+            return False
+    for j in range(r0.shape[0]):
+        if not np.isfinite(base[j]):
+            continue
+        prof = _column_profile(gray, r0[j] - max_shift, r0[j] + n + max_shift, cols[j] - half_w, cols[j] + half_w + 1)
+        shift, s = profile_shift(prof, template[j], max_shift)
+        rows[j] = base[j] + shift
+        score[j] = s
+    return True

@@ -34,6 +34,7 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _kernels as K
 from streamface.vision import parts
 from streamface.vision._brow_kernels import profile_shift
+from streamface.vision._track_kernels import tracked_brow_rows
 from streamface.vision.median import median_of
 
 #: the six brow points, right then left, inner / mid / outer
@@ -137,6 +138,17 @@ class BrowTracker:
         score : (6,) float
             Each match's NCC in [-1, 1]; NaN where the finder's row was returned.
         """
+        if self.ready and len(self._profiles) > 1:      # the template fixed: one kernel call
+            rows = np.asarray(finder_rows, float).copy()
+            score = np.full(len(BROWS), np.nan)
+            if tracked_brow_rows(gray, self._r0, self._cols, self._half_w, self._max, self._n, self._template,
+                                 self._base, rows, score):
+                return rows, score
+        return self.rows_reference(gray, finder_rows)
+
+    def rows_reference(self, gray: np.ndarray, finder_rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`rows` in NumPy and the kernels called one by one (its way while the template
+        grows, and the oracle of `_track_kernels.tracked_brow_rows`)."""
         profs = [self._profile(gray, j) for j in range(len(BROWS))]
         if any(p is None for p in profs):
             return np.asarray(finder_rows, float).copy(), np.full(len(BROWS), np.nan)
