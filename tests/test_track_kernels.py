@@ -88,3 +88,19 @@ def test_the_brow_trackers_kernel_gives_its_numpy_rows():
     edge = np.zeros((20, parts.PATCH_W), np.uint8)         # too small: the profiles leave it
     got, want = tracker.rows(edge, finder), tracker.rows_reference(edge, finder)
     assert np.array_equal(got[0], want[0], equal_nan=True) and np.all(np.isnan(got[1]))
+
+
+def test_place_eye_lids_gives_the_numpy_numbers_to_the_bit():
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        model = MEAN_SHAPE + rng.normal(0, 0.02, MEAN_SHAPE.shape)
+        if rng.random() < 0.1:
+            model[rng.integers(0, len(model))] = np.nan
+        side = rng.choice(["r", "l"])
+        gap, centre = float(rng.choice([rng.uniform(0, 0.1), np.nan, 0.0])), float(rng.uniform(-0.1, 0.1))
+        args = (eyes._EYE_IDX_ARRAY[side], eyes._MEAN_EYE[side], eyes.LID_X_FROM_CORNERS, gap, centre,
+                eyes.LID_MIDLINE_DROP[1], eyes.LID_MIDLINE_DROP[0])
+        a, b = model.copy(), model.copy()
+        TK.place_eye_lids(a, *args)
+        REF.place_eye_lids(b, *args)
+        assert np.array_equal(a, b, equal_nan=True)

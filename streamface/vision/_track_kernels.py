@@ -131,3 +131,24 @@ def tracked_brow_rows(gray, r0, cols, half_w, max_shift, n, template, base, rows
         rows[j] = base[j] + shift
         score[j] = s
     return True
+
+
+@njit(cache=True)
+def place_eye_lids(model, idx, mean, w, gap, centre, drop_outer, drop_inner):
+    """`eyes.place_lids` in one call: the four lid points idx[1], idx[2], idx[4], idx[5]
+    of one eye (idx (6,): its EAR points) into `model` (26, 2) in place, at the mean
+    eye's (`mean` (6, 2)) column fractions between the corners (each `w` of the found
+    one, 1 - w of the mean one's), `gap` apart scaled like the mean eye's lids, about
+    the height `centre` less the midline's drop (model units)."""
+    ox = w * model[idx[0], 0] + (1 - w) * mean[0, 0]
+    ix = w * model[idx[3], 0] + (1 - w) * mean[3, 0]
+    span = mean[3, 0] - mean[0, 0]
+    mean_gap = 0.5 * ((mean[1, 1] - mean[5, 1]) + (mean[2, 1] - mean[4, 1]))
+    for up, low, drop in ((1, 5, drop_outer), (2, 4, drop_inner)):
+        f = (mean[up, 0] - mean[0, 0]) / span
+        x = ox + f * (ix - ox)
+        half = 0.5 * gap * (mean[up, 1] - mean[low, 1]) / mean_gap
+        model[idx[up], 0] = x
+        model[idx[up], 1] = centre - drop + half
+        model[idx[low], 0] = x
+        model[idx[low], 1] = centre - drop - half

@@ -28,6 +28,7 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision._morphology_kernels import max_of_openings
+from streamface.vision._track_kernels import place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -314,9 +315,9 @@ def openness(rows: np.ndarray, levels: np.ndarray) -> float:
 
     Parameters
     ----------
-    rows : (5,) array
+    rows : (5,) array or sequence of float
         The kernel's measures of one eye window (`_eye_kernels.eye_opening`).
-    levels : (3,) array
+    levels : (3,) array or sequence of float
         This subject's open-eye band height, edge distance and band height over dark
         width (`shape`).
 
@@ -363,15 +364,16 @@ class EyeOpenness:
         dy = self.centre[side]
         win = eye_window(bgr, sim, side, dy)
         eye_opening(without_specks(win) if self.clear_specks else win, self._rows)
-        m = measures(self._rows)
-        if not (np.isfinite(self._rows).all() and min(m) > 0):
+        rows = self._rows.tolist()          # plain floats: the same arithmetic, without NumPy's overhead
+        m = measures(rows)
+        if not (all(math.isfinite(r) for r in rows) and min(m) > 0):
             return np.nan, np.nan, np.nan
         lv = self.levels[side]
-        levels = np.array([x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)])
-        v = openness(self._rows, levels)
+        levels = [x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)]
+        v = openness(rows, levels)
         for x, mi in zip(lv, m):
             x.update(mi, v > BLEND[1])
-        centre = dy + WINDOW_HALF[1] - 0.5 * (self._rows[0] + self._rows[1]) / WINDOW_SCALE
+        centre = dy + WINDOW_HALF[1] - 0.5 * (rows[0] + rows[1]) / WINDOW_SCALE
         if self.follow and v > BLEND[1]:
             aim = centre - WINDOW_HALF[1] + 2 * WINDOW_HALF[1] * BAND_ROW
             self.centre[side] = min(max(dy + CENTRE_RATE * (aim - dy), -MAX_CENTRE_SHIFT), MAX_CENTRE_SHIFT)
@@ -404,6 +406,7 @@ class EyeOpenness:
 _EYE_NAMES = {side: eye_names(side) for side in "rl"}
 _EYE_IDX = {side: _idx(*_EYE_NAMES[side]) for side in "rl"}      # each eye's six point indices
 _MEAN_EYE = {side: MEAN_SHAPE[_EYE_IDX[side]] for side in "rl"}
+_EYE_IDX_ARRAY = {side: np.array(_EYE_IDX[side]) for side in "rl"}
 
 
 def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: float) -> np.ndarray:
@@ -429,15 +432,6 @@ def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
     """Put the four lid points of eye `side` into `model` (26, 2) in place: at the mean
     eye's column fractions between the corners, `gap` apart (model units, scaled per
     column like the mean eye's lids) about the eye line at height `centre`."""
-    idx = _EYE_IDX[side]
-    mean = _MEAN_EYE[side]
-    w = LID_X_FROM_CORNERS
-    outer, inner = w * model[idx[0]] + (1 - w) * mean[0], w * model[idx[3]] + (1 - w) * mean[3]
-    span = mean[3, 0] - mean[0, 0]
-    mean_gap = 0.5 * ((mean[1, 1] - mean[5, 1]) + (mean[2, 1] - mean[4, 1]))
-    for up, low, drop in ((1, 5, LID_MIDLINE_DROP[1]), (2, 4, LID_MIDLINE_DROP[0])):
-        f = (mean[up, 0] - mean[0, 0]) / span
-        x = outer[0] + f * (inner[0] - outer[0])
-        half = 0.5 * gap * (mean[up, 1] - mean[low, 1]) / mean_gap
-        model[idx[up]] = (x, centre - drop + half)
-        model[idx[low]] = (x, centre - drop - half)
+    # in one kernel (its oracle: `_track_reference.place_eye_lids`, the NumPy expressions)
+    place_eye_lids(model, _EYE_IDX_ARRAY[side], _MEAN_EYE[side], LID_X_FROM_CORNERS, float(gap), float(centre),
+                   LID_MIDLINE_DROP[1], LID_MIDLINE_DROP[0])
