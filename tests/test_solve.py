@@ -333,3 +333,33 @@ def test_a_channel_crossing_the_dead_zone_rises_without_a_jump(model, deformer):
     assert read[0] == 0.0 and read[:4].max() < 1e-9          # inside the dead zone
     assert np.abs(np.diff(read)).max() < 0.4 * DEADZONE       # no jump of DEADZONE
     assert np.abs(read[-10:] - full[-10:]).max() < 0.02       # past it, read as without
+
+
+def test_fitting_some_rows_gives_the_full_fits_numbers_there(model):
+    rng = np.random.default_rng(6)
+    A = fit_neutral(model, MEAN_SHAPE * [1.05, 0.97] + rng.normal(0, 0.01, MEAN_SHAPE.shape))
+    fitter = ExpressionFitter(A)
+    rows = np.union1d(A.feature_points, A.muscle_points)
+    out = np.array(A.vertices, float)
+    for _ in range(20):
+        expr = MEAN_SHAPE + rng.normal(0, 0.03, MEAN_SHAPE.shape)
+        expr[rng.random(len(expr)) < 0.1] = np.nan                  # missing points: unmoved
+        full = fitter.fit(expr)
+        fitter.fit_rows(expr, rows, out)
+        assert np.array_equal(out[rows], full[rows])
+        others = np.setdiff1d(np.arange(len(out)), rows)
+        assert np.array_equal(out[others], A.vertices[others])      # untouched
+
+
+def test_the_frame_solver_solves_as_from_the_full_fit(model):
+    from streamface.solve.frame import FrameSolver
+    rng = np.random.default_rng(8)
+    neutral_px = MEAN_SHAPE * [100, -100] + [320, 180]
+    fs = FrameSolver(neutral_px, model)
+    for _ in range(20):
+        px = neutral_px + rng.normal(0, 2.0, neutral_px.shape)
+        r = fs.solve(px)
+        q = normalize_points(px)
+        fs.missing_parts(q)
+        want = fs.solver.solve(fs.fitter.fit(q), fs.method, r.mouth_model)
+        assert np.array_equal(r.params, want.params)

@@ -151,6 +151,7 @@ class ExpressionFitter:
         self._ctrl = self._base[neutral.feature_points, :2].copy()
         self._W = np.ascontiguousarray(tps_weights(self._ctrl, self._base[:, :2]))
         self._disp = np.zeros_like(self._ctrl)
+        self._rows_fit: tuple | None = None       # fit_rows's rows and their spline weights
 
     def fit(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """The personal expression model of one frame.
@@ -171,4 +172,20 @@ class ExpressionFitter:
         d = points - self._ctrl
         np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
         apply_tps(self._W, self._base, self._disp, out)
+        return out
+
+    def fit_rows(self, points: np.ndarray, rows: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """`fit` for the vertex rows `rows` (R,) int of `out` (N, 3) only, the others
+        left as they are: each row's numbers are `fit`'s (the spline's sum of each row
+        is taken alone, in the same order). A solve that reads a few vertices need not
+        move all of them. Returns out."""
+        cached = self._rows_fit
+        if cached is None or cached[0] is not rows:
+            cached = self._rows_fit = (rows, np.ascontiguousarray(self._W[rows]),
+                                       np.ascontiguousarray(self._base[rows]), np.empty((len(rows), 3)))
+        _, w_rows, base_rows, buf = cached
+        d = points - self._ctrl
+        np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
+        apply_tps(w_rows, base_rows, self._disp, buf)
+        out[rows] = buf
         return out

@@ -94,7 +94,10 @@ class FrameSolver:
         self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
-        self._verts = np.empty_like(self.neutral.vertices)
+        # the solver reads the feature points' and the muscle points' vertices only: the
+        # fit moves those (`ExpressionFitter.fit_rows`, the same numbers), the others stay neutral
+        self._verts = np.array(self.neutral.vertices, np.float64)
+        self._read_rows = np.union1d(self.solver.observed, self.neutral.muscle_points)
         self._moved = self._expression_jacobian(expression_pose)
         self.last_fit_s = 0.0
         self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
@@ -167,7 +170,7 @@ class FrameSolver:
             return zero
         conf = self.missing_parts(q)
         t0 = time.perf_counter()
-        self.fitter.fit(q, out=self._verts)
+        self.fitter.fit_rows(q, self._read_rows, self._verts)
         t1 = time.perf_counter()                    # the caller times the whole call
         mouth = mouth_model(self.neutral_points, q)
         r = self.solver.solve(self._verts, self.method, mouth)
