@@ -111,3 +111,21 @@ def test_the_dark_lines_ends_give_the_corners_first_the_colours_where_there_is_n
     short = ((0.5 * S, v + 0.5), (0.6 * S, v + 0.5))
     assert mouth._corners(lips, short, ends, 0, 0, v, "line")[0][0] == pytest.approx(0.25 * S + 0.5)
     assert mouth._corners(np.zeros_like(lips), None, (-1, -1, 0.0, 0.0), 0, 0, v, "line") is None
+
+
+def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
+    from streamface.vision.mouth import walk_dark_band, walk_dark_band_reference
+    rng = np.random.default_rng(12)
+    for k in range(300):
+        g = rng.normal(150, rng.choice([3.0, 20.0]), (60, 90))
+        row = rng.uniform(20, 40)
+        for c in range(int(rng.integers(5, 30)), int(rng.integers(50, 88))):     # a dark line, a little wavy
+            r = int(row + 3 * np.sin(c / rng.uniform(5, 20)))
+            g[r - 1:r + 2, c] -= rng.uniform(10, 80)
+        g = np.clip(g, 0, 255).astype(np.uint8)
+        args = (g, rng.uniform(-5, 20), rng.uniform(40, 95), rng.uniform(30, 60), int(rng.integers(5, 25)),
+                int(rng.integers(30, 58)), float(rng.choice([0.3, 0.5])), int(rng.integers(1, 4)),
+                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])))
+        got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
+        assert (got is None and want is None) or (got is not None and want is not None and
+                                                  np.array_equal(np.array(got), np.array(want))), k

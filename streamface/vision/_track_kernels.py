@@ -6,6 +6,7 @@ element, in the same order, so its numbers are the same to the bit
 
 * `expected_uv`   where the finders look: the previous points kept near the mean shape, in patch pixels
 * `named_points`, `lid_gaps`, `steady_lids`, `eye_aspect_ratios`   the output points' bookkeeping
+* `walk_dark_band`   the mouth's dark line between the lips, walked out (oracle `mouth.walk_dark_band_reference`)
 * `tracked_brow_rows`   the brow tracker's six profiles and matches (its oracle: `BrowTracker.rows_reference`)
 """
 from __future__ import annotations
@@ -14,7 +15,8 @@ import numpy as np
 from numba import njit
 
 from streamface.vision._brow_kernels import profile_shift
-from streamface.vision._kernels import _column_profile
+from streamface.vision._finder_kernels import walk_band
+from streamface.vision._kernels import _column_profile, column_band_minima
 
 
 @njit(cache=True)
@@ -152,3 +154,72 @@ def place_eye_lids(model, idx, mean, w, gap, centre, drop_outer, drop_inner):
         model[idx[up], 1] = centre - drop + half
         model[idx[low], 0] = x
         model[idx[low], 1] = centre - drop - half
+
+
+@njit(cache=True)
+def _first_argmax(values, idx):
+    """np.argmax over values[idx] (idx (m,) >= 1 long) as an index into values: the
+    first of the largest, or the first NaN."""
+    best = idx[0]
+    for k in idx:
+        v = values[k]
+        if v != v:
+            return k
+        if v > values[best]:
+            best = k
+    return best
+
+
+@njit(cache=True)
+def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px, end_share, central_px, out):
+    """`mouth.walk_dark_band` after its int() of the bounds, in one call: the band over
+    columns c0..c1 (inclusive) and rows v0..v1 (`_kernels.column_band_minima`), its
+    darkest column within `central_px` of `centre_col`, the walk (`_finder_kernels.walk_band`)
+    and the ends' return to `end_share` of their side's darkest. out (4,) = left (u, v),
+    right (u, v). Returns 1 (found), 0 (none) or -1 (a NaN contrast, or no end column:
+    the caller's NumPy way decides, raising where it raised)."""
+    n = c1 - c0 + 1
+    if n < 3:
+        return 0
+    rows = np.empty(n)
+    contrast = np.empty(n)
+    column_band_minima(gray, c0, c1 + 1, 1, v0, v1, rows, contrast)
+    for k in range(n):
+        if contrast[k] != contrast[k]:
+            return -1
+    m = 0
+    central = np.empty(n, np.int64)
+    for k in range(n):
+        if abs((c0 + k) - centre_col) < central_px:
+            central[m] = k
+            m += 1
+    if m == 0:
+        return 0
+    ic = _first_argmax(contrast, central[:m])
+    if contrast[ic] < 6:
+        return 0
+    strong = np.empty(n, np.bool_)
+    for k in range(n):
+        strong[k] = contrast[k] > keep * contrast[ic]
+    a, b = walk_band(strong, rows, ic, max_gap, max_step_px)
+    if end_share > 0:
+        left_max, right_max = contrast[a], contrast[ic]
+        for k in range(a, ic + 1):
+            left_max = max(left_max, contrast[k])
+        for k in range(ic, b + 1):
+            right_max = max(right_max, contrast[k])
+        na, nb = -1, -1             # (none: only where keep >= 1 or end_share > 1; NumPy's way raises)
+        for k in range(a, ic + 1):
+            if strong[k] and contrast[k] >= end_share * left_max:
+                na = k
+                break
+        for k in range(b, ic - 1, -1):
+            if strong[k] and contrast[k] >= end_share * right_max:
+                nb = k
+                break
+        if na < 0 or nb < 0:
+            return -1
+        a, b = na, nb
+    out[0], out[1] = (c0 + a) + 0.5, rows[a] + 0.5
+    out[2], out[3] = (c0 + b) + 0.5, rows[b] + 0.5
+    return 1

@@ -12,6 +12,7 @@ import numpy as np
 
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
+from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
@@ -68,7 +69,19 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
     `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
     each end then comes back to the outermost column at that share of its side's
     darkest contrast.
-    Returns ((u, v) left end, (u, v) right end) or None."""
+    Returns ((u, v) left end, (u, v) right end) or None. In one kernel
+    (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
+    ends = np.empty(4)
+    found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
+                              max_step * S, end_share, 0.1 * S, ends)
+    if found >= 0:
+        return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
+    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share)
+
+
+def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
+                             end_share=0.0):
+    """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
         return None
