@@ -80,7 +80,7 @@ def test_median_of_is_numpys_median(values):
 @given(gray_images, st.integers(0, 32), st.integers(0, 32), st.integers(-35, 34), st.integers(-35, 34),
        st.sampled_from([1, -1]))
 def test_rows_mean_at_equals_numpys(img, r0, r1, c0, c1, step):
-    from streamface.vision.eyes import _resolved
+    from streamface.vision.numpy_exact import resolved_columns as _resolved
     img = np.ascontiguousarray(img)
     cols = np.arange(c0, c1, step)                   # as blob_lids makes them
     lo, hi, _ = slice(r0, r1).indices(img.shape[0])
@@ -103,7 +103,7 @@ finite_or_not = st.floats(allow_nan=True, allow_infinity=True, width=64) | st.sa
 @settings(max_examples=400, deadline=None)
 @given(finite_or_not, st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), finite_or_not, finite_or_not)
 def test_interp2_is_numpys_interp(x, a, b, y0, y1):
-    from streamface.vision.eyes import interp2
+    from streamface.vision.numpy_exact import interp2
     xs = [min(a, b), max(a, b)]
     for x_ in (x, xs[0], xs[1], 0.5 * (xs[0] + xs[1])):
         want = float(np.interp(x_, xs, [y0, y1]))

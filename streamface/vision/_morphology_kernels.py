@@ -4,13 +4,21 @@ An opening (erosion, then dilation, by the same box) takes minima and maxima onl
 which are exact, so this gives cv2.morphologyEx(MORPH_OPEN, box,
 borderType=BORDER_REPLICATE)'s numbers to the bit (a replicated border pixel equals
 the edge pixel already inside the clamped box); the cv2 call is its test oracle
-(`eyes.without_specks_cv2`, tests/test_morphology_kernels.py). Both openings of
+(`max_of_openings_cv2`, tests/test_morphology_kernels.py). Both openings of
 `eyes.without_specks` and their maximum in one call instead of four cv2 calls.
 """
 from __future__ import annotations
 
+import cv2
 import numpy as np
 from numba import njit
+
+
+def max_of_openings_cv2(src: np.ndarray, kh: int, kw: int) -> np.ndarray:
+    """`max_of_openings` by cv2.morphologyEx: its test oracle (the eyes' way before it)."""
+    a, b = (cv2.morphologyEx(src, cv2.MORPH_OPEN, np.ones(k, np.uint8), borderType=cv2.BORDER_REPLICATE)
+            for k in ((kh, kw), (kw, kh)))
+    return np.maximum(a, b)
 
 
 @njit(cache=True)

@@ -31,6 +31,7 @@ from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision._track_kernels import place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
+from streamface.vision.numpy_exact import interp2, resolved_columns
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 from streamface.vision.shape import MEAN_SHAPE, Similarity
 
@@ -127,7 +128,7 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
         return out, conf
     # gray[rows, cols].mean(axis=0) in one kernel (its oracle: `_finder_reference.rows_mean_at`)
     r_lo, r_hi, _ = slice(max(int(line - 0.05 * S), 0), int(line + 0.05 * S)).indices(gray.shape[0])
-    darkness = FK.rows_mean_at(gray, r_lo, r_hi, _resolved(cols, gray.shape[1]))
+    darkness = FK.rows_mean_at(gray, r_lo, r_hi, resolved_columns(cols, gray.shape[1]))
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
         a, b = K.dark_run(gray, int(pc), top, bottom, 2)
@@ -156,39 +157,6 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
         out[slot] = (u, interp2(u, xs, ys) + gaps[slot] * scale)
     conf[:] = [0.8 if math.isfinite(x) and math.isfinite(y) else 0.0 for x, y in out.tolist()]
     return out, conf
-
-
-def _resolved(cols: np.ndarray, width: int) -> np.ndarray:
-    """Column indices `cols` (n,) (an arange: its ends bound it) as NumPy indexing
-    takes them: negative ones from the end; IndexError for one outside [-width, width)."""
-    if cols.size and (min(cols[0], cols[-1]) < -width or max(cols[0], cols[-1]) >= width):
-        raise IndexError(f"column index out of bounds for a patch {width} wide")
-    return np.where(cols < 0, cols + width, cols).astype(np.int64)
-
-
-def interp2(x: float, xs, ys) -> float:
-    """`np.interp(x, xs, ys)` for two points xs[0] <= xs[1] (plain floats), in NumPy's
-    own arithmetic and cases (compiled_base.c: beyond the ends the end values, at a
-    point its value, else slope * (x - xs[0]) + ys[0], from the other end if that is NaN)."""
-    x0, x1 = xs
-    y0, y1 = ys
-    if x != x:
-        return x
-    if x > x1:
-        return y1
-    if x < x0:
-        return y0
-    if x >= x1:
-        return y1
-    if x0 == x:
-        return y0
-    slope = (y1 - y0) / (x1 - x0)
-    y = slope * (x - x0) + y0
-    if y != y:
-        y = slope * (x - x1) + y1
-        if y != y and y0 == y1:
-            y = y0
-    return y
 
 
 def sorted_xy(p, q):
@@ -248,7 +216,6 @@ BAND_ROW = 0.45
 #: skin between a shut eye's lash line and crease (the tall box alone filled it in:
 #: franck's shut right eye at frames 165-166 read 0.8 open).
 SPECK_BOX = (5, 3)
-_SPECK_KERNELS = (np.ones(SPECK_BOX, np.uint8), np.ones(SPECK_BOX[::-1], np.uint8))
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -280,14 +247,8 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
 def without_specks(win: np.ndarray) -> np.ndarray:
     """The window (H, W) float32 with bright specks that fit neither SPECK_BOX nor its
     transpose cleared (the larger of two grey openings); a new array. In numba
-    (`_morphology_kernels`), the same numbers as `without_specks_cv2`."""
+    (`_morphology_kernels`), the same numbers as cv2's openings (`max_of_openings_cv2`)."""
     return max_of_openings(win, *SPECK_BOX)
-
-
-def without_specks_cv2(win: np.ndarray) -> np.ndarray:
-    """`without_specks` by cv2's openings: its test oracle."""
-    a, b = (cv2.morphologyEx(win, cv2.MORPH_OPEN, k, borderType=cv2.BORDER_REPLICATE) for k in _SPECK_KERNELS)
-    return np.maximum(a, b)
 
 
 class _OpenLevel:
