@@ -191,3 +191,24 @@ def test_live_arrivals_close_the_grabber_and_keep_a_failure():
     src = Failing(1)
     frames = [a.frame.index for a in live_arrivals(LatestFrameSource(src))]
     assert frames == [0] and "unplugged" in src.failure
+
+
+def test_frames_go_through_with_cv2_single_threaded_and_its_setting_comes_back(clock):
+    import cv2
+    seen = []
+
+    class Counting(FakeRetargeter):
+        def push(self, index, time_s, image):
+            seen.append(cv2.getNumThreads())
+            return super().push(index, time_s, image)
+
+    before = cv2.getNumThreads()
+    cv2.setNumThreads(2)
+    try:
+        run_loop(file_arrivals(ClipSource(clock, 3)), [Lane(Counting(clock), sink_into(clock, []))])
+        assert seen == [1, 1, 1] and cv2.getNumThreads() == 2
+        seen.clear()
+        run_loop(file_arrivals(ClipSource(clock, 2)), [Lane(Counting(clock), sink_into(clock, []))], threads=None)
+        assert seen == [2, 2]                          # None: cv2's own setting
+    finally:
+        cv2.setNumThreads(before)

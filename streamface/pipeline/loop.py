@@ -12,8 +12,11 @@ goes on. A source that fails mid-way ends the loop with `source.failure` set (se
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Iterator
+
+import cv2
 
 from streamface.interrupt import StopOnSigint
 from streamface.io.live import LatestFrameSource
@@ -150,9 +153,34 @@ class LoopReport:
     wall_s: float = 0.0
 
 
+#: cv2's worker threads while frames go through the loop (1: none; None: cv2's own
+#: default, a thread per core). Its parallel loops split each small image (the 168x147
+#: face patch, the 44x40 eye windows) across the cores and wait for the slowest part:
+#: on a shared 2-core machine the other core is often busy and the frame waits for
+#: it. Outputs are the same either way. Extract + solve wall p50 (franck640, 540
+#: frames alternating between the two settings in one process, /tmp harness, at
+#: load 20): 3.46 against 7.73 ms and 6.35 against 8.81 ms; quiet (load 4-7): 2.49
+#: against 2.55 and 3.61 against 3.68 ms, p90 3.45 against 5.43 and 7.47 against 7.86.
+CV2_THREADS = 1
+
+
+@contextmanager
+def cv2_threads(n: int | None):
+    """cv2.setNumThreads(n) for the block (None: left as it is), then back as it was."""
+    if n is None:
+        yield
+        return
+    old = cv2.getNumThreads()
+    cv2.setNumThreads(n)
+    try:
+        yield
+    finally:
+        cv2.setNumThreads(old)
+
+
 def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int | None = None,
              max_seconds: float | None = None, warmup_frames: int = 0, warmup_s: float = 0.0,
-             flush: bool = False) -> LoopReport:
+             flush: bool = False, threads: int | None = CV2_THREADS) -> LoopReport:
     """Push every arriving frame through each lane's retargeter into its sink.
 
     Parameters
@@ -170,6 +198,8 @@ def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int 
     flush : bool
         At the end, sink the frames the retargeters still hold (a file source's
         frames before calibration ended).
+    threads : int or None
+        cv2's worker threads meanwhile (`CV2_THREADS`; None: cv2's own setting).
 
     Returns
     -------
@@ -180,7 +210,7 @@ def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int 
     it = iter(arrivals)
     measuring = warmup_frames <= 0 and warmup_s <= 0
     try:
-        with StopOnSigint() as stop:
+        with StopOnSigint() as stop, cv2_threads(threads):
             while not stop.requested:
                 if max_frames is not None and report.frames >= max_frames:
                     break
