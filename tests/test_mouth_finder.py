@@ -129,3 +129,20 @@ def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
         got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
         assert (got is None and want is None) or (got is not None and want is not None and
                                                   np.array_equal(np.array(got), np.array(want))), k
+
+
+def test_the_kept_lip_components_are_the_numpy_ones():
+    from streamface.vision import _finder_kernels as FK
+    from streamface.vision import _track_kernels as TK
+    from streamface.vision.mouth import kept_components_reference
+    rng = np.random.default_rng(13)
+    for _ in range(200):
+        img = rng.integers(0, 256, (int(rng.integers(5, 40)), int(rng.integers(5, 70)))).astype(np.uint8)
+        labels = np.empty(img.shape, np.int32)
+        n, stats, cent = FK.label_dark(img, int(rng.integers(20, 120)), labels)
+        if n == 0:
+            continue
+        k = int(rng.integers(1, n + 1))
+        share, reach = float(rng.choice([0.15, 0.5])), float(rng.choice([16.0, 5.0]))
+        got = TK.kept_components(labels, stats, cent, k, share, reach, np.empty(labels.shape, np.bool_))
+        assert np.array_equal(got, kept_components_reference(labels, stats, cent, k, share, reach))

@@ -104,3 +104,18 @@ def test_place_eye_lids_gives_the_numpy_numbers_to_the_bit():
         TK.place_eye_lids(a, *args)
         REF.place_eye_lids(b, *args)
         assert np.array_equal(a, b, equal_nan=True)
+
+
+def test_the_eye_blob_kernel_is_the_three_kernels_called_one_by_one():
+    from streamface.vision import _finder_kernels as FK
+    from streamface.vision import _kernels as K
+    rng = np.random.default_rng(14)
+    for _ in range(200):
+        sub = rng.integers(0, 256, (int(rng.integers(8, 40)), int(rng.integers(8, 50)))).astype(np.uint8)
+        sub[rng.integers(0, sub.shape[0]):, rng.integers(0, sub.shape[1]):] //= 3          # a dark region
+        p, cx, cy = float(rng.choice([0.07, 0.2, 0.27])), rng.uniform(0, 40), rng.uniform(0, 30)
+        la, lb = np.empty(sub.shape, np.int32), np.empty(sub.shape, np.int32)
+        k, stats = TK.eye_blob(sub, p, cx, cy, 9.6, 6.4, 9.6, la)
+        n, stats_b, cent = FK.label_dark(sub, K.ptile_threshold(sub, p), lb)
+        want = K.pick_eye_component(stats_b, cent, cx, cy, 9.6, 6.4, 9.6) if n else -1
+        assert k == want and np.array_equal(la, lb) and np.array_equal(stats, stats_b)

@@ -7,6 +7,8 @@ element, in the same order, so its numbers are the same to the bit
 * `expected_uv`   where the finders look: the previous points kept near the mean shape, in patch pixels
 * `named_points`, `lid_gaps`, `steady_lids`, `eye_aspect_ratios`   the output points' bookkeeping
 * `walk_dark_band`   the mouth's dark line between the lips, walked out (oracle `mouth.walk_dark_band_reference`)
+* `kept_components`   the lips' colour components kept (oracle `mouth.kept_components_reference`)
+* `eye_blob`   an eye window's dark component at one p-tile (the kernels `eyes._eye_blob` called one by one)
 * `tracked_brow_rows`   the brow tracker's six profiles and matches (its oracle: `BrowTracker.rows_reference`)
 """
 from __future__ import annotations
@@ -15,8 +17,8 @@ import numpy as np
 from numba import njit
 
 from streamface.vision._brow_kernels import profile_shift
-from streamface.vision._finder_kernels import walk_band
-from streamface.vision._kernels import _column_profile, column_band_minima
+from streamface.vision._finder_kernels import label_dark, walk_band
+from streamface.vision._kernels import _column_profile, column_band_minima, pick_eye_component, ptile_threshold
 
 
 @njit(cache=True)
@@ -223,3 +225,33 @@ def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px,
     out[0], out[1] = (c0 + a) + 0.5, rows[a] + 0.5
     out[2], out[3] = (c0 + b) + 0.5, rows[b] + 0.5
     return 1
+
+
+@njit(cache=True)
+def kept_components(labels, stats, cent, k, share, reach, out):
+    """out (H, W) bool = the pixels of `labels` (H, W) int32 in component k or in a
+    component of at least `share` of k's area (stats[:, 4]) whose centroid (cent) lies
+    within `reach` of k's on both axes (`mouth._lip_blob`'s lips); labels 1..n, 0 none."""
+    n = stats.shape[0] - 1
+    kept = np.zeros(n + 1, np.bool_)
+    for j in range(1, n + 1):
+        kept[j] = (stats[j, 4] >= share * stats[k, 4] and abs(cent[j, 0] - cent[k, 0]) < reach
+                   and abs(cent[j, 1] - cent[k, 1]) < reach)
+    kept[k] = True
+    h, w = labels.shape
+    for i in range(h):
+        for j in range(w):
+            out[i, j] = kept[labels[i, j]]
+    return out
+
+
+@njit(cache=True)
+def eye_blob(sub, fraction, cx, cy, sigma, stack_dy, min_width, labels):
+    """`eyes._eye_blob` in one call: the window `sub` (H, W) uint8 thresholded at its
+    darkest `fraction` (`_kernels.ptile_threshold`), labelled into `labels`
+    (`_finder_kernels.label_dark`), and the eye's component near (cx, cy)
+    (`_kernels.pick_eye_component`, taking sigma, stack_dy, min_width): (label or -1, stats)."""
+    n, stats, cent = label_dark(sub, ptile_threshold(sub, fraction), labels)
+    if n == 0:
+        return -1, stats
+    return pick_eye_component(stats, cent, cx, cy, sigma, stack_dy, min_width), stats

@@ -28,7 +28,7 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision._morphology_kernels import max_of_openings
-from streamface.vision._track_kernels import place_eye_lids
+from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
 from streamface.vision.numpy_exact import interp2, resolved_columns
@@ -52,10 +52,8 @@ def eye_names(side: str) -> list[str]:
 def _eye_blob(sub, p, cx, cy, labels):
     """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
     (label, stats) or (-1, None)."""
-    n, stats, cent = FK.label_dark(sub, K.ptile_threshold(sub, p), labels)
-    if n == 0:
-        return -1, None
-    return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
+    k, stats = eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
+    return (k, stats) if k >= 0 else (-1, None)
 
 
 def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):

@@ -137,11 +137,18 @@ def _lip_blob(redness, expect):
     d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
     k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
     # with it, the components at least 0.15 of its size and within 0.2 eye distances of it
+    # (one kernel; `kept_components_reference` is its NumPy way)
+    return TK.kept_components(labels, stats, cent, k, 0.15, 0.2 * S, np.empty(labels.shape, np.bool_)), r0, c0
+
+
+def kept_components_reference(labels, stats, cent, k, share, reach):
+    """`_track_kernels.kept_components` in NumPy (the expressions `_lip_blob` used): its oracle."""
+    n = len(stats) - 1
     kept = np.zeros(n + 1, bool)
-    kept[1:] = ((stats[1:n + 1, 4] >= 0.15 * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < 0.2 * S)
-                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < 0.2 * S))
+    kept[1:] = ((stats[1:n + 1, 4] >= share * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < reach)
+                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < reach))
     kept[k] = True
-    return kept[labels], r0, c0
+    return kept[labels]
 
 
 def _opening(redness, col, row, gray=None):
