@@ -136,8 +136,9 @@ class FrameSolver:
         """Hold each part of normalised points q (26, 2) that was not found (NaN) at
         the neutral, in place; returns the channels' confidence (22,), 0 for those parts'."""
         conf = np.ones(P.N_CHANNELS)
+        found = np.isfinite(q).all(axis=1).tolist()        # each point's both coordinates
         for part, idx in _PART_POINTS.items():
-            if not np.isfinite(q[idx]).all():       # a part that was not found stays neutral
+            if not all(found[i] for i in idx):       # a part that was not found stays neutral
                 conf[_PART_CHANNELS[part]] = 0.0
                 q[idx] = self.neutral_points[idx]
         return conf
