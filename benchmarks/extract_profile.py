@@ -71,12 +71,13 @@ PARTS = [
     (2, "speck clearing", eyes, "without_specks"),
     (2, "eye_opening kernel", eyes, "eye_opening"),
     (1, "point filter (One Euro)", one_euro.OneEuro, "__call__"),
-    (1, "lids over steady width", eyes, "lids_over_steady_width"),
+    (1, "lids over steady width", extract.Extractor, "_steady_lids"),
     (0, "solve (fit, pose, solve)", solve_frame.FrameSolver, "solve"),
     (1, "normalise (head pose, unrotate)", solve_frame.FrameSolver, "_normalised"),
     (2, "head pose estimate", solve_pose.HeadTracker, "estimate"),
     (1, "missing parts", solve_frame.FrameSolver, "missing_parts"),
     (1, "expression fit", fitting.ExpressionFitter, "fit"),
+    (1, "expression fit, the rows read", fitting.ExpressionFitter, "fit_rows"),
     (1, "mouth model", solve_frame, "mouth_model"),
     (1, "muscle solve", solvers.MuscleSolver, "solve"),
     (1, "expression offsets", solve_frame.FrameSolver, "_expression_offsets"),
@@ -116,6 +117,8 @@ class Profile:
                 self._saved.append((module, "cv2", module.cv2))
                 module.cv2 = _TimedCv2(names, lambda fn, label=label: self.timer(label, fn))
                 continue
+            if not hasattr(owner, attr):
+                continue                       # (an older tree without this part: its row reads 0)
             fn = owner.__dict__[attr] if isinstance(owner, type) else getattr(owner, attr)
             self._saved.append((owner, attr, fn))
             setattr(owner, attr, self.timer(label, fn))
