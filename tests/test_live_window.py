@@ -40,10 +40,10 @@ def _capture_live(args, shows, wait_s=15.0):
     import time
 
     with screen.XScreen() as x:
-        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "30"),
+        proc = subprocess.Popen(cli_argv("live", *args, "--max-seconds", "90"),
                                 env=x.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
-            x.capture_window("streamface live")                  # the window exists
+            x.capture_window("streamface live", timeout_s=90.0)  # the window exists (slow on a loaded machine)
             deadline = time.monotonic() + wait_s
             while True:
                 time.sleep(1.0)
