@@ -72,3 +72,15 @@ def test_median_of_is_numpys_median(values):
 
     assert median_of(values) == float(np.median(values))
     assert median_of(np.array(values)) == float(np.median(values))
+
+
+@settings(max_examples=150, deadline=None)
+@given(arrays(np.uint8, st.tuples(st.integers(8, 30), st.integers(2, 30))), st.data(), st.sampled_from([-1, 1]),
+       st.integers(0, 12), st.floats(0.0, 40.0), st.floats(0.0, 1.0), st.integers(0, 3))
+def test_valley_walk_matches(img, data, step, n_cols, depth_min, keep, half):
+    img = np.ascontiguousarray(img)
+    h, w = img.shape
+    col, row = data.draw(st.integers(-2, w + 1)), data.draw(st.integers(0, h - 1))
+    limit = data.draw(st.integers(-5, w + 5))
+    got = FK.valley_walk(img, col, row, step, n_cols, limit, depth_min, keep, half)
+    assert tuple(int(x) for x in got) == REF.valley_walk(img, col, row, step, n_cols, limit, depth_min, keep, half)

@@ -1,5 +1,5 @@
 """The mouth finder's profile pieces: the lower lip's outer edge, the dark inside of an
-open mouth, a parted mouth's corner wedges (synthetic windows), and the corners of
+open mouth, a parted mouth's corner wedges and valleys (synthetic windows), and the corners of
 the shared smiling target photo."""
 import cv2
 import numpy as np
@@ -7,6 +7,7 @@ import pytest
 
 import shared_data as D
 from streamface.vision import mouth
+from streamface.vision import mouth_corners
 from streamface.vision.parts import S
 
 needs_data = pytest.mark.skipif(not D.available(), reason="no ../shared/data")
@@ -53,6 +54,31 @@ def test_a_parted_mouths_corner_goes_out_to_its_dark_wedge():
     assert mouth.corner_wedge(plain, found, -1, 48) == found
 
 
+def test_a_parted_mouths_corner_goes_out_along_the_valley_where_the_lips_meet():
+    gray = np.full((int(1.2 * S), int(2 * S)), 170, np.uint8)
+    v = int(0.6 * S)
+    gray[v - 6:v + 6, 60:110] = 30                        # the opening, its end at column 60
+    gray[v, 40:60] = 90                                   # the thin seam where the lips meet, to column 40
+    gray[v + 1, 30:40] = 90                               # ... a row lower at its tip
+    corner = (60.5, v + 0.5)                              # the opening's end
+    u, w = mouth.valley_tip(gray, corner, -1, 20)
+    reach = int(mouth_corners.VALLEY_REACH * S)           # 8 columns at most
+    assert u == pytest.approx(60 - reach + 0.5) and w == pytest.approx(v + 0.5)
+    # the lips' colour ending at column 56 stops it VALLEY_PAST_COLOUR * S (3.2 columns) beyond
+    assert mouth.valley_tip(gray, corner, -1, 56)[0] == pytest.approx(53.5)
+    # a seam fading out: it ends where the valley is too shallow
+    faint = gray.copy()
+    faint[v, 40:55] = 165
+    assert mouth.valley_tip(faint, corner, -1, 20)[0] == pytest.approx(55.5)
+    # no valley beyond the opening: the corner stays
+    plain = np.full_like(gray, 170)
+    assert mouth.valley_tip(plain, corner, -1, 20) == corner
+    # and to the right, mirrored
+    mirrored = np.ascontiguousarray(gray[:, ::-1])
+    u, _ = mouth.valley_tip(mirrored, (gray.shape[1] - 60.5, v + 0.5), +1, gray.shape[1])
+    assert u == pytest.approx(gray.shape[1] - 60 + reach - 0.5)
+
+
 @needs_data
 def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     # MediaPipe's corners (61, 291) on the photo (static mode, refined landmarks), pixels;
@@ -62,7 +88,7 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     from streamface.vision.extract import Extractor
     mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
     img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
-    fp = Extractor(smooth=False, mouth_corners="colour").process(img)      # as target.py fits a photo
+    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge").process(img)  # as target.py fits a photo
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
 

@@ -118,3 +118,34 @@ def walk_band(strong, rows, ic, max_gap, max_step):
                     break
         ends[s] = last
     return ends[0], ends[1]
+
+
+@njit(cache=True)
+def valley_walk(gray, col, row, step, n_cols, limit, depth_min, keep, half):
+    """(col, row) of the last column of a thin dark valley walked from column `col`,
+    row `row`, `step` (-1, +1) at a time over at most `n_cols` columns and not beyond
+    column `limit`: each column's darkest row within one of the last (the first such,
+    from above), while it lies `depth_min` grey levels, and `keep` times the first
+    column's depth, below the lesser of the two-row means `half` + 1.. rows above and
+    below it; (-1, -1) if the first column is no valley (see `mouth.valley_tip`)."""
+    h, w = gray.shape
+    first = 0.0
+    best_c, best_r = -1, -1
+    for k in range(1, n_cols + 1):
+        c = col + step * k
+        if (c - limit) * step > 0 or c < 0 or c >= w or row < half + 3 or row >= h - half - 3:
+            break
+        r = row - 1
+        for cand in (row, row + 1):
+            if gray[cand, c] < gray[r, c]:
+                r = cand
+        up = 0.5 * (float(gray[r - half - 2, c]) + float(gray[r - half - 1, c]))
+        down = 0.5 * (float(gray[r + half + 1, c]) + float(gray[r + half + 2, c]))
+        depth = min(up, down) - float(gray[r, c])
+        if k == 1:
+            first = depth
+        if depth < depth_min or depth < keep * first:
+            break
+        row = r
+        best_c, best_r = c, r
+    return best_c, best_r

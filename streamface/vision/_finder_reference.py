@@ -43,3 +43,20 @@ def walk_band(strong, rows, ic, max_gap, max_step):
                     break
         ends.append(last)
     return tuple(ends)
+
+
+def valley_walk(gray, col, row, step, n_cols, limit, depth_min, keep, half):
+    h, w = gray.shape
+    first, best = None, (-1, -1)
+    for k in range(1, n_cols + 1):
+        c = col + step * k
+        if (c - limit) * step > 0 or not (0 <= c < w and half + 3 <= row < h - half - 3):
+            break
+        colv = gray[:, c].astype(float)
+        r = min((row - 1, row, row + 1), key=lambda x: colv[x])
+        depth = min(colv[r - half - 2:r - half].mean(), colv[r + half + 1:r + half + 3].mean()) - colv[r]
+        first = depth if first is None else first
+        if depth < depth_min or depth < keep * first:
+            break
+        row, best = r, (c, r)
+    return best

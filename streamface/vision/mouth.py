@@ -13,6 +13,7 @@ import numpy as np
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision.median import median_of
+from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
@@ -27,10 +28,6 @@ LIP_EDGE_CONTRAST = 4.0                   # a lip's redness above the skin beyon
 WINDOW_BELOW = 0.30                       # the colour window reaches this far below the lower lip
 LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked for; the skin beyond it
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
-WEDGE_COLS, WEDGE_ROWS = 0.12, 0.12       # where a parted mouth's dark corner is looked for, about the corner found
-WEDGE_OUT = 0.00                          # how far beyond the corner found its darkest column may lie
-WEDGE_KEEP = 0.7                          # the wedge is walked while this share of its darkness holds
-WEDGE_CONTRAST = 30.0                     # how dark (gray levels below its column's median) a corner wedge is
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
 #: Which cue gives the corners first. "line": the ends of the dark line between the
@@ -217,37 +214,6 @@ def lip_edge(redness, col, row, step):
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
 
 
-def corner_wedge(gray, corner, step, limit):
-    """A parted mouth's corner (u, v patch pixels) taken out to the end of its dark
-    wedge: near the corner found (not more than WEDGE_OUT * S beyond it), the column whose darkest row (within WEDGE_ROWS * S of
-    the corner's row) is darkest, walked `step` (-1 left, +1 right) while each column
-    stays dark (WEDGE_KEEP of that contrast) and its darkest row continuous, up to the
-    column `limit` (the lips' colour's end: the dark runs on into the cheeks' creases). A smile
-    with teeth has no dark line between the lips and its lip colour ends short of the
-    corners (the astronaut's corners were found 0.06-0.08 eye distances inside and 0.1
-    below MediaPipe's), but the mouth's corners are the darkest spots beside the teeth.
-    Returns the corner unchanged where no dark wedge is found, or it ends inside it."""
-    u, v = corner
-    c0, c1 = int(u - WEDGE_COLS * S), int(u + WEDGE_COLS * S) + 1
-    if c0 < 0 or c1 > gray.shape[1]:
-        return corner
-    rows = np.empty(c1 - c0)
-    contrast = np.empty(c1 - c0)
-    K.column_band_minima(gray, c0, c1, 1, int(v - WEDGE_ROWS * S), int(v + WEDGE_ROWS * S) + 1, rows, contrast)
-    cols = np.arange(c0, c1)
-    inward = np.flatnonzero((cols - u) * step <= WEDGE_OUT * S)     # not beyond the corner: a cheek's crease
-    i = int(inward[np.argmax(contrast[inward])])
-    if contrast[i] < WEDGE_CONTRAST:
-        return corner
-    peak = contrast[i]
-    while (0 <= i + step < len(rows) and (c0 + i + step - limit) * step <= 0
-           and contrast[i + step] >= WEDGE_KEEP * peak and abs(rows[i + step] - rows[i]) <= 2):
-        i += step
-    if (c0 + i + 0.5 - u) * step < 0:          # a darker spot inside: the corner found stays
-        return corner
-    return (c0 + i + 0.5, rows[i] + 0.5)
-
-
 def _inner_lips(gray, redness, col, vc, r0, c0):
     """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
     at row `vc`: the opening from the darkest row, or from the least red one near the
@@ -315,7 +281,8 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
     return None
 
 
-def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line"):
+def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
+               parted: str = "valley"):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -323,7 +290,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     p-tile, labelled). The corners are the ends of the dark line, or of the lips'
     colour where the line is not found (`corners` "line", see `CORNER_CUES`;
     "colour": the colour's ends first wherever it holds both lips, the earlier way);
-    the outer lip points are the top and bottom of the lips' colour at the midline;
+    a parted mouth's corners are then taken out along the valley where the lips meet
+    (`parted` "valley") or to the end of the dark corner wedge ("wedge", see
+    `PARTED_CORNERS`); the outer lip points are the top and bottom of the lips' colour at the midline;
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth).
     """
@@ -348,8 +317,12 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0)
     if lower_in - upper_in >= PARTED * S and lip_c0 >= 0:     # no corner beyond the lips' colour
-        out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
-        out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
+        if parted == "valley":
+            out[0] = valley_tip(gray, out[0], -1, lip_c0 + c0)
+            out[1] = valley_tip(gray, out[1], +1, lip_c1 + c0)
+        else:
+            out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
+            out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
     top = bot = None
     if lips is not None:
         first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))
