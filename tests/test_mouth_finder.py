@@ -23,6 +23,9 @@ def test_the_lower_lip_ends_halfway_down_to_the_skin():
     red = np.r_[np.full(5, 140), np.full(3, 158), np.full(6, 164), 160, 158, np.full(40, 154)]
     edge = mouth.lip_edge(column(red), 4, 5, +1)
     assert edge == pytest.approx(15.0)           # row 14 (160) is above halfway (159), row 15 not
+    # the upper lip, going up from its inner edge: the same profile upside down
+    up = mouth.lip_edge(column(red[::-1]), 4, len(red) - 1 - 5, -1)
+    assert up == pytest.approx(len(red) - 1 - 14)       # the top row still above halfway (row 14 mirrored)
     # a lip no redder than the skin gives no edge
     assert mouth.lip_edge(column(np.full(60, 154)), 4, 5, +1) is None
 
@@ -33,6 +36,9 @@ def test_the_dark_inside_widens_an_opening_found_by_redness():
     lum = np.r_[np.full(10, 130), np.full(6, 165), np.full(6, 40), np.full(10, 140)].astype(float)
     a, b = mouth._dark_inside(lum, 10, 18, 5, 26)     # the redness run reached 2 rows in
     assert (a, b) == (10, 22)
+    # the redness's run stopping a row short of the dark inside still takes it in
+    lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(6, 40), np.full(10, 140)].astype(float)
+    assert mouth._dark_inside(lum, 10, 15, 5, 26) == (10, 22)
     # no dark inside (a closed mouth's faint line): unchanged
     lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(16, 135)].astype(float)
     assert mouth._dark_inside(lum, 10, 16, 5, 26) == (10, 16)

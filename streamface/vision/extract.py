@@ -134,7 +134,7 @@ class Extractor:
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
-                 parted_corners: str = "valley"):
+                 parted_corners: str = "valley", upper_lip: str = "edge"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -153,16 +153,21 @@ class Extractor:
         (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either way
         of two points found, one far off the mean brow's shape is dropped). parted_corners:
         how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
-        "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way)."""
+        "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
+        upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
+        of the lips' "colour" (the earlier way)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
             raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
         if mouth_corners not in mouth.CORNER_CUES:
             raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
-        if parted_corners not in mouth.PARTED_CORNERS:
-            raise ValueError(f"parted_corners must be one of {mouth.PARTED_CORNERS}, not {parted_corners!r}")
+        for name, value, allowed in (("parted_corners", parted_corners, mouth.PARTED_CORNERS),
+                                     ("upper_lip", upper_lip, ("edge", "colour"))):
+            if value not in allowed:
+                raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
         self._mouth_corners, self._parted_corners = mouth_corners, parted_corners
+        self._upper_edge = upper_lip == "edge"
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
@@ -365,7 +370,7 @@ class Extractor:
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
         uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners,
-                                                          self._parted_corners)
+                                                          self._parted_corners, self._upper_edge)
         pts = uv @ m[:, :2].T + m[:, 2]
         self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2

@@ -3,8 +3,8 @@ points in the canonical patch (see `streamface.vision.parts` for the patch geome
 
 Two cues: the dark line between the lips (the darkest band of each column, walked out
 to the corners) and the lips' colour (Lab a*, its reddest p-tile, labelled). The
-corners come from whichever cue holds both lips; the outer lip points are the
-colour's top and bottom at the midline; the inner lip points bound the opening.
+corners come from whichever cue holds both lips; the outer lip points are the lips'
+edges in their redness profile at the midline; the inner lip points bound the opening.
 """
 from __future__ import annotations
 
@@ -30,6 +30,7 @@ LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked f
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
+DARK_TOUCH = 2                            # rows beside the opening's run where that dark inside may start
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -169,10 +170,13 @@ def _dark_inside(lum, a, b, up, down):
     """The opening rows a..b-1 widened by the dark inside of the mouth that touches
     them: a wide-open mouth's inside is dark but about as red as pale lips, so the
     redness alone stops inside it (franck laughing: the lower lip found halfway down
-    the gap). The darkest row of the run, if it is CAVITY_CONTRAST below both lips'
+    the gap). The darkest row of the run or of the DARK_TOUCH rows next to it (the
+    redness's run can stop a row short of a cavity whose top is as red as the lips:
+    franck's opening slope 0.61 -> 0.68 against the reference), if it is CAVITY_CONTRAST below both lips'
     brightness (at their reddest rows `up`, `down`), is walked out on each side while
     the column stays darker than halfway to that lip. lum: the column's luminance."""
-    dark = a + int(np.argmin(lum[a:b]))
+    lo, hi = max(a - DARK_TOUCH, up + 1), min(b + DARK_TOUCH, down)
+    dark = lo + int(np.argmin(lum[lo:hi]))
     if min(lum[up], lum[down]) - lum[dark] < CAVITY_CONTRAST:
         return a, b
     prof = np.ascontiguousarray(lum[up:down + 1])
@@ -235,6 +239,8 @@ def _inner_lips(gray, redness, col, vc, r0, c0):
     return a + r0, b + r0
 
 
+
+
 def _cols(img, start, stop):
     """(first, stop) of the columns `img[:, start:stop]` takes (Python's slicing)."""
     first, stop, _ = slice(start, stop).indices(img.shape[1])
@@ -282,7 +288,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
 
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
-               parted: str = "valley"):
+               parted: str = "valley", upper_edge: bool = True):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -292,7 +298,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     "colour": the colour's ends first wherever it holds both lips, the earlier way);
     a parted mouth's corners are then taken out along the valley where the lips meet
     (`parted` "valley") or to the end of the dark corner wedge ("wedge", see
-    `PARTED_CORNERS`); the outer lip points are the top and bottom of the lips' colour at the midline;
+    `PARTED_CORNERS`); the outer lip points are the lips' edges in their redness
+    profile at the midline (`lip_edge`; `upper_edge` False: the upper one at the top
+    of the lips' colour, the earlier way, which photo targets keep);
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth).
     """
@@ -332,6 +340,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])
     thick_lo = (mean[3, 1] - mean[5, 1])
+    if upper_edge:               # the upper lip's edge from its profile, as the lower lip's
+        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1)
+        top = edge + r0 if edge is not None else top
     out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
     edge = lip_edge(below, col - c0, int(lower_in) - r0, +1)
     if edge is not None:
