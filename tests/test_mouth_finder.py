@@ -143,3 +143,25 @@ def test_the_dark_lines_ends_give_the_corners_first_the_colours_where_there_is_n
     short = ((0.5 * S, v + 0.5), (0.6 * S, v + 0.5))
     assert mouth._corners(lips, short, ends, 0, 0, v, "line")[0][0] == pytest.approx(0.25 * S + 0.5)
     assert mouth._corners(np.zeros_like(lips), None, (-1, -1, 0.0, 0.0), 0, 0, v, "line") is None
+
+
+@needs_data
+def test_a_closed_mouths_lower_lip_is_not_taken_at_the_chins_crease():
+    # franck pressing his pale lips: the lips' colour ran on into the chin's shading, and
+    # its bottom was taken for the lower lip 0.16-0.23 eye distances low (CLOSED_LIP_MAX)
+    from streamface.points import POINT_INDEX, POINT_NAMES
+    from streamface.vision.extract import Extractor
+    ref = D.reference_points(D.reference("franck"), POINT_NAMES)
+    cap = cv2.VideoCapture(str(D.clip_path("franck")))
+    wanted, i = (1014, 1244, 1543), 0
+    for frame in wanted:
+        while i < frame:
+            assert cap.grab()
+            i += 1
+        ok, img = cap.read()
+        i += 1
+        assert ok
+        fp = Extractor(smooth=False).process(img)
+        eye = np.linalg.norm(ref[frame, POINT_INDEX["eye_l_outer"]] - ref[frame, POINT_INDEX["eye_r_outer"]])
+        low = POINT_INDEX["lip_lower_outer"]
+        assert fp.found and abs(fp.points[low, 1] - ref[frame, low, 1]) < 0.05 * eye, frame

@@ -27,6 +27,11 @@ MOUTH_TILT = 0.10                         # how much higher one corner may be th
 LIP_EDGE_CONTRAST = 4.0                   # a lip's redness above the skin beyond it (Lab a* levels)
 WINDOW_BELOW = 0.30                       # the colour window reaches this far below the lower lip
 LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked for; the skin beyond it
+#: A closed mouth's lower lip where its profile shows no edge: the colour's bottom
+#: only within this many times the mean lip's thickness of the lips' line, else the
+#: mean thickness (franck's pressed, pale lips: the colour's bottom at the chin's crease,
+#: 0.2-0.3 eye distances low in 3% of his closed frames; his corner lift r 0.78 -> 0.87).
+CLOSED_LIP_MAX = 2.0
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
@@ -347,6 +352,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     edge = lip_edge(below, col - c0, int(lower_in) - r0, +1)
     if edge is not None:
         bot = edge + r0
+    elif bot is not None and bot - lower_in > CLOSED_LIP_MAX * thick_lo and lower_in - upper_in < PARTED * S:
+        bot = None                # no lip that thick on a closed mouth: the colour ran into the chin's shading
     out[3] = (uc, bot if bot is not None and bot > lower_in + 0.02 * S else lower_in + thick_lo)
     out[4], out[5] = (uc, upper_in), (uc, lower_in)
     conf[2:6] = 0.6
