@@ -165,3 +165,38 @@ def test_a_closed_mouths_lower_lip_is_not_taken_at_the_chins_crease():
         eye = np.linalg.norm(ref[frame, POINT_INDEX["eye_l_outer"]] - ref[frame, POINT_INDEX["eye_r_outer"]])
         low = POINT_INDEX["lip_lower_outer"]
         assert fp.found and abs(fp.points[low, 1] - ref[frame, low, 1]) < 0.05 * eye, frame
+
+
+def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
+    from streamface.vision.mouth import walk_dark_band, walk_dark_band_reference
+    rng = np.random.default_rng(12)
+    for k in range(300):
+        g = rng.normal(150, rng.choice([3.0, 20.0]), (60, 90))
+        row = rng.uniform(20, 40)
+        for c in range(int(rng.integers(5, 30)), int(rng.integers(50, 88))):     # a dark line, a little wavy
+            r = int(row + 3 * np.sin(c / rng.uniform(5, 20)))
+            g[r - 1:r + 2, c] -= rng.uniform(10, 80)
+        g = np.clip(g, 0, 255).astype(np.uint8)
+        args = (g, rng.uniform(-5, 20), rng.uniform(40, 95), rng.uniform(30, 60), int(rng.integers(5, 25)),
+                int(rng.integers(30, 58)), float(rng.choice([0.3, 0.5])), int(rng.integers(1, 4)),
+                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])))
+        got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
+        assert (got is None and want is None) or (got is not None and want is not None and
+                                                  np.array_equal(np.array(got), np.array(want))), k
+
+
+def test_the_kept_lip_components_are_the_numpy_ones():
+    from streamface.vision import _finder_kernels as FK
+    from streamface.vision import _track_kernels as TK
+    from streamface.vision.mouth import kept_components_reference
+    rng = np.random.default_rng(13)
+    for _ in range(200):
+        img = rng.integers(0, 256, (int(rng.integers(5, 40)), int(rng.integers(5, 70)))).astype(np.uint8)
+        labels = np.empty(img.shape, np.int32)
+        n, stats, cent = FK.label_dark(img, int(rng.integers(20, 120)), labels)
+        if n == 0:
+            continue
+        k = int(rng.integers(1, n + 1))
+        share, reach = float(rng.choice([0.15, 0.5])), float(rng.choice([16.0, 5.0]))
+        got = TK.kept_components(labels, stats, cent, k, share, reach, np.empty(labels.shape, np.bool_))
+        assert np.array_equal(got, kept_components_reference(labels, stats, cent, k, share, reach))

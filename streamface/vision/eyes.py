@@ -18,6 +18,8 @@ about the band's middle.
 """
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -25,8 +27,11 @@ from streamface.points import POINT_INDEX
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
+from streamface.vision._morphology_kernels import max_of_openings
+from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.median import median_of
+from streamface.vision.numpy_exact import interp2, resolved_columns
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 from streamface.vision.shape import MEAN_SHAPE, Similarity
 
@@ -47,10 +52,8 @@ def eye_names(side: str) -> list[str]:
 def _eye_blob(sub, p, cx, cy, labels):
     """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
     (label, stats) or (-1, None)."""
-    n, stats, cent = FK.label_dark(sub, K.ptile_threshold(sub, p), labels)
-    if n == 0:
-        return -1, None
-    return K.pick_eye_component(stats, cent, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S), stats
+    k, stats = eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
+    return (k, stats) if k >= 0 else (-1, None)
 
 
 def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
@@ -60,8 +63,8 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
-    names = eye_names(side)
-    mean = expect[_idx(*names)]
+    names = _EYE_NAMES[side]
+    mean = expect[_EYE_IDX[side]]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
@@ -119,9 +122,11 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # the opening: the dark run from the lash line through the iris at the pupil's column
     # (the darkest of the eye's middle); a closed eye leaves only the lash line
     cols = np.arange(int(ox + 0.25 * (ix - ox)), int(ox + 0.75 * (ix - ox)) + 1, 1 if ix > ox else -1)
-    if cols.size == 0 or not np.isfinite(out[1:3]).all():
+    if cols.size == 0 or not all(math.isfinite(v) for v in (out[1, 0], out[1, 1], out[2, 0], out[2, 1])):
         return out, conf
-    darkness = gray[max(int(line - 0.05 * S), 0):int(line + 0.05 * S), cols].mean(axis=0)
+    # gray[rows, cols].mean(axis=0) in one kernel (its oracle: `_finder_reference.rows_mean_at`)
+    r_lo, r_hi, _ = slice(max(int(line - 0.05 * S), 0), int(line + 0.05 * S)).indices(gray.shape[0])
+    darkness = FK.rows_mean_at(gray, r_lo, r_hi, resolved_columns(cols, gray.shape[1]))
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
         a, b = K.dark_run(gray, int(pc), top, bottom, 2)
@@ -144,11 +149,11 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # lower lid = upper lid + the opening, shaped like the mean eye's lid gaps
     gaps = _MEAN_LID_GAPS.get(tuple(names)) or _mean_lid_gaps(names)
     scale = opening / max(0.5 * (gaps[4] + gaps[5]), 1e-6)
-    xs, ys = sorted_xy(out[1], out[2])
+    xs, ys = sorted_xy(out[1].tolist(), out[2].tolist())
     for slot in (4, 5):
         u = ox + frac[slot] * (ix - ox)
-        out[slot] = (u, np.interp(u, xs, ys) + gaps[slot] * scale)
-    conf[:] = np.where(np.isfinite(out).all(1), 0.8, 0.0)
+        out[slot] = (u, interp2(u, xs, ys) + gaps[slot] * scale)
+    conf[:] = [0.8 if math.isfinite(x) and math.isfinite(y) else 0.0 for x, y in out.tolist()]
     return out, conf
 
 
@@ -209,7 +214,6 @@ BAND_ROW = 0.45
 #: skin between a shut eye's lash line and crease (the tall box alone filled it in:
 #: franck's shut right eye at frames 165-166 read 0.8 open).
 SPECK_BOX = (5, 3)
-_SPECK_KERNELS = (np.ones(SPECK_BOX, np.uint8), np.ones(SPECK_BOX[::-1], np.uint8))
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -240,9 +244,9 @@ def eye_window(bgr: np.ndarray, sim: Similarity, side: str, dy: float = 0.0) -> 
 
 def without_specks(win: np.ndarray) -> np.ndarray:
     """The window (H, W) float32 with bright specks that fit neither SPECK_BOX nor its
-    transpose cleared (the larger of two grey openings); a new array."""
-    a, b = (cv2.morphologyEx(win, cv2.MORPH_OPEN, k, borderType=cv2.BORDER_REPLICATE) for k in _SPECK_KERNELS)
-    return np.maximum(a, b)
+    transpose cleared (the larger of two grey openings); a new array. In numba
+    (`_morphology_kernels`), the same numbers as cv2's openings (`max_of_openings_cv2`)."""
+    return max_of_openings(win, *SPECK_BOX)
 
 
 class _OpenLevel:
@@ -270,9 +274,9 @@ def openness(rows: np.ndarray, levels: np.ndarray) -> float:
 
     Parameters
     ----------
-    rows : (5,) array
+    rows : (5,) array or sequence of float
         The kernel's measures of one eye window (`_eye_kernels.eye_opening`).
-    levels : (3,) array
+    levels : (3,) array or sequence of float
         This subject's open-eye band height, edge distance and band height over dark
         width (`shape`).
 
@@ -319,15 +323,16 @@ class EyeOpenness:
         dy = self.centre[side]
         win = eye_window(bgr, sim, side, dy)
         eye_opening(without_specks(win) if self.clear_specks else win, self._rows)
-        m = measures(self._rows)
-        if not (np.isfinite(self._rows).all() and min(m) > 0):
+        rows = self._rows.tolist()          # plain floats: the same arithmetic, without NumPy's overhead
+        m = measures(rows)
+        if not (all(math.isfinite(r) for r in rows) and min(m) > 0):
             return np.nan, np.nan, np.nan
         lv = self.levels[side]
-        levels = np.array([x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)])
-        v = openness(self._rows, levels)
+        levels = [x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)]
+        v = openness(rows, levels)
         for x, mi in zip(lv, m):
             x.update(mi, v > BLEND[1])
-        centre = dy + WINDOW_HALF[1] - 0.5 * (self._rows[0] + self._rows[1]) / WINDOW_SCALE
+        centre = dy + WINDOW_HALF[1] - 0.5 * (rows[0] + rows[1]) / WINDOW_SCALE
         if self.follow and v > BLEND[1]:
             aim = centre - WINDOW_HALF[1] + 2 * WINDOW_HALF[1] * BAND_ROW
             self.centre[side] = min(max(dy + CENTRE_RATE * (aim - dy), -MAX_CENTRE_SHIFT), MAX_CENTRE_SHIFT)
@@ -357,8 +362,10 @@ class EyeOpenness:
                          for w in (self.widths["r"], self.widths["l"])])
 
 
-_EYE_IDX = {side: _idx(*eye_names(side)) for side in "rl"}      # each eye's six point indices
+_EYE_NAMES = {side: eye_names(side) for side in "rl"}
+_EYE_IDX = {side: _idx(*_EYE_NAMES[side]) for side in "rl"}      # each eye's six point indices
 _MEAN_EYE = {side: MEAN_SHAPE[_EYE_IDX[side]] for side in "rl"}
+_EYE_IDX_ARRAY = {side: np.array(_EYE_IDX[side]) for side in "rl"}
 
 
 def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: float) -> np.ndarray:
@@ -384,15 +391,6 @@ def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
     """Put the four lid points of eye `side` into `model` (26, 2) in place: at the mean
     eye's column fractions between the corners, `gap` apart (model units, scaled per
     column like the mean eye's lids) about the eye line at height `centre`."""
-    idx = _EYE_IDX[side]
-    mean = _MEAN_EYE[side]
-    w = LID_X_FROM_CORNERS
-    outer, inner = w * model[idx[0]] + (1 - w) * mean[0], w * model[idx[3]] + (1 - w) * mean[3]
-    span = mean[3, 0] - mean[0, 0]
-    mean_gap = 0.5 * ((mean[1, 1] - mean[5, 1]) + (mean[2, 1] - mean[4, 1]))
-    for up, low, drop in ((1, 5, LID_MIDLINE_DROP[1]), (2, 4, LID_MIDLINE_DROP[0])):
-        f = (mean[up, 0] - mean[0, 0]) / span
-        x = outer[0] + f * (inner[0] - outer[0])
-        half = 0.5 * gap * (mean[up, 1] - mean[low, 1]) / mean_gap
-        model[idx[up]] = (x, centre - drop + half)
-        model[idx[low]] = (x, centre - drop - half)
+    # in one kernel (its oracle: `_track_reference.place_eye_lids`, the NumPy expressions)
+    place_eye_lids(model, _EYE_IDX_ARRAY[side], _MEAN_EYE[side], LID_X_FROM_CORNERS, float(gap), float(centre),
+                   LID_MIDLINE_DROP[1], LID_MIDLINE_DROP[0])

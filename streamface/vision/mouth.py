@@ -12,6 +12,7 @@ import numpy as np
 
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
+from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -58,6 +59,11 @@ LINE_SPAN = 0.7
 COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 
 
+#: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
+_MOUTH4 = _idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")
+_MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
+
+
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
                    end_share=0.0):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
@@ -66,7 +72,19 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
     `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
     each end then comes back to the outermost column at that share of its side's
     darkest contrast.
-    Returns ((u, v) left end, (u, v) right end) or None."""
+    Returns ((u, v) left end, (u, v) right end) or None. In one kernel
+    (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
+    ends = np.empty(4)
+    found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
+                              max_step * S, end_share, 0.1 * S, ends)
+    if found >= 0:
+        return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
+    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share)
+
+
+def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
+                             end_share=0.0):
+    """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
         return None
@@ -100,7 +118,7 @@ def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
     """(row0, row1, col0, col1) of the mouth's colour window in the patch: the lips'
     window (`below` = 0.12, what the colour blob and the opening read) and, by default,
     the skin under the lower lip (`lip_edge`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
+    mean = expect[_MOUTH4]
     return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + below * S)
 
 
@@ -108,8 +126,7 @@ def _lip_blob(redness, expect):
     """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset.
 
     `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-                       "lip_upper_inner", "lip_lower_inner")]
+    mean = expect[_MOUTH6]
     r0, r1, c0, c1 = mouth_window(expect, 0.12)
     sub = np.ascontiguousarray(255 - redness[:r1 - r0])
     if sub.size < 100:
@@ -123,11 +140,18 @@ def _lip_blob(redness, expect):
     d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
     k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
     # with it, the components at least 0.15 of its size and within 0.2 eye distances of it
+    # (one kernel; `kept_components_reference` is its NumPy way)
+    return TK.kept_components(labels, stats, cent, k, 0.15, 0.2 * S, np.empty(labels.shape, np.bool_)), r0, c0
+
+
+def kept_components_reference(labels, stats, cent, k, share, reach):
+    """`_track_kernels.kept_components` in NumPy (the expressions `_lip_blob` used): its oracle."""
+    n = len(stats) - 1
     kept = np.zeros(n + 1, bool)
-    kept[1:] = ((stats[1:n + 1, 4] >= 0.15 * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < 0.2 * S)
-                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < 0.2 * S))
+    kept[1:] = ((stats[1:n + 1, 4] >= share * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < reach)
+                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < reach))
     kept[k] = True
-    return kept[labels], r0, c0
+    return kept[labels]
 
 
 def _opening(redness, col, row, gray=None):
@@ -309,9 +333,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth).
     """
-    names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-             "lip_upper_inner", "lip_lower_inner")
-    mean = expect[_idx(*names)]
+    mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     below = redness                              # with the skin under the lower lip
