@@ -41,14 +41,14 @@ def our_pose(clip: str) -> tuple[np.ndarray, float]:
             break
         size = (f.shape[1], f.shape[0])
         fp = ex.process(f, len(pts) / fps)
-        pts.append(fp.points if fp.found else np.full((26, 2), np.nan))
+        pts.append(fp.measured if fp.found else np.full((26, 2), np.nan))   # unfiltered, as retarget's
     pts = np.array(pts)
     k = max(1, round(fps))
     solver = FrameSolver(np.nanmedian(pts[:k], axis=0), load_generic(), "lsq", "3d", size)
     motion, out = HeadMotion(solver.head.neutral), np.full((len(pts), 3), np.nan)
     for i, p in enumerate(pts):
         if np.isfinite(p).all(axis=1).any():
-            out[i] = motion.update(solver.head.estimate(p), i / fps)[:3]
+            out[i] = motion.update(solver.head.estimate_motion(p), i / fps)[:3]
     return out, fps
 
 

@@ -9,18 +9,23 @@ def add_pose(p) -> None:
 
 
 def add_pose_normalise(p) -> None:
-    """--pose-normalise 3d|2d: how expressions are measured free of the head's pose."""
+    """--pose-normalise 3d|2d: how expressions are measured free of the head's pose; and
+    --pose-points unfiltered|filtered: the points the head's pose is solved from."""
     p.add_argument("--pose-normalise", choices=("3d", "2d"), default="3d",
                    help="expression measured in the head's own frame, its turn and nod undone (3d, "
                         "default), or by the thesis's 2-D normalisation of roll and scale only (2d)")
+    p.add_argument("--pose-points", choices=("unfiltered", "filtered"), default="unfiltered",
+                   help="the head pose solved from the points as measured, then filtered as angles "
+                        "(unfiltered, default), or from the temporally filtered points (filtered: "
+                        "the way before, 2-3 frames late)")
 
 
 def add_pose_options(p) -> None:
-    """Both: --no-pose and --pose-normalise."""
+    """Both: --no-pose and --pose-normalise (with --pose-points)."""
     add_pose(p)
     add_pose_normalise(p)
 
 
 def pose_kwargs(args) -> dict:
     """The parsed pose options as keyword arguments of run_retarget, run_live, run_bench."""
-    return {"pose": not args.no_pose, "pose_normalise": args.pose_normalise}
+    return {"pose": not args.no_pose, "pose_normalise": args.pose_normalise, "pose_points": args.pose_points}

@@ -74,11 +74,21 @@ class FacePoints:
         A face was tracked in this frame.
     ear : ndarray, shape (2,)
         Eye aspect ratio [subject's right, left]; NaN if not measured.
+    unfiltered : ndarray, shape (26, 2), or None
+        The points as measured, before the extractor's temporal filter (pixels; the
+        head pose is solved from them, see `streamface.temporal.head_motion`); None:
+        `points` are unfiltered.
     """
     points: np.ndarray
     confidence: np.ndarray
     found: bool
     ear: np.ndarray
+    unfiltered: np.ndarray | None = None
+
+    @property
+    def measured(self) -> np.ndarray:
+        """(26, 2) pixels: the points before the temporal filter (`unfiltered`, else `points`)."""
+        return self.points if self.unfiltered is None else self.unfiltered
 
     @staticmethod
     def missing() -> "FacePoints":

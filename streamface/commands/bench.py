@@ -23,7 +23,8 @@ from streamface.errors import StreamfaceError
 
 COMPARE_KEYS = {"solver": ("lsq", "lsq-vshift", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
-                "pose_normalise": ("3d", "2d"), "brows": ("track", "band")}
+                "pose_normalise": ("3d", "2d"), "brows": ("track", "band"),
+                "pose_points": ("unfiltered", "filtered")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -69,7 +70,7 @@ def parse_compare(text: str) -> tuple[str, str]:
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
-              pose_normalise: str = "3d", read_ahead: int | None = None) -> dict:
+              pose_normalise: str = "3d", read_ahead: int | None = None, pose_points: str = "unfiltered") -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -98,8 +99,8 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     pose : bool
         Render the target with the source's head pose (False: its head stays still).
-    pose_normalise : str
-        "3d" (expression in the head's frame) or "2d" (thesis §4.3); see `FrameSolver`.
+    pose_normalise, pose_points : str
+        "3d" or "2d" (thesis §4.3), see `FrameSolver`; "unfiltered" or "filtered", see `Retargeter`.
     read_ahead : int or None
         Frames decoded ahead in a thread, as `io.decode_gate` lets it (0: in the loop; None: `READ_AHEAD`).
 
@@ -112,7 +113,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     """
     t_start = time.perf_counter()
     startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime,
-                                     {"pose": "on" if pose else "off", "pose_normalise": pose_normalise})
+                                     {"pose": "on" if pose else "off", "pose_normalise": pose_normalise, "pose_points": pose_points})
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
     from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
@@ -177,7 +178,8 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         renderer = TargetRenderer(size, tgt, samples=int(overrides.get("msaa", msaa)), zones=zones)
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
-                        pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"])
+                        pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"],
+                        pose_points=overrides["pose_points"])
         if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
             rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
                                      brows=overrides.get("brows", "track"))         # brows or the band

@@ -21,11 +21,11 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
-from streamface.solve.pose import rotation_from_euler
+from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.calibrate import NeutralCalibration
-from streamface.temporal.head_motion import NEUTRAL6, HeadMotion
+from streamface.temporal.head_motion import ANGLE_FILTER, FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
@@ -34,6 +34,8 @@ from streamface.vision.overlay import draw_points
 EYES = [P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"]]
 BROWS = [i for i, n in enumerate(P.CHANNELS) if n.startswith(("frontalis", "corrugator"))]
 MOUTH = [i for i in range(P.N_CHANNELS) if i not in BROWS and i not in EYES]
+#: The points the drawn head pose is solved from (`Retargeter`'s pose_points).
+POSE_POINT_SOURCES = ("unfiltered", "filtered")
 
 
 @dataclass
@@ -111,7 +113,7 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "3d", zones: str | None = None):
+                 pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -120,9 +122,14 @@ class Retargeter:
         adaptive_neutral: re-estimate the neutral as the stream goes on (see
         `NeutralCalibration`); never for an explicit `neutral_points`.
         pose: render the target with the source's head pose (False: the head stays
-        still); pose_normalise: "3d" or "2d", see `FrameSolver`."""
+        still); pose_normalise: "3d" or "2d", see `FrameSolver`; pose_points: the points
+        the drawn head pose is solved from, "unfiltered" (`FacePoints.unfiltered`, then
+        filtered as angles only) or "filtered" (the extractor's smoothed points, the
+        way before; they lag)."""
+        if pose_points not in POSE_POINT_SOURCES:
+            raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
-        self.pose, self.pose_normalise = pose, pose_normalise
+        self.pose, self.pose_normalise, self.pose_points = pose, pose_normalise, pose_points
         self._frame_size: tuple[int, int] | None = None
         self._motion: HeadMotion | None = None
         self.renderer = renderer
@@ -156,7 +163,8 @@ class Retargeter:
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
                              pose_neutral_points=pose_neutral)
-        self._motion = HeadMotion(solver.head.neutral) if solver.head is not None else None
+        angles = ANGLE_FILTER if self.pose_points == "unfiltered" else FILTERED_ANGLE_FILTER
+        self._motion = HeadMotion(solver.head.neutral, angle_filter=angles) if solver.head is not None else None
         return solver
 
     def recalibrate(self) -> None:
@@ -239,6 +247,13 @@ class Retargeter:
             return FrameResult(index, time_s, False, self._last.copy(), np.full(2, np.nan),
                                np.zeros(2, bool), self._last_image if render else None, fp)
 
+    def _drawn_pose(self, fp: FacePoints) -> HeadPose | None:
+        """The solved frame's absolute head pose to draw: of its points as measured
+        (`pose_points` "unfiltered"), else the solve's own (of the filtered points)."""
+        if self.pose_points == "unfiltered":
+            return self.solver.head.estimate_motion(fp.measured)
+        return self.solver.last_pose
+
     def _finish_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> FrameResult:
         if render:
             DECODING.hold()                           # (again, for each frame of a batch)
@@ -252,7 +267,7 @@ class Retargeter:
         else:
             params = self._last                       # no face: hold the last expression
         t1 = time.perf_counter()
-        pose = self._motion.update(self.solver.last_pose if solved else None, time_s) \
+        pose = self._motion.update(self._drawn_pose(fp) if solved else None, time_s) \
             if self._motion is not None else NEUTRAL6.copy()
         t1b = time.perf_counter()
         if solved:

@@ -116,7 +116,7 @@ class FrameSolver:
             return
         idx, J, off = self._moved
         off[idx] = J @ params                      # (the other rows stay 0)
-        self.head.estimator.set_offsets(off)
+        self.head.set_offsets(off)
 
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""

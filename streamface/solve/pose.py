@@ -91,9 +91,8 @@ POSE_DEPTH: dict[str, float] = {
 #: it follows a turn as the alar base does (0.2-1.5 x 1e-3 per degree). So the nostrils'
 #: height is solved at their depth plus this (`PoseEstimator`'s nod_depth).
 NOSTRIL_NOD_DEPTH = 0.21
-#: The pose's 3-D model: "measured" (`POSE_DEPTH`, `NOSTRIL_NOD_DEPTH`) or "generic"
-#: (the generic model's depth times `POSE_RELIEF`, the nostrils `NOSTRIL_FORWARD`
-#: further forward, as before).
+#: The pose's 3-D model: "measured" (`POSE_DEPTH`, `NOSTRIL_NOD_DEPTH`) or "generic" (the
+#: generic model's depth times `POSE_RELIEF`, the nostrils `NOSTRIL_FORWARD` forward, as before).
 POSE_MODELS = ("measured", "generic")
 #: Weight of the pull toward the neutral's turn and nod, per squared eye distance in
 #: pixels (so the same at any face size): a flat face's pose from a few noisy points has
@@ -143,8 +142,7 @@ class HeadPose:
     translation: np.ndarray
 
     def relative_to(self, reference: "HeadPose") -> "HeadPose":
-        """The motion from `reference` to this pose: R = R_self R_ref^T, t = t_self - t_ref
-        (the eye midpoint's displacement)."""
+        """The motion from `reference` to this pose: R = R_self R_ref^T, t = t_self - t_ref."""
         return HeadPose(self.rotation @ reference.rotation.T, self.translation - reference.translation)
 
     def euler_deg(self) -> np.ndarray:
@@ -349,6 +347,8 @@ class HeadTracker:
         for _ in range(8):        # drawn toward the neutral: its pose, the fixed point of that pull
             self.estimator.prior_rotation = _FLIP @ self.neutral.rotation
             self.neutral = self.estimator.estimate(neutral_points)
+        self.motion_estimator = self._estimator(model)         # `estimate_motion`'s
+        self.motion_estimator.prior_rotation = self.estimator.prior_rotation
 
     def _estimator(self, model: np.ndarray) -> PoseEstimator:
         """The pose solver of the model's x, y at the pose's depth."""
@@ -357,6 +357,16 @@ class HeadTracker:
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The frame's absolute pose (see `PoseEstimator.estimate`)."""
         return self.estimator.estimate(points)
+
+    def estimate_motion(self, points: np.ndarray) -> HeadPose | None:
+        """`estimate` of a frame's unfiltered points (26, 2) pixels by a second estimator (its
+        own previous frame): the drawn head's pose (the points' filter lags, `temporal.head_motion`)."""
+        return self.motion_estimator.estimate(points)
+
+    def set_offsets(self, offsets: np.ndarray | None) -> None:
+        """Both estimators' `PoseEstimator.set_offsets`."""
+        self.estimator.set_offsets(offsets)
+        self.motion_estimator.set_offsets(offsets)
 
     def frontalise(self, points: np.ndarray, pose: HeadPose) -> np.ndarray:
         """The frame's points (26, 2) in the head's frame, model units."""

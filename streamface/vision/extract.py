@@ -215,7 +215,7 @@ class Extractor:
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
                 pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
-                fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
+                fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts), unfiltered=fp.points)
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
             self.errors += 1
