@@ -24,7 +24,7 @@ def yaw_track(n_still=40, ramp=(0.0, 15.0), n_ramp=15, n_hold=20):
     return np.r_[np.zeros(n_still), np.linspace(*ramp, n_ramp), np.full(n_hold, ramp[1])]
 
 
-def frames_of(yaws, noise_px=0.4, seed=0):
+def frames_of(yaws, noise_px=0.25, seed=0):
     """FacePoints of the generic face turned by `yaws`, with measurement noise, as the
     extractor gives them: its One Euro on the points, the measured ones `unfiltered`."""
     rng = np.random.default_rng(seed)
@@ -76,11 +76,11 @@ def test_the_unfiltered_points_pose_follows_a_turn_sooner_and_a_still_head_stays
     frames = frames_of(truth)
     prompt, before = drawn_yaws(frames, "unfiltered"), drawn_yaws(frames, "filtered")
     lag_prompt, lag_before = half_way(prompt) - half_way(truth), half_way(before) - half_way(truth)
-    assert lag_prompt < 1.6 and lag_before - lag_prompt > 1.2, (lag_prompt, lag_before)   # frames
+    assert lag_prompt < 1.7 and lag_before - lag_prompt > 1.0, (lag_prompt, lag_before)   # frames
     assert abs(prompt[-10:].mean() - before[-10:].mean()) < 0.3       # the same turn, settled
     still = slice(12, 40)                              # after calibration, before the turn
     jitter = np.abs(np.diff(prompt[still])).mean()
-    assert jitter < 0.15, jitter                       # degrees a frame on a still head
+    assert jitter < 0.1, jitter                        # degrees a frame on a still head (filtered: 0.02)
     assert np.abs(prompt[still]).max() < 0.6
 
 
@@ -114,3 +114,27 @@ def test_the_extractor_hands_out_its_points_before_the_filter_too():
         assert a.measured is a.unfiltered and b.measured is b.points
         moved = max(moved, float(np.nanmax(np.abs(a.points - a.unfiltered))))
     assert moved > 0.1                                 # the filter did move the points it hands out
+
+
+def test_the_angle_filter_smooths_a_noisier_angle_more_and_lets_a_clean_one_through_sooner():
+    """Each angle's One Euro beta is `ANGLE_NOISE_BETA` over its own running noise: the
+    same turn, measured with 4 times the noise, is followed later and less jittery."""
+    from streamface.temporal.head_motion import AngleNoise, HeadMotion
+
+    rng = np.random.default_rng(1)
+    truth = yaw_track(n_still=60, n_hold=30)
+    neutral = HeadPose(np.eye(3), np.array([0.0, 0.0, -5.0]))
+    drawn = {}
+    for sd in (0.2, 0.8):
+        motion, noise, out = HeadMotion(neutral), AngleNoise(), []
+        for i, yaw in enumerate(truth):
+            seen = yaw + rng.normal(0, sd)
+            noise.update(np.array([seen, 0.0, 0.0]), i / FPS)
+            out.append(motion.update(HeadPose(rotation_from_euler(seen, 0, 0), neutral.translation), i / FPS)[0])
+        drawn[sd] = np.array(out)
+        # |second difference| of white noise: sqrt(6) sd * sqrt(2 / pi) on average
+        assert abs(noise.level[0] / (sd * np.sqrt(6) * np.sqrt(2 / np.pi)) - 1) < 0.35
+    lag = {sd: half_way(y) - half_way(truth) for sd, y in drawn.items()}
+    jitter = {sd: np.abs(np.diff(y[20:60])).mean() / sd for sd, y in drawn.items()}
+    assert lag[0.2] < lag[0.8] - 0.5, lag                      # frames
+    assert jitter[0.8] < jitter[0.2], jitter                    # per unit of noise

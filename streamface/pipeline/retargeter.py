@@ -25,7 +25,7 @@ from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.calibrate import NeutralCalibration
-from streamface.temporal.head_motion import ANGLE_FILTER, FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
+from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
@@ -163,8 +163,8 @@ class Retargeter:
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
                              pose_neutral_points=pose_neutral)
-        angles = ANGLE_FILTER if self.pose_points == "unfiltered" else FILTERED_ANGLE_FILTER
-        self._motion = HeadMotion(solver.head.neutral, angle_filter=angles) if solver.head is not None else None
+        kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
+        self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver
 
     def recalibrate(self) -> None:

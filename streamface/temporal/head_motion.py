@@ -22,18 +22,28 @@ from streamface.temporal.one_euro import OneEuro
 #: One Euro settings: min cutoff (Hz) and beta (Hz per unit/s) for the angles
 #: (degrees), the shift (eye distances) and the scale. `ANGLE_FILTER` is for a pose
 #: solved from the extractor's unfiltered points (`FacePoints.unfiltered`, the
-#: default): the points' own filter (a 1 Hz low-pass for a head's speeds) and this
-#: one in series made the pose lag the observer's by 2-3 frames (cap13's roll r 0.921
-#: -> 0.966 with it taken 2 frames earlier). Swept on the whole clips' points against
-#: the observer's source angles (docs/pose.md): min cutoff 0.5-1.5 Hz with beta
-#: 0.05-0.2 are within 0.01 on franck, cap12 and cap13 but for cap13's roll (0.944 at
-#: 0.05, 0.957 at 0.2), while GRID's small, noisy turns want the lower beta (yaw r 0.68
-#: at 0.05, 0.54 at 0.2; a plain 1 Hz low-pass, beta 0: 0.76, but cap13's roll 0.89).
+#: default), its beta `ANGLE_NOISE_BETA` over each angle's running noise instead of
+#: the 0.05 here: the points' own filter (a 1 Hz low-pass at a head's speeds) and
+#: the angles' in series made the pose lag the observer's by 2-3 frames (cap13's roll
+#: r 0.921 -> 0.966 with it taken 2 frames earlier). Swept on the whole clips' points
+#: against the observer's source angles (docs/pose.md): min cutoff 0.5-1.5 Hz with a
+#: fixed beta 0.05-0.2 are within 0.01 on franck, cap12 and cap13 but for cap13's roll
+#: (0.944 at 0.05, 0.957 at 0.2), while GRID's small, noisy turns want less (yaw r 0.68
+#: at 0.05, 0.54 at 0.2; a plain 1 Hz low-pass: 0.76, but cap13's roll 0.89).
 ANGLE_FILTER = (0.7, 0.05)
+#: The angles' beta is this over the angle's noise (degrees: the running mean of the
+#: unfiltered angle's |second difference|, `AngleNoise`): a speed counts in units of
+#: the measurement's own noise, so a noisy angle (GRID's pitch, 2.6 degrees; the
+#: webcam clips' rolls 0.5) is smoothed more and a clean one let through sooner. Against
+#: a fixed 0.05, r within 0.01 on the three webcam clips, GRID's yaw 0.68 -> 0.71, the
+#: angles' rms second difference 16-23% lower (docs/pose.md). None: the fixed beta.
+ANGLE_NOISE_BETA = 0.05
+#: ... the noise's running mean's time constant (s) and its value before three frames.
+NOISE_TIME_S, NOISE_START = 2.0, 1.0
 #: ... and for a pose solved from the filtered points (`Retargeter(pose_points="filtered")`,
 #: the way before): its (1.5, 0.2) against (1, 0.05) before it: r against the
 #: observer's yaw / pitch / roll on cap13 0.94 / 0.84 / 0.89 -> 0.95 / 0.84 / 0.91,
-#: cap12's roll 0.77 -> 0.78, franck's unchanged.
+#: cap12's roll 0.77 -> 0.78, franck's unchanged (a fixed beta).
 FILTERED_ANGLE_FILTER = (1.5, 0.2)
 SHIFT_FILTER = (1.0, 2.0)
 
@@ -45,6 +55,32 @@ def pose6(pose: HeadPose, neutral: HeadPose) -> np.ndarray:
     rel = pose.seen.relative_to(neutral.seen)
     d0, d = -neutral.translation[2], -pose.translation[2]
     return np.r_[rel.euler_deg(), rel.translation[:2], d0 / d if d > 1e-9 else 1.0]
+
+
+class AngleNoise:
+    """The running noise level of the three angles: the exponential mean (time constant
+    `NOISE_TIME_S`) of each one's |second difference| over three consecutive frames,
+    degrees (`NOISE_START` until there are three)."""
+
+    def __init__(self):
+        self.level = np.full(3, NOISE_START)
+        self._last: list[np.ndarray] = []
+        self._t = None
+
+    def reset(self) -> None:
+        """Forget the last frames (after a gap); the level stays."""
+        self._last, self._t = [], None
+
+    def update(self, angles: np.ndarray, time_s: float) -> np.ndarray:
+        """Add a frame's (3,) unfiltered angles (degrees) at time_s; returns the (3,) level."""
+        dt = 0.04 if self._t is None else max(time_s - self._t, 1e-6)
+        self._t = time_s
+        self._last = (self._last + [np.asarray(angles, float)[:3].copy()])[-3:]
+        if len(self._last) == 3:
+            d2 = np.abs(self._last[2] - 2.0 * self._last[1] + self._last[0])
+            if np.isfinite(d2).all():
+                self.level += min(1.0, dt / NOISE_TIME_S) * (d2 - self.level)
+        return self.level
 
 
 class HeadMotion:
@@ -59,19 +95,34 @@ class HeadMotion:
     angle_filter : tuple of float
         The angles' One Euro min cutoff (Hz) and beta (Hz per degree/s): `ANGLE_FILTER`
         for poses of unfiltered points, `FILTERED_ANGLE_FILTER` for filtered ones.
+    noise_beta : float or None
+        The angles' beta as this over their running noise (`AngleNoise`), in place of
+        angle_filter's; None: angle_filter's, fixed.
     """
 
-    def __init__(self, neutral: HeadPose, smooth: bool = True, angle_filter: tuple[float, float] | None = None):
+    def __init__(self, neutral: HeadPose, smooth: bool = True, angle_filter: tuple[float, float] | None = None,
+                 noise_beta: float | None = ANGLE_NOISE_BETA):
         self.neutral = neutral
         angle_filter = ANGLE_FILTER if angle_filter is None else angle_filter
         mc = np.array([angle_filter[0]] * 3 + [SHIFT_FILTER[0]] * 3)
-        beta = np.array([angle_filter[1]] * 3 + [SHIFT_FILTER[1]] * 3)
-        self._filter = OneEuro(mc, beta) if smooth else None
+        self._beta = np.array([angle_filter[1]] * 3 + [SHIFT_FILTER[1]] * 3)
+        self._filter = OneEuro(mc, self._beta.copy()) if smooth else None
+        self._noise = AngleNoise() if noise_beta is not None else None
+        self.noise_beta = noise_beta
         self.last = NEUTRAL6.copy()
 
     def update(self, pose: HeadPose | None, time_s: float) -> np.ndarray:
         """The filtered (6,) pose of a frame; the last one if `pose` is None."""
-        if pose is not None:
-            p = pose6(pose, self.neutral)
-            self.last = self._filter(p, time_s) if self._filter is not None else p
+        if pose is None:
+            if self._noise is not None:
+                self._noise.reset()
+            return self.last.copy()
+        p = pose6(pose, self.neutral)
+        if self._filter is None:
+            self.last = p
+            return p.copy()
+        if self._noise is not None:
+            self._beta[:3] = self.noise_beta / np.maximum(self._noise.update(p[:3], time_s), 1e-3)
+            self._filter.beta = self._beta
+        self.last = self._filter(p, time_s)
         return self.last.copy()
