@@ -1,5 +1,5 @@
 """The mouth finder's profile pieces: the lower lip's outer edge, the dark inside of an
-open mouth, a parted mouth's corner wedges (synthetic windows), and the corners of
+open mouth, a parted mouth's corner wedges and valleys (synthetic windows), and the corners of
 the shared smiling target photo."""
 import cv2
 import numpy as np
@@ -7,6 +7,7 @@ import pytest
 
 import shared_data as D
 from streamface.vision import mouth
+from streamface.vision import mouth_corners
 from streamface.vision.parts import S
 
 needs_data = pytest.mark.skipif(not D.available(), reason="no ../shared/data")
@@ -22,6 +23,9 @@ def test_the_lower_lip_ends_halfway_down_to_the_skin():
     red = np.r_[np.full(5, 140), np.full(3, 158), np.full(6, 164), 160, 158, np.full(40, 154)]
     edge = mouth.lip_edge(column(red), 4, 5, +1)
     assert edge == pytest.approx(15.0)           # row 14 (160) is above halfway (159), row 15 not
+    # the upper lip, going up from its inner edge: the same profile upside down
+    up = mouth.lip_edge(column(red[::-1]), 4, len(red) - 1 - 5, -1)
+    assert up == pytest.approx(len(red) - 1 - 14)       # the top row still above halfway (row 14 mirrored)
     # a lip no redder than the skin gives no edge
     assert mouth.lip_edge(column(np.full(60, 154)), 4, 5, +1) is None
 
@@ -32,6 +36,9 @@ def test_the_dark_inside_widens_an_opening_found_by_redness():
     lum = np.r_[np.full(10, 130), np.full(6, 165), np.full(6, 40), np.full(10, 140)].astype(float)
     a, b = mouth._dark_inside(lum, 10, 18, 5, 26)     # the redness run reached 2 rows in
     assert (a, b) == (10, 22)
+    # the redness's run stopping a row short of the dark inside still takes it in
+    lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(6, 40), np.full(10, 140)].astype(float)
+    assert mouth._dark_inside(lum, 10, 15, 5, 26) == (10, 22)
     # no dark inside (a closed mouth's faint line): unchanged
     lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(16, 135)].astype(float)
     assert mouth._dark_inside(lum, 10, 16, 5, 26) == (10, 16)
@@ -53,6 +60,31 @@ def test_a_parted_mouths_corner_goes_out_to_its_dark_wedge():
     assert mouth.corner_wedge(plain, found, -1, 48) == found
 
 
+def test_a_parted_mouths_corner_goes_out_along_the_valley_where_the_lips_meet():
+    gray = np.full((int(1.2 * S), int(2 * S)), 170, np.uint8)
+    v = int(0.6 * S)
+    gray[v - 6:v + 6, 60:110] = 30                        # the opening, its end at column 60
+    gray[v, 40:60] = 90                                   # the thin seam where the lips meet, to column 40
+    gray[v + 1, 30:40] = 90                               # ... a row lower at its tip
+    corner = (60.5, v + 0.5)                              # the opening's end
+    u, w = mouth.valley_tip(gray, corner, -1, 20)
+    reach = int(mouth_corners.VALLEY_REACH * S)           # 8 columns at most
+    assert u == pytest.approx(60 - reach + 0.5) and w == pytest.approx(v + 0.5)
+    # the lips' colour ending at column 56 stops it VALLEY_PAST_COLOUR * S (3.2 columns) beyond
+    assert mouth.valley_tip(gray, corner, -1, 56)[0] == pytest.approx(53.5)
+    # a seam fading out: it ends where the valley is too shallow
+    faint = gray.copy()
+    faint[v, 40:55] = 165
+    assert mouth.valley_tip(faint, corner, -1, 20)[0] == pytest.approx(55.5)
+    # no valley beyond the opening: the corner stays
+    plain = np.full_like(gray, 170)
+    assert mouth.valley_tip(plain, corner, -1, 20) == corner
+    # and to the right, mirrored
+    mirrored = np.ascontiguousarray(gray[:, ::-1])
+    u, _ = mouth.valley_tip(mirrored, (gray.shape[1] - 60.5, v + 0.5), +1, gray.shape[1])
+    assert u == pytest.approx(gray.shape[1] - 60 + reach - 0.5)
+
+
 @needs_data
 def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     # MediaPipe's corners (61, 291) on the photo (static mode, refined landmarks), pixels;
@@ -62,7 +94,7 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     from streamface.vision.extract import Extractor
     mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
     img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
-    fp = Extractor(smooth=False, mouth_corners="colour").process(img)      # as target.py fits a photo
+    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge").process(img)  # as target.py fits a photo
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
 
@@ -111,6 +143,28 @@ def test_the_dark_lines_ends_give_the_corners_first_the_colours_where_there_is_n
     short = ((0.5 * S, v + 0.5), (0.6 * S, v + 0.5))
     assert mouth._corners(lips, short, ends, 0, 0, v, "line")[0][0] == pytest.approx(0.25 * S + 0.5)
     assert mouth._corners(np.zeros_like(lips), None, (-1, -1, 0.0, 0.0), 0, 0, v, "line") is None
+
+
+@needs_data
+def test_a_closed_mouths_lower_lip_is_not_taken_at_the_chins_crease():
+    # franck pressing his pale lips: the lips' colour ran on into the chin's shading, and
+    # its bottom was taken for the lower lip 0.16-0.23 eye distances low (CLOSED_LIP_MAX)
+    from streamface.points import POINT_INDEX, POINT_NAMES
+    from streamface.vision.extract import Extractor
+    ref = D.reference_points(D.reference("franck"), POINT_NAMES)
+    cap = cv2.VideoCapture(str(D.clip_path("franck")))
+    wanted, i = (1014, 1244, 1543), 0
+    for frame in wanted:
+        while i < frame:
+            assert cap.grab()
+            i += 1
+        ok, img = cap.read()
+        i += 1
+        assert ok
+        fp = Extractor(smooth=False).process(img)
+        eye = np.linalg.norm(ref[frame, POINT_INDEX["eye_l_outer"]] - ref[frame, POINT_INDEX["eye_r_outer"]])
+        low = POINT_INDEX["lip_lower_outer"]
+        assert fp.found and abs(fp.points[low, 1] - ref[frame, low, 1]) < 0.05 * eye, frame
 
 
 def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
