@@ -94,7 +94,10 @@ class FrameSolver:
         self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
-        self._verts = np.empty_like(self.neutral.vertices)
+        # the solver reads the feature points' and the muscle points' vertices only: the
+        # fit moves those (`ExpressionFitter.fit_rows`, the same numbers), the others stay neutral
+        self._verts = np.array(self.neutral.vertices, np.float64)
+        self._read_rows = np.union1d(self.solver.observed, self.neutral.muscle_points)
         self._moved = self._expression_jacobian(expression_pose)
         self.last_fit_s = 0.0
         self.last_pose: HeadPose | None = None       # the last frame's absolute head pose
@@ -116,7 +119,7 @@ class FrameSolver:
             return
         idx, J, off = self._moved
         off[idx] = J @ params                      # (the other rows stay 0)
-        self.head.estimator.set_offsets(off)
+        self.head.set_offsets(off)
 
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
@@ -133,8 +136,9 @@ class FrameSolver:
         """Hold each part of normalised points q (26, 2) that was not found (NaN) at
         the neutral, in place; returns the channels' confidence (22,), 0 for those parts'."""
         conf = np.ones(P.N_CHANNELS)
+        found = np.isfinite(q).all(axis=1).tolist()        # each point's both coordinates
         for part, idx in _PART_POINTS.items():
-            if not np.isfinite(q[idx]).all():       # a part that was not found stays neutral
+            if not all(found[i] for i in idx):       # a part that was not found stays neutral
                 conf[_PART_CHANNELS[part]] = 0.0
                 q[idx] = self.neutral_points[idx]
         return conf
@@ -167,7 +171,7 @@ class FrameSolver:
             return zero
         conf = self.missing_parts(q)
         t0 = time.perf_counter()
-        self.fitter.fit(q, out=self._verts)
+        self.fitter.fit_rows(q, self._read_rows, self._verts)
         t1 = time.perf_counter()                    # the caller times the whole call
         mouth = mouth_model(self.neutral_points, q)
         r = self.solver.solve(self._verts, self.method, mouth)

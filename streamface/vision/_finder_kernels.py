@@ -8,6 +8,7 @@ kept in `_finder_reference.py` as its test oracle (tests/test_finder_kernels.py)
 * `column_ends`    a mask's first and last columns and the mean row of each
 * `row_span`       the first and last rows a mask covers in a band of columns
 * `column_means`   the per-row mean of a band of columns, as float64
+* `rows_mean_at`   the per-column mean of a band of rows at given columns, as float64
 * `walk_band`      the walk of `mouth.walk_dark_band` out from its darkest column
 """
 from __future__ import annotations
@@ -98,6 +99,24 @@ def column_means(img, col0, col1):
 
 
 @njit(cache=True)
+def rows_mean_at(img, r0, r1, cols):
+    """The mean of rows r0..r1-1 of `img` (H, W) at each column of `cols` (n,) int64
+    (0 <= r0, r1 <= H, 0 <= cols < W: the caller's slice and indices, resolved):
+    (n,) float64, NaN for no rows; the sums of uint8 values are exact, so it equals
+    NumPy's `img[r0:r1, cols].mean(axis=0)`."""
+    n = cols.shape[0]
+    out = np.full(n, np.nan)
+    if r1 <= r0:
+        return out
+    for k in range(n):
+        s = 0.0
+        for i in range(r0, r1):
+            s += img[i, cols[k]]
+        out[k] = s / (r1 - r0)
+    return out
+
+
+@njit(cache=True)
 def walk_band(strong, rows, ic, max_gap, max_step):
     """Ends (a, b) of a band walked from index `ic` to each side over columns whose
     `strong` (n,) bool holds and whose darkest row `rows` (n,) moves less than
@@ -118,3 +137,34 @@ def walk_band(strong, rows, ic, max_gap, max_step):
                     break
         ends[s] = last
     return ends[0], ends[1]
+
+
+@njit(cache=True)
+def valley_walk(gray, col, row, step, n_cols, limit, depth_min, keep, half):
+    """(col, row) of the last column of a thin dark valley walked from column `col`,
+    row `row`, `step` (-1, +1) at a time over at most `n_cols` columns and not beyond
+    column `limit`: each column's darkest row within one of the last (the first such,
+    from above), while it lies `depth_min` grey levels, and `keep` times the first
+    column's depth, below the lesser of the two-row means `half` + 1.. rows above and
+    below it; (-1, -1) if the first column is no valley (see `mouth.valley_tip`)."""
+    h, w = gray.shape
+    first = 0.0
+    best_c, best_r = -1, -1
+    for k in range(1, n_cols + 1):
+        c = col + step * k
+        if (c - limit) * step > 0 or c < 0 or c >= w or row < half + 3 or row >= h - half - 3:
+            break
+        r = row - 1
+        for cand in (row, row + 1):
+            if gray[cand, c] < gray[r, c]:
+                r = cand
+        up = 0.5 * (float(gray[r - half - 2, c]) + float(gray[r - half - 1, c]))
+        down = 0.5 * (float(gray[r + half + 1, c]) + float(gray[r + half + 2, c]))
+        depth = min(up, down) - float(gray[r, c])
+        if k == 1:
+            first = depth
+        if depth < depth_min or depth < keep * first:
+            break
+        row = r
+        best_c, best_r = c, r
+    return best_c, best_r

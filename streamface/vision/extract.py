@@ -19,9 +19,10 @@ import time
 import cv2
 import numpy as np
 
-from streamface.points import N_POINTS, POINT_INDEX, FacePoints, eye_aspect_ratio
+from streamface.points import EYE_L, EYE_R, N_POINTS, POINT_INDEX, FacePoints
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
+from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
@@ -37,6 +38,7 @@ _BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
 _BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
 _BROWS = np.array(_BROW_R + _BROW_L)
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
+_FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
 _NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
 _RIGID_IDX = np.array(RIGID)
 _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
@@ -45,6 +47,8 @@ _MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_uppe
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
 _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
+_LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
+_EAR_IDX = np.array([EYE_R, EYE_L])               # each eye's six EAR points, right then left
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -120,11 +124,12 @@ def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
 def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
     """`filtered` (26, 2) with each (upper, lower) lid pair moved to its middle there
     plus half its gap in `raw`: positions filtered, openings not; returns a new array."""
-    out = filtered.copy()
-    mid = 0.5 * (filtered[_LID_UPPER] + filtered[_LID_LOWER])
-    half = 0.5 * (raw[_LID_UPPER] - raw[_LID_LOWER])
-    out[_LID_UPPER], out[_LID_LOWER] = mid + half, mid - half
-    return out
+    return lid_gaps(filtered, raw, _LID_U, _LID_L, np.empty_like(filtered, dtype=float))
+
+
+def _ear(pts: np.ndarray) -> np.ndarray:
+    """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
+    return eye_aspect_ratios(pts, _EAR_IDX, np.empty(2))
 
 
 class Extractor:
@@ -134,7 +139,7 @@ class Extractor:
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
-                 short_eyes: bool = False):
+                 parted_corners: str = "valley", upper_lip: str = "edge"):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -151,18 +156,24 @@ class Extractor:
         lips' colour, the earlier way, with its own corner offsets). fringe_brows: a brow
         band found on the edge of hair above it is looked for again below
         (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either way
-        of two points found, one far off the mean brow's shape is dropped). short_eyes: while
-        tracking, an eye blob too short for the expected eye keeps only its nearer corner
-        (`eye_blob.SHORT_EYE`; off by default: see docs/extraction.md, issue 12 fifth round)."""
+        of two points found, one far off the mean brow's shape is dropped). parted_corners:
+        how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
+        "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
+        upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
+        of the lips' "colour" (the earlier way)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
             raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
         if mouth_corners not in mouth.CORNER_CUES:
             raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
-        self._mouth_corners = mouth_corners
+        for name, value, allowed in (("parted_corners", parted_corners, mouth.PARTED_CORNERS),
+                                     ("upper_lip", upper_lip, ("edge", "colour"))):
+            if value not in allowed:
+                raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
+        self._mouth_corners, self._parted_corners = mouth_corners, parted_corners
+        self._upper_edge = upper_lip == "edge"
         self._fringe_brows = bool(fringe_brows)
-        self._short_eyes = bool(short_eyes)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
@@ -219,7 +230,7 @@ class Extractor:
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
                 pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
-                fp = FacePoints(pts, fp.confidence, True, eye_aspect_ratio(pts))
+                fp = FacePoints(pts, fp.confidence, True, _ear(pts), unfiltered=fp.points)
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
             self.errors += 1
@@ -271,14 +282,15 @@ class Extractor:
         if self._filter is not None:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
-        return FacePoints(pts, conf, True, eye_aspect_ratio(pts))
+        return FacePoints(pts, conf, True, _ear(pts))
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's
         steady width (`eyes.lids_over_steady_width`; the window lids only)."""
         if self._eyes is None or not self.steady_width:
             return pts
-        return eyes.lids_over_steady_width(pts, self._eyes.open_widths(), self.similarity.scale)
+        # `eyes.lids_over_steady_width` in one kernel (its oracle, tests/test_track_kernels.py)
+        return steady_lids(pts, _EAR_IDX, self._eyes.open_widths(), float(self.similarity.scale), np.empty_like(pts))
 
     def _track_brows(self, pts: np.ndarray) -> None:
         """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
@@ -293,9 +305,7 @@ class Extractor:
         offsets, and each lower-lid point moved down by `lid_gain` times the finders'
         opening of its column, so a closed eye stays closed. Output only: tracking
         keeps the finders' own points."""
-        out = model + self._offsets
-        out[_LID_LOWER, 1] -= self._lid_gain * np.maximum(model[_LID_UPPER, 1] - model[_LID_LOWER, 1], 0.0)
-        return out
+        return named_points(model, self._offsets, _LID_U, _LID_L, self._lid_gain, np.empty_like(model))
 
     def _miss(self) -> None:
         self._misses += 1
@@ -337,12 +347,9 @@ class Extractor:
         """Where to look in the patch: the previous frame's points (in model units) where
         they were found, kept within ADAPT of the mean shape so that no window drifts
         away from its part; the brows' windows stay on the mean shape."""
-        model = MEAN_SHAPE.copy()
-        if self._prev_model is not None:
-            ok = np.isfinite(self._prev_model).all(axis=1)
-            ok[_BROW_R + _BROW_L] = False
-            model[ok] += np.clip(self._prev_model[ok] - MEAN_SHAPE[ok], -ADAPT, ADAPT)
-        return parts.to_patch(model)
+        prev = self._prev_model
+        return expected_uv(MEAN_SHAPE, MEAN_SHAPE if prev is None else prev, prev is not None, _FROZEN, ADAPT,
+                           parts.S, parts.U0, parts.V0, np.empty((N_POINTS, 2)))
 
     def _measure(self, bgr: np.ndarray, sim: Similarity, tracking: bool = True):
         m = self.patch_matrix(sim)
@@ -357,13 +364,14 @@ class Extractor:
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = eyes.find_eye(gray, side, expect, short_eye=tracking and self._short_eyes)
+            p, c = eyes.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
             eyes_found += bool(np.isfinite(p[[0, 3]]).all())
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
-        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners)
+        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners,
+                                                          self._parted_corners, self._upper_edge)
         pts = uv @ m[:, :2].T + m[:, 2]
         self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2

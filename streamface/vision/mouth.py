@@ -3,8 +3,8 @@ points in the canonical patch (see `streamface.vision.parts` for the patch geome
 
 Two cues: the dark line between the lips (the darkest band of each column, walked out
 to the corners) and the lips' colour (Lab a*, its reddest p-tile, labelled). The
-corners come from whichever cue holds both lips; the outer lip points are the
-colour's top and bottom at the midline; the inner lip points bound the opening.
+corners come from whichever cue holds both lips; the outer lip points are the lips'
+edges in their redness profile at the midline; the inner lip points bound the opening.
 """
 from __future__ import annotations
 
@@ -12,7 +12,9 @@ import numpy as np
 
 from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
+from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
+from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
@@ -26,13 +28,15 @@ MOUTH_TILT = 0.10                         # how much higher one corner may be th
 LIP_EDGE_CONTRAST = 4.0                   # a lip's redness above the skin beyond it (Lab a* levels)
 WINDOW_BELOW = 0.30                       # the colour window reaches this far below the lower lip
 LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked for; the skin beyond it
+#: A closed mouth's lower lip where its profile shows no edge: the colour's bottom
+#: only within this many times the mean lip's thickness of the lips' line, else the
+#: mean thickness (franck's pressed, pale lips: the colour's bottom at the chin's crease,
+#: 0.2-0.3 eye distances low in 3% of his closed frames; his corner lift r 0.78 -> 0.87).
+CLOSED_LIP_MAX = 2.0
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
-WEDGE_COLS, WEDGE_ROWS = 0.12, 0.12       # where a parted mouth's dark corner is looked for, about the corner found
-WEDGE_OUT = 0.00                          # how far beyond the corner found its darkest column may lie
-WEDGE_KEEP = 0.7                          # the wedge is walked while this share of its darkness holds
-WEDGE_CONTRAST = 30.0                     # how dark (gray levels below its column's median) a corner wedge is
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
+DARK_TOUCH = 2                            # rows beside the opening's run where that dark inside may start
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -55,6 +59,11 @@ LINE_SPAN = 0.7
 COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 
 
+#: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
+_MOUTH4 = _idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")
+_MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
+
+
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
                    end_share=0.0):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
@@ -63,7 +72,19 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
     `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
     each end then comes back to the outermost column at that share of its side's
     darkest contrast.
-    Returns ((u, v) left end, (u, v) right end) or None."""
+    Returns ((u, v) left end, (u, v) right end) or None. In one kernel
+    (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
+    ends = np.empty(4)
+    found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
+                              max_step * S, end_share, 0.1 * S, ends)
+    if found >= 0:
+        return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
+    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share)
+
+
+def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
+                             end_share=0.0):
+    """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
         return None
@@ -97,7 +118,7 @@ def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
     """(row0, row1, col0, col1) of the mouth's colour window in the patch: the lips'
     window (`below` = 0.12, what the colour blob and the opening read) and, by default,
     the skin under the lower lip (`lip_edge`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")]
+    mean = expect[_MOUTH4]
     return _window(mean[0, 0] - 0.2 * S, mean[1, 0] + 0.2 * S, mean[2, 1] - 0.12 * S, mean[3, 1] + below * S)
 
 
@@ -105,8 +126,7 @@ def _lip_blob(redness, expect):
     """Mask of the lips (the reddest p-tile of the mouth window, labelled) and its offset.
 
     `redness` is the Lab a* of the mouth window only (see `mouth_window`)."""
-    mean = expect[_idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-                       "lip_upper_inner", "lip_lower_inner")]
+    mean = expect[_MOUTH6]
     r0, r1, c0, c1 = mouth_window(expect, 0.12)
     sub = np.ascontiguousarray(255 - redness[:r1 - r0])
     if sub.size < 100:
@@ -120,11 +140,18 @@ def _lip_blob(redness, expect):
     d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
     k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
     # with it, the components at least 0.15 of its size and within 0.2 eye distances of it
+    # (one kernel; `kept_components_reference` is its NumPy way)
+    return TK.kept_components(labels, stats, cent, k, 0.15, 0.2 * S, np.empty(labels.shape, np.bool_)), r0, c0
+
+
+def kept_components_reference(labels, stats, cent, k, share, reach):
+    """`_track_kernels.kept_components` in NumPy (the expressions `_lip_blob` used): its oracle."""
+    n = len(stats) - 1
     kept = np.zeros(n + 1, bool)
-    kept[1:] = ((stats[1:n + 1, 4] >= 0.15 * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < 0.2 * S)
-                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < 0.2 * S))
+    kept[1:] = ((stats[1:n + 1, 4] >= share * stats[k, 4]) & (np.abs(cent[1:n + 1, 0] - cent[k, 0]) < reach)
+                & (np.abs(cent[1:n + 1, 1] - cent[k, 1]) < reach))
     kept[k] = True
-    return kept[labels], r0, c0
+    return kept[labels]
 
 
 def _opening(redness, col, row, gray=None):
@@ -172,10 +199,13 @@ def _dark_inside(lum, a, b, up, down):
     """The opening rows a..b-1 widened by the dark inside of the mouth that touches
     them: a wide-open mouth's inside is dark but about as red as pale lips, so the
     redness alone stops inside it (franck laughing: the lower lip found halfway down
-    the gap). The darkest row of the run, if it is CAVITY_CONTRAST below both lips'
+    the gap). The darkest row of the run or of the DARK_TOUCH rows next to it (the
+    redness's run can stop a row short of a cavity whose top is as red as the lips:
+    franck's opening slope 0.61 -> 0.68 against the reference), if it is CAVITY_CONTRAST below both lips'
     brightness (at their reddest rows `up`, `down`), is walked out on each side while
     the column stays darker than halfway to that lip. lum: the column's luminance."""
-    dark = a + int(np.argmin(lum[a:b]))
+    lo, hi = max(a - DARK_TOUCH, up + 1), min(b + DARK_TOUCH, down)
+    dark = lo + int(np.argmin(lum[lo:hi]))
     if min(lum[up], lum[down]) - lum[dark] < CAVITY_CONTRAST:
         return a, b
     prof = np.ascontiguousarray(lum[up:down + 1])
@@ -217,37 +247,6 @@ def lip_edge(redness, col, row, step):
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
 
 
-def corner_wedge(gray, corner, step, limit):
-    """A parted mouth's corner (u, v patch pixels) taken out to the end of its dark
-    wedge: near the corner found (not more than WEDGE_OUT * S beyond it), the column whose darkest row (within WEDGE_ROWS * S of
-    the corner's row) is darkest, walked `step` (-1 left, +1 right) while each column
-    stays dark (WEDGE_KEEP of that contrast) and its darkest row continuous, up to the
-    column `limit` (the lips' colour's end: the dark runs on into the cheeks' creases). A smile
-    with teeth has no dark line between the lips and its lip colour ends short of the
-    corners (the astronaut's corners were found 0.06-0.08 eye distances inside and 0.1
-    below MediaPipe's), but the mouth's corners are the darkest spots beside the teeth.
-    Returns the corner unchanged where no dark wedge is found, or it ends inside it."""
-    u, v = corner
-    c0, c1 = int(u - WEDGE_COLS * S), int(u + WEDGE_COLS * S) + 1
-    if c0 < 0 or c1 > gray.shape[1]:
-        return corner
-    rows = np.empty(c1 - c0)
-    contrast = np.empty(c1 - c0)
-    K.column_band_minima(gray, c0, c1, 1, int(v - WEDGE_ROWS * S), int(v + WEDGE_ROWS * S) + 1, rows, contrast)
-    cols = np.arange(c0, c1)
-    inward = np.flatnonzero((cols - u) * step <= WEDGE_OUT * S)     # not beyond the corner: a cheek's crease
-    i = int(inward[np.argmax(contrast[inward])])
-    if contrast[i] < WEDGE_CONTRAST:
-        return corner
-    peak = contrast[i]
-    while (0 <= i + step < len(rows) and (c0 + i + step - limit) * step <= 0
-           and contrast[i + step] >= WEDGE_KEEP * peak and abs(rows[i + step] - rows[i]) <= 2):
-        i += step
-    if (c0 + i + 0.5 - u) * step < 0:          # a darker spot inside: the corner found stays
-        return corner
-    return (c0 + i + 0.5, rows[i] + 0.5)
-
-
 def _inner_lips(gray, redness, col, vc, r0, c0):
     """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
     at row `vc`: the opening from the darkest row, or from the least red one near the
@@ -267,6 +266,8 @@ def _inner_lips(gray, redness, col, vc, r0, c0):
         return row + 0.5, row + 0.5
     a, b = max(gaps, key=lambda g: g[1] - g[0])
     return a + r0, b + r0
+
+
 
 
 def _cols(img, start, stop):
@@ -315,7 +316,8 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
     return None
 
 
-def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line"):
+def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
+               parted: str = "valley", upper_edge: bool = True):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -323,13 +325,15 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     p-tile, labelled). The corners are the ends of the dark line, or of the lips'
     colour where the line is not found (`corners` "line", see `CORNER_CUES`;
     "colour": the colour's ends first wherever it holds both lips, the earlier way);
-    the outer lip points are the top and bottom of the lips' colour at the midline;
+    a parted mouth's corners are then taken out along the valley where the lips meet
+    (`parted` "valley") or to the end of the dark corner wedge ("wedge", see
+    `PARTED_CORNERS`); the outer lip points are the lips' edges in their redness
+    profile at the midline (`lip_edge`; `upper_edge` False: the upper one at the top
+    of the lips' colour, the earlier way, which photo targets keep);
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth).
     """
-    names = ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
-             "lip_upper_inner", "lip_lower_inner")
-    mean = expect[_idx(*names)]
+    mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
     conf = np.zeros(6)
     below = redness                              # with the skin under the lower lip
@@ -348,8 +352,12 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0)
     if lower_in - upper_in >= PARTED * S and lip_c0 >= 0:     # no corner beyond the lips' colour
-        out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
-        out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
+        if parted == "valley":
+            out[0] = valley_tip(gray, out[0], -1, lip_c0 + c0)
+            out[1] = valley_tip(gray, out[1], +1, lip_c1 + c0)
+        else:
+            out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
+            out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
     top = bot = None
     if lips is not None:
         first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))
@@ -359,10 +367,15 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])
     thick_lo = (mean[3, 1] - mean[5, 1])
+    if upper_edge:               # the upper lip's edge from its profile, as the lower lip's
+        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1)
+        top = edge + r0 if edge is not None else top
     out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
     edge = lip_edge(below, col - c0, int(lower_in) - r0, +1)
     if edge is not None:
         bot = edge + r0
+    elif bot is not None and bot - lower_in > CLOSED_LIP_MAX * thick_lo and lower_in - upper_in < PARTED * S:
+        bot = None                # no lip that thick on a closed mouth: the colour ran into the chin's shading
     out[3] = (uc, bot if bot is not None and bot > lower_in + 0.02 * S else lower_in + thick_lo)
     out[4], out[5] = (uc, upper_in), (uc, lower_in)
     conf[2:6] = 0.6
