@@ -6,7 +6,7 @@ import pytest
 
 import shared_data as D
 from streamface.vision import _eye_reference as R
-from streamface.vision import eyes
+from streamface.vision import eye_levels, eyes
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision.shape import Similarity
 
@@ -217,7 +217,7 @@ def test_a_spread_reading_teaches_no_level_while_the_other_eye_is_closed():
             eo.learn_levels("r", other_open)
         return np.array([x.level for x in eo.levels["r"]])
 
-    spread = (9.5, 9.5 * eyes.EDGE_SPREAD + 2.0, 0.5)     # band, edges, shape
+    spread = (9.5, 9.5 * eye_levels.EDGE_SPREAD + 2.0, 0.5)     # band, edges, shape
     usual = (9.5, 9.5, 0.5)
     assert np.allclose(levels_after(spread, other_open=False), [10.0, 10.0, 0.8])
     for moved in (levels_after(spread, other_open=True), levels_after(usual, other_open=False),
