@@ -69,7 +69,7 @@ def clip_rows(clip: str, work: Path) -> list[str]:
     pts = pts[:len(ref)]
     ours, theirs = normalised_by(pts, ref), normalised_by(ref, ref)
     m = expression_measures(theirs)
-    pitch = z["poses"][:len(ref), 1]
+    pitch = z["poses"][:len(ref), 1] if "poses" in z.files else np.zeros(len(ref))   # no poses: no pitch share
     covs = {"pitch": pitch[:, None], "mouth width": m[:, [1]], "eyes": m[:, 5:7]}
     covs["all three"] = np.concatenate(list(covs.values()), axis=1)
     rows = []
