@@ -3,7 +3,7 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-lip-carry]
-                                  [--mouth teeth|upper-teeth|squeezed]
+                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -92,7 +92,8 @@ def normalised(points: np.ndarray) -> np.ndarray:
 
 
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True, shut_eyes: bool = True, mouth: str = "teeth", lip_carry: bool = True):
+              adaptive: bool = True, shut_eyes: bool = True, mouth: str = "teeth", lip_carry: bool = True,
+              head_depth: str = "real"):
     """One pipeline pass over a clip, rendering its first target into `out_video`.
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
@@ -100,7 +101,8 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     target = load_target(first_target, mouth=mouth)
-    renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, lip_carry=lip_carry)
+    renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, lip_carry=lip_carry,
+                              head_depth=head_depth)
     pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
@@ -217,7 +219,8 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral, not args.no_shut_eyes, args.mouth, not args.no_lip_carry)
+                        not args.fixed_neutral, not args.no_shut_eyes, args.mouth, not args.no_lip_carry,
+                        args.head_depth)
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -234,7 +237,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
         if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
             synth = TargetRenderer(None, target, samples=4, shut_eyes=not args.no_shut_eyes,
-                                   lip_carry=not args.no_lip_carry)
+                                   lip_carry=not args.no_lip_carry, head_depth=args.head_depth)
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
                         poses=res.get("poses"))              # the same head motion as the first target
         model_m = target_model_measures(res, target)
@@ -315,6 +318,8 @@ def main(argv=None) -> int:
                     help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
+    ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
+                    help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")
     ap.add_argument("--json", default=None, help="write every score here")
     args = ap.parse_args(argv)

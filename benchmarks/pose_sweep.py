@@ -160,6 +160,23 @@ def observe(args) -> int:
     print(f"{'':8s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}")
     for j, name in enumerate(("yaw", "pitch", "roll")):
         print(f"{name:8s} " + " ".join(f"{coef[i, j]:7.3f}" for i in range(3)))
+    return print_leak(observer, rows, cmd, ok) if args.leak else 0
+
+
+def print_leak(observer, rows: list, cmd: np.ndarray, ok: np.ndarray) -> int:
+    """Print the observer's expression measures (frontalised as it does) regressed on the
+    commanded yaw, pitch and roll: what a pure rotation of a still face reads as, per
+    10 degrees (eye distances; 0 would be no leak)."""
+    k = FPS
+    frames, _ = observer.frontal_measures(rows, k)
+    m = observer.table(frames, len(cmd))
+    m = m - np.nanmedian(m[:k], 0)
+    ok = ok & np.isfinite(m).all(1)
+    coef, *_ = np.linalg.lstsq(np.c_[cmd[ok], np.ones(ok.sum())], m[ok], rcond=None)
+    print(f"expression read per 10 degrees commanded ({ok.sum()} frames)")
+    print(f"{'':12s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}")
+    for j, name in enumerate(observer.MEASURES):
+        print(f"{name:12s} " + " ".join(f"{10 * coef[i, j]:7.3f}" for i in range(3)))
     return 0
 
 
@@ -175,6 +192,7 @@ def main(argv=None) -> int:
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")
+    o.add_argument("--leak", action="store_true", help="also the expression measures read per degree of rotation")
     a = ap.parse_args(argv)
     return render(a) if a.mode == "render" else observe(a)
 

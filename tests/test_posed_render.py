@@ -192,7 +192,9 @@ def test_a_nod_is_drawn_on_the_pitch_relief_and_a_turn_on_the_full_relief():
         assert np.allclose(drawn(pose, pitch_relief=2.0), drawn(pose, pitch_relief=3.0))
     mixed = np.r_[15.0, -10.0, 5.0]
     assert np.allclose(drawn(mixed, pitch_relief=3.0), drawn(mixed))
-    assert np.allclose(drawn(mixed, pitch_relief=9.0), drawn(mixed))      # at most the relief
+    # a nod drawn deeper than the turn: the nose lifts more, a turn is drawn as before
+    assert lift(4.0, point) - lift(4.0, flat) > bump[2] and np.allclose(
+        drawn(np.r_[20.0, 0, 0], pitch_relief=4.0), drawn(np.r_[20.0, 0, 0]))
     assert not np.allclose(drawn(mixed, pitch_relief=2.0), drawn(mixed))
 
 

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from streamface.model.face import FaceModel
+from streamface.render import head_depth as real
 from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
 
 #: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
@@ -79,15 +80,16 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     a turn about the image's vertical stays one (unconjugated, franck_neutral.png's
     8.7-degree tilt made the observer read 0.20 degrees of yaw per degree of nod).
 
-    `pitch_relief` (None: `relief`; at most `relief`) is the depth scale a nod is drawn
-    with: the face is nodded deepened by it, then deepened to `relief` and turned
-    (`PITCH_RELIEF`)."""
+    `pitch_relief` (None: `relief`) is the depth scale a nod is drawn with: the face is
+    nodded deepened by it, then its depth scaled to `relief` and turned (`PITCH_RELIEF`;
+    a photo target at a real head's depth nods deeper than it turns,
+    `render.head_depth`)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
     turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
     nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
-    k = relief if pitch_relief is None else min(pitch_relief, relief)
-    # the nod sees the face deepened by k; the deepening after it (to `relief` in all)
+    k = relief if pitch_relief is None else pitch_relief
+    # the nod sees the face deepened by k; the scaling after it (to `relief` in all)
     # moves points along the line of sight only, unseen until the head also turns
     A = p[5] * turn @ relief_matrix(relief / k, slant) @ nod @ relief_matrix(k, slant)
     m = np.eye(4)
@@ -177,15 +179,25 @@ class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
     def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(),
-                 relief: float = RENDER_RELIEF, pitch_relief: float = PITCH_RELIEF):
+                 relief: float | None = None, pitch_relief: float | None = None, depth=None):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
-        relief: the model's depth scale when it turns (`RENDER_RELIEF`); pitch_relief:
-        when it nods (`PITCH_RELIEF`, as `relief`; lower: the nod drawn shallower)."""
-        self.limits, self.relief, self.pitch_relief = limits, relief, pitch_relief
+        relief: the drawn depth's scale when it turns (None: `RENDER_RELIEF`, or with
+        `depth` its `DRAWN_RELIEF`); pitch_relief: when it nods (None: `PITCH_RELIEF`,
+        or `DRAWN_PITCH_RELIEF`; lower: the nod drawn shallower); depth: the target's
+        `render.head_depth.HeadDepth` when it is drawn at a real head's depth (its
+        slant is the real depth's), None at the model's own."""
+        plain = depth is None
+        self.relief = relief if relief is not None else RENDER_RELIEF if plain else real.DRAWN_RELIEF
+        self.pitch_relief = pitch_relief if pitch_relief is not None else \
+            PITCH_RELIEF if plain else real.DRAWN_PITCH_RELIEF
+        self.limits = limits
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
-        self.slant = depth_slant(model.vertices)
+        drawn = model.vertices.copy()
+        if not plain:
+            drawn[:, 2] += depth.offset
+        self.slant = depth_slant(drawn)
         if target is not None:
             h, w = target.image.shape[:2]
             self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])

@@ -15,10 +15,15 @@ from streamface.render.cavity import FollowingCavity
 from streamface.render.lip_carry import LipCarry
 from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
+from streamface.render.head_depth import HeadDepth
 from streamface.render.closed_lids import ShutLids
 from streamface.render.posed import PosedHead
 from streamface.render.shut_layer import ShutLayer
 from streamface.render.renderer import Renderer, View
+
+
+#: How a photo target's head is drawn in depth (`TargetRenderer`'s head_depth).
+HEAD_DEPTHS = ("real", "relief")
 
 
 class TargetRenderer:
@@ -51,6 +56,10 @@ class TargetRenderer:
     unfold : bool
         A photo target's folded skin triangles are smoothed out before drawing
         (`render.unfold`); False: drawn folded, as before.
+    head_depth : str
+        "real": a photo target is drawn at a real head's depth, turned with its relief
+        doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
+        The generic model is always drawn at its own depth.
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -59,7 +68,7 @@ class TargetRenderer:
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
-                 unfold: bool = True):
+                 unfold: bool = True, head_depth: str = "real"):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -76,7 +85,10 @@ class TargetRenderer:
             self.renderer.set_view(View.from_affine(crop_affine(crop, (w, h), target.to_image.matrix())))
             self.renderer.set_background_rect(texture_rect(crop, (iw, ih)))
             self.crop = crop
-        self.head = PosedHead(model, self.renderer, target)
+        if head_depth not in HEAD_DEPTHS:
+            raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
+        self.depth = HeadDepth(model) if target is not None and head_depth == "real" else None
+        self.head = PosedHead(model, self.renderer, target, depth=self.depth)
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
@@ -86,6 +98,11 @@ class TargetRenderer:
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.unfold = Unfold(model) if target is not None and unfold else None
+        if self.depth is not None:
+            self._drawn = np.empty_like(model.vertices)
+            for name in model.parts:
+                if name.startswith("eyeball"):
+                    self.renderer.move_part(name, self.depth.part(name, model.parts[name].vertices))
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
@@ -132,17 +149,22 @@ class TargetRenderer:
         if self.unfold is not None:
             self.unfold.apply(self._verts)
         if self.cavity is not None:
-            self.renderer.move_part("mouth_cavity", self.cavity.vertices(self._verts))
+            self.renderer.move_part("mouth_cavity", self._in_depth("mouth_cavity", self.cavity.vertices(self._verts)))
         if self.teeth is not None:
-            self.renderer.move_part("teeth", self.teeth.vertices(self._verts, self._teeth_verts))
+            self.renderer.move_part("teeth", self._in_depth("teeth", self.teeth.vertices(self._verts, self._teeth_verts)))
+        verts = self._verts if self.depth is None else self.depth.skin(self._verts, self._drawn)
         self.last_deform_s = time.perf_counter() - t0
         if self.shut_lids is not None:
             if self.shut_lids.update(params, self._verts):
                 self._shut_layer.write(self.shut_lids.weights, self.shut_lids.uv)
             else:
                 self._shut_layer.active = False
-        m, backdrop = self.head.frame(self._verts, pose)
+        m, backdrop = self.head.frame(verts, pose)
         if self.target is None:
-            return self.renderer.render(self._verts, model_matrix=m)
-        return self.renderer.render(self._verts, mode="textured", background_image=True,
+            return self.renderer.render(verts, model_matrix=m)
+        return self.renderer.render(verts, mode="textured", background_image=True,
                                     model_matrix=m, backdrop=backdrop)
+
+    def _in_depth(self, name: str, vertices: np.ndarray) -> np.ndarray:
+        """A part's vertices at the drawn depth (`render.head_depth`), or as they are."""
+        return vertices if self.depth is None else self.depth.part(name, vertices)

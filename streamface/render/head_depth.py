@@ -1,0 +1,152 @@
+"""The depth a posed photo target is drawn with: a real head's, not the model's deepened.
+
+    depth = HeadDepth(target.model)            # once per target
+    depth.skin(deformed, out)                  # (N, 3): z moved onto the real head's
+    depth.part("mouth_cavity", verts)          # a part's vertices, moved the same
+
+The generic model's depth is a smooth analytic surface (`tools/build_face_model.py`)
+about a third as deep as a head, but for its nose; drawn turned and nodded with its
+relief tripled (`render.posed.RENDER_RELIEF`), its lips stood at the depth of the
+outer eye corners, its nose 2.4 times a head's, its brows and chin behind their
+places. An observer that knows real heads (MediaPipe, `../shared/tools/fidelity.py`)
+takes each frame's turn back out at a real head's depths: the drawn lips, chin and
+brows moved against what it expected and it read a nod as expression (per 10 degrees
+of a still astronaut's nod: corner lift -0.025, mouth opening -0.028 eye distances).
+
+Here every skin vertex is drawn at the depth a head has where its generic counterpart
+lies (`real_depth`: a profile from approximate adult proportions, each constant named
+below; no face mesh or tracker output), the expression's own motion in depth added;
+the mouth's bowl and teeth move by the offset of the skin nearest them, an eyeball
+whole by the skin's at its centre, so what lay behind the skin still does. The head
+is then turned and nodded with `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF` about the
+drawn depth's slant, through `render.posed.head_matrix`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+from streamface.points import POINT_INDEX
+
+#: The drawn depth's scale when the head turns, and when it nods. MediaPipe's depth is
+#: flatter than its image scale. With the first version's depth map (built from
+#: MediaPipe's landmarks of the shared clips; not shipped), drawn at 1 a still
+#: astronaut's turn and nod read 0.65 and 0.61 of what was drawn (obama.jpg 0.51 and
+#: 0.48; `benchmarks/pose_sweep.py`), and at 2 the three franck runs' and cap12's yaw
+#: slopes came out 1.23-1.41 (1.16-1.25 at main's relief 3), their pitch slopes
+#: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod.
+DRAWN_RELIEF = 1.8
+DRAWN_PITCH_RELIEF = 2.0
+#: The share of the real head's depth (about the map's 0, at the eyes) the brows are
+#: drawn with: over `BROW_BAND` (y from, full, full, to; eye distances above the eye
+#: line) beside the midline (|x| from BROW_SIDE[0], fully from BROW_SIDE[1]; the
+#: glabella and the forehead above are the observer's rigid points and keep the full
+#: depth). With the first version's map, at the full depth a nod read as lowered
+#: brows: per 10 degrees of a still photo's nod -0.009 / -0.007 (r / l) on franck_neutral.png, -0.008 / -0.008 on obama.jpg,
+#: and over franck's whole clip onto his own photo -0.015 / -0.017; with the whole
+#: forehead at half the depth +0.008 / +0.008 and +0.014 / +0.010 on sbia1a_neutral.png
+#: (the astronaut +0.005 / +0.012 at the full depth, +0.015 / +0.018 at half); this
+#: band at 0.7: franck_neutral.png +0.001 / +0.003, obama.jpg +0.002 / +0.002,
+#: sbia1a_neutral.png +0.010 / +0.006, the astronaut +0.018 / +0.021.
+BROW_DEPTH = 0.7
+BROW_BAND = (0.05, 0.15, 0.40, 0.50)
+BROW_SIDE = (0.10, 0.20)
+#: How far (model units) a part vertex looks for the skin whose offset it takes.
+PART_REACH = 0.05
+
+
+#: A head's depth from approximate adult proportions (eye distances: the outer eye
+#: corners' distance, about 9 cm; z toward the camera, 0 at the outer eye corners;
+#: y up from their line). No face mesh or tracker output is used. The face's midline
+#: without the nose, (height, depth) knots, linear between: the forehead's top receding
+#: (0.10), its front at the brows' height (0.20), between the eyes under the bridge
+#: (0.12: the inner eye corners come out about 0.1, 1 cm ahead of the outer), the upper
+#: jaw under the nose (0.22), the upper lip (0.33, about 3 cm ahead of the outer eye
+#: corners), the mouth's line (0.28), the lower lip (0.30), the fold under it (0.20), the
+#: chin (0.24) and under it (0.0).
+MIDLINE = ((0.70, 0.10), (0.30, 0.20), (0.0, 0.12), (-0.45, 0.22), (-0.74, 0.33), (-0.84, 0.28),
+           (-0.95, 0.30), (-1.08, 0.20), (-1.25, 0.24), (-1.45, 0.0))
+#: How fast the face falls away to the sides at each height: depth lost = CURVE x^2, knots
+#: (height, CURVE): the forehead (0.4, 0.3 at the brows: the mid brows about 0.14 ahead
+#: of the outer eye corners), the eye line (0.48: its outer corners at 0), the cheekbones
+#: (0.6), the mouth (1.4: the teeth's arch; the corners, 0.3 out, about 0.13 behind the
+#: lips) and the chin and jaw (1.5).
+CURVE = ((0.70, 0.4), (0.30, 0.3), (0.0, 0.48), (-0.45, 0.6), (-0.80, 1.4), (-1.25, 1.5), (-1.45, 1.5))
+#: The nose on the midline, (height, height above the face) knots: from the bridge (0 at
+#: 0.15 above the eye line, 0.15 at it: the bridge 0.27 ahead of the outer eye corners)
+#: down the ridge to the tip (0.28 at 0.45 below the eye line: the tip 0.5 ahead, about
+#: 4.5 cm) and back to the lip (0 at 0.58 below); NOSE_WIDTH: its across-profile's
+#: Gaussian width (the alae about 0.17 to each side).
+NOSE = ((0.15, 0.0), (0.0, 0.15), (-0.30, 0.26), (-0.45, 0.28), (-0.58, 0.0))
+NOSE_WIDTH = 0.08
+#: Beyond the outer eye corners (|x| > SIDE_FROM) the temples and the cheeks' sides turn
+#: back toward the ears: SIDE_FALL (|x| - SIDE_FROM)^2 more (the face's outline, 0.8 out,
+#: about 0.5 behind the outer eye corners); the deepest they fall is SIDE_FLOOR.
+SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
+
+
+def _knots(y: np.ndarray, knots) -> np.ndarray:
+    ky, kz = np.array(knots, float)[::-1].T                 # increasing heights
+    return np.interp(y, ky, kz)
+
+
+def real_depth(xy: np.ndarray) -> np.ndarray:
+    """A head's depth (K,) at points (K, 2) of the eye frame (eye distances, y up; 0
+    at the outer eye corners, toward the camera): the face's midline (`MIDLINE`)
+    falling away to the sides (`CURVE`, `SIDE_FALL`), the nose on it (`NOSE`), at least
+    `SIDE_FLOOR`."""
+    x, y = xy[:, 0], xy[:, 1]
+    z = _knots(y, MIDLINE) - _knots(y, CURVE) * x ** 2
+    z = z + _knots(y, NOSE) * np.exp(-0.5 * (x / NOSE_WIDTH) ** 2)
+    z = z - SIDE_FALL * np.maximum(np.abs(x) - SIDE_FROM, 0.0) ** 2
+    return np.maximum(z, SIDE_FLOOR)
+
+
+def brow_share(xy: np.ndarray) -> np.ndarray:
+    """(K,) in [0, 1]: how much each point (K, 2) of the eye frame lies in the brows'
+    band (`BROW_BAND`, `BROW_SIDE`), ramped linearly at its edges."""
+    y0, y1, y2, y3 = BROW_BAND
+    rise = np.clip((xy[:, 1] - y0) / (y1 - y0), 0.0, 1.0) * np.clip((y3 - xy[:, 1]) / (y3 - y2), 0.0, 1.0)
+    return rise * np.clip((np.abs(xy[:, 0]) - BROW_SIDE[0]) / (BROW_SIDE[1] - BROW_SIDE[0]), 0.0, 1.0)
+
+
+class HeadDepth:
+    """A photo target's skin and parts moved in depth onto a real head's; see the module."""
+
+    def __init__(self, model: FaceModel):
+        """model: the target's personal model (fitted from the generic one: its vertex
+        i is the generic vertex i, whose position picks the real depth)."""
+        generic = model.generic if model.generic is not None else model
+        eyes = model.feature_points[[POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]]]
+        xy = generic.vertices[:, :2]
+        drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
+        # the outer eye corners stay at the model's depth (the pivot is placed from them)
+        self.offset = drawn - drawn[eyes].mean() + model.vertices[eyes, 2].mean() - model.vertices[:, 2]
+        self._skin_xy = model.vertices[:, :2]
+        self._part_offsets = {n: self._offsets_at(p.vertices[:, :2]) for n, p in model.parts.items()}
+        for n, p in model.parts.items():            # an eyeball moves whole, by the skin at its centre
+            if n.startswith("eyeball"):
+                centre = p.vertices[:, :2].mean(axis=0, keepdims=True)
+                self._part_offsets[n] = np.full(len(p.vertices), self._offsets_at(centre)[0])
+
+    def _offsets_at(self, xy: np.ndarray) -> np.ndarray:
+        """(K,): the mean offset of the skin vertices within PART_REACH of each point
+        (K, 2), weighted by nearness; the nearest one's where none is."""
+        d2 = ((xy[:, None, :] - self._skin_xy[None]) ** 2).sum(-1)
+        w = np.exp(-0.5 * d2 / PART_REACH ** 2)
+        s = w.sum(1)
+        nearest = self.offset[np.argmin(d2, axis=1)]
+        return np.where(s > 1e-6, (w @ self.offset) / np.maximum(s, 1e-12), nearest)
+
+    def skin(self, vertices: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """The deformed skin (N, 3) at the real head's depth, written into out (N, 3)."""
+        np.copyto(out, vertices)
+        out[:, 2] += self.offset
+        return out
+
+    def part(self, name: str, vertices: np.ndarray) -> np.ndarray:
+        """A part's vertices (K, 3) (its rest vertex count) moved in depth with the skin
+        around them (a new array)."""
+        out = np.array(vertices, np.float32)
+        out[:, 2] += self._part_offsets[name]
+        return out

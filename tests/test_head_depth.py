@@ -1,0 +1,91 @@
+"""A posed photo target drawn at a real head's depth (render.head_depth)."""
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface import params as P
+from streamface.model.face import load_generic
+from streamface.points import POINT_INDEX
+from streamface.render.head_depth import HeadDepth, real_depth
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+
+
+def test_the_profile_passes_its_knots_and_falls_away_to_the_sides():
+    from streamface.render.head_depth import MIDLINE, NOSE, SIDE_FLOOR
+    for y, z in MIDLINE:
+        nose = dict(NOSE).get(y, 0.0) if y <= 0.15 else 0.0
+        assert np.isclose(real_depth(np.array([[0.0, y]]))[0], z + nose) or not -0.58 <= y <= 0.15
+    ys = np.linspace(-1.4, 0.7, 30)
+    for x0, x1 in ((0.0, 0.3), (0.3, 0.6), (0.6, 0.9)):
+        assert np.all(real_depth(np.c_[np.full(30, x1), ys]) < real_depth(np.c_[np.full(30, x0), ys]))
+    assert real_depth(np.array([[3.0, 0.0]]))[0] == SIDE_FLOOR
+    assert np.isclose(real_depth(np.array([[0.5, 0.0]]))[0], 0.0, atol=1e-6)     # the outer eye corners
+
+
+def test_the_map_is_a_heads_shape_where_the_generic_model_is_flat():
+    """The facts the drawn head is for: the lips well in front of the mouth's corners
+    (the generic model's lips stood 0.05 in front of its corners), the
+    nose tip about half an eye distance in front of the eyes, the brows and the chin
+    in front of the outer eye corners."""
+    at = lambda x, y: float(real_depth(np.array([[x, y]]))[0])            # noqa: E731
+    lips, corner = at(0.0, -0.74), 0.5 * (at(-0.3, -0.78) + at(0.3, -0.78))
+    assert lips - corner > 0.1 and lips > 0.25
+    assert 0.4 < at(0.0, -0.42) < 0.7
+    assert at(-0.45, 0.27) > 0.05 and at(0.45, 0.27) > 0.05
+    assert at(0.0, -1.3) > 0.05
+    g = load_generic()
+    fp = lambda n: g.vertices[g.feature_points[POINT_INDEX[n]]]           # noqa: E731
+    assert fp("lip_upper_outer")[2] - fp("mouth_r_corner")[2] < 0.1       # the model's own: flat
+
+
+@needs_data
+def test_the_drawn_skin_lies_on_the_real_head_and_the_parts_keep_their_place_behind_it():
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    model = target.model
+    depth = HeadDepth(model)
+    drawn = depth.skin(model.vertices, np.empty_like(model.vertices))
+    assert np.allclose(drawn[:, :2], model.vertices[:, :2])
+    eyes = [model.feature_points[POINT_INDEX[n]] for n in ("eye_r_outer", "eye_l_outer")]
+    assert np.isclose(drawn[eyes, 2].mean(), model.vertices[eyes, 2].mean())   # the eyes' depth is the model's
+    fp = lambda n: drawn[model.feature_points[POINT_INDEX[n]]]            # noqa: E731
+    assert fp("lip_upper_outer")[2] - fp("mouth_r_corner")[2] > 0.1
+    # an eyeball behind the lids stays behind them: its front against the skin at the eye's centre
+    for side in ("r", "l"):
+        ball = depth.part(f"eyeball_{side}", model.parts[f"eyeball_{side}"].vertices)
+        rest = model.parts[f"eyeball_{side}"].vertices
+        centre = rest[:, :2].mean(axis=0)
+        skin = np.argsort(np.linalg.norm(model.vertices[:, :2] - centre, axis=1))[:3]
+        gap_rest = model.vertices[skin, 2].mean() - rest[:, 2].max()
+        gap_drawn = drawn[skin, 2].mean() - ball[:, 2].max()
+        assert abs(gap_drawn - gap_rest) < 0.03
+
+
+@needs_data
+def test_a_still_target_is_drawn_as_before_and_a_nod_moves_its_lips_as_a_heads():
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    real = TargetRenderer((256, 256), target, samples=0)
+    plain = TargetRenderer((256, 256), target, samples=0, head_depth="relief")
+    prm = P.zeros()
+    prm[P.CHANNEL_INDEX["orbicularis_oris_vertical"]] = 0.6
+    a, b = real.render(prm).copy(), plain.render(prm).copy()
+    assert (np.abs(a.astype(int) - b).max(axis=2) > 8).mean() < 1e-3      # unposed: the same image
+    # nodded, the lips move against the corners as a real head's, in front of them
+    fp = lambda n: target.model.feature_points[POINT_INDEX[n]]             # noqa: E731
+    lip, corner = fp("lip_upper_outer"), fp("mouth_r_corner")
+    pose = np.r_[0, 10.0, 0, 0, 0, 1]
+
+    def lift(r, verts):
+        m, _ = r.head.frame(verts, pose)
+        y = verts @ m[1, :3] + m[1, 3]
+        return (y[lip] - y[corner]) - (verts[lip, 1] - verts[corner, 1])
+
+    v = target.model.vertices
+    assert abs(lift(real, real.depth.skin(v, np.empty_like(v)))) > 1.3 * abs(lift(plain, v))
+    with pytest.raises(ValueError, match="head_depth"):
+        TargetRenderer((64, 64), target, samples=0, head_depth="deep")
