@@ -37,8 +37,10 @@ class OpenLevel:
             self.level *= 1.0 + LEVEL_STEP * (1.0 if x > self.level else -1.0)
 
     def value(self) -> float:
-        """The level (the median so far before LEVEL_FRAMES values)."""
-        return self.level if self.level is not None else float(np.median(self.first))
+        """The level (the median so far before LEVEL_FRAMES values; NaN before the first)."""
+        if self.level is not None:
+            return self.level
+        return float(np.median(self.first)) if self.first else float("nan")
 
 
 def teaches(measures: tuple, openness: float, open_at: float, other_open: bool, both_open: bool = True) -> bool:
