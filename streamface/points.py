@@ -31,7 +31,7 @@ EYE_R = tuple(POINT_INDEX[f"eye_r_{s}"] for s in
 EYE_L = tuple(POINT_INDEX[f"eye_l_{s}"] for s in
               ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer"))
 
-_EYES = np.array([EYE_R, EYE_L])
+EYES = np.array([EYE_R, EYE_L])                 # (2, 6) each eye's six EAR points, right then left
 
 #: Parts of the face, for per-part error reports.
 PARTS: dict[str, tuple[int, ...]] = {
@@ -109,7 +109,7 @@ def eye_aspect_ratio(points: np.ndarray) -> np.ndarray:
     ndarray, shape (2,)
         [right, left]; NaN where a point is missing or the corners coincide.
     """
-    p = np.asarray(points, float)[_EYES]                          # (2, 6, 2)
+    p = np.asarray(points, float)[EYES]                          # (2, 6, 2)
     d = np.hypot(*(p[:, [1, 2, 0]] - p[:, [5, 4, 3]]).transpose(2, 0, 1))   # (2, 3)
     with np.errstate(invalid="ignore", divide="ignore"):
         ear = (d[:, 0] + d[:, 1]) / (2.0 * d[:, 2])

@@ -1,7 +1,7 @@
 """The tracker's kernels against their NumPy oracles (`_track_reference.py`)."""
 import numpy as np
 
-from streamface.points import eye_aspect_ratio
+from streamface.points import EYES, eye_aspect_ratio
 from streamface.vision import _track_kernels as TK
 from streamface.vision import _track_reference as REF
 from streamface.vision import extract as EX
@@ -29,9 +29,9 @@ def _points(rng, n=26):
     p = rng.normal(200, rng.choice([1.0, 30.0]), (n, 2))
     p[rng.random(n) < 0.08, rng.integers(0, 2)] = np.nan
     if rng.random() < 0.1:                                   # coinciding corners
-        p[EX._EAR_IDX[0, 3]] = p[EX._EAR_IDX[0, 0]]
+        p[EYES[0, 3]] = p[EYES[0, 0]]
     if rng.random() < 0.1:                                   # a shut eye: lids on each other
-        p[EX._EAR_IDX[1, [1, 2]]] = p[EX._EAR_IDX[1, [5, 4]]]
+        p[EYES[1, [1, 2]]] = p[EYES[1, [5, 4]]]
     return p
 
 
@@ -47,9 +47,9 @@ def test_the_output_kernels_give_the_numpy_numbers_to_the_bit():
         assert np.array_equal(got, REF.lid_gaps(a, b, EX._LID_U, EX._LID_L, np.empty_like(a)), equal_nan=True)
         widths = rng.choice([np.array([0.9, 1.1]), np.array([np.nan, 0.8]), np.array([0.0, 1.0])])
         scale = float(rng.uniform(20, 200))
-        got = TK.steady_lids(a, EX._EAR_IDX, widths, scale, np.empty_like(a))
+        got = TK.steady_lids(a, EYES, widths, scale, np.empty_like(a))
         assert np.array_equal(got, eyes.lids_over_steady_width(a, widths, scale), equal_nan=True)
-        assert np.array_equal(TK.eye_aspect_ratios(a, EX._EAR_IDX, np.empty(2)), eye_aspect_ratio(a), equal_nan=True)
+        assert np.array_equal(TK.eye_aspect_ratios(a, EYES, np.empty(2)), eye_aspect_ratio(a), equal_nan=True)
 
 
 def test_the_windows_fast_bounds_are_numpys():

@@ -169,10 +169,15 @@ class ExpressionFitter:
             The neutral's vertices moved by the thin-plate spline of the displacements.
         """
         out = np.empty_like(self._base) if out is None else out
-        d = points - self._ctrl
-        np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
+        self._set_displacements(points)
         apply_tps(self._W, self._base, self._disp, out)
         return out
+
+    def _set_displacements(self, points: np.ndarray) -> None:
+        """The control points' displacements to `points` into the kept buffer (a missing
+        point's, NaN, as 0: it stays where the neutral has it)."""
+        d = points - self._ctrl
+        np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
 
     def fit_rows(self, points: np.ndarray, rows: np.ndarray, out: np.ndarray) -> np.ndarray:
         """`fit` for the vertex rows `rows` (R,) int of `out` (N, 3) only, the others
@@ -184,8 +189,7 @@ class ExpressionFitter:
             cached = self._rows_fit = (rows, np.ascontiguousarray(self._W[rows]),
                                        np.ascontiguousarray(self._base[rows]), np.empty((len(rows), 3)))
         _, w_rows, base_rows, buf = cached
-        d = points - self._ctrl
-        np.copyto(self._disp, np.where(np.isfinite(d), d, 0.0))
+        self._set_displacements(points)
         apply_tps(w_rows, base_rows, self._disp, buf)
         out[rows] = buf
         return out

@@ -95,7 +95,7 @@ class FrameSolver:
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         # the solver reads the feature points' and the muscle points' vertices only: the
-        # fit moves those (`ExpressionFitter.fit_rows`, the same numbers), the others stay neutral
+        # fit moves those (`ExpressionFitter.fit_rows`, the same numbers), the others are not read
         self._verts = np.array(self.neutral.vertices, np.float64)
         self._read_rows = np.union1d(self.solver.observed, self.neutral.muscle_points)
         self._moved = self._expression_jacobian(expression_pose)

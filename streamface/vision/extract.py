@@ -19,7 +19,7 @@ import time
 import cv2
 import numpy as np
 
-from streamface.points import EYE_L, EYE_R, N_POINTS, POINT_INDEX, FacePoints
+from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import eyes, mouth, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
@@ -48,7 +48,6 @@ LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{
                for e in "rl" for c in ("inner", "outer")]
 _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
 _LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
-_EAR_IDX = np.array([EYE_R, EYE_L])               # each eye's six EAR points, right then left
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -129,7 +128,7 @@ def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
 
 def _ear(pts: np.ndarray) -> np.ndarray:
     """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
-    return eye_aspect_ratios(pts, _EAR_IDX, np.empty(2))
+    return eye_aspect_ratios(pts, EYES, np.empty(2))
 
 
 class Extractor:
@@ -290,7 +289,7 @@ class Extractor:
         if self._eyes is None or not self.steady_width:
             return pts
         # `eyes.lids_over_steady_width` in one kernel (its oracle, tests/test_track_kernels.py)
-        return steady_lids(pts, _EAR_IDX, self._eyes.open_widths(), float(self.similarity.scale), np.empty_like(pts))
+        return steady_lids(pts, EYES, self._eyes.open_widths(), float(self.similarity.scale), np.empty_like(pts))
 
     def _track_brows(self, pts: np.ndarray) -> None:
         """The brow points of `pts` (26, 2) image pixels, in place, at the tracker's rows
