@@ -7,6 +7,7 @@ import pytest
 import shared_data as D
 from streamface.vision import _eye_reference as R
 from streamface.vision import eye_levels, eyes
+from streamface.vision.eye_levels import LEVEL_FRAMES
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision.shape import Similarity
 
@@ -230,8 +231,8 @@ def test_place_lids_learns_each_eye_once_a_frame():
     when `measure_eye` learned at once."""
     eo = eyes.EyeOpenness()
     frame, sim = _face_with_eye(11.0, 0.0)
-    for _ in range(eyes.LEVEL_FRAMES + 3):
+    for _ in range(LEVEL_FRAMES + 3):
         eo.place_lids(frame, sim, eyes.MEAN_SHAPE.copy())
-    assert len(eo.levels["r"][0].first) == eyes.LEVEL_FRAMES
+    assert len(eo.levels["r"][0].first) == LEVEL_FRAMES
     assert eo.levels["r"][0].level is not None
 

@@ -98,7 +98,7 @@ def test_place_eye_lids_gives_the_numpy_numbers_to_the_bit():
             model[rng.integers(0, len(model))] = np.nan
         side = rng.choice(["r", "l"])
         gap, centre = float(rng.choice([rng.uniform(0, 0.1), np.nan, 0.0])), float(rng.uniform(-0.1, 0.1))
-        args = (eyes._EYE_IDX_ARRAY[side], eyes._MEAN_EYE[side], eyes.LID_X_FROM_CORNERS, gap, centre,
+        args = (eyes._EYE_IDX[side], eyes._MEAN_EYE[side], eyes.LID_X_FROM_CORNERS, gap, centre,
                 eyes.LID_MIDLINE_DROP[1], eyes.LID_MIDLINE_DROP[0])
         a, b = model.copy(), model.copy()
         TK.place_eye_lids(a, *args)

@@ -30,7 +30,7 @@ from streamface.vision._eye_kernels import eye_opening
 from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
-from streamface.vision.eye_levels import LEVEL_FRAMES, LEVEL_STEP, OTHER_OPEN, OpenLevel, teaches  # noqa: F401
+from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.median import median_of
 from streamface.vision.numpy_exact import interp2, resolved_columns
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -52,9 +52,8 @@ def eye_names(side: str) -> list[str]:
 
 def _eye_blob(sub, p, cx, cy, labels):
     """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
-    (label, stats) or (-1, None)."""
-    k, stats = eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
-    return (k, stats) if k >= 0 else (-1, None)
+    (label, stats), label -1 when there is none."""
+    return eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
 
 
 def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
@@ -333,8 +332,9 @@ class EyeOpenness:
         `eye_levels.teaches` (other_open: the other eye read over OTHER_OPEN)."""
         if self.pending[side] is not None:
             m, v = self.pending[side]
+            taught = teaches(m, v, BLEND[1], other_open, self.both_open)
             for x, mi in zip(self.levels[side], m):
-                x.update(mi, teaches(m, v, BLEND[1], other_open, self.both_open))
+                x.update(mi, taught)
 
     def place_lids(self, bgr: np.ndarray, sim: Similarity, model: np.ndarray) -> np.ndarray:
         """The named points (26, 2) model units with both eyes' four lid points placed from
@@ -361,14 +361,12 @@ class EyeOpenness:
     def open_widths(self) -> np.ndarray:
         """Each eye's steady corner distance (2,) [right, left], model units: the running
         median of the found ones while the eye is open; NaN before the first frame."""
-        return np.array([w.value() if w.level is not None or w.first else np.nan
-                         for w in (self.widths["r"], self.widths["l"])])
+        return np.array([self.widths[side].value() for side in "rl"])
 
 
 _EYE_NAMES = {side: eye_names(side) for side in "rl"}
-_EYE_IDX = {side: _idx(*_EYE_NAMES[side]) for side in "rl"}      # each eye's six point indices
+_EYE_IDX = {side: np.array(_idx(*_EYE_NAMES[side])) for side in "rl"}      # each eye's six point indices
 _MEAN_EYE = {side: MEAN_SHAPE[_EYE_IDX[side]] for side in "rl"}
-_EYE_IDX_ARRAY = {side: np.array(_EYE_IDX[side]) for side in "rl"}
 
 
 def lids_over_steady_width(points: np.ndarray, open_widths: np.ndarray, scale: float) -> np.ndarray:
@@ -395,5 +393,5 @@ def place_lids(model: np.ndarray, side: str, gap: float, centre: float) -> None:
     eye's column fractions between the corners, `gap` apart (model units, scaled per
     column like the mean eye's lids) about the eye line at height `centre`."""
     # in one kernel (its oracle: `_track_reference.place_eye_lids`, the NumPy expressions)
-    place_eye_lids(model, _EYE_IDX_ARRAY[side], _MEAN_EYE[side], LID_X_FROM_CORNERS, float(gap), float(centre),
+    place_eye_lids(model, _EYE_IDX[side], _MEAN_EYE[side], LID_X_FROM_CORNERS, float(gap), float(centre),
                    LID_MIDLINE_DROP[1], LID_MIDLINE_DROP[0])
