@@ -139,8 +139,10 @@ class HeadDepth:
         return np.where(s > 1e-6, (w @ self.offset) / np.maximum(s, 1e-12), nearest)
 
     def skin(self, vertices: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """The deformed skin (N, 3) at the real head's depth, written into out (N, 3)."""
-        np.copyto(out, vertices)
+        """The deformed skin (N, 3) at the real head's depth, written into out (N, 3)
+        (`vertices` itself: moved in place)."""
+        if out is not vertices:
+            np.copyto(out, vertices)
         out[:, 2] += self.offset
         return out
 

@@ -99,7 +99,6 @@ class TargetRenderer:
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.unfold = Unfold(model) if target is not None and unfold else None
         if self.depth is not None:
-            self._drawn = np.empty_like(model.vertices)
             for name in model.parts:
                 if name.startswith("eyeball"):
                     self.renderer.move_part(name, self.depth.part(name, model.parts[name].vertices))
@@ -152,7 +151,9 @@ class TargetRenderer:
             self.renderer.move_part("mouth_cavity", self._in_depth("mouth_cavity", self.cavity.vertices(self._verts)))
         if self.teeth is not None:
             self.renderer.move_part("teeth", self._in_depth("teeth", self.teeth.vertices(self._verts, self._teeth_verts)))
-        verts = self._verts if self.depth is None else self.depth.skin(self._verts, self._drawn)
+        if self.depth is not None:          # (nothing after this reads the skin's depth undrawn)
+            self.depth.skin(self._verts, self._verts)
+        verts = self._verts
         self.last_deform_s = time.perf_counter() - t0
         if self.shut_lids is not None:
             if self.shut_lids.update(params, self._verts):

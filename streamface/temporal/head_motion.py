@@ -107,7 +107,7 @@ class HeadMotion:
         mc = np.array([angle_filter[0]] * 3 + [SHIFT_FILTER[0]] * 3)
         self._beta = np.array([angle_filter[1]] * 3 + [SHIFT_FILTER[1]] * 3)
         self._filter = OneEuro(mc, self._beta.copy()) if smooth else None
-        self._noise = AngleNoise() if noise_beta is not None else None
+        self._noise = AngleNoise() if smooth and noise_beta is not None else None
         self.noise_beta = noise_beta
         self.last = NEUTRAL6.copy()
 
