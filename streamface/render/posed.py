@@ -178,26 +178,20 @@ PITCH_RELIEF = RENDER_RELIEF
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
-    def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(),
-                 relief: float | None = None, pitch_relief: float | None = None, depth=None):
+    def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(), depth=None):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
-        relief: the drawn depth's scale when it turns (None: `RENDER_RELIEF`, or with
-        `depth` its `DRAWN_RELIEF`); pitch_relief: when it nods (None: `PITCH_RELIEF`,
-        or `DRAWN_PITCH_RELIEF`; lower: the nod drawn shallower); depth: the target's
-        `render.head_depth.HeadDepth` when it is drawn at a real head's depth (its
-        slant is the real depth's), None at the model's own."""
+        depth: the target's `render.head_depth.HeadDepth` when it is drawn at a real
+        head's depth (its slant is the real depth's; turned and nodded with its
+        `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF`), None at the model's own (`RENDER_RELIEF`,
+        `PITCH_RELIEF`)."""
         plain = depth is None
-        self.relief = relief if relief is not None else RENDER_RELIEF if plain else real.DRAWN_RELIEF
-        self.pitch_relief = pitch_relief if pitch_relief is not None else \
-            PITCH_RELIEF if plain else real.DRAWN_PITCH_RELIEF
+        self.relief, self.pitch_relief = (RENDER_RELIEF, PITCH_RELIEF) if plain else \
+            (real.DRAWN_RELIEF, real.DRAWN_PITCH_RELIEF)
         self.limits = limits
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
-        drawn = model.vertices.copy()
-        if not plain:
-            drawn[:, 2] += depth.offset
-        self.slant = depth_slant(drawn)
+        self.slant = depth_slant(model.vertices if plain else depth.skin(model.vertices, np.empty_like(model.vertices)))
         if target is not None:
             h, w = target.image.shape[:2]
             self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])
