@@ -2,6 +2,7 @@
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -90,22 +91,20 @@ def test_valley_walk_matches(img, data, step, n_cols, depth_min, keep, half):
 
 @given(gray_images, st.integers(0, 32), st.integers(0, 32), st.integers(-35, 34), st.integers(-35, 34),
        st.sampled_from([1, -1]))
-def test_rows_mean_at_equals_numpys(img, r0, r1, c0, c1, step):
-    from streamface.vision.numpy_exact import resolved_columns as _resolved
+def test_column_means_of_the_transpose_at_columns_equal_numpys_rows_mean(img, r0, r1, c0, c1, step):
+    # blob_lids' darkness: gray[r0:r1, cols].mean(axis=0) as column_means of gray.T at cols
     img = np.ascontiguousarray(img)
     cols = np.arange(c0, c1, step)                   # as blob_lids makes them
     lo, hi, _ = slice(r0, r1).indices(img.shape[0])
     try:
         with np.errstate(invalid="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            want = REF.rows_mean_at(img, r0, r1, cols)
+            want = img[r0:r1, cols].mean(axis=0)
     except IndexError:
-        try:
-            _resolved(cols, img.shape[1])
-        except IndexError:
-            return
-        raise AssertionError("an index NumPy refuses was taken")
-    assert np.array_equal(FK.rows_mean_at(img, lo, hi, _resolved(cols, img.shape[1])), want, equal_nan=True)
+        with pytest.raises(IndexError):
+            FK.column_means(img.T, lo, hi)[cols]
+        return
+    assert np.array_equal(FK.column_means(img.T, lo, hi)[cols], want, equal_nan=True)
 
 
 finite_or_not = st.floats(allow_nan=True, allow_infinity=True, width=64) | st.sampled_from([0.0, -0.0, 1.0, 2.0])

@@ -8,7 +8,6 @@ kept in `_finder_reference.py` as its test oracle (tests/test_finder_kernels.py)
 * `column_ends`    a mask's first and last columns and the mean row of each
 * `row_span`       the first and last rows a mask covers in a band of columns
 * `column_means`   the per-row mean of a band of columns, as float64
-* `rows_mean_at`   the per-column mean of a band of rows at given columns, as float64
 * `walk_band`      the walk of `mouth.walk_dark_band` out from its darkest column
 """
 from __future__ import annotations
@@ -95,24 +94,6 @@ def column_means(img, col0, col1):
         for j in range(c0, c1):
             s += img[i, j]
         out[i] = s / (c1 - c0)
-    return out
-
-
-@njit(cache=True)
-def rows_mean_at(img, r0, r1, cols):
-    """The mean of rows r0..r1-1 of `img` (H, W) at each column of `cols` (n,) int64
-    (0 <= r0, r1 <= H, 0 <= cols < W: the caller's slice and indices, resolved):
-    (n,) float64, NaN for no rows; the sums of uint8 values are exact, so it equals
-    NumPy's `img[r0:r1, cols].mean(axis=0)`."""
-    n = cols.shape[0]
-    out = np.full(n, np.nan)
-    if r1 <= r0:
-        return out
-    for k in range(n):
-        s = 0.0
-        for i in range(r0, r1):
-            s += img[i, cols[k]]
-        out[k] = s / (r1 - r0)
     return out
 
 

@@ -29,10 +29,6 @@ def column_means(img, col0, col1):
     return img[:, max(col0, 0):col1].astype(np.float64).mean(axis=1)
 
 
-def rows_mean_at(img, r0, r1, cols):
-    return img[r0:r1, cols].mean(axis=0)
-
-
 def walk_band(strong, rows, ic, max_gap, max_step):
     ends = []
     for step in (-1, 1):

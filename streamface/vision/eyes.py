@@ -32,7 +32,7 @@ from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.median import median_of
-from streamface.vision.numpy_exact import interp2, resolved_columns
+from streamface.vision.numpy_exact import interp2
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 from streamface.vision.shape import MEAN_SHAPE, Similarity
 
@@ -124,9 +124,9 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     cols = np.arange(int(ox + 0.25 * (ix - ox)), int(ox + 0.75 * (ix - ox)) + 1, 1 if ix > ox else -1)
     if cols.size == 0 or not all(math.isfinite(v) for v in (out[1, 0], out[1, 1], out[2, 0], out[2, 1])):
         return out, conf
-    # gray[rows, cols].mean(axis=0) in one kernel (its oracle: `_finder_reference.rows_mean_at`)
+    # gray[rows, cols].mean(axis=0): each column's mean over the rows, by one kernel, at cols
     r_lo, r_hi, _ = slice(max(int(line - 0.05 * S), 0), int(line + 0.05 * S)).indices(gray.shape[0])
-    darkness = FK.rows_mean_at(gray, r_lo, r_hi, resolved_columns(cols, gray.shape[1]))
+    darkness = FK.column_means(gray.T, r_lo, r_hi)[cols]
     runs = []
     for pc in cols[np.argsort(darkness)[:3]]:
         a, b = K.dark_run(gray, int(pc), top, bottom, 2)

@@ -7,16 +7,6 @@ tested against the NumPy call it replaces (tests/test_finder_kernels.py).
 """
 from __future__ import annotations
 
-import numpy as np
-
-
-def resolved_columns(cols: np.ndarray, width: int) -> np.ndarray:
-    """Column indices `cols` (n,) (an arange: its ends bound it) as NumPy indexing
-    takes them: negative ones from the end; IndexError for one outside [-width, width)."""
-    if cols.size and (min(cols[0], cols[-1]) < -width or max(cols[0], cols[-1]) >= width):
-        raise IndexError(f"column index out of bounds for a patch {width} wide")
-    return np.where(cols < 0, cols + width, cols).astype(np.int64)
-
 
 def interp2(x: float, xs, ys) -> float:
     """`np.interp(x, xs, ys)` for two points xs[0] <= xs[1] (plain floats), in NumPy's
