@@ -363,3 +363,26 @@ def test_the_frame_solver_solves_as_from_the_full_fit(model):
         fs.missing_parts(q)
         want = fs.solver.solve(fs.fitter.fit(q), fs.method, r.mouth_model)
         assert np.array_equal(r.params, want.params)
+
+
+def test_a_unit_of_a_channel_moves_faces_of_other_proportions_as_far(model):
+    # two faces whose mouths lie at different depths below the eyes (s_y 0.8 and 1.1 in
+    # the fit): with the eye-distance reach a unit of each channel moves the brows, the
+    # corners and the lips as far on both; with the pre-alignment's it scales with s_y
+    from streamface.solve.measures import expression_measures
+    short, long_ = MEAN_SHAPE * [1.0, 0.8], MEAN_SHAPE * [1.0, 1.1]
+    probe = P.from_dict({"frontalis_major_r": 0.5, "zygomatic_major_l": 0.5, "orbicularis_oris_vertical": 0.4})
+
+    def moved(face, reach):
+        m = fit_neutral(model, face, reach=reach)
+        return expression_measures(Deformer(m).apply(probe)[m.feature_points, :2]) - \
+            expression_measures(m.vertices[m.feature_points, :2])
+
+    brow_corner_open = [3, 2, 0]
+    eye_short, eye_long = moved(short, "eye"), moved(long_, "eye")
+    assert np.allclose(eye_short[brow_corner_open], eye_long[brow_corner_open], rtol=0.02)
+    pre_short, pre_long = moved(short, "prealign"), moved(long_, "prealign")
+    assert pre_short[3] / pre_long[3] < 0.8
+    with pytest.raises(ValueError, match="reach"):
+        fit_neutral(model, short, reach="photo")
+

@@ -22,9 +22,11 @@ class Deformer:
     """The displacement basis of one neutral model, and its application."""
 
     def __init__(self, model: FaceModel):
-        """For a personal model (model.generic set), the basis is the generic model's,
-        scaled by the pre-alignment: x by s_x, y by s_y, z by their mean. The generic
-        model's `zones` decide which muscles move which vertices."""
+        """For a personal model (model.generic set), the basis is the generic model's:
+        as it is (`model.reach` "eye", eye distances) or scaled by the pre-alignment
+        ("prealign": x by s_x, y by s_y, z by their mean); the sphincters' limits
+        follow the personal geometry (scaled) and the eye sphincters its lids either
+        way. The generic model's `zones` decide which muscles move which vertices."""
         self.model = model
         source = model.generic if model.generic is not None else model
         v = np.ascontiguousarray(source.vertices, dtype=np.float64)
@@ -66,7 +68,11 @@ class Deformer:
         self._elim = np.concatenate([c[3] for c in chunks])
         if model.generic is not None:
             sx, sy = (abs(s) for s in model.prealign)
-            self._evec *= [sx, sy, 0.5 * (sx + sy)]
+            # the reach: the generic's displacements (eye distances) or scaled by the
+            # pre-alignment; the eye sphincters' are scaled and then fitted to the lids
+            scaled = np.ones(len(self._ech), bool) if model.reach == "prealign" else \
+                (self._ech == P.N_LINEAR) | (self._ech == P.N_LINEAR + 1)
+            self._evec[scaled] *= [sx, sy, 0.5 * (sx + sy)]
             radial = self._ech == P.N_CHANNELS - 1
             finite = np.isfinite(self._elim)
             self._elim[finite & ~radial] *= sy            # vertical steps scale with y

@@ -85,6 +85,10 @@ class FaceModel:
     #: pre-alignment scales (s_x, s_y) that carry its muscle basis over (see Deformer).
     generic: "FaceModel | None" = None
     prealign: tuple[float, float] = (1.0, 1.0)
+    #: How a personal model's muscles reach (see `fitting.REACHES`): "eye" (the generic
+    #: model's displacements, in eye distances: a unit of a channel moves every face as
+    #: far) or "prealign" (scaled by `prealign`, as before).
+    reach: str = "eye"
     #: "exclusive" (thesis §2.3: each vertex moves with its owner only), "shared" (the
     #: exclusive zones, and the muscles of `shared_zones` also beyond them; the mouth's
     #: radial model scales its ellipse evenly) or "overlap" (Waters: every muscle moves

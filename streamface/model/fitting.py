@@ -90,11 +90,29 @@ def _move(xy: np.ndarray, controls: np.ndarray, disp: np.ndarray, inverse: np.nd
     return xy + tps_weights(controls, xy, inverse) @ disp
 
 
-def fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
-    """See `_fit_neutral`; a personal model given as `generic` is refitted from its generic."""
+#: How far a personal model's muscles move its skin (`FaceModel.reach`, read by
+#: `Deformer`): "eye", the generic model's displacements as they are, in eye distances
+#: (the normalised faces' unit), so a unit of a channel moves every face's brows,
+#: corners and lips as far relative to its own eye distance; "prealign", scaled by the
+#: pre-alignment (s_x, s_y) as before. Why: s_y is the least-squares vertical scale of
+#: all 26 points, set mostly by how far the nose and mouth lie below the eyes (0.79 on
+#: the astronaut, 0.96 on franck's video, 1.09 on swiz3n), and it scaled every
+#: channel's vertical reach with it, the brows' too; a source and a target of
+#: different proportions then moved by s_y(target) / s_y(source) of each other
+#: (franck -> astronaut 0.82: its brows and opening drawn 18% short). The eye
+#: sphincters keep their fit to the personal lids either way (`Deformer._fit_lids`).
+REACHES = ("eye", "prealign")
+REACH = "eye"
+
+
+def fit_neutral(generic: FaceModel, points: np.ndarray, reach: str = REACH) -> FaceModel:
+    """See `_fit_neutral`; a personal model given as `generic` is refitted from its
+    generic. reach: "eye" or "prealign" (`REACH`, `REACHES`)."""
+    if reach not in REACHES:
+        raise ValueError(f"reach must be one of {REACHES}, got {reach!r}")
     if generic.generic is not None:
         generic = generic.generic
-    return _fit_neutral(generic, points)
+    return replace(_fit_neutral(generic, points), reach=reach)
 
 
 def _fit_neutral(generic: FaceModel, points: np.ndarray) -> FaceModel:
