@@ -386,3 +386,20 @@ def test_a_unit_of_a_channel_moves_faces_of_other_proportions_as_far(model):
     with pytest.raises(ValueError, match="reach"):
         fit_neutral(model, short, reach="photo")
 
+
+def test_a_raised_brow_is_read_at_its_height():
+    # the brows' ridge is a tenth of the others': a brow raise comes back within 1.5% of
+    # its height (the full ridge read it about 5% low)
+    model = load_generic("shared")
+    neutral = fit_neutral(model, model.vertices[model.feature_points, :2])
+    d = Deformer(neutral)
+    brow = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
+    truth = P.from_dict({"frontalis_major_r": 0.6})
+    lift = d.apply(truth)[neutral.feature_points[brow], 1].mean() - neutral.vertices[neutral.feature_points[brow], 1].mean()
+    for brow_ridge, tolerance in ((0.1, 0.015), (1.0, None)):
+        c = MuscleSolver(neutral, brow_ridge=brow_ridge).solve(d.apply(truth)).params
+        read = d.apply(c)[neutral.feature_points[brow], 1].mean() - neutral.vertices[neutral.feature_points[brow], 1].mean()
+        if tolerance is not None:
+            assert abs(read / lift - 1) < tolerance
+        else:
+            assert read / lift < 0.97

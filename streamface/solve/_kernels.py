@@ -74,8 +74,8 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
     place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
     differences of step fd_step (within the bounds), then the box-bounded ridge
-    problem min |P (A dc - (b - model(c)))|^2 + ridge |c + dc|^2 (+ 2 l1' |c + dc|, l1 (n,)
-    >= 0, see `box_ridge`) solved for c + dc. Each
+    problem min |P (A dc - (b - model(c)))|^2 + sum_j ridge_j (c + dc)_j^2 (+ 2 l1' |c + dc|,
+    l1 (n,) >= 0, see `box_ridge`) solved for c + dc; ridge (n,) each channel's weight. Each
     row of the model's displacement is weighted by w (2K,), as A0 and b already are.
     proj: P (2K, 2K), a projection taking out what the solve must not read (see
     `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
@@ -117,7 +117,7 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
             for q in range(n):
                 G[j, q] += a * A[i, q]
     for j in range(n):
-        G[j, j] += ridge
+        G[j, j] += ridge[j]
     box_ridge(G, h, lower, upper, c, sweeps, l1)
 
 

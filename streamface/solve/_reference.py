@@ -41,6 +41,6 @@ def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, firs
     r = b - model + A @ c
     if proj is not None:
         A, r = proj @ A, proj @ r
-    G = A.T @ A + ridge * np.eye(len(c))
+    G = A.T @ A + np.diag(np.broadcast_to(ridge, len(c)))
     h = A.T @ r
     solve_box(G, h, c)

@@ -61,7 +61,7 @@ class SkinRowsSolver:
         w = np.repeat(np.concatenate([fw, self.weight * seen]), 2)
         b = np.concatenate([d.reshape(-1), np.where(seen[:, None], extra, 0.0).reshape(-1)])
         A = self._A * w[:, None]
-        G = A.T @ A + b0._ridge * np.eye(P.N_CHANNELS)
+        G = A.T @ A + np.diag(b0._ridge)
         self._c[:] = 0.0
         K.box_ridge(np.ascontiguousarray(G), A.T @ (w * b), b0._lower, b0._upper, self._c, 200, self._l1)
         for _ in range(refine):
@@ -84,5 +84,5 @@ class SkinRowsSolver:
             A[:, ch] = (self._displacement(cp) - self._displacement(cm)) / (hi - lo)
         r = (b - model + A @ c) * w
         A *= w[:, None]
-        G = A.T @ A + b0._ridge * np.eye(P.N_CHANNELS)
+        G = A.T @ A + np.diag(b0._ridge)
         K.box_ridge(np.ascontiguousarray(G), A.T @ r, b0._lower, b0._upper, c, 200, self._l1)

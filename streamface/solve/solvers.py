@@ -73,6 +73,16 @@ METHODS = ("thesis", "lsq", "lsq-vshift", "lsq-anchored")
 DEADZONE = 0.06
 LASSO_CHANNELS = np.array([1.0 if n.startswith(("zygomatic", "angular_depressor", "levator", "orbicularis_oris_radial"))
                            else 0.0 for n in P.CHANNELS])
+#: The brows' channels' ridge (the frontalis and the corrugator), a fraction of the
+#: others'. The ridge (`ridge` times the mean column's energy) read a brow channel
+#: acting alone 0.94-0.95 of its value (its column's energy is near the mean:
+#: e / (e + ridge)): the re-projected brows came back at slope 0.94 against the solver's
+#: own input with r 1.00, and 0.94 of their input's slope against the observer. The
+#: brows' heights are measured well enough; their ridge is there only to choose among
+#: the four channels that share a brow's three heights, which a tenth of it does (brow
+#: slope against the input 0.99). 1.0: as before.
+BROW_RIDGE = 0.1
+BROW_CHANNELS = np.array([n.startswith(("frontalis", "corrugator")) for n in P.CHANNELS])
 #: The lsq methods' mouth shifts taken out of the rows (`mouth_shift_rows` axes), and
 #: whether the dead zone applies.
 SHIFT_AXES = {"lsq": (0, 1), "lsq-vshift": (1,), "lsq-anchored": ()}
@@ -151,13 +161,14 @@ class MuscleSolver:
     """
 
     def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None,
-                 deadzone: float = DEADZONE, relax: bool = True):
+                 deadzone: float = DEADZONE, relax: bool = True, brow_ridge: float = BROW_RIDGE):
         """point_weights (26,): how much each feature point's displacement counts in the
         lsq solve (default `POINT_WEIGHTS`, all ones: every point alike, the thesis's
         equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips). deadzone: "lsq"'s
         L1 weight per channel in units of the channel (`DEADZONE`; 0: none; the other
         lsq methods have none); relax: the channels the dead zone keeps are then solved
-        without it."""
+        without it; brow_ridge: the brows' channels' ridge, a fraction of `ridge`
+        (`BROW_RIDGE`; 1.0: the same as the others')."""
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
@@ -181,14 +192,14 @@ class MuscleSolver:
         A = self._w[:, None] * J[self.observed].reshape(-1, P.N_CHANNELS)   # (2K, 22)
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
-        self._ridge = ridge * scale
+        self._ridge = ridge * scale * np.where(BROW_CHANNELS, brow_ridge, 1.0)     # (22,) per channel
         # per lsq method: (G, A, projection) of the rows with its mouth shifts taken out
         # ((P A)' b = A' P b: P is a projection; an empty (0, 0) projection is none)
         self._rows = {}
         for method, axes in SHIFT_AXES.items():
             proj = mouth_shift_rows(self.observed, neutral.feature_points, self._w, axes)
             PA = np.ascontiguousarray(proj @ A)
-            G = np.ascontiguousarray(PA.T @ PA + self._ridge * np.eye(P.N_CHANNELS))
+            G = np.ascontiguousarray(PA.T @ PA + np.diag(self._ridge))
             self._rows[method] = (G, PA, np.ascontiguousarray(proj) if axes else np.zeros((0, 0)),
                                   deadzone * WITH_DEADZONE[method] * LASSO_CHANNELS * np.einsum("ij,ij->j", PA, PA))
         self._proj, self._no_proj = self._rows["lsq"][2], self._rows["lsq-anchored"][2]
