@@ -26,6 +26,9 @@ class Collector(threading.Thread):
     def __init__(self, quiet_s=20.0):
         super().__init__(daemon=True)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        # a starved reader thread must not lose datagrams: room for the whole clip's bundles
+        # (the kernel caps this at net.core.rmem_max)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 22)
         self.sock.bind(("127.0.0.1", 0))
         self.sock.settimeout(0.2)
         self.quiet_s = quiet_s
