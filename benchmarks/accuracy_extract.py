@@ -9,13 +9,15 @@ face, median and mean per-frame NME (mean point distance / reference outer-eye
 distance) overall and the median per part, the median frame-to-frame motion of our
 points (pixels) where the reference is still, the median time per frame (ms, with
 decoding excluded; the clips' own sizes), the Haar acquisitions, and the blink
-agreement with the human labels of franck.mp4.
+agreement of our blink tracker with the human labels of franck.mp4
+(benchmarks/eyes.py scores the eyes over whole clips).
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import cv2
@@ -25,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
 from streamface.points import PARTS, POINT_NAMES, mirror_name  # noqa: E402
+from streamface.temporal.blink import BlinkTracker, blink_events  # noqa: E402
 from streamface.vision.extract import LID_COLUMNS, Extractor  # noqa: E402
 
 
@@ -79,28 +82,18 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     return row
 
 
-def blink_events(closed: np.ndarray, min_len: int = 2) -> list[tuple[int, int]]:
-    ev, start = [], None
-    for i, c in enumerate(list(closed) + [False]):
-        if c and start is None:
-            start = i
-        elif not c and start is not None:
-            if i - start >= min_len:
-                ev.append((start, i - 1))
-            start = None
-    return ev
-
-
-def blink_agreement(ear: np.ndarray) -> str:
+def blink_agreement(ear: np.ndarray, fps: float) -> str:
+    """The product's blink tracker (temporal.blink) run on our (frames, 2) EAR, against
+    franck's human labels over the frames they cover."""
     labels = D.DATA / "blinks" / "franck_blinks.csv"
     rows = [line.split(",") for line in labels.read_text().splitlines()[1:] if line.strip()]
     truth = [(int(a), int(b)) for _, a, b in rows]
     lo, hi = 2, 289
-    both = np.nanmean(ear, axis=1)
-    base = np.nanmedian(both[lo:hi + 1])
-    closed = np.nan_to_num(both, nan=base) < 0.6 * base
-    ev = [e for e in blink_events(closed[lo:hi + 1]) ]
-    ev = [(a + lo, b + lo) for a, b in ev]
+    bt = BlinkTracker()
+    for i, e in enumerate(ear):
+        bt.update(e, i / fps)
+    ev = [(round(e.start_s * fps), round(e.end_s * fps) - 1) for e in blink_events(tuple(e.events for e in bt.eyes))]
+    ev = [(a, b) for a, b in ev if lo <= a <= hi]
     hit = sum(any(a <= tb and b >= ta for a, b in ev) for ta, tb in truth)
     false = sum(not any(a <= tb and b >= ta for ta, tb in truth) for a, b in ev)
     return f"{hit}/{len(truth)} labelled blinks detected, {false} false detections (frames {lo}-{hi})"
@@ -160,6 +153,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cross-validate", action="store_true",
                     help="score each clip with offsets measured on the other subjects' clips only")
     args = ap.parse_args(argv)
+    # a frame or point the reference has no landmark for scores NaN, as meant; not a warning each time
+    warnings.filterwarnings("ignore", "Mean of empty slice", RuntimeWarning)
     if not D.available():
         print(f"shared data not found at {D.DATA}")
         return 1
@@ -191,7 +186,7 @@ def main(argv=None) -> int:
         print_row(r, args.points)
     if "franck" in names:
         r = next(r for r in rows if r["clip"] == "franck")
-        print("blinks (franck):", blink_agreement(r["ear"]))
+        print("blinks (franck):", blink_agreement(r["ear"], float(D.reference("franck")["fps"])))
     return 0
 
 
