@@ -48,11 +48,17 @@ class OneEuro:
         """Forget the state: the next sample passes unfiltered."""
         self._x = self._dx = self._t = None
 
+    def _restarted(self, x: np.ndarray, t: float) -> bool:
+        """Start afresh from x when there is no state or time did not advance; True if so."""
+        if self._x is None or self._t is None or t <= self._t:
+            self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
+            return True
+        return False
+
     def __call__(self, x: np.ndarray, t: float) -> np.ndarray:
         """The filtered sample: x (C,) (or any shape, filtered per element) at time t seconds; a new array."""
         x = np.asarray(x, float)
-        if self._x is None or self._t is None or t <= self._t:
-            self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
+        if self._restarted(x, t):
             return x.copy()
         if x.shape != self._x.shape:
             raise ValueError(f"a sample of shape {x.shape} for a filter of shape {self._x.shape}")
@@ -68,8 +74,7 @@ class OneEuro:
     def step_reference(self, x: np.ndarray, t: float) -> np.ndarray:
         """`__call__` in NumPy expressions: the test oracle of the kernel (`_one_euro_kernel`)."""
         x = np.asarray(x, float)
-        if self._x is None or self._t is None or t <= self._t:
-            self._x, self._dx, self._t = x.copy(), np.zeros_like(x), t
+        if self._restarted(x, t):
             return x.copy()
         dt = t - self._t
         fresh = ~np.isfinite(self._x) & np.isfinite(x)        # channels found again: restart
