@@ -89,3 +89,28 @@ def test_a_still_target_is_drawn_as_before_and_a_nod_moves_its_lips_as_a_heads()
     assert abs(lift(real, real.depth.skin(v, np.empty_like(v)))) > 1.3 * abs(lift(plain, v))
     with pytest.raises(ValueError, match="head_depth"):
         TargetRenderer((64, 64), target, samples=0, head_depth="deep")
+
+
+@needs_data
+def test_a_bowl_that_does_not_follow_the_lips_is_drawn_at_depth_once():
+    """The squeezed mouth's static bowl moves with the skin around it, as the eyeballs do
+    (it stayed at the model's depth, 0.1-0.2 behind the drawn lips, and showed as a dark
+    wedge beside the teeth of a turned head); a following bowl is moved each frame."""
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    def drawn(renderer, name):
+        return np.frombuffer(renderer.renderer._parts[name][3].read(), np.float32).reshape(-1, 3)
+
+    squeezed = TargetRenderer((64, 64), load_target(D.DATA / "photos" / "astronaut.png", mouth="squeezed"),
+                              samples=0)
+    rest = squeezed.target.model.parts["mouth_cavity"].vertices
+    expect = squeezed.depth.part("mouth_cavity", rest)
+    assert np.allclose(drawn(squeezed, "mouth_cavity"), expect, atol=1e-6)
+    assert (expect[:, 2] - rest[:, 2]).min() > 0.05                     # moved toward the drawn lips
+    plain = TargetRenderer((64, 64), squeezed.target, samples=0, head_depth="relief")
+    assert np.allclose(drawn(plain, "mouth_cavity"), rest, atol=1e-6)
+    following = TargetRenderer((64, 64), load_target(D.DATA / "photos" / "astronaut.png"), samples=0)
+    following.render(P.zeros())
+    bowl = following.cavity.vertices(following.deformer.apply(P.zeros()))
+    assert np.allclose(drawn(following, "mouth_cavity"), following.depth.part("mouth_cavity", bowl), atol=1e-5)

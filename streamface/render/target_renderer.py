@@ -63,7 +63,8 @@ class TargetRenderer:
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
-    hung from the lips each frame; else the parts stay where the model was built.
+    hung from the lips each frame; else the parts stay where the model was built (a
+    photo target's at the drawn depth, `render.head_depth`, as its eyeballs).
     """
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
@@ -98,10 +99,15 @@ class TargetRenderer:
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.unfold = Unfold(model) if target is not None and unfold else None
-        if self.depth is not None:
-            for name in model.parts:
-                if name.startswith("eyeball"):
-                    self.renderer.move_part(name, self.depth.part(name, model.parts[name].vertices))
+        moving = {"mouth_cavity"} if self.cavity is not None else set()
+        moving |= {"teeth"} if self.teeth is not None else set()
+        self._part_out = {}                 # each moving part's drawn-depth buffer (K, 3)
+        if self.depth is not None:          # a part that does not move is drawn at depth once
+            for name, part in model.parts.items():
+                if name in moving:
+                    self._part_out[name] = np.empty((len(part.vertices), 3), np.float32)
+                else:
+                    self.renderer.move_part(name, self.depth.part(name, part.vertices))
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
@@ -168,4 +174,4 @@ class TargetRenderer:
 
     def _in_depth(self, name: str, vertices: np.ndarray) -> np.ndarray:
         """A part's vertices at the drawn depth (`render.head_depth`), or as they are."""
-        return vertices if self.depth is None else self.depth.part(name, vertices)
+        return vertices if self.depth is None else self.depth.part(name, vertices, self._part_out[name])
