@@ -387,6 +387,13 @@ def test_a_unit_of_a_channel_moves_faces_of_other_proportions_as_far(model):
         fit_neutral(model, short, reach="photo")
 
 
+def test_the_module_reach_is_read_when_a_model_is_fitted(model, monkeypatch):
+    import streamface.model.fitting as F
+    monkeypatch.setattr(F, "REACH", "prealign")
+    assert fit_neutral(model, MEAN_SHAPE).reach == "prealign"
+    assert fit_neutral(model, MEAN_SHAPE, reach="eye").reach == "eye"
+
+
 def test_a_raised_brow_is_read_at_its_height():
     # the brows' ridge is a tenth of the others': a brow raise comes back within 1.5% of
     # its height (the full ridge read it about 5% low)

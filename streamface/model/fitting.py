@@ -105,9 +105,11 @@ REACHES = ("eye", "prealign")
 REACH = "eye"
 
 
-def fit_neutral(generic: FaceModel, points: np.ndarray, reach: str = REACH) -> FaceModel:
+def fit_neutral(generic: FaceModel, points: np.ndarray, reach: str | None = None) -> FaceModel:
     """See `_fit_neutral`; a personal model given as `generic` is refitted from its
-    generic. reach: "eye" or "prealign" (`REACH`, `REACHES`)."""
+    generic. reach: "eye" or "prealign" (`REACHES`; None: `REACH` as it is at the call,
+    so a comparison can set the module's for every model a run fits)."""
+    reach = REACH if reach is None else reach
     if reach not in REACHES:
         raise ValueError(f"reach must be one of {REACHES}, got {reach!r}")
     if generic.generic is not None:

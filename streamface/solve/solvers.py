@@ -161,14 +161,15 @@ class MuscleSolver:
     """
 
     def __init__(self, neutral: FaceModel, ridge: float = 5e-2, point_weights: np.ndarray | None = None,
-                 deadzone: float = DEADZONE, relax: bool = True, brow_ridge: float = BROW_RIDGE):
+                 deadzone: float = DEADZONE, relax: bool = True, brow_ridge: float | None = None):
         """point_weights (26,): how much each feature point's displacement counts in the
         lsq solve (default `POINT_WEIGHTS`, all ones: every point alike, the thesis's
         equal footing; `LIGHT_OUTER_LIPS` lightens the outer lips). deadzone: "lsq"'s
         L1 weight per channel in units of the channel (`DEADZONE`; 0: none; the other
         lsq methods have none); relax: the channels the dead zone keeps are then solved
         without it; brow_ridge: the brows' channels' ridge, a fraction of `ridge`
-        (`BROW_RIDGE`; 1.0: the same as the others')."""
+        (None: `BROW_RIDGE` as it is at the call; 1.0: the same as the others')."""
+        brow_ridge = BROW_RIDGE if brow_ridge is None else brow_ridge
         self.neutral = neutral
         self._xy = np.ascontiguousarray(neutral.vertices[:, :2])
         self._deformer = Deformer(neutral)
