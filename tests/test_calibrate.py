@@ -14,7 +14,7 @@ from streamface.model.face import load_generic
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.solve.normalize import normalize_points
 from streamface.render.target_renderer import TargetRenderer
-from streamface.temporal.calibrate import NeutralCalibration, rest_neutral
+from streamface.temporal.calibrate import NeutralCalibration, rest_frames, rest_measures, rest_neutral
 from streamface.vision.shape import Similarity
 
 FPS = 25
@@ -161,3 +161,40 @@ def test_a_recalibration_is_trusted_and_kept():
     smile_q = np.median([normalize_points(p) for p in smile], axis=0)
     assert np.abs(cal.solver_neutral - smile_q).max() < 1e-9
     assert np.abs(cal.in_use - smile_q).max() < 1e-9         # ten seconds of rest do not move it
+
+
+
+def rest_neutral_afresh(q):
+    """`rest_neutral` as NumPy's plain expressions: the measures of every frame, the
+    median over the chosen frames that have all their points."""
+    chosen = q[rest_frames(q)]
+    return np.median(chosen[np.isfinite(chosen).all(axis=(1, 2))], axis=0)
+
+
+def test_each_estimate_reuses_the_frames_measures_and_gives_the_neutral_of_the_whole_window():
+    """The calibration keeps each frame's measures for the next estimates: every
+    estimate, as the ring buffer wraps and some frames miss points, equals the
+    neutral computed afresh over the window's frames (bit for bit)."""
+    rng = np.random.default_rng(5)
+    frames = smiling_start(rng, smile_frames=12, rest_frames=110)
+    for i in (20, 21, 57, 90):                          # frames with a point not found
+        frames[i] = frames[i].copy()
+        frames[i][i % 26] = np.nan
+    cal = NeutralCalibration(15, window_frames=40, update_frames=7)
+    estimates = 0
+    for p in frames:
+        before = cal._target
+        cal.add(p)
+        if cal._target is not before:
+            assert np.array_equal(cal._target, rest_neutral_afresh(cal._frames()))
+            estimates += 1
+    assert estimates == 1 + (len(frames) - 15) // 7
+
+
+def test_rest_neutral_with_known_measures_is_the_neutral_afresh():
+    rng = np.random.default_rng(6)
+    q = np.array([normalize_points(p) for p in smiling_start(rng, smile_frames=10, rest_frames=60)])
+    q[3, 4] = np.nan                                    # a frame missing a point
+    m, whole = rest_measures(q), np.isfinite(q).all(axis=(1, 2))
+    assert np.array_equal(rest_neutral(q, measures=m, whole=whole), rest_neutral_afresh(q))
+    assert np.array_equal(rest_neutral(q), rest_neutral_afresh(q))

@@ -59,7 +59,8 @@ def first_window_s(calibration_s: float | None, camera: bool, fixed: bool = Fals
     return LIVE_CALIBRATION_S if camera or fixed else FILE_CALIBRATION_S
 
 
-def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) -> np.ndarray:
+def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS,
+                measures: np.ndarray | None = None) -> np.ndarray:
     """Indices of the least expressive frames of a window.
 
     Parameters
@@ -67,6 +68,9 @@ def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) 
     q : (K, 26, 2) float
         Normalised points (model units, y up) of K frames; frames with NaN measures
         are never chosen.
+    measures : (K, 5) float, optional
+        `rest_measures(q)`, if already known (a frame's measures do not depend on the
+        others': `NeutralCalibration` keeps each frame's).
 
     Returns
     -------
@@ -74,7 +78,7 @@ def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) 
         Indices into q, sorted; at least max(1, share * the frames with finite
         measures); empty if none has them.
     """
-    m = expression_measures(q)[:, :5]
+    m = rest_measures(q) if measures is None else measures
     ok = np.flatnonzero(np.isfinite(m).all(axis=1))
     if ok.size == 0:
         return ok
@@ -94,13 +98,24 @@ def rest_frames(q: np.ndarray, share: float = REST_SHARE, rounds: int = ROUNDS) 
     return ok[near <= cut]
 
 
-def rest_neutral(q: np.ndarray, share: float = REST_SHARE) -> np.ndarray:
+def rest_measures(q: np.ndarray) -> np.ndarray:
+    """The measures the rest frames are chosen by (mouth open, width, corner lift, brows):
+    `expression_measures(q)[:, :5]` of normalised points q (K, 26, 2), (K, 5)."""
+    return expression_measures(q)[:, :5]
+
+
+def rest_neutral(q: np.ndarray, share: float = REST_SHARE, measures: np.ndarray | None = None,
+                 whole: np.ndarray | None = None) -> np.ndarray:
     """The neutral of a window: the per-point median of its least expressive frames.
 
     Parameters
     ----------
     q : (K, 26, 2) float
         Normalised points of K frames (model units, y up).
+    measures : (K, 5) float, optional
+        `rest_measures(q)`, if already known.
+    whole : (K,) bool, optional
+        Each frame has all its points finite, if already known.
 
     Returns
     -------
@@ -108,15 +123,16 @@ def rest_neutral(q: np.ndarray, share: float = REST_SHARE) -> np.ndarray:
         Model units; NaN only where every chosen frame lacks that point. Raises
         ValueError if no frame has finite measures.
     """
-    idx = rest_frames(q, share)
+    idx = rest_frames(q, share, measures=measures)
     if idx.size == 0:
         raise ValueError("no frame of the window has the points to measure")
-    chosen = q[idx]
-    whole = np.isfinite(chosen).all(axis=(1, 2))
-    if whole.any():                       # np.median is many times faster than nanmedian
-        return np.median(chosen[whole], axis=0)
+    picked = idx[np.isfinite(q[idx]).all(axis=(1, 2)) if whole is None else whole[idx]]
+    if picked.size:                       # np.median is many times faster than nanmedian
+        # the same medians as np.median(q[picked], axis=0), each point's values contiguous
+        flat = q.reshape(len(q), -1)[picked]
+        return np.median(np.ascontiguousarray(flat.T), axis=1).reshape(q.shape[1:])
     with np.errstate(all="ignore"):
-        return np.nanmedian(chosen, axis=0)
+        return np.nanmedian(q[idx], axis=0)
 
 
 def as_pixels(q: np.ndarray) -> np.ndarray:
@@ -147,13 +163,18 @@ class NeutralCalibration:
         self.ramp_s = float(ramp_s)
         self._window = np.empty((max(self.initial_frames, int(window_frames)), N_POINTS, 2))
         self._count = 0                  # frames in the window (a ring buffer)
+        # each window frame's `rest_measures` and whether all its points are finite, kept
+        # for the next estimates (filled in by `_window_measures`; `_measured` frames so far)
+        self._measures = np.empty((len(self._window), 5))
+        self._whole = np.empty(len(self._window), bool)
+        self._measured = 0
         self._added: tuple[np.ndarray, np.ndarray] | None = None   # the last frame added, normalised
         self.reset(trusted=not adaptive)
 
     def reset(self, trusted: bool = False) -> None:
         """Start again from the next frames. trusted: the user says they are neutral
         now: those frames' plain median is the neutral, never re-estimated."""
-        self._count = 0
+        self._count = self._measured = 0
         self._trusted = trusted
         self.solver_neutral: np.ndarray | None = None   # (26, 2) model units, the solver's
         self._target: np.ndarray | None = None
@@ -195,12 +216,26 @@ class NeutralCalibration:
             return
         self._since_update += 1
         if self._since_update >= self.update_frames:
-            self._target = rest_neutral(self._frames())
+            self._target = self._rest_neutral()
             self._since_update = 0
 
     def _frames(self) -> np.ndarray:
         """The window's frames (in no particular order: the estimate does not need it)."""
         return self._window[: min(self._count, len(self._window))]
+
+    def _rest_neutral(self) -> np.ndarray:
+        """`rest_neutral` of the window's frames, the measures of only the frames added
+        since the last estimate computed (the same numbers: a frame's measures do not
+        depend on the others'). The estimate every `update_frames` frames was 1-2 ms,
+        half of it the measures of the whole window."""
+        n = len(self._window)
+        new = np.arange(max(self._measured, self._count - n), self._count) % n
+        if new.size:
+            self._measures[new] = rest_measures(self._window[new])
+            self._whole[new] = np.isfinite(self._window[new]).all(axis=(1, 2))
+            self._measured = self._count
+        k = min(self._count, n)
+        return rest_neutral(self._window[:k], measures=self._measures[:k], whole=self._whole[:k])
 
     def estimate_now(self) -> bool:
         """Make the first estimate from the frames so far (at the end of a short source);
@@ -214,7 +249,7 @@ class NeutralCalibration:
             with np.errstate(all="ignore"):
                 neutral = np.nanmedian(q, axis=0)
         else:
-            neutral = rest_neutral(q)
+            neutral = self._rest_neutral()
         self.solver_neutral = self._target = self._in_use = neutral
         return True
 
