@@ -14,6 +14,7 @@ one nearest to where it was).
 """
 from __future__ import annotations
 
+import math
 import time
 
 import cv2
@@ -28,26 +29,24 @@ from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDet
 from streamface.vision.median import median_of
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
-RIGID = [POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
-                                  "nostril_r", "nostril_l")]
-_EYE_R = [POINT_INDEX[f"eye_r_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
-                                              "lower_inner", "lower_outer")]
-_EYE_L = [POINT_INDEX[f"eye_l_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
-                                              "lower_inner", "lower_outer")]
-_BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
-_BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
-_BROWS = np.array(_BROW_R + _BROW_L)
+# (index arrays, not lists: NumPy indexes by an array at a quarter of a list's cost)
+RIGID = np.array([POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
+                                           "nostril_r", "nostril_l")])
+_EYE_R, _EYE_L = EYES
+_BROW_R = np.array([POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")])
+_BROW_L = np.array([POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")])
+_BROWS = np.r_[_BROW_R, _BROW_L]
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
-_NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
-_RIGID_IDX = np.array(RIGID)
-_MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
-                                   "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
+_NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
+_MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
+                                            "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
 #: (upper, lower) lid point pairs of each eye column
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
 _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
 _LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
+_LIDS = np.r_[_LID_U, _LID_L]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -274,8 +273,7 @@ class Extractor:
         self._prev_model[_NOSE] = np.where((conf[_NOSE] > 0)[:, None], self._prev_model[_NOSE], np.nan)
         if self._eyes is not None:
             named = self._eyes.place_lids(bgr, self.similarity, named)
-            lids = _LID_UPPER + _LID_LOWER
-            conf[lids] = np.where(np.isfinite(named[lids]).all(axis=1), 0.8, 0.0)
+            conf[_LIDS] = np.where(np.isfinite(named[_LIDS]).all(axis=1), 0.8, 0.0)
         pts = self.similarity.to_image(named)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:
@@ -365,7 +363,7 @@ class Extractor:
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
             p, c = eyes.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
-            eyes_found += bool(np.isfinite(p[[0, 3]]).all())
+            eyes_found += all(math.isfinite(x) for x in (p[0, 0], p[0, 1], p[3, 0], p[3, 1]))   # both corners
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
@@ -384,8 +382,9 @@ class Extractor:
             new = fit_similarity(MEAN_SHAPE, pts, w)
         except ValueError:
             return None, np.inf
-        used = _RIGID_IDX[w[_RIGID_IDX] > 0]              # a point of no confidence is not judged either
-        resid = np.linalg.norm(new.to_model(pts[used]) - MEAN_SHAPE[used], axis=1)
+        used = RIGID[w[RIGID] > 0]                        # a point of no confidence is not judged either
+        d = new.to_model(pts[used]) - MEAN_SHAPE[used]
+        resid = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])   # np.linalg.norm(d, axis=1)'s sums
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
         return new, median_of(resid) if resid.size else np.nan
 
