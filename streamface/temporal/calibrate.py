@@ -164,7 +164,7 @@ class NeutralCalibration:
         self._window = np.empty((max(self.initial_frames, int(window_frames)), N_POINTS, 2))
         self._count = 0                  # frames in the window (a ring buffer)
         # each window frame's `rest_measures` and whether all its points are finite, kept
-        # for the next estimates (filled in by `_window_measures`; `_measured` frames so far)
+        # for the next estimates (filled in by `_rest_neutral`; `_measured` frames so far)
         self._measures = np.empty((len(self._window), 5))
         self._whole = np.empty(len(self._window), bool)
         self._measured = 0
@@ -226,8 +226,8 @@ class NeutralCalibration:
     def _rest_neutral(self) -> np.ndarray:
         """`rest_neutral` of the window's frames, the measures of only the frames added
         since the last estimate computed (the same numbers: a frame's measures do not
-        depend on the others'). The estimate every `update_frames` frames was 1-2 ms,
-        half of it the measures of the whole window."""
+        depend on the others'). It measured the whole 750-frame window every
+        `update_frames` frames (0.99 ms an estimate on franck at load 18; 0.55 now)."""
         n = len(self._window)
         new = np.arange(max(self._measured, self._count - n), self._count) % n
         if new.size:
