@@ -17,6 +17,7 @@ from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.head_depth import HeadDepth
 from streamface.render.closed_lids import ShutLids
+from streamface.render.eye_stretch import EyeStretch
 from streamface.render.posed import PosedHead
 from streamface.render.shut_layer import ShutLayer
 from streamface.render.renderer import Renderer, View
@@ -56,6 +57,9 @@ class TargetRenderer:
     unfold : bool
         A photo target's folded skin triangles are smoothed out before drawing
         (`render.unfold`); False: drawn folded, as before.
+    eye_stretch : bool
+        A photo target's eyeballs stretched as its lids open wider than the photo's
+        (`render.eye_stretch`); False: the eyeballs stay as the photo shows them, as before.
     head_depth : str
         "real": a photo target is drawn at a real head's depth, turned with its relief
         doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
@@ -68,7 +72,7 @@ class TargetRenderer:
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
-                 unfold: bool = True, head_depth: str = "real"):
+                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -102,6 +106,7 @@ class TargetRenderer:
             for name in model.parts:
                 if name.startswith("eyeball"):
                     self.renderer.move_part(name, self.depth.part(name, model.parts[name].vertices))
+        self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
@@ -151,6 +156,8 @@ class TargetRenderer:
             self.renderer.move_part("mouth_cavity", self._in_depth("mouth_cavity", self.cavity.vertices(self._verts)))
         if self.teeth is not None:
             self.renderer.move_part("teeth", self._in_depth("teeth", self.teeth.vertices(self._verts, self._teeth_verts)))
+        if self.eye_stretch is not None:
+            self._stretch_eyes()
         if self.depth is not None:          # (nothing after this reads the skin's depth undrawn)
             self.depth.skin(self._verts, self._verts)
         verts = self._verts
@@ -165,6 +172,14 @@ class TargetRenderer:
             return self.renderer.render(verts, model_matrix=m)
         return self.renderer.render(verts, mode="textured", background_image=True,
                                     model_matrix=m, backdrop=backdrop)
+
+    def _stretch_eyes(self) -> None:
+        """Move each eyeball stretched for this frame's lids (`render.eye_stretch`); an
+        eyeball left unstretched last frame and this one is not written again."""
+        before = self.eye_stretch.scales.copy()
+        for k, (name, verts) in enumerate(self.eye_stretch.parts(self._verts)):
+            if before[k] != 1.0 or self.eye_stretch.scales[k] != 1.0:
+                self.renderer.move_part(name, self._in_depth(name, verts))
 
     def _in_depth(self, name: str, vertices: np.ndarray) -> np.ndarray:
         """A part's vertices at the drawn depth (`render.head_depth`), or as they are."""

@@ -1,0 +1,81 @@
+"""A photo target's widened eye: the eyeball stretched with the lids' gap (render.eye_stretch)."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.render.eye_stretch import MOST, EyeStretch
+
+SAMPLE = Path(__file__).resolve().parents[1] / "streamface" / "samples" / "astronaut.jpg"
+EYE_R, EYE_L = P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"]
+
+
+def deformed(**channels):
+    model = load_generic()
+    return model, Deformer(model).apply(P.from_dict(channels))
+
+
+def test_an_eye_at_rest_or_closing_keeps_its_eyeball():
+    for channels in ({}, {"orbicularis_oculi_r": 0.5, "orbicularis_oculi_l": 1.0}):
+        model, verts = deformed(**channels)
+        stretch = EyeStretch(model)
+        parts = dict(stretch.parts(verts))
+        assert np.array_equal(stretch.scales, [1.0, 1.0])
+        for side in "rl":
+            assert np.allclose(parts[f"eyeball_{side}"], model.parts[f"eyeball_{side}"].vertices)
+
+
+def test_a_widened_eye_stretches_its_eyeball_about_the_opening_middle_alone():
+    model, verts = deformed(orbicularis_oculi_r=-0.5)
+    stretch = EyeStretch(model)
+    parts = dict(stretch.parts(verts))
+    # the model's lids stand 1.55 of their gap apart at -0.5 (the middle columns)
+    assert 1.4 < stretch.scales[0] <= MOST and stretch.scales[1] == 1.0
+    rest, now = model.parts["eyeball_r"].vertices, parts["eyeball_r"]
+    assert np.array_equal(now[:, [0, 2]], rest[:, [0, 2]])              # x and depth kept
+    dy_rest, dy_now = np.ptp(rest[:, 1]), np.ptp(now[:, 1])
+    assert dy_now == pytest.approx(dy_rest * stretch.scales[0])
+    assert np.allclose(parts["eyeball_l"], model.parts["eyeball_l"].vertices)
+
+
+def test_the_stretch_is_capped():
+    model, verts = deformed(orbicularis_oculi_l=-1.0)
+    verts = verts.copy()
+    up = np.asarray(model.rows["lid_upper_l"])
+    verts[up, 1] += 1.0                                 # lids far apart: still at most MOST
+    stretch = EyeStretch(model)
+    stretch.parts(verts)
+    assert stretch.scales[1] == MOST
+
+
+@pytest.mark.skipif(not SAMPLE.is_file(), reason="the package's sample photo is absent")
+def test_a_widened_photo_eye_shows_more_of_its_iris():
+    """The sample astronaut's right eye at the channel's -0.5: the dark iris runs
+    further up and down its middle column with the stretch than without (there the
+    opening shows the photo's lid skin above the eye), and at rest the two renders agree."""
+    import cv2
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(SAMPLE)
+    model = target.model
+    up, lo = (np.asarray(model.rows[n])[4] for n in ("lid_upper_r", "lid_lower_r"))
+    top, bottom = target.to_image.to_image(model.vertices[[up, lo], :2])
+    x = int(round((top[0] + bottom[0]) / 2))
+    gap = abs(bottom[1] - top[1])
+    y0, y1 = int(min(top[1], bottom[1]) - gap), int(max(top[1], bottom[1]) + gap) + 1
+    dark = {}
+    for on in (True, False):
+        renderer = TargetRenderer(None, target, samples=0, eye_stretch=on)
+        rest = renderer.render(P.zeros()).copy()
+        wide = renderer.render(P.from_dict({"orbicularis_oculi_r": -0.5})).copy()
+        column = cv2.cvtColor(wide, cv2.COLOR_RGB2GRAY)[y0:y1, x - 1:x + 2].mean(axis=1)
+        dark[on] = int((column < 0.5 * (column.min() + column.max())).sum())
+        if on:
+            rest_on = rest
+        else:
+            assert np.array_equal(rest, rest_on)
+    assert dark[True] > dark[False], dark
