@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--rerender] [--no-shut-eyes] [--no-lip-carry]
+                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -91,18 +91,23 @@ def normalised(points: np.ndarray) -> np.ndarray:
     return out
 
 
+def render_options(args) -> dict:
+    """The photo targets' TargetRenderer options the command line chose."""
+    return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
+            "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
+
+
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True, shut_eyes: bool = True, mouth: str = "teeth", lip_carry: bool = True,
-              head_depth: str = "real"):
-    """One pipeline pass over a clip, rendering its first target into `out_video`.
+              adaptive: bool = True, mouth: str = "teeth", **options):
+    """One pipeline pass over a clip, rendering its first target into `out_video`
+    (`options`: TargetRenderer's, as `render_options` gives them).
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
     (the head pose the target was drawn with), solved (the
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     target = load_target(first_target, mouth=mouth)
-    renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, lip_carry=lip_carry,
-                              head_depth=head_depth)
+    renderer = TargetRenderer(None, target, samples=4, **options)
     pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
@@ -219,8 +224,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral, not args.no_shut_eyes, args.mouth, not args.no_lip_carry,
-                        args.head_depth)
+                        not args.fixed_neutral, args.mouth, **render_options(args))
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -236,8 +240,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         t1 = time.perf_counter()
         target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
         if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
-            synth = TargetRenderer(None, target, samples=4, shut_eyes=not args.no_shut_eyes,
-                                   lip_carry=not args.no_lip_carry, head_depth=args.head_depth)
+            synth = TargetRenderer(None, target, samples=4, **render_options(args))
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
                         poses=res.get("poses"))              # the same head motion as the first target
         model_m = target_model_measures(res, target)
@@ -316,6 +319,8 @@ def main(argv=None) -> int:
                     help="with --reuse: render every target again from the clip's saved parameter stream")
     ap.add_argument("--no-shut-eyes", action="store_true",
                     help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
+    ap.add_argument("--no-eye-stretch", action="store_true",
+                    help="photo targets' eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",

@@ -2,6 +2,7 @@
 
     python benchmarks/lid_curve.py [--targets generic,astronaut.png,obama.jpg] [--work DIR]
                                    [--levels -0.5,0,0.2,...] [--hold 8] [--reuse] [--no-shut-eyes]
+                                   [--no-eye-stretch]
 
 Per target (a photo under ``../shared/data/photos`` or ``generic``, the shaded generic
 model) a still head is rendered with both eyelid channels held at each level for
@@ -67,13 +68,14 @@ def observe_series(py: Path, video: Path, out: Path) -> np.ndarray:
     return z["measures"][:, [keys.index("eye_open_r"), keys.index("eye_open_l")]]
 
 
-def curve(name: str, levels, hold: int, work: Path, py: Path, reuse: bool, shut_eyes: bool = True) -> np.ndarray:
+def curve(name: str, levels, hold: int, work: Path, py: Path, reuse: bool, shut_eyes: bool = True,
+          eye_stretch: bool = True) -> np.ndarray:
     """(len(levels), 2) the observer's EAR per level over its EAR at 0, right and left."""
     video = work / f"lids-{Path(name).stem}.mp4"
     rows, spans = sweep_rows(levels, hold)
     if not (reuse and video.is_file()):
         target = None if name == "generic" else load_target(D.DATA / "photos" / name)
-        renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes)
+        renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, eye_stretch=eye_stretch)
         write_video(rows, video, renderer, FPS, name, progress=False)
     ear = observe_series(py, video, work / f"lids-{Path(name).stem}.npz")
     at = np.array([np.nanmedian(ear[s], axis=0) for s in spans])
@@ -88,6 +90,8 @@ def main(argv=None) -> int:
     ap.add_argument("--hold", type=int, default=8, help="frames each level is held")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-lids"))
     ap.add_argument("--no-shut-eyes", action="store_true", help="without the shut-eye image (render.closed_lids)")
+    ap.add_argument("--no-eye-stretch", action="store_true",
+                    help="the eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--reuse", action="store_true", help="re-observe videos already in --work")
     args = ap.parse_args(argv)
     if not D.available():
@@ -103,7 +107,8 @@ def main(argv=None) -> int:
     print("| target | eye | " + " | ".join(f"{c:g}" for c in levels) + " |")
     print("|---|---|" + "---|" * len(levels))
     for name in args.targets.split(","):
-        ratio = curve(name, levels, args.hold, work, py, args.reuse, not args.no_shut_eyes)
+        ratio = curve(name, levels, args.hold, work, py, args.reuse, not args.no_shut_eyes,
+                      not args.no_eye_stretch)
         for k, side in enumerate(("right", "left")):
             print(f"| {name} | {side} | " + " | ".join(f"{v:.2f}" for v in ratio[:, k]) + " |", flush=True)
     return 0
