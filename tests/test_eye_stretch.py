@@ -79,3 +79,14 @@ def test_a_widened_photo_eye_shows_more_of_its_iris():
         else:
             assert np.array_equal(rest, rest_on)
     assert dark[True] > dark[False], dark
+
+
+def test_changed_only_leaves_out_an_eyeball_unstretched_now_and_before():
+    model, wide = deformed(orbicularis_oculi_r=-0.5)
+    _, rest = deformed()
+    stretch = EyeStretch(model)
+    assert [n for n, _ in stretch.parts(rest, changed_only=True)] == []
+    assert [n for n, _ in stretch.parts(wide, changed_only=True)] == ["eyeball_r"]
+    back = dict(stretch.parts(rest, changed_only=True))             # drawn back unstretched once
+    assert list(back) == ["eyeball_r"] and np.allclose(back["eyeball_r"], model.parts["eyeball_r"].vertices)
+    assert stretch.parts(rest, changed_only=True) == []

@@ -28,6 +28,11 @@ MIDDLE = slice(2, -2)
 MOST = 2.0
 
 
+def _gap(vertices: np.ndarray, up: np.ndarray, lo: np.ndarray) -> float:
+    """The mean height of the upper lid columns `up` over the lower ones `lo` (model units)."""
+    return float(vertices[up, 1].sum() - vertices[lo, 1].sum()) / len(up)
+
+
 class EyeStretch:
     """Each eyeball of a photo target stretched with its lids' widening; see the module.
 
@@ -44,26 +49,30 @@ class EyeStretch:
             up = np.asarray(model.rows[f"lid_upper_{side}"])[MIDDLE]
             lo = np.asarray(model.rows[f"lid_lower_{side}"])[MIDDLE]
             rest = model.parts[f"eyeball_{side}"].vertices.astype(float)
-            gap = float(np.mean(model.vertices[up, 1] - model.vertices[lo, 1]))
+            gap = _gap(model.vertices, up, lo)
             middle = float(np.mean(model.vertices[up, 1] + model.vertices[lo, 1])) / 2
-            self._eyes.append((f"eyeball_{side}", up, lo, rest, gap, middle))
+            self._eyes.append((f"eyeball_{side}", up, lo, rest, gap, middle, rest[:, 1] - middle))
         self.scales = np.ones(2)
 
     def scale(self, k: int, vertices: np.ndarray) -> float:
         """Eye k's stretch (0 right, 1 left) for the deformed skin `vertices` (N, 3):
         the lids' middle gap over the photo's, at least 1, at most MOST."""
-        _, up, lo, _, gap, _ = self._eyes[k]
-        now = float(np.mean(vertices[up, 1] - vertices[lo, 1]))
-        return float(np.clip(now / max(gap, 1e-9), 1.0, MOST))
+        _, up, lo, _, gap, _, _ = self._eyes[k]
+        now = _gap(vertices, up, lo)
+        return float(min(max(now / max(gap, 1e-9), 1.0), MOST))
 
-    def parts(self, vertices: np.ndarray) -> list[tuple[str, np.ndarray]]:
+    def parts(self, vertices: np.ndarray, changed_only: bool = False) -> list[tuple[str, np.ndarray]]:
         """(part name, its vertices (K, 3) model units, at the model's depth) for each
         eyeball, stretched in y about the photo opening's middle by `scale`; the scales
-        are kept in `scales` (2,)."""
+        are kept in `scales` (2,). changed_only: only the eyeballs drawn stretched now
+        or last time (the others are as they were)."""
         out = []
-        for k, (name, _, _, rest, _, middle) in enumerate(self._eyes):
-            s = self.scales[k] = self.scale(k, vertices)
+        for k, (name, _, _, rest, _, middle, above) in enumerate(self._eyes):
+            was, s = self.scales[k], self.scale(k, vertices)
+            self.scales[k] = s
+            if changed_only and was == 1.0 and s == 1.0:
+                continue
             v = rest.copy()
-            v[:, 1] = middle + (rest[:, 1] - middle) * s
+            v[:, 1] = middle + above * s
             out.append((name, v))
         return out

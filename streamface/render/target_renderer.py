@@ -157,7 +157,8 @@ class TargetRenderer:
         if self.teeth is not None:
             self.renderer.move_part("teeth", self._in_depth("teeth", self.teeth.vertices(self._verts, self._teeth_verts)))
         if self.eye_stretch is not None:
-            self._stretch_eyes()
+            for name, eyeball in self.eye_stretch.parts(self._verts, changed_only=True):
+                self.renderer.move_part(name, self._in_depth(name, eyeball))
         if self.depth is not None:          # (nothing after this reads the skin's depth undrawn)
             self.depth.skin(self._verts, self._verts)
         verts = self._verts
@@ -172,14 +173,6 @@ class TargetRenderer:
             return self.renderer.render(verts, model_matrix=m)
         return self.renderer.render(verts, mode="textured", background_image=True,
                                     model_matrix=m, backdrop=backdrop)
-
-    def _stretch_eyes(self) -> None:
-        """Move each eyeball stretched for this frame's lids (`render.eye_stretch`); an
-        eyeball left unstretched last frame and this one is not written again."""
-        before = self.eye_stretch.scales.copy()
-        for k, (name, verts) in enumerate(self.eye_stretch.parts(self._verts)):
-            if before[k] != 1.0 or self.eye_stretch.scales[k] != 1.0:
-                self.renderer.move_part(name, self._in_depth(name, verts))
 
     def _in_depth(self, name: str, vertices: np.ndarray) -> np.ndarray:
         """A part's vertices at the drawn depth (`render.head_depth`), or as they are."""
