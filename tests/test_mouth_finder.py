@@ -200,3 +200,38 @@ def test_the_kept_lip_components_are_the_numpy_ones():
         share, reach = float(rng.choice([0.15, 0.5])), float(rng.choice([16.0, 5.0]))
         got = TK.kept_components(labels, stats, cent, k, share, reach, np.empty(labels.shape, np.bool_))
         assert np.array_equal(got, kept_components_reference(labels, stats, cent, k, share, reach))
+
+
+def _teeth_window(upper_red):
+    """A mouth window (redness, gray), 40 rows: skin, an upper lip of redness `upper_red`
+    (rows 8-15, dark), its shadowed edge (rows 14-15), teeth (16-22, bright, a* 137),
+    the lower lip's shadowed edge (23-24, less red) and a red lower lip (25-32), skin."""
+    red = np.r_[np.full(8, 132), np.full(8, upper_red), np.full(7, 137), 146, 146, np.full(8, 156), np.full(7, 133)]
+    lum = np.r_[np.full(8, 120), np.full(6, 95), 80, 80, np.full(7, 160), 90, 90, np.full(8, 105), np.full(7, 120)]
+    return column(red), column(lum)
+
+
+def test_bright_teeth_under_a_pale_upper_lip_open_the_mouth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_window(141)
+    # the teeth are hardly less red than the pale upper lip: the redness reads closed lips
+    assert MO._opening(red, 4, 19, gray) is None
+    # by their brightness: from the upper lip's shadowed edge to the lower lip's
+    assert MO._teeth_opening(red, gray, 4, 12, 28) == (14, 24)
+    # a red upper lip: the same rows
+    assert MO._teeth_opening(*_teeth_window(156), 4, 12, 28) == (14, 24)
+
+
+def test_no_teeth_opening_without_teeth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_window(141)
+    # a lower-lip highlight as red as the lip: no opening
+    red_hi = red.copy()
+    red_hi[16:23] = 156
+    assert MO._teeth_opening(red_hi, gray, 4, 12, 28) is None
+    # closed lips: nothing 30 levels brighter than both lips
+    flat = gray.copy()
+    flat[16:23] = 110
+    assert MO._teeth_opening(red, flat, 4, 12, 28) is None

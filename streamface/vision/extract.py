@@ -138,7 +138,7 @@ class Extractor:
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
-                 parted_corners: str = "valley", upper_lip: str = "edge"):
+                 parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -159,7 +159,9 @@ class Extractor:
         how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
         "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
         upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
-        of the lips' "colour" (the earlier way)."""
+        of the lips' "colour" (the earlier way). teeth_opening: bright teeth under a pale
+        upper lip open the mouth too (`mouth_opening._teeth_opening`); False: the
+        redness's and the darkness's openings only, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -170,8 +172,8 @@ class Extractor:
                                      ("upper_lip", upper_lip, ("edge", "colour"))):
             if value not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
-        self._mouth_corners, self._parted_corners = mouth_corners, parted_corners
-        self._upper_edge = upper_lip == "edge"
+        # find_mouth's options after its expected points
+        self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
@@ -369,8 +371,7 @@ class Extractor:
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
-        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners,
-                                                          self._parted_corners, self._upper_edge)
+        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, *self._mouth_options)
         pts = uv @ m[:, :2].T + m[:, 2]
         self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2

@@ -14,14 +14,13 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
+from streamface.vision.mouth_opening import (OPENING_HALF_W, _above_the_teeth, _dark_inside,  # noqa: F401
+                                             _inner_lips)
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
 LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
-OPENING_CONTRAST = 8.0                    # the lips' redness above the opening's (Lab a* levels)
-OPENING_HALF_W = 2                        # the opening's redness profile: columns each side of the midline
-OPENING_ABOVE, OPENING_BELOW = 0.04, 0.10 # where the least red row between the lips is looked for
 LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
 LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
 MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
@@ -34,9 +33,6 @@ LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked f
 #: 0.2-0.3 eye distances low in 3% of his closed frames; his corner lift r 0.78 -> 0.87).
 CLOSED_LIP_MAX = 2.0
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
-TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
-CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
-DARK_TOUCH = 2                            # rows beside the opening's run where that dark inside may start
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -154,66 +150,6 @@ def kept_components_reference(labels, stats, cent, k, share, reach):
     return kept[labels]
 
 
-def _opening(redness, col, row, gray=None):
-    """Rows (top, bottom) of the opening between the lips at window column `col`: the
-    run around row `row`, between the two lips' reddest rows, that is less red than
-    both lips (the teeth, the inside), cut halfway between its redness and the paler
-    lip's; None if the column is as red there as the lips (closed lips) or the window
-    misses it. redness: the mouth window's Lab a*; gray: its luminance (same shape),
-    with which the run also takes in the dark inside next to it (`_dark_inside`).
-    """
-    h, w = redness.shape
-    if not (0 < row < h - 1 and 0 <= col < w):
-        return None
-    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
-    red = FK.column_means(redness, *cols)
-    up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
-    lip = min(red[up], red[down])                              # the paler lip
-    near = slice(max(row - 1, 0), row + 2)
-    inside = red[near].min()
-    if lip - inside < OPENING_CONTRAST:
-        return None
-    start = max(row - 1, 0) + int(np.argmin(red[near]))
-    a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
-    a, b = a + up, b + up
-    if gray is not None and b > a:
-        lum = FK.column_means(gray, *cols)
-        a, b = _dark_inside(lum, a, b, up, down)
-        a = _above_the_teeth(lum, a, up)
-    return (a, b) if b - a >= 2 else None
-
-
-def _above_the_teeth(lum, a, up):
-    """The opening's top row `a` moved up to the upper lip's edge where it opens on
-    bright teeth: the darkest row between the lip's reddest row `up` and the teeth, if
-    it is TEETH_CONTRAST darker than the teeth (the lip's shadowed edge, which
-    MediaPipe's inner lip follows); else `a`. lum: the column's luminance."""
-    top = max(up, a - int(TEETH_GAP * S))
-    if top >= a or lum[a] - lum[up] < TEETH_CONTRAST:
-        return a
-    k = top + int(np.argmin(lum[top:a]))
-    return k if lum[a] - lum[k] >= TEETH_CONTRAST else a
-
-
-def _dark_inside(lum, a, b, up, down):
-    """The opening rows a..b-1 widened by the dark inside of the mouth that touches
-    them: a wide-open mouth's inside is dark but about as red as pale lips, so the
-    redness alone stops inside it (franck laughing: the lower lip found halfway down
-    the gap). The darkest row of the run or of the DARK_TOUCH rows next to it (the
-    redness's run can stop a row short of a cavity whose top is as red as the lips:
-    franck's opening slope 0.61 -> 0.68 against the reference), if it is CAVITY_CONTRAST below both lips'
-    brightness (at their reddest rows `up`, `down`), is walked out on each side while
-    the column stays darker than halfway to that lip. lum: the column's luminance."""
-    lo, hi = max(a - DARK_TOUCH, up + 1), min(b + DARK_TOUCH, down)
-    dark = lo + int(np.argmin(lum[lo:hi]))
-    if min(lum[up], lum[down]) - lum[dark] < CAVITY_CONTRAST:
-        return a, b
-    prof = np.ascontiguousarray(lum[up:down + 1])
-    top, _ = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[up]))
-    _, bottom = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[down]))
-    return min(a, top + up), max(b, bottom + up)
-
-
 def lip_edge(redness, col, row, step):
     """Patch row of a lip's outer edge at window column `col`: from the lip's inner edge
     at window row `row`, going `step` (+1 down, the lower lip; -1 up), the lip's
@@ -245,29 +181,6 @@ def lip_edge(redness, col, row, step):
     while k + 1 < len(rows) and red[rows[k + 1]] > level:
         k += 1
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
-
-
-def _inner_lips(gray, redness, col, vc, r0, c0):
-    """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
-    at row `vc`: the opening from the darkest row, or from the least red one near the
-    lips' line (bright teeth are not dark), the wider of the two; both on the darkest
-    row for closed lips. redness: the mouth window, whose corner is patch (r0, c0)."""
-    row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
-    if row < 0:
-        row = vc
-    win_gray = gray[r0:r0 + redness.shape[0], c0:c0 + redness.shape[1]]
-    gaps = [_opening(redness, col - c0, int(row) - r0, win_gray)]
-    lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
-    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
-        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
-        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band)), win_gray))
-    gaps = [g for g in gaps if g is not None]
-    if not gaps:
-        return row + 0.5, row + 0.5
-    a, b = max(gaps, key=lambda g: g[1] - g[0])
-    return a + r0, b + r0
-
-
 
 
 def _cols(img, start, stop):
@@ -317,7 +230,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
 
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
-               parted: str = "valley", upper_edge: bool = True):
+               parted: str = "valley", upper_edge: bool = True, teeth: bool = True):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -331,7 +244,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     profile at the midline (`lip_edge`; `upper_edge` False: the upper one at the top
     of the lips' colour, the earlier way, which photo targets keep);
     the inner lip points bound the gap between the lips (or sit on the line for a
-    closed mouth).
+    closed mouth; with `teeth` also bright teeth under a pale upper lip, see
+    `mouth_opening._teeth_opening`; False: the redness's and the darkness's gaps only,
+    the earlier way, which photo targets keep).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -350,7 +265,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     vc = 0.5 * (out[0, 1] + out[1, 1])
     col = int(round(uc))
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
-    upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0)
+    upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0, teeth)
     if lower_in - upper_in >= PARTED * S and lip_c0 >= 0:     # no corner beyond the lips' colour
         if parted == "valley":
             out[0] = valley_tip(gray, out[0], -1, lip_c0 + c0)

@@ -1,0 +1,137 @@
+"""The opening between the lips at the mouth's midline (see `streamface.vision.mouth`):
+the rows of the inner lips, from the lips' redness (teeth and the inside are less red
+than the lips), the dark inside next to it, and bright teeth under a pale upper lip.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.vision import _finder_kernels as FK
+from streamface.vision import _kernels as K
+from streamface.vision.parts import S
+
+OPENING_CONTRAST = 8.0                    # the lips' redness above the opening's (Lab a* levels)
+OPENING_HALF_W = 2                        # the opening's redness profile: columns each side of the midline
+OPENING_ABOVE, OPENING_BELOW = 0.04, 0.10 # where the least red row between the lips is looked for
+TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
+CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
+DARK_TOUCH = 2                            # rows beside the opening's run where that dark inside may start
+
+
+def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
+    """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
+    at row `vc`: the opening from the darkest row, or from the least red one near the
+    lips' line (bright teeth are not dark), or with `teeth` from the brightest one
+    there (`_teeth_opening`), the widest; both on the darkest row for closed lips.
+    redness: the mouth window, whose corner is patch (r0, c0)."""
+    row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
+    if row < 0:
+        row = vc
+    win_gray = gray[r0:r0 + redness.shape[0], c0:c0 + redness.shape[1]]
+    gaps = [_opening(redness, col - c0, int(row) - r0, win_gray)]
+    lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
+    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
+        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
+        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band)), win_gray))
+        if teeth:
+            gaps.append(_teeth_opening(redness, win_gray, col - c0, lo, hi))
+    gaps = [g for g in gaps if g is not None]
+    if not gaps:
+        return row + 0.5, row + 0.5
+    a, b = max(gaps, key=lambda g: g[1] - g[0])
+    return a + r0, b + r0
+
+
+def _opening(redness, col, row, gray=None):
+    """Rows (top, bottom) of the opening between the lips at window column `col`: the
+    run around row `row`, between the two lips' reddest rows, that is less red than
+    both lips (the teeth, the inside), cut halfway between its redness and the paler
+    lip's; None if the column is as red there as the lips (closed lips) or the window
+    misses it. redness: the mouth window's Lab a*; gray: its luminance (same shape),
+    with which the run also takes in the dark inside next to it (`_dark_inside`).
+    """
+    h, w = redness.shape
+    if not (0 < row < h - 1 and 0 <= col < w):
+        return None
+    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    red = FK.column_means(redness, *cols)
+    up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
+    lip = min(red[up], red[down])                              # the paler lip
+    near = slice(max(row - 1, 0), row + 2)
+    inside = red[near].min()
+    if lip - inside < OPENING_CONTRAST:
+        return None
+    start = max(row - 1, 0) + int(np.argmin(red[near]))
+    a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
+    a, b = a + up, b + up
+    if gray is not None and b > a:
+        lum = FK.column_means(gray, *cols)
+        a, b = _dark_inside(lum, a, b, up, down)
+        a = _above_the_teeth(lum, a, up)
+    return (a, b) if b - a >= 2 else None
+
+
+def _teeth_opening(redness, gray, col, lo, hi):
+    """Rows (top, bottom) of an opening on bright teeth at window column `col`: the
+    brightest of rows lo..hi-1, if it is TEETH_CONTRAST brighter than both lips (their
+    reddest rows above and below it) and OPENING_CONTRAST less red than the redder lip,
+    widened to halfway in brightness to the brighter lip, then to the lips' shadowed
+    edges (`_above_the_teeth`, `_below_the_teeth`); None otherwise. A pale upper lip
+    (under a moustache) is hardly redder than the teeth, and `_opening`, which wants
+    the teeth less red than both lips, read the mouth as closed (swiz3n: mouth open r
+    0.50, slope 0.23 against the reference). redness, gray: the mouth window's."""
+    h, w = redness.shape
+    if not (0 < lo < hi < h - 1 and 0 <= col < w):
+        return None
+    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    red, lum = FK.column_means(redness, *cols), FK.column_means(gray, *cols)
+    t = lo + int(np.argmax(lum[lo:hi]))
+    up, down = int(np.argmax(red[:t])), t + 1 + int(np.argmax(red[t + 1:]))
+    lip_lum = max(lum[up], lum[down])
+    if lum[t] - lip_lum < TEETH_CONTRAST or max(red[up], red[down]) - red[t] < OPENING_CONTRAST:
+        return None
+    a, b = K.opening_bounds(np.ascontiguousarray(-lum[up:down + 1]), t - up, -0.5 * (lum[t] + lip_lum))
+    a, b = _above_the_teeth(lum, a + up, up), _below_the_teeth(lum, b + up, down)
+    return (a, b) if b - a >= 2 else None
+
+
+def _below_the_teeth(lum, b, down):
+    """`_above_the_teeth` for the opening's bottom: its end row `b` (exclusive) moved
+    down to the lower lip's shadowed edge, between the teeth and the lip's reddest row
+    `down`, if that is TEETH_CONTRAST darker than the teeth; else `b`."""
+    bottom = min(down, b + int(TEETH_GAP * S))
+    if bottom <= b or lum[b - 1] - lum[down] < TEETH_CONTRAST:
+        return b
+    k = b + int(np.argmin(lum[b:bottom]))
+    return k + 1 if lum[b - 1] - lum[k] >= TEETH_CONTRAST else b
+
+
+def _above_the_teeth(lum, a, up):
+    """The opening's top row `a` moved up to the upper lip's edge where it opens on
+    bright teeth: the darkest row between the lip's reddest row `up` and the teeth, if
+    it is TEETH_CONTRAST darker than the teeth (the lip's shadowed edge, which
+    MediaPipe's inner lip follows); else `a`. lum: the column's luminance."""
+    top = max(up, a - int(TEETH_GAP * S))
+    if top >= a or lum[a] - lum[up] < TEETH_CONTRAST:
+        return a
+    k = top + int(np.argmin(lum[top:a]))
+    return k if lum[a] - lum[k] >= TEETH_CONTRAST else a
+
+
+def _dark_inside(lum, a, b, up, down):
+    """The opening rows a..b-1 widened by the dark inside of the mouth that touches
+    them: a wide-open mouth's inside is dark but about as red as pale lips, so the
+    redness alone stops inside it (franck laughing: the lower lip found halfway down
+    the gap). The darkest row of the run or of the DARK_TOUCH rows next to it (the
+    redness's run can stop a row short of a cavity whose top is as red as the lips:
+    franck's opening slope 0.61 -> 0.68 against the reference), if it is CAVITY_CONTRAST below both lips'
+    brightness (at their reddest rows `up`, `down`), is walked out on each side while
+    the column stays darker than halfway to that lip. lum: the column's luminance."""
+    lo, hi = max(a - DARK_TOUCH, up + 1), min(b + DARK_TOUCH, down)
+    dark = lo + int(np.argmin(lum[lo:hi]))
+    if min(lum[up], lum[down]) - lum[dark] < CAVITY_CONTRAST:
+        return a, b
+    prof = np.ascontiguousarray(lum[up:down + 1])
+    top, _ = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[up]))
+    _, bottom = K.opening_bounds(prof, dark - up, 0.5 * (lum[dark] + lum[down]))
+    return min(a, top + up), max(b, bottom + up)
