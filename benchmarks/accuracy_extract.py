@@ -1,6 +1,6 @@
 """Extraction accuracy against the reference landmarks of every shared clip.
 
-    python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points]
+    python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points] [--measures]
     python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
     python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 
@@ -10,7 +10,10 @@ distance) overall and the median per part, the median frame-to-frame motion of o
 points (pixels) where the reference is still, the median time per frame (ms, with
 decoding excluded; the clips' own sizes), the Haar acquisitions, and the blink
 agreement of our blink tracker with the human labels of franck.mp4
-(benchmarks/eyes.py scores the eyes over whole clips).
+(benchmarks/eyes.py scores the eyes over whole clips). With --measures, also each
+clip's stage (a) of benchmarks/fidelity.py: r / slope of the observer's five measures
+(mouth open, width, corner lift, brows) of our points against the reference's, the
+extractor alone (fidelity.py's (a) rows, without its pipeline pass and render).
 """
 from __future__ import annotations
 
@@ -79,6 +82,7 @@ def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = No
     row["ear_corr"] = float(np.corrcoef(ours_ear[both], ref_ear[both])[0, 1]) if both.sum() > 2 else np.nan
     row["finder_offsets"] = finder_offsets(np.array(pairs).reshape(-1, 2, len(POINT_NAMES), 2))
     row["per_point"] = np.nanmedian(per_point[ok], axis=0) if ok.any() else None
+    row["points"] = pts
     return row
 
 
@@ -143,11 +147,23 @@ def print_row(r: dict, points: bool) -> None:
         print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
 
 
+def stage_a(name: str, pts: np.ndarray) -> str:
+    """fidelity.py's stage (a) of one clip's points (K, 26, 2) pixels: r / slope per measure."""
+    from fidelity import FIVE, normalised
+    from streamface.solve.measures import agreement, expression_measures
+
+    ref = D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float)
+    ag = agreement(expression_measures(normalised(ref)), expression_measures(normalised(pts)))
+    cells = " ".join(f"{m} {ag[m]['r']:.2f} / {ag[m]['slope']:.2f}" for m in FIVE)
+    return f"   stage (a): {cells}; mean r (5) {np.mean([ag[m]['r'] for m in FIVE]):.2f}"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--clips", help="comma-separated clip names (default: all)")
     ap.add_argument("--max-frames", type=int)
     ap.add_argument("--points", action="store_true", help="also print the median error of every point")
+    ap.add_argument("--measures", action="store_true", help="also print each clip's stage (a) of fidelity.py")
     ap.add_argument("--measure-offsets", action="store_true",
                     help="measure the finders' offsets from the reference (for parts.POINT_OFFSETS)")
     ap.add_argument("--cross-validate", action="store_true",
@@ -184,6 +200,8 @@ def main(argv=None) -> int:
         r = run_clip(name, args.max_frames, extractor_args)
         rows.append(r)
         print_row(r, args.points)
+        if args.measures:
+            print(stage_a(name, r["points"]))
     if "franck" in names:
         r = next(r for r in rows if r["clip"] == "franck")
         print("blinks (franck):", blink_agreement(r["ear"], float(D.reference("franck")["fps"])))
