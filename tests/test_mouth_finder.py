@@ -235,3 +235,38 @@ def test_no_teeth_opening_without_teeth():
     flat = gray.copy()
     flat[16:23] = 110
     assert MO._teeth_opening(red, flat, 4, 12, 28) is None
+
+
+def _teeth_together(teeth_red):
+    """franck laughing with his teeth together (2812): an upper lip (a* 155, rows 4-11),
+    its shadowed edge (12), teeth of redness `teeth_red` about as bright as the lips
+    (13-18), the dark line below them (19-20), a red, lit lower lip (21-30), skin."""
+    red = np.r_[np.full(4, 140), np.full(8, 155), 154, np.full(6, teeth_red), 156, 158, np.full(10, 162),
+                np.full(5, 142)]
+    lum = np.r_[np.full(4, 150), np.full(8, 130), 88, np.full(6, 140), 80, 95, np.full(10, 145), np.full(5, 150)]
+    return column(red), column(lum)
+
+
+def test_teeth_together_between_two_dark_lines_open_the_mouth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_together(149)
+    # 6 a* levels paler than the upper lip: under the redness's 8, and no brighter than the lips
+    assert MO._opening(red, 4, 19, gray) is None
+    assert MO._teeth_opening(red, gray, 4, 10, 24) is None
+    # from the upper lip's shadowed edge to past the line under the teeth
+    assert MO._teeth_between_lines(red, gray, 4, 19) == (12, 21)
+    assert MO._teeth_between_lines(red, gray, 4, 12) == (12, 21)      # found from either line
+
+
+def test_one_dark_line_between_red_lips_is_no_teeth():
+    from streamface.vision import mouth_opening as MO
+
+    # the rows between the lines as red as the lips: an upper lip between its edges, not teeth
+    red, gray = _teeth_together(155)
+    assert MO._teeth_between_lines(red, gray, 4, 19) is None
+    # a closed mouth: one dark line, the lips around it no brighter than it by 30
+    red, gray = _teeth_together(149)
+    flat = gray.copy()
+    flat[12:19] = 100
+    assert MO._teeth_between_lines(red, flat, 4, 19) is None

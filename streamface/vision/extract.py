@@ -159,9 +159,9 @@ class Extractor:
         how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
         "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
         upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
-        of the lips' "colour" (the earlier way). teeth_opening: bright teeth under a pale
-        upper lip open the mouth too (`mouth_opening._teeth_opening`); False: the
-        redness's and the darkness's openings only, the earlier way."""
+        of the lips' "colour" (the earlier way). teeth_opening: teeth open the mouth too,
+        bright under a pale upper lip or between two dark lines (`mouth_opening`); False:
+        the redness's and the darkness's openings only, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):

@@ -244,9 +244,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     profile at the midline (`lip_edge`; `upper_edge` False: the upper one at the top
     of the lips' colour, the earlier way, which photo targets keep);
     the inner lip points bound the gap between the lips (or sit on the line for a
-    closed mouth; with `teeth` also bright teeth under a pale upper lip, see
-    `mouth_opening._teeth_opening`; False: the redness's and the darkness's gaps only,
-    the earlier way, which photo targets keep).
+    closed mouth; with `teeth` also teeth under a pale upper lip or between two dark
+    lines, `mouth_opening._teeth_opening` and `_teeth_between_lines`; False: the
+    redness's and the darkness's gaps only, the earlier way, which photo targets keep).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)

@@ -16,13 +16,17 @@ OPENING_ABOVE, OPENING_BELOW = 0.04, 0.10 # where the least red row between the 
 TEETH_GAP, TEETH_CONTRAST = 0.06, 30.0    # how far above the teeth the lip's edge may lie; the teeth's brightness over it
 CAVITY_CONTRAST = 30.0                    # the dark inside below both lips' brightness (gray levels)
 DARK_TOUCH = 2                            # rows beside the opening's run where that dark inside may start
+#: Teeth between two dark lines (`_teeth_between_lines`): the lines this far apart (model
+#: units), the rows between them this much less red than the lips (Lab a* levels).
+TEETH_BAND, TEETH_PALER = (0.04, 0.15), 4.0
 
 
 def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
     """Patch rows (upper, lower) of the inner lips at patch column `col`, the corners
     at row `vc`: the opening from the darkest row, or from the least red one near the
     lips' line (bright teeth are not dark), or with `teeth` from the brightest one
-    there (`_teeth_opening`), the widest; both on the darkest row for closed lips.
+    there (`_teeth_opening`) or teeth between the darkest row and a second dark line
+    (`_teeth_between_lines`), the widest; both on the darkest row for closed lips.
     redness: the mouth window, whose corner is patch (r0, c0)."""
     row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
     if row < 0:
@@ -35,6 +39,7 @@ def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
         gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band)), win_gray))
         if teeth:
             gaps.append(_teeth_opening(redness, win_gray, col - c0, lo, hi))
+            gaps.append(_teeth_between_lines(redness, win_gray, col - c0, int(row) - r0))
     gaps = [g for g in gaps if g is not None]
     if not gaps:
         return row + 0.5, row + 0.5
@@ -69,6 +74,47 @@ def _opening(redness, col, row, gray=None):
         a, b = _dark_inside(lum, a, b, up, down)
         a = _above_the_teeth(lum, a, up)
     return (a, b) if b - a >= 2 else None
+
+
+def _teeth_between_lines(redness, gray, col, row):
+    """Rows (top, bottom) of an opening on teeth between two dark lines at window
+    column `col`: the darkest row `row` and the darkest row TEETH_BAND above or below
+    it, if the rows between them are TEETH_CONTRAST brighter than both lines and
+    TEETH_PALER a* levels less red than the reddest rows within TEETH_BAND[1] beyond
+    each (the lips); from the upper line (the upper lip's shadowed edge) to where the
+    lower line is halfway back to the lower lip's brightness; None otherwise. Teeth
+    together under a parted mouth (franck laughing) are about as bright as lit lips
+    and 6-7 a* levels less red, under `_opening`'s 8 and `_teeth_opening`'s
+    brightness; the two lines show them (a closed mouth has one, the lips red above and
+    below it). redness, gray: the mouth window's."""
+    h, w = redness.shape
+    if not (0 < row < h - 1 and 0 <= col < w):
+        return None
+    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    # plain floats and lists: the same arithmetic as on the NumPy arrays, without their overhead
+    red, lum = FK.column_means(redness, *cols).tolist(), FK.column_means(gray, *cols).tolist()
+    g0, g1 = int(TEETH_BAND[0] * S), int(TEETH_BAND[1] * S)
+    best, best_contrast = None, 0.0
+    for lo, hi in ((row - g1, row - g0 + 1), (row + g0, row + g1 + 1)):     # the other line above, below
+        lo, hi = max(lo, 1), min(hi, h - 1)
+        if hi <= lo:
+            continue
+        other = min(range(lo, hi), key=lum.__getitem__)                    # the first darkest, as np.argmin
+        top, bot = min(row, other), max(row, other)
+        if bot - top < 3:
+            continue
+        contrast = max(lum[top + 1:bot]) - max(lum[top], lum[bot])
+        lip_up = max(red[max(top - g1, 0):top + 1])
+        lower = max(range(bot, min(bot + g1, h)), key=red.__getitem__)     # the lower lip's reddest row
+        band = red[top + 1:bot]
+        if (contrast < TEETH_CONTRAST or contrast <= best_contrast
+                or sum(band) / len(band) > min(lip_up, red[lower]) - TEETH_PALER):
+            continue
+        b = bot + 1
+        while b < lower and lum[b] < 0.5 * (lum[bot] + lum[lower]):
+            b += 1
+        best, best_contrast = (top, b), contrast
+    return best
 
 
 def _teeth_opening(redness, gray, col, lo, hi):
