@@ -33,8 +33,8 @@ def test_nan_channels_pass_and_restart():
     assert np.array_equal(f(np.array([3.0, 3.0]), 0.0), [3.0, 3.0])   # time going back resets
 
 
-def _twins(mc, beta, d_cutoff=1.0):
-    return OneEuro(mc, beta, d_cutoff), OneEuro(mc, beta, d_cutoff)
+def _twins(mc, beta, d_cutoff=1.0, deadband=0.0):
+    return OneEuro(mc, beta, d_cutoff, deadband), OneEuro(mc, beta, d_cutoff, deadband)
 
 
 def test_the_kernel_gives_the_numpy_steps_numbers_to_the_bit():
@@ -42,7 +42,9 @@ def test_the_kernel_gives_the_numpy_steps_numbers_to_the_bit():
     n = 22
     mc = np.where(rng.random(n) < 0.2, np.inf, rng.uniform(0.1, 3.0, n))     # some channels unfiltered
     beta = rng.uniform(0.0, 2.0, n)
-    for settings in ((mc, beta, 1.0), (1.0, 0.0, 1.0), (1.5, 0.7, 0.5), (mc, 0.3, 2.0)):
+    deadband = np.where(rng.random(n) < 0.3, 0.0, rng.uniform(0.0, 500.0, n))
+    for settings in ((mc, beta, 1.0), (1.0, 0.0, 1.0), (1.5, 0.7, 0.5), (mc, 0.3, 2.0), (mc, beta, 1.0, deadband),
+                     (0.5, 1.0, 1.0, 20.0)):
         kernel, numpy_steps = _twins(*settings)
         t = 0.0
         for k in range(300):
@@ -67,3 +69,16 @@ def test_a_sample_of_another_shape_is_refused():
     except ValueError:
         return
     raise AssertionError("a sample of another shape was filtered")
+
+
+def test_a_speed_within_the_deadband_leaves_the_cutoff_at_rest():
+    """Below the deadband the filter is the plain low-pass at min_cutoff (its speed
+    does not open it); above it, it opens by beta per unit of speed beyond."""
+    t = np.arange(60) / 25.0
+    x = np.where(t > 1.0, 3.0 * (t - 1.0), 0.0)            # still, then a ramp of 3 units / s
+    low, plain, banded, wide = OneEuro(1.0, 0.0), OneEuro(1.0, 1.0), OneEuro(1.0, 1.0, deadband=1.0), \
+        OneEuro(1.0, 1.0, deadband=1e6)
+    out = np.array([[f(np.array([v]), s)[0] for f in (low, plain, banded, wide)] for v, s in zip(x, t)])
+    assert np.array_equal(out[:, 3], out[:, 0])                     # never past the band: the low-pass
+    lag = x[-1] - out[-1]
+    assert lag[1] < lag[2] < lag[0]                                 # the band opens it less, but opens it

@@ -138,3 +138,28 @@ def test_the_angle_filter_smooths_a_noisier_angle_more_and_lets_a_clean_one_thro
     jitter = {sd: np.abs(np.diff(y[20:60])).mean() / sd for sd, y in drawn.items()}
     assert lag[0.2] < lag[0.8] - 0.5, lag                      # frames
     assert jitter[0.8] < jitter[0.2], jitter                    # per unit of noise
+
+
+def test_the_speed_deadband_keeps_a_still_head_still_and_a_turn_as_prompt():
+    """The angles' speed deadband (`SPEED_DEADBAND`, in units of the speed the angle's
+    own noise gives): on a noisy still head the drawn yaw steps less than without it
+    (the noise's speed no longer opens the filter), and a 25-degree-a-second turn is
+    followed within a frame of the filter without it; against session 8's filter (0.7
+    Hz, beta 0.05 over the noise, no band) both stiller and no later."""
+    from streamface.temporal.head_motion import ANGLE_FILTER, ANGLE_NOISE_BETA, HeadMotion
+
+    rng = np.random.default_rng(4)
+    truth = yaw_track(n_still=150, n_hold=30)
+    seen = truth + rng.normal(0, 0.5, len(truth))
+    neutral = HeadPose(np.eye(3), np.array([0.0, 0.0, -5.0]))
+    drawn = {}
+    for band, (af, nb) in ((0.0, (ANGLE_FILTER, ANGLE_NOISE_BETA)), (0.8, (ANGLE_FILTER, ANGLE_NOISE_BETA)),
+                           ("s8", ((0.7, 0.05), 0.05))):
+        motion = HeadMotion(neutral, angle_filter=af, noise_beta=nb, deadband=0.0 if band == "s8" else band)
+        drawn[band] = np.array([motion.update(HeadPose(rotation_from_euler(y, 0, 0), neutral.translation),
+                                              i / FPS)[0] for i, y in enumerate(seen)])
+    step = {b: np.median(np.abs(np.diff(y[60:150]))) for b, y in drawn.items()}
+    lag = {b: half_way(y) - half_way(truth) for b, y in drawn.items()}
+    assert step[0.8] < 0.75 * step[0.0], step
+    assert lag[0.8] < lag[0.0] + 1.0, lag
+    assert step[0.8] < 0.75 * step["s8"] and lag[0.8] <= lag["s8"], (step, lag)

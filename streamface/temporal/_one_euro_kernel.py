@@ -11,17 +11,18 @@ import math
 import numpy as np
 from numba import njit
 
-TWO_PI = 2.0 * math.pi          # as `_alpha` computes 2.0 * math.pi * cutoff: this product first
+TWO_PI = 2.0 * math.pi          # as `smoothing_factor` computes 2.0 * math.pi * cutoff: this product first
 
 
 @njit(cache=True)
-def one_euro_step(x, prev, dprev, min_cutoff, beta, a_d, dt, y, dy):
+def one_euro_step(x, prev, dprev, min_cutoff, beta, deadband, a_d, dt, y, dy):
     """One filter step: x, prev, dprev (C,) float64 this sample, the last output and
-    the last derivative; min_cutoff, beta (C,) or (1,) float64 (one for all); a_d the
+    the last derivative; min_cutoff, beta, deadband (C,) or (1,) float64 (one for all:
+    the speed below which the cutoff stays at min_cutoff); a_d the
     derivative's smoothing factor; dt > 0 seconds. Writes the output to y (C,) and
     the new derivative to dy (C,); y and dy may be prev and dprev themselves."""
     n = x.shape[0]
-    one_mc, one_beta = min_cutoff.shape[0] == 1, beta.shape[0] == 1
+    one_mc, one_beta, one_db = min_cutoff.shape[0] == 1, beta.shape[0] == 1, deadband.shape[0] == 1
     for i in range(n):
         xi, pi, di = x[i], prev[i], dprev[i]
         fresh = (not np.isfinite(pi)) and np.isfinite(xi)
@@ -31,7 +32,8 @@ def one_euro_step(x, prev, dprev, min_cutoff, beta, a_d, dt, y, dy):
         d = di + a_d * (dx - di)
         mc = min_cutoff[0] if one_mc else min_cutoff[i]
         b = beta[0] if one_beta else beta[i]
-        cutoff = mc + b * abs(d)
+        db = deadband[0] if one_db else deadband[i]
+        cutoff = mc + b * max(abs(d) - db, 0.0)
         tau = 1.0 / (TWO_PI * cutoff)
         a = 1.0 / (1.0 + tau / dt)
         out = pi + a * (xi - pi)

@@ -17,7 +17,7 @@ import numpy as np
 
 from streamface.io.params_csv import NEUTRAL_POSE, POSE_COLUMNS  # noqa: F401 (re-exported)
 from streamface.solve.pose import HeadPose
-from streamface.temporal.one_euro import OneEuro
+from streamface.temporal.one_euro import OneEuro, smoothing_factor
 
 #: One Euro settings: min cutoff (Hz) and beta (Hz per unit/s) for the angles
 #: (degrees), the shift (eye distances) and the scale. `ANGLE_FILTER` is for a pose
@@ -30,14 +30,24 @@ from streamface.temporal.one_euro import OneEuro
 #: fixed beta 0.05-0.2 are within 0.01 on franck, cap12 and cap13 but for cap13's roll
 #: (0.944 at 0.05, 0.957 at 0.2), while GRID's small, noisy turns want less (yaw r 0.68
 #: at 0.05, 0.54 at 0.2; a plain 1 Hz low-pass: 0.76, but cap13's roll 0.89).
-ANGLE_FILTER = (0.7, 0.05)
+ANGLE_FILTER = (0.35, 0.05)
 #: The angles' beta is this over the angle's noise (degrees: the running mean of the
 #: unfiltered angle's |second difference|, `AngleNoise`): a speed counts in units of
 #: the measurement's own noise, so a noisy angle (GRID's pitch, 2.6 degrees; the
 #: webcam clips' rolls 0.5) is smoothed more and a clean one let through sooner. Against
 #: a fixed 0.05, r within 0.01 on the three webcam clips, GRID's yaw 0.68 -> 0.71, the
 #: angles' rms second difference 16-23% lower (docs/pose.md). None: the fixed beta.
-ANGLE_NOISE_BETA = 0.05
+ANGLE_NOISE_BETA = 0.1
+#: The angles' speed deadband (`OneEuro`'s deadband), in units of the speed that each
+#: angle's noise alone gives: its level (`AngleNoise`) per frame through the derivative's
+#: low-pass, level / dt * sqrt(a_d / (2 - a_d)) (a white noise's sd after a first-order
+#: low-pass of factor a_d). At rest the One Euro's speed is that noise, which kept the
+#: cutoff open (a still head stepped 0.14 degrees a frame, the observer's 0.065); with
+#: the band the rest cutoff is min cutoff's. Against the One Euro of 0.7 Hz, beta 0.05
+#: over the noise (session 8), on the whole clips' recorded points (docs/pose.md): r
+#: within 0.005 on franck, cap12 and cap13, GRID's yaw 0.71 -> 0.73, franck's still-head
+#: step 0.144 -> 0.072 degrees. 0: no band.
+SPEED_DEADBAND = 0.8
 #: ... the noise's running mean's time constant (s) and its value before three frames.
 NOISE_TIME_S, NOISE_START = 2.0, 1.0
 #: ... and for a pose solved from the filtered points (`Retargeter(pose_points="filtered")`,
@@ -98,10 +108,13 @@ class HeadMotion:
     noise_beta : float or None
         The angles' beta as this over their running noise (`AngleNoise`), in place of
         angle_filter's; None: angle_filter's, fixed.
+    deadband : float
+        The angles' speed deadband in units of their noise's speed (`SPEED_DEADBAND`;
+        0: none); with noise_beta only.
     """
 
     def __init__(self, neutral: HeadPose, smooth: bool = True, angle_filter: tuple[float, float] | None = None,
-                 noise_beta: float | None = ANGLE_NOISE_BETA):
+                 noise_beta: float | None = ANGLE_NOISE_BETA, deadband: float = SPEED_DEADBAND):
         self.neutral = neutral
         angle_filter = ANGLE_FILTER if angle_filter is None else angle_filter
         mc = np.array([angle_filter[0]] * 3 + [SHIFT_FILTER[0]] * 3)
@@ -109,6 +122,9 @@ class HeadMotion:
         self._filter = OneEuro(mc, self._beta.copy()) if smooth else None
         self._noise = AngleNoise() if smooth and noise_beta is not None else None
         self.noise_beta = noise_beta
+        self.deadband = deadband
+        self._band = np.zeros(6)
+        self._fed_s: float | None = None            # when the filter was last fed
         self.last = NEUTRAL6.copy()
 
     def update(self, pose: HeadPose | None, time_s: float) -> np.ndarray:
@@ -122,7 +138,14 @@ class HeadMotion:
             self.last = p
             return p.copy()
         if self._noise is not None:
-            self._beta[:3] = self.noise_beta / np.maximum(self._noise.update(p[:3], time_s), 1e-3)
+            level = np.maximum(self._noise.update(p[:3], time_s), 1e-3)
+            self._beta[:3] = self.noise_beta / level
             self._filter.beta = self._beta
+            if self.deadband and self._fed_s is not None and time_s > self._fed_s:
+                dt = time_s - self._fed_s
+                a_d = float(smoothing_factor(self._filter.d_cutoff, dt))
+                self._band[:3] = self.deadband * level / dt * np.sqrt(a_d / (2.0 - a_d))
+                self._filter.deadband = self._band
+        self._fed_s = time_s
         self.last = self._filter(p, time_s)
         return self.last.copy()

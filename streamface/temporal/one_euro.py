@@ -7,7 +7,9 @@ smoothed hard (little jitter), fast motion passes with little lag.
     y = f(x, t)          # x (..., ) array, t seconds; NaN channels pass through and reset
 
 cutoff = min_cutoff + beta * |dx/dt| (Hz), the derivative itself low-passed at
-d_cutoff. Units: x in whatever the channels use; beta in Hz per (unit / s).
+d_cutoff; with a deadband, min_cutoff + beta * max(|dx/dt| - deadband, 0) (a speed
+the noise alone gives does not open the filter). Units: x in whatever the channels
+use; beta in Hz per (unit / s); deadband in units / s.
 """
 from __future__ import annotations
 
@@ -18,8 +20,21 @@ import numpy as np
 from streamface.temporal._one_euro_kernel import one_euro_step
 
 
-def _alpha(cutoff, dt):
-    """Smoothing factor of a first-order low-pass at `cutoff` Hz for a step of dt s."""
+def smoothing_factor(cutoff, dt):
+    """The smoothing factor a of a first-order low-pass y += a (x - y).
+
+    Parameters
+    ----------
+    cutoff : float or ndarray
+        The cutoff frequency, Hz (per channel or one).
+    dt : float
+        The step, seconds.
+
+    Returns
+    -------
+    float or ndarray
+        a in (0, 1], the shape of cutoff: 1 / (1 + 1 / (2 pi cutoff dt)).
+    """
     tau = 1.0 / (2.0 * math.pi * np.asarray(cutoff, float))
     return 1.0 / (1.0 + tau / dt)
 
@@ -35,11 +50,14 @@ class OneEuro:
         How fast the cutoff rises with speed, Hz per (unit / s).
     d_cutoff : float
         The cutoff of the derivative's own low-pass, Hz.
+    deadband : float or ndarray, shape (C,)
+        The (low-passed) speed below which the cutoff stays at min_cutoff, unit / s
+        (per channel, or one for all; 0: the plain One Euro).
     """
 
     def __init__(self, min_cutoff: float | np.ndarray = 1.0, beta: float | np.ndarray = 0.0,
-                 d_cutoff: float = 1.0):
-        self.min_cutoff, self.beta, self.d_cutoff = min_cutoff, beta, d_cutoff
+                 d_cutoff: float = 1.0, deadband: float | np.ndarray = 0.0):
+        self.min_cutoff, self.beta, self.d_cutoff, self.deadband = min_cutoff, beta, d_cutoff, deadband
         self._x = None
         self._dx = None
         self._t = None
@@ -57,11 +75,11 @@ class OneEuro:
         if x.shape != self._x.shape:
             raise ValueError(f"a sample of shape {x.shape} for a filter of shape {self._x.shape}")
         dt = t - self._t
-        a_d = float(_alpha(self.d_cutoff, dt))
+        a_d = float(smoothing_factor(self.d_cutoff, dt))
         flat = np.ascontiguousarray(x).reshape(-1)
         # the state arrays are this filter's own (never handed out): updated in place
         one_euro_step(flat, self._x.reshape(-1), self._dx.reshape(-1), _per_channel(self.min_cutoff),
-                      _per_channel(self.beta), a_d, dt, self._x.reshape(-1), self._dx.reshape(-1))
+                      _per_channel(self.beta), _per_channel(self.deadband), a_d, dt, self._x.reshape(-1), self._dx.reshape(-1))
         self._t = t
         return self._x.copy()
 
@@ -75,10 +93,10 @@ class OneEuro:
         fresh = ~np.isfinite(self._x) & np.isfinite(x)        # channels found again: restart
         dx = (x - self._x) / dt
         dx = np.where(np.isfinite(dx), dx, 0.0)
-        a_d = _alpha(self.d_cutoff, dt)
+        a_d = smoothing_factor(self.d_cutoff, dt)
         self._dx = self._dx + a_d * (dx - self._dx)
-        cutoff = self.min_cutoff + np.asarray(self.beta) * np.abs(self._dx)
-        a = _alpha(cutoff, dt)
+        cutoff = self.min_cutoff + np.asarray(self.beta) * np.maximum(np.abs(self._dx) - self.deadband, 0.0)
+        a = smoothing_factor(cutoff, dt)
         y = self._x + a * (x - self._x)
         y = np.where(fresh | ~np.isfinite(y) | (a >= 1.0), x, y)       # an infinite cutoff passes exactly
         self._dx = np.where(fresh, 0.0, self._dx)
