@@ -35,6 +35,8 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import refine_pose
+from streamface.solve.eye_roll import EyeLineRoll
+from streamface.solve.unrotate import frontalise  # noqa: F401 (public here as before)
 
 #: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
 #: the mouth corners (measured on franck against the observer: with them the yaw's
@@ -291,23 +293,6 @@ def facing_pose(obj: np.ndarray, img: np.ndarray, camera: Camera) -> tuple[np.nd
     return R, t
 
 
-def frontalise(points: np.ndarray, pose: HeadPose, model_points: np.ndarray, camera: Camera) -> np.ndarray:
-    """Image points (26, 2) pixels -> model units (26, 2) with the head's pose undone.
-
-    Each point's viewing ray is cut with the plane z = z_k of the model (its own
-    depth, `model_points` (26, 3)) in the head's frame: the x, y where the ray meets
-    it. NaN rows stay NaN."""
-    p = np.asarray(points, float)
-    rays = np.c_[(p[:, 0] - camera.cx) / camera.focal, -(p[:, 1] - camera.cy) / camera.focal,
-                 -np.ones(len(p))]                          # camera space, model axes
-    Rt = pose.rotation.T
-    d = rays @ Rt.T                                          # the rays in the head's frame
-    o = -Rt @ pose.translation                               # the camera centre there
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam = (np.asarray(model_points, float)[:, 2] - o[2]) / d[:, 2]
-    return o[:2] + lam[:, None] * d[:, :2]
-
-
 class HeadTracker:
     """The head pose of a subject relative to a neutral (calibration) frame, and the
     frame's points with that pose undone.
@@ -349,19 +334,28 @@ class HeadTracker:
             self.neutral = self.estimator.estimate(neutral_points)
         self.motion_estimator = self._estimator(model)         # `estimate_motion`'s
         self.motion_estimator.prior_rotation = self.estimator.prior_rotation
+        self.eye_roll = True                                    # see `estimate`
+        self._rolls = (EyeLineRoll(model), EyeLineRoll(model))  # the solve's, the drawn pose's
 
     def _estimator(self, model: np.ndarray) -> PoseEstimator:
         """The pose solver of the model's x, y at the pose's depth."""
         return PoseEstimator(np.c_[model[:, :2], self._pose_depth], self.camera, self.use, self._nod_depth)
 
     def estimate(self, points: np.ndarray) -> HeadPose | None:
-        """The frame's absolute pose (see `PoseEstimator.estimate`)."""
-        return self.estimator.estimate(points)
+        """The frame's absolute pose (see `PoseEstimator.estimate`), its roll fused with
+        the eye line's (`solve.eye_roll`; `eye_roll` False: the solve's alone)."""
+        return self._rolled(self.estimator.estimate(points), points, self._rolls[0])
 
     def estimate_motion(self, points: np.ndarray) -> HeadPose | None:
         """`estimate` of a frame's unfiltered points (26, 2) pixels by a second estimator (its
         own previous frame): the drawn head's pose (the points' filter lags, `temporal.head_motion`)."""
-        return self.motion_estimator.estimate(points)
+        return self._rolled(self.motion_estimator.estimate(points), points, self._rolls[1])
+
+    def _rolled(self, pose: HeadPose | None, points: np.ndarray, roll: EyeLineRoll) -> HeadPose | None:
+        if pose is None or not self.eye_roll:
+            roll.reset()
+            return pose
+        return HeadPose(roll.correct(pose.rotation, pose.translation, points, self.camera), pose.translation)
 
     def set_offsets(self, offsets: np.ndarray | None) -> None:
         """Both estimators' `PoseEstimator.set_offsets`."""
