@@ -30,11 +30,11 @@ def tilted_eyes(points, degrees):
 def test_the_pose_of_the_points_is_left_as_it_is_and_a_tilted_eye_line_turns_the_roll_by_its_share():
     R = rotation_from_euler(10, -5, 4)
     roll = EyeLineRoll(MODEL)
-    same = roll.correct(R, T, project(10, -5, 4), CAM)
+    same = roll.correct(R, T, project(10, -5, 4))
     assert np.abs(euler_deg(same) - euler_deg(R)).max() < 0.02
     # the eye line 2 degrees further round than the pose: the roll moves by the line's share (0.5 at equal noise)
     assert roll.weight() == 0.5
-    out = EyeLineRoll(MODEL).correct(R, T, tilted_eyes(project(10, -5, 4), 2.0), CAM)
+    out = EyeLineRoll(MODEL).correct(R, T, tilted_eyes(project(10, -5, 4), 2.0))
     assert abs(euler_deg(out)[2] - euler_deg(R)[2] - 1.0) < 0.1
     assert np.abs(euler_deg(out)[:2] - euler_deg(R)[:2]).max() < 0.1
     assert np.allclose(euler_deg(roll_about_view(np.eye(3), np.radians(3.0))), [0, 0, 3.0])
@@ -47,12 +47,12 @@ def test_a_noisier_eye_line_counts_less_and_a_missing_eye_point_changes_nothing(
     for sd in (0.2, 2.0):                       # degrees of the eye line's own noise
         roll = EyeLineRoll(MODEL)
         for _ in range(4 * NOISE_FRAMES):
-            roll.correct(rotation_from_euler(0, 0, rng.normal(0, 0.5)), T, tilted_eyes(uv, rng.normal(0, sd)), CAM)
+            roll.correct(rotation_from_euler(0, 0, rng.normal(0, 0.5)), T, tilted_eyes(uv, rng.normal(0, sd)))
         weights[sd] = roll.weight()
     assert weights[0.2] > 0.7 and weights[2.0] < 0.2, weights
     lost = tilted_eyes(uv, 3.0)
     lost[POINT_INDEX["eye_l_upper_outer"]] = np.nan
-    assert np.array_equal(EyeLineRoll(MODEL).correct(R, T, lost, CAM), R)
+    assert np.array_equal(EyeLineRoll(MODEL).correct(R, T, lost), R)
 
 
 def test_the_tracker_fuses_its_roll_and_can_leave_it_to_the_solve():
@@ -74,5 +74,5 @@ def test_a_wink_reads_as_about_a_degree_of_roll():
     for up, low in (("upper_inner", "lower_inner"), ("upper_outer", "lower_outer")):
         wink[POINT_INDEX[f"eye_l_{up}"]] = wink[POINT_INDEX[f"eye_l_{low}"]]
     R = rotation_from_euler(0, 0, 0)
-    moved = euler_deg(EyeLineRoll(MODEL).correct(R, T, wink, CAM))[2]
+    moved = euler_deg(EyeLineRoll(MODEL).correct(R, T, wink))[2]
     assert 0.8 < abs(moved) < 1.5, moved

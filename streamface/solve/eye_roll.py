@@ -1,7 +1,7 @@
 """The head's roll read off the line through the two eyes, fused with the pose solve's.
 
     roll = EyeLineRoll(model_points)                        # (26, 3) the pose model's points
-    rotation = roll.correct(rotation, translation, points, camera)   # (3, 3), roll fused
+    rotation = roll.correct(rotation, translation, points)  # (3, 3), roll fused; points (26, 2) px
 
 The pose solve (`streamface.solve.pose`) takes its roll mostly from the outer eye
 corners' heights (the longest lever across the face). Each eye's centre, the mean of
@@ -59,9 +59,10 @@ class EyeLineRoll:
     """
 
     def __init__(self, model_points: np.ndarray):
-        self._eyes = np.asarray(model_points, float)[list(EYE_POINTS[0] + EYE_POINTS[1])]   # (12, 3)
+        self._idx = np.array(EYE_POINTS[0] + EYE_POINTS[1])
+        self._eyes = np.ascontiguousarray(np.asarray(model_points, float)[self._idx].T)   # (3, 12)
         self.noise = np.full(2, NOISE_START)        # (solve's roll, eye line), degrees
-        self._last: list[np.ndarray] = []
+        self._last: list[tuple[float, float]] = []
 
     def reset(self) -> None:
         """Forget the last frames (a frame without a pose); the noise levels stay."""
@@ -72,21 +73,24 @@ class EyeLineRoll:
         v = self.noise ** 2
         return float(v[0] / (v[0] + v[1]))
 
-    def correct(self, rotation: np.ndarray, translation: np.ndarray, points: np.ndarray, camera) -> np.ndarray:
-        """The pose's rotation (3, 3) (camera = R X + t, translation (3,)) with its roll
-        turned toward the eye line of points (26, 2) pixels by `weight`; `camera`
-        projects camera-space points (K, 3) to pixels (`pose.Camera`). Unchanged (and
-        the history reset) without both eyes' points."""
-        p = np.asarray(points, float)
-        seen = [p[list(idx)] for idx in EYE_POINTS]
-        if not all(np.isfinite(s).all() for s in seen):
+    def correct(self, rotation: np.ndarray, translation: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """The pose's rotation (3, 3) (camera = R X + t, translation (3,), model axes,
+        a pinhole camera of square pixels) with its roll turned toward the eye line of
+        points (26, 2) pixels by `weight`. Unchanged (and the history reset) without
+        all of both eyes' points."""
+        seen = np.asarray(points, float)[self._idx]
+        if not np.isfinite(seen).all():
             self.reset()
             return rotation
-        drawn = camera.project(self._eyes @ np.asarray(rotation).T + translation).reshape(2, -1, 2).mean(axis=1)
-        angles = np.degrees([line_angle(drawn[0], drawn[1]), line_angle(seen[0].mean(axis=0), seen[1].mean(axis=0))])
-        self._last = (self._last + [angles])[-3:]
+        s = seen.reshape(2, -1, 2).mean(axis=1)                   # each eye's centre, pixels
+        X = np.asarray(rotation) @ self._eyes + np.asarray(translation)[:, None]   # (3, 12) camera space
+        u = (X[0] / -X[2]).reshape(2, -1).mean(axis=1)             # as drawn, in focal units (image x)
+        v = (X[1] / -X[2]).reshape(2, -1).mean(axis=1)             # (image up)
+        drawn = math.degrees(math.atan2(v[1] - v[0], u[1] - u[0]))
+        eyes = math.degrees(line_angle(s[0], s[1]))
+        self._last = (self._last + [(drawn, eyes)])[-3:]
         if len(self._last) == 3:
-            d2 = np.abs(self._last[2] - 2.0 * self._last[1] + self._last[0])
-            self.noise += (d2 - self.noise) / NOISE_FRAMES
-        delta = (angles[1] - angles[0] + 180.0) % 360.0 - 180.0
+            (a0, b0), (a1, b1), (a2, b2) = self._last
+            self.noise += (np.array([abs(a2 - 2.0 * a1 + a0), abs(b2 - 2.0 * b1 + b0)]) - self.noise) / NOISE_FRAMES
+        delta = (eyes - drawn + 180.0) % 360.0 - 180.0
         return roll_about_view(rotation, math.radians(self.weight() * delta))

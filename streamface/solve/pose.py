@@ -355,7 +355,7 @@ class HeadTracker:
         if pose is None or not self.eye_roll:
             roll.reset()
             return pose
-        return HeadPose(roll.correct(pose.rotation, pose.translation, points, self.camera), pose.translation)
+        return HeadPose(roll.correct(pose.rotation, pose.translation, points), pose.translation)
 
     def set_offsets(self, offsets: np.ndarray | None) -> None:
         """Both estimators' `PoseEstimator.set_offsets`."""
