@@ -3,6 +3,7 @@ import numpy as np
 
 from streamface.model.face import load_generic
 from streamface.points import POINT_INDEX
+from streamface.solve._eye_roll_kernel import eye_line_angles, eye_line_angles_reference
 from streamface.solve.eye_roll import EYE_POINTS, NOISE_FRAMES, EyeLineRoll, roll_about_view
 from streamface.solve.pose import POSE_RELIEF, Camera, HeadPose, HeadTracker, euler_deg, rotation_from_euler
 
@@ -76,3 +77,18 @@ def test_a_wink_reads_as_about_a_degree_of_roll():
     R = rotation_from_euler(0, 0, 0)
     moved = euler_deg(EyeLineRoll(MODEL).correct(R, T, wink))[2]
     assert 0.8 < abs(moved) < 1.5, moved
+
+
+def test_the_kernel_agrees_with_its_numpy_oracle():
+    rng = np.random.default_rng(2)
+    idx = np.array(EYE_POINTS[0] + EYE_POINTS[1], np.int64)
+    eyes = np.ascontiguousarray(MODEL[idx].T)
+    for k in range(200):
+        R = rotation_from_euler(*rng.uniform(-30, 30, 3))
+        t = np.array([rng.normal(0, 0.5), rng.normal(0, 0.5), -rng.uniform(3, 12)])
+        pts = project(*rng.uniform(-20, 20, 3)) + rng.normal(0, 2.0, (len(MODEL), 2))
+        if k % 10 == 0:
+            pts[idx[rng.integers(len(idx))], rng.integers(2)] = np.nan
+        a, b = eye_line_angles(R, t, pts, idx, eyes), eye_line_angles_reference(R, t, pts, idx, eyes)
+        assert np.allclose(a, b, rtol=0, atol=1e-9, equal_nan=True), (k, a, b)
+        assert np.isnan(a[1]) == (k % 10 == 0)

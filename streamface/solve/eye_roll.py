@@ -28,17 +28,12 @@ import math
 import numpy as np
 
 from streamface.points import POINT_NAMES
+from streamface.solve._eye_roll_kernel import eye_line_angles
 
 #: Each eye's points (right, left): corners and lids.
 EYE_POINTS = tuple(tuple(i for i, n in enumerate(POINT_NAMES) if n.startswith(f"eye_{s}_")) for s in "rl")
 #: The noise levels' running mean, in frames (2 s at 25 fps), and their start (degrees).
 NOISE_FRAMES, NOISE_START = 50, 1.0
-
-
-def line_angle(a: np.ndarray, b: np.ndarray) -> float:
-    """The image angle (radians, counter-clockwise as seen, image y down) of the line from
-    pixel a (2,) to pixel b (2,)."""
-    return math.atan2(-(b[1] - a[1]), b[0] - a[0])
 
 
 def roll_about_view(rotation: np.ndarray, angle: float) -> np.ndarray:
@@ -59,9 +54,9 @@ class EyeLineRoll:
     """
 
     def __init__(self, model_points: np.ndarray):
-        self._idx = np.array(EYE_POINTS[0] + EYE_POINTS[1])
+        self._idx = np.array(EYE_POINTS[0] + EYE_POINTS[1], np.int64)
         self._eyes = np.ascontiguousarray(np.asarray(model_points, float)[self._idx].T)   # (3, 12)
-        self.noise = np.full(2, NOISE_START)        # (solve's roll, eye line), degrees
+        self.noise = [NOISE_START, NOISE_START]     # (solve's roll, eye line), degrees
         self._last: list[tuple[float, float]] = []
 
     def reset(self) -> None:
@@ -70,27 +65,24 @@ class EyeLineRoll:
 
     def weight(self) -> float:
         """The eye line's share of the roll: the solve's noise variance over both's."""
-        v = self.noise ** 2
-        return float(v[0] / (v[0] + v[1]))
+        a, b = self.noise[0] ** 2, self.noise[1] ** 2
+        return a / (a + b)
 
     def correct(self, rotation: np.ndarray, translation: np.ndarray, points: np.ndarray) -> np.ndarray:
         """The pose's rotation (3, 3) (camera = R X + t, translation (3,), model axes,
         a pinhole camera of square pixels) with its roll turned toward the eye line of
         points (26, 2) pixels by `weight`. Unchanged (and the history reset) without
         all of both eyes' points."""
-        seen = np.asarray(points, float)[self._idx]
-        if not np.isfinite(seen).all():
+        drawn, eyes = eye_line_angles(np.ascontiguousarray(rotation, np.float64),
+                                      np.ascontiguousarray(translation, np.float64),
+                                      np.ascontiguousarray(points, np.float64), self._idx, self._eyes)
+        if not math.isfinite(eyes):
             self.reset()
             return rotation
-        s = seen.reshape(2, -1, 2).mean(axis=1)                   # each eye's centre, pixels
-        X = np.asarray(rotation) @ self._eyes + np.asarray(translation)[:, None]   # (3, 12) camera space
-        u = (X[0] / -X[2]).reshape(2, -1).mean(axis=1)             # as drawn, in focal units (image x)
-        v = (X[1] / -X[2]).reshape(2, -1).mean(axis=1)             # (image up)
-        drawn = math.degrees(math.atan2(v[1] - v[0], u[1] - u[0]))
-        eyes = math.degrees(line_angle(s[0], s[1]))
         self._last = (self._last + [(drawn, eyes)])[-3:]
         if len(self._last) == 3:
             (a0, b0), (a1, b1), (a2, b2) = self._last
-            self.noise += (np.array([abs(a2 - 2.0 * a1 + a0), abs(b2 - 2.0 * b1 + b0)]) - self.noise) / NOISE_FRAMES
+            self.noise[0] += (abs(a2 - 2.0 * a1 + a0) - self.noise[0]) / NOISE_FRAMES
+            self.noise[1] += (abs(b2 - 2.0 * b1 + b0) - self.noise[1]) / NOISE_FRAMES
         delta = (eyes - drawn + 180.0) % 360.0 - 180.0
         return roll_about_view(rotation, math.radians(self.weight() * delta))
