@@ -200,3 +200,73 @@ def test_the_kept_lip_components_are_the_numpy_ones():
         share, reach = float(rng.choice([0.15, 0.5])), float(rng.choice([16.0, 5.0]))
         got = TK.kept_components(labels, stats, cent, k, share, reach, np.empty(labels.shape, np.bool_))
         assert np.array_equal(got, kept_components_reference(labels, stats, cent, k, share, reach))
+
+
+def _teeth_window(upper_red):
+    """A mouth window (redness, gray), 40 rows: skin, an upper lip of redness `upper_red`
+    (rows 8-15, dark), its shadowed edge (rows 14-15), teeth (16-22, bright, a* 137),
+    the lower lip's shadowed edge (23-24, less red) and a red lower lip (25-32), skin."""
+    red = np.r_[np.full(8, 132), np.full(8, upper_red), np.full(7, 137), 146, 146, np.full(8, 156), np.full(7, 133)]
+    lum = np.r_[np.full(8, 120), np.full(6, 95), 80, 80, np.full(7, 160), 90, 90, np.full(8, 105), np.full(7, 120)]
+    return column(red), column(lum)
+
+
+def test_bright_teeth_under_a_pale_upper_lip_open_the_mouth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_window(141)
+    # the teeth are hardly less red than the pale upper lip: the redness reads closed lips
+    assert MO._opening(red, 4, 19, gray) is None
+    # by their brightness: from the upper lip's shadowed edge to the lower lip's
+    assert MO._teeth_opening(red, gray, 4, 12, 28) == (14, 24)
+    # a red upper lip: the same rows
+    assert MO._teeth_opening(*_teeth_window(156), 4, 12, 28) == (14, 24)
+
+
+def test_no_teeth_opening_without_teeth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_window(141)
+    # a lower-lip highlight as red as the lip: no opening
+    red_hi = red.copy()
+    red_hi[16:23] = 156
+    assert MO._teeth_opening(red_hi, gray, 4, 12, 28) is None
+    # closed lips: nothing 30 levels brighter than both lips
+    flat = gray.copy()
+    flat[16:23] = 110
+    assert MO._teeth_opening(red, flat, 4, 12, 28) is None
+
+
+def _teeth_together(teeth_red):
+    """franck laughing with his teeth together (2812): an upper lip (a* 155, rows 4-11),
+    its shadowed edge (12), teeth of redness `teeth_red` about as bright as the lips
+    (13-18), the dark line below them (19-20), a red, lit lower lip (21-30), skin."""
+    red = np.r_[np.full(4, 140), np.full(8, 155), 154, np.full(6, teeth_red), 156, 158, np.full(10, 162),
+                np.full(5, 142)]
+    lum = np.r_[np.full(4, 150), np.full(8, 130), 88, np.full(6, 140), 80, 95, np.full(10, 145), np.full(5, 150)]
+    return column(red), column(lum)
+
+
+def test_teeth_together_between_two_dark_lines_open_the_mouth():
+    from streamface.vision import mouth_opening as MO
+
+    red, gray = _teeth_together(149)
+    # 6 a* levels paler than the upper lip: under the redness's 8, and no brighter than the lips
+    assert MO._opening(red, 4, 19, gray) is None
+    assert MO._teeth_opening(red, gray, 4, 10, 24) is None
+    # from the upper lip's shadowed edge to past the line under the teeth
+    assert MO._teeth_between_lines(red, gray, 4, 19) == (12, 21)
+    assert MO._teeth_between_lines(red, gray, 4, 12) == (12, 21)      # found from either line
+
+
+def test_one_dark_line_between_red_lips_is_no_teeth():
+    from streamface.vision import mouth_opening as MO
+
+    # the rows between the lines as red as the lips: an upper lip between its edges, not teeth
+    red, gray = _teeth_together(155)
+    assert MO._teeth_between_lines(red, gray, 4, 19) is None
+    # a closed mouth: one dark line, the lips around it no brighter than it by 30
+    red, gray = _teeth_together(149)
+    flat = gray.copy()
+    flat[12:19] = 100
+    assert MO._teeth_between_lines(red, flat, 4, 19) is None

@@ -17,6 +17,7 @@ from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.head_depth import HeadDepth
 from streamface.render.closed_lids import ShutLids
+from streamface.render.eye_stretch import EyeStretch
 from streamface.render.posed import PosedHead
 from streamface.render.shut_layer import ShutLayer
 from streamface.render.renderer import Renderer, View
@@ -56,6 +57,9 @@ class TargetRenderer:
     unfold : bool
         A photo target's folded skin triangles are smoothed out before drawing
         (`render.unfold`); False: drawn folded, as before.
+    eye_stretch : bool
+        A photo target's eyeballs stretched as its lids open wider than the photo's
+        (`render.eye_stretch`); False: the eyeballs stay as the photo shows them, as before.
     head_depth : str
         "real": a photo target is drawn at a real head's depth, turned with its relief
         doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
@@ -69,7 +73,7 @@ class TargetRenderer:
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
-                 unfold: bool = True, head_depth: str = "real"):
+                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -99,14 +103,16 @@ class TargetRenderer:
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.unfold = Unfold(model) if target is not None and unfold else None
+        self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
+        stretched = {n for n in model.parts if n.startswith("eyeball")} if self.eye_stretch is not None else set()
         moving = {"mouth_cavity"} if self.cavity is not None else set()
         moving |= {"teeth"} if self.teeth is not None else set()
         self._part_out = {}                 # each moving part's drawn-depth buffer (K, 3)
         if self.depth is not None:          # a part that does not move is drawn at depth once
-            for name, part in model.parts.items():
-                if name in moving:
+            for name, part in model.parts.items():      # (a stretched eyeball too, till it stretches)
+                if name in moving | stretched:
                     self._part_out[name] = np.empty((len(part.vertices), 3), np.float32)
-                else:
+                if name not in moving:
                     self.renderer.move_part(name, self.depth.part(name, part.vertices))
         self.shut_lids = None
         if target is not None and shut_eyes:
@@ -157,6 +163,9 @@ class TargetRenderer:
             self.renderer.move_part("mouth_cavity", self._in_depth("mouth_cavity", self.cavity.vertices(self._verts)))
         if self.teeth is not None:
             self.renderer.move_part("teeth", self._in_depth("teeth", self.teeth.vertices(self._verts, self._teeth_verts)))
+        if self.eye_stretch is not None:
+            for name, eyeball in self.eye_stretch.parts(self._verts, changed_only=True):
+                self.renderer.move_part(name, self._in_depth(name, eyeball))
         if self.depth is not None:          # (nothing after this reads the skin's depth undrawn)
             self.depth.skin(self._verts, self._verts)
         verts = self._verts

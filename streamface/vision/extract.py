@@ -14,6 +14,7 @@ one nearest to where it was).
 """
 from __future__ import annotations
 
+import math
 import time
 
 import cv2
@@ -28,26 +29,24 @@ from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDet
 from streamface.vision.median import median_of
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
-RIGID = [POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
-                                  "nostril_r", "nostril_l")]
-_EYE_R = [POINT_INDEX[f"eye_r_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
-                                              "lower_inner", "lower_outer")]
-_EYE_L = [POINT_INDEX[f"eye_l_{s}"] for s in ("outer", "upper_outer", "upper_inner", "inner",
-                                              "lower_inner", "lower_outer")]
-_BROW_R = [POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")]
-_BROW_L = [POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")]
-_BROWS = np.array(_BROW_R + _BROW_L)
+# (index arrays, not lists: NumPy indexes by an array at a quarter of a list's cost)
+RIGID = np.array([POINT_INDEX[n] for n in ("eye_r_outer", "eye_r_inner", "eye_l_inner", "eye_l_outer",
+                                           "nostril_r", "nostril_l")])
+_EYE_R, _EYE_L = EYES
+_BROW_R = np.array([POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")])
+_BROW_L = np.array([POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")])
+_BROWS = np.r_[_BROW_R, _BROW_L]
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
-_NOSE = [POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]]
-_RIGID_IDX = np.array(RIGID)
-_MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
-                                   "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")]
+_NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
+_MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
+                                            "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
 #: (upper, lower) lid point pairs of each eye column
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
 _LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
 _LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
+_LIDS = np.r_[_LID_U, _LID_L]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -138,7 +137,7 @@ class Extractor:
                  min_cutoff: float = SMOOTH_MIN_CUTOFF, beta: float = SMOOTH_BETA,
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
-                 parted_corners: str = "valley", upper_lip: str = "edge"):
+                 parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -159,7 +158,9 @@ class Extractor:
         how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
         "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
         upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
-        of the lips' "colour" (the earlier way)."""
+        of the lips' "colour" (the earlier way). teeth_opening: teeth open the mouth too,
+        bright under a pale upper lip or between two dark lines (`mouth_opening`); False:
+        the redness's and the darkness's openings only, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -170,8 +171,8 @@ class Extractor:
                                      ("upper_lip", upper_lip, ("edge", "colour"))):
             if value not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
-        self._mouth_corners, self._parted_corners = mouth_corners, parted_corners
-        self._upper_edge = upper_lip == "edge"
+        # find_mouth's options after its expected points
+        self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
@@ -274,8 +275,7 @@ class Extractor:
         self._prev_model[_NOSE] = np.where((conf[_NOSE] > 0)[:, None], self._prev_model[_NOSE], np.nan)
         if self._eyes is not None:
             named = self._eyes.place_lids(bgr, self.similarity, named)
-            lids = _LID_UPPER + _LID_LOWER
-            conf[lids] = np.where(np.isfinite(named[lids]).all(axis=1), 0.8, 0.0)
+            conf[_LIDS] = np.where(np.isfinite(named[_LIDS]).all(axis=1), 0.8, 0.0)
         pts = self.similarity.to_image(named)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:
@@ -365,12 +365,11 @@ class Extractor:
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
             p, c = eyes.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
-            eyes_found += bool(np.isfinite(p[[0, 3]]).all())
+            eyes_found += all(math.isfinite(x) for x in (p[0, 0], p[0, 1], p[3, 0], p[3, 1]))   # both corners
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
-        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, self._mouth_corners,
-                                                          self._parted_corners, self._upper_edge)
+        uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, *self._mouth_options)
         pts = uv @ m[:, :2].T + m[:, 2]
         self._patch = (gray, m, uv)
         return pts, conf, eyes_found == 2
@@ -384,8 +383,9 @@ class Extractor:
             new = fit_similarity(MEAN_SHAPE, pts, w)
         except ValueError:
             return None, np.inf
-        used = _RIGID_IDX[w[_RIGID_IDX] > 0]              # a point of no confidence is not judged either
-        resid = np.linalg.norm(new.to_model(pts[used]) - MEAN_SHAPE[used], axis=1)
+        used = RIGID[w[RIGID] > 0]                        # a point of no confidence is not judged either
+        d = new.to_model(pts[used]) - MEAN_SHAPE[used]
+        resid = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])   # np.linalg.norm(d, axis=1)'s sums
         resid = resid[np.isfinite(resid)]                 # np.nanmedian's value, at half its cost
         return new, median_of(resid) if resid.size else np.nan
 
