@@ -101,12 +101,10 @@ class TargetRenderer:
         self.unfold = Unfold(model) if target is not None and unfold else None
         moving = {"mouth_cavity"} if self.cavity is not None else set()
         moving |= {"teeth"} if self.teeth is not None else set()
-        self._part_out = {}                 # each moving part's drawn-depth buffer (K, 3)
+        self._part_out = {}                 # each moving part's drawn-depth buffer (K, 3), by name
         if self.depth is not None:          # a part that does not move is drawn at depth once
             for name, part in model.parts.items():
-                if name in moving:
-                    self._part_out[name] = np.empty((len(part.vertices), 3), np.float32)
-                else:
+                if name not in moving:
                     self.renderer.move_part(name, self.depth.part(name, part.vertices))
         self.shut_lids = None
         if target is not None and shut_eyes:
@@ -173,5 +171,11 @@ class TargetRenderer:
                                     model_matrix=m, backdrop=backdrop)
 
     def _in_depth(self, name: str, vertices: np.ndarray) -> np.ndarray:
-        """A part's vertices at the drawn depth (`render.head_depth`), or as they are."""
-        return vertices if self.depth is None else self.depth.part(name, vertices, self._part_out[name])
+        """Any part's vertices (K, 3) at the drawn depth (`render.head_depth`), or as they
+        are; written into that part's own buffer (made on its first call), reused each frame."""
+        if self.depth is None:
+            return vertices
+        out = self._part_out.get(name)
+        if out is None:
+            out = self._part_out[name] = np.empty((len(vertices), 3), np.float32)
+        return self.depth.part(name, vertices, out)
