@@ -241,6 +241,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
                         poses=res.get("poses"))              # the same head motion as the first target
         model_m = target_model_measures(res, target)
+        np.savez(work / f"{name}.model-series.npz", measures=model_m, keys=np.array(MEASURES))  # render_split.py
         model_scores = agreement(reference_measures(clip, len(model_m)), model_m)
         t2 = time.perf_counter()
         observed = observe(py, D.clip_path(clip), video, work / f"{name}.observer.json") if py else \

@@ -20,7 +20,6 @@ head pose), with the r the total would have without each.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -31,6 +30,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[0] / "tests"))
 sys.path.insert(0, str(HERE))
 import shared_data as D  # noqa: E402
+from fidelity_runs import work_runs  # noqa: E402
 from observer_angles import observer_angles  # noqa: E402
 
 OBSERVER = HERE.parents[1] / "shared" / "tools"
@@ -89,18 +89,7 @@ def angles_of(video: Path) -> np.ndarray:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("work", type=Path, help="benchmarks/fidelity.py's --work directory")
-    ap.add_argument("runs_json", type=Path, help="its --json output (which clip each run is)")
-    ap.add_argument("--runs", default=None, help="comma-separated subset of the json's runs")
-    ap.add_argument("--json", type=Path, default=None, help="write the split here")
-    a = ap.parse_args(argv)
-    runs = json.loads(a.runs_json.read_text())
-    names = a.runs.split(",") if a.runs else list(runs)
-    missing = [n for n in names if n not in runs or not (a.work / f"{n}.mp4").is_file()]
-    if missing:
-        print(f"pose_split: no video or json entry for {', '.join(missing)} in {a.work}", file=sys.stderr)
-        return 2
+    a, runs, names = work_runs(__doc__, argv)
     sources, result = {}, {}
     for name in names:
         clip = runs[name]["clip"]
