@@ -70,22 +70,22 @@ class Deformer:
             sx, sy = (abs(s) for s in model.prealign)
             # the reach: the generic's displacements (eye distances) or scaled by the
             # pre-alignment; the eye sphincters' are scaled and then fitted to the lids
-            scaled = np.ones(len(self._ech), bool) if model.reach == "prealign" else \
-                (self._ech == P.N_LINEAR) | (self._ech == P.N_LINEAR + 1)
+            eye = (self._ech == P.N_LINEAR) | (self._ech == P.N_LINEAR + 1)
+            scaled = slice(None) if model.reach == "prealign" else eye
             self._evec[scaled] *= [sx, sy, 0.5 * (sx + sy)]
             radial = self._ech == P.N_CHANNELS - 1
             finite = np.isfinite(self._elim)
             self._elim[finite & ~radial] *= sy            # vertical steps scale with y
             self._elim[finite & radial] *= 0.5 * (sx + sy)
-            self._fit_lids(model)
+            self._fit_lids(model, eye)
         self._lower = np.ascontiguousarray(P.LOWER, dtype=np.float64)
         self._upper = np.ascontiguousarray(P.UPPER, dtype=np.float64)
 
-    def _fit_lids(self, model: FaceModel) -> None:
+    def _fit_lids(self, model: FaceModel, eye: np.ndarray) -> None:
         """A personal model's eye sphincters close its own lids: each entry's step and
         limit follow the vertex's distance to the personal centre line (the generic
-        basis, scaled by s_y, left a wide-open target's closed lids a slit apart)."""
-        eye = (self._ech == P.N_LINEAR) | (self._ech == P.N_LINEAR + 1)
+        basis, scaled by s_y, left a wide-open target's closed lids a slit apart); eye:
+        the entries (E,) bool of the two eye sphincters."""
         if not eye.any():
             return
         k = self._ech[eye] - P.N_LINEAR

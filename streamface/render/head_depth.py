@@ -149,8 +149,9 @@ class HeadDepth:
     def part(self, name: str, vertices: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """A part's vertices (K, 3) (its rest vertex count) moved in depth with the skin
         around them: written into out (K, 3), else a new float32 array."""
-        out = np.array(vertices, np.float32) if out is None else out
-        if out is not vertices:
+        if out is None:
+            out = np.array(vertices, np.float32)
+        else:
             np.copyto(out, vertices)
         out[:, 2] += self._part_offsets[name]
         return out

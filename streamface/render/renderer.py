@@ -221,7 +221,7 @@ class Renderer:
         v = np.ascontiguousarray(vertices, np.float32)
         if v.nbytes != buf.size:
             raise ValueError(f"part {name} has {buf.size // 12} vertices, got shape {v.shape}")
-        buf.write(v.tobytes())
+        buf.write(v)
 
     # ------------------------------------------------------------------ frame
     def render(self, vertices: np.ndarray, *, mode: str = "shaded", wireframe: bool = False,

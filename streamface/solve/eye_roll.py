@@ -27,11 +27,11 @@ import math
 
 import numpy as np
 
-from streamface.points import POINT_NAMES
+from streamface.points import EYE_L, EYE_R
 from streamface.solve._eye_roll_kernel import eye_line_angles
 
 #: Each eye's points (right, left): corners and lids.
-EYE_POINTS = tuple(tuple(i for i, n in enumerate(POINT_NAMES) if n.startswith(f"eye_{s}_")) for s in "rl")
+EYE_POINTS = (EYE_R, EYE_L)
 #: The noise levels' running mean, in frames (2 s at 25 fps), and their start (degrees).
 NOISE_FRAMES, NOISE_START = 50, 1.0
 

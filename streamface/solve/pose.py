@@ -36,7 +36,7 @@ import numpy as np
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import refine_pose
 from streamface.solve.eye_roll import EyeLineRoll
-from streamface.solve.unrotate import frontalise  # noqa: F401 (public here as before)
+from streamface.solve.unrotate import frontalise
 
 #: Points the pose is solved from: the eye corners and nostrils, rigid on the skull,
 #: the mouth corners (measured on franck against the observer: with them the yaw's

@@ -119,12 +119,12 @@ class HeadMotion:
         angle_filter = ANGLE_FILTER if angle_filter is None else angle_filter
         mc = np.array([angle_filter[0]] * 3 + [SHIFT_FILTER[0]] * 3)
         self._beta = np.array([angle_filter[1]] * 3 + [SHIFT_FILTER[1]] * 3)
-        self._filter = OneEuro(mc, self._beta.copy()) if smooth else None
+        self._band = np.zeros(6)
+        # the filter holds _beta and _band themselves: updated in place as the noise is
+        self._filter = OneEuro(mc, self._beta, deadband=self._band) if smooth else None
         self._noise = AngleNoise() if smooth and noise_beta is not None else None
         self.noise_beta = noise_beta
         self.deadband = deadband
-        self._band = np.zeros(6)
-        self._fed_s: float | None = None            # when the filter was last fed
         self.last = NEUTRAL6.copy()
 
     def update(self, pose: HeadPose | None, time_s: float) -> np.ndarray:
@@ -140,12 +140,10 @@ class HeadMotion:
         if self._noise is not None:
             level = np.maximum(self._noise.update(p[:3], time_s), 1e-3)
             self._beta[:3] = self.noise_beta / level
-            self._filter.beta = self._beta
-            if self.deadband and self._fed_s is not None and time_s > self._fed_s:
-                dt = time_s - self._fed_s
+            fed_s = self._filter.last_time
+            if self.deadband and fed_s is not None and time_s > fed_s:
+                dt = time_s - fed_s
                 a_d = float(smoothing_factor(self._filter.d_cutoff, dt))
                 self._band[:3] = self.deadband * level / dt * np.sqrt(a_d / (2.0 - a_d))
-                self._filter.deadband = self._band
-        self._fed_s = time_s
         self.last = self._filter(p, time_s)
         return self.last.copy()

@@ -66,6 +66,11 @@ class OneEuro:
         """Forget the state: the next sample passes unfiltered."""
         self._x = self._dx = self._t = None
 
+    @property
+    def last_time(self) -> float | None:
+        """The time (s) of the last sample filtered; None before the first or after `reset`."""
+        return self._t
+
     def _restarted(self, x: np.ndarray, t: float) -> bool:
         """Start afresh from x when there is no state or time did not advance; True if so."""
         if self._x is None or self._t is None or t <= self._t:

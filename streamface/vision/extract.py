@@ -44,8 +44,7 @@ _MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", 
 #: (upper, lower) lid point pairs of each eye column
 LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
                for e in "rl" for c in ("inner", "outer")]
-_LID_UPPER, _LID_LOWER = (list(ids) for ids in zip(*LID_COLUMNS))
-_LID_U, _LID_L = np.array(_LID_UPPER), np.array(_LID_LOWER)
+_LID_U, _LID_L = (np.array(ids) for ids in zip(*LID_COLUMNS))
 _LIDS = np.r_[_LID_U, _LID_L]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
