@@ -8,6 +8,7 @@ import pytest
 import shared_data as D
 from streamface.vision import mouth
 from streamface.vision import mouth_corners
+from streamface.vision import mouth_opening as MO
 from streamface.vision.parts import S
 
 needs_data = pytest.mark.skipif(not D.available(), reason="no ../shared/data")
@@ -34,14 +35,14 @@ def test_the_dark_inside_widens_an_opening_found_by_redness():
     # teeth (rows 10-15) found by redness; the dark inside below them (16-21) is as red
     # as a pale lip, the lower lip bright from row 22
     lum = np.r_[np.full(10, 130), np.full(6, 165), np.full(6, 40), np.full(10, 140)].astype(float)
-    a, b = mouth._dark_inside(lum, 10, 18, 5, 26)     # the redness run reached 2 rows in
+    a, b = MO._dark_inside(lum, 10, 18, 5, 26)     # the redness run reached 2 rows in
     assert (a, b) == (10, 22)
     # the redness's run stopping a row short of the dark inside still takes it in
     lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(6, 40), np.full(10, 140)].astype(float)
-    assert mouth._dark_inside(lum, 10, 15, 5, 26) == (10, 22)
+    assert MO._dark_inside(lum, 10, 15, 5, 26) == (10, 22)
     # no dark inside (a closed mouth's faint line): unchanged
     lum = np.r_[np.full(10, 130), np.full(6, 120), np.full(16, 135)].astype(float)
-    assert mouth._dark_inside(lum, 10, 16, 5, 26) == (10, 16)
+    assert MO._dark_inside(lum, 10, 16, 5, 26) == (10, 16)
 
 
 def test_a_parted_mouths_corner_goes_out_to_its_dark_wedge():
@@ -102,10 +103,10 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
 def test_an_opening_on_bright_teeth_starts_at_the_lips_shadowed_edge():
     # the upper lip's reddest row at 4, its dark edge at 7, teeth from 9
     lum = np.r_[np.full(4, 125), 120, 110, 100, 90, 120, np.full(8, 165)].astype(float)
-    assert mouth._above_the_teeth(lum, 9, 4) == 7
+    assert MO._above_the_teeth(lum, 9, 4) == 7
     # no teeth (the opening's top no brighter than the lip): unchanged
     dark = np.r_[np.full(4, 125), 120, 110, 100, 90, 60, np.full(8, 40)].astype(float)
-    assert mouth._above_the_teeth(dark, 9, 4) == 9
+    assert MO._above_the_teeth(dark, 9, 4) == 9
 
 
 def test_the_mouth_cavity_shows_the_photos_own_corners_at_its_corners():
@@ -212,29 +213,25 @@ def _teeth_window(upper_red):
 
 
 def test_bright_teeth_under_a_pale_upper_lip_open_the_mouth():
-    from streamface.vision import mouth_opening as MO
-
     red, gray = _teeth_window(141)
     # the teeth are hardly less red than the pale upper lip: the redness reads closed lips
-    assert MO._opening(red, 4, 19, gray) is None
+    assert MO._opening(*MO.midline_profiles(red, gray, 4), 19) is None
     # by their brightness: from the upper lip's shadowed edge to the lower lip's
-    assert MO._teeth_opening(red, gray, 4, 12, 28) == (14, 24)
+    assert MO._teeth_opening(*MO.midline_profiles(red, gray, 4), 12, 28) == (14, 24)
     # a red upper lip: the same rows
-    assert MO._teeth_opening(*_teeth_window(156), 4, 12, 28) == (14, 24)
+    assert MO._teeth_opening(*MO.midline_profiles(*_teeth_window(156), 4), 12, 28) == (14, 24)
 
 
 def test_no_teeth_opening_without_teeth():
-    from streamface.vision import mouth_opening as MO
-
     red, gray = _teeth_window(141)
     # a lower-lip highlight as red as the lip: no opening
     red_hi = red.copy()
     red_hi[16:23] = 156
-    assert MO._teeth_opening(red_hi, gray, 4, 12, 28) is None
+    assert MO._teeth_opening(*MO.midline_profiles(red_hi, gray, 4), 12, 28) is None
     # closed lips: nothing 30 levels brighter than both lips
     flat = gray.copy()
     flat[16:23] = 110
-    assert MO._teeth_opening(red, flat, 4, 12, 28) is None
+    assert MO._teeth_opening(*MO.midline_profiles(red, flat, 4), 12, 28) is None
 
 
 def _teeth_together(teeth_red):
@@ -248,25 +245,21 @@ def _teeth_together(teeth_red):
 
 
 def test_teeth_together_between_two_dark_lines_open_the_mouth():
-    from streamface.vision import mouth_opening as MO
-
     red, gray = _teeth_together(149)
     # 6 a* levels paler than the upper lip: under the redness's 8, and no brighter than the lips
-    assert MO._opening(red, 4, 19, gray) is None
-    assert MO._teeth_opening(red, gray, 4, 10, 24) is None
+    assert MO._opening(*MO.midline_profiles(red, gray, 4), 19) is None
+    assert MO._teeth_opening(*MO.midline_profiles(red, gray, 4), 10, 24) is None
     # from the upper lip's shadowed edge to past the line under the teeth
-    assert MO._teeth_between_lines(red, gray, 4, 19) == (12, 21)
-    assert MO._teeth_between_lines(red, gray, 4, 12) == (12, 21)      # found from either line
+    assert MO._teeth_between_lines(*MO.midline_profiles(red, gray, 4), 19) == (12, 21)
+    assert MO._teeth_between_lines(*MO.midline_profiles(red, gray, 4), 12) == (12, 21)      # found from either line
 
 
 def test_one_dark_line_between_red_lips_is_no_teeth():
-    from streamface.vision import mouth_opening as MO
-
     # the rows between the lines as red as the lips: an upper lip between its edges, not teeth
     red, gray = _teeth_together(155)
-    assert MO._teeth_between_lines(red, gray, 4, 19) is None
+    assert MO._teeth_between_lines(*MO.midline_profiles(red, gray, 4), 19) is None
     # a closed mouth: one dark line, the lips around it no brighter than it by 30
     red, gray = _teeth_together(149)
     flat = gray.copy()
     flat[12:19] = 100
-    assert MO._teeth_between_lines(red, flat, 4, 19) is None
+    assert MO._teeth_between_lines(*MO.midline_profiles(red, flat, 4), 19) is None

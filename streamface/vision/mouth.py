@@ -14,8 +14,7 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
-from streamface.vision.mouth_opening import (OPENING_HALF_W, _above_the_teeth, _dark_inside,  # noqa: F401
-                                             _inner_lips)
+from streamface.vision.mouth_opening import OPENING_HALF_W, _inner_lips
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 

@@ -31,15 +31,17 @@ def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
     row, _ = K.column_profile_min(gray, col, 2, int(vc - 0.1 * S), int(vc + 0.12 * S))
     if row < 0:
         row = vc
-    win_gray = gray[r0:r0 + redness.shape[0], c0:c0 + redness.shape[1]]
-    gaps = [_opening(redness, col - c0, int(row) - r0, win_gray)]
+    h, w = redness.shape
+    if not 0 <= col - c0 < w:
+        return row + 0.5, row + 0.5
+    red, lum = midline_profiles(redness, gray[r0:r0 + h, c0:c0 + w], col - c0)
+    gaps = [_opening(red, lum, int(row) - r0)]
     lo, hi = int(vc - OPENING_ABOVE * S) - r0, int(vc + OPENING_BELOW * S) - r0
-    if 0 <= lo < hi <= redness.shape[0] and 0 <= col - c0 < redness.shape[1]:
-        band = redness[lo:hi, max(col - c0 - OPENING_HALF_W, 0):col - c0 + OPENING_HALF_W + 1].mean(axis=1)
-        gaps.append(_opening(redness, col - c0, lo + int(np.argmin(band)), win_gray))
+    if 0 <= lo < hi <= h:
+        gaps.append(_opening(red, lum, lo + int(np.argmin(red[lo:hi]))))
         if teeth:
-            gaps.append(_teeth_opening(redness, win_gray, col - c0, lo, hi))
-            gaps.append(_teeth_between_lines(redness, win_gray, col - c0, int(row) - r0))
+            gaps.append(_teeth_opening(red, lum, lo, hi))
+            gaps.append(_teeth_between_lines(red, lum, int(row) - r0))
     gaps = [g for g in gaps if g is not None]
     if not gaps:
         return row + 0.5, row + 0.5
@@ -47,19 +49,23 @@ def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
     return a + r0, b + r0
 
 
-def _opening(redness, col, row, gray=None):
-    """Rows (top, bottom) of the opening between the lips at window column `col`: the
-    run around row `row`, between the two lips' reddest rows, that is less red than
-    both lips (the teeth, the inside), cut halfway between its redness and the paler
-    lip's; None if the column is as red there as the lips (closed lips) or the window
-    misses it. redness: the mouth window's Lab a*; gray: its luminance (same shape),
-    with which the run also takes in the dark inside next to it (`_dark_inside`).
-    """
-    h, w = redness.shape
-    if not (0 < row < h - 1 and 0 <= col < w):
-        return None
+def midline_profiles(redness: np.ndarray, gray: np.ndarray, col: int) -> tuple[np.ndarray, np.ndarray]:
+    """The mouth window's redness (Lab a*) and luminance (H, W) as (H,) float64 profiles
+    at window column `col`: each row's mean over OPENING_HALF_W columns either side."""
     cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
-    red = FK.column_means(redness, *cols)
+    return FK.column_means(redness, *cols), FK.column_means(gray, *cols)
+
+
+def _opening(red, lum, row):
+    """Rows (top, bottom) of the opening between the lips in the midline's profiles
+    (`midline_profiles`): the run around row `row`, between the two lips' reddest rows,
+    that is less red than both lips (the teeth, the inside), cut halfway between its
+    redness and the paler lip's, and widened by the dark inside next to it
+    (`_dark_inside`); None if the column is as red there as the lips (closed lips) or
+    `row` is not inside the profile."""
+    h = len(red)
+    if not 0 < row < h - 1:
+        return None
     up, down = int(np.argmax(red[:row])), row + 1 + int(np.argmax(red[row + 1:]))
     lip = min(red[up], red[down])                              # the paler lip
     near = slice(max(row - 1, 0), row + 2)
@@ -69,30 +75,28 @@ def _opening(redness, col, row, gray=None):
     start = max(row - 1, 0) + int(np.argmin(red[near]))
     a, b = K.opening_bounds(np.ascontiguousarray(red[up:down + 1]), start - up, 0.5 * (lip + inside))
     a, b = a + up, b + up
-    if gray is not None and b > a:
-        lum = FK.column_means(gray, *cols)
+    if b > a:
         a, b = _dark_inside(lum, a, b, up, down)
         a = _above_the_teeth(lum, a, up)
     return (a, b) if b - a >= 2 else None
 
 
-def _teeth_between_lines(redness, gray, col, row):
-    """Rows (top, bottom) of an opening on teeth between two dark lines at window
-    column `col`: the darkest row `row` and the darkest row TEETH_BAND above or below
-    it, if the rows between them are TEETH_CONTRAST brighter than both lines and
+def _teeth_between_lines(red, lum, row):
+    """Rows (top, bottom) of an opening on teeth between two dark lines in the midline's
+    profiles (`midline_profiles`): the darkest row `row` and the darkest row TEETH_BAND
+    above or below it, if the rows between them are TEETH_CONTRAST brighter than both lines and
     TEETH_PALER a* levels less red than the reddest rows within TEETH_BAND[1] beyond
     each (the lips); from the upper line (the upper lip's shadowed edge) to where the
     lower line is halfway back to the lower lip's brightness; None otherwise. Teeth
     together under a parted mouth (franck laughing) are about as bright as lit lips
     and 6-7 a* levels less red, under `_opening`'s 8 and `_teeth_opening`'s
     brightness; the two lines show them (a closed mouth has one, the lips red above and
-    below it). redness, gray: the mouth window's."""
-    h, w = redness.shape
-    if not (0 < row < h - 1 and 0 <= col < w):
+    below it)."""
+    h = len(red)
+    if not 0 < row < h - 1:
         return None
-    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
     # plain floats and lists: the same arithmetic as on the NumPy arrays, without their overhead
-    red, lum = FK.column_means(redness, *cols).tolist(), FK.column_means(gray, *cols).tolist()
+    red, lum = red.tolist(), lum.tolist()
     g0, g1 = int(TEETH_BAND[0] * S), int(TEETH_BAND[1] * S)
     best, best_contrast = None, 0.0
     for lo, hi in ((row - g1, row - g0 + 1), (row + g0, row + g1 + 1)):     # the other line above, below
@@ -117,20 +121,17 @@ def _teeth_between_lines(redness, gray, col, row):
     return best
 
 
-def _teeth_opening(redness, gray, col, lo, hi):
-    """Rows (top, bottom) of an opening on bright teeth at window column `col`: the
-    brightest of rows lo..hi-1, if it is TEETH_CONTRAST brighter than both lips (their
+def _teeth_opening(red, lum, lo, hi):
+    """Rows (top, bottom) of an opening on bright teeth in the midline's profiles
+    (`midline_profiles`): the brightest of rows lo..hi-1, if it is TEETH_CONTRAST brighter than both lips (their
     reddest rows above and below it) and OPENING_CONTRAST less red than the redder lip,
     widened to halfway in brightness to the brighter lip, then to the lips' shadowed
     edges (`_above_the_teeth`, `_below_the_teeth`); None otherwise. A pale upper lip
     (under a moustache) is hardly redder than the teeth, and `_opening`, which wants
     the teeth less red than both lips, read the mouth as closed (swiz3n: mouth open r
-    0.50, slope 0.23 against the reference). redness, gray: the mouth window's."""
-    h, w = redness.shape
-    if not (0 < lo < hi < h - 1 and 0 <= col < w):
+    0.50, slope 0.23 against the reference)."""
+    if not 0 < lo < hi < len(red) - 1:
         return None
-    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
-    red, lum = FK.column_means(redness, *cols), FK.column_means(gray, *cols)
     t = lo + int(np.argmax(lum[lo:hi]))
     up, down = int(np.argmax(red[:t])), t + 1 + int(np.argmax(red[t + 1:]))
     lip_lum = max(lum[up], lum[down])
