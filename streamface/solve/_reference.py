@@ -26,7 +26,7 @@ def kkt_violation(G, h, lower, upper, c, l1=None):
 def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, first_fd, solve_box, proj=None):
     """NumPy version of `_kernels.gauss_newton_step` (the solver's former `_refine`):
     displacement(c) -> (2K,) the observed vertices' displacement (weighted as A0 and b
-    are); solve_box(G, h, c)
+    are); ridge (C,): each channel's ridge weight; solve_box(G, h, c)
     solves the bounded ridge problem into c; proj (2K, 2K) or None: the projection
     applied to the rows. Updates c in place."""
     model = displacement(c)
@@ -41,6 +41,6 @@ def gauss_newton_step(displacement, A0, ridge, b, c, lower, upper, fd_step, firs
     r = b - model + A @ c
     if proj is not None:
         A, r = proj @ A, proj @ r
-    G = A.T @ A + np.diag(np.broadcast_to(ridge, len(c)))
+    G = A.T @ A + np.diag(ridge)
     h = A.T @ r
     solve_box(G, h, c)

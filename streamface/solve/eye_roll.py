@@ -24,6 +24,7 @@ generic face's eye line tilts 2.3 degrees) and reads as about a degree of roll.
 from __future__ import annotations
 
 import math
+from collections import deque
 
 import numpy as np
 
@@ -57,11 +58,11 @@ class EyeLineRoll:
         self._idx = np.array(EYE_POINTS[0] + EYE_POINTS[1], np.int64)
         self._eyes = np.ascontiguousarray(np.asarray(model_points, float)[self._idx].T)   # (3, 12)
         self.noise = [NOISE_START, NOISE_START]     # (solve's roll, eye line), degrees
-        self._last: list[tuple[float, float]] = []
+        self._last: deque[tuple[float, float]] = deque(maxlen=3)     # the last (drawn, eye line) angles
 
     def reset(self) -> None:
         """Forget the last frames (a frame without a pose); the noise levels stay."""
-        self._last = []
+        self._last.clear()
 
     def weight(self) -> float:
         """The eye line's share of the roll: the solve's noise variance over both's."""
@@ -79,7 +80,7 @@ class EyeLineRoll:
         if not math.isfinite(eyes):
             self.reset()
             return rotation
-        self._last = (self._last + [(drawn, eyes)])[-3:]
+        self._last.append((drawn, eyes))
         if len(self._last) == 3:
             (a0, b0), (a1, b1), (a2, b2) = self._last
             self.noise[0] += (abs(a2 - 2.0 * a1 + a0) - self.noise[0]) / NOISE_FRAMES

@@ -234,8 +234,8 @@ class NeutralCalibration:
             self._measures[new] = rest_measures(self._window[new])
             self._whole[new] = np.isfinite(self._window[new]).all(axis=(1, 2))
             self._measured = self._count
-        k = min(self._count, n)
-        return rest_neutral(self._window[:k], measures=self._measures[:k], whole=self._whole[:k])
+        q = self._frames()
+        return rest_neutral(q, measures=self._measures[:len(q)], whole=self._whole[:len(q)])
 
     def estimate_now(self) -> bool:
         """Make the first estimate from the frames so far (at the end of a short source);
@@ -244,10 +244,9 @@ class NeutralCalibration:
             return True
         if self._count == 0:
             return False
-        q = self._frames()
         if self._trusted:
             with np.errstate(all="ignore"):
-                neutral = np.nanmedian(q, axis=0)
+                neutral = np.nanmedian(self._frames(), axis=0)
         else:
             neutral = self._rest_neutral()
         self.solver_neutral = self._target = self._in_use = neutral
