@@ -17,12 +17,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1].parent / "shared" / "
 import fidelity as observer  # noqa: E402
 
 
+def frontal_series(video: str) -> tuple[np.ndarray, list[str], list, int]:
+    """The observer's (K, 7) measures of a video, frontalised as it scores them, their
+    names, its per-frame landmark rows and its calibration length k (frames, one second)."""
+    rows, fps = observer.track(video)
+    k = max(1, int(round(fps)))
+    frames, _ = observer.frontal_measures(rows, k)
+    return observer.table(frames, len(rows)), list(observer.MEASURES), rows, k
+
+
 def main(argv=None) -> int:
     """Write the series of argv[0] (a video) to argv[1] (.npz); returns the exit code."""
     video, out = (sys.argv[1:] if argv is None else argv)[:2]
-    rows, fps = observer.track(video)
-    frames, _ = observer.frontal_measures(rows, max(1, int(round(fps))))
-    np.savez(out, measures=observer.table(frames, len(rows)), keys=np.array(observer.MEASURES))
+    measures, keys, _, _ = frontal_series(video)
+    np.savez(out, measures=measures, keys=np.array(keys))
     return 0
 
 

@@ -35,7 +35,6 @@ import shared_data as D  # noqa: E402
 from fidelity_runs import work_runs  # noqa: E402
 from observer_angles import observer_angles  # noqa: E402
 
-OBSERVER = HERE.parents[1] / "shared" / "tools"
 #: The measures split (the observer's names; the model series holds the same names).
 SPLIT = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")
 ANGLES = ("yaw", "pitch", "roll")
@@ -67,13 +66,10 @@ def split_measure(src: np.ndarray, out: np.ndarray, model: np.ndarray, src_pose:
 def series_of(video: Path) -> tuple[np.ndarray, np.ndarray, list[str]]:
     """The observer's (n, 7) measures of a video, frontalised as it scores them, its (n,
     3) head angles (our signs) and the measures' names."""
-    sys.path.insert(0, str(OBSERVER))
-    import fidelity as observer  # the observer's, in its venv (MediaPipe)
+    from observer_series import frontal_series  # the observer's, in its venv (MediaPipe)
 
-    rows, fps = observer.track(str(Path(video).resolve()))      # (the cache knows the real path)
-    k = max(1, int(round(fps)))
-    frames, _ = observer.frontal_measures(rows, k)
-    return observer.table(frames, len(rows)), observer_angles(rows, k), list(observer.MEASURES)
+    measures, keys, rows, k = frontal_series(str(Path(video).resolve()))   # (the cache knows the real path)
+    return measures, observer_angles(rows, k), keys
 
 
 def split_run(work: Path, name: str, source: tuple) -> dict:
