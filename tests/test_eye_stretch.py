@@ -7,7 +7,7 @@ import pytest
 from streamface import params as P
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
-from streamface.render.eye_stretch import MOST, EyeStretch
+from streamface.render.eye_stretch import MOST, SINK, EyeStretch
 
 SAMPLE = Path(__file__).resolve().parents[1] / "streamface" / "samples" / "astronaut.jpg"
 EYE_R, EYE_L = P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"]
@@ -18,14 +18,66 @@ def deformed(**channels):
     return model, Deformer(model).apply(P.from_dict(channels))
 
 
-def test_an_eye_at_rest_or_closing_keeps_its_eyeball():
+def test_an_eye_at_rest_keeps_its_eyeball_and_a_closing_one_sinks_it_back():
     for channels in ({}, {"orbicularis_oculi_r": 0.5, "orbicularis_oculi_l": 1.0}):
         model, verts = deformed(**channels)
         stretch = EyeStretch(model)
         parts = dict(stretch.parts(verts))
         assert np.array_equal(stretch.scales, [1.0, 1.0])
-        for side in "rl":
-            assert np.allclose(parts[f"eyeball_{side}"], model.parts[f"eyeball_{side}"].vertices)
+        for k, side in enumerate("rl"):
+            rest, now = model.parts[f"eyeball_{side}"].vertices, parts[f"eyeball_{side}"]
+            assert np.allclose(now[:, :2], rest[:, :2])                    # x and y kept
+            assert np.allclose(now[:, 2], rest[:, 2] - stretch.sinks[k])   # moved back whole
+    assert np.array_equal(EyeStretch(model).sinks, [0.0, 0.0])
+    # half closed sinks part way, shut (nearly) all the way; off, nothing moves
+    assert 0.0 < stretch.sinks[0] < stretch.sinks[1] <= SINK and stretch.sinks[1] > 0.8 * SINK
+    still = EyeStretch(model, sink=False)
+    for side, v in still.parts(verts):
+        assert np.allclose(v, model.parts[side].vertices)
+    assert np.array_equal(still.sinks, [0.0, 0.0])
+
+
+@pytest.mark.skipif(not SAMPLE.is_file(), reason="the package's sample photo is absent")
+def test_shut_eyeballs_lie_behind_the_shut_lids_at_the_drawn_depth():
+    """The sample astronaut with both eyes shut: no eyeball vertex in front of the skin
+    over it at the drawn depth (there the photo's eye corners showed through as dark
+    hooks at the ends of the shut lash line), as some were without the sink."""
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(SAMPLE)
+    renderer = TargetRenderer(None, target, samples=0)
+    try:
+        shut = P.from_dict({"orbicularis_oculi_r": 1.0, "orbicularis_oculi_l": 1.0})
+        skin = renderer.deformer.apply(shut).copy()
+        for on in (True, False):
+            parts = dict(EyeStretch(target.model, sink=on).parts(skin))
+            drawn = skin.copy()
+            renderer.depth.skin(drawn, drawn)
+            ahead = [_in_front(renderer.depth.part(n, v), drawn, target.model.triangles) for n, v in parts.items()]
+            if on:
+                assert max(ahead) <= 0.0, ahead
+            else:
+                assert max(ahead) > 0.0, ahead
+    finally:
+        renderer.renderer.close()
+
+
+def _in_front(points: np.ndarray, skin: np.ndarray, triangles: np.ndarray) -> float:
+    """The most any of `points` (K, 3) lies in front of (+z) the nearest skin triangle
+    over its (x, y); -inf where none lies over any."""
+    a, b, c = (skin[triangles[:, i]] for i in range(3))
+    den = (b[:, 1] - c[:, 1]) * (a[:, 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (a[:, 1] - c[:, 1])
+    worst = -np.inf
+    for x, y, z in points:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            l1 = ((b[:, 1] - c[:, 1]) * (x - c[:, 0]) + (c[:, 0] - b[:, 0]) * (y - c[:, 1])) / den
+            l2 = ((c[:, 1] - a[:, 1]) * (x - c[:, 0]) + (a[:, 0] - c[:, 0]) * (y - c[:, 1])) / den
+        inside = (l1 >= 0) & (l2 >= 0) & (l1 + l2 <= 1)
+        if inside.any():
+            zs = (l1 * a[:, 2] + l2 * b[:, 2] + (1 - l1 - l2) * c[:, 2])[inside]
+            worst = max(worst, float(z - zs.max()))
+    return worst
 
 
 def test_a_widened_eye_stretches_its_eyeball_about_the_opening_middle_alone():

@@ -8,7 +8,11 @@ opening grew but did not look wider (the observer read a still astronaut's eyes
 1.17-1.33 of their gap apart). Here each eyeball is stretched up and down about the
 middle of its photo opening by the lids' gap over the photo's (the middle columns of
 the lid rows), so the photo's own iris and sclera fill the wider opening. A closing
-eye leaves its eyeball as it is: the lids cover it, as real lids do.
+eye's lids cover its eyeball, as real lids do; and the eyeball sinks back (up to SINK
+at shut, by the share its lids' gap has closed) so that it stays behind them: at the
+drawn depth an eyeball stood up to 0.007 eye distances in front of a shut lid's skin
+near the corners (obama.jpg, astronaut.png), where the photo's eye corners showed
+through as dark hooks at the ends of the lash line.
 
     stretch = EyeStretch(target.model)                 # once per photo target
     for name, verts in stretch.parts(deformed_skin):   # each frame, before the skin's depth
@@ -26,6 +30,8 @@ MIDDLE = slice(2, -2)
 #: The most an eyeball is stretched (a gap this many times the photo's; the model's
 #: lids stand 2.1 times apart at the channel's -1).
 MOST = 2.0
+#: How far an eyeball sinks back at shut (model units, eye distances; `EyeStretch.sink`).
+SINK = 0.02
 
 
 def _gap(vertices: np.ndarray, up: np.ndarray, lo: np.ndarray) -> float:
@@ -43,7 +49,8 @@ class EyeStretch:
         "lid_upper_r", "lid_lower_r", "lid_upper_l", "lid_lower_l".
     """
 
-    def __init__(self, model: FaceModel):
+    def __init__(self, model: FaceModel, sink: bool = True):
+        """sink: a closing eye's eyeball sinks back behind its lids (False: it stays, as before)."""
         self._eyes = []
         for side in ("r", "l"):
             up = np.asarray(model.rows[f"lid_upper_{side}"])[MIDDLE]
@@ -53,26 +60,39 @@ class EyeStretch:
             middle = float(np.mean(model.vertices[up, 1] + model.vertices[lo, 1])) / 2
             self._eyes.append((f"eyeball_{side}", up, lo, rest, gap, middle, rest[:, 1] - middle))
         self.scales = np.ones(2)
+        self.sinks = np.zeros(2)
+        self.sink = sink
 
     def scale(self, k: int, vertices: np.ndarray) -> float:
         """Eye k's stretch (0 right, 1 left) for the deformed skin `vertices` (N, 3):
         the lids' middle gap over the photo's, at least 1, at most MOST."""
         _, up, lo, _, gap, _, _ = self._eyes[k]
-        now = _gap(vertices, up, lo)
-        return float(min(max(now / max(gap, 1e-9), 1.0), MOST))
+        return float(min(max(_gap(vertices, up, lo) / max(gap, 1e-9), 1.0), MOST))
+
+    def depth_back(self, k: int, vertices: np.ndarray) -> float:
+        """How far eye k's eyeball sinks back (model units) for the deformed skin
+        `vertices` (N, 3): SINK times the share its lids' middle gap has closed from
+        the photo's (0 open or wider, SINK shut); 0 with `sink` off."""
+        if not self.sink:
+            return 0.0
+        _, up, lo, _, gap, _, _ = self._eyes[k]
+        return SINK * min(max(1.0 - _gap(vertices, up, lo) / max(gap, 1e-9), 0.0), 1.0)
 
     def parts(self, vertices: np.ndarray, changed_only: bool = False) -> list[tuple[str, np.ndarray]]:
         """(part name, its vertices (K, 3) model units, at the model's depth) for each
-        eyeball, stretched in y about the photo opening's middle by `scale`; the scales
-        are kept in `scales` (2,). changed_only: only the eyeballs drawn stretched now
-        or last time (the others are as they were)."""
+        eyeball, stretched in y about the photo opening's middle by `scale` and sunk back
+        by `depth_back`; the scales and sinks are kept in `scales`, `sinks` (2,).
+        changed_only: only the eyeballs drawn stretched or sunk now or last time (the
+        others are as they were)."""
         out = []
         for k, (name, _, _, rest, _, middle, above) in enumerate(self._eyes):
-            was, s = self.scales[k], self.scale(k, vertices)
-            self.scales[k] = s
-            if changed_only and was == 1.0 and s == 1.0:
+            was = (self.scales[k], self.sinks[k])
+            s, back = self.scale(k, vertices), self.depth_back(k, vertices)
+            self.scales[k], self.sinks[k] = s, back
+            if changed_only and was == (1.0, 0.0) and (s, back) == (1.0, 0.0):
                 continue
             v = rest.copy()
             v[:, 1] = middle + above * s
+            v[:, 2] -= back
             out.append((name, v))
         return out
