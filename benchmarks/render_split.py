@@ -35,8 +35,9 @@ import shared_data as D  # noqa: E402
 from fidelity_runs import work_runs  # noqa: E402
 from observer_angles import observer_angles  # noqa: E402
 
-#: The measures split (the observer's names; the model series holds the same names).
-SPLIT = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")
+#: The measures split (the observer's names; the model series holds the same names), the
+#: eyes' openness too (issue 12: where the drawn eye loses its model's).
+SPLIT = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l", "eye_open_r", "eye_open_l")
 ANGLES = ("yaw", "pitch", "roll")
 
 
