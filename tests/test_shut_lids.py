@@ -175,3 +175,43 @@ def test_a_raised_brow_does_not_show_twice_as_the_eyes_shut():
     assert diff["eyes"] < 6.0 and diff["drawn"] > 2.5 * diff["eyes"], diff      # 4.2 and 12.5
     with pytest.raises(ValueError, match="lookup must be one of"):
         ShutLids(t, r.deformer, lookup="nowhere")
+
+
+@needs_data
+def test_no_crack_between_shut_lids_shows_the_photos_eye(monkeypatch):
+    """obama.jpg with both eyes shut and the shut-eye image a flat green: no pixel
+    inside the green shows anything else. Where the shut lids fold the skin mesh leaves
+    pixel-wide cracks; the eyeballs behind them are drawn fading to the shut-eye image
+    too, and drawn without that (the photo's eye in the cracks) some do show. Before the
+    lids meet (channel 0.8) the eyeballs are drawn as before."""
+    from streamface.render import closed_lids
+    from streamface.render.shut_layer import ShutLayer
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    green = np.array([0, 255, 0], np.uint8)
+    monkeypatch.setattr(closed_lids, "shut_eye_image", lambda image, *a, **k: np.zeros_like(image) + green)
+    t = load_target(D.DATA / "photos" / "obama.jpg")
+    shut_p = P.zeros()
+    shut_p[P.CHANNEL_INDEX["orbicularis_oculi_r"]] = shut_p[P.CHANNEL_INDEX["orbicularis_oculi_l"]] = 1.0
+    r = TargetRenderer(None, t, samples=0)
+    try:
+        cracks, closing = [], []
+        for eyeballs in (("eyeball_r", "eyeball_l"), ()):
+            r.renderer.layers.remove(r._shut_layer)
+            r._shut_layer.release()
+            r._shut_layer = ShutLayer(r.renderer, r.shut_lids.image, r.shut_lids.triangles, eyeballs)
+            r.renderer.layers.append(r._shut_layer)
+            img = r.render(shut_p).astype(int)
+            n = 0
+            for side in "rl":                  # the fitted opening's box, as drawn at rest
+                rows = np.r_[t.model.rows[f"lid_upper_{side}"], t.model.rows[f"lid_lower_{side}"]]
+                xy = t.to_image.to_image(t.model.vertices[rows, :2])
+                (x0, y0), (x1, y1) = np.floor(xy.min(axis=0)).astype(int), np.ceil(xy.max(axis=0)).astype(int)
+                n += int((np.abs(img[y0:y1 + 1, x0:x1 + 1] - green).max(axis=2) >= 8).sum())
+            cracks.append(n)
+            closing.append(r.render(0.8 * shut_p).copy())
+        assert cracks[0] == 0 and cracks[1] > 0, cracks
+        assert np.array_equal(*closing)
+    finally:
+        r.renderer.close()

@@ -23,6 +23,9 @@ from streamface.render.skin_fill import inpaint_radius, skin_fill
 
 #: The shut-eye image fades in from this eyelid channel to 1 (full).
 FADE_FROM = 0.5
+#: ... and over the eyeballs (`render.shut_layer`: through the shut lids' folds) from this
+#: one, once the lids have met: before, the opening between them shows the photo's eye.
+EYEBALL_FADE_FROM = 0.9
 #: The filled-in region: the fitted opening scaled about its middle by (x, y) and
 #: widened by MASK_MARGIN eye distances (fitted lids miss the photo's by up to about
 #: 0.03 eye distances, corners by more).
@@ -170,6 +173,7 @@ class ShutLids:
         self._eyes_params = np.zeros(P.N_CHANNELS)
         self._eye_channels = np.array(EYE_CHANNELS)
         self._eye_verts = np.empty((len(self.vertices), 3)) if lookup == "eyes" else None
+        self.fades = np.zeros(2, np.float32)     # each eyeball's share of the shut-eye image, [right, left]
 
     def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
         """This frame's `weights` (N,) and `uv` (N, 2) from `params` (22,) and the
@@ -177,6 +181,7 @@ class ShutLids:
         the eye channels alone place the lookup); returns whether any vertex shows the
         shut-eye image."""
         fade = np.array([fade_weight(params[ch]) for ch in EYE_CHANNELS], np.float32)
+        self.fades[:] = [fade_weight(params[ch], EYEBALL_FADE_FROM) for ch in EYE_CHANNELS]
         idx = self.vertices
         self.weights[idx] = fade[self.side[idx]]
         if not fade.any():
@@ -237,9 +242,10 @@ def eye_regions(model, deformer) -> np.ndarray:
     return side
 
 
-def fade_weight(channel: float) -> float:
+def fade_weight(channel: float, start: float = FADE_FROM) -> float:
     """How much of the shut-eye image an eye's skin shows at eyelid `channel`: 0 up to
-    FADE_FROM, rising smoothly (smoothstep) to 1 at 1; non-finite counts as 0."""
+    `start` (FADE_FROM; EYEBALL_FADE_FROM for its eyeball), rising smoothly (smoothstep)
+    to 1 at 1; non-finite counts as 0."""
     if not np.isfinite(channel):
         return 0.0
-    return float(smoothstep((float(channel) - FADE_FROM) / (1.0 - FADE_FROM)))
+    return float(smoothstep((float(channel) - start) / (1.0 - start)))

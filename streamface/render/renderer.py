@@ -214,6 +214,12 @@ class Renderer:
             self._parts[name][1].write(np.asarray(uv, np.float32).tobytes())
             self._textured_parts.add(name)
 
+    def part_buffers(self, name: str):
+        """Part `name`'s GL position and texture-coordinate buffers and its triangles
+        ((K, 3) int32), for a layer that draws it again (`render.shut_layer`)."""
+        _, uv, _, pos = self._parts[name]
+        return pos, uv, np.ascontiguousarray(self.model.parts[name].triangles, np.int32)
+
     def move_part(self, name: str, vertices: np.ndarray) -> None:
         """Draw part `name` at new positions (K, 3), model units, from the next frame on
         (its normals stay those of its rest shape)."""

@@ -1,5 +1,9 @@
 """The shut-eye layer of a photo target (see `render.closed_lids`): the skin around
-the eyes drawn again over the textured skin, fading to the shut-eye image."""
+the eyes drawn again over the textured skin, fading to the shut-eye image; and each
+eyeball drawn again fading to it with its eye: where the shut lids fold over each
+other the skin mesh leaves pixel-wide cracks, and through them the eyeball showed the
+photo's open eye (dark flecks above the shut lash line's inner end on obama.jpg and the
+sample astronaut), where it now shows the shut-eye image too."""
 from __future__ import annotations
 
 import moderngl
@@ -20,9 +24,12 @@ class ShutLayer:
         The shut-eye image (the photo's size).
     triangles : (T, 3) int
         The skin triangles to draw again (vertex indices of the renderer's model).
+    eyeballs : sequence of str
+        The renderer's parts drawn again with the eyes, right then left (their photo
+        texture coordinates look the shut-eye image up too); () for none.
     """
 
-    def __init__(self, renderer, image: np.ndarray, triangles: np.ndarray) -> None:
+    def __init__(self, renderer, image: np.ndarray, triangles: np.ndarray, eyeballs=()) -> None:
         ctx = self.ctx = renderer.ctx
         n = renderer.model.n_vertices
         self._prog = ctx.program(vertex_shader=shaders.SHUT_VS, fragment_shader=shaders.SHUT_FS)
@@ -37,13 +44,25 @@ class ShutLayer:
             (renderer.skin_positions, "3f", "in_pos"), (renderer.skin_texcoords, "2f", "in_uv"),
             (self._uv, "2f", "in_uv_shut"), (self._weight, "1f", "in_weight")],
             ctx.buffer(np.ascontiguousarray(triangles, np.int32).tobytes()))
+        self._eyeballs = []             # (vao, weight buffer, vertex count, its last weight) per eyeball
+        for name in eyeballs:
+            pos, uv, tris = renderer.part_buffers(name)
+            weight = ctx.buffer(reserve=pos.size // 3, dynamic=True)
+            vao = ctx.vertex_array(self._prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv"), (uv, "2f", "in_uv_shut"),
+                                                (weight, "1f", "in_weight")], ctx.buffer(tris.tobytes()))
+            self._eyeballs.append([vao, weight, pos.size // 12, None])
         self.active = False
 
-    def write(self, weights: np.ndarray, uv: np.ndarray) -> None:
-        """This frame's per-vertex weights (N,) in [0, 1] and shut-image coordinates (N, 2);
-        the layer is drawn from now on."""
+    def write(self, weights: np.ndarray, uv: np.ndarray, eyes=None) -> None:
+        """This frame's per-vertex weights (N,) in [0, 1] and shut-image coordinates (N, 2),
+        and each eyeball's weight (`eyes`, one per eyeball, right then left; None: as
+        before); the layer is drawn from now on."""
         self._weight.write(np.ascontiguousarray(weights, np.float32).tobytes())
         self._uv.write(np.ascontiguousarray(uv, np.float32).tobytes())
+        for ball, w in zip(self._eyeballs, () if eyes is None else eyes):
+            if ball[3] != float(w):
+                ball[1].write(np.full(ball[2], w, np.float32).tobytes())
+                ball[3] = float(w)
         self.active = True
 
     def draw(self, mvp: bytes) -> None:
@@ -54,9 +73,15 @@ class ShutLayer:
         self._texture.use(1)
         self.ctx.depth_func = "<="
         self._vao.render()
+        for vao, _, _, w in self._eyeballs:
+            if w:                       # an eyeball of an eye not fading adds nothing
+                vao.render()
         self.ctx.depth_func = "<"
 
     def release(self) -> None:
         """Release its GL objects."""
+        for vao, weight, _, _ in self._eyeballs:
+            vao.release()
+            weight.release()
         for o in (self._vao, self._uv, self._weight, self._texture, self._prog):
             o.release()

@@ -114,7 +114,9 @@ class TargetRenderer:
         self.shut_lids = None
         if target is not None and shut_eyes:
             self.shut_lids = ShutLids(target, self.deformer)
-            self._shut_layer = ShutLayer(self.renderer, self.shut_lids.image, self.shut_lids.triangles)
+            balls = [n for n in ("eyeball_r", "eyeball_l") if n in model.parts]
+            self._shut_layer = ShutLayer(self.renderer, self.shut_lids.image, self.shut_lids.triangles,
+                                         balls if len(balls) == 2 else ())
             self.renderer.layers.append(self._shut_layer)
 
     @property
@@ -169,7 +171,7 @@ class TargetRenderer:
         self.last_deform_s = time.perf_counter() - t0
         if self.shut_lids is not None:
             if self.shut_lids.update(params, self._verts):
-                self._shut_layer.write(self.shut_lids.weights, self.shut_lids.uv)
+                self._shut_layer.write(self.shut_lids.weights, self.shut_lids.uv, self.shut_lids.fades)
             else:
                 self._shut_layer.active = False
         m, backdrop = self.head.frame(verts, pose)
