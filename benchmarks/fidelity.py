@@ -58,6 +58,7 @@ from streamface.points import POINT_NAMES  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
+from streamface import published as PUB  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
@@ -93,26 +94,44 @@ def normalised(points: np.ndarray) -> np.ndarray:
 
 def render_options(args) -> dict:
     """The photo targets' TargetRenderer options the command line chose."""
+    if args.published:
+        return {"shut_eyes": PUB.OPTIONS["lids"] == "shut", "zones": PUB.OPTIONS["zones"], **PUB.RENDERER}
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
 
 
-def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True, mouth: str = "teeth", **options):
-    """One pipeline pass over a clip, rendering its first target into `out_video`
-    (`options`: TargetRenderer's, as `render_options` gives them).
+def photo_target(path: Path, args):
+    """The photo target at `path` as the command line asks for it (--mouth, --published)."""
+    if args.published:
+        return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], PUB.OPTIONS["mouth"]))
+    return load_target(path, mouth=args.mouth)
+
+
+def retargeter_options(args) -> dict:
+    """Retargeter keyword arguments beyond the neutral's (--published: the published method's)."""
+    if not args.published:
+        return {}
+    o = PUB.OPTIONS
+    return {"method": o["solver"], "zones": o["zones"], "pose": not o["no_pose"],
+            "pose_normalise": o["pose_normalise"], **PUB.retargeter_options(True)}
+
+
+def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
+              adaptive: bool = True, retargeter: dict | None = None, **options):
+    """One pipeline pass over a clip, rendering its first target (a `Target`) into
+    `out_video` (`options`: TargetRenderer's, as `render_options` gives them;
+    `retargeter`: Retargeter's beyond the neutral's, as `retargeter_options` gives them).
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
     (the head pose the target was drawn with), solved (the
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
-    target = load_target(first_target, mouth=mouth)
     renderer = TargetRenderer(None, target, samples=4, **options)
     pts, delivered, solved, reproj, poses = [], [], [], [], []
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
         rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)),
-                        adaptive_neutral=adaptive)
+                        adaptive_neutral=adaptive, **(retargeter or {}))
         deformers: dict[int, Deformer] = {}
         with VideoWriter(out_video, *renderer.size, src.fps) as video:
             def emit(results, arrival):
@@ -223,8 +242,8 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         res = dict(np.load(cache))
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
-        res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral, args.mouth, **render_options(args))
+        res = clip_pass(clip, photo_target(D.DATA / "photos" / RUNS[runs[0]][1], args), first, args.frames,
+                        calibration, not args.fixed_neutral, retargeter_options(args), **render_options(args))
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -238,7 +257,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     for name in runs:
         video = work / f"{name}.mp4"
         t1 = time.perf_counter()
-        target = load_target(D.DATA / "photos" / RUNS[name][1], mouth=args.mouth)
+        target = photo_target(D.DATA / "photos" / RUNS[name][1], args)
         if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
             synth = TargetRenderer(None, target, samples=4, **render_options(args))
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
@@ -326,9 +345,12 @@ def main(argv=None) -> int:
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
+    ap.add_argument("--published", action="store_true",
+                    help="the published method end to end (retarget's --published; sets --fixed-neutral)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")
     ap.add_argument("--json", default=None, help="write every score here")
     args = ap.parse_args(argv)
+    args.fixed_neutral = args.fixed_neutral or args.published
     if not D.available():
         print(f"fidelity: no shared data at {D.DATA}", file=sys.stderr)
         return 2

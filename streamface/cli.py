@@ -12,10 +12,11 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__, cli_pose
+from streamface import published
 from streamface.cli_types import (OneLineErrors, parse_pair, parse_size, positive_float, positive_int,
                                   unit_fraction)
 from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_vmc, finished, live_summary,
-                                   refuse_overwriting_inputs, report_vmc, warn_about_stream,
+                                   exit_code, refuse_overwriting_inputs, report_vmc, warn_about_stream,
                                    warn_if_no_face)
 from streamface.errors import StreamfaceError
 
@@ -143,14 +144,15 @@ def _add_file_commands(sub, drive, tracked) -> None:
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
 
-    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones, _neutral, cli_pose.add_pose_normalise)],
+    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones, _neutral, cli_pose.add_pose_normalise,
+                                                             published.add_option)],
                         help="muscle parameters of every frame of a source",
                         description="Track a face through SOURCE (video, image, folder of frames or "
                                     "camera index) and write one row of raw (unsmoothed) muscle "
                                     "parameters per frame, with the eye aspect ratios, blink flags and "
                                     "head pose. The subject's neutral is found as retarget finds it.")
     so.add_argument("--out", type=Path, required=True, help="parameter CSV to write")
-    so.set_defaults(run=_run_solve)
+    so.set_defaults(run=_run_solve, subparser=so)
 
     sy = sub.add_parser("synth", parents=[drive], help="render a parameter stream as an actor video",
                         description="Render PARAMS.csv (frame,time_s, the 22 channels; other columns "
@@ -181,7 +183,8 @@ def _add_file_commands(sub, drive, tracked) -> None:
 def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
     rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc,
-                                                                      _neutral, cli_pose.add_pose_normalise),
+                                                                      _neutral, cli_pose.add_pose_normalise,
+                                                                      published.add_option),
                                              _msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
@@ -198,7 +201,7 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                     help="One Euro on the eyelid channels too (default: off; the EAR drives them)")
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
-    rt.set_defaults(run=_run_retarget)
+    rt.set_defaults(run=_run_retarget, subparser=rt)
 
     lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs, add_vmc,
                                                          cli_pose.add_pose_normalise), _msaa(0)],
@@ -233,15 +236,6 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     be.set_defaults(run=_run_bench)
 
 
-def _exit_code(source: str, r: dict) -> int:
-    """3 (with a one-line error) if the source failed mid-stream, 130 if interrupted, else 0."""
-    if r.get("source_failure"):
-        print(f"streamface: error: {source} stopped after {r['frames']} frames ({r['source_failure']}); "
-              f"the outputs hold every frame before it", file=sys.stderr)
-        return 3
-    return 130 if r.get("interrupted") else 0
-
-
 def _run_demo(args) -> int:
     from streamface.commands.demo import run_demo
 
@@ -260,7 +254,7 @@ def _run_extract(args) -> int:
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}"
              + (f"; overlay {args.overlay}" if args.overlay else ""))
-    return _exit_code(args.source, r)
+    return exit_code(args.source, r)
 
 
 def _run_solve(args) -> int:
@@ -268,10 +262,10 @@ def _run_solve(args) -> int:
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones,
                   calibration_s=args.calibration, fixed_neutral=args.fixed_neutral,
-                  pose_normalise=args.pose_normalise, pose_points=args.pose_points)
+                  pose_normalise=args.pose_normalise, pose_points=args.pose_points, published=args.published)
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
-    return _exit_code(args.source, r)
+    return exit_code(args.source, r)
 
 
 def _run_synth(args) -> int:
@@ -296,13 +290,14 @@ def _run_retarget(args) -> int:
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
                      lids=args.lids,
-                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
+                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
+                     **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"face found in {r['found']}, {rate:.0f} fps overall; "
                                                      f"median {t}", also=args.params_out)
-    return _exit_code(args.source, r)
+    return exit_code(args.source, r)
 
 
 def _run_play(args) -> int:
@@ -339,7 +334,7 @@ def _run_live(args) -> int:
                  **cli_pose.pose_kwargs(args))
     report_vmc(r["vmc"])
     live_summary(r)
-    return _exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
+    return exit_code(args.source or args.camera, {**r, "frames": r["shown"] + r["dropped"]})
 
 
 def _run_bench(args) -> int:
@@ -377,12 +372,15 @@ def main(argv: list[str] | None = None) -> int:
         The exit code: 0 done, 2 a user error (printed as one line), 3 the source
         failed mid-stream, 130 interrupted.
     """
+    argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(argv)
     from streamface import compile_notice
 
     compile_notice.install()
     try:
         refuse_overwriting_inputs(args)
+        if hasattr(args, "subparser"):
+            published.apply_to_args(args, args.subparser, argv)
         return args.run(args)
     except StreamfaceError as e:
         print(f"streamface: error: {e}", file=sys.stderr)

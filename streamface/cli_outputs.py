@@ -63,6 +63,15 @@ def finished(out, frames: int, interrupted: bool, detail: str, also=None) -> int
     return 0
 
 
+def exit_code(source: str, r: dict) -> int:
+    """3 (with a one-line error) if the source failed mid-stream, 130 if interrupted, else 0."""
+    if r.get("source_failure"):
+        print(f"streamface: error: {source} stopped after {r['frames']} frames ({r['source_failure']}); "
+              f"the outputs hold every frame before it", file=sys.stderr)
+        return 3
+    return 130 if r.get("interrupted") else 0
+
+
 def live_summary(r: dict) -> None:
     """live's closing line: frames shown and dropped, the latency; on stderr and marked
     "interrupted" after Ctrl-C."""

@@ -12,7 +12,7 @@ from streamface.io.params_csv import POSE_COLUMNS, ParamsCsvWriter
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.points import POINT_NAMES
 from streamface.render.target_renderer import TargetRenderer
-from cli_runner import cli_argv, run_cli
+from cli_runner import cli_argv, run_cli, synth_actor
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
 
@@ -34,13 +34,7 @@ def actor_clip(tmp_path_factory):
     """A synthetic actor (shaded generic model): 30 neutral frames, a blink, a mouth opening."""
     d = tmp_path_factory.mktemp("actor")
     seq = [P.zeros()] * 30 + [E.preset("blink")] * 4 + [P.zeros()] * 8 + [E.preset("mouth_open")] * 8
-    params = d / "p.csv"
-    with ParamsCsvWriter(params) as w:
-        for i, p in enumerate(seq):
-            w.write(i, i / 25, True, p)
-    video = d / "actor.mp4"
-    assert run_cli("synth", str(params), "--out", str(video), "--size", "384").returncode == 0
-    return video, seq
+    return synth_actor(d, seq), seq
 
 
 def test_retarget_one_frame_per_input_and_a_recording(tmp_path, actor_clip):

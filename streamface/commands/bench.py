@@ -24,7 +24,7 @@ from streamface.errors import StreamfaceError
 COMPARE_KEYS = {"solver": ("lsq", "lsq-vshift", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
                 "pose_normalise": ("3d", "2d"), "brows": ("track", "band"),
-                "pose_points": ("unfiltered", "filtered")}
+                "pose_points": ("unfiltered", "filtered"), "published": ("on",)}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -172,6 +172,9 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
 
     def configure(overrides: dict):
         s = overrides.get("smooth", "on")
+        if overrides.get("published") == "on":
+            return _published_config(target_photo, size, int(overrides.get("msaa", msaa)), s == "on", warmup,
+                                     realtime)
         overrides = {**defaults, **overrides}
         zones = overrides.get("zones", "shared")
         tgt = target if zones == "shared" or target_photo is None else load_target(target_photo, zones)
@@ -192,6 +195,23 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         configs["B"] = configure({key: value})
     startup["pipeline_setup_ms"] = 1000 * (time.perf_counter() - t)
     return startup, warm, configs
+
+
+def _published_config(target_photo, size, msaa: int, smooth: bool, warmup: int, realtime: bool):
+    """The Retargeter of --compare published=on: the published method (`streamface.published`)."""
+    from streamface import published as pub
+    from streamface.pipeline.retargeter import Retargeter, Smoothing
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    o = pub.OPTIONS
+    tgt = pub.published_target(load_target(target_photo, o["zones"], o["mouth"]) if target_photo else None)
+    renderer = TargetRenderer(size, tgt, samples=msaa, zones=o["zones"], shut_eyes=o["lids"] == "shut",
+                              **pub.RENDERER)
+    return Retargeter(renderer, o["solver"], Smoothing() if smooth else Smoothing(None, None, None),
+                      calibration_frames=max(1, warmup // 2), live=realtime, pose=not o["no_pose"],
+                      pose_normalise=o["pose_normalise"], adaptive_neutral=not o["fixed_neutral"],
+                      **pub.retargeter_options(True))
 
 
 def _first_frames(startup: dict, warm: bool, loop, t_start: float) -> None:

@@ -12,6 +12,7 @@ from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arriv
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
+from streamface.published import RENDERER, published_target, retargeter_options
 from streamface.render.target_renderer import TargetRenderer
 from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
@@ -24,7 +25,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True,
-                 pose_normalise: str = "3d", pose_points: str = "unfiltered") -> dict:
+                 pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not
@@ -69,6 +70,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         The plain median of the first `calibration_s` seconds, never re-estimated.
     pose, pose_normalise, pose_points : bool, str ("3d" or "2d"), str ("unfiltered" or
         "filtered"): the head pose on the target; see `Retargeter`.
+    published : bool
+        The published method's extractor, reach and drawing too (`streamface.published`).
 
     Returns
     -------
@@ -77,10 +80,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         source_failure ("" or why the source ended early), frame_errors, last_error,
         vmc (the sender's counts, or None).
     """
-    from streamface.target import target_of
-
-    target = target_of(target_photo, target_video, zones, mouth)
-    renderer = TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing, shut_eyes=lids == "shut")
+    renderer = _renderer(target_photo, target_video, size, msaa, zones, framing, mouth, lids, published)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
@@ -89,7 +89,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
             Progress(src.n_frames, "retarget", enabled=progress) as bar:
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
                         gain, side_by_side, adaptive_neutral=not fixed_neutral, pose=pose,
-                        pose_normalise=pose_normalise, pose_points=pose_points)
+                        pose_normalise=pose_normalise, pose_points=pose_points, **retargeter_options(published))
         write = ResultWriter(sink, recorder, sender, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime, READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
@@ -97,6 +97,16 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                 "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,
                 "frame_errors": rt.errors + report.frame_errors,
                 "last_error": report.last_error or rt.last_error, "vmc": vmc_summary(sender)}
+
+
+def _renderer(target_photo, target_video, size, msaa, zones, framing, mouth, lids, published) -> TargetRenderer:
+    """run_retarget's TargetRenderer of its target options (the generic model without a target)."""
+    from streamface.target import target_of
+
+    target = target_of(target_photo, target_video, zones, mouth)
+    target = published_target(target) if published else target
+    return TargetRenderer(size, target, samples=msaa, zones=zones, framing=framing, shut_eyes=lids == "shut",
+                          **(RENDERER if published else {}))
 
 
 class ResultWriter:

@@ -9,6 +9,7 @@ from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arriv
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
+from streamface.published import retargeter_options
 from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
 
@@ -16,7 +17,7 @@ from streamface.vision.image_points import points_of_image
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
               fps: float | None = None, progress: bool | None = None, zones: str = "shared",
               calibration_s: float | None = None, fixed_neutral: bool = False,
-              pose_normalise: str = "3d", pose_points: str = "unfiltered") -> dict:
+              pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False) -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     The subject's neutral is found as in `streamface retarget` (the least expressive
@@ -49,6 +50,9 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         "3d" (the head's turn and nod undone) or "2d" (the thesis's roll and scale only).
     pose_points : str
         The points the recorded head pose is solved from, "unfiltered" or "filtered" (see `Retargeter`).
+    published : bool
+        The published method's extractor and reach too (`streamface.published`; the
+        command line sets its other options).
 
     Returns
     -------
@@ -61,9 +65,9 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
             Progress(src.n_frames, "solve", enabled=progress) as bar:
         calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
         rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
-                        max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
+                        max(1, round(calibration_s * src.fps)),
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones,
-                        pose_points=pose_points)
+                        pose_points=pose_points, **{**retargeter_options(published), "eyes_from_ear": False})
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)

@@ -113,7 +113,8 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered"):
+                 pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
+                 extractor: Extractor | None = None, reach: str | None = None):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -125,7 +126,9 @@ class Retargeter:
         still); pose_normalise: "3d" or "2d", see `FrameSolver`; pose_points: the points
         the drawn head pose is solved from, "unfiltered" (`FacePoints.unfiltered`, then
         filtered as angles only) or "filtered" (the extractor's smoothed points, the
-        way before; they lag)."""
+        way before; they lag). extractor: the points' finder (default: `Extractor()`);
+        reach: the subject's personal model's muscle reach (`model.fitting.REACHES`; None:
+        the default)."""
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -134,7 +137,8 @@ class Retargeter:
         self._motion: HeadMotion | None = None
         self.renderer = renderer
         self.method = method
-        self.extractor = Extractor()
+        self.extractor = extractor or Extractor()
+        self.reach = reach
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker()
@@ -162,7 +166,7 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral)
+                             pose_neutral_points=pose_neutral, reach=self.reach)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver

@@ -69,7 +69,7 @@ class FrameSolver:
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
-                 expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS):
+                 expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -78,7 +78,8 @@ class FrameSolver:
         points back into the head's own frame by its pose before fitting, so turns and
         nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
         also used where the pose is not known. expression_pose: the pose points taken
-        where the last frame's expression put them (`EXPRESSION_POSE_POINTS`; (): none)."""
+        where the last frame's expression put them (`EXPRESSION_POSE_POINTS`; (): none).
+        reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`)."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
@@ -91,7 +92,7 @@ class FrameSolver:
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
             self.neutral_points = unrotate(self.neutral_points, self.head.neutral.seen.rotation, self._depth)
-        self.neutral: FaceModel = fit_neutral(generic, self.neutral_points)
+        self.neutral: FaceModel = fit_neutral(generic, self.neutral_points, reach)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
         # the solver reads the feature points' and the muscle points' vertices only: the

@@ -1,0 +1,79 @@
+"""`--published`: the published method end to end, to compare with streamface's own.
+
+At every step where streamface departs from the thesis, the thesis's way (or, where
+the thesis gives none that runs on video, the project's first implementation of
+it):
+
+- extraction (§3.4): the patch finder's lids and brow bands, the mouth's corners and
+  upper lip by the lips' colour, parted corners at the dark wedge, no teeth cue
+  (`EXTRACTOR`);
+- fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
+  thesis's exclusive zones (one muscle per vertex);
+- the neutral: the plain median of the first second, kept;
+- normalisation (§4.3): translation, roll and scale only; no head pose drawn;
+- parameters (eq. 4.1-4.4): the thesis solver, the lids from it (not from the EAR);
+- synthesis (§4.5): the deformed personal model drawn with its photo, without the
+  later layers (teeth bands, the photo's shut eyes, lips carried with the corners,
+  folds smoothed out, eyeballs stretched) (`RENDERER`).
+
+The video steps the thesis has no counterpart for stay on: the face tracked between
+frames, the points' and the channels' One Euro filters (`--no-smooth` turns the
+channels' off) and the blink flags in the recording.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+#: `Extractor` keyword arguments of the published extraction.
+EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe_brows": False,
+             "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False}
+#: `fit_neutral`'s reach (see `model.fitting.REACHES`).
+REACH = "prealign"
+#: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).
+RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False}
+#: The command-line options --published sets, as argparse destinations and values.
+OPTIONS = {"solver": "thesis", "zones": "exclusive", "pose_normalise": "2d", "no_pose": True,
+           "fixed_neutral": True, "mouth": "squeezed", "lids": "stretched"}
+
+
+def published_target(target):
+    """`target` (a `Target`, or None for the generic model) with its personal model's
+    muscles reaching as the thesis's (`REACH`); a new Target, the photo's fit unchanged."""
+    if target is None:
+        return None
+    return replace(target, model=replace(target.model, reach=REACH))
+
+
+def retargeter_options(published: bool) -> dict:
+    """`Retargeter` keyword arguments that --published adds ({} without it): the
+    published extractor, reach, and the lids from the solver instead of the EAR."""
+    if not published:
+        return {}
+    from streamface.vision.extract import Extractor
+    return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False}
+
+
+def add_option(p) -> None:
+    """--published on an argparse parser."""
+    p.add_argument("--published", action="store_true",
+                   help="the published method end to end, to compare: " +
+                        " ".join(f"--{k.replace('_', '-')}" + ("" if v is True else f" {v}") for k, v in OPTIONS.items()) +
+                        ", and the thesis's extraction, muscle reach and drawing (streamface/published.py)")
+
+
+def apply_to_args(args, parser, argv: list[str]) -> None:
+    """Set `OPTIONS` on parsed `args` when `args.published`; a `StreamfaceError` if the
+    command line (`argv`) also chose one of them otherwise (`parser`, the sub-command's,
+    gives each one's default; an option named in `argv` counts even at its default)."""
+    if not getattr(args, "published", False):
+        return
+    from streamface.errors import StreamfaceError
+    for dest, value in OPTIONS.items():
+        if not hasattr(args, dest):
+            continue
+        flag = "--" + dest.replace("_", "-")
+        named = any(a == flag or a.startswith(flag + "=") for a in argv)
+        given = getattr(args, dest)
+        if given != value and (named or given != parser.get_default(dest)):
+            raise StreamfaceError(f"--published sets {flag} {value}; leave {flag} out")
+        setattr(args, dest, value)
