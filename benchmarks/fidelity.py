@@ -261,7 +261,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
             synth = TargetRenderer(None, target, samples=4, **render_options(args))
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
-                        poses=res.get("poses"))              # the same head motion as the first target
+                        poses=None if args.published else res.get("poses"))  # the first target's head motion
         model_m = target_model_measures(res, target)
         np.savez(work / f"{name}.model-series.npz", measures=model_m, keys=np.array(MEASURES))  # render_split.py
         model_scores = agreement(reference_measures(clip, len(model_m)), model_m)
