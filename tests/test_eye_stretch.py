@@ -18,7 +18,7 @@ def deformed(**channels):
     return model, Deformer(model).apply(P.from_dict(channels))
 
 
-def test_an_eye_at_rest_keeps_its_eyeball_and_a_closing_one_sinks_it_back():
+def test_an_eye_at_rest_or_half_closed_keeps_its_eyeball_and_a_shut_one_sinks_it_back():
     for channels in ({}, {"orbicularis_oculi_r": 0.5, "orbicularis_oculi_l": 1.0}):
         model, verts = deformed(**channels)
         stretch = EyeStretch(model)
@@ -29,8 +29,8 @@ def test_an_eye_at_rest_keeps_its_eyeball_and_a_closing_one_sinks_it_back():
             assert np.allclose(now[:, :2], rest[:, :2])                    # x and y kept
             assert np.allclose(now[:, 2], rest[:, 2] - stretch.sinks[k])   # moved back whole
     assert np.array_equal(EyeStretch(model).sinks, [0.0, 0.0])
-    # half closed sinks part way, shut (nearly) all the way; off, nothing moves
-    assert 0.0 < stretch.sinks[0] < stretch.sinks[1] <= SINK and stretch.sinks[1] > 0.8 * SINK
+    # half closed does not sink, shut sinks (nearly) all the way; off, nothing moves
+    assert stretch.sinks[0] == 0.0 and 0.8 * SINK < stretch.sinks[1] <= SINK
     still = EyeStretch(model, sink=False)
     for side, v in still.parts(verts):
         assert np.allclose(v, model.parts[side].vertices)

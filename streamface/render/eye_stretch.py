@@ -8,8 +8,8 @@ opening grew but did not look wider (the observer read a still astronaut's eyes
 1.17-1.33 of their gap apart). Here each eyeball is stretched up and down about the
 middle of its photo opening by the lids' gap over the photo's (the middle columns of
 the lid rows), so the photo's own iris and sclera fill the wider opening. A closing
-eye's lids cover its eyeball, as real lids do; and the eyeball sinks back (up to SINK
-at shut, by the share its lids' gap has closed) so that it stays behind them: at the
+eye's lids cover its eyeball, as real lids do; and once they have (nearly) met, the
+eyeball sinks back (SINK at shut, from SINK_FROM of the gap closed) behind them: at the
 drawn depth an eyeball stood up to 0.007 eye distances in front of a shut lid's skin
 near the corners (obama.jpg, astronaut.png), where the photo's eye corners showed
 through as dark hooks at the ends of the lash line.
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from streamface.expressions import smoothstep
 from streamface.model.face import FaceModel
 
 #: The lid columns whose gap sets the stretch: the middle of each lid row (the rows
@@ -30,8 +31,12 @@ MIDDLE = slice(2, -2)
 #: The most an eyeball is stretched (a gap this many times the photo's; the model's
 #: lids stand 2.1 times apart at the channel's -1).
 MOST = 2.0
-#: How far an eyeball sinks back at shut (model units, eye distances; `EyeStretch.sink`).
+#: How far an eyeball sinks back at shut (model units, eye distances; `EyeStretch.sink`),
+#: rising smoothly from none at SINK_FROM of its lids' middle gap closed: sunk at every
+#: partial closure too, it moved what the observer read of GRID's still face (its mouth
+#: width r 0.11 -> 0.04, brows 0.21 / 0.21 -> 0.18 / 0.12).
 SINK = 0.02
+SINK_FROM = 0.9
 
 
 def _gap(vertices: np.ndarray, up: np.ndarray, lo: np.ndarray) -> float:
@@ -71,12 +76,13 @@ class EyeStretch:
 
     def depth_back(self, k: int, vertices: np.ndarray) -> float:
         """How far eye k's eyeball sinks back (model units) for the deformed skin
-        `vertices` (N, 3): SINK times the share its lids' middle gap has closed from
-        the photo's (0 open or wider, SINK shut); 0 with `sink` off."""
+        `vertices` (N, 3): 0 until its lids' middle gap has closed SINK_FROM of the
+        photo's, rising smoothly (smoothstep) to SINK shut; 0 with `sink` off."""
         if not self.sink:
             return 0.0
         _, up, lo, _, gap, _, _ = self._eyes[k]
-        return SINK * min(max(1.0 - _gap(vertices, up, lo) / max(gap, 1e-9), 0.0), 1.0)
+        closed = 1.0 - _gap(vertices, up, lo) / max(gap, 1e-9)
+        return float(SINK * smoothstep((closed - SINK_FROM) / (1.0 - SINK_FROM)))
 
     def parts(self, vertices: np.ndarray, changed_only: bool = False) -> list[tuple[str, np.ndarray]]:
         """(part name, its vertices (K, 3) model units, at the model's depth) for each
