@@ -74,16 +74,22 @@ class StoredPoints:
 def recording(log: list):
     """While inside: every FrameSolver.solve appends (solver input (26, 2), head
     rotation (3, 3)) to `log`, None for a frame it could not normalise; the input is
-    the normalised points the fitter is given (missing parts held at neutral)."""
+    the normalised points the fitter is given (the neutral's shift applied, missing
+    parts held at neutral)."""
     normalised, solve = FrameSolver._normalised, FrameSolver.solve
 
     def keep_input(self, points, pose_points=None):
         self._kept = normalised(self, points, pose_points)
         return self._kept
 
-    def logged(self, points, pose_points=None):
+    def logged(self, points, pose_points=None, correct=None):
         self._kept = None
-        r = solve(self, points, pose_points)
+
+        def corrected(q):                 # the adaptive neutral's shift in the head's frame
+            self._kept = q if correct is None else correct(q)
+            return self._kept
+
+        r = solve(self, points, pose_points, corrected)
         pose = self.last_pose
         log.append(None if self._kept is None else
                    (self._kept.copy(), pose.seen.rotation.copy() if pose is not None else np.eye(3)))

@@ -36,6 +36,8 @@ BROWS = [i for i, n in enumerate(P.CHANNELS) if n.startswith(("frontalis", "corr
 MOUTH = [i for i in range(P.N_CHANNELS) if i not in BROWS and i not in EYES]
 #: The points the drawn head pose is solved from (`Retargeter`'s pose_points).
 POSE_POINT_SOURCES = ("unfiltered", "filtered")
+#: Where the adaptive neutral is re-estimated once the pose is known (`Retargeter(neutral_frame=...)`).
+NEUTRAL_FRAMES = ("head", "image")
 
 
 @dataclass
@@ -113,7 +115,8 @@ class Retargeter:
                  neutral_points: np.ndarray | None = None, calibration_frames: int = 25,
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
-                 pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered"):
+                 pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
+                 neutral_frame: str = "head"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -125,7 +128,13 @@ class Retargeter:
         still); pose_normalise: "3d" or "2d", see `FrameSolver`; pose_points: the points
         the drawn head pose is solved from, "unfiltered" (`FacePoints.unfiltered`, then
         filtered as angles only) or "filtered" (the extractor's smoothed points, the
-        way before; they lag)."""
+        way before; they lag). neutral_frame: where the adaptive neutral is re-estimated
+        and applied once the solver knows the pose, "head" (the points with the pose
+        taken out, what the solver reads) or "image" (the 2-D normalised points, the way
+        before); see `temporal.calibrate`."""
+        if neutral_frame not in NEUTRAL_FRAMES:
+            raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
+        self.neutral_frame = neutral_frame
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -229,6 +238,8 @@ class Retargeter:
             raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
             self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
             self._raw_calib = []
+            if self.neutral_frame == "head" and self.solver.normalise == "3d":
+                self.calibration.start_head(self.solver.neutral_points)
         except DegenerateFrame:
             self.calibration.reset(self.calibration.trusted)
             return False
@@ -261,7 +272,9 @@ class Retargeter:
         solved = self.solver is not None and fp.found
         raw = None
         if solved:
-            r = self.solver.solve(self.calibration.correct(fp.points, time_s), pose_points=fp.points)
+            cal = self.calibration
+            r = self.solver.solve(cal.correct(fp.points, time_s), pose_points=fp.points,
+                                  correct=lambda q: cal.correct_head(q, time_s))
             raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:

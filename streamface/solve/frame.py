@@ -12,6 +12,7 @@ coinciding ones, gives neutral parameters with zero confidence; nothing raises.
 from __future__ import annotations
 
 import time
+from typing import Callable
 
 import numpy as np
 
@@ -143,7 +144,8 @@ class FrameSolver:
                 q[idx] = self.neutral_points[idx]
         return conf
 
-    def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None) -> SolveResult:
+    def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None,
+              correct: Callable[[np.ndarray], np.ndarray] | None = None) -> SolveResult:
         """The muscle parameters of one frame.
 
         The time of the expression fit is kept in `last_fit_s` (seconds).
@@ -155,6 +157,11 @@ class FrameSolver:
         pose_points : ndarray, shape (26, 2), or None
             The frame's points as the camera saw them, for the head pose, where
             `points` were corrected (by the adaptive neutral); None: `points`.
+        correct : callable or None
+            Applied to the normalised points (26, 2), model units, the pose taken out
+            where it is known, before the fit: returns the points the solver is given
+            (the adaptive neutral in the head's frame,
+            `NeutralCalibration.correct_head`); None: as they are.
 
         Returns
         -------
@@ -169,6 +176,8 @@ class FrameSolver:
             q = self._normalised(points, pose_points)
         except DegenerateFrame:
             return zero
+        if correct is not None:
+            q = correct(q)
         conf = self.missing_parts(q)
         t0 = time.perf_counter()
         self.fitter.fit_rows(q, self._read_rows, self._verts)

@@ -24,6 +24,23 @@ the personal model of the first estimate; each frame's normalised points are shi
 by (first estimate - neutral in use), so a face equal to the neutral in use solves to
 rest. An explicit neutral (`--neutral IMAGE`, or a recalibration the user asked for)
 is trusted and not re-estimated.
+
+Two refinements over that (both on by default, both selectable off):
+
+* the re-estimates in the head's own frame (`start_head`, `correct_head`): once the
+  solver knows the head's pose, the window holds each frame's points with the pose
+  taken out (what the solver is given), and the shift is applied there. In the
+  image's frame a nod or a turn held for a while moved the window's rest points (the
+  brows and the mouth foreshortened) and the shift then read on every frame; franck's
+  reference rest frames read as an expression 67% of the time that way, 46-48% in
+  the head's frame (docs/fidelity.md, session 10);
+* the ramp's time constant grows with the time since the first estimate
+  (`ramp_growth` times it, from `ramp_s` up to `RAMP_MAX_S`): the first estimates
+  rest on few frames and are followed quickly, later ones on a long history, and a
+  neutral that followed every 30 s window took a held expression for the neutral
+  (cap12 holds its corners lower for 40 s: the shift took 0.018 eye distances of
+  corner lift out, the solver input's corner lift r / slope against the observer
+  0.71 / 0.83 with the first estimate alone, 0.59 / 0.60 with the 3 s ramp).
 """
 from __future__ import annotations
 
@@ -49,6 +66,10 @@ ROUNDS = 4
 #: its first second and adapts.
 FILE_CALIBRATION_S = 10.0
 LIVE_CALIBRATION_S = 1.0
+#: The ramp's time constant grows by RAMP_GROWTH seconds per second since the first
+#: estimate (0: always `ramp_s`, as before), up to RAMP_MAX_S.
+RAMP_GROWTH = 0.5
+RAMP_MAX_S = 60.0
 
 
 def first_window_s(calibration_s: float | None, camera: bool, fixed: bool = False) -> float:
@@ -156,11 +177,14 @@ class NeutralCalibration:
     """
 
     def __init__(self, initial_frames: int, adaptive: bool = True, window_frames: int = 750,
-                 update_frames: int = 25, ramp_s: float = 3.0):
+                 update_frames: int = 25, ramp_s: float = 3.0, ramp_growth: float = RAMP_GROWTH):
+        """ramp_growth: the ramp's time constant is max(ramp_s, ramp_growth * the time since
+        the first corrected frame), at most `RAMP_MAX_S` (0: ramp_s throughout)."""
         self.initial_frames = max(1, int(initial_frames))
         self.adaptive = adaptive
         self.update_frames = max(1, int(update_frames))
         self.ramp_s = float(ramp_s)
+        self.ramp_growth = float(ramp_growth)
         self._window = np.empty((max(self.initial_frames, int(window_frames)), N_POINTS, 2))
         self._count = 0                  # frames in the window (a ring buffer)
         # each window frame's `rest_measures` and whether all its points are finite, kept
@@ -181,6 +205,8 @@ class NeutralCalibration:
         self._in_use: np.ndarray | None = None
         self._since_update = 0
         self._last_t: float | None = None
+        self._first_t: float | None = None
+        self._head = False                # re-estimated in the head's frame (`start_head`)
 
     def fixed(self, neutral_points: np.ndarray) -> None:
         """An explicit neutral (26, 2) image pixels, used as it is (raises DegenerateFrame)."""
@@ -201,13 +227,18 @@ class NeutralCalibration:
     def add(self, points: np.ndarray) -> None:
         """One found frame's (26, 2) pixels; frames that cannot be normalised are ignored."""
         self._added = None
-        if self.ready and (self._trusted or not self.adaptive):
+        if self.ready and (self._trusted or not self.adaptive or self._head):
             return
         try:
             q = normalize_points(points)
         except DegenerateFrame:
             return
         self._added = (points, q)          # `correct` of the same frame reuses it
+        self._keep(q)
+
+    def _keep(self, q: np.ndarray) -> None:
+        """A frame's normalised points (26, 2) into the window; the first estimate, or a
+        re-estimate every `update_frames` frames."""
         self._window[self._count % len(self._window)] = q
         self._count += 1
         if not self.ready:
@@ -215,7 +246,9 @@ class NeutralCalibration:
                 self.estimate_now()
             return
         self._since_update += 1
-        if self._since_update >= self.update_frames:
+        # (in the head's frame the window starts afresh: no re-estimate before it holds
+        # as many frames as the first estimate did)
+        if self._since_update >= self.update_frames and (not self._head or self._count >= self.initial_frames):
             self._target = self._rest_neutral()
             self._since_update = 0
 
@@ -259,14 +292,9 @@ class NeutralCalibration:
     def correct(self, points: np.ndarray, time_s: float) -> np.ndarray:
         """A frame's (26, 2) pixels as the solver should see them: shifted by how far the
         neutral in use has moved from the solver's. Unchanged if it cannot be normalised."""
-        if not self.ready or self._trusted or not self.adaptive:
+        if not self.ready or self._trusted or not self.adaptive or self._head:
             return points
-        dt = 0.0 if self._last_t is None else max(0.0, time_s - self._last_t)
-        self._last_t = time_s
-        if self._target is not self._in_use:
-            a = 1.0 - np.exp(-dt / self.ramp_s) if self.ramp_s > 0 else 1.0
-            self._in_use = np.where(np.isfinite(self._target), self._in_use + a * (self._target - self._in_use),
-                                    self._in_use)
+        self._ramp(time_s)
         if self._added is not None and self._added[0] is points:
             q = self._added[1]
         else:
@@ -276,6 +304,39 @@ class NeutralCalibration:
                 return points
         shift = np.nan_to_num(self.solver_neutral - self._in_use)
         return as_pixels(q + shift)
+
+    def _ramp(self, time_s: float) -> None:
+        """Move the neutral in use toward the latest estimate, for the time since the
+        last frame, with the (growing) time constant."""
+        dt = 0.0 if self._last_t is None else max(0.0, time_s - self._last_t)
+        self._last_t = time_s
+        self._first_t = time_s if self._first_t is None else self._first_t
+        if self._target is not self._in_use:
+            ramp = min(RAMP_MAX_S, max(self.ramp_s, self.ramp_growth * (time_s - self._first_t)))
+            a = 1.0 - np.exp(-dt / ramp) if ramp > 0 else 1.0
+            self._in_use = np.where(np.isfinite(self._target), self._in_use + a * (self._target - self._in_use),
+                                    self._in_use)
+
+    def start_head(self, neutral: np.ndarray) -> None:
+        """Re-estimate from now on in the head's own frame: `neutral` (26, 2) is the
+        solver's neutral with the pose taken out (model units); the window starts
+        afresh and is fed by `correct_head` (the image-frame `add` and `correct`
+        then do nothing). Not for a trusted or fixed neutral."""
+        if self._trusted or not self.adaptive:
+            return
+        self._head = True
+        self._count = self._measured = self._since_update = 0
+        self.solver_neutral = self._target = self._in_use = np.asarray(neutral, float).copy()
+
+    def correct_head(self, q: np.ndarray, time_s: float) -> np.ndarray:
+        """A frame's normalised points in the head's frame (26, 2, NaN where missing),
+        kept in the window and returned shifted by how far the neutral in use has
+        moved from the solver's (a new array); unchanged before `start_head`."""
+        if not self._head:
+            return q
+        self._keep(np.asarray(q, float))
+        self._ramp(time_s)
+        return q + np.nan_to_num(self.solver_neutral - self._in_use)
 
     @property
     def in_use(self) -> np.ndarray | None:
