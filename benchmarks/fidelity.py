@@ -4,6 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
+                                  [--neutral-frame head|image]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -98,7 +99,7 @@ def render_options(args) -> dict:
 
 
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
-              adaptive: bool = True, mouth: str = "teeth", **options):
+              adaptive: bool = True, mouth: str = "teeth", neutral_frame: str = "head", **options):
     """One pipeline pass over a clip, rendering its first target into `out_video`
     (`options`: TargetRenderer's, as `render_options` gives them).
 
@@ -112,7 +113,7 @@ def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
         rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)),
-                        adaptive_neutral=adaptive)
+                        adaptive_neutral=adaptive, neutral_frame=neutral_frame)
         deformers: dict[int, Deformer] = {}
         with VideoWriter(out_video, *renderer.size, src.fps) as video:
             def emit(results, arrival):
@@ -224,7 +225,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
     else:
         calibration = first_window_s(args.calibration, False, args.fixed_neutral)
         res = clip_pass(clip, D.DATA / "photos" / RUNS[runs[0]][1], first, args.frames, calibration,
-                        not args.fixed_neutral, args.mouth, **render_options(args))
+                        not args.fixed_neutral, args.mouth, args.neutral_frame, **render_options(args))
         np.savez(cache, **{k: v for k, v in res.items()})
     stages = stage_scores(clip, res)
     stages["pipeline_s"] = float(res["wall_s"])
@@ -311,6 +312,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
+                    help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),

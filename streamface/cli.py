@@ -82,6 +82,9 @@ def _neutral(p) -> None:
     p.add_argument("--fixed-neutral", action="store_true",
                    help="the neutral as the plain median of the first --calibration seconds (default 1 here), "
                         "never re-estimated (the earlier behaviour)")
+    p.add_argument("--neutral-frame", choices=("head", "image"), default="head",
+                   help="where the neutral is re-estimated: head (default: the points with the head's pose taken "
+                        "out, the ramp slowing as the clip goes on) or image (the 2-D points, a 3 s ramp: as before)")
 
 
 def _solver(p) -> None:
@@ -268,7 +271,7 @@ def _run_solve(args) -> int:
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones,
                   calibration_s=args.calibration, fixed_neutral=args.fixed_neutral,
-                  pose_normalise=args.pose_normalise, pose_points=args.pose_points)
+                  pose_normalise=args.pose_normalise, pose_points=args.pose_points, neutral_frame=args.neutral_frame)
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
     return _exit_code(args.source, r)
@@ -296,7 +299,8 @@ def _run_retarget(args) -> int:
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
                      lids=args.lids,
-                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, **cli_pose.pose_kwargs(args))
+                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, neutral_frame=args.neutral_frame,
+                     **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)

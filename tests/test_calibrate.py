@@ -125,12 +125,15 @@ def retarget(frames, recalibrate_at=None, **kw):
         out += rt.push(i, i / FPS, f)
     out += rt.flush()
     assert [r.index for r in out] == list(range(len(frames)))
+    retarget.last = rt                                 # (for a test to look inside)
     return np.array([r.params for r in out])
 
 
-def test_a_clip_smiling_first_solves_its_rest_frames_as_rest(smiling_clip):
+@pytest.mark.parametrize("frame", ["head", "image"])
+def test_a_clip_smiling_first_solves_its_rest_frames_as_rest(smiling_clip, frame):
     old = retarget(smiling_clip, calibration_frames=FPS, adaptive_neutral=False)
-    new = retarget(smiling_clip, calibration_frames=10 * FPS)
+    new = retarget(smiling_clip, calibration_frames=10 * FPS, neutral_frame=frame)
+    assert retarget.last.calibration._head == (frame == "head")     # the frame asked for
     rest = slice(2 * FPS, 4 * FPS)
     assert mean_mouth(old[rest]) > 0.25                # the smile as neutral: rest reads as a frown
     assert mean_mouth(new[rest]) < 0.12
@@ -162,6 +165,62 @@ def test_a_recalibration_is_trusted_and_kept():
     assert np.abs(cal.solver_neutral - smile_q).max() < 1e-9
     assert np.abs(cal.in_use - smile_q).max() < 1e-9         # ten seconds of rest do not move it
 
+
+
+def test_the_ramp_follows_a_late_change_more_slowly():
+    """The neutral in use follows a new estimate with a time constant that grows with
+    the time since the first corrected frame: a change 100 s in is followed less in 3 s
+    than one 5 s in; ramp_growth=0 follows both alike (the earlier 3 s ramp)."""
+    def followed(change_at_s, growth):
+        cal = NeutralCalibration(5, ramp_s=3.0, ramp_growth=growth)
+        cal.start_head(np.zeros((26, 2)))                 # (the window is not needed here)
+        cal.correct_head(np.zeros((26, 2)), 0.0)
+        cal._target = np.ones((26, 2))                    # a new estimate at change_at_s
+        cal._last_t = change_at_s
+        for k in range(1, 76):                            # 3 s at 25 fps
+            cal._ramp(change_at_s + k / FPS)
+        return float(cal.in_use[0, 0])
+    assert followed(5.0, 0.0) == pytest.approx(followed(100.0, 0.0))
+    assert followed(5.0, 0.0) == pytest.approx(1 - np.exp(-1), abs=1e-6)
+    assert followed(100.0, 0.5) < 0.5 * followed(5.0, 0.5)
+    assert followed(1000.0, 0.5) == pytest.approx(1 - np.exp(-3.0 / 60.0), abs=1e-6)   # at most RAMP_MAX_S
+
+
+def test_in_the_head_frame_the_window_is_what_the_solver_reads():
+    """After `start_head`, the image-frame add and correct do nothing; `correct_head`
+    keeps the head-frame points, waits for as many frames as the first estimate
+    before re-estimating, and shifts each frame by the solver's neutral less the
+    neutral in use (which then follows the frames' rest)."""
+    rng = np.random.default_rng(7)
+    frames = smiling_start(rng, smile_frames=FPS, rest_frames=6 * FPS)
+    cal = NeutralCalibration(FPS, ramp_s=1.0, ramp_growth=0.0)
+    for p in frames[:FPS]:
+        cal.add(p)
+    assert cal.ready
+    solver_neutral = cal.solver_neutral.copy()            # the smile: the first estimate
+    cal.start_head(solver_neutral)
+    p = frames[FPS]
+    assert cal.correct(p, 1.0) is p
+    cal.add(p)
+    assert cal._count == 0                                # the window is fed in the head frame only
+    offset = np.array([0.0, 0.05])                        # "head frame": the points shifted
+    for i, p in enumerate(frames[FPS:], start=FPS):
+        q = normalize_points(p) + offset
+        seen = cal.correct_head(q, i / FPS)
+        if i < 2 * FPS - 1:                               # no re-estimate yet: no shift
+            assert np.array_equal(cal.in_use, solver_neutral)
+            assert np.array_equal(seen, q)
+    np.testing.assert_allclose(seen, q + solver_neutral - cal.in_use)
+    assert neutral_error(cal.in_use - offset) < 0.015      # the rest face, in the head frame
+
+
+def test_a_trusted_neutral_is_not_moved_to_the_head_frame():
+    cal = NeutralCalibration(FPS)
+    rng = np.random.default_rng(8)
+    cal.fixed(face_points(P.zeros(), rng))
+    cal.start_head(np.zeros((26, 2)))
+    q = np.ones((26, 2))
+    assert cal.correct_head(q, 1.0) is q
 
 
 def rest_neutral_afresh(q):
@@ -198,3 +257,8 @@ def test_rest_neutral_with_known_measures_is_the_neutral_afresh():
     m, whole = rest_measures(q), np.isfinite(q).all(axis=(1, 2))
     assert np.array_equal(rest_neutral(q, measures=m, whole=whole), rest_neutral_afresh(q))
     assert np.array_equal(rest_neutral(q), rest_neutral_afresh(q))
+
+
+def test_an_unknown_neutral_frame_is_refused():
+    with pytest.raises(ValueError, match="neutral_frame"):
+        Retargeter(None, neutral_frame="screen")

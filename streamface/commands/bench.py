@@ -24,7 +24,7 @@ from streamface.errors import StreamfaceError
 COMPARE_KEYS = {"solver": ("lsq", "lsq-vshift", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
                 "pose_normalise": ("3d", "2d"), "brows": ("track", "band"),
-                "pose_points": ("unfiltered", "filtered")}
+                "pose_points": ("unfiltered", "filtered"), "neutral_frame": ("head", "image")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -179,7 +179,7 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
                         pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"],
-                        pose_points=overrides["pose_points"])
+                        pose_points=overrides["pose_points"], neutral_frame=overrides.get("neutral_frame", "head"))
         if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
             rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
                                      brows=overrides.get("brows", "track"))         # brows or the band

@@ -16,7 +16,7 @@ from streamface.vision.image_points import points_of_image
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
               fps: float | None = None, progress: bool | None = None, zones: str = "shared",
               calibration_s: float | None = None, fixed_neutral: bool = False,
-              pose_normalise: str = "3d", pose_points: str = "unfiltered") -> dict:
+              pose_normalise: str = "3d", pose_points: str = "unfiltered", neutral_frame: str = "head") -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     The subject's neutral is found as in `streamface retarget` (the least expressive
@@ -49,6 +49,8 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         "3d" (the head's turn and nod undone) or "2d" (the thesis's roll and scale only).
     pose_points : str
         The points the recorded head pose is solved from, "unfiltered" or "filtered" (see `Retargeter`).
+    neutral_frame : str
+        Where the adaptive neutral is re-estimated, "head" or "image" (see `Retargeter`).
 
     Returns
     -------
@@ -63,7 +65,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
                         max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones,
-                        pose_points=pose_points)
+                        pose_points=pose_points, neutral_frame=neutral_frame)
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)

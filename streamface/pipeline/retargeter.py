@@ -24,7 +24,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
-from streamface.temporal.calibrate import NeutralCalibration
+from streamface.temporal.calibrate import RAMP_GROWTH, NeutralCalibration
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.timing import Timings
@@ -130,7 +130,8 @@ class Retargeter:
         filtered as angles only) or "filtered" (the extractor's smoothed points, the
         way before; they lag). neutral_frame: where the adaptive neutral is re-estimated
         and applied once the solver knows the pose, "head" (the points with the pose
-        taken out, what the solver reads) or "image" (the 2-D normalised points, the way
+        taken out, what the solver reads; the ramp toward a new estimate slows as the
+        stream goes on) or "image" (the 2-D normalised points, a 3 s ramp: the way
         before); see `temporal.calibrate`."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
@@ -151,7 +152,8 @@ class Retargeter:
         self.side_by_side = side_by_side
         self.eyes_from_ear = eyes_from_ear
         self.calibration_frames = max(1, calibration_frames)
-        self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral)
+        self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral,
+                                              ramp_growth=RAMP_GROWTH if neutral_frame == "head" else 0.0)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(zones or getattr(renderer, "zones", "shared"))
