@@ -9,6 +9,7 @@ from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arriv
 from streamface.pipeline.recording import ParamsRecorder
 from streamface.pipeline.retargeter import Retargeter, Smoothing
 from streamface.progress import Progress
+from streamface.published import retargeter_options
 from streamface.temporal.calibrate import first_window_s
 from streamface.vision.image_points import points_of_image
 
@@ -16,7 +17,8 @@ from streamface.vision.image_points import points_of_image
 def run_solve(source: str, out: Path, neutral_image: Path | None = None, method: str = "lsq",
               fps: float | None = None, progress: bool | None = None, zones: str = "shared",
               calibration_s: float | None = None, fixed_neutral: bool = False,
-              pose_normalise: str = "3d", pose_points: str = "unfiltered", neutral_frame: str = "head") -> dict:
+              pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False,
+              neutral_frame: str = "head") -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     The subject's neutral is found as in `streamface retarget` (the least expressive
@@ -51,6 +53,9 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         The points the recorded head pose is solved from, "unfiltered" or "filtered" (see `Retargeter`).
     neutral_frame : str
         Where the adaptive neutral is re-estimated, "head" or "image" (see `Retargeter`).
+    published : bool
+        The published method's extractor and reach too (`streamface.published`; the
+        command line sets its other options).
 
     Returns
     -------
@@ -63,9 +68,10 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
             Progress(src.n_frames, "solve", enabled=progress) as bar:
         calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
         rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
-                        max(1, round(calibration_s * src.fps)), eyes_from_ear=False,
+                        max(1, round(calibration_s * src.fps)),
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones,
-                        pose_points=pose_points, neutral_frame=neutral_frame)
+                        pose_points=pose_points, neutral_frame=neutral_frame,
+                        **{**retargeter_options(published), "eyes_from_ear": False})
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)

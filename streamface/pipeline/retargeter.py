@@ -116,7 +116,7 @@ class Retargeter:
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
-                 neutral_frame: str = "head"):
+                 extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -128,7 +128,9 @@ class Retargeter:
         still); pose_normalise: "3d" or "2d", see `FrameSolver`; pose_points: the points
         the drawn head pose is solved from, "unfiltered" (`FacePoints.unfiltered`, then
         filtered as angles only) or "filtered" (the extractor's smoothed points, the
-        way before; they lag). neutral_frame: where the adaptive neutral is re-estimated
+        way before; they lag). extractor: the points' finder (default: `Extractor()`);
+        reach: the subject's personal model's muscle reach (`model.fitting.REACHES`; None:
+        the default). neutral_frame: where the adaptive neutral is re-estimated
         and applied once the solver knows the pose, "head" (the points with the pose
         taken out, what the solver reads; the ramp toward a new estimate slows as the
         stream goes on) or "image" (the 2-D normalised points, a 3 s ramp: the way
@@ -144,7 +146,8 @@ class Retargeter:
         self._motion: HeadMotion | None = None
         self.renderer = renderer
         self.method = method
-        self.extractor = Extractor()
+        self.extractor = extractor or Extractor()
+        self.reach = reach
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker()
@@ -173,7 +176,7 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral)
+                             pose_neutral_points=pose_neutral, reach=self.reach)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver
