@@ -32,15 +32,17 @@ Two refinements over that (both on by default, both selectable off):
   taken out (what the solver is given), and the shift is applied there. In the
   image's frame a nod or a turn held for a while moved the window's rest points (the
   brows and the mouth foreshortened) and the shift then read on every frame; franck's
-  reference rest frames read as an expression 67% of the time that way, 46-48% in
-  the head's frame (docs/fidelity.md, session 10);
+  reference rest frames read as an expression 67.0% of the time that way, 49.4% now
+  (with the growing ramp; docs/fidelity.md, session 10), at the cost of some of his
+  brows' slow motion (re-projected brow r 0.70 -> 0.66);
 * the ramp's time constant grows with the time since the first estimate
   (`ramp_growth` times it, from `ramp_s` up to `RAMP_MAX_S`): the first estimates
   rest on few frames and are followed quickly, later ones on a long history, and a
   neutral that followed every 30 s window took a held expression for the neutral
   (cap12 holds its corners lower for 40 s: the shift took 0.018 eye distances of
   corner lift out, the solver input's corner lift r / slope against the observer
-  0.71 / 0.83 with the first estimate alone, 0.59 / 0.60 with the 3 s ramp).
+  0.71 / 0.83 with the first estimate alone, 0.59 / 0.60 with the 3 s ramp, 0.63 /
+  0.65 now). `Retargeter(neutral_frame="image")` keeps the earlier way (both off).
 """
 from __future__ import annotations
 
