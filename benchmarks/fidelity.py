@@ -96,7 +96,7 @@ def normalised(points: np.ndarray) -> np.ndarray:
 def render_options(args) -> dict:
     """The photo targets' TargetRenderer options the command line chose."""
     if args.published:
-        return {"shut_eyes": PUB.OPTIONS["lids"] == "shut", "zones": PUB.OPTIONS["zones"], **PUB.RENDERER}
+        return PUB.renderer_options()
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
 
@@ -104,18 +104,14 @@ def render_options(args) -> dict:
 def photo_target(path: Path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --published)."""
     if args.published:
-        return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], PUB.OPTIONS["mouth"]))
+        return PUB.load_published_target(path)
     return load_target(path, mouth=args.mouth)
 
 
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
-    if not args.published:
-        return {"neutral_frame": args.neutral_frame}
-    o = PUB.OPTIONS
-    return {"method": o["solver"], "zones": o["zones"], "pose": not o["no_pose"],
-            "pose_normalise": o["pose_normalise"], **PUB.retargeter_options(True)}
+    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -125,7 +121,7 @@ def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibratio
     `retargeter`: Retargeter's beyond the neutral's, as `retargeter_options` gives them).
 
     Returns a dict of (K, ...) arrays: points (pixels), params (delivered), poses (K, 6)
-    (the head pose the target was drawn with), solved (the
+    (the head pose the target was drawn with; absent when drawn without one), solved (the
     solver's own output, NaN where none), reprojected (26 feature points of the
     personal model deformed by `solved`, model units), and the wall time."""
     renderer = TargetRenderer(None, target, samples=4, **options)
@@ -133,7 +129,7 @@ def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibratio
     t0 = time.perf_counter()
     with open_source(str(D.clip_path(clip))) as src:
         rt = Retargeter(renderer, calibration_frames=max(1, round(calibration_s * src.fps)),
-                        adaptive_neutral=adaptive, **(retargeter or {}))
+                        **{"adaptive_neutral": adaptive, **(retargeter or {})})
         deformers: dict[int, Deformer] = {}
         with VideoWriter(out_video, *renderer.size, src.fps) as video:
             def emit(results, arrival):
@@ -148,7 +144,7 @@ def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibratio
 
             run_loop(file_arrivals(src), [Lane(rt, emit)], max_frames=frames, flush=True)
     return {"points": np.array(pts), "params": np.array(delivered), "solved": np.array(solved),
-            "poses": np.array(poses),
+            **({"poses": np.array(poses)} if rt.pose else {}),
             "reprojected": np.array(reproj), "fps": src.fps, "wall_s": time.perf_counter() - t0,
             "errors": rt.errors}
 
@@ -263,7 +259,7 @@ def run_clip(clip: str, runs: list[str], args, py: Path | None) -> dict:
         if (name != runs[0] or reused) and not (args.reuse and video.is_file() and not args.rerender):
             synth = TargetRenderer(None, target, samples=4, **render_options(args))
             write_video(res["params"], video, synth, float(res["fps"]), name, progress=False,
-                        poses=None if args.published else res.get("poses"))  # the first target's head motion
+                        poses=res.get("poses"))              # the same head motion as the first target
         model_m = target_model_measures(res, target)
         np.savez(work / f"{name}.model-series.npz", measures=model_m, keys=np.array(MEASURES))  # render_split.py
         model_scores = agreement(reference_measures(clip, len(model_m)), model_m)

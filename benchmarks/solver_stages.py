@@ -76,11 +76,7 @@ def recording(log: list):
     rotation (3, 3)) to `log`, None for a frame it could not normalise; the input is
     the normalised points the fitter is given (the neutral's shift applied, missing
     parts held at neutral)."""
-    normalised, solve = FrameSolver._normalised, FrameSolver.solve
-
-    def keep_input(self, points, pose_points=None):
-        self._kept = normalised(self, points, pose_points)
-        return self._kept
+    solve = FrameSolver.solve
 
     def logged(self, points, pose_points=None, correct=None):
         self._kept = None
@@ -95,11 +91,11 @@ def recording(log: list):
                    (self._kept.copy(), pose.seen.rotation.copy() if pose is not None else np.eye(3)))
         return r
 
-    FrameSolver._normalised, FrameSolver.solve = keep_input, logged
+    FrameSolver.solve = logged
     try:
         yield
     finally:
-        FrameSolver._normalised, FrameSolver.solve = normalised, solve
+        FrameSolver.solve = solve
 
 
 def replay(clip: str, work: Path, method: str = "lsq") -> dict:

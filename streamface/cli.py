@@ -83,9 +83,6 @@ def _neutral(p) -> None:
     p.add_argument("--fixed-neutral", action="store_true",
                    help="the neutral as the plain median of the first --calibration seconds (default 1 here), "
                         "never re-estimated (the earlier behaviour)")
-    p.add_argument("--neutral-frame", choices=("head", "image"), default="head",
-                   help="where the neutral is re-estimated: head (default: the points with the head's pose taken "
-                        "out, the ramp slowing as the clip goes on) or image (the 2-D points, a 3 s ramp: as before)")
 
 
 def _solver(p) -> None:
@@ -293,9 +290,7 @@ def _run_retarget(args) -> int:
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
-                     lids=args.lids,
-                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
-                     neutral_frame=args.neutral_frame,
+                     lids=args.lids, vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
                      **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)

@@ -53,12 +53,34 @@ def retargeter_options(published: bool) -> dict:
     return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False}
 
 
+def load_published_target(photo):
+    """The photo at `photo` as the published method's target (`OPTIONS`' zones and mouth,
+    `REACH`); None without a photo (the generic model)."""
+    if photo is None:
+        return None
+    from streamface.target import load_target
+    return published_target(load_target(photo, OPTIONS["zones"], OPTIONS["mouth"]))
+
+
+def renderer_options() -> dict:
+    """`TargetRenderer` keyword arguments of the published drawing: zones, lids, `RENDERER`."""
+    return {"zones": OPTIONS["zones"], "shut_eyes": OPTIONS["lids"] == "shut", **RENDERER}
+
+
+def retargeter_kwargs() -> dict:
+    """Every `Retargeter` keyword argument of the published method but the renderer,
+    smoothing and calibration length: solver, pose, normalisation, fixed neutral,
+    extractor, reach and lids."""
+    return {"method": OPTIONS["solver"], "pose": not OPTIONS["no_pose"], "pose_normalise": OPTIONS["pose_normalise"],
+            "adaptive_neutral": not OPTIONS["fixed_neutral"], **retargeter_options(True)}
+
+
 def add_option(p) -> None:
     """--published on an argparse parser."""
     p.add_argument("--published", action="store_true",
-                   help="the published method end to end, to compare: " +
-                        " ".join(f"--{k.replace('_', '-')}" + ("" if v is True else f" {v}") for k, v in OPTIONS.items()) +
-                        ", and the thesis's extraction, muscle reach and drawing (streamface/published.py)")
+                   help="the published method end to end, to compare: the thesis's solver, zones, "
+                        "normalisation, neutral, extraction, muscle reach and drawing, no head pose "
+                        "(streamface/published.py lists them)")
 
 
 def apply_to_args(args, parser, argv: list[str]) -> None:
@@ -72,7 +94,9 @@ def apply_to_args(args, parser, argv: list[str]) -> None:
         if not hasattr(args, dest):
             continue
         flag = "--" + dest.replace("_", "-")
-        named = any(a == flag or a.startswith(flag + "=") for a in argv)
+        # (argparse takes an unambiguous prefix of a flag for the flag)
+        named = any(a.startswith("--") and len(a.partition("=")[0]) > 2 and flag.startswith(a.partition("=")[0])
+                    for a in argv)
         given = getattr(args, dest)
         if given != value and (named or given != parser.get_default(dest)):
             raise StreamfaceError(f"--published sets {flag} {value}; leave {flag} out")

@@ -84,3 +84,17 @@ def test_retarget_published_runs_the_thesis_solver_and_keeps_the_head_still(tmp_
     assert np.nanmedian(opening[30:]) > np.nanmedian(opening[:30]) + 0.2     # the mouth opens
     bad = run_cli("retarget", video, "--published", "--no-pose", "--pose-normalise", "3d", "--out", "null")
     assert bad.returncode == 2 and "leave --pose-normalise out" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_an_abbreviated_flag_counts_as_named():
+    """argparse takes `--solv` for `--solver`: named at the default, --published still refuses it."""
+    with pytest.raises(StreamfaceError, match="leave --solver out"):
+        parsed("--published", "--solv", "lsq")
+    with pytest.raises(StreamfaceError, match="leave --pose-normalise out"):
+        parsed("--published", "--pose-n=3d")
+
+
+def test_every_command_with_an_adaptive_neutral_takes_neutral_frame():
+    parser = build_parser()
+    for argv in (["retarget", "x", "--out", "null"], ["solve", "x", "--out", "p.csv"], ["live"], ["bench", "x"]):
+        assert parser.parse_args(argv + ["--neutral-frame", "image"]).neutral_frame == "image"

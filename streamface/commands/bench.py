@@ -70,7 +70,8 @@ def parse_compare(text: str) -> tuple[str, str]:
 def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, warmup: int = 30,
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
-              pose_normalise: str = "3d", read_ahead: int | None = None, pose_points: str = "unfiltered") -> dict:
+              pose_normalise: str = "3d", read_ahead: int | None = None, pose_points: str = "unfiltered",
+              neutral_frame: str = "head") -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -99,8 +100,8 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     pose : bool
         Render the target with the source's head pose (False: its head stays still).
-    pose_normalise, pose_points : str
-        "3d" or "2d" (thesis §4.3), see `FrameSolver`; "unfiltered" or "filtered", see `Retargeter`.
+    pose_normalise, pose_points, neutral_frame : str
+        "3d" or "2d" (thesis §4.3), see `FrameSolver`; the others see `Retargeter`.
     read_ahead : int or None
         Frames decoded ahead in a thread, as `io.decode_gate` lets it (0: in the loop; None: `READ_AHEAD`).
 
@@ -112,8 +113,9 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         throughput_fps, and latency / compare when asked for.
     """
     t_start = time.perf_counter()
-    startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime,
-                                     {"pose": "on" if pose else "off", "pose_normalise": pose_normalise, "pose_points": pose_points})
+    defaults = {"pose": "on" if pose else "off", "pose_normalise": pose_normalise, "pose_points": pose_points,
+                "neutral_frame": neutral_frame}
+    startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, defaults)
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
     from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
@@ -136,11 +138,9 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
             else f"has {loop.frames} frames"
         raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
     _first_frames(startup, warm, loop, t_start)
-    report = {
-        "source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
-        "machine": machine_info(gl), "versions": versions(), "startup": startup,
-        "stages": configs["A"].timings.summary(),
-    }
+    report = {"source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
+              "machine": machine_info(gl), "versions": versions(), "startup": startup,
+              "stages": configs["A"].timings.summary()}
     _add_rates(report, loop.latencies_s, live.dropped if live is not None else None)
     if "B" in configs:
         _add_comparison(report, compare, configs["B"].timings.summary())
@@ -173,8 +173,7 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
     def configure(overrides: dict):
         s = overrides.get("smooth", "on")
         if overrides.get("published") == "on":
-            return _published_config(target_photo, size, int(overrides.get("msaa", msaa)), s == "on", warmup,
-                                     realtime)
+            return _published_config(target_photo, size, msaa, warmup, realtime)
         overrides = {**defaults, **overrides}
         zones = overrides.get("zones", "shared")
         tgt = target if zones == "shared" or target_photo is None else load_target(target_photo, zones)
@@ -197,21 +196,15 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
     return startup, warm, configs
 
 
-def _published_config(target_photo, size, msaa: int, smooth: bool, warmup: int, realtime: bool):
+def _published_config(target_photo, size, msaa: int, warmup: int, realtime: bool):
     """The Retargeter of --compare published=on: the published method (`streamface.published`)."""
     from streamface import published as pub
     from streamface.pipeline.retargeter import Retargeter, Smoothing
     from streamface.render.target_renderer import TargetRenderer
-    from streamface.target import load_target
 
-    o = pub.OPTIONS
-    tgt = pub.published_target(load_target(target_photo, o["zones"], o["mouth"]) if target_photo else None)
-    renderer = TargetRenderer(size, tgt, samples=msaa, zones=o["zones"], shut_eyes=o["lids"] == "shut",
-                              **pub.RENDERER)
-    return Retargeter(renderer, o["solver"], Smoothing() if smooth else Smoothing(None, None, None),
-                      calibration_frames=max(1, warmup // 2), live=realtime, pose=not o["no_pose"],
-                      pose_normalise=o["pose_normalise"], adaptive_neutral=not o["fixed_neutral"],
-                      **pub.retargeter_options(True))
+    renderer = TargetRenderer(size, pub.load_published_target(target_photo), samples=msaa, **pub.renderer_options())
+    return Retargeter(renderer, smoothing=Smoothing(), calibration_frames=max(1, warmup // 2), live=realtime,
+                      **pub.retargeter_kwargs())
 
 
 def _first_frames(startup: dict, warm: bool, loop, t_start: float) -> None:
