@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry]
+                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -94,6 +94,7 @@ def normalised(points: np.ndarray) -> np.ndarray:
 def render_options(args) -> dict:
     """The photo targets' TargetRenderer options the command line chose."""
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
+            "mouth_skin": not args.no_mouth_skin,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
 
 
@@ -324,6 +325,8 @@ def main(argv=None) -> int:
                     help="photo targets' eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
+    ap.add_argument("--no-mouth-skin", action="store_true",
+                    help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")

@@ -32,7 +32,54 @@ CARRIED_ROWS = ("lip_upper_mid", "lip_upper_outer", "lip_lower_mid", "lip_lower_
 CARRY_VERTICAL = True
 
 
-class LipCarry:
+class CornerCarry:
+    """Vertices of a model carried with its mouth corners, the way `LipCarry` and
+    `render.mouth_skin` carry them: across, the linear blend of the two corners' motion
+    (the right one's at the right corner, the left one's at the left); up and down,
+    each corner's own, falling off linearly to nothing at the mouth's middle; each
+    vertex's share of that scaled by its weight.
+
+    Parameters
+    ----------
+    model : FaceModel
+        The model drawn, at rest; needs the mouth corners.
+    what : str
+        What is carried, for the error when the corners coincide.
+    """
+
+    def __init__(self, model: FaceModel, what: str):
+        fp = model.feature_points
+        self._corners = (int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]]))
+        self._rest = np.asarray(model.vertices[:, :2], float).copy()
+        r, l = self._rest[self._corners[0]], self._rest[self._corners[1]]
+        if not abs(l[0] - r[0]) > 1e-6:
+            raise ValueError(f"the model's mouth corners coincide: no {what} to carry")
+        self.vertices = np.zeros(0, np.int64)
+        self.weights = np.zeros(0)
+
+    def along(self, xy: np.ndarray) -> np.ndarray:
+        """Where points (K, 2) lie across the mouth: 0 at the right corner, 1 at the left (clipped)."""
+        r, l = self._rest[self._corners[0]], self._rest[self._corners[1]]
+        return np.clip((xy[:, 0] - r[0]) / (l[0] - r[0]), 0.0, 1.0)
+
+    def carry(self, vertices: np.ndarray, weights: np.ndarray | None = None) -> None:
+        """Set the vertices carried (K,) and their weights (K,; None: all 1)."""
+        self.vertices = np.asarray(vertices)
+        self.weights = np.ones(len(self.vertices)) if weights is None else np.asarray(weights, float)
+        self._s = self.along(self._rest[self.vertices])
+        self._toward_r = np.clip(1.0 - 2.0 * self._s, 0.0, 1.0) * self.weights
+        self._toward_l = np.clip(2.0 * self._s - 1.0, 0.0, 1.0) * self.weights
+
+    def carried(self, deformed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The carried vertices' rest positions (K, 2) and the motion (K, 2) the corners of
+        `deformed` (N, 3) give them, model units."""
+        dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
+        dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
+        across = ((1.0 - self._s) * dr[0] + self._s * dl[0]) * self.weights
+        return self._rest[self.vertices], np.c_[across, self._toward_r * dr[1] + self._toward_l * dl[1]]
+
+
+class LipCarry(CornerCarry):
     """Carries a model's outer lip rows with its mouth corners (see the module's docstring).
 
     Parameters
@@ -45,30 +92,22 @@ class LipCarry:
     """
 
     def __init__(self, model: FaceModel, vertical: bool | None = None):
+        super().__init__(model, "lips")
         self.vertical = CARRY_VERTICAL if vertical is None else bool(vertical)
-        fp = model.feature_points
-        self._corners = (int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]]))
-        self._rest = np.asarray(model.vertices[:, :2], float).copy()
-        r, l = self._rest[self._corners[0]], self._rest[self._corners[1]]
-        if not abs(l[0] - r[0]) > 1e-6:
-            raise ValueError("the model's mouth corners coincide: no lips to carry")
         idx = np.unique(np.concatenate([np.asarray(model.rows[n])[1:-1] for n in CARRIED_ROWS]))
-        idx = idx[~np.isin(idx, fp)]                                    # the feature points stay
-        self.vertices = idx
-        s = np.clip((self._rest[idx, 0] - r[0]) / (l[0] - r[0]), 0.0, 1.0)   # 0 right corner, 1 left
-        self._s = s
-        self._toward_r = np.clip(1.0 - 2.0 * s, 0.0, 1.0)
-        self._toward_l = np.clip(2.0 * s - 1.0, 0.0, 1.0)
+        self.carry(idx[~np.isin(idx, model.feature_points)])            # the feature points stay
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Move the carried vertices of `deformed` (N, 3), model units, in place; returns it."""
-        dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
-        dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
-        rest = self._rest[self.vertices]
-        carried = np.c_[(1.0 - self._s) * dr[0] + self._s * dl[0], self._toward_r * dr[1] + self._toward_l * dl[1]]
-        own = deformed[self.vertices, :2] - rest
-        further = np.where(np.abs(own) > np.abs(carried), own, carried)
-        moved = rest + np.where(own * carried >= 0.0, further, own + carried)
+        rest, carried = self.carried(deformed)
+        moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
         axes = slice(0, 2) if self.vertical else slice(0, 1)
         deformed[self.vertices, axes] = moved[:, axes]
         return deformed
+
+
+def with_carried(own: np.ndarray, carried: np.ndarray) -> np.ndarray:
+    """Displacements (K, 2) from a vertex's own (K, 2) and those it is carried by (K, 2),
+    per axis: the one that goes further where both go the same way, else their sum."""
+    further = np.where(np.abs(own) > np.abs(carried), own, carried)
+    return np.where(own * carried >= 0.0, further, own + carried)

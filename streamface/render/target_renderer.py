@@ -13,6 +13,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.cavity import FollowingCavity
 from streamface.render.lip_carry import LipCarry
+from streamface.render.mouth_skin import MouthSkin
 from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.head_depth import HeadDepth
@@ -54,6 +55,9 @@ class TargetRenderer:
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
+    mouth_skin : bool
+        A photo target's skin around the mouth is drawn carried with the mouth's corners
+        (`render.mouth_skin`); False: as the muscles alone move it, as before.
     unfold : bool
         A photo target's folded skin triangles are smoothed out before drawing
         (`render.unfold`); False: drawn folded, as before.
@@ -73,7 +77,8 @@ class TargetRenderer:
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
-                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True):
+                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
+                 mouth_skin: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -102,6 +107,7 @@ class TargetRenderer:
         self.teeth = target.teeth if target is not None else None
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
+        self.mouth_skin = MouthSkin(model) if target is not None and mouth_skin else None
         self.unfold = Unfold(model) if target is not None and unfold else None
         self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
         moving = {"mouth_cavity"} if self.cavity is not None else set()
@@ -154,6 +160,8 @@ class TargetRenderer:
         self.deformer.apply(params, out=self._verts)
         if self.lip_carry is not None:
             self.lip_carry.apply(self._verts)
+        if self.mouth_skin is not None:
+            self.mouth_skin.apply(self._verts)
         if self.unfold is not None:
             self.unfold.apply(self._verts)
         if self.cavity is not None:

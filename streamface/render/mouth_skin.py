@@ -1,0 +1,75 @@
+"""The skin around the mouth carried with its corners where a target is drawn.
+
+The muscles move the mouth's corners and lips; the skin beside them hardly follows
+(0-0.05 of a smiling corner's motion 0.1-0.15 eye distances away), so on a photo
+target the corner slides over still skin: the cheeks, the smile's folds and the
+chin stay where the photo has them while the lips stretch between them. The
+observer (MediaPipe on the rendered photo) reads a widening drawn that way at 0.63
+of the model's on the astronaut (franck's stored parameters, every 8th frame drawn
+unposed), and every lip landmark near the corners follows the texture it sits on at
+0.54-0.70 across. A real mouth carries the skin around it along, and so MediaPipe
+reads the width from that skin too: a pure image warp that widens the photo's mouth
+(no mesh) is read at 0.22 of the warp when it reaches 0.06 eye distances beyond the
+lips, 0.55 at 0.15, 0.74 at 0.6 (and less again when it reaches the eyes).
+
+Here each skin vertex within `REACH` of the mouth (its distance to the segment
+between the corners; above the mouth's line it counts `ABOVE` times, so the nose
+stays) takes the corners' motion with a weight falling off linearly to nothing at
+`REACH`, and to nothing at the face's outline (within `OUTLINE_MARGIN` of it, so the
+jaw's edge does not move over the background): across, the linear blend of the two
+corners' motion (the right one's at the right corner, the left one's at the left);
+up and down, each corner's own, falling off linearly to nothing at the mouth's
+middle (as `render.lip_carry` carries the lips' rows). Per axis a vertex keeps its own
+motion where that goes further the same way, and adds the corners' where the two
+disagree. The lips' rows (`render.lip_carry`'s and the inner ones), the model's
+feature points and the outline are not moved.
+
+    skin = MouthSkin(model)
+    skin.apply(deformed)              # (N, 3) in place, each frame after the deformation
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+from streamface.render.lip_carry import CornerCarry, with_carried
+
+#: How far from the mouth (eye distances, to the segment between its corners) the skin is carried.
+REACH = 0.45
+#: Above the mouth's line a distance counts this many times (the carry reaches 1/ABOVE as high).
+ABOVE = 1.5
+#: The carry fades to nothing this close to the face's outline (eye distances).
+OUTLINE_MARGIN = 0.15
+
+
+class MouthSkin(CornerCarry):
+    """Carries the skin around a model's mouth with its corners (see the module's docstring).
+
+    Parameters
+    ----------
+    model : FaceModel
+        The model drawn, at rest; needs the mouth corners, the lips' rows and the outline.
+    reach : float
+        How far from the mouth the skin is carried, eye distances (`REACH`).
+    """
+
+    def __init__(self, model: FaceModel, reach: float = REACH):
+        super().__init__(model, "mouth")
+        fixed = [np.asarray(v) for n, v in model.rows.items() if n.startswith("lip_") or n == "outline"]
+        skin = np.setdiff1d(np.arange(len(self._rest)), np.concatenate([*fixed, np.asarray(model.feature_points)]))
+        p = self._rest[skin]
+        r, l = self._rest[self._corners[0]], self._rest[self._corners[1]]
+        off = p - (r + self.along(p)[:, None] * (l - r))                # from the nearest point of the mouth
+        d = np.hypot(off[:, 0], np.where(off[:, 1] > 0.0, ABOVE, 1.0) * off[:, 1])
+        weight = np.clip(1.0 - d / float(reach), 0.0, 1.0)
+        outline = self._rest[np.asarray(model.rows["outline"])]
+        to_outline = np.linalg.norm(p[:, None] - outline[None], axis=2).min(axis=1)
+        weight *= np.clip(to_outline / OUTLINE_MARGIN, 0.0, 1.0)
+        keep = weight > 0.0
+        self.carry(skin[keep], weight[keep])
+
+    def apply(self, deformed: np.ndarray) -> np.ndarray:
+        """Move the carried skin vertices of `deformed` (N, 3), model units, in place; returns it."""
+        rest, carried = self.carried(deformed)
+        deformed[self.vertices, :2] = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
+        return deformed
