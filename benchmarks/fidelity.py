@@ -3,6 +3,7 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
+                                  [--no-lip-smooth]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -94,7 +95,7 @@ def normalised(points: np.ndarray) -> np.ndarray:
 def render_options(args) -> dict:
     """The photo targets' TargetRenderer options the command line chose."""
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
-            "mouth_skin": not args.no_mouth_skin,
+            "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
 
 
@@ -327,6 +328,8 @@ def main(argv=None) -> int:
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-mouth-skin", action="store_true",
                     help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
+    ap.add_argument("--no-lip-smooth", action="store_true",
+                    help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")

@@ -60,12 +60,14 @@ def test_the_carry_ends_at_its_reach_and_spares_the_nose(model):
     assert set(smaller.vertices) < set(skin.vertices)
 
 
-def test_the_rest_pose_stays_and_a_smile_lifts_the_skin_by_the_corners(model):
+def test_the_rest_pose_stays_and_a_smile_lifts_the_skin_by_the_corners_only_if_asked(model):
     deformer = Deformer(model)
-    skin = MouthSkin(model)
+    skin = MouthSkin(model, vertical=True)
     rest = deformer.apply(P.zeros())
     assert np.allclose(skin.apply(rest.copy()), rest)                # nothing moved: nothing carried
     smile = deformer.apply(P.from_dict({"zygomatic_major_r": 1.0, "zygomatic_major_l": 1.0}))
+    across = MouthSkin(model).apply(smile.copy())                    # the default: across only
+    assert np.array_equal(across[:, 1:], smile[:, 1:]) and not np.array_equal(across, smile)
     carried = skin.apply(smile.copy())
     r = _corner(model, "r")
     assert smile[r, 1] - model.vertices[r, 1] > 0.01                 # the corner rises

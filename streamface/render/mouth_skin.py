@@ -14,15 +14,17 @@ lips, 0.55 at 0.15, 0.74 at 0.6 (and less again when it reaches the eyes).
 
 Here each skin vertex within `REACH` of the mouth (its distance to the segment
 between the corners; above the mouth's line it counts `ABOVE` times, so the nose
-stays) takes the corners' motion with a weight falling off linearly to nothing at
-`REACH`, and to nothing at the face's outline (within `OUTLINE_MARGIN` of it, so the
-jaw's edge does not move over the background): across, the linear blend of the two
-corners' motion (the right one's at the right corner, the left one's at the left);
-up and down, each corner's own, falling off linearly to nothing at the mouth's
-middle (as `render.lip_carry` carries the lips' rows). Per axis a vertex keeps its own
-motion where that goes further the same way, and adds the corners' where the two
-disagree. The lips' rows (`render.lip_carry`'s and the inner ones), the model's
-feature points and the outline are not moved.
+stays) takes the corners' motion across with a weight falling off linearly to
+nothing at `REACH`, and to nothing at the face's outline (within `OUTLINE_MARGIN` of
+it, so the jaw's edge does not move over the background): the linear blend of the
+two corners' motion (the right one's at the right corner, the left one's at the
+left), as `render.lip_carry` carries the lips' rows. A vertex keeps its own motion
+where that goes further the same way, and adds the corners' where the two disagree.
+Up and down the skin keeps its own motion by default (`CARRY_VERTICAL`). The lips'
+rows (`render.lip_carry`'s and the inner ones), the model's feature points and the
+outline are not moved. The same frames with it (and `render.lip_smooth`), width gain:
+astronaut 0.63 -> 0.72, cap12's onto her 0.60 -> 0.75, cap13's onto obama.jpg 0.68
+-> 0.71.
 
     skin = MouthSkin(model)
     skin.apply(deformed)              # (N, 3) in place, each frame after the deformation
@@ -40,6 +42,10 @@ REACH = 0.45
 ABOVE = 1.5
 #: The carry fades to nothing this close to the face's outline (eye distances).
 OUTLINE_MARGIN = 0.15
+#: Whether the skin follows the corners up and down too by default (carried up and
+#: down, cap12's stored parameters drawn unposed onto the astronaut read the corners'
+#: lift at r 0.62 against the model's, across only 0.72, neither 0.71).
+CARRY_VERTICAL = False
 
 
 class MouthSkin(CornerCarry):
@@ -51,10 +57,14 @@ class MouthSkin(CornerCarry):
         The model drawn, at rest; needs the mouth corners, the lips' rows and the outline.
     reach : float
         How far from the mouth the skin is carried, eye distances (`REACH`).
+    vertical : bool
+        Carry the skin up and down with the corners too (`CARRY_VERTICAL`); False:
+        across only.
     """
 
-    def __init__(self, model: FaceModel, reach: float = REACH):
+    def __init__(self, model: FaceModel, reach: float = REACH, vertical: bool | None = None):
         super().__init__(model, "mouth")
+        self.vertical = CARRY_VERTICAL if vertical is None else bool(vertical)
         fixed = [np.asarray(v) for n, v in model.rows.items() if n.startswith("lip_") or n == "outline"]
         skin = np.setdiff1d(np.arange(len(self._rest)), np.concatenate([*fixed, np.asarray(model.feature_points)]))
         p = self._rest[skin]
@@ -71,5 +81,7 @@ class MouthSkin(CornerCarry):
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Move the carried skin vertices of `deformed` (N, 3), model units, in place; returns it."""
         rest, carried = self.carried(deformed)
-        deformed[self.vertices, :2] = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
+        moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
+        axes = slice(0, 2) if self.vertical else slice(0, 1)
+        deformed[self.vertices, axes] = moved[:, axes]
         return deformed

@@ -13,6 +13,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.render.cavity import FollowingCavity
 from streamface.render.lip_carry import LipCarry
+from streamface.render.lip_smooth import LipSmooth
 from streamface.render.mouth_skin import MouthSkin
 from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
@@ -55,6 +56,10 @@ class TargetRenderer:
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
+    lip_smooth : bool
+        A photo target's lip rows are drawn with their rising and falling smoothed along
+        each lip, so an opening tapers into the corners (`render.lip_smooth`); False: as
+        the muscles and `lip_carry` move them, as before.
     mouth_skin : bool
         A photo target's skin around the mouth is drawn carried with the mouth's corners
         (`render.mouth_skin`); False: as the muscles alone move it, as before.
@@ -78,7 +83,7 @@ class TargetRenderer:
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
-                 mouth_skin: bool = True):
+                 mouth_skin: bool = True, lip_smooth: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -107,6 +112,7 @@ class TargetRenderer:
         self.teeth = target.teeth if target is not None else None
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
+        self.lip_smooth = LipSmooth(model) if target is not None and lip_smooth else None
         self.mouth_skin = MouthSkin(model) if target is not None and mouth_skin else None
         self.unfold = Unfold(model) if target is not None and unfold else None
         self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
@@ -160,6 +166,8 @@ class TargetRenderer:
         self.deformer.apply(params, out=self._verts)
         if self.lip_carry is not None:
             self.lip_carry.apply(self._verts)
+        if self.lip_smooth is not None:
+            self.lip_smooth.apply(self._verts)
         if self.mouth_skin is not None:
             self.mouth_skin.apply(self._verts)
         if self.unfold is not None:
