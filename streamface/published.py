@@ -13,8 +13,9 @@ it):
 - normalisation (§4.3): translation, roll and scale only; no head pose drawn;
 - parameters (eq. 4.1-4.4): the thesis solver, the lids from it (not from the EAR);
 - synthesis (§4.5): the deformed personal model drawn with its photo, without the
-  later layers (teeth bands, the photo's shut eyes, lips carried with the corners,
-  folds smoothed out, eyeballs stretched) (`RENDERER`).
+  later layers (teeth bands, the photo's shut eyes, lips and the skin around the
+  mouth carried with the corners, the lips' motion smoothed along them, folds
+  smoothed out, eyeballs stretched) (`RENDERER`).
 
 The video steps the thesis has no counterpart for stay on: the face tracked between
 frames, the points' and the channels' One Euro filters (`--no-smooth` turns the
@@ -30,7 +31,7 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).
-RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False}
+RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False, "mouth_skin": False, "lip_smooth": False}
 #: The command-line options --published sets, as argparse destinations and values.
 OPTIONS = {"solver": "thesis", "zones": "exclusive", "pose_normalise": "2d", "no_pose": True,
            "fixed_neutral": True, "mouth": "squeezed", "lids": "stretched"}
