@@ -262,7 +262,8 @@ def _run_solve(args) -> int:
 
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones,
                   calibration_s=args.calibration, fixed_neutral=args.fixed_neutral,
-                  pose_normalise=args.pose_normalise, pose_points=args.pose_points, published=args.published)
+                  pose_normalise=args.pose_normalise, pose_points=args.pose_points, published=args.published,
+                  neutral_frame=args.neutral_frame)
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
     return exit_code(args.source, r)
@@ -289,8 +290,7 @@ def _run_retarget(args) -> int:
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
-                     lids=args.lids,
-                     vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
+                     lids=args.lids, vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
                      **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
