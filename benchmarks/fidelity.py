@@ -94,7 +94,8 @@ def normalised(points: np.ndarray) -> np.ndarray:
 def render_options(args) -> dict:
     """The photo targets' TargetRenderer options the command line chose."""
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
-            "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch}
+            "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
+            "head_motion": args.head_motion}
 
 
 def clip_pass(clip: str, first_target: Path, out_video: Path, frames: int | None, calibration_s: float,
@@ -326,6 +327,9 @@ def main(argv=None) -> int:
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
+    ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
+                    help="a photo's hair and ears move with its head within soft limits, or the earlier "
+                         "skirt and hard limits (render.posed.HEAD_MOTIONS)")
     ap.add_argument("--no-observer", action="store_true", help="skip (c), the rendered target")
     ap.add_argument("--json", default=None, help="write every score here")
     args = ap.parse_args(argv)

@@ -1,6 +1,6 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
-    .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K]
+    .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
@@ -126,7 +126,7 @@ def render(args) -> int:
     target = load_sweep_target(args.target)
     if target is None:
         return 2
-    synth = TargetRenderer(None, target, samples=4)
+    synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -189,6 +189,8 @@ def main(argv=None) -> int:
     r.add_argument("--pitch-relief", type=float, default=None, help="head_matrix's pitch_relief")
     r.add_argument("--expression", default=None, help="CHANNEL=VALUE,... held throughout (default: neutral)")
     r.add_argument("--expressions", action="store_true", help="a still head through EXPRESSION_SWEEPS")
+    r.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
+                   help="TargetRenderer's head_motion (render.posed.HEAD_MOTIONS)")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")

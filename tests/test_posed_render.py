@@ -5,7 +5,8 @@ import pytest
 
 import shared_data as D
 from streamface import params as P
-from streamface.render.posed import PIVOT, PoseLimits, Skirt, depth_slant, head_matrix, photo_roll
+from streamface.render.posed import (EDGE_RAMP, HEAD_EXTENT, HEAD_FOLLOW, PIVOT, RING_FOLLOW, RING_SCALES, PoseLimits,
+                                     Skirt, depth_slant, head_matrix, in_plane, photo_roll, similarity_2d)
 from streamface.solve.pose import POSE_RELIEF, euler_deg, rotation_from_euler
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
@@ -25,7 +26,7 @@ def test_a_model_tilted_in_its_photo_turns_about_the_images_axes():
     tilt = 8.7                                            # franck_neutral.png's eye line
     to_image = rotation_from_euler(0, 0, tilt)            # the model as drawn, camera axes
     for ypr in ([15, 0, 0], [0, 10, 0], [0, 0, 12], [10, -6, 5]):
-        m = head_matrix(np.r_[ypr, 0.3, -0.2, 1.0], relief=1.0, photo_roll=tilt)
+        m = head_matrix(np.r_[ypr, 0.3, -0.2, 1.0], None, relief=1.0, photo_roll=tilt)
         assert np.allclose(euler_deg(to_image @ m[:3, :3] @ to_image.T), ypr)
         assert np.allclose((to_image @ m[:3, 3])[:2] - (to_image @ (PIVOT - m[:3, :3] @ PIVOT))[:2], [0.3, -0.2])
     plain = head_matrix(np.r_[0, 10, 0, 0, 0, 1.0], relief=1.0)      # untilted: a nod shows as yaw too
@@ -73,10 +74,28 @@ def test_the_photo_roll_is_read_from_the_models_placement_in_its_photo():
 
 
 def test_the_limits_clip_what_a_photo_cannot_show():
-    lim = PoseLimits()
+    lim = PoseLimits(shift=0.5, scale=(0.85, 1.15), soft=False)             # the way before: hard
     p = lim.clip(np.array([50, -40, 10, 2.0, -0.1, 1.5]))
     assert np.allclose(p, [lim.yaw, -lim.pitch, 10, lim.shift, -0.1, lim.scale[1]])
     assert np.allclose(lim.clip(np.full(6, np.nan)), [0, 0, 0, 0, 0, 1])
+    soft = PoseLimits()
+    assert np.allclose(soft.clip(np.full(6, np.nan)), [0, 0, 0, 0, 0, 1])
+    p = soft.clip(np.array([50, -40, 10, 2.0, -0.1, 1.5]))
+    assert np.allclose(p[:3], [soft.yaw, -soft.pitch, 10])                   # the angles: clipped as before
+
+
+def test_soft_limits_pass_small_moves_and_approach_the_limits_without_a_plateau():
+    lim = PoseLimits()
+    shifts = np.linspace(-3, 3, 301)
+    out = np.array([lim.clip(np.array([0, 0, 0, s, -s, 1.0]))[3:5] for s in shifts])
+    assert np.all(np.diff(out[:, 0]) > 0) and np.all(np.diff(out[:, 1]) < 0)     # still moving
+    assert np.abs(out).max() < lim.shift and np.abs(out).max() > 0.99 * lim.shift
+    assert np.isclose(lim.clip(np.array([0, 0, 0, 0.02, 0, 1.0]))[3], 0.02, rtol=0.01)
+    scales = np.exp(np.linspace(-1, 1, 201))
+    got = np.array([lim.clip(np.array([0, 0, 0, 0, 0, s]))[5] for s in scales])
+    assert np.all(np.diff(got) > 0) and lim.scale[0] < got.min() < 1.01 * lim.scale[0]
+    assert 0.99 * lim.scale[1] < got.max() < lim.scale[1]
+    assert np.isclose(lim.clip(np.array([0, 0, 0, 0, 0, 1.02]))[5], 1.02, atol=0.002)
 
 
 class _Model:
@@ -86,15 +105,70 @@ class _Model:
         self.rows = {"outline": np.arange(24)}
 
 
-def test_the_skirt_is_tied_to_the_posed_outline_inside_and_to_the_photo_outside():
+@pytest.mark.parametrize("head_follow", [HEAD_FOLLOW, None])
+def test_the_skirt_is_tied_to_the_posed_outline_inside_and_to_the_photo_outside(head_follow):
     model = _Model()
-    skirt = Skirt(model, lambda xy: xy * 0.1 + 0.5)
+    skirt = Skirt(model, lambda xy: xy * 0.1 + 0.5, head_follow=head_follow)
     moved = model.vertices[:, :2] + [0.2, -0.1]
     v = skirt.vertices(moved)
     n = len(model.vertices)
     assert np.allclose(v[:n, :2], moved)                                      # inner ring: on the face
     assert np.allclose(v[-n:, :2], skirt.rest[-1])                           # outer ring: where it was
     assert skirt.triangles.max() == skirt.n_vertices - 1 and len(skirt.texcoords) == skirt.n_vertices
+
+
+def test_the_hair_moves_and_scales_with_a_head_that_leans_back():
+    model = _Model()
+    n = len(model.vertices)
+    rest0 = model.vertices[:, :2]
+    c, a = rest0.mean(axis=0), 0.8 * np.array([[np.cos(0.1), -np.sin(0.1)], [np.sin(0.1), np.cos(0.1)]])
+    whole = Skirt(model, lambda xy: xy * 0.1 + 0.5, head_follow=HEAD_FOLLOW)     # all well inside the photo
+    smaller = (rest0 - c) @ a.T + c                                             # smaller and tilted
+    A, t = similarity_2d(rest0, smaller)
+    assert np.allclose(A, a) and np.allclose(smaller, rest0 @ A.T + t)
+    v = whole.vertices(smaller)[:, :2].reshape(len(RING_SCALES), n, 2).copy()
+    for k, s in enumerate(RING_SCALES):                                         # the head's rings: its move
+        if s <= HEAD_EXTENT:
+            assert np.allclose(v[k], (whole.rest[k] - c) @ a.T + c)
+    assert np.allclose(whole.vertices(smaller, a)[:, :2].reshape(v.shape), v)   # the head's own: the same
+    # a shift is followed as the outline's motion is (RING_FOLLOW), on top of the size
+    lower = whole.vertices(smaller + [0.1, -0.3])[:, :2].reshape(v.shape)
+    assert np.allclose(lower - v, np.asarray(RING_FOLLOW)[:, None, None] * [0.1, -0.3], atol=1e-6)
+    # the old skirt kept the hair's size: the ring just outside the face as far from it as at rest
+    old = Skirt(model, lambda xy: xy * 0.1 + 0.5, head_follow=None).vertices(smaller)[:, :2].reshape(v.shape)
+    gap = lambda r: np.linalg.norm(r[1] - r[0], axis=1).mean()                  # noqa: E731
+    assert np.isclose(gap(v), 0.8 * gap(whole.rest)) and np.isclose(gap(old), gap(whole.rest))
+
+
+def test_the_heads_own_move_in_the_image_is_its_tilt_and_size_not_a_turns_foreshortening():
+    for ypr, tol in (([20, 0, 0], 1e-9), ([0, 15, 0], 1e-9), ([20, -10, 0], 0.04)):   # turns and nods: no tilt
+        assert np.allclose(in_plane(head_matrix(np.r_[ypr, 0.1, 0.0, 1.0], None), 1.0), np.eye(2), atol=tol)
+    m = head_matrix(np.r_[0, 0, 12, 0.2, -0.1, 0.95], None)                  # a tilt: as drawn
+    assert np.allclose(in_plane(m, 0.95), m[:2, :2])
+    model = _Model()
+    skirt = Skirt(model, lambda xy: xy * 0.1 + 0.5)
+    c = model.vertices[:, :2].mean(axis=0)
+    nod = (model.vertices[:, :2] - c) * [1.0, 0.8] + c                          # foreshortened
+    v = skirt.vertices(nod, np.eye(2))[:, :2].reshape(len(RING_SCALES), -1, 2)
+    k = HEAD_FOLLOW.index(0.0) - 1
+    assert np.allclose(np.ptp(v[k][:, 0]), np.ptp(skirt.rest[k][:, 0]))       # the hair keeps its width
+
+
+def test_the_skirt_brings_nothing_from_beyond_the_photos_border_into_it():
+    model = _Model()
+    n = len(model.vertices)
+    to_uv = lambda xy: (xy - [-4.0, -1.7]) / [8.0, 6.0]                  # noqa: E731 (the bottom border at y -1.7)
+    skirt = Skirt(model, to_uv, head_follow=HEAD_FOLLOW)
+    rest = skirt.rest.reshape(-1, 2)
+    margin = rest[:, 1] + 1.7                                                   # above the bottom border
+    up = skirt.vertices(model.vertices[:, :2] + [0.0, 0.3]).copy()[:, :2]      # the head rises
+    rise = up[:, 1] - rest[:, 1]
+    assert np.all(rise[margin <= 0][n:] <= 1e-5) and rise[:n].min() > 0.29     # beyond it: stays; the outline rises
+    ramp = np.clip(margin / EDGE_RAMP, 0.0, 1.0)                                # near it: held back
+    assert np.all(rise[n:] <= 0.3 * ramp[n:] + 1e-5) and (rise[n:][ramp[n:] < 1] > 0.01).any()
+    down = skirt.vertices(model.vertices[:, :2] - [0.0, 0.3])[:, :2]           # the head drops: out of the photo
+    low = (margin < 0.2) & (np.arange(len(rest)) >= n) & (skirt.head_follow.repeat(n) * 0.3 > 0.05)
+    assert low.any() and np.all(rest[low, 1] - down[low, 1] > 0.05)            # what moves out is not held
 
 
 @needs_data

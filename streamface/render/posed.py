@@ -36,23 +36,60 @@ PIVOT = np.array([0.0, -0.5, -1.0])
 #: further out bend and then stay.
 RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
 RING_FOLLOW = (1.0, 1.0, 0.97, 0.85, 0.55, 0.2, 0.0)
+#: How much of the head's scale and tilt in the image (`in_plane`, about the outline's
+#: centre) each ring follows: the hair and ears grow, shrink and tilt with the head
+#: whole (following only the outline's displacement, `RING_FOLLOW`, the hair of a head
+#: that leant back kept its size round a shrunk face). Whole out to HEAD_EXTENT times
+#: the outline (the astronaut's hair at the sides, franck's and obama's all round),
+#: then falling off linearly to the fixed outer ring. The outline's shift, and a
+#: turn's and a nod's bending, are followed as `RING_FOLLOW` (the shift whole out to
+#: HEAD_EXTENT instead read franck's brows on the astronaut worse: observer brow r
+#: 0.62 / 0.57 -> 0.60 / 0.53 over his first 1500 frames; and the scale taken from a
+#: similarity fitted to the outline read a nod's foreshortening as a shrink).
+HEAD_EXTENT = 1.38
+#: A ring's point within EDGE_RAMP (model units, eye distances) of the photo's border
+#: moves into the photo less, down to not at all on and beyond the border (every ring
+#: but the outline's; out of it, toward the border, as far as the head takes it): a
+#: point from beyond the border carries no photo, and moved into view it drew the
+#: border's pixels smeared (franck_neutral.png's sweater in stripes).
+EDGE_RAMP = 0.5
+HEAD_FOLLOW = tuple(float(np.clip((RING_SCALES[-1] - s) / (RING_SCALES[-1] - HEAD_EXTENT), 0.0, 1.0))
+                    for s in RING_SCALES)
 
 
 @dataclass(frozen=True)
 class PoseLimits:
-    """Largest pose a photo target is rendered with: degrees, eye distances, scale."""
+    """Largest pose a photo target is rendered with: degrees, eye distances, scale.
+
+    The angles are clipped (a photo shows so far round a head and no further). The
+    shift and the scale are what a texture warped round a moved head can show: the
+    skirt (`Skirt`) stretches the photo between the head and its fixed outer ring by
+    about the head's displacement over that band, so a head leaning back by 30% and
+    dropping half an eye distance drew a shrunk face under stretched hair (cap12 ->
+    the astronaut, frame 1000). With `soft` they approach their limits smoothly
+    (x -> L tanh(x / L), the scale so in its log) instead of stopping there, so a head
+    that keeps moving near a limit does not freeze; `soft=False` with
+    `shift=0.5, scale=(0.85, 1.15)` is the way before."""
     yaw: float = 30.0
     pitch: float = 20.0
     roll: float = 30.0
-    shift: float = 0.5
-    scale: tuple[float, float] = (0.85, 1.15)
+    shift: float = 0.3
+    scale: tuple[float, float] = (0.9, 1.1)
+    soft: bool = True
 
     def clip(self, pose6: np.ndarray) -> np.ndarray:
         """The pose (6,) within the limits; NaN entries become neutral."""
         p = np.where(np.isfinite(pose6), pose6, [0, 0, 0, 0, 0, 1.0]).astype(float)
-        lim = np.array([self.yaw, self.pitch, self.roll, self.shift, self.shift])
-        p[:5] = np.clip(p[:5], -lim, lim)
-        p[5] = np.clip(p[5], *self.scale)
+        lim = np.array([self.yaw, self.pitch, self.roll])
+        p[:3] = np.clip(p[:3], -lim, lim)
+        if not self.soft:
+            p[3:5] = np.clip(p[3:5], -self.shift, self.shift)
+            p[5] = np.clip(p[5], *self.scale)
+            return p
+        p[3:5] = self.shift * np.tanh(p[3:5] / self.shift)
+        ls = np.log(max(p[5], 1e-6))
+        bound = np.log(self.scale[0] if ls < 0 else self.scale[1])
+        p[5] = np.exp(bound * np.tanh(ls / bound)) if bound != 0 else 1.0
         return p
 
 
@@ -127,16 +164,24 @@ def photo_roll(target) -> float:
 class Skirt:
     """Rings of photo around a model's outline; see the module's docstring."""
 
-    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0):
+    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0, head_follow=HEAD_FOLLOW):
         """model: the target's personal model (its `rows["outline"]` a closed loop);
-        to_uv: model (K, 2) -> texture coordinates (K, 2); depth: the rings' z."""
+        to_uv: model (K, 2) -> texture coordinates (K, 2); depth: the rings' z;
+        head_follow: each ring's share of the head's similarity (`HEAD_FOLLOW`), or None:
+        every ring follows `RING_FOLLOW` of the outline's displacement only, the way before."""
         self.outline = np.asarray(model.rows["outline"])
         rest = model.vertices[self.outline, :2]
         self.centre = rest.mean(axis=0)
         scales, self.follow = np.asarray(RING_SCALES), np.asarray(RING_FOLLOW)
+        self.head_follow = None if head_follow is None else np.asarray(head_follow, float)
         self.rest = self.centre + (rest - self.centre)[None] * scales[:, None, None]   # (rings, L, 2)
         n_rings, n = self.rest.shape[:2]
         self.texcoords = np.asarray(to_uv(self.rest.reshape(-1, 2)), np.float32)
+        self.inside = np.ones(self.rest.shape[:2])                  # (rings, L) the border's ramp
+        self.inward = np.zeros(self.rest.shape)                     # (rings, L, 2) into the photo
+        if self.head_follow is not None:
+            w, normal = _border_ramp(self.rest[1:].reshape(-1, 2), to_uv)
+            self.inside[1:], self.inward[1:] = w.reshape(n_rings - 1, n), normal.reshape(n_rings - 1, n, 2)
         tris = []
         for k in range(n_rings - 1):
             a, b = k * n, (k + 1) * n
@@ -151,11 +196,63 @@ class Skirt:
         """The skirt's vertex count (its rings times the outline's points)."""
         return len(self._out)
 
-    def vertices(self, posed_outline_xy: np.ndarray) -> np.ndarray:
-        """The rings (K, 3) for the outline's posed positions (L, 2), model units."""
-        d = posed_outline_xy - self.rest[0]
-        self._out[:, :2] = (self.rest + self.follow[:, None, None] * d[None]).reshape(-1, 2)
+    def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None) -> np.ndarray:
+        """The rings (K, 3) for the outline's posed positions (L, 2), model units: each
+        ring follows `head_follow` of the head's scale and tilt in the image, `head`
+        (2, 2) (`in_plane`; None: the similarity nearest the outline's motion,
+        `similarity_2d`) about the outline's centre, and `follow` of the rest of the
+        outline's motion (its shift, a turn's and a nod's bending)."""
+        rest = self.rest
+        if self.head_follow is None:
+            d = posed_outline_xy - rest[0]
+            self._out[:, :2] = (rest + self.follow[:, None, None] * d[None]).reshape(-1, 2)
+            return self._out
+        a = similarity_2d(rest[0], posed_outline_xy)[0] if head is None else np.asarray(head, float)
+        centre = rest[0].mean(axis=0)
+        grown = (rest - centre) @ (a - np.eye(2)).T                  # (rings, L, 2) the head's scale and tilt
+        left = posed_outline_xy - centre - (rest[0] - centre) @ a.T  # (L, 2) its shift, and the rest
+        d = self.head_follow[:, None, None] * grown + self.follow[:, None, None] * left[None]
+        # near the border only the move into the photo is held back (what moves out takes
+        # the photo with it; what moves in would bring the outside in as smeared border)
+        into = np.maximum((d * self.inward).sum(-1), 0.0)
+        v = rest + d - ((1.0 - self.inside) * into)[..., None] * self.inward
+        self._out[:, :2] = v.reshape(-1, 2)
         return self._out
+
+
+def in_plane(m: np.ndarray, scale: float) -> np.ndarray:
+    """(2, 2): `scale` times the rotation in the image plane nearest a posed model
+    matrix's (4, 4) upper-left (2, 2): the head's tilt and size as the image shows them,
+    without the foreshortening of a turn or a nod."""
+    angle = np.arctan2(m[1, 0] - m[0, 1], m[0, 0] + m[1, 1])
+    c, s = np.cos(angle), np.sin(angle)
+    return scale * np.array([[c, -s], [s, c]])
+
+
+def _border_ramp(xy: np.ndarray, to_uv) -> tuple[np.ndarray, np.ndarray]:
+    """For points (K, 2) of the model: how far (in [0, 1] over `EDGE_RAMP` model units)
+    each lies inside the photo (texture coordinates in [0, 1]; 0 on and beyond its
+    border), and the unit direction (K, 2), model axes, into the photo from its nearest
+    border."""
+    uv = np.asarray(to_uv(xy), float)
+    jac = np.asarray(to_uv(xy[:1] + np.eye(2)), float) - uv[:1]      # row j: uv per unit step in x_j
+    grad = np.linalg.norm(jac, axis=0)                                # |d uv_c / d xy|, c = u, v
+    margins = np.c_[uv, 1.0 - uv] / np.r_[grad, grad]                 # (K, 4) model units to each border
+    side = margins.argmin(axis=1)
+    inward = (jac / np.maximum(grad, 1e-12)).T                        # row c: model direction uv_c grows
+    normal = np.where((side < 2)[:, None], 1.0, -1.0) * inward[side % 2]
+    return np.clip(margins.min(axis=1) / EDGE_RAMP, 0.0, 1.0), normal
+
+
+def similarity_2d(src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The least-squares similarity (scale, rotation, shift) taking points src (L, 2)
+    onto dst (L, 2): (A (2, 2), t (2,)) with dst ~ src @ A.T + t."""
+    cs, cd = src.mean(axis=0), dst.mean(axis=0)
+    zs = (src[:, 0] - cs[0]) + 1j * (src[:, 1] - cs[1])
+    zd = (dst[:, 0] - cd[0]) + 1j * (dst[:, 1] - cd[1])
+    k = np.vdot(zs, zd) / max(float(np.vdot(zs, zs).real), 1e-12)
+    A = np.array([[k.real, -k.imag], [k.imag, k.real]])
+    return A, cd - A @ cs
 
 
 #: Depth relief of the rendered head when it turns (times the model's z). The pose is
@@ -175,16 +272,28 @@ RENDER_RELIEF = 3.0
 PITCH_RELIEF = RENDER_RELIEF
 
 
+#: How a photo's head moves in it (`PosedHead`'s `motion`): "whole", the hair and ears
+#: with it (`HEAD_FOLLOW`) within soft limits of 0.3 eye distances and a scale of
+#: 0.9-1.1; "outline", the way before: the skirt following the outline's displacement
+#: only, hard limits of 0.5 and 0.85-1.15.
+HEAD_MOTIONS = {"whole": (PoseLimits(), HEAD_FOLLOW),
+                "outline": (PoseLimits(shift=0.5, scale=(0.85, 1.15), soft=False), None)}
+
+
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
-    def __init__(self, model: FaceModel, renderer, target=None, limits: PoseLimits = PoseLimits(), depth=None):
+    def __init__(self, model: FaceModel, renderer, target=None, depth=None, motion: str = "whole"):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
+        motion: a key of `HEAD_MOTIONS`, the limits and the skirt's following;
         depth: the target's `render.head_depth.HeadDepth` when it is drawn at a real
         head's depth (its slant is the real depth's; turned and nodded with its
         `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF`), None at the model's own (`RENDER_RELIEF`,
         `PITCH_RELIEF`)."""
+        if motion not in HEAD_MOTIONS:
+            raise ValueError(f"motion must be one of {', '.join(HEAD_MOTIONS)}, got {motion!r}")
+        limits, head_follow = HEAD_MOTIONS[motion]
         plain = depth is None
         self.relief, self.pitch_relief = (RENDER_RELIEF, PITCH_RELIEF) if plain else \
             (real.DRAWN_RELIEF, real.DRAWN_PITCH_RELIEF)
@@ -194,7 +303,7 @@ class PosedHead:
         self.slant = depth_slant(model.vertices if plain else depth.skin(model.vertices, np.empty_like(model.vertices)))
         if target is not None:
             h, w = target.image.shape[:2]
-            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h])
+            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow)
             renderer.set_backdrop(self.skirt.triangles, self.skirt.texcoords)
 
     def frame(self, vertices: np.ndarray, pose: np.ndarray | None):
@@ -207,4 +316,5 @@ class PosedHead:
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
-        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3])
+        head = in_plane(m, self.limits.clip(pose)[5])
+        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], head)

@@ -64,6 +64,10 @@ class TargetRenderer:
         "real": a photo target is drawn at a real head's depth, turned with its relief
         doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
         The generic model is always drawn at its own depth.
+    head_motion : str
+        "whole": a photo's hair and ears move with its head, within soft limits of shift
+        and scale; "outline": the photo around the face follows the outline only, within
+        the earlier hard limits (`render.posed.HEAD_MOTIONS`).
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -73,7 +77,8 @@ class TargetRenderer:
 
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
-                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True):
+                 unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
+                 head_motion: str = "whole"):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -93,7 +98,7 @@ class TargetRenderer:
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
         self.depth = HeadDepth(model) if target is not None and head_depth == "real" else None
-        self.head = PosedHead(model, self.renderer, target, depth=self.depth)
+        self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
