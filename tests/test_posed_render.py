@@ -6,7 +6,7 @@ import pytest
 import shared_data as D
 from streamface import params as P
 from streamface.render.posed import (EDGE_RAMP, HEAD_EXTENT, HEAD_FOLLOW, PIVOT, RING_FOLLOW, RING_SCALES, PoseLimits,
-                                     Skirt, depth_slant, head_matrix, in_plane, photo_roll, similarity_2d)
+                                     Skirt, depth_slant, head_matrix, photo_roll, similarity_2d)
 from streamface.solve.pose import POSE_RELIEF, euler_deg, rotation_from_euler
 
 needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
@@ -140,11 +140,7 @@ def test_the_hair_moves_and_scales_with_a_head_that_leans_back():
     assert np.isclose(gap(v), 0.8 * gap(whole.rest)) and np.isclose(gap(old), gap(whole.rest))
 
 
-def test_the_heads_own_move_in_the_image_is_its_tilt_and_size_not_a_turns_foreshortening():
-    for ypr, tol in (([20, 0, 0], 1e-9), ([0, 15, 0], 1e-9), ([20, -10, 0], 0.04)):   # turns and nods: no tilt
-        assert np.allclose(in_plane(head_matrix(np.r_[ypr, 0.1, 0.0, 1.0], None), 1.0), np.eye(2), atol=tol)
-    m = head_matrix(np.r_[0, 0, 12, 0.2, -0.1, 0.95], None)                  # a tilt: as drawn
-    assert np.allclose(in_plane(m, 0.95), m[:2, :2])
+def test_a_nods_foreshortening_does_not_narrow_the_hair():
     model = _Model()
     skirt = Skirt(model, lambda xy: xy * 0.1 + 0.5)
     c = model.vertices[:, :2].mean(axis=0)
@@ -152,6 +148,8 @@ def test_the_heads_own_move_in_the_image_is_its_tilt_and_size_not_a_turns_foresh
     v = skirt.vertices(nod, np.eye(2))[:, :2].reshape(len(RING_SCALES), -1, 2)
     k = HEAD_FOLLOW.index(0.0) - 1
     assert np.allclose(np.ptp(v[k][:, 0]), np.ptp(skirt.rest[k][:, 0]))       # the hair keeps its width
+    fitted = skirt.vertices(nod)[:, :2].reshape(v.shape)                       # a fitted similarity: narrower
+    assert np.ptp(fitted[k][:, 0]) < np.ptp(skirt.rest[k][:, 0]) - 0.05
 
 
 def test_the_skirt_brings_nothing_from_beyond_the_photos_border_into_it():

@@ -36,16 +36,17 @@ PIVOT = np.array([0.0, -0.5, -1.0])
 #: further out bend and then stay.
 RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
 RING_FOLLOW = (1.0, 1.0, 0.97, 0.85, 0.55, 0.2, 0.0)
-#: How much of the head's scale and tilt in the image (`in_plane`, about the outline's
-#: centre) each ring follows: the hair and ears grow, shrink and tilt with the head
-#: whole (following only the outline's displacement, `RING_FOLLOW`, the hair of a head
-#: that leant back kept its size round a shrunk face). Whole out to HEAD_EXTENT times
-#: the outline (the astronaut's hair at the sides, franck's and obama's all round),
-#: then falling off linearly to the fixed outer ring. The outline's shift, and a
-#: turn's and a nod's bending, are followed as `RING_FOLLOW` (the shift whole out to
-#: HEAD_EXTENT instead read franck's brows on the astronaut worse: observer brow r
-#: 0.62 / 0.57 -> 0.60 / 0.53 over his first 1500 frames; and the scale taken from a
-#: similarity fitted to the outline read a nod's foreshortening as a shrink).
+#: How much of the head's scale (the pose's, about the outline's centre) each ring
+#: follows: the hair and ears grow and shrink with the head whole (following only the
+#: outline's displacement, `RING_FOLLOW`, the hair of a head that leant back kept its
+#: size round a shrunk face). Whole out to HEAD_EXTENT times the outline (the
+#: astronaut's hair at the sides, franck's and obama's all round), then falling off
+#: linearly to the fixed outer ring. The outline's shift and tilt, and a turn's and a
+#: nod's bending, are followed as `RING_FOLLOW`: franck's brows on the astronaut read
+#: worse with the tilt followed whole (observer brow r / l over his whole clip 0.63 / 0.43
+#: -> 0.60 / 0.40), and with the shift followed whole too (0.62 / 0.57 -> 0.60 / 0.53 over
+#: his first 1500 frames); a similarity fitted to the outline reads a nod's
+#: foreshortening as a shrink.
 HEAD_EXTENT = 1.38
 #: A ring's point within EDGE_RAMP (model units, eye distances) of the photo's border
 #: moves into the photo less, down to not at all on and beyond the border (every ring
@@ -198,10 +199,11 @@ class Skirt:
 
     def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None) -> np.ndarray:
         """The rings (K, 3) for the outline's posed positions (L, 2), model units: each
-        ring follows `head_follow` of the head's scale and tilt in the image, `head`
-        (2, 2) (`in_plane`; None: the similarity nearest the outline's motion,
-        `similarity_2d`) about the outline's centre, and `follow` of the rest of the
-        outline's motion (its shift, a turn's and a nod's bending)."""
+        ring follows `head_follow` of the head's growth in the image, `head` (2, 2)
+        (`PosedHead`: the pose's scale times the identity; None: the similarity nearest
+        the outline's motion, `similarity_2d`) about the outline's centre, and `follow`
+        of the rest of the outline's motion (its shift and tilt, a turn's and a nod's
+        bending)."""
         rest = self.rest
         if self.head_follow is None:
             d = posed_outline_xy - rest[0]
@@ -218,15 +220,6 @@ class Skirt:
         v = rest + d - ((1.0 - self.inside) * into)[..., None] * self.inward
         self._out[:, :2] = v.reshape(-1, 2)
         return self._out
-
-
-def in_plane(m: np.ndarray, scale: float) -> np.ndarray:
-    """(2, 2): `scale` times the rotation in the image plane nearest a posed model
-    matrix's (4, 4) upper-left (2, 2): the head's tilt and size as the image shows them,
-    without the foreshortening of a turn or a nod."""
-    angle = np.arctan2(m[1, 0] - m[0, 1], m[0, 0] + m[1, 1])
-    c, s = np.cos(angle), np.sin(angle)
-    return scale * np.array([[c, -s], [s, c]])
 
 
 def _border_ramp(xy: np.ndarray, to_uv) -> tuple[np.ndarray, np.ndarray]:
@@ -316,5 +309,5 @@ class PosedHead:
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
-        head = in_plane(m, self.limits.clip(pose)[5])
-        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], head)
+        grow = self.limits.clip(pose)[5] * np.eye(2)
+        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], grow)
