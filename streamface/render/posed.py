@@ -304,10 +304,10 @@ class PosedHead:
         deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
         if pose is None:
             return None, None
-        m = head_matrix(pose, self.limits, self.relief, photo_roll=self.photo_roll, slant=self.slant,
+        p = self.limits.clip(pose)
+        m = head_matrix(p, None, self.relief, photo_roll=self.photo_roll, slant=self.slant,
                         pitch_relief=self.pitch_relief)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline]
-        grow = self.limits.clip(pose)[5] * np.eye(2)
-        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], grow)
+        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], p[5] * np.eye(2))
