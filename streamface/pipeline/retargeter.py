@@ -24,7 +24,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import BlinkTracker
-from streamface.temporal.calibrate import NeutralCalibration
+from streamface.temporal.calibrate import RAMP_GROWTH, NeutralCalibration
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.timing import Timings
@@ -36,6 +36,8 @@ BROWS = [i for i, n in enumerate(P.CHANNELS) if n.startswith(("frontalis", "corr
 MOUTH = [i for i in range(P.N_CHANNELS) if i not in BROWS and i not in EYES]
 #: The points the drawn head pose is solved from (`Retargeter`'s pose_points).
 POSE_POINT_SOURCES = ("unfiltered", "filtered")
+#: Where the adaptive neutral is re-estimated once the pose is known (`Retargeter(neutral_frame=...)`).
+NEUTRAL_FRAMES = ("head", "image")
 
 
 @dataclass
@@ -114,7 +116,7 @@ class Retargeter:
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
-                 extractor: Extractor | None = None, reach: str | None = None):
+                 extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head"):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -128,7 +130,14 @@ class Retargeter:
         filtered as angles only) or "filtered" (the extractor's smoothed points, the
         way before; they lag). extractor: the points' finder (default: `Extractor()`);
         reach: the subject's personal model's muscle reach (`model.fitting.REACHES`; None:
-        the default)."""
+        the default). neutral_frame: where the adaptive neutral is re-estimated
+        and applied once the solver knows the pose, "head" (the points with the pose
+        taken out, what the solver reads; the ramp toward a new estimate slows as the
+        stream goes on) or "image" (the 2-D normalised points, a 3 s ramp: the way
+        before); see `temporal.calibrate`."""
+        if neutral_frame not in NEUTRAL_FRAMES:
+            raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
+        self.neutral_frame = neutral_frame
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -146,7 +155,8 @@ class Retargeter:
         self.side_by_side = side_by_side
         self.eyes_from_ear = eyes_from_ear
         self.calibration_frames = max(1, calibration_frames)
-        self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral)
+        self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral,
+                                              ramp_growth=RAMP_GROWTH if neutral_frame == "head" else 0.0)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(zones or getattr(renderer, "zones", "shared"))
@@ -233,6 +243,8 @@ class Retargeter:
             raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
             self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
             self._raw_calib = []
+            if self.neutral_frame == "head" and self.solver.normalise == "3d":
+                self.calibration.start_head(self.solver.neutral_points)
         except DegenerateFrame:
             self.calibration.reset(self.calibration.trusted)
             return False
@@ -265,7 +277,9 @@ class Retargeter:
         solved = self.solver is not None and fp.found
         raw = None
         if solved:
-            r = self.solver.solve(self.calibration.correct(fp.points, time_s), pose_points=fp.points)
+            cal = self.calibration
+            r = self.solver.solve(cal.correct(fp.points, time_s), pose_points=fp.points,
+                                  correct=lambda q: cal.correct_head(q, time_s))
             raw = r.params
             params = np.where(r.confidence > 0, r.params, self._last)
         else:
