@@ -31,6 +31,19 @@ def test_the_lower_lip_ends_halfway_down_to_the_skin():
     assert mouth.lip_edge(column(np.full(60, 154)), 4, 5, +1) is None
 
 
+def test_the_lip_edge_between_rows_where_the_redness_crosses_halfway():
+    # the same lower lip, its last row above halfway (159) nearer halfway than the next
+    red = np.r_[np.full(5, 140), np.full(3, 158), np.full(6, 164), 161, 155, np.full(40, 154)]
+    assert mouth.lip_edge(column(red), 4, 5, +1) == pytest.approx(15.0)      # the row boundary
+    # row 14's centre (14.5) at 161, row 15's (15.5) at 155: halfway a third of the way
+    assert mouth.lip_edge(column(red), 4, 5, +1, subpixel=True) == pytest.approx(14.5 + 1 / 3)
+    up = mouth.lip_edge(column(red[::-1]), 4, len(red) - 1 - 5, -1, subpixel=True)
+    assert up == pytest.approx(len(red) - 1 - 14 + 0.5 - 1 / 3)
+    # crossing midway between the two rows' centres: the row boundary, as without it
+    red[15] = 157
+    assert mouth.lip_edge(column(red), 4, 5, +1, subpixel=True) == pytest.approx(15.0)
+
+
 def test_the_dark_inside_widens_an_opening_found_by_redness():
     # teeth (rows 10-15) found by redness; the dark inside below them (16-21) is as red
     # as a pale lip, the lower lip bright from row 22

@@ -32,6 +32,12 @@ LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked f
 #: 0.2-0.3 eye distances low in 3% of his closed frames; his corner lift r 0.78 -> 0.87).
 CLOSED_LIP_MAX = 2.0
 PARTED = 0.05                             # lips this far apart (model units) show a parted mouth's corners
+#: The outer lips' edges between rows, where the redness crosses halfway (`lip_edge`'s
+#: `subpixel`), not on the row boundary nearest it: a patch row is 0.0125 eye distances,
+#: about twice the reference's own sd of the upper lip's thickness at rest (0.004-0.007).
+#: Stage (a) corner lift r up on 10 of the 14 clips, by 0.007 on the mean of the 13
+#: besides franck (bbaf2n 0.50 -> 0.54), down on brbk7n (0.01) and lrwp9a (0.03).
+SUBPIXEL_LIPS = True
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -149,7 +155,7 @@ def kept_components_reference(labels, stats, cent, k, share, reach):
     return kept[labels]
 
 
-def lip_edge(redness, col, row, step):
+def lip_edge(redness, col, row, step, subpixel=False):
     """Patch row of a lip's outer edge at window column `col`: from the lip's inner edge
     at window row `row`, going `step` (+1 down, the lower lip; -1 up), the lip's
     reddest row within its thickest extent, then outward to where the redness is
@@ -157,6 +163,9 @@ def lip_edge(redness, col, row, step):
     is not LIP_EDGE_CONTRAST redder than that skin or the window misses it. A
     profile's edge, not the lips' colour blob, whose bottom wandered into the chin's
     shading on pale lips (franck's lower lip thickness: r -0.02 against the reference).
+    The edge is the outer boundary of the last row above halfway, or with `subpixel`
+    where the profile crosses halfway between that row's centre and the next's (the
+    same row boundary where it crosses midway; see `SUBPIXEL_LIPS`).
     """
     h, w = redness.shape
     if not (0 <= row < h and 0 <= col < w):
@@ -179,6 +188,9 @@ def lip_edge(redness, col, row, step):
     k = rows.index(lip)
     while k + 1 < len(rows) and red[rows[k + 1]] > level:
         k += 1
+    if subpixel and k + 1 < len(rows):
+        inside, beyond_edge = red[rows[k]], red[rows[k + 1]]       # inside > level >= beyond_edge
+        return float(rows[k]) + 0.5 + step * (inside - level) / (inside - beyond_edge)
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
 
 
@@ -229,7 +241,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
 
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
-               parted: str = "valley", upper_edge: bool = True, teeth: bool = True):
+               parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -245,7 +257,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     the inner lip points bound the gap between the lips (or sit on the line for a
     closed mouth; with `teeth` also teeth under a pale upper lip or between two dark
     lines, `mouth_opening._teeth_opening` and `_teeth_between_lines`; False: the
-    redness's and the darkness's gaps only, the earlier way, which photo targets keep).
+    redness's and the darkness's gaps only, the earlier way, which photo targets keep);
+    `subpixel`: the outer lips' edges between rows (`lip_edge`; the video extractor's
+    `SUBPIXEL_LIPS`; photo targets keep the row boundaries).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -282,10 +296,10 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     thick_up = (mean[4, 1] - mean[2, 1])
     thick_lo = (mean[3, 1] - mean[5, 1])
     if upper_edge:               # the upper lip's edge from its profile, as the lower lip's
-        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1)
+        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1, subpixel)
         top = edge + r0 if edge is not None else top
     out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
-    edge = lip_edge(below, col - c0, int(lower_in) - r0, +1)
+    edge = lip_edge(below, col - c0, int(lower_in) - r0, +1, subpixel)
     if edge is not None:
         bot = edge + r0
     elif bot is not None and bot - lower_in > CLOSED_LIP_MAX * thick_lo and lower_in - upper_in < PARTED * S:
