@@ -5,8 +5,8 @@ the thesis gives none that runs on video, the project's first implementation of
 it):
 
 - extraction (§3.4): the patch finder's lids and brow bands, the mouth's corners and
-  upper lip by the lips' colour, parted corners at the dark wedge, no teeth cue
-  (`EXTRACTOR`);
+  upper lip by the lips' colour, parted corners at the dark wedge, no teeth cue, the
+  lower lip's edge on a row boundary (`EXTRACTOR`);
 - fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
   thesis's exclusive zones (one muscle per vertex);
 - the neutral: the plain median of the first second, kept;
@@ -26,7 +26,7 @@ from dataclasses import replace
 
 #: `Extractor` keyword arguments of the published extraction.
 EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe_brows": False,
-             "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False}
+             "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False, "subpixel_lips": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).

@@ -42,7 +42,7 @@ def test_published_refuses_an_option_it_sets_otherwise():
 def test_published_extractor_and_target():
     ex = PUB.retargeter_options(True)["extractor"]
     assert ex._brows is None and ex._eyes is None and not ex._fringe_brows     # the band brows, the blob lids
-    assert ex._mouth_options == ("colour", "wedge", False, False)              # colour corners, no teeth cue
+    assert ex._mouth_options == ("colour", "wedge", False, False, False)       # colour corners, no teeth cue, lips on rows
     assert PUB.retargeter_options(False) == {}
     from streamface.target import load_target
     target = load_target(PHOTO, "exclusive", "squeezed")
