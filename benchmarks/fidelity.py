@@ -4,6 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
+                                  [--neutral-frame head|image]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -108,9 +109,10 @@ def photo_target(path: Path, args):
 
 
 def retargeter_options(args) -> dict:
-    """Retargeter keyword arguments beyond the neutral's (--published: the published method's)."""
+    """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
+    --neutral-frame: where the adaptive neutral is re-estimated)."""
     if not args.published:
-        return {}
+        return {"neutral_frame": args.neutral_frame}
     o = PUB.OPTIONS
     return {"method": o["solver"], "zones": o["zones"], "pose": not o["no_pose"],
             "pose_normalise": o["pose_normalise"], **PUB.retargeter_options(True)}
@@ -330,6 +332,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
+                    help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
