@@ -27,6 +27,7 @@ from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
+from streamface.vision.prefilter import PREFILTER_ABOVE, area_average, prefiltered  # noqa: F401 (re-exported)
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
 # (index arrays, not lists: NumPy indexes by an array at a quarter of a list's cost)
@@ -49,11 +50,6 @@ _LIDS = np.r_[_LID_U, _LID_L]
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
-#: a face this many times larger than the patch (image pixels per patch pixel) is first
-#: shrunk by area averaging: sampled straight down, the patch aliases (obama.jpg, 150 px
-#: between the eyes: the same frame gave brows 0.15 eye distances apart from one frame
-#: to the next as the similarity moved by a pixel)
-PREFILTER_ABOVE = 1.25
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
@@ -76,46 +72,6 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     if frame.shape[2] == 1:
         return cv2.cvtColor(frame[:, :, 0], cv2.COLOR_GRAY2BGR)
     return frame if frame.shape[2] == 3 else None
-
-
-def area_average(img: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """`img` (H, W[, C]) uint8 shrunk to `size` (width, height) by area averaging.
-
-    OpenCV's INTER_AREA is fast only at whole ratios (about 1.2 ms at 1.6 on a
-    300x330 face region, 0.07 ms at 2): a ratio under 2 is taken as a bilinear
-    enlargement to twice `size` and a whole halving; whole ratios directly."""
-    w, h = size
-    rx, ry = img.shape[1] / w, img.shape[0] / h
-    if rx >= 2 or ry >= 2 or (rx.is_integer() and ry.is_integer()):
-        return cv2.resize(img, (w, h), interpolation=cv2.INTER_AREA)
-    twice = cv2.resize(img, (2 * w, 2 * h), interpolation=cv2.INTER_LINEAR)
-    return cv2.resize(twice, (w, h), interpolation=cv2.INTER_AREA)
-
-
-def prefiltered(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int] = (0, 0),
-                above: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The image to warp a patch from, and the patch-to-it map: where the 2x3 map `m`
-    (patch pixels -> image pixels) shrinks the image by more than `above`, the region
-    the patch covers, area-averaged down to the patch's scale, and `m` onto it; else
-    `bgr` and `m` themselves. size: the patch's (width, height); default `parts`'."""
-    scale = float(np.sqrt(abs(np.linalg.det(m[:, :2]))))     # image pixels per patch pixel
-    above = PREFILTER_ABOVE if above is None else above
-    if scale <= above:
-        return bgr, m
-    w, h = size if size[0] else (parts.PATCH_W, parts.PATCH_H)
-    corners = np.array([[0, 0], [w, 0], [0, h], [w, h]], float) @ m[:, :2].T + m[:, 2]
-    x0, y0 = np.maximum(np.floor(corners.min(axis=0)) - 2, 0).astype(int)
-    x1, y1 = np.minimum(np.ceil(corners.max(axis=0)) + 2, (bgr.shape[1], bgr.shape[0])).astype(int)
-    if x1 - x0 < 4 or y1 - y0 < 4:
-        return bgr, m
-    sw, sh = max(int(round((x1 - x0) / scale)), 2), max(int(round((y1 - y0) / scale)), 2)
-    small = area_average(bgr[y0:y1, x0:x1], (sw, sh))
-    k = np.array([sw / (x1 - x0), sh / (y1 - y0)])
-    # small pixel centres: (x - x0 + 0.5) * k - 0.5
-    m_small = np.empty((2, 3))
-    m_small[:, :2] = m[:, :2] * k[:, None]
-    m_small[:, 2] = (m[:, 2] - (x0, y0) + 0.5) * k - 0.5
-    return small, m_small
 
 
 def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
