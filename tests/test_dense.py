@@ -15,7 +15,8 @@ from streamface.solve.skin_rows import SkinRowsSolver
 from streamface.solve.solvers import MuscleSolver
 from streamface.target import target_from_image
 from streamface.vision import parts
-from streamface.vision.extract import Extractor, prefiltered
+from streamface.vision.extract import Extractor
+from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import Similarity
 from streamface.vision.skin import SkinTracker
 
@@ -161,7 +162,7 @@ def test_the_patch_follows_the_face_by_its_own_alignment():
 def test_area_average_agrees_with_opencvs_area_resampling(ratio):
     """The fast path (bilinear to twice the size, then a whole halving) against
     INTER_AREA itself, on a real face region."""
-    from streamface.vision.extract import area_average
+    from streamface.vision.prefilter import area_average
 
     img = cv2.imread(str(PHOTO))[100:400, 100:430]
     size = (round(img.shape[1] / ratio), round(img.shape[0] / ratio))

@@ -71,8 +71,7 @@ class EyeStretch:
     def scale(self, k: int, vertices: np.ndarray) -> float:
         """Eye k's stretch (0 right, 1 left) for the deformed skin `vertices` (N, 3):
         the lids' middle gap over the photo's, at least 1, at most MOST."""
-        _, up, lo, _, gap, _, _ = self._eyes[k]
-        return float(min(max(_gap(vertices, up, lo) / max(gap, 1e-9), 1.0), MOST))
+        return float(min(max(self._opening(k, vertices), 1.0), MOST))
 
     def depth_back(self, k: int, vertices: np.ndarray) -> float:
         """How far eye k's eyeball sinks back (model units) for the deformed skin
@@ -80,9 +79,13 @@ class EyeStretch:
         photo's, rising smoothly (smoothstep) to SINK shut; 0 with `sink` off."""
         if not self.sink:
             return 0.0
-        _, up, lo, _, gap, _, _ = self._eyes[k]
-        closed = 1.0 - _gap(vertices, up, lo) / max(gap, 1e-9)
+        closed = 1.0 - self._opening(k, vertices)
         return float(SINK * smoothstep((closed - SINK_FROM) / (1.0 - SINK_FROM)))
+
+    def _opening(self, k: int, vertices: np.ndarray) -> float:
+        """Eye k's lids' middle gap in the deformed skin `vertices` (N, 3) over the photo's."""
+        _, up, lo, _, gap, _, _ = self._eyes[k]
+        return _gap(vertices, up, lo) / max(gap, 1e-9)
 
     def parts(self, vertices: np.ndarray, changed_only: bool = False) -> list[tuple[str, np.ndarray]]:
         """(part name, its vertices (K, 3) model units, at the model's depth) for each

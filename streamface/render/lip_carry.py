@@ -66,7 +66,8 @@ class CornerCarry:
         """Set the vertices carried (K,) and their weights (K,; None: all 1)."""
         self.vertices = np.asarray(vertices)
         self.weights = np.ones(len(self.vertices)) if weights is None else np.asarray(weights, float)
-        self._s = self.along(self._rest[self.vertices])
+        self._rest_carried = self._rest[self.vertices]
+        self._s = self.along(self._rest_carried)
         self._toward_r = np.clip(1.0 - 2.0 * self._s, 0.0, 1.0) * self.weights
         self._toward_l = np.clip(2.0 * self._s - 1.0, 0.0, 1.0) * self.weights
 
@@ -76,7 +77,16 @@ class CornerCarry:
         dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
         dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
         across = ((1.0 - self._s) * dr[0] + self._s * dl[0]) * self.weights
-        return self._rest[self.vertices], np.c_[across, self._toward_r * dr[1] + self._toward_l * dl[1]]
+        return self._rest_carried, np.c_[across, self._toward_r * dr[1] + self._toward_l * dl[1]]
+
+    def apply(self, deformed: np.ndarray) -> np.ndarray:
+        """Move the carried vertices of `deformed` (N, 3), model units, in place (across
+        only unless the subclass's `vertical`); returns it."""
+        rest, carried = self.carried(deformed)
+        moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
+        axes = slice(0, 2) if self.vertical else slice(0, 1)
+        deformed[self.vertices, axes] = moved[:, axes]
+        return deformed
 
 
 class LipCarry(CornerCarry):
@@ -96,14 +106,6 @@ class LipCarry(CornerCarry):
         self.vertical = CARRY_VERTICAL if vertical is None else bool(vertical)
         idx = np.unique(np.concatenate([np.asarray(model.rows[n])[1:-1] for n in CARRIED_ROWS]))
         self.carry(idx[~np.isin(idx, model.feature_points)])            # the feature points stay
-
-    def apply(self, deformed: np.ndarray) -> np.ndarray:
-        """Move the carried vertices of `deformed` (N, 3), model units, in place; returns it."""
-        rest, carried = self.carried(deformed)
-        moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
-        axes = slice(0, 2) if self.vertical else slice(0, 1)
-        deformed[self.vertices, axes] = moved[:, axes]
-        return deformed
 
 
 def with_carried(own: np.ndarray, carried: np.ndarray) -> np.ndarray:

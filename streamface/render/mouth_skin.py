@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.model.face import FaceModel
-from streamface.render.lip_carry import CornerCarry, with_carried
+from streamface.render.lip_carry import CornerCarry
 
 #: How far from the mouth (eye distances, to the segment between its corners) the skin is carried.
 REACH = 0.45
@@ -77,11 +77,3 @@ class MouthSkin(CornerCarry):
         weight *= np.clip(to_outline / OUTLINE_MARGIN, 0.0, 1.0)
         keep = weight > 0.0
         self.carry(skin[keep], weight[keep])
-
-    def apply(self, deformed: np.ndarray) -> np.ndarray:
-        """Move the carried skin vertices of `deformed` (N, 3), model units, in place; returns it."""
-        rest, carried = self.carried(deformed)
-        moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
-        axes = slice(0, 2) if self.vertical else slice(0, 1)
-        deformed[self.vertices, axes] = moved[:, axes]
-        return deformed

@@ -27,7 +27,7 @@ from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
-from streamface.vision.prefilter import PREFILTER_ABOVE, area_average, prefiltered  # noqa: F401 (re-exported)
+from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
 # (index arrays, not lists: NumPy indexes by an array at a quarter of a list's cost)

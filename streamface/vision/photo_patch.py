@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 
 from streamface.vision import parts
-from streamface.vision.extract import prefiltered
+from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import Similarity
 
 

@@ -18,7 +18,7 @@ with which every point, the 26 as well, is compared with the neutral.
 The flow runs in a face patch: each frame warped upright at `SCALE` pixels per eye
 distance, placed by the last frame's alignment onto the reference (`follow`; the
 extractor's similarity before there is one), area-averaged first where the face is
-larger (`extract.prefiltered`), so its cost and its window do not grow with
+larger (`prefilter.prefiltered`), so its cost and its window do not grow with
 the face, and the flow sees only what the similarity leaves: the expression and
 the similarity's own error, which the rigid points then take out. The window is
 `WINDOW` patch pixels (0.0625 eye distances): motion is local (a levator moves a few
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from streamface.vision.extract import prefiltered
+from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import Similarity
 
 SCALE = 80.0            # the skin patch's pixels per eye distance
