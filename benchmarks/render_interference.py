@@ -23,11 +23,13 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+import shared_data as D  # noqa: E402
 from streamface.io.sources import open_source  # noqa: E402
 from streamface.pipeline.loop import cv2_threads  # noqa: E402
 from streamface.pipeline.retargeter import Retargeter, Smoothing  # noqa: E402
 
-DATA = ROOT.parent / "shared" / "data"
+DATA = D.DATA
 DEFAULT_CLIPS = (Path("/tmp/lead/franck640.avi"), DATA / "clips" / "franck.mp4")
 MODES = ("nothing", "render", "sweep")
 

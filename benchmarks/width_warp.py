@@ -22,7 +22,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-PHOTOS = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "photos"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import shared_data as D  # noqa: E402
+
+PHOTOS = D.DATA / "photos"
 MOVES = np.linspace(-0.08, 0.12, 9)       # each corner's outward move, eye distances
 
 
