@@ -30,9 +30,10 @@ from streamface.solve.frame import FrameSolver  # noqa: E402
 from streamface.temporal.head_motion import HeadMotion  # noqa: E402
 from streamface.vision.extract import Extractor  # noqa: E402
 
-def our_pose(clip: str) -> tuple[np.ndarray, float]:
-    """(n_frames, 3) filtered yaw, pitch, roll (degrees; NaN before a face), and the fps."""
-    cap = cv2.VideoCapture(str(D.clip_path(clip)))
+def measured_points(path) -> tuple[np.ndarray, float, tuple[int, int] | None]:
+    """A video's (n_frames, 26, 2) unfiltered extracted points (pixels; NaN without a
+    face), as `retarget` draws the pose from; its fps and (width, height)."""
+    cap = cv2.VideoCapture(str(path))
     fps = cap.get(cv2.CAP_PROP_FPS) or 25.0
     ex, pts, size = Extractor(), [], None
     while True:
@@ -41,8 +42,13 @@ def our_pose(clip: str) -> tuple[np.ndarray, float]:
             break
         size = (f.shape[1], f.shape[0])
         fp = ex.process(f, len(pts) / fps)
-        pts.append(fp.measured if fp.found else np.full((26, 2), np.nan))   # unfiltered, as retarget's
-    pts = np.array(pts)
+        pts.append(fp.measured if fp.found else np.full((26, 2), np.nan))
+    return np.array(pts), fps, size
+
+
+def our_pose(clip: str) -> tuple[np.ndarray, float]:
+    """(n_frames, 3) filtered yaw, pitch, roll (degrees; NaN before a face), and the fps."""
+    pts, fps, size = measured_points(D.clip_path(clip))
     k = max(1, round(fps))
     solver = FrameSolver(np.nanmedian(pts[:k], axis=0), load_generic(), "lsq", "3d", size)
     motion, out = HeadMotion(solver.head.neutral), np.full((len(pts), 3), np.nan)

@@ -1,9 +1,11 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
+                                                     [--head-depth real|real-generic|relief]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
+    .venv/bin/python benchmarks/pose_sweep.py ours OUT.mp4
 
 `render` draws a photo target (no expression added) through `SCHEDULE`: a still
 second (the observer's calibration), then pure turns, pure nods and pure tilts, each
@@ -19,6 +21,10 @@ does (Umeyama on its rigid points, away from the first second) and regresses eac
 observed angle on the three commanded ones: per degree commanded, the degrees read
 (the diagonal is the render's gain, the rest its crosstalk; a faithful render gives
 the identity).
+
+Both print each angle's gain on its own sweep's two halves apart too (a turn one way
+and the other). `ours` reads the same video with our own extractor and the drawn
+pose's estimator (unfiltered), to compare with the observer's reading.
 
 `--expressions` (give it to both) measures the other way round: a still, frontal
 photo target through each of `EXPRESSION_SWEEPS` (a half sine to full strength and
@@ -126,7 +132,7 @@ def render(args) -> int:
     target = load_sweep_target(args.target)
     if target is None:
         return 2
-    synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion)
+    synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion, head_depth=args.head_depth)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -156,10 +162,7 @@ def observe(args) -> int:
         for i, (name, _) in enumerate(EXPRESSION_SWEEPS):
             print(f"{name:14s} " + " ".join(f"{coef[i, j]:7.3f}" for j in range(3)))
         return 0
-    print(f"{args.video}: {ok.sum()} of {len(seen)} frames seen; observed (rows) per commanded degree (columns)")
-    print(f"{'':8s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}")
-    for j, name in enumerate(("yaw", "pitch", "roll")):
-        print(f"{name:8s} " + " ".join(f"{coef[i, j]:7.3f}" for i in range(3)))
+    print_gains(args.video + " (observer)", cmd, seen)
     return print_leak(observer, rows, cmd, ok) if args.leak else 0
 
 
@@ -180,6 +183,54 @@ def print_leak(observer, rows: list, cmd: np.ndarray, ok: np.ndarray) -> int:
     return 0
 
 
+def side_gains(cmd: np.ndarray, seen: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """(3, 2): per angle, the degrees read per degree commanded on that angle's own
+    sweep, the negative half and the positive half apart (slopes through the origin
+    of the still second)."""
+    out = np.full((3, 2), np.nan)
+    for j in range(3):
+        pure = ok & (np.abs(np.delete(cmd, j, axis=1)).sum(1) == 0) & (cmd[:, j] != 0)
+        for k, side in enumerate((cmd[:, j] < 0, cmd[:, j] > 0)):
+            m = pure & side
+            if m.sum() > 3:
+                out[j, k] = float(cmd[m, j] @ seen[m, j] / (cmd[m, j] @ cmd[m, j]))
+    return out
+
+
+def print_gains(name: str, cmd: np.ndarray, seen: np.ndarray) -> None:
+    """Print the regression of the read angles on the commanded ones and each side's gain."""
+    ok = np.isfinite(seen).all(1)
+    coef, *_ = np.linalg.lstsq(np.c_[cmd[ok], np.ones(ok.sum())], seen[ok], rcond=None)
+    print(f"{name}: {ok.sum()} of {len(seen)} frames seen; read (rows) per commanded degree (columns)")
+    print(f"{'':8s} {'yaw':>7s} {'pitch':>7s} {'roll':>7s}   {'neg side':>8s} {'pos side':>8s}")
+    sides = side_gains(cmd, seen, ok)
+    for j, n in enumerate(("yaw", "pitch", "roll")):
+        print(f"{n:8s} " + " ".join(f"{coef[i, j]:7.3f}" for i in range(3))
+              + f"   {sides[j, 0]:8.3f} {sides[j, 1]:8.3f}")
+
+
+def ours(args) -> int:
+    """Print our own pose estimator's reading of a sweep video (as `observe` prints the
+    observer's): the extractor's unfiltered points, the drawn pose's estimate, unfiltered,
+    relative to the still second's median points."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from pose_accuracy import measured_points
+    from streamface.model.face import load_generic
+    from streamface.solve.frame import FrameSolver
+
+    pts, _, size = measured_points(args.video)
+    solver = FrameSolver(np.nanmedian(pts[:FPS], axis=0), load_generic(), "lsq", "3d", size)
+    neutral = solver.head.neutral
+    seen = np.full((len(pts), 3), np.nan)
+    for i, p in enumerate(pts):
+        pose = solver.head.estimate_motion(p) if np.isfinite(p).all(axis=1).any() else None
+        if pose is not None:
+            seen[i] = pose.seen.relative_to(neutral.seen).euler_deg()
+    cmd = schedule()[:len(seen)]
+    print_gains(args.video + " (ours)", cmd, seen[:len(cmd)])
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="mode", required=True)
@@ -191,12 +242,16 @@ def main(argv=None) -> int:
     r.add_argument("--expressions", action="store_true", help="a still head through EXPRESSION_SWEEPS")
     r.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                    help="TargetRenderer's head_motion (render.posed.HEAD_MOTIONS)")
+    r.add_argument("--head-depth", choices=("real", "real-generic", "relief"), default="real",
+                   help="TargetRenderer's head_depth (render.head_depth.ACROSS: real-generic is the way before)")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")
     o.add_argument("--leak", action="store_true", help="also the expression measures read per degree of rotation")
+    u = sub.add_parser("ours", help="our own pose estimator's reading of a sweep video")
+    u.add_argument("video")
     a = ap.parse_args(argv)
-    return render(a) if a.mode == "render" else observe(a)
+    return {"render": render, "observe": observe, "ours": ours}[a.mode](a)
 
 
 if __name__ == "__main__":

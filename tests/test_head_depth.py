@@ -107,10 +107,38 @@ def test_a_bowl_that_does_not_follow_the_lips_is_drawn_at_depth_once():
     rest = squeezed.target.model.parts["mouth_cavity"].vertices
     expect = squeezed.depth.part("mouth_cavity", rest)
     assert np.allclose(drawn(squeezed, "mouth_cavity"), expect, atol=1e-6)
-    assert (expect[:, 2] - rest[:, 2]).min() > 0.05                     # moved toward the drawn lips
+    forward = expect[:, 2] - rest[:, 2]                                 # moved toward the drawn lips
+    assert forward.min() > 0.01 and forward.mean() > 0.05
     plain = TargetRenderer((64, 64), squeezed.target, samples=0, head_depth="relief")
     assert np.allclose(drawn(plain, "mouth_cavity"), rest, atol=1e-6)
     following = TargetRenderer((64, 64), load_target(D.DATA / "photos" / "astronaut.png"), samples=0)
     following.render(P.zeros())
     bowl = following.cavity.vertices(following.deformer.apply(P.zeros()))
     assert np.allclose(drawn(following, "mouth_cavity"), following.depth.part("mouth_cavity", bowl), atol=1e-5)
+
+
+def test_a_wide_face_falls_away_over_its_own_width():
+    """Read across the photo's own face (`ACROSS` "model"), a face fitted wider than the
+    generic one is drawn deeper at its sides and as before on its midline; read across
+    the generic face ("generic", the way before) every face's sides get the generic's
+    depth, however wide. Each way turns with its own relief."""
+    from dataclasses import replace
+
+    from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF
+
+    g = load_generic()
+    wide = replace(g, vertices=g.vertices * [1.12, 1.0, 1.0], generic=g)
+    own, before = HeadDepth(wide), HeadDepth(wide, "generic")
+    as_generic = HeadDepth(replace(g, generic=g))
+    outline = np.asarray(g.rows["outline"])
+    side = outline[np.abs(g.vertices[outline, 0]) > 0.6]
+    mid = np.flatnonzero((np.abs(g.vertices[:, 0]) < 0.02) & (np.abs(g.vertices[:, 1]) < 1.0))
+    assert len(side) > 4 and len(mid) > 4
+    assert np.allclose(before.offset, as_generic.offset)
+    d = own.offset - before.offset            # (both hold the outer eye corners at the model's depth)
+    assert np.ptp(d[mid]) < 0.02
+    assert d[side].mean() - d[mid].mean() < -0.1
+    assert np.allclose(HeadDepth(replace(g, generic=g)).offset, as_generic.offset, atol=1e-9)
+    assert (own.relief, before.relief) == (DRAWN_RELIEF, GENERIC_RELIEF)
+    with pytest.raises(ValueError, match="across"):
+        HeadDepth(g, "sideways")

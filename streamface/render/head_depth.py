@@ -19,7 +19,8 @@ below; no face mesh or tracker output), the expression's own motion in depth add
 the mouth's bowl and teeth move by the offset of the skin nearest them, an eyeball
 whole by the skin's at its centre, so what lay behind the skin still does. The head
 is then turned and nodded with `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF` about the
-drawn depth's slant, through `render.posed.head_matrix`.
+drawn depth's slant, through `render.posed.head_matrix`. Across the face the profile
+is read at the photo's own face (`ACROSS`): a wide face falls away over its own width.
 """
 from __future__ import annotations
 
@@ -34,8 +35,13 @@ from streamface.points import POINT_INDEX
 #: astronaut's turn and nod read 0.65 and 0.61 of what was drawn (obama.jpg 0.51 and
 #: 0.48; `benchmarks/pose_sweep.py`), and at 2 the three franck runs' and cap12's yaw
 #: slopes came out 1.23-1.41 (1.16-1.25 at main's relief 3), their pitch slopes
-#: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod.
-DRAWN_RELIEF = 1.8
+#: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod. With the depth read
+#: across the generic face (`ACROSS` "generic", relief `GENERIC_RELIEF`) a pure turn of
+#: a neutral photo read 0.83 (obama.jpg, the widest face: its outline 0.91 eye
+#: distances out) to 1.22 degrees per degree; read across the photo's own face, 1.12-1.27
+#: at 1.8 on the five targets (`pose_sweep.py`), so the turn's relief is 1.8 / 1.16.
+DRAWN_RELIEF = 1.55
+GENERIC_RELIEF = 1.8
 DRAWN_PITCH_RELIEF = 2.0
 #: The share of the real head's depth (about the map's 0, at the eyes) the brows are
 #: drawn with: over `BROW_BAND` (y from, full, full, to; eye distances above the eye
@@ -85,6 +91,17 @@ NOSE_WIDTH = 0.08
 SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
 
 
+#: Where `HeadDepth` reads a vertex's place across the face: "model", the fitted
+#: model's own x (the photo's face as wide as it is: a wide face falls away to its
+#: outline as a wide head does), its height the generic vertex's (the features'
+#: heights, as the profile's knots name them), turned with `DRAWN_RELIEF`; "generic",
+#: both from the generic vertex, turned with `GENERIC_RELIEF`, the way before (every
+#: face as wide as the generic one where it falls away: obama.jpg's outline, 0.91 eye
+#: distances out against the generic 0.81, was drawn 0.11 too shallow on average and
+#: turned short).
+ACROSS = ("model", "generic")
+
+
 def _knots(y: np.ndarray, knots) -> np.ndarray:
     ky, kz = np.array(knots, float)[::-1].T                 # increasing heights
     return np.interp(y, ky, kz)
@@ -113,12 +130,20 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel):
+    def __init__(self, model: FaceModel, across: str = "model"):
         """model: the target's personal model (fitted from the generic one: its vertex
-        i is the generic vertex i, whose position picks the real depth)."""
+        i is the generic vertex i, whose position picks the real depth); across: where
+        a vertex's across-face place is read (`ACROSS`)."""
+        if across not in ACROSS:
+            raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
         eyes = model.feature_points[[POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]]]
-        xy = generic.vertices[:, :2]
+        xy = generic.vertices[:, :2].copy()
+        if across == "model":
+            xy[:, 0] = model.vertices[:, 0]
+        #: the depth scales a turn and a nod are drawn with (`render.posed.head_matrix`)
+        self.relief = DRAWN_RELIEF if across == "model" else GENERIC_RELIEF
+        self.pitch_relief = DRAWN_PITCH_RELIEF
         drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
         # the outer eye corners stay at the model's depth (the pivot is placed from them)
         self.offset = drawn - drawn[eyes].mean() + model.vertices[eyes, 2].mean() - model.vertices[:, 2]

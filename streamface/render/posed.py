@@ -24,7 +24,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from streamface.model.face import FaceModel
-from streamface.render import head_depth as real
 from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
 
 #: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
@@ -282,14 +281,14 @@ class PosedHead:
         motion: a key of `HEAD_MOTIONS`, the limits and the skirt's following;
         depth: the target's `render.head_depth.HeadDepth` when it is drawn at a real
         head's depth (its slant is the real depth's; turned and nodded with its
-        `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF`), None at the model's own (`RENDER_RELIEF`,
+        `relief` and `pitch_relief`), None at the model's own (`RENDER_RELIEF`,
         `PITCH_RELIEF`)."""
         if motion not in HEAD_MOTIONS:
             raise ValueError(f"motion must be one of {', '.join(HEAD_MOTIONS)}, got {motion!r}")
         limits, head_follow = HEAD_MOTIONS[motion]
         plain = depth is None
         self.relief, self.pitch_relief = (RENDER_RELIEF, PITCH_RELIEF) if plain else \
-            (real.DRAWN_RELIEF, real.DRAWN_PITCH_RELIEF)
+            (depth.relief, depth.pitch_relief)
         self.limits = limits
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0

@@ -26,7 +26,7 @@ from streamface.render.renderer import Renderer, View
 
 
 #: How a photo target's head is drawn in depth (`TargetRenderer`'s head_depth).
-HEAD_DEPTHS = ("real", "relief")
+HEAD_DEPTHS = ("real", "real-generic", "relief")
 
 
 class TargetRenderer:
@@ -71,7 +71,9 @@ class TargetRenderer:
         (`render.eye_stretch`); False: the eyeballs stay as the photo shows them, as before.
     head_depth : str
         "real": a photo target is drawn at a real head's depth, turned with its relief
-        doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
+        doubled (`render.head_depth`), read across the photo's own face; "real-generic":
+        read across the generic face (`head_depth.ACROSS`), the way before; "relief": at
+        its model's depth tripled, before that.
         The generic model is always drawn at its own depth.
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
@@ -106,7 +108,8 @@ class TargetRenderer:
             self.crop = crop
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
-        self.depth = HeadDepth(model) if target is not None and head_depth == "real" else None
+        across = "generic" if head_depth == "real-generic" else "model"
+        self.depth = HeadDepth(model, across) if target is not None and head_depth != "relief" else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
         self.deformer = Deformer(model)
