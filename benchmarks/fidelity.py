@@ -4,7 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth]
-                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|real-generic|relief]
+                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -350,7 +350,7 @@ def main(argv=None) -> int:
                     help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
     ap.add_argument("--no-lip-smooth", action="store_true",
                     help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
-    ap.add_argument("--head-depth", choices=("real", "real-generic", "relief"), default="real",
+    ap.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
                     help="photo targets drawn at a real head's depth (read across the photo's face, or the "
                          "generic's: the way before), or their model's tripled (render.head_depth)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",

@@ -1,7 +1,7 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
-                                                     [--head-depth real|real-generic|relief]
+                                                     [--head-depth real|real-mouth|real-generic|relief]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
@@ -242,7 +242,7 @@ def main(argv=None) -> int:
     r.add_argument("--expressions", action="store_true", help="a still head through EXPRESSION_SWEEPS")
     r.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                    help="TargetRenderer's head_motion (render.posed.HEAD_MOTIONS)")
-    r.add_argument("--head-depth", choices=("real", "real-generic", "relief"), default="real",
+    r.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
                    help="TargetRenderer's head_depth (render.head_depth.ACROSS: real-generic is the way before)")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")

@@ -118,27 +118,33 @@ def test_a_bowl_that_does_not_follow_the_lips_is_drawn_at_depth_once():
 
 
 def test_a_wide_face_falls_away_over_its_own_width():
-    """Read across the photo's own face (`ACROSS` "model"), a face fitted wider than the
-    generic one is drawn deeper at its sides and as before on its midline; read across
-    the generic face ("generic", the way before) every face's sides get the generic's
-    depth, however wide. Each way turns with its own relief."""
+    """Read across the photo's own face (`ACROSS` "photo"), a face fitted wider than the
+    generic one is drawn deeper at its sides and as before on its midline and in the
+    mouth's area ("photo-mouth": there too); read across the generic face ("generic",
+    the way before) every face's sides get the generic's depth, however wide. Each way
+    turns with its own relief."""
     from dataclasses import replace
 
-    from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF
+    from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF, mouth_share
 
     g = load_generic()
     wide = replace(g, vertices=g.vertices * [1.12, 1.0, 1.0], generic=g)
-    own, before = HeadDepth(wide), HeadDepth(wide, "generic")
+    own, mouth, before = HeadDepth(wide), HeadDepth(wide, "photo-mouth"), HeadDepth(wide, "generic")
     as_generic = HeadDepth(replace(g, generic=g))
     outline = np.asarray(g.rows["outline"])
-    side = outline[np.abs(g.vertices[outline, 0]) > 0.6]
+    side = outline[(np.abs(g.vertices[outline, 0]) > 0.6) & (g.vertices[outline, 1] > -0.4)]
     mid = np.flatnonzero((np.abs(g.vertices[:, 0]) < 0.02) & (np.abs(g.vertices[:, 1]) < 1.0))
+    corners = [g.feature_points[POINT_INDEX[n]] for n in ("mouth_r_corner", "mouth_l_corner")]
     assert len(side) > 4 and len(mid) > 4
     assert np.allclose(before.offset, as_generic.offset)
-    d = own.offset - before.offset            # (both hold the outer eye corners at the model's depth)
-    assert np.ptp(d[mid]) < 0.02
-    assert d[side].mean() - d[mid].mean() < -0.1
     assert np.allclose(HeadDepth(replace(g, generic=g)).offset, as_generic.offset, atol=1e-9)
-    assert (own.relief, before.relief) == (DRAWN_RELIEF, GENERIC_RELIEF)
+    for d in (own.offset - before.offset, mouth.offset - before.offset):   # both hold the eyes' depth
+        assert np.ptp(d[mid]) < 0.02
+        assert d[side].mean() - d[mid].mean() < -0.1
+    assert np.all(mouth_share(g.vertices[corners, :2]) == 1.0)
+    d, dm = own.offset - before.offset, mouth.offset - before.offset
+    assert np.allclose(d[corners], d[mid].mean(), atol=1e-6)            # the mouth's corners as before
+    assert np.all(dm[corners] - dm[mid].mean() < -0.01)                 # ... or further back, wide
+    assert (own.relief, mouth.relief, before.relief) == (DRAWN_RELIEF, DRAWN_RELIEF, GENERIC_RELIEF)
     with pytest.raises(ValueError, match="across"):
         HeadDepth(g, "sideways")

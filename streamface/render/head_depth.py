@@ -91,15 +91,32 @@ NOSE_WIDTH = 0.08
 SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
 
 
-#: Where `HeadDepth` reads a vertex's place across the face: "model", the fitted
-#: model's own x (the photo's face as wide as it is: a wide face falls away to its
-#: outline as a wide head does), its height the generic vertex's (the features'
-#: heights, as the profile's knots name them), turned with `DRAWN_RELIEF`; "generic",
-#: both from the generic vertex, turned with `GENERIC_RELIEF`, the way before (every
-#: face as wide as the generic one where it falls away: obama.jpg's outline, 0.91 eye
-#: distances out against the generic 0.81, was drawn 0.11 too shallow on average and
-#: turned short).
-ACROSS = ("model", "generic")
+#: Where `HeadDepth` reads a vertex's place across the face: "photo", the fitted
+#: model's own x (the photo's face as wide as it is: a wide face falls away over its
+#: own width) but in the mouth's area (`mouth_share`), where it stays the generic
+#: vertex's; its height always the generic vertex's (the features' heights, as the
+#: profile's knots name them); turned with `DRAWN_RELIEF`. "photo-mouth": the fitted x
+#: in the mouth's area too (a smiling photo's wide mouth falls back at its corners);
+#: "generic": both from the generic vertex, turned with `GENERIC_RELIEF`, the way before
+#: (every face as wide as the generic one: of seven photos' pure turns the observer read
+#: 0.83 to 1.60 degrees per degree, obama.jpg's, the widest face, shortest).
+ACROSS = ("photo", "photo-mouth", "generic")
+#: The mouth's area (`mouth_share`): below MOUTH_BAND[0] (eye distances under the eye
+#: line) fully from MOUTH_BAND[1], within MOUTH_SIDE[0] of the midline, none beyond
+#: MOUTH_SIDE[1]; linear between. Read across the photo there, obama.jpg's wide smile
+#: drew the corners deeper and the observer's corner lift of cap13 on it fell (r 0.62 ->
+#: 0.52) while its nod read longer.
+MOUTH_BAND = (-0.45, -0.65)
+MOUTH_SIDE = (0.45, 0.55)
+
+
+def mouth_share(xy: np.ndarray) -> np.ndarray:
+    """(K,) in [0, 1]: how much each point (K, 2) of the eye frame lies in the mouth's
+    area (`MOUTH_BAND`, `MOUTH_SIDE`)."""
+    below = np.clip((MOUTH_BAND[0] - xy[:, 1]) / (MOUTH_BAND[0] - MOUTH_BAND[1]), 0.0, 1.0)
+    inside = np.clip((MOUTH_SIDE[1] - np.abs(xy[:, 0])) / (MOUTH_SIDE[1] - MOUTH_SIDE[0]), 0.0, 1.0)
+    return below * inside
+
 
 
 def _knots(y: np.ndarray, knots) -> np.ndarray:
@@ -130,7 +147,7 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel, across: str = "model"):
+    def __init__(self, model: FaceModel, across: str = "photo"):
         """model: the target's personal model (fitted from the generic one: its vertex
         i is the generic vertex i, whose position picks the real depth); across: where
         a vertex's across-face place is read (`ACROSS`)."""
@@ -139,10 +156,11 @@ class HeadDepth:
         generic = model.generic if model.generic is not None else model
         eyes = model.feature_points[[POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]]]
         xy = generic.vertices[:, :2].copy()
-        if across == "model":
-            xy[:, 0] = model.vertices[:, 0]
+        if across != "generic":      # the photo's own x (outside the mouth's area, for "photo")
+            share = 1.0 if across == "photo-mouth" else 1.0 - mouth_share(generic.vertices[:, :2])
+            xy[:, 0] += share * (model.vertices[:, 0] - xy[:, 0])
         #: the depth scales a turn and a nod are drawn with (`render.posed.head_matrix`)
-        self.relief = DRAWN_RELIEF if across == "model" else GENERIC_RELIEF
+        self.relief = GENERIC_RELIEF if across == "generic" else DRAWN_RELIEF
         self.pitch_relief = DRAWN_PITCH_RELIEF
         drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
         # the outer eye corners stay at the model's depth (the pivot is placed from them)

@@ -26,7 +26,7 @@ from streamface.render.renderer import Renderer, View
 
 
 #: How a photo target's head is drawn in depth (`TargetRenderer`'s head_depth).
-HEAD_DEPTHS = ("real", "real-generic", "relief")
+HEAD_DEPTHS = ("real", "real-mouth", "real-generic", "relief")
 
 
 class TargetRenderer:
@@ -71,9 +71,10 @@ class TargetRenderer:
         (`render.eye_stretch`); False: the eyeballs stay as the photo shows them, as before.
     head_depth : str
         "real": a photo target is drawn at a real head's depth, turned with its relief
-        doubled (`render.head_depth`), read across the photo's own face; "real-generic":
-        read across the generic face (`head_depth.ACROSS`), the way before; "relief": at
-        its model's depth tripled, before that.
+        doubled (`render.head_depth`), read across the photo's own face but in the mouth's
+        area; "real-mouth": in the mouth's area too; "real-generic": read across the
+        generic face (`head_depth.ACROSS`), the way before; "relief": at its model's depth
+        tripled, before that.
         The generic model is always drawn at its own depth.
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
@@ -108,7 +109,7 @@ class TargetRenderer:
             self.crop = crop
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
-        across = "generic" if head_depth == "real-generic" else "model"
+        across = {"real-generic": "generic", "real-mouth": "photo-mouth"}.get(head_depth, "photo")
         self.depth = HeadDepth(model, across) if target is not None and head_depth != "relief" else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
