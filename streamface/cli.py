@@ -12,6 +12,7 @@ os.environ.setdefault("OPENCV_LOG_LEVEL", "ERROR")
 os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 from streamface import __version__, cli_pose
+from streamface import cli_options as O
 from streamface import published
 from streamface.cli_types import (OneLineErrors, parse_pair, parse_size, positive_float, positive_int,
                                   unit_fraction)
@@ -19,89 +20,6 @@ from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_
                                    exit_code, refuse_overwriting_inputs, report_vmc, warn_about_stream,
                                    warn_if_no_face)
 from streamface.errors import StreamfaceError
-
-
-def _options(*adders) -> argparse.ArgumentParser:
-    """A parent parser (argparse `parents=`) holding options shared by several commands."""
-    parent = argparse.ArgumentParser(add_help=False)
-    for add in adders:
-        add(parent)
-    return parent
-
-
-def _target(p) -> None:
-    p.add_argument("--target", type=Path, metavar="PHOTO",
-                   help="frontal photo of the face to drive (default: the generic model)")
-
-
-def _target_video(p) -> None:
-    p.add_argument("--target-video", type=Path, metavar="CLIP",
-                   help="take the target from a clip: its neutral from the first second")
-
-
-def _target_size(p) -> None:
-    p.add_argument("--size", type=parse_size, metavar="WxH",
-                   help="frame size (default: 512, or with --framing photo the photo's)")
-
-
-def _zones(p) -> None:
-    p.add_argument("--zones", choices=("shared", "exclusive", "overlap"), default="shared",
-                   help="muscle zones of the face model: shared (default; the thesis's exclusive "
-                        "zones, with the angular depressors, the corrugators and the radial mouth "
-                        "also acting beyond them, so the corners can fall, the brows lower and the "
-                        "mouth narrow or widen), exclusive (the thesis's, one muscle per vertex) or "
-                        "overlap (Waters': muscles add up where their sectors meet)")
-
-
-def _mouth(p) -> None:
-    p.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
-                   help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
-                        "from them over a dark inside, lower teeth rising behind the lower lip (teeth, "
-                        "default); the same without the lower teeth (upper-teeth); or squeezed onto the "
-                        "cavity behind the lips (squeezed, the earlier way)")
-    p.add_argument("--lids", choices=("shut", "stretched"), default="shut",
-                   help="a photo target's closing eyes: fading to the photo's own eyes shut (shut, "
-                        "default) or its lids stretched over them (stretched, the earlier way)")
-
-
-def _folder_fps(p) -> None:
-    p.add_argument("--fps", type=positive_float, help="frame rate of a folder of frames (default: 25)")
-
-
-def _source(p) -> None:
-    p.add_argument("source", metavar="SOURCE",
-                   help="a video file, an image, a folder of frames (sorted by name) or a camera index (0, 1, ...)")
-
-
-def _neutral(p) -> None:
-    p.add_argument("--neutral", type=Path, help="an image of the subject's neutral face (default: the least "
-                                                 "expressive frames of the first --calibration seconds, "
-                                                 "re-estimated as the clip goes on)")
-    p.add_argument("--calibration", type=positive_float, default=None, metavar="SECONDS",
-                   help="window of the first neutral estimate (default: 10 for a file, 1 for a camera or "
-                        "with --fixed-neutral)")
-    p.add_argument("--fixed-neutral", action="store_true",
-                   help="the neutral as the plain median of the first --calibration seconds (default 1 here), "
-                        "never re-estimated (the earlier behaviour)")
-
-
-def _solver(p) -> None:
-    p.add_argument("--solver", choices=("lsq", "lsq-vshift", "lsq-anchored", "thesis"), default="lsq",
-                   help="lsq (default: joint bounded least squares, the mouth's points in the mouth's own frame: "
-                        "its shift up, down or sideways taken out), lsq-vshift (only its vertical shift taken "
-                        "out), lsq-anchored (the earlier lsq: where the mouth sits under the eyes counts too) "
-                        "or thesis (eq. 4.1-4.4 as published)")
-
-
-def _live_outputs(p) -> None:
-    p.add_argument("--side-by-side", action="store_true", help="source with its points | target")
-    p.add_argument("--params-out", type=Path, help="also record the parameter stream to this CSV")
-
-
-def _msaa(default: int) -> argparse.ArgumentParser:
-    return _options(lambda p: p.add_argument(
-        "--msaa", type=int, choices=(0, 2, 4, 8), default=default,
-        help=f"multisampling of the render (0 fastest; default {default})"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,8 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"streamface {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    drive = _options(_target, _target_size, _zones, _mouth, add_framing, cli_pose.add_pose)  # render a target: synth, play, ...
-    tracked = _options(_source, _folder_fps)                    # read a SOURCE: extract, solve, retarget
+    # render a target: synth, play, ...; read a SOURCE: extract, solve, retarget
+    drive = O.options(O.target, O.target_size, O.zones, O.mouth, add_framing, cli_pose.add_pose)
+    tracked = O.options(O.source, O.folder_fps)
     _add_file_commands(sub, drive, tracked)
     _add_stream_commands(sub, drive, tracked)
     return ap
@@ -144,8 +63,8 @@ def _add_file_commands(sub, drive, tracked) -> None:
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
 
-    so = sub.add_parser("solve", parents=[tracked, _options(_solver, _zones, _neutral, cli_pose.add_pose_normalise,
-                                                             published.add_option)],
+    so = sub.add_parser("solve", parents=[tracked, O.options(O.solver, O.zones, O.neutral, cli_pose.add_pose_normalise,
+                                                              published.add_option)],
                         help="muscle parameters of every frame of a source",
                         description="Track a face through SOURCE (video, image, folder of frames or "
                                     "camera index) and write one row of raw (unsmoothed) muscle "
@@ -163,7 +82,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
     sy.add_argument("--fps", type=positive_float, help="frame rate (default: from time_s)")
     sy.set_defaults(run=_run_synth)
 
-    pl = sub.add_parser("play", parents=[drive, _options(add_vmc)], help="render a parameter recording onto any face",
+    pl = sub.add_parser("play", parents=[drive, O.options(add_vmc)], help="render a parameter recording onto any face",
                         description="Render a recording (a parameter CSV from retarget --params-out, solve "
                                     "or elsewhere) on --target PHOTO or the generic model, resampled by "
                                     "time_s to --fps.")
@@ -182,10 +101,10 @@ def _add_file_commands(sub, drive, tracked) -> None:
 
 def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
-    rt = sub.add_parser("retarget", parents=[tracked, drive, _options(_target_video, _live_outputs, _solver, add_vmc,
-                                                                      _neutral, cli_pose.add_pose_normalise,
-                                                                      published.add_option),
-                                             _msaa(4)],
+    rt = sub.add_parser("retarget", parents=[tracked, drive,
+                                             O.options(O.target_video, O.live_outputs, O.solver, add_vmc, O.neutral,
+                                                       cli_pose.add_pose_normalise, published.add_option),
+                                             O.msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
                                     "index), compute its muscle parameters and render them on the target: "
@@ -203,8 +122,8 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     rt.add_argument("--realtime", action="store_true", help="pace a file source at its own frame rate")
     rt.set_defaults(run=_run_retarget, subparser=rt)
 
-    lv = sub.add_parser("live", parents=[drive, _options(_target_video, _live_outputs, add_vmc,
-                                                         cli_pose.add_pose_normalise), _msaa(0)],
+    lv = sub.add_parser("live", parents=[drive, O.options(O.target_video, O.live_outputs, add_vmc,
+                                                          cli_pose.add_pose_normalise), O.msaa(0)],
                         help="a camera drives a target face in a window",
                         description="Show the target face driven live by a camera (or by a video file "
                                     "played at its own frame rate, standing in for one) in a window, with "
@@ -215,7 +134,7 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     lv.add_argument("--max-seconds", type=positive_float, help="stop after this long")
     lv.set_defaults(run=_run_live)
 
-    be = sub.add_parser("bench", parents=[_options(_source, _target, cli_pose.add_pose_options), _msaa(0)],
+    be = sub.add_parser("bench", parents=[O.options(O.source, O.target, cli_pose.add_pose_options), O.msaa(0)],
                         help="where every millisecond of a frame goes",
                         description="Run the retargeting pipeline on SOURCE into a null sink and print "
                                     "p50/p95/p99/max per stage, the throughput, the machine and versions, "

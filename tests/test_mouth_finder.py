@@ -276,3 +276,25 @@ def test_one_dark_line_between_red_lips_is_no_teeth():
     flat = gray.copy()
     flat[12:19] = 100
     assert MO._teeth_between_lines(*MO.midline_profiles(red, flat, 4), 19) is None
+
+
+def test_the_skin_rows_beyond_a_lip_are_the_rows_the_plain_scan_keeps():
+    # `_rows_between`'s two runs against the scan over every row it replaced (the median reads no order)
+    rng = np.random.default_rng(3)
+    for _ in range(400):
+        h = int(rng.integers(1, 70))
+        red = rng.normal(150, 5, h).tolist()
+        row = int(rng.integers(0, h))
+        lip, lo, hi = int(rng.integers(0, h)), int(rng.integers(0, 15)), int(rng.integers(0, 25))
+        for step in (+1, -1):
+            rows = range(row, h) if step > 0 else range(row, -1, -1)
+            bounds = (row, h - 1) if step > 0 else (0, row)
+            scan = [red[r] for r in rows if lo <= abs(r - lip) < hi]
+            assert sorted(mouth._rows_between(red, bounds, lip, lo, hi)) == sorted(scan)
+
+
+def test_a_lip_edge_from_a_given_profile_is_the_one_it_computes():
+    red = np.r_[np.full(5, 140), np.full(3, 158), np.full(6, 164), 161, 155, np.full(40, 154)]
+    win = column(red)
+    for step, row in ((+1, 5), (-1, 40)):
+        assert mouth.lip_edge(win, 4, row, step, True, mouth.lip_profile(win, 4)) == mouth.lip_edge(win, 4, row, step, True)

@@ -152,7 +152,7 @@ class Renderer:
                 (pos, "3f", "in_pos"), (ctx.buffer(pn.tobytes()), "3f", "in_normal"),
                 (ctx.buffer(part.colors.astype(np.float32).tobytes()), "3f", "in_color")], part_ibo)
             self._parts[name] = (vao, uv, ctx.vertex_array(self._tex_prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv")],
-                                                            part_ibo), pos)
+                                                            part_ibo), pos, part_ibo)
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
         self._bg = ctx.vertex_array(self._bg_prog, [(ctx.buffer(quad.tobytes()), "2f", "in_pos")],
                                     mode=moderngl.TRIANGLE_STRIP)
@@ -215,10 +215,10 @@ class Renderer:
             self._textured_parts.add(name)
 
     def part_buffers(self, name: str):
-        """Part `name`'s GL position and texture-coordinate buffers and its triangles
-        ((K, 3) int32), for a layer that draws it again (`render.shut_layer`)."""
-        _, uv, _, pos = self._parts[name]
-        return pos, uv, np.ascontiguousarray(self.model.parts[name].triangles, np.int32)
+        """Part `name`'s GL position, texture-coordinate and index buffers (its triangles,
+        int32), for a layer that draws it again (`render.shut_layer`; the renderer's own)."""
+        _, uv, _, pos, ibo = self._parts[name]
+        return pos, uv, ibo
 
     def move_part(self, name: str, vertices: np.ndarray) -> None:
         """Draw part `name` at new positions (K, 3), model units, from the next frame on
@@ -275,7 +275,7 @@ class Renderer:
         self._prog["mvp"].write(mvp)
         self._prog["normal_rot"].write(normal_rot)
         self._tex_prog["mvp"].write(mvp)
-        for name, (lit, _, tex, _) in self._parts.items():
+        for name, (lit, _, tex, _, _) in self._parts.items():
             (tex if textured and name in self._textured_parts else lit).render()
         (self._skin_textured if textured else self._skin).render()
         for layer in self.layers if textured else ():

@@ -46,10 +46,10 @@ class ShutLayer:
             ctx.buffer(np.ascontiguousarray(triangles, np.int32).tobytes()))
         self._eyeballs = []             # (vao, weight buffer, vertex count, its last weight) per eyeball
         for name in eyeballs:
-            pos, uv, tris = renderer.part_buffers(name)
+            pos, uv, ibo = renderer.part_buffers(name)          # (the renderer's buffers: not released here)
             weight = ctx.buffer(reserve=pos.size // 3, dynamic=True)
             vao = ctx.vertex_array(self._prog, [(pos, "3f", "in_pos"), (uv, "2f", "in_uv"), (uv, "2f", "in_uv_shut"),
-                                                (weight, "1f", "in_weight")], ctx.buffer(tris.tobytes()))
+                                                (weight, "1f", "in_weight")], ibo)
             self._eyeballs.append([vao, weight, pos.size // 12, None])
         self.active = False
 

@@ -155,7 +155,7 @@ def kept_components_reference(labels, stats, cent, k, share, reach):
     return kept[labels]
 
 
-def lip_edge(redness, col, row, step, subpixel=False):
+def lip_edge(redness, col, row, step, subpixel=False, profile=None):
     """Patch row of a lip's outer edge at window column `col`: from the lip's inner edge
     at window row `row`, going `step` (+1 down, the lower lip; -1 up), the lip's
     reddest row within its thickest extent, then outward to where the redness is
@@ -165,20 +165,21 @@ def lip_edge(redness, col, row, step, subpixel=False):
     shading on pale lips (franck's lower lip thickness: r -0.02 against the reference).
     The edge is the outer boundary of the last row above halfway, or with `subpixel`
     where the profile crosses halfway between that row's centre and the next's (the
-    same row boundary where it crosses midway; see `SUBPIXEL_LIPS`).
+    same row boundary where it crosses midway; see `SUBPIXEL_LIPS`). profile: the
+    column's `lip_profile` if already computed (both lips read the same column).
     """
     h, w = redness.shape
     if not (0 <= row < h and 0 <= col < w):
         return None
     # plain floats and ranges: the same arithmetic as on the NumPy arrays, without their overhead
-    red = FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1).tolist()
+    red = lip_profile(redness, col) if profile is None else profile
     rows = range(row, h) if step > 0 else range(row, -1, -1)
     near = rows[:int(LIP_REACH * S)]
     if len(near) < 3:
         return None
     lip = max(near, key=red.__getitem__)             # the first reddest, as np.argmax
     lo, hi = int(SKIN_BEYOND * S), int((SKIN_BEYOND + 0.1) * S)
-    beyond = [red[r] for r in rows if lo <= abs(r - lip) < hi]
+    beyond = _rows_between(red, (row, h - 1) if step > 0 else (0, row), lip, lo, hi)
     if len(beyond) < 3:
         return None
     skin = median_of(beyond)
@@ -192,6 +193,21 @@ def lip_edge(redness, col, row, step, subpixel=False):
         inside, beyond_edge = red[rows[k]], red[rows[k + 1]]       # inside > level >= beyond_edge
         return float(rows[k]) + 0.5 + step * (inside - level) / (inside - beyond_edge)
     return float(rows[k]) + (1.0 if step > 0 else 0.0)
+
+
+def lip_profile(redness, col):
+    """The redness profile (H,) list of floats of window column `col` (0 <= col < W): each
+    row's mean over the OPENING_HALF_W columns each side of it, what `lip_edge` reads."""
+    return FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1).tolist()
+
+
+def _rows_between(red, bounds, lip, lo, hi):
+    """The values red[r] of the rows r in `bounds` (first, last) with lo <= |r - lip| < hi
+    (lo >= 0): the two runs either side of `lip`, ascending (the median reads no order)."""
+    first, last = bounds
+    a0, a1 = max(lip - hi + 1, first), min(lip - lo, last)          # above the lip (|r - lip| >= lo)
+    b0, b1 = max(lip + max(lo, 1), first), min(lip + hi - 1, last)  # below it (r = lip once, if lo = 0)
+    return (red[a0:a1 + 1] if a1 >= a0 else []) + (red[b0:b1 + 1] if b1 >= b0 else [])
 
 
 def _cols(img, start, stop):
@@ -295,11 +311,13 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # else the mean lip thickness
     thick_up = (mean[4, 1] - mean[2, 1])
     thick_lo = (mean[3, 1] - mean[5, 1])
+    # both lips' edges read the midline column's one profile
+    profile = lip_profile(below, col - c0) if 0 <= col - c0 < below.shape[1] else None
     if upper_edge:               # the upper lip's edge from its profile, as the lower lip's
-        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1, subpixel)
+        edge = lip_edge(below, col - c0, int(upper_in) - r0 - 1, -1, subpixel, profile)
         top = edge + r0 if edge is not None else top
     out[2] = (uc, top if top is not None and top < upper_in - 0.02 * S else upper_in - thick_up)
-    edge = lip_edge(below, col - c0, int(lower_in) - r0, +1, subpixel)
+    edge = lip_edge(below, col - c0, int(lower_in) - r0, +1, subpixel, profile)
     if edge is not None:
         bot = edge + r0
     elif bot is not None and bot - lower_in > CLOSED_LIP_MAX * thick_lo and lower_in - upper_in < PARTED * S:
