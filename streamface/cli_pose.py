@@ -17,7 +17,8 @@ def add_pose_normalise(p) -> None:
                         "default), or by the thesis's 2-D normalisation of roll and scale only (2d)")
     p.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                    help="where the neutral is re-estimated: head (default: the points with the head's pose taken "
-                        "out, the ramp slowing as the clip goes on) or image (the 2-D points, a 3 s ramp: as before)")
+                        "out, the ramp slowing as the clip goes on; with --pose-normalise 2d the 2-D points, the ramp "
+                        "still slowing) or image (the 2-D points, a 3 s ramp: as before)")
     p.add_argument("--pose-points", choices=("unfiltered", "filtered"), default="unfiltered",
                    help="the head pose solved from the points as measured, then filtered as angles "
                         "(unfiltered, default), or from the temporally filtered points (filtered: "

@@ -262,3 +262,12 @@ def test_rest_neutral_with_known_measures_is_the_neutral_afresh():
 def test_an_unknown_neutral_frame_is_refused():
     with pytest.raises(ValueError, match="neutral_frame"):
         Retargeter(None, neutral_frame="screen")
+
+
+def test_the_ramp_slows_unless_the_neutral_frame_is_the_image():
+    """neutral_frame "head" grows the ramp with the 2-D normalisation too (the neutral is
+    then re-estimated in the 2-D points); "image" keeps the 3 s ramp throughout."""
+    from streamface.temporal.calibrate import RAMP_GROWTH
+    for normalise in ("3d", "2d"):
+        assert Retargeter(None, pose_normalise=normalise).calibration.ramp_growth == RAMP_GROWTH > 0
+        assert Retargeter(None, pose_normalise=normalise, neutral_frame="image").calibration.ramp_growth == 0.0

@@ -133,8 +133,9 @@ class Retargeter:
         the default). neutral_frame: where the adaptive neutral is re-estimated
         and applied once the solver knows the pose, "head" (the points with the pose
         taken out, what the solver reads; the ramp toward a new estimate slows as the
-        stream goes on) or "image" (the 2-D normalised points, a 3 s ramp: the way
-        before); see `temporal.calibrate`."""
+        stream goes on; with pose_normalise "2d" the 2-D points, the ramp still slowing)
+        or "image" (the 2-D normalised points, a 3 s ramp: the way before); see
+        `temporal.calibrate`."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
