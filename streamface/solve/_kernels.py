@@ -69,17 +69,10 @@ def observed_displacement(base, ev, ech, evec, elim, lower, upper, xy, c, verts,
 
 
 @njit(cache=True)
-def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge, b, c, fd_step, first_fd, sweeps,
-                      proj, l1):
-    """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
-    place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
-    differences of step fd_step (within the bounds), then the box-bounded ridge
-    problem min |P (A dc - (b - model(c)))|^2 + sum_j ridge_j (c + dc)_j^2 (+ 2 l1' |c + dc|,
-    l1 (n,) >= 0, see `box_ridge`) solved for c + dc; ridge (n,) each channel's weight. Each
-    row of the model's displacement is weighted by w (2K,), as A0 and b already are.
-    proj: P (2K, 2K), a projection taking out what the solve must not read (see
-    `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
-    `_reference.gauss_newton_step`."""
+def linearised(base, ev, ech, evec, elim, lower, upper, xy, w, A0, b, c, fd_step, first_fd):
+    """(A, r) of a Gauss-Newton step at c (`gauss_newton_step`'s arguments): A0 (2K, n)
+    with its columns first_fd.. re-measured at c by central differences, and the rows'
+    target r = b - model(c) + A c (2K,), each row weighted by w."""
     m, n = A0.shape
     k = xy.shape[0]
     verts = np.empty((k, 3))
@@ -106,6 +99,23 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     for i in range(m):
         for j in range(n):
             r[i] += A[i, j] * c[j]
+    return A, r
+
+
+@njit(cache=True)
+def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge, b, c, fd_step, first_fd, sweeps,
+                      proj, l1):
+    """One Gauss-Newton step of the lsq solver on the real model, c (n,) updated in
+    place: the columns first_fd.. of the Jacobian A0 (2K, n) re-measured at c by central
+    differences of step fd_step (within the bounds), then the box-bounded ridge
+    problem min |P (A dc - (b - model(c)))|^2 + sum_j ridge_j (c + dc)_j^2 (+ 2 l1' |c + dc|,
+    l1 (n,) >= 0, see `box_ridge`) solved for c + dc; ridge (n,) each channel's weight. Each
+    row of the model's displacement is weighted by w (2K,), as A0 and b already are.
+    proj: P (2K, 2K), a projection taking out what the solve must not read (see
+    `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
+    `_reference.gauss_newton_step`."""
+    m, n = A0.shape
+    A, r = linearised(base, ev, ech, evec, elim, lower, upper, xy, w, A0, b, c, fd_step, first_fd)
     if proj.shape[0] > 0:
         A, r = _project(proj, A, r)
     G = np.zeros((n, n))
@@ -127,11 +137,19 @@ def _project(proj, A, r):
     m, n = A.shape
     pa = np.zeros((m, n))
     pr = np.zeros(m)
+    project_columns(proj, A, r, pa, pr, 0)
+    return pa, pr
+
+
+@njit(cache=True)
+def project_columns(proj, A, r, pa, pr, j0):
+    """pa[:, j0:] += P A[:, j0:] and pr += P r, in place, for a projection P (m, m),
+    A (m, n), r (m,): each sum over P's non-zero entries of its row, in order."""
+    m, n = A.shape
     for i in range(m):
         for k in range(m):
             p = proj[i, k]
             if p != 0.0:
                 pr[i] += p * r[k]
-                for j in range(n):
+                for j in range(j0, n):
                     pa[i, j] += p * A[k, j]
-    return pa, pr

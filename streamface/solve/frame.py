@@ -51,6 +51,11 @@ EXPRESSION_POSE_POINTS = ("mouth_r_corner", "mouth_l_corner")
 NORMALISATIONS = ("3d", "2d")
 
 
+def _no_face() -> SolveResult:
+    """The result of a frame without a face: neutral parameters, no confidence."""
+    return SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
+
+
 class FrameSolver:
     """One subject's frames to muscle parameters, against its neutral.
 
@@ -170,13 +175,12 @@ class FrameSolver:
             params (22,) in the channel ranges, confidence (22,) in [0, 1] (0 for the
             channels of a missing part, and all of them without a face), the mouth model.
         """
-        zero = SolveResult(np.zeros(P.N_CHANNELS), np.zeros(P.N_CHANNELS), "vertical")
         if points is None:
-            return zero
+            return _no_face()
         try:
             q = self._normalised(points, pose_points)
         except DegenerateFrame:
-            return zero
+            return _no_face()
         if correct is not None:
             q = correct(q)
         conf = self.missing_parts(q)

@@ -37,6 +37,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
+from streamface.solve._step_kernels import cached_gauss_newton_step, step_constants
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
@@ -213,6 +214,7 @@ class MuscleSolver:
         self._no_l1 = np.zeros(P.N_CHANNELS)
         self.relax = relax
         self._deadzone = deadzone
+        self._steps: dict = {}          # id(proj) -> (proj, pa0, g0): a step's constant part (`_refine`)
 
     def jacobian(self) -> np.ndarray:
         """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
@@ -280,11 +282,23 @@ class MuscleSolver:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
         are re-measured at the current estimate by central differences (one numba
-        kernel; `_reference.gauss_newton_step` is its oracle). proj (2K, 2K): the
-        rows' projection (`_proj`, the mouth's shift taken out, as "lsq"; `_no_proj`,
-        (0, 0), none); l1 (22,): the channels' L1 weights (`box_ridge`); lower,
+        kernel, `_step_kernels.cached_gauss_newton_step`, its constant part computed
+        once; `_kernels.gauss_newton_step` and `_reference.gauss_newton_step` are
+        its oracles). proj (2K, 2K): the rows' projection (`_proj`, the mouth's shift
+        taken out, as "lsq"; `_no_proj`, (0, 0), none); l1 (22,): the channels' L1 weights (`box_ridge`); lower,
         upper (22,): the bounds (a channel held at 0 has both 0)."""
         d = self._observed_deformer
-        K.gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, lower, upper,
-                            self._observed_xy, self._w, self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200,
-                            proj, l1)
+        cached_gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, lower, upper, self._observed_xy, self._w,
+                                 self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200, proj, l1,
+                                 *self._step_constants(proj))
+
+    def _step_constants(self, proj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(pa0, g0) of `_step_kernels.step_constants` for this projection (2K, 2K) or
+        none ((0, 0)), computed once per projection array."""
+        kept = self._steps.get(id(proj))
+        if kept is None or kept[0] is not proj:
+            m, n = self._A.shape
+            pa0, g0 = np.empty((m, n)), np.empty((n, n))
+            step_constants(proj, self._A, SPHINCTERS[0], pa0, g0)
+            kept = self._steps[id(proj)] = (proj, pa0, g0)
+        return kept[1], kept[2]

@@ -1,0 +1,52 @@
+"""The lsq solver's Gauss-Newton step with its constant part computed once
+(`solve._step_kernels`) gives its oracle's numbers to the bit (`_kernels.gauss_newton_step`)."""
+import numpy as np
+import pytest
+
+from streamface import params as P
+from streamface.model.fitting import fit_neutral
+from streamface.solve import _kernels as K
+from streamface.solve._step_kernels import cached_gauss_newton_step, step_constants
+from streamface.solve.solvers import FD_STEP, SPHINCTERS, MuscleSolver
+from streamface.vision.shape import MEAN_SHAPE
+
+
+def _steps(s, b, c, lower, upper, proj, l1):
+    """c after one step of the plain kernel and of the cached one, (2, 22)."""
+    d = s._observed_deformer
+    args = (d._base, d._ev, d._ech, d._evec, d._elim, lower, upper, s._observed_xy, s._w, s._A, s._ridge, b)
+    plain, cached = c.copy(), c.copy()
+    K.gauss_newton_step(*args, plain, FD_STEP, SPHINCTERS[0], 200, proj, l1)
+    m, n = s._A.shape
+    pa0, g0 = np.empty((m, n)), np.empty((n, n))
+    step_constants(proj, s._A, SPHINCTERS[0], pa0, g0)
+    cached_gauss_newton_step(*args, cached, FD_STEP, SPHINCTERS[0], 200, proj, l1, pa0, g0)
+    return plain, cached
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_cached_step_is_the_plain_kernels_step_to_the_bit(model, seed):
+    rng = np.random.default_rng(seed)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE + rng.normal(0, 0.01, MEAN_SHAPE.shape)))
+    truth = rng.uniform(P.LOWER, P.UPPER) * (rng.random(P.N_CHANNELS) < 0.5)
+    b = s._observed_displacement(truth) + rng.normal(0, 0.002, 2 * len(s.observed))
+    start = np.clip(truth + rng.normal(0, 0.1, P.N_CHANNELS), P.LOWER, P.UPPER) * (rng.random(P.N_CHANNELS) < 0.7)
+    lo, hi = P.LOWER.astype(float), P.UPPER.astype(float)
+    l1 = rng.uniform(0, 0.05, P.N_CHANNELS) * np.einsum("ij,ij->j", s._A, s._A)
+    held_lo, held_hi = lo.copy(), hi.copy()                 # a sphincter held at 0 (the relaxed solve)
+    held = P.CHANNEL_INDEX["orbicularis_oris_radial"]
+    held_lo[held] = held_hi[held] = 0.0
+    for proj in (s._proj, s._no_proj):                      # "lsq", "lsq-anchored"
+        for weights, lower, upper in ((np.zeros(P.N_CHANNELS), lo, hi), (l1, lo, hi), (l1, held_lo, held_hi)):
+            plain, cached = _steps(s, b, start, lower, upper, proj, weights)
+            assert np.abs(plain - start).max() > 1e-4              # the step moved
+            assert plain.tobytes() == cached.tobytes()
+
+
+def test_the_solver_takes_its_steps_by_the_cached_kernel_with_constants_kept_per_projection(model):
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
+    first = s._step_constants(s._proj)
+    assert s._step_constants(s._proj)[0] is first[0]          # computed once
+    assert s._step_constants(s._no_proj)[0] is not first[0]
+    pa0, _ = first
+    assert not pa0[:, SPHINCTERS[0]:].any() and pa0[:, :SPHINCTERS[0]].any()
