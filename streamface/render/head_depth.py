@@ -37,9 +37,11 @@ from streamface.points import POINT_INDEX
 #: slopes came out 1.23-1.41 (1.16-1.25 at main's relief 3), their pitch slopes
 #: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod. With the depth read
 #: across the generic face (`ACROSS` "generic", relief `GENERIC_RELIEF`) a pure turn of
-#: a neutral photo read 0.83 (obama.jpg, the widest face: its outline 0.91 eye
-#: distances out) to 1.22 degrees per degree; read across the photo's own face, 1.12-1.27
-#: at 1.8 on the five targets (`pose_sweep.py`), so the turn's relief is 1.8 / 1.16.
+#: a neutral photo read 0.83 (obama.jpg, the widest face: its outline 0.91 eye distances
+#: out against the generic 0.81) to 1.60 (lwbsza_neutral.png) degrees per degree over
+#: seven photos (`benchmarks/pose_sweep.py`, the observer); read across the photo's own
+#: face ("photo") 0.89-1.20 at this relief ("photo-mouth" 0.98-1.21; at 1.8 it read 1.12-1.27
+#: over five of them; docs/pose.md, session 11).
 DRAWN_RELIEF = 1.55
 GENERIC_RELIEF = 1.8
 DRAWN_PITCH_RELIEF = 2.0
