@@ -101,7 +101,7 @@ def render_options(args) -> dict:
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
-            "head_motion": args.head_motion}
+            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth}
 
 
 def photo_target(path: Path, args):
@@ -352,6 +352,8 @@ def main(argv=None) -> int:
                     help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
+    ap.add_argument("--no-lid-depth", action="store_true",
+                    help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")

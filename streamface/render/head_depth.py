@@ -27,6 +27,7 @@ import numpy as np
 
 from streamface.model.face import FaceModel
 from streamface.points import POINT_INDEX
+from streamface.render.lid_depth import upper_lid_ahead
 
 #: The drawn depth's scale when the head turns, and when it nods. MediaPipe's depth is
 #: flatter than its image scale. With the first version's depth map (built from
@@ -113,13 +114,16 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel):
+    def __init__(self, model: FaceModel, lid_ahead: bool = True):
         """model: the target's personal model (fitted from the generic one: its vertex
-        i is the generic vertex i, whose position picks the real depth)."""
+        i is the generic vertex i, whose position picks the real depth); lid_ahead: the
+        upper lids drawn ahead of the lower ones (`render.lid_depth`; False: as before)."""
         generic = model.generic if model.generic is not None else model
         eyes = model.feature_points[[POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]]]
         xy = generic.vertices[:, :2]
         drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
+        if lid_ahead:
+            drawn = drawn + upper_lid_ahead(xy)
         # the outer eye corners stay at the model's depth (the pivot is placed from them)
         self.offset = drawn - drawn[eyes].mean() + model.vertices[eyes, 2].mean() - model.vertices[:, 2]
         self._skin_xy = model.vertices[:, :2]

@@ -73,6 +73,9 @@ class TargetRenderer:
         "real": a photo target is drawn at a real head's depth, turned with its relief
         doubled (`render.head_depth`); "relief": at its model's depth tripled, as before.
         The generic model is always drawn at its own depth.
+    lid_depth : bool
+        With head_depth "real", a photo target's upper lids are drawn ahead of its lower
+        ones (`render.lid_depth`), so a nod does not read as the eyes opening; False: as before.
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
@@ -87,7 +90,8 @@ class TargetRenderer:
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
-                 mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole"):
+                 mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
+                 lid_depth: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -106,7 +110,7 @@ class TargetRenderer:
             self.crop = crop
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
-        self.depth = HeadDepth(model) if target is not None and head_depth == "real" else None
+        self.depth = HeadDepth(model, lid_ahead=lid_depth) if target is not None and head_depth == "real" else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
         self.deformer = Deformer(model)
