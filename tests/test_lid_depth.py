@@ -25,8 +25,8 @@ def test_only_the_skin_above_each_eye_comes_forward():
     assert np.all(upper_lid_ahead(g.vertices[brows, :2]) == 0.0)    # the brows keep their depth
     far = np.array([[0.0, 0.1], [0.0, -0.5], [0.9, 0.05], [-0.9, 0.05], [0.35, 0.3]])
     assert np.all(upper_lid_ahead(far) == 0.0)                      # the bridge, the nose, the temples
-    ys = np.linspace(-0.1, 0.12, 23)
-    rising = upper_lid_ahead(np.c_[np.full(23, -0.346), ys])
+    ys = np.linspace(-0.1, 0.08, 19)                               # up the right eye's middle
+    rising = upper_lid_ahead(np.c_[np.full(19, -0.346), ys])
     assert np.all(np.diff(rising) >= 0) and rising[0] == 0.0 and np.isclose(rising[-1], UPPER_LID_AHEAD)
 
 

@@ -13,9 +13,11 @@ nod reads -0.021 to +0.020 over franck's, cap12's and cap13's clips.
 Here the skin above each eye's corners is drawn UPPER_LID_AHEAD eye distances further
 toward the camera, rising smoothly over the upper lid (LID_RISE above the eye line) and
 fading out beyond the eye (`EYE_REGION`, short of the brows); the corners and everything
-at or below the eye line keep their depth. Constants from the sweeps above (0.03 and
-0.06 on the astronaut: +0.010 / +0.020 and 0.000 / +0.005; 0.05 on all four photos,
-docs/extraction.md). Frontal frames are drawn exactly as before (depth only shows when
+at or below the eye line keep their depth. The same sweeps then read +0.005 / +0.010,
++0.020 / +0.012, +0.003 / +0.006 and +0.023 / +0.015 (the brows within 0.004 of before).
+The constants were chosen on those sweeps and on franck -> astronaut (the region 0.20
+high instead of 0.12 cost its brows' r 0.03-0.04), not on anatomy: see
+docs/extraction.md. Frontal frames are drawn exactly as before (depth only shows when
 the head turns).
 """
 from __future__ import annotations
@@ -30,7 +32,7 @@ UPPER_LID_AHEAD = 0.05
 LID_RISE = 0.06
 #: Each eye's region: centre x (mirrored), half width, half height (eye distances, about
 #: the eye line); full inside FULL_WITHIN of its radius, fading to 0 at its edge.
-EYE_REGION = (0.346, 0.25, 0.20)
+EYE_REGION = (0.346, 0.25, 0.12)
 FULL_WITHIN = 0.75
 
 
