@@ -76,6 +76,9 @@ class TargetRenderer:
         generic face (`head_depth.ACROSS`), the way before; "relief": at its model's depth
         tripled, before that.
         The generic model is always drawn at its own depth.
+    lid_depth : bool
+        With a real head depth, a photo target's upper lids are drawn ahead of its lower
+        ones (`render.lid_depth`), so a nod does not read as the eyes opening; False: as before.
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
@@ -90,7 +93,8 @@ class TargetRenderer:
     def __init__(self, size: tuple[int, int] | None = None, target=None, samples: int = 4, ctx=None,
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
-                 mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole"):
+                 mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
+                 lid_depth: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -110,7 +114,8 @@ class TargetRenderer:
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
         across = {"real-generic": "generic", "real-mouth": "photo-mouth"}.get(head_depth, "photo")
-        self.depth = HeadDepth(model, across) if target is not None and head_depth != "relief" else None
+        self.depth = HeadDepth(model, across, lid_ahead=lid_depth) if target is not None and head_depth != "relief" \
+            else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
         self.deformer = Deformer(model)
