@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
-                                  [--neutral-frame head|image]
+                                  [--neutral-frame head|image] [--rest-gate on|off]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -114,7 +114,8 @@ def photo_target(path: Path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
-    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame}
+    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
+                                                           "rest_gate": args.rest_gate == "on"}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -331,6 +332,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="on",
+                    help="Retargeter's rest_gate (temporal.rest_gate; off: as before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",

@@ -1,7 +1,7 @@
 """Where the solve loses the expression, per measure: a fidelity run's points replayed.
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
-                                       [--replay-method lsq]
+                                       [--replay-method lsq] [--rest-gate on|off]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
 points (`CLIP.npz`) and the observer's own series of the source
@@ -13,13 +13,17 @@ scored against the observer's, r / slope on its measures:
 * solver input: the normalised points the solver is given (pose undone, the
   neutral's drift corrected), i.e. what the extraction and calibration deliver;
 * re-projection, per method: the personal model's feature points deformed by the
-  solved parameters (the fidelity benchmark's stage b*, which this reproduces);
+  solved parameters (without the rest gate), and of the Retargeter's own solve (with
+  it unless --rest-gate off: the fidelity benchmark's stage b*, which this reproduces);
 * the reference's points, 3-D normalised with our own pose (the ceiling of this
   normalisation: what a perfect extractor would give).
 
 Then each re-projection against the solver input itself (the solve's own loss: the
 fidelity benchmark's stage b compares with the extracted points normalised in 2-D,
-which keep the nod the solver's input has had taken out), and the rest frames'
+which keep the nod the solver's input has had taken out), what each re-projection
+leaves of the input per measure (its sd, its share of the input's variance and its r
+with the observer beyond the re-projection: noise, or a motion the channels cannot
+make; `residual_row`), and the rest frames'
 table (`fidelity.py`'s: the reference's rest frames, the share where a mouth or brow
 channel is above 0.3) for the parameters the replay delivered (`--replay-method`,
 after gain and smoothing, what the target is drawn with) and each method's own
@@ -98,24 +102,29 @@ def recording(log: list):
         FrameSolver.solve = solve
 
 
-def replay(clip: str, work: Path, method: str = "lsq") -> dict:
+def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = True) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
-    is drawn with) and the FrameSolver."""
+    is drawn with), (K, 22) the Retargeter's own solve (`FrameResult.solved`: after the
+    rest gate, before gain and smoothing) and the FrameSolver."""
     z = np.load(work / f"{clip}.npz")
     pts, fps = z["points"], float(z["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(clip)))
     ok, frame = cap.read()
     cap.release()
     image = np.zeros_like(frame)
-    rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)))
+    rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
+                    rest_gate=rest_gate)
     rt.extractor = StoredPoints(pts)
     log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
+    raw = delivered.copy()
 
     def keep(results):
         for r in results:
             delivered[r.index] = r.params
+            if r.solved is not None:
+                raw[r.index] = r.solved
         return [r.index for r in results if r.solved is not None]
 
     with recording(log):
@@ -129,7 +138,17 @@ def replay(clip: str, work: Path, method: str = "lsq") -> dict:
     for i, entry in zip(solved, log):
         if entry is not None:
             q[i], rot[i] = entry
-    return {"q": q, "rotation": rot, "params": delivered, "solver": rt.solver}
+    return {"q": q, "rotation": rot, "params": delivered, "raw": raw, "solver": rt.solver}
+
+
+def reproject(res: dict, params: np.ndarray) -> np.ndarray:
+    """(K, 26, 2) the personal model's feature points deformed by `params` (K, 22)."""
+    fs = res["solver"]
+    deformer, out = Deformer(fs.neutral), np.full(res["q"].shape, np.nan)
+    for i, p in enumerate(params):
+        if np.isfinite(p).all():
+            out[i] = deformer.apply(p)[fs.neutral.feature_points, :2]
+    return out
 
 
 def solve_all(res: dict, method: str) -> tuple[np.ndarray, np.ndarray]:
@@ -185,15 +204,38 @@ def row(clip: str, label: str, seen: np.ndarray, q: np.ndarray) -> str:
     return f"| {clip} | {label} | " + " | ".join(cells) + f" | {np.nanmean([a[m]['r'] for m in FIVE]):.2f} |"
 
 
+def residual_row(clip: str, seen: np.ndarray, q: np.ndarray, reprojected: np.ndarray) -> str:
+    """A row of the residuals' table (issue 11 item 3: what the 22 channels cannot
+    express): per measure, what the re-projection leaves of the solver input (input
+    less re-projection, eye distances): its sd, its share of the input's variance, and
+    its r with the observer's own series once both have the re-projection's linear
+    part taken out (near 0 or below: the input's noise, which the channels rightly
+    leave out; clearly above 0: a motion the source made that the channels miss)."""
+    mi, mr = expression_measures(q), expression_measures(reprojected)
+    ok = np.isfinite(mi).all(axis=1) & np.isfinite(mr).all(axis=1) & np.isfinite(seen).all(axis=1)
+    cells = []
+    for j, m in enumerate(MEASURES[:len(FIVE)]):
+        x, y, s = mi[ok, j], mr[ok, j], seen[ok, j]
+        basis = np.c_[y, np.ones_like(y)]
+
+        def beyond(v):                      # v less its least-squares fit on the re-projection
+            return v - basis @ np.linalg.lstsq(basis, v, rcond=None)[0]
+        res = x - y
+        cells.append(f"{res.std():.4f} / {res.var() / x.var():.0%} / {np.corrcoef(beyond(res), beyond(s))[0, 1]:.2f}")
+    return f"| {clip} | " + " | ".join(cells) + " |"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--work", required=True, help="a benchmarks/fidelity.py --work folder")
     ap.add_argument("--clips", default="franck,cap12_edit,cap13_edit2,swiz3n")
     ap.add_argument("--methods", default="lsq,lsq-anchored,thesis")
     ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="on",
+                    help="the Retargeter's rest gate (temporal.rest_gate; off: as before)")
     args = ap.parse_args(argv)
     work = Path(args.work)
-    rest_rows, own_rows = [], []
+    rest_rows, own_rows, residual_rows = [], [], []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
     for clip in args.clips.split(","):
@@ -203,21 +245,30 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work, args.replay_method)
+        res = replay(clip, work, args.replay_method, args.rest_gate == "on")
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))
         print(row(clip, "solver input", seen, res["q"]))
         rest_rows.append(rest_row(clip, f"delivered, {args.replay_method}", rest, res["params"]))
+        rest_rows.append(rest_row(clip, f"the Retargeter's solve, {args.replay_method}", rest, res["raw"]))
+        print(row(clip, f"re-projection, the Retargeter's solve (rest gate {args.rest_gate})", seen,
+                  reproject(res, res["raw"])))
         for method in args.methods.split(","):
             reprojected, params = solve_all(res, method)
             print(row(clip, f"re-projection, {method}", seen, reprojected), flush=True)
             own_rows.append(row(clip, f"re-projection, {method}", expression_measures(res["q"]), reprojected))
+            residual_rows.append(residual_row(f"{clip}, {method}", seen, res["q"], reprojected))
             rest_rows.append(rest_row(clip, f"solved, {method}", rest, params))
     print("\nThe solve's own loss: each re-projection against the solver input (not the observer)\n")
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
     print("\n".join(own_rows))
+    print("\nWhat each re-projection leaves of the solver input: sd (eye distances) / share of the input's "
+          "variance / r with the observer beyond the re-projection\n")
+    print("| clip, method | " + " | ".join(FIVE) + " |")
+    print("|" + "---|" * (len(FIVE) + 1))
+    print("\n".join(residual_rows))
     print("\n| clip | parameters | rest frames (reference) | read as expression (a mouth or brow channel > 0.3) "
           "| strongest such channel at rest, median | most often the strongest (share of rest frames) |")
     print("|---|---|---|---|---|---|")

@@ -263,7 +263,7 @@ def _run_solve(args) -> int:
     r = run_solve(args.source, args.out, args.neutral, args.solver, args.fps, zones=args.zones,
                   calibration_s=args.calibration, fixed_neutral=args.fixed_neutral,
                   pose_normalise=args.pose_normalise, pose_points=args.pose_points, published=args.published,
-                  neutral_frame=args.neutral_frame)
+                  neutral_frame=args.neutral_frame, rest_gate=args.rest_gate == "on")
     warn_if_no_face(args.source, r)
     finished(args.out, r["frames"], r["interrupted"], f"parameters in {r['found']}")
     return exit_code(args.source, r)

@@ -10,7 +10,8 @@ def add_pose(p) -> None:
 
 def add_pose_normalise(p) -> None:
     """--pose-normalise 3d|2d: how expressions are measured free of the head's pose;
-    --neutral-frame head|image: where the adaptive neutral is re-estimated; and
+    --neutral-frame head|image: where the adaptive neutral is re-estimated;
+    --rest-gate on|off: a face part held at rest within the rest's own scatter; and
     --pose-points unfiltered|filtered: the points the head's pose is solved from."""
     p.add_argument("--pose-normalise", choices=("3d", "2d"), default="3d",
                    help="expression measured in the head's own frame, its turn and nod undone (3d, "
@@ -18,6 +19,10 @@ def add_pose_normalise(p) -> None:
     p.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                    help="where the neutral is re-estimated: head (default: the points with the head's pose taken "
                         "out, the ramp slowing as the clip goes on) or image (the 2-D points, a 3 s ramp: as before)")
+    p.add_argument("--rest-gate", choices=("on", "off"), default="on",
+                   help="hold the mouth's (the brows') channels at rest while its measures stay within the scatter "
+                        "of the clip's own rest frames (on, default, once the neutral is re-estimated) or not (off: "
+                        "as before)")
     p.add_argument("--pose-points", choices=("unfiltered", "filtered"), default="unfiltered",
                    help="the head pose solved from the points as measured, then filtered as angles "
                         "(unfiltered, default), or from the temporally filtered points (filtered: "
@@ -33,4 +38,4 @@ def add_pose_options(p) -> None:
 def pose_kwargs(args) -> dict:
     """The parsed pose options as keyword arguments of run_retarget, run_live, run_bench."""
     return {"pose": not args.no_pose, "pose_normalise": args.pose_normalise, "pose_points": args.pose_points,
-            "neutral_frame": args.neutral_frame}
+            "neutral_frame": args.neutral_frame, "rest_gate": args.rest_gate == "on"}

@@ -9,7 +9,7 @@ it):
   lower lip's edge on a row boundary (`EXTRACTOR`);
 - fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
   thesis's exclusive zones (one muscle per vertex);
-- the neutral: the plain median of the first second, kept;
+- the neutral: the plain median of the first second, kept; no rest gate (`temporal.rest_gate`);
 - normalisation (§4.3): translation, roll and scale only; no head pose drawn;
 - parameters (eq. 4.1-4.4): the thesis solver, the lids from it (not from the EAR);
 - synthesis (§4.5): the deformed personal model drawn with its photo, without the
@@ -34,7 +34,7 @@ REACH = "prealign"
 RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False, "mouth_skin": False, "lip_smooth": False}
 #: The command-line options --published sets, as argparse destinations and values.
 OPTIONS = {"solver": "thesis", "zones": "exclusive", "pose_normalise": "2d", "no_pose": True,
-           "fixed_neutral": True, "mouth": "squeezed", "lids": "stretched"}
+           "fixed_neutral": True, "mouth": "squeezed", "lids": "stretched", "rest_gate": "off"}
 
 
 def published_target(target):
@@ -73,7 +73,8 @@ def retargeter_kwargs() -> dict:
     smoothing and calibration length: solver, pose, normalisation, fixed neutral,
     extractor, reach and lids."""
     return {"method": OPTIONS["solver"], "pose": not OPTIONS["no_pose"], "pose_normalise": OPTIONS["pose_normalise"],
-            "adaptive_neutral": not OPTIONS["fixed_neutral"], **retargeter_options(True)}
+            "adaptive_neutral": not OPTIONS["fixed_neutral"], "rest_gate": OPTIONS["rest_gate"] == "on",
+            **retargeter_options(True)}
 
 
 def add_option(p) -> None:

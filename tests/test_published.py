@@ -98,3 +98,4 @@ def test_every_command_with_an_adaptive_neutral_takes_neutral_frame():
     parser = build_parser()
     for argv in (["retarget", "x", "--out", "null"], ["solve", "x", "--out", "p.csv"], ["live"], ["bench", "x"]):
         assert parser.parse_args(argv + ["--neutral-frame", "image"]).neutral_frame == "image"
+        assert parser.parse_args(argv + ["--rest-gate", "off"]).rest_gate == "off"

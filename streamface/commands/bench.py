@@ -24,7 +24,8 @@ from streamface.errors import StreamfaceError
 COMPARE_KEYS = {"solver": ("lsq", "lsq-vshift", "lsq-anchored", "thesis"), "smooth": ("on", "off"), "msaa": ("0", "2", "4", "8"),
                 "zones": ("shared", "exclusive", "overlap"), "lids": ("window", "blob"), "pose": ("on", "off"),
                 "pose_normalise": ("3d", "2d"), "brows": ("track", "band"),
-                "pose_points": ("unfiltered", "filtered"), "published": ("on",), "neutral_frame": ("head", "image")}
+                "pose_points": ("unfiltered", "filtered"), "published": ("on",), "neutral_frame": ("head", "image"),
+                "rest_gate": ("on", "off")}
 
 
 def machine_info(gl_renderer: str) -> dict:
@@ -71,7 +72,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
               pose_normalise: str = "3d", read_ahead: int | None = None, pose_points: str = "unfiltered",
-              neutral_frame: str = "head") -> dict:
+              neutral_frame: str = "head", rest_gate: bool = True) -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -100,7 +101,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
         One of solve.solvers.METHODS ("lsq", "lsq-vshift", "lsq-anchored", "thesis").
     pose : bool
         Render the target with the source's head pose (False: its head stays still).
-    pose_normalise, pose_points, neutral_frame : str
+    pose_normalise, pose_points, neutral_frame : str; rest_gate : bool
         "3d" or "2d" (thesis §4.3), see `FrameSolver`; the others see `Retargeter`.
     read_ahead : int or None
         Frames decoded ahead in a thread, as `io.decode_gate` lets it (0: in the loop; None: `READ_AHEAD`).
@@ -114,7 +115,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     """
     t_start = time.perf_counter()
     defaults = {"pose": "on" if pose else "off", "pose_normalise": pose_normalise, "pose_points": pose_points,
-                "neutral_frame": neutral_frame}
+                "neutral_frame": neutral_frame, "rest_gate": "on" if rest_gate else "off"}
     startup, warm, configs = _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, defaults)
     from streamface.io.live import LatestFrameSource
     from streamface.io.sources import open_source
@@ -181,7 +182,8 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
                         pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"],
-                        pose_points=overrides["pose_points"], neutral_frame=overrides.get("neutral_frame", "head"))
+                        pose_points=overrides["pose_points"], neutral_frame=overrides.get("neutral_frame", "head"),
+                        rest_gate=overrides.get("rest_gate", "on") == "on")
         if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
             rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
                                      brows=overrides.get("brows", "track"))         # brows or the band

@@ -24,7 +24,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
              warmup_s: float = 0.0, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
              vmc: str | None = None, pose: bool = True, pose_normalise: str = "3d",
-             pose_points: str = "unfiltered", neutral_frame: str = "head") -> dict:
+             pose_points: str = "unfiltered", neutral_frame: str = "head", rest_gate: bool = True) -> dict:
     """A camera (or a file paced at its frame rate) drives the target in a window.
 
     Keys in the window: space or c recalibrates the neutral, q or Esc quits.
@@ -33,7 +33,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     ----------
     source : str
         A camera index, or a video file standing in for a camera.
-    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, framing, mouth, lids, vmc, pose, pose_normalise, pose_points, neutral_frame
+    target_photo, target_video, size, side_by_side, msaa, smoothing, zones, framing, mouth, lids, vmc, pose, pose_normalise, pose_points, neutral_frame, rest_gate
         As for `run_retarget`.
     max_seconds : float or None
         Stop after this long.
@@ -66,7 +66,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
     live = LatestFrameSource(src, pace=not source.isdigit())
     rt = Retargeter(renderer, smoothing=smoothing, calibration_frames=max(1, round(calibration_s * src.fps)),
                     side_by_side=side_by_side, live=True, pose=pose, pose_normalise=pose_normalise,
-                    pose_points=pose_points, neutral_frame=neutral_frame)
+                    pose_points=pose_points, neutral_frame=neutral_frame, rest_gate=rest_gate)
     view = LiveView(rt, renderer.render(P.zeros()).copy(), win, live)
     try:
         with ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder, \

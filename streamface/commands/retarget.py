@@ -24,8 +24,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  gain: float = 1.0, calibration_s: float | None = None, fps: float | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
-                 vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True,
-                 pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False, neutral_frame="head") -> dict:
+                 vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True, pose_normalise: str = "3d",
+                 pose_points: str = "unfiltered", published: bool = False, neutral_frame="head", rest_gate=True) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not
@@ -68,8 +68,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         HOST:PORT of an avatar app to send each frame's expression to (VMC protocol, `io.vmc`).
     fixed_neutral : bool
         The plain median of the first `calibration_s` seconds, never re-estimated.
-    pose, pose_normalise, pose_points, neutral_frame : bool, str ("3d" or "2d"), str ("unfiltered" or
-        "filtered"), str ("head" or "image"): the head pose on the target, the neutral's frame; see `Retargeter`.
+    pose, pose_normalise, pose_points, neutral_frame, rest_gate : bool, str ("3d" or "2d"), str ("unfiltered"
+        or "filtered"), str ("head" or "image"), bool: the head pose on the target, the neutral; see `Retargeter`.
     published : bool
         The published method's extractor, reach and drawing too (`streamface.published`).
 
@@ -90,7 +90,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
                         gain, side_by_side, adaptive_neutral=not fixed_neutral, pose=pose,
                         pose_normalise=pose_normalise, pose_points=pose_points, neutral_frame=neutral_frame,
-                        **retargeter_options(published))
+                        rest_gate=rest_gate, **retargeter_options(published))
         write = ResultWriter(sink, recorder, sender, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime, READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)

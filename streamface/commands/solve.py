@@ -18,7 +18,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
               fps: float | None = None, progress: bool | None = None, zones: str = "shared",
               calibration_s: float | None = None, fixed_neutral: bool = False,
               pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False,
-              neutral_frame: str = "head") -> dict:
+              neutral_frame: str = "head", rest_gate: bool = True) -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     The subject's neutral is found as in `streamface retarget` (the least expressive
@@ -53,6 +53,8 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         The points the recorded head pose is solved from, "unfiltered" or "filtered" (see `Retargeter`).
     neutral_frame : str
         Where the adaptive neutral is re-estimated, "head" or "image" (see `Retargeter`).
+    rest_gate : bool
+        Hold a face part at rest within the rest frames' scatter (see `Retargeter`).
     published : bool
         The published method's extractor and reach too (`streamface.published`; the
         command line sets its other options).
@@ -70,7 +72,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
         rt = Retargeter(None, method, Smoothing(None, None, None), neutral,
                         max(1, round(calibration_s * src.fps)),
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones,
-                        pose_points=pose_points, neutral_frame=neutral_frame,
+                        pose_points=pose_points, neutral_frame=neutral_frame, rest_gate=rest_gate,
                         **{**retargeter_options(published), "eyes_from_ear": False})
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)

@@ -116,7 +116,8 @@ class Retargeter:
                  gain: float = 1.0, side_by_side: bool = False, eyes_from_ear: bool = True,
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
-                 extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head"):
+                 extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
+                 rest_gate: bool = True):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -134,10 +135,13 @@ class Retargeter:
         and applied once the solver knows the pose, "head" (the points with the pose
         taken out, what the solver reads; the ramp toward a new estimate slows as the
         stream goes on) or "image" (the 2-D normalised points, a 3 s ramp: the way
-        before); see `temporal.calibrate`."""
+        before); see `temporal.calibrate`. rest_gate: a part's channels are held at
+        rest while its measures stay within the rest frames' own scatter, once the
+        head-frame neutral has been re-estimated (`temporal.rest_gate`; False: as before)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
+        self.rest_gate = rest_gate
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -280,8 +284,8 @@ class Retargeter:
             cal = self.calibration
             r = self.solver.solve(cal.correct(fp.points, time_s), pose_points=fp.points,
                                   correct=lambda q: cal.correct_head(q, time_s))
-            raw = r.params
-            params = np.where(r.confidence > 0, r.params, self._last)
+            raw = cal.gate(r.params) if self.rest_gate else r.params
+            params = np.where(r.confidence > 0, raw, self._last)
         else:
             params = self._last                       # no face: hold the last expression
         t1 = time.perf_counter()

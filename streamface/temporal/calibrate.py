@@ -48,9 +48,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from streamface.params import N_CHANNELS
 from streamface.points import N_POINTS
 from streamface.solve.measures import expression_measures
 from streamface.solve.normalize import DegenerateFrame, normalize_points
+from streamface.temporal.rest_gate import factors, rest_spread
 from streamface.vision.shape import MEAN_SHAPE
 
 #: A typical expression step of each measure (mouth open, width, corner lift, brow r, l).
@@ -128,7 +130,7 @@ def rest_measures(q: np.ndarray) -> np.ndarray:
 
 
 def rest_neutral(q: np.ndarray, share: float = REST_SHARE, measures: np.ndarray | None = None,
-                 whole: np.ndarray | None = None) -> np.ndarray:
+                 whole: np.ndarray | None = None, idx: np.ndarray | None = None) -> np.ndarray:
     """The neutral of a window: the per-point median of its least expressive frames.
 
     Parameters
@@ -139,6 +141,8 @@ def rest_neutral(q: np.ndarray, share: float = REST_SHARE, measures: np.ndarray 
         `rest_measures(q)`, if already known.
     whole : (K,) bool, optional
         Each frame has all its points finite, if already known.
+    idx : (M,) int, optional
+        `rest_frames(q, share, measures=measures)`, if already known.
 
     Returns
     -------
@@ -146,7 +150,7 @@ def rest_neutral(q: np.ndarray, share: float = REST_SHARE, measures: np.ndarray 
         Model units; NaN only where every chosen frame lacks that point. Raises
         ValueError if no frame has finite measures.
     """
-    idx = rest_frames(q, share, measures=measures)
+    idx = rest_frames(q, share, measures=measures) if idx is None else idx
     if idx.size == 0:
         raise ValueError("no frame of the window has the points to measure")
     picked = idx[np.isfinite(q[idx]).all(axis=(1, 2)) if whole is None else whole[idx]]
@@ -209,6 +213,9 @@ class NeutralCalibration:
         self._last_t: float | None = None
         self._first_t: float | None = None
         self._head = False                # re-estimated in the head's frame (`start_head`)
+        # the head-frame window's rest frames' measures: centre and sd (5,), or None
+        self.rest_spread: tuple[np.ndarray, np.ndarray] | None = None
+        self._gate = np.ones(N_CHANNELS)
 
     def fixed(self, neutral_points: np.ndarray) -> None:
         """An explicit neutral (26, 2) image pixels, used as it is (raises DegenerateFrame)."""
@@ -270,7 +277,10 @@ class NeutralCalibration:
             self._whole[new] = np.isfinite(self._window[new]).all(axis=(1, 2))
             self._measured = self._count
         q = self._frames()
-        return rest_neutral(q, measures=self._measures[:len(q)], whole=self._whole[:len(q)])
+        idx = rest_frames(q, measures=self._measures[:len(q)])
+        if self._head and idx.size:       # the rest's scatter, for `gate` (temporal.rest_gate)
+            self.rest_spread = rest_spread(self._measures[idx])
+        return rest_neutral(q, measures=self._measures[:len(q)], whole=self._whole[:len(q)], idx=idx)
 
     def estimate_now(self) -> bool:
         """Make the first estimate from the frames so far (at the end of a short source);
@@ -327,6 +337,7 @@ class NeutralCalibration:
         if self._trusted or not self.adaptive:
             return
         self._head = True
+        self.rest_spread = None
         self._count = self._measured = self._since_update = 0
         self.solver_neutral = self._target = self._in_use = np.asarray(neutral, float).copy()
 
@@ -338,7 +349,16 @@ class NeutralCalibration:
             return q
         self._keep(np.asarray(q, float))
         self._ramp(time_s)
+        if self.rest_spread is not None:
+            self._gate = factors(rest_measures(q[None])[0], *self.rest_spread)
         return q + np.nan_to_num(self.solver_neutral - self._in_use)
+
+    def gate(self, params: np.ndarray) -> np.ndarray:
+        """The last `correct_head` frame's parameters (22,) with each part's channels
+        taken at its factor (`temporal.rest_gate.factors`: 0 while the part's measures
+        stay within the rest's scatter); unchanged (a copy) before there is a rest
+        scatter (the first re-estimate in the head's frame)."""
+        return params * self._gate if self.rest_spread is not None else params.copy()
 
     @property
     def in_use(self) -> np.ndarray | None:
