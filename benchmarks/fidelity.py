@@ -332,8 +332,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
-    ap.add_argument("--rest-gate", choices=("on", "off"), default="on",
-                    help="Retargeter's rest_gate (temporal.rest_gate; off: as before)")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
+                    help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",

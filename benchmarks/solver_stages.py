@@ -14,7 +14,7 @@ scored against the observer's, r / slope on its measures:
   neutral's drift corrected), i.e. what the extraction and calibration deliver;
 * re-projection, per method: the personal model's feature points deformed by the
   solved parameters (without the rest gate), and of the Retargeter's own solve (with
-  it unless --rest-gate off: the fidelity benchmark's stage b*, which this reproduces);
+  it with --rest-gate on: the fidelity benchmark's stage b*, which this reproduces);
 * the reference's points, 3-D normalised with our own pose (the ceiling of this
   normalisation: what a perfect extractor would give).
 
@@ -102,7 +102,7 @@ def recording(log: list):
         FrameSolver.solve = solve
 
 
-def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = True) -> dict:
+def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
@@ -231,8 +231,8 @@ def main(argv=None) -> int:
     ap.add_argument("--clips", default="franck,cap12_edit,cap13_edit2,swiz3n")
     ap.add_argument("--methods", default="lsq,lsq-anchored,thesis")
     ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
-    ap.add_argument("--rest-gate", choices=("on", "off"), default="on",
-                    help="the Retargeter's rest gate (temporal.rest_gate; off: as before)")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
+                    help="the Retargeter's rest gate (temporal.rest_gate; off, the default: none)")
     args = ap.parse_args(argv)
     work = Path(args.work)
     rest_rows, own_rows, residual_rows = [], [], []

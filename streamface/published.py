@@ -9,7 +9,7 @@ it):
   lower lip's edge on a row boundary (`EXTRACTOR`);
 - fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
   thesis's exclusive zones (one muscle per vertex);
-- the neutral: the plain median of the first second, kept; no rest gate (`temporal.rest_gate`);
+- the neutral: the plain median of the first second, kept (no `temporal.rest_gate`);
 - normalisation (§4.3): translation, roll and scale only; no head pose drawn;
 - parameters (eq. 4.1-4.4): the thesis solver, the lids from it (not from the EAR);
 - synthesis (§4.5): the deformed personal model drawn with its photo, without the

@@ -6,7 +6,7 @@ from streamface.solve.normalize import normalize_points
 from streamface.temporal import rest_gate as G
 from streamface.temporal.calibrate import NeutralCalibration, rest_measures
 
-from test_calibrate import FPS, face_points
+from test_calibrate import FPS, face_points, retarget, smiling_clip  # noqa: F401  (a fixture)
 
 BROWS = [i for i, n in enumerate(P.CHANNELS) if n.startswith(("frontalis", "corrugator"))]
 EYES = [i for i, n in enumerate(P.CHANNELS) if n.startswith("orbicularis_oculi")]
@@ -92,3 +92,21 @@ def test_a_trusted_neutral_is_never_gated():
     params = np.full(P.N_CHANNELS, 0.4)
     assert cal.rest_spread is None
     np.testing.assert_array_equal(cal.gate(params), params)
+
+
+def test_the_retargeter_takes_a_parts_channels_at_the_gates_factor_only_when_asked(smiling_clip):
+    """A rendered clip (a smile for a second, then at rest) with a 1 s first estimate,
+    without the channels' filter: the solve does not depend on the gate, so the gated
+    run's mouth and brow channels are the plain run's times a factor in [0, 1] (and
+    the eyes the same), below 1 somewhere once the head-frame neutral is re-estimated;
+    off is the default."""
+    plain = retarget(smiling_clip, calibration_frames=FPS)
+    assert not retarget.last.rest_gate
+    gated = retarget(smiling_clip, calibration_frames=FPS, rest_gate=True)
+    assert retarget.last.calibration.rest_spread is not None
+    parts = MOUTH + BROWS
+    assert (np.abs(gated[:, parts]) <= np.abs(plain[:, parts]) + 1e-12).all()
+    assert (np.sign(gated[:, parts]) * np.sign(plain[:, parts]) >= 0).all()
+    np.testing.assert_array_equal(gated[:, EYES], plain[:, EYES])
+    np.testing.assert_array_equal(gated[:FPS // 2], plain[:FPS // 2])    # no rest scatter yet
+    assert (np.abs(gated[:, parts]) < np.abs(plain[:, parts]) - 0.05).any()

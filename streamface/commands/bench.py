@@ -72,7 +72,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
               json_out: Path | None = None, realtime: bool = False, compare: str | None = None,
               sink_delay_ms: float = 0.0, size=(512, 512), msaa: int = 0, solver: str = "lsq", pose: bool = True,
               pose_normalise: str = "3d", read_ahead: int | None = None, pose_points: str = "unfiltered",
-              neutral_frame: str = "head", rest_gate: bool = True) -> dict:
+              neutral_frame: str = "head", rest_gate: bool = False) -> dict:
     """Run the pipeline on a source into a null sink and measure every stage.
 
     Parameters
@@ -183,7 +183,7 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
                         pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"],
                         pose_points=overrides["pose_points"], neutral_frame=overrides.get("neutral_frame", "head"),
-                        rest_gate=overrides.get("rest_gate", "on") == "on")
+                        rest_gate=overrides.get("rest_gate", "off") == "on")
         if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
             rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
                                      brows=overrides.get("brows", "track"))         # brows or the band

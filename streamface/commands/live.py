@@ -24,7 +24,7 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
              msaa: int = 0, smoothing: Smoothing | None = None, window: bool = True,
              warmup_s: float = 0.0, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
              vmc: str | None = None, pose: bool = True, pose_normalise: str = "3d",
-             pose_points: str = "unfiltered", neutral_frame: str = "head", rest_gate: bool = True) -> dict:
+             pose_points: str = "unfiltered", neutral_frame: str = "head", rest_gate: bool = False) -> dict:
     """A camera (or a file paced at its frame rate) drives the target in a window.
 
     Keys in the window: space or c recalibrates the neutral, q or Esc quits.

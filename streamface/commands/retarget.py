@@ -25,7 +25,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True, pose_normalise: str = "3d",
-                 pose_points: str = "unfiltered", published: bool = False, neutral_frame="head", rest_gate=True) -> dict:
+                 pose_points: str = "unfiltered", published: bool = False, neutral_frame="head", rest_gate=False) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
     A camera is read through a newest-frame grabber: stale frames are dropped, not

@@ -18,7 +18,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
               fps: float | None = None, progress: bool | None = None, zones: str = "shared",
               calibration_s: float | None = None, fixed_neutral: bool = False,
               pose_normalise: str = "3d", pose_points: str = "unfiltered", published: bool = False,
-              neutral_frame: str = "head", rest_gate: bool = True) -> dict:
+              neutral_frame: str = "head", rest_gate: bool = False) -> dict:
     """Raw (unsmoothed) muscle parameters of every frame of a source, into a CSV.
 
     The subject's neutral is found as in `streamface retarget` (the least expressive

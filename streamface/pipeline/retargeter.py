@@ -117,7 +117,7 @@ class Retargeter:
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
-                 rest_gate: bool = True):
+                 rest_gate: bool = False):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -138,7 +138,8 @@ class Retargeter:
         or "image" (the 2-D normalised points, a 3 s ramp: the way before); see
         `temporal.calibrate`. rest_gate: a part's channels are held at rest while its
         measures stay within the rest frames' own scatter, once the neutral has been
-        re-estimated in the head's frame (`temporal.rest_gate`; False: as before)."""
+        re-estimated in the head's frame (`temporal.rest_gate`; off by default: it costs
+        small motions' slopes, docs/fidelity.md)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame

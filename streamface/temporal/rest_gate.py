@@ -18,8 +18,14 @@ channels; noise that moves channels without leaving that scatter is drawn at res
 The eyes' channels are not gated (their lids come from the EAR). Before the first
 re-estimate (a file's first 2 x 10 s, a camera's first 2 s; GRID's 3 s clip never) and
 for a trusted neutral (`--neutral IMAGE`, the published method's fixed neutral) there
-is no rest scatter and nothing is gated. `Retargeter(rest_gate=False)` (`--rest-gate
-off`) turns it off.
+is no rest scatter and nothing is gated.
+
+Off by default (`Retargeter(rest_gate=True)`, `--rest-gate on` turns it on): rendered
+over the six fidelity runs it kept every run's mean r (5) and took franck's rest frames
+read as expression 50.0% -> 38.1% (cap12 26.8% -> 21.1%), but a part's motion within 2
+sds of its rest scatter is drawn smaller, and the observer read the target's width and
+corner-lift slopes 0.02-0.09 lower (franck-self's corner lift 0.62 -> 0.57, cap12's
+corner lift r 0.55 -> 0.47; docs/fidelity.md, "The rest gate").
 """
 from __future__ import annotations
 
