@@ -7,7 +7,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
 from streamface.model.fitting import fit_neutral
 from streamface.points import POINT_INDEX
-from streamface.render.mouth_skin import ABOVE, REACH, MouthSkin
+from streamface.render.mouth_skin import ABOVE, OUTLINE_MARGIN, REACH, MouthSkin
 from streamface.vision.shape import MEAN_SHAPE
 
 
@@ -37,11 +37,28 @@ def test_a_stretch_carries_the_skin_beside_the_corners_out_with_them(model):
     assert (np.abs(own) < 0.3 * abs(corner)).sum() >= 4             # the muscles leave most of it behind
     assert np.all(now <= weight * (1 - 2 * s) * corner + 1e-9)      # carried: at least its share of the way
     assert np.all(now <= np.minimum(own, 0) + 1e-9)                  # and never less far than its own
-    lips = np.concatenate([model.rows[n] for n in model.rows if n.startswith("lip_")] + [model.rows["outline"]])
+    lips = np.concatenate([model.rows[n] for n in model.rows if n.startswith("lip_")])
     kept = np.r_[lips, model.feature_points]
-    assert np.array_equal(carried[kept], stretched[kept])            # lips, outline and points stay
+    assert np.array_equal(carried[kept], stretched[kept])            # lips and points stay
     others = np.setdiff1d(np.arange(len(rest)), skin.vertices)
     assert np.array_equal(carried[others], stretched[others])
+
+
+def test_the_outline_beside_the_mouth_is_carried_unless_held(model):
+    stretched = Deformer(model).apply(P.from_dict({"orbicularis_oris_radial": -1.0}))
+    outline = np.asarray(model.rows["outline"])
+    carried = MouthSkin(model).apply(stretched.copy())
+    rest = model.vertices
+    r = rest[_corner(model, "r")]
+    near = outline[np.linalg.norm(rest[outline, :2] - r[:2], axis=1) < 0.8 * REACH]
+    assert len(near) >= 1
+    assert np.all(carried[near, 0] < stretched[near, 0] - 1e-4)      # out with the right corner
+    held = MouthSkin(model, outline=False)
+    assert not np.isin(outline, held.vertices).any()
+    edge = rest[outline, :2]
+    to_edge = np.linalg.norm(rest[held.vertices, None, :2] - edge[None], axis=2).min(axis=1)
+    assert np.all(held.weights <= to_edge / OUTLINE_MARGIN + 1e-9)  # fading to nothing at it
+    assert np.array_equal(held.apply(stretched.copy())[outline], stretched[outline])
 
 
 def test_the_carry_ends_at_its_reach_and_spares_the_nose(model):
