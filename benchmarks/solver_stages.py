@@ -155,17 +155,14 @@ def solve_all(res: dict, method: str) -> tuple[np.ndarray, np.ndarray]:
     """(K, 26, 2) re-projection of each solved frame's parameters by `method`, and
     those parameters (K, 22) (NaN where not solved)."""
     fs = res["solver"]
-    solver, deformer = MuscleSolver(fs.neutral), Deformer(fs.neutral)
+    solver = MuscleSolver(fs.neutral)
     verts = np.empty_like(fs.neutral.vertices)
-    out = np.full(res["q"].shape, np.nan)
-    params = np.full((len(out), P.N_CHANNELS), np.nan)
+    params = np.full((len(res["q"]), P.N_CHANNELS), np.nan)
     for i, q in enumerate(res["q"]):
         if np.isfinite(q).all():
             fs.fitter.fit(q, out=verts)
-            r = solver.solve(verts, method, mouth_model(fs.neutral_points, q))     # §4.2's choice, as FrameSolver
-            params[i] = r.params
-            out[i] = deformer.apply(r.params)[fs.neutral.feature_points, :2]
-    return out, params
+            params[i] = solver.solve(verts, method, mouth_model(fs.neutral_points, q)).params   # §4.2's choice, as FrameSolver
+    return reproject(res, params), params
 
 
 def rest_row(clip: str, label: str, rest: np.ndarray, params: np.ndarray) -> str:
@@ -214,7 +211,7 @@ def residual_row(clip: str, seen: np.ndarray, q: np.ndarray, reprojected: np.nda
     mi, mr = expression_measures(q), expression_measures(reprojected)
     ok = np.isfinite(mi).all(axis=1) & np.isfinite(mr).all(axis=1) & np.isfinite(seen).all(axis=1)
     cells = []
-    for j, m in enumerate(MEASURES[:len(FIVE)]):
+    for j in range(len(FIVE)):
         x, y, s = mi[ok, j], mr[ok, j], seen[ok, j]
         basis = np.c_[y, np.ones_like(y)]
 

@@ -22,8 +22,9 @@ def add_pose_normalise(p) -> None:
                         "still slowing) or image (the 2-D points, a 3 s ramp: as before)")
     p.add_argument("--rest-gate", choices=("on", "off"), default="off",
                    help="hold the mouth's (the brows') channels at rest while its measures stay within the scatter "
-                        "of the clip's own rest frames, once the neutral is re-estimated (on: fewer rest faces read "
-                        "as expression, small motions drawn smaller), or not (off, default)")
+                        "of the clip's own rest frames, once the neutral is re-estimated in the head's frame (on: fewer "
+                        "rest faces read as expression, small motions drawn smaller; no effect with --neutral, "
+                        "--fixed-neutral, --neutral-frame image or --pose-normalise 2d), or not (off, default)")
     p.add_argument("--pose-points", choices=("unfiltered", "filtered"), default="unfiltered",
                    help="the head pose solved from the points as measured, then filtered as angles "
                         "(unfiltered, default), or from the temporally filtered points (filtered: "

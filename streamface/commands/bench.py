@@ -182,8 +182,8 @@ def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, default
         rt = Retargeter(renderer, overrides.get("solver", solver), Smoothing() if s == "on" else
                         Smoothing(None, None, None), calibration_frames=max(1, warmup // 2), live=realtime,
                         pose=overrides["pose"] == "on", pose_normalise=overrides["pose_normalise"],
-                        pose_points=overrides["pose_points"], neutral_frame=overrides.get("neutral_frame", "head"),
-                        rest_gate=overrides.get("rest_gate", "off") == "on")
+                        pose_points=overrides["pose_points"], neutral_frame=overrides["neutral_frame"],
+                        rest_gate=overrides["rest_gate"] == "on")
         if "lids" in overrides or "brows" in overrides:   # the eyes' own windows or the patch finder's
             rt.extractor = Extractor(lids=overrides.get("lids", "window"),          # lids; the tracked
                                      brows=overrides.get("brows", "track"))         # brows or the band

@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface import params as P
+from streamface.solve.solvers import BROW_CHANNELS
 
 #: The factor's ramp, in the rest frames' sds of a part's farthest measure.
 GATE_FROM = 0.5
@@ -41,9 +42,8 @@ GATE_FULL = 2.0
 MIN_SD = 1e-3
 #: The measures of each part (columns of `rest_measures`) and the channels they gate.
 PART_MEASURES = {"mouth": (0, 1, 2), "brows": (3, 4)}
-_BROWS = np.array([n.startswith(("frontalis", "corrugator")) for n in P.CHANNELS])
 _EYES = np.array([n.startswith("orbicularis_oculi") for n in P.CHANNELS])
-PART_CHANNELS = {"mouth": ~_BROWS & ~_EYES, "brows": _BROWS}
+PART_CHANNELS = {"mouth": ~BROW_CHANNELS & ~_EYES, "brows": BROW_CHANNELS}
 
 
 def rest_spread(measures: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
