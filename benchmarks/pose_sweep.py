@@ -1,7 +1,7 @@
 """What the observer reads of a commanded head pose: the render's own pose gain and crosstalk.
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
-                                                     [--head-depth real|real-mouth|real-generic|relief]
+                                                     [--head-depth real|real-mouth|real-generic|relief] [--no-lid-depth]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
@@ -132,7 +132,8 @@ def render(args) -> int:
     target = load_sweep_target(args.target)
     if target is None:
         return 2
-    synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion, head_depth=args.head_depth)
+    synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion, head_depth=args.head_depth,
+                           lid_depth=not args.no_lid_depth)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -244,6 +245,8 @@ def main(argv=None) -> int:
                    help="TargetRenderer's head_motion (render.posed.HEAD_MOTIONS)")
     r.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
                    help="TargetRenderer's head_depth (render.head_depth.ACROSS: real-generic is the way before)")
+    r.add_argument("--no-lid-depth", action="store_true",
+                   help="the upper lids drawn as deep as the lower ones (TargetRenderer's lid_depth=False)")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")
