@@ -6,7 +6,7 @@ it):
 
 - extraction (§3.4): the patch finder's lids and brow bands, the mouth's corners and
   upper lip by the lips' colour, parted corners at the dark wedge, no teeth cue, the
-  lower lip's edge on a row boundary (`EXTRACTOR`);
+  lower lip's edge on a row boundary, the lips' line through every column (`EXTRACTOR`);
 - fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
   thesis's exclusive zones (one muscle per vertex);
 - the neutral: the plain median of the first second, kept;
@@ -27,7 +27,8 @@ from dataclasses import replace
 
 #: `Extractor` keyword arguments of the published extraction.
 EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe_brows": False,
-             "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False, "subpixel_lips": False}
+             "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False, "subpixel_lips": False,
+             "line_inside": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).

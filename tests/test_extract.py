@@ -113,6 +113,22 @@ def test_a_fading_line_ends_where_it_is_still_dark():
     assert ended[0][0] == pytest.approx(30.5, abs=1) and ended[1][0] == pytest.approx(89.5, abs=1)
 
 
+def test_the_lips_line_leaves_out_shading_running_out_of_its_window():
+    # a faint line between the lips (rows 12-14) and, beyond its left end, a moustache
+    # darkening up to the window's top row (10): the plain walk steps onto it (a jump
+    # within its step) and ends there; inside the window, the line ends where it does
+    from streamface.vision import mouth
+    gray = np.full((40, 120), 180, np.uint8)
+    gray[12:15, 40:90] = 140                           # the line, contrast 40
+    for r in range(8, 16):                             # the moustache: darker towards the top
+        gray[r, 20:40] = 90 + 8 * (r - 8)
+    plain = mouth.walk_dark_band(gray, 5, 115, 65, 10, 30, keep=0.3, end_share=0.6)
+    inside = mouth.walk_dark_band(gray, 5, 115, 65, 10, 30, keep=0.3, end_share=0.6, inside=True)
+    assert plain[0][0] < 30 and plain[0][1] == pytest.approx(10.5)     # onto the moustache, the window's top row
+    assert inside[0][0] == pytest.approx(40.5, abs=1) and inside[1][0] == pytest.approx(89.5, abs=1)
+    assert inside[0][1] == pytest.approx(13.5, abs=0.5)
+
+
 @needs_data
 def test_a_closed_mouth_photo_gives_a_closed_mouth():
     # franck's neutral photo: weakly red lips, a chin nearly as red; the torn target

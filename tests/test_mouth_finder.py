@@ -193,7 +193,7 @@ def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
         g = np.clip(g, 0, 255).astype(np.uint8)
         args = (g, rng.uniform(-5, 20), rng.uniform(40, 95), rng.uniform(30, 60), int(rng.integers(5, 25)),
                 int(rng.integers(30, 58)), float(rng.choice([0.3, 0.5])), int(rng.integers(1, 4)),
-                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])))
+                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])), bool(rng.integers(2)))
         got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
         assert (got is None and want is None) or (got is not None and want is not None and
                                                   np.array_equal(np.array(got), np.array(want))), k

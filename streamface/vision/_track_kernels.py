@@ -173,12 +173,14 @@ def _first_argmax(values, idx):
 
 
 @njit(cache=True)
-def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px, end_share, central_px, out):
+def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px, end_share, central_px, inside, out):
     """`mouth.walk_dark_band` after its int() of the bounds, in one call: the band over
     columns c0..c1 (inclusive) and rows v0..v1 (`_kernels.column_band_minima`), its
     darkest column within `central_px` of `centre_col`, the walk (`_finder_kernels.walk_band`)
-    and the ends' return to `end_share` of their side's darkest. out (4,) = left (u, v),
-    right (u, v). Returns 1 (found), 0 (none) or -1 (a NaN contrast, or no end column:
+    and the ends' return to `end_share` of their side's darkest; with `inside`, a column
+    whose darkest row is the window's first or last is no part of the band (neither the
+    start nor strong), unless no central column's is inside (the line itself along the
+    window's edge: every column as without it). out (4,) = left (u, v), right (u, v). Returns 1 (found), 0 (none) or -1 (a NaN contrast, or no end column:
     the caller's NumPy way decides, raising where it raised)."""
     n = c1 - c0 + 1
     if n < 3:
@@ -189,12 +191,21 @@ def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px,
     for k in range(n):
         if contrast[k] != contrast[k]:
             return -1
+    inner = np.ones(n, np.bool_)
+    if inside:
+        top, bottom = max(v0, 1), min(v1, gray.shape[0] - 1) - 1     # the rows the profiles cover
+        for k in range(n):
+            inner[k] = rows[k] != top and rows[k] != bottom
     m = 0
     central = np.empty(n, np.int64)
-    for k in range(n):
-        if abs((c0 + k) - centre_col) < central_px:
-            central[m] = k
-            m += 1
+    for attempt in range(2 if inside else 1):
+        for k in range(n):
+            if abs((c0 + k) - centre_col) < central_px and inner[k]:
+                central[m] = k
+                m += 1
+        if m > 0:
+            break
+        inner[:] = True             # no central column inside: the line runs along the window's edge
     if m == 0:
         return 0
     ic = _first_argmax(contrast, central[:m])
@@ -202,14 +213,16 @@ def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px,
         return 0
     strong = np.empty(n, np.bool_)
     for k in range(n):
-        strong[k] = contrast[k] > keep * contrast[ic]
+        strong[k] = contrast[k] > keep * contrast[ic] and inner[k]
     a, b = walk_band(strong, rows, ic, max_gap, max_step_px)
     if end_share > 0:
-        left_max, right_max = contrast[a], contrast[ic]
+        left_max, right_max = contrast[a], contrast[ic]        # the strong columns' darkest
         for k in range(a, ic + 1):
-            left_max = max(left_max, contrast[k])
+            if strong[k]:
+                left_max = max(left_max, contrast[k])
         for k in range(ic, b + 1):
-            right_max = max(right_max, contrast[k])
+            if strong[k]:
+                right_max = max(right_max, contrast[k])
         na, nb = -1, -1             # (none: only where keep >= 1 or end_share > 1; NumPy's way raises)
         for k in range(a, ic + 1):
             if strong[k] and contrast[k] >= end_share * left_max:

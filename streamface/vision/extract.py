@@ -93,7 +93,7 @@ class Extractor:
                  offsets: np.ndarray | None = None, lid_gain: float | None = None, lids: str = "window",
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
-                 subpixel_lips: bool = mouth.SUBPIXEL_LIPS):
+                 subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -117,7 +117,9 @@ class Extractor:
         of the lips' "colour" (the earlier way). teeth_opening: teeth open the mouth too,
         bright under a pale upper lip or between two dark lines (`mouth_opening`); False:
         the redness's and the darkness's openings only, the earlier way. subpixel_lips: the outer
-        lips' edges between rows (`mouth.SUBPIXEL_LIPS`); False: on row boundaries, the earlier way."""
+        lips' edges between rows (`mouth.SUBPIXEL_LIPS`); False: on row boundaries, the earlier way.
+        line_inside: the lips' line only through columns whose darkest row lies inside its
+        window (`mouth.LINE_INSIDE`); False: every column's darkest row, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -129,7 +131,8 @@ class Extractor:
             if value not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
         # find_mouth's options after its expected points
-        self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening), bool(subpixel_lips))
+        self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
+                               bool(subpixel_lips), bool(line_inside))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's

@@ -38,6 +38,18 @@ PARTED = 0.05                             # lips this far apart (model units) sh
 #: Stage (a) corner lift r up on 10 of the 14 clips, by 0.007 on the mean of the 13
 #: besides franck (bbaf2n 0.50 -> 0.54), down on brbk7n (0.01) and lrwp9a (0.03).
 SUBPIXEL_LIPS = True
+#: The line between the lips only where a column's darkest row lies inside the line's
+#: window (`walk_dark_band`'s `inside`): a darkest row on the window's first or last row
+#: is shading running out of it, a moustache's edge above or the lower lip's shadow
+#: below, not a band. On swiz3n (GRID: a moustache over a dark upper lip, the closed
+#: mouth's line faint) the walk took such columns: the line's length jumped between
+#: 5 and 71 patch pixels from frame to frame (the colour's 31-40), and the corners
+#: between the cues; stage (a) width r 0.35 -> 0.74. Not while the expected opening is
+#: `LINE_INSIDE_OPEN` (model units) or more: a wide-open mouth's dark opening fills the
+#: window (cap13's width r fell 0.62 -> 0.56 with the rule on open mouths too). False:
+#: every column's darkest row, the earlier way (the published method's).
+LINE_INSIDE = True
+LINE_INSIDE_OPEN = 0.12
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -66,25 +78,28 @@ _MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
 
 
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                   end_share=0.0):
+                   end_share=0.0, inside=False):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
     darkest column near `centre_col`, walked outward while each column's darkest row
     stays dark (contrast above `keep` times the start's) and continuous (within
     `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
     each end then comes back to the outermost column at that share of its side's
-    darkest contrast.
+    darkest contrast; with `inside`, a column whose darkest row is the window's first or
+    last row is no part of the band (shading running out of the window; see `LINE_INSIDE`),
+    unless no column near `centre_col` has its darkest row inside (then every column).
     Returns ((u, v) left end, (u, v) right end) or None. In one kernel
     (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
     ends = np.empty(4)
     found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
-                              max_step * S, end_share, 0.1 * S, ends)
+                              max_step * S, end_share, 0.1 * S, bool(inside), ends)
     if found >= 0:
         return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
-    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share)
+    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share,
+                                    inside)
 
 
 def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                             end_share=0.0):
+                             end_share=0.0, inside=False):
     """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
@@ -92,27 +107,38 @@ def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max
     rows = np.empty(len(cols))
     contrast = np.empty(len(cols))
     K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, int(v0), int(v1), rows, contrast)
-    central = np.flatnonzero(np.abs(cols - centre_col) < 0.1 * S)
+    inner = np.ones(len(cols), bool)
+    if inside:                   # the darkest row on the profiles' first or last row: no band there
+        inner = (rows != max(int(v0), 1)) & (rows != min(int(v1), gray.shape[0] - 1) - 1)
+    near = np.abs(cols - centre_col) < 0.1 * S
+    if not (near & inner).any():     # the line itself along the window's edge: every column
+        inner[:] = True
+    central = np.flatnonzero(near & inner)
     if central.size == 0:
         return None
     ic = central[np.argmax(contrast[central])]
     if contrast[ic] < 6:
         return None
-    strong = contrast > keep * contrast[ic]
+    strong = (contrast > keep * contrast[ic]) & inner
     a, b = FK.walk_band(strong, rows, int(ic), max_gap, max_step * S)
     if end_share > 0:
         # each end back to the outermost column still at end_share of that side's
         # darkest: the band fades out past its ends (a mouth's line into the cheeks)
         left, right = contrast[a:ic + 1], contrast[ic:b + 1]
-        a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left.max()))[0])
-        b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right.max()))[-1])
+        left_max, right_max = left[strong[a:ic + 1]].max(), right[strong[ic:b + 1]].max()   # the strong columns'
+        a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left_max))[0])
+        b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right_max))[-1])
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
 
 
-def _dark_line(gray, mean, v0, v1):
-    """The line between the lips (see `walk_dark_band`)."""
+def _dark_line(gray, mean, v0, v1, inside=False):
+    """The line between the lips (see `walk_dark_band`); `inside` (see `LINE_INSIDE`): only
+    columns whose darkest row lies inside the window, while the expected opening is under
+    `LINE_INSIDE_OPEN`."""
+    inside = inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S
     return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
-                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE)
+                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE,
+                          inside=inside)
 
 
 def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
@@ -241,7 +267,8 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
 
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
-               parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False):
+               parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
+               line_inside: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -259,7 +286,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     lines, `mouth_opening._teeth_opening` and `_teeth_between_lines`; False: the
     redness's and the darkness's gaps only, the earlier way, which photo targets keep);
     `subpixel`: the outer lips' edges between rows (`lip_edge`; the video extractor's
-    `SUBPIXEL_LIPS`; photo targets keep the row boundaries).
+    `SUBPIXEL_LIPS`; photo targets keep the row boundaries); `line_inside`: the line's
+    columns only where their darkest row lies inside its window (`LINE_INSIDE`).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -268,7 +296,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     lips, r0, c0 = _lip_blob(redness, expect)
     redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
-    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S))
+    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside)
     lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
     chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners)
     if chosen is None:
