@@ -276,3 +276,22 @@ def test_one_dark_line_between_red_lips_is_no_teeth():
     flat = gray.copy()
     flat[12:19] = 100
     assert MO._teeth_between_lines(*MO.midline_profiles(red, flat, 4), 19) is None
+
+
+def test_the_colours_corners_take_the_lines_height():
+    # the lips' colour (window rows 5-20 at patch row 100, its end columns' mean row
+    # 16: the redder lower lip's) much wider than a short line between the lips: the
+    # colour gives the corners; with on_line at the line's ends' height, unless the
+    # line is tilted
+    from streamface.vision.mouth import _corners
+    lips = np.zeros((30, 80), bool)
+    lips[5:21, 10:71] = True
+    ends = (10, 70, 16.0, 16.0)
+    line = ((75.5, 112.5), (105.5, 112.0))
+    plain = _corners(lips, line, ends, 100, 50, 112.0, "line")
+    level = _corners(lips, line, ends, 100, 50, 112.0, "line", on_line=True)
+    assert plain[:2] == ((60.5, 116.5), (120.5, 116.5))
+    assert level[:2] == ((60.5, 112.5), (120.5, 112.0))
+    tilted = ((75.5, 108.0), (105.5, 117.0))
+    assert _corners(lips, tilted, ends, 100, 50, 112.0, "line", on_line=True)[:2] == plain[:2]
+    assert _corners(lips, line, ends, 100, 50, 112.0, "colour", on_line=True)[:2] == plain[:2]

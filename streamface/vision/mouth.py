@@ -65,6 +65,15 @@ CORNER_CUES = ("line", "colour")
 #: about 0.03 eye distances further out), so the threshold is low: at 0.85 cap13's
 #: width r fell from 0.56 to 0.39 with 5% of its frames switched.
 LINE_SPAN = 0.7
+#: With the line first, where the colour's corners are taken (no line that makes a mouth,
+#: or one short of the colour) they are placed at the height of the line's ends, if it
+#: has two about level (within `MOUTH_TILT`), not at the colour's mean row of its end
+#: column: that row is the mean of whichever lip is redder there (swiz3n's lower lip,
+#: under an upper lip as dark as his moustache: 5-6 patch pixels under the corners), and
+#: a switch between the cues jumped the corners by it. Stage (a) corner lift r, the 13
+#: clips besides franck 0.680 -> 0.707 (swiz3n 0.43 -> 0.56, lbax4n 0.49 -> 0.71). False:
+#: the colour's rows, the earlier way.
+COLOUR_ON_LINE = True
 #: The right corner's offset (model units; the left one mirrored) with "colour": its
 #: row of `parts.POINT_OFFSETS` before the line came first (those rows are the line's:
 #: this row moved by the change `accuracy_extract.py --measure-offsets` measured
@@ -230,13 +239,14 @@ def _corners_ok(a, b) -> bool:
     return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
 
 
-def _corners(lips, line, ends, r0, c0, v_line, prefer):
+def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
     """(right corner, left corner, confidence) from the two cues, or None: `line` (the
     dark line's ends, patch pixels, or None), the lips' colour mask `lips` with its end
     columns and mean rows `ends` (window pixels; the window's corner at patch (r0, c0)).
     prefer "line": the line's ends wherever they make a mouth and span the lips'
     colour (see `CORNER_CUES`, `LINE_SPAN`); "colour": the colour's ends wherever the
-    colour holds both lips."""
+    colour holds both lips; `on_line`, with "line": the colour's corners at the height of
+    the line's ends (`COLOUR_ON_LINE`)."""
     line_ok = line is not None and _corners_ok(*line)
     blob_ends = None
     lip_c0, lip_c1, lip_v0, lip_v1 = ends
@@ -260,6 +270,8 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
                                          line[1][0] - line[0][0] >= LINE_SPAN * (blob_ends[1][0] - blob_ends[0][0])):
         return line[0], line[1], 0.7
     if blob_ends is not None and (both_lips or not line_ok):
+        if on_line and prefer == "line" and line is not None and abs(line[1][1] - line[0][1]) < MOUTH_TILT * S:
+            return (blob_ends[0][0], line[0][1]), (blob_ends[1][0], line[1][1]), 0.7
         return blob_ends[0], blob_ends[1], 0.7
     if line_ok:
         return line[0], line[1], 0.6
@@ -268,7 +280,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer):
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
-               line_inside: bool = False):
+               line_inside: bool = False, colour_on_line: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -287,7 +299,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     redness's and the darkness's gaps only, the earlier way, which photo targets keep);
     `subpixel`: the outer lips' edges between rows (`lip_edge`; the video extractor's
     `SUBPIXEL_LIPS`; photo targets keep the row boundaries); `line_inside`: the line's
-    columns only where their darkest row lies inside its window (`LINE_INSIDE`).
+    columns only where their darkest row lies inside its window (`LINE_INSIDE`);
+    `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -298,7 +311,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside)
     lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
-    chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners)
+    chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners, colour_on_line)
     if chosen is None:
         return out, conf
     out[0], out[1], conf[0:2] = chosen[0], chosen[1], chosen[2]
