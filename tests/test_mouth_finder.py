@@ -279,19 +279,22 @@ def test_one_dark_line_between_red_lips_is_no_teeth():
 
 
 def test_the_colours_corners_take_the_lines_height():
-    # the lips' colour (window rows 5-20 at patch row 100, its end columns' mean row
-    # 16: the redder lower lip's) much wider than a short line between the lips: the
-    # colour gives the corners; with on_line at the line's ends' height, unless the
-    # line is tilted
+    # the lips' colour (window at patch row 100) is the redder lower lip (window rows
+    # 10-22, mean row 16: patch 116.5) with the upper lip only at the midline, wider
+    # than the line between the lips by more than 0.7: the colour gives the corners;
+    # with on_line, at the height of a line's end within 0.1 eye distances of them,
+    # unless the line is tilted or the colour comes first
     from streamface.vision.mouth import _corners
     lips = np.zeros((30, 80), bool)
-    lips[5:21, 10:71] = True
-    ends = (10, 70, 16.0, 16.0)
-    line = ((75.5, 112.5), (105.5, 112.0))
+    lips[10:23, 20:61] = True
+    lips[5:9, 35:46] = True
+    ends = (20, 60, 16.0, 16.0)
+    line = ((77.5, 112.5), (103.5, 112.0))
     plain = _corners(lips, line, ends, 100, 50, 112.0, "line")
-    level = _corners(lips, line, ends, 100, 50, 112.0, "line", on_line=True)
-    assert plain[:2] == ((60.5, 116.5), (120.5, 116.5))
-    assert level[:2] == ((60.5, 112.5), (120.5, 112.0))
-    tilted = ((75.5, 108.0), (105.5, 117.0))
+    assert plain[:2] == ((70.5, 116.5), (110.5, 116.5))
+    assert _corners(lips, line, ends, 100, 50, 112.0, "line", on_line=True)[:2] == ((70.5, 112.5), (110.5, 112.0))
+    short = ((86.5, 112.5), (103.5, 112.0))             # its left end 16 columns inside the colour's
+    assert _corners(lips, short, ends, 100, 50, 112.0, "line", on_line=True)[:2] == ((70.5, 116.5), (110.5, 112.0))
+    tilted = ((77.5, 108.0), (103.5, 117.0))
     assert _corners(lips, tilted, ends, 100, 50, 112.0, "line", on_line=True)[:2] == plain[:2]
     assert _corners(lips, line, ends, 100, 50, 112.0, "colour", on_line=True)[:2] == plain[:2]

@@ -66,13 +66,19 @@ CORNER_CUES = ("line", "colour")
 #: width r fell from 0.56 to 0.39 with 5% of its frames switched.
 LINE_SPAN = 0.7
 #: With the line first, where the colour's corners are taken (no line that makes a mouth,
-#: or one short of the colour) they are placed at the height of the line's ends, if it
-#: has two about level (within `MOUTH_TILT`), not at the colour's mean row of its end
-#: column: that row is the mean of whichever lip is redder there (swiz3n's lower lip,
-#: under an upper lip as dark as his moustache: 5-6 patch pixels under the corners), and
-#: a switch between the cues jumped the corners by it. Stage (a) corner lift r, the 13
-#: clips besides franck 0.680 -> 0.707 (swiz3n 0.43 -> 0.56, lbax4n 0.49 -> 0.71). False:
-#: the colour's rows, the earlier way.
+#: or one short of the colour) each is placed at the height of the line's end if that lies
+#: within 0.1 eye distances of it and the line's ends are about level (within
+#: `MOUTH_TILT`), not at the colour's mean row of its end column: that is the mean of
+#: whichever lip is redder there (swiz3n's lower lip, under an upper lip as dark as his
+#: moustache: 5-6 patch pixels under the corners), and a switch between the cues jumped
+#: the corners by it. Further in, the line's end says nothing of a corner's height: taken
+#: anyway (stage (a) corner lift of the 13 clips besides franck 0.680 -> 0.707), it
+#: lowered the shaded generic face's smiling corners, whose line fades well inside them
+#: (tests/test_params_csv_and_commands.py's smiling start read 0.46 of the smile); the
+#: line's end height moved by the colour's rise from the line's end column to its end
+#: cost swiz3n (corner lift 0.43 -> 0.33). Stage (a), LINE_INSIDE alone -> with this:
+#: corner lift swiz3n 0.43 -> 0.47, lbax4n 0.49 -> 0.56, sbia1a 0.82 -> 0.83; the other
+#: clips within 0.01. False: the colour's rows, the earlier way.
 COLOUR_ON_LINE = True
 #: The right corner's offset (model units; the left one mirrored) with "colour": its
 #: row of `parts.POINT_OFFSETS` before the line came first (those rows are the line's:
@@ -239,6 +245,14 @@ def _corners_ok(a, b) -> bool:
     return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
 
 
+def _on_line(corner, line_end):
+    """The colour's `corner` (u, v) patch pixels at the height of the line's end `line_end`
+    if that lies within 0.1 eye distances of it, else as it is (`COLOUR_ON_LINE`)."""
+    if abs(corner[0] - line_end[0]) > 0.1 * S:
+        return corner
+    return corner[0], line_end[1]
+
+
 def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
     """(right corner, left corner, confidence) from the two cues, or None: `line` (the
     dark line's ends, patch pixels, or None), the lips' colour mask `lips` with its end
@@ -271,7 +285,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
         return line[0], line[1], 0.7
     if blob_ends is not None and (both_lips or not line_ok):
         if on_line and prefer == "line" and line is not None and abs(line[1][1] - line[0][1]) < MOUTH_TILT * S:
-            return (blob_ends[0][0], line[0][1]), (blob_ends[1][0], line[1][1]), 0.7
+            return _on_line(blob_ends[0], line[0]), _on_line(blob_ends[1], line[1]), 0.7
         return blob_ends[0], blob_ends[1], 0.7
     if line_ok:
         return line[0], line[1], 0.6
