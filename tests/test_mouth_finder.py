@@ -193,7 +193,7 @@ def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
         g = np.clip(g, 0, 255).astype(np.uint8)
         args = (g, rng.uniform(-5, 20), rng.uniform(40, 95), rng.uniform(30, 60), int(rng.integers(5, 25)),
                 int(rng.integers(30, 58)), float(rng.choice([0.3, 0.5])), int(rng.integers(1, 4)),
-                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])))
+                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])), bool(rng.integers(2)))
         got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
         assert (got is None and want is None) or (got is not None and want is not None and
                                                   np.array_equal(np.array(got), np.array(want))), k
@@ -276,6 +276,28 @@ def test_one_dark_line_between_red_lips_is_no_teeth():
     flat = gray.copy()
     flat[12:19] = 100
     assert MO._teeth_between_lines(*MO.midline_profiles(red, flat, 4), 19) is None
+
+
+def test_the_colours_corners_take_the_lines_height():
+    # the lips' colour (window at patch row 100) is the redder lower lip (window rows
+    # 10-22, mean row 16: patch 116.5) with the upper lip only at the midline, wider
+    # than the line between the lips by more than 0.7: the colour gives the corners;
+    # with on_line, at the height of a line's end within 0.1 eye distances of them,
+    # unless the line is tilted or the colour comes first
+    from streamface.vision.mouth import _corners
+    lips = np.zeros((30, 80), bool)
+    lips[10:23, 20:61] = True
+    lips[5:9, 35:46] = True
+    ends = (20, 60, 16.0, 16.0)
+    line = ((77.5, 112.5), (103.5, 112.0))
+    plain = _corners(lips, line, ends, 100, 50, 112.0, "line")
+    assert plain[:2] == ((70.5, 116.5), (110.5, 116.5))
+    assert _corners(lips, line, ends, 100, 50, 112.0, "line", on_line=True)[:2] == ((70.5, 112.5), (110.5, 112.0))
+    short = ((86.5, 112.5), (103.5, 112.0))             # its left end 16 columns inside the colour's
+    assert _corners(lips, short, ends, 100, 50, 112.0, "line", on_line=True)[:2] == ((70.5, 116.5), (110.5, 112.0))
+    tilted = ((77.5, 108.0), (103.5, 117.0))
+    assert _corners(lips, tilted, ends, 100, 50, 112.0, "line", on_line=True)[:2] == plain[:2]
+    assert _corners(lips, line, ends, 100, 50, 112.0, "colour", on_line=True)[:2] == plain[:2]
 
 
 def test_the_skin_rows_beyond_a_lip_are_the_rows_the_plain_scan_keeps():
