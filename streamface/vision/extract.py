@@ -47,6 +47,7 @@ LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{
                for e in "rl" for c in ("inner", "outer")]
 _LID_U, _LID_L = (np.array(ids) for ids in zip(*LID_COLUMNS))
 _LIDS = np.r_[_LID_U, _LID_L]
+_NOSE_LIST, _LIDS_LIST = _NOSE.tolist(), _LIDS.tolist()
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -229,10 +230,13 @@ class Extractor:
         self._prev_model = self.similarity.to_model(pts)
         named = self._named(self._prev_model)
         # a point found but of no confidence (a faint far nostril) does not move the next search
-        self._prev_model[_NOSE] = np.where((conf[_NOSE] > 0)[:, None], self._prev_model[_NOSE], np.nan)
+        for i in _NOSE_LIST:
+            if not conf[i] > 0:
+                self._prev_model[i] = np.nan
         if self._eyes is not None:
             named = self._eyes.place_lids(bgr, self.similarity, named)
-            conf[_LIDS] = np.where(np.isfinite(named[_LIDS]).all(axis=1), 0.8, 0.0)
+            for i, (x, y) in zip(_LIDS_LIST, named[_LIDS].tolist()):     # (plain floats: NumPy's values)
+                conf[i] = 0.8 if math.isfinite(x) and math.isfinite(y) else 0.0
         pts = self.similarity.to_image(named)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:

@@ -137,7 +137,13 @@ def _lip_blob(redness, expect):
     n, stats, cent = FK.label_dark(sub, thr, labels)
     if n == 0:
         return None, r0, c0
-    centre = mean.mean(axis=0) - (c0, r0)
+    # mean.mean(axis=0) - (c0, r0) on plain floats: np.mean's sums along that axis are in row order
+    us, vs = mean[:, 0].tolist(), mean[:, 1].tolist()
+    cu, cv = us[0], vs[0]
+    for u, v in zip(us[1:], vs[1:]):
+        cu += u
+        cv += v
+    centre = (cu / len(us) - c0, cv / len(vs) - r0)
     d = np.hypot((cent[1:, 0] - centre[0]) / 2.0, cent[1:, 1] - centre[1])
     k = int(np.argmax(stats[1:, 4] * np.exp(-(d / (0.12 * S)) ** 2))) + 1
     # with it, the components at least 0.15 of its size and within 0.2 eye distances of it
