@@ -50,3 +50,27 @@ def test_the_solver_takes_its_steps_by_the_cached_kernel_with_constants_kept_per
     assert s._step_constants(s._no_proj)[0] is not first[0]
     pa0, _ = first
     assert not pa0[:, SPHINCTERS[0]:].any() and pa0[:, :SPHINCTERS[0]].any()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_relaxed_bounds_kernel_gives_the_numpy_expressions_bounds_and_onset(model, seed):
+    from streamface.solve._step_kernels import relaxed_bounds
+    rng = np.random.default_rng(seed)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
+    lower, upper = s._lower, s._upper
+    for _ in range(50):
+        c = rng.uniform(lower, upper) * (rng.random(P.N_CHANNELS) < 0.5)
+        l1 = rng.uniform(0, 1, P.N_CHANNELS) * (rng.random(P.N_CHANNELS) < 0.6)
+        if rng.random() < 0.2:
+            c[l1 > 0] = 0.0                                   # the dead zone kept nothing: no relaxing
+        s._c = c
+        lo, hi, onset = (np.full(P.N_CHANNELS, -7.0) for _ in range(3))
+        relaxed = relaxed_bounds(c, l1, lower, upper, s._deadzone, lo, hi, onset)
+        assert relaxed == bool((c[l1 > 0.0] != 0.0).any())
+        if not relaxed:
+            assert (lo == -7.0).all() and (hi == -7.0).all()  # nothing written
+            continue
+        keep = (c != 0.0) | (l1 == 0.0)
+        assert lo.tobytes() == np.where(keep, lower, 0.0).tobytes()
+        assert hi.tobytes() == np.where(keep, upper, 0.0).tobytes()
+        assert onset.tobytes() == s._onset(l1).tobytes()

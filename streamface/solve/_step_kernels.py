@@ -73,3 +73,27 @@ def cached_gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0,
     for j in range(n):
         G[j, j] += ridge[j]
     box_ridge(G, h, lower, upper, c, sweeps, l1)
+
+
+@njit(cache=True)
+def relaxed_bounds(c, l1, lower, upper, deadzone, lo, hi, onset):
+    """The relaxed solve's bounds and onset (`MuscleSolver.solve`; its NumPy
+    expressions are the oracle): False, and nothing written, if no channel with a dead
+    zone (l1 > 0) is kept (non-zero in c); else lo, hi (n,) the bounds with the channels
+    the dead zone left at 0 held there, onset (n,) `MuscleSolver._onset`, and True."""
+    n = c.shape[0]
+    kept = False
+    for j in range(n):
+        if l1[j] > 0.0 and c[j] != 0.0:
+            kept = True
+    if not kept:
+        return False
+    for j in range(n):
+        keep = c[j] != 0.0 or l1[j] == 0.0
+        lo[j] = lower[j] if keep else 0.0
+        hi[j] = upper[j] if keep else 0.0
+        onset[j] = 1.0
+        if l1[j] > 0.0 and deadzone > 0:
+            x = abs(c[j]) / deadzone
+            onset[j] = x if (x <= 1.0 or x != x) else 1.0     # np.minimum(x, 1.0), NaN kept
+    return True

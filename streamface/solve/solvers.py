@@ -37,7 +37,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
-from streamface.solve._step_kernels import cached_gauss_newton_step, step_constants
+from streamface.solve._step_kernels import cached_gauss_newton_step, relaxed_bounds, step_constants
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
@@ -215,6 +215,7 @@ class MuscleSolver:
         self.relax = relax
         self._deadzone = deadzone
         self._steps: dict = {}          # id(proj) -> (proj, pa0, g0): a step's constant part (`_refine`)
+        self._relaxed = tuple(np.empty(P.N_CHANNELS) for _ in range(3))   # the relaxed solve's lo, hi, onset
 
     def jacobian(self) -> np.ndarray:
         """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
@@ -246,13 +247,11 @@ class MuscleSolver:
             for _ in range(refine):
                 self._refine(b, proj, l1, self._lower, self._upper)
             # (a dead zone that kept no channel leaves nothing to relax: the same solve)
-            if self.relax and (self._c[l1 > 0.0] != 0.0).any():
-                # relaxed: the dead zone chose the channels; they are solved without it
-                # (the channels it left at 0 stay there), so a real expression is not
-                # read smaller by the dead zone
-                keep = (self._c != 0.0) | (l1 == 0.0)
-                lo, hi = np.where(keep, self._lower, 0.0), np.where(keep, self._upper, 0.0)
-                onset = self._onset(l1)
+            # relaxed: the dead zone chose the channels; they are solved without it
+            # (the channels it left at 0 stay there), so a real expression is not
+            # read smaller by the dead zone; the bounds and `_onset` in one kernel
+            lo, hi, onset = self._relaxed
+            if self.relax and relaxed_bounds(self._c, l1, self._lower, self._upper, self._deadzone, lo, hi, onset):
                 K.box_ridge(G, h, lo, hi, self._c, 200, self._no_l1)
                 for _ in range(refine):
                     self._refine(b, proj, self._no_l1, lo, hi)
