@@ -74,3 +74,20 @@ def test_the_relaxed_bounds_kernel_gives_the_numpy_expressions_bounds_and_onset(
         assert lo.tobytes() == np.where(keep, lower, 0.0).tobytes()
         assert hi.tobytes() == np.where(keep, upper, 0.0).tobytes()
         assert onset.tobytes() == s._onset(l1).tobytes()
+
+
+def test_the_observed_rows_kernel_gives_the_numpy_targets_and_finiteness(model):
+    from streamface.solve._step_kernels import observed_rows
+    rng = np.random.default_rng(1)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
+    for trial in range(20):
+        expression = s.neutral.vertices + rng.normal(0, 0.01, s.neutral.vertices.shape)
+        if trial % 4 == 3:
+            expression[rng.integers(len(expression)), rng.integers(2)] = np.inf if trial % 8 == 3 else np.nan
+        d = expression[:, :2] - s._xy
+        b = np.empty(2 * len(s.observed))
+        assert observed_rows(expression, s._xy, s.observed, s._w, b) == bool(np.isfinite(d).all())
+        assert b.tobytes() == (s._w * d[s.observed].reshape(-1)).tobytes()
+    with pytest.raises(ValueError):
+        s.solve(expression)                                    # the last one is not finite
+    assert s.solve(s.neutral.vertices[:, :2].tolist()).params.shape == (P.N_CHANNELS,)   # a list: NumPy's way

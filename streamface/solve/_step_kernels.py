@@ -9,6 +9,8 @@ numbers, bit for bit. `_kernels.gauss_newton_step` is its oracle (tests/test_sol
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -97,3 +99,20 @@ def relaxed_bounds(c, l1, lower, upper, deadzone, lo, hi, onset):
             x = abs(c[j]) / deadzone
             onset[j] = x if (x <= 1.0 or x != x) else 1.0     # np.minimum(x, 1.0), NaN kept
     return True
+
+
+@njit(cache=True)
+def observed_rows(expression, xy, observed, w, b):
+    """b (2K,) = w * (expression[observed, :2] - xy[observed]) row by row, x and y
+    interleaved (`MuscleSolver.solve`'s NumPy expressions, its oracle), for expression
+    (N, >= 2) and xy (N, 2); returns whether every difference expression[:, :2] - xy is
+    finite (b is written either way)."""
+    finite = True
+    for i in range(xy.shape[0]):
+        if not (math.isfinite(expression[i, 0] - xy[i, 0]) and math.isfinite(expression[i, 1] - xy[i, 1])):
+            finite = False
+    for k in range(observed.shape[0]):
+        v = observed[k]
+        b[2 * k] = w[2 * k] * (expression[v, 0] - xy[v, 0])
+        b[2 * k + 1] = w[2 * k + 1] * (expression[v, 1] - xy[v, 1])
+    return finite

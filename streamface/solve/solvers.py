@@ -37,7 +37,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
-from streamface.solve._step_kernels import cached_gauss_newton_step, relaxed_bounds, step_constants
+from streamface.solve._step_kernels import cached_gauss_newton_step, observed_rows, relaxed_bounds, step_constants
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
@@ -230,9 +230,17 @@ class MuscleSolver:
         """
         if method not in METHODS:
             raise ValueError(f"solver must be one of {METHODS}, got {method!r}")
-        d = np.asarray(expression)[:, :2] - self._xy
-        if not np.isfinite(d).all():
-            raise ValueError("expression vertices must be finite")
+        expression = np.asarray(expression)
+        b = None
+        if method != "thesis" and expression.dtype == np.float64 and expression.ndim == 2 \
+                and expression.shape[1] >= 2 and len(expression) == len(self._xy):
+            b = np.empty(2 * len(self.observed))     # the lsq rows' targets, in one kernel
+            if not observed_rows(expression, self._xy, self.observed, self._w, b):
+                raise ValueError("expression vertices must be finite")
+        else:
+            d = expression[:, :2] - self._xy
+            if not np.isfinite(d).all():
+                raise ValueError("expression vertices must be finite")
         conf = np.ones(P.N_CHANNELS) if confidence is None else np.asarray(confidence, float)
         out = np.zeros(P.N_CHANNELS)
         if method == "thesis":
@@ -240,7 +248,7 @@ class MuscleSolver:
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
             G, A, proj, l1 = self._rows[method]
-            b = self._w * d[self.observed].reshape(-1)
+            b = self._w * d[self.observed].reshape(-1) if b is None else b
             self._c[:] = 0.0
             h = A.T @ b
             K.box_ridge(G, h, self._lower, self._upper, self._c, 200, l1)
