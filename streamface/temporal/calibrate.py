@@ -51,6 +51,7 @@ import numpy as np
 from streamface.points import N_POINTS
 from streamface.solve.measures import expression_measures
 from streamface.solve.normalize import DegenerateFrame, normalize_points
+from streamface.temporal._calibrate_kernels import ramp_toward, shifted
 from streamface.vision.shape import MEAN_SHAPE
 
 #: A typical expression step of each measure (mouth open, width, corner lift, brow r, l).
@@ -316,8 +317,10 @@ class NeutralCalibration:
         if self._target is not self._in_use:
             ramp = min(RAMP_MAX_S, max(self.ramp_s, self.ramp_growth * (time_s - self._first_t)))
             a = 1.0 - np.exp(-dt / ramp) if ramp > 0 else 1.0
-            self._in_use = np.where(np.isfinite(self._target), self._in_use + a * (self._target - self._in_use),
-                                    self._in_use)
+            # np.where(np.isfinite(target), in_use + a * (target - in_use), in_use), a new array, in one kernel
+            moved = np.empty(np.shape(self._in_use))
+            ramp_toward(np.asarray(self._in_use, float), np.asarray(self._target, float), float(a), moved)
+            self._in_use = moved
 
     def start_head(self, neutral: np.ndarray) -> None:
         """Re-estimate from now on in the head's own frame: `neutral` (26, 2) is the
@@ -336,9 +339,12 @@ class NeutralCalibration:
         moved from the solver's (a new array); unchanged before `start_head`."""
         if not self._head:
             return q
-        self._keep(np.asarray(q, float))
+        q = np.asarray(q, float)
+        self._keep(q)
         self._ramp(time_s)
-        return q + np.nan_to_num(self.solver_neutral - self._in_use)
+        out = np.empty(q.shape)          # q + np.nan_to_num(solver_neutral - in_use), in one kernel
+        shifted(q, np.asarray(self.solver_neutral, float), np.asarray(self._in_use, float), out)
+        return out
 
     @property
     def in_use(self) -> np.ndarray | None:
