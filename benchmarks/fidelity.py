@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
-                                  [--neutral-frame head|image]
+                                  [--neutral-frame head|image] [--rest-gate on|off]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -101,7 +101,7 @@ def render_options(args) -> dict:
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
-            "head_motion": args.head_motion}
+            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth}
 
 
 def photo_target(path: Path, args):
@@ -114,7 +114,8 @@ def photo_target(path: Path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
-    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame}
+    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
+                                                           "rest_gate": args.rest_gate == "on"}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -331,6 +332,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
+                    help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
@@ -352,6 +355,8 @@ def main(argv=None) -> int:
                     help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
     ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
                     help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
+    ap.add_argument("--no-lid-depth", action="store_true",
+                    help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")
