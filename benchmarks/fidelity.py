@@ -3,8 +3,8 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
-                                  [--no-lip-smooth]
-                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|relief]
+                                  [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
+                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -353,8 +353,9 @@ def main(argv=None) -> int:
                     help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
     ap.add_argument("--no-lip-smooth", action="store_true",
                     help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
-    ap.add_argument("--head-depth", choices=("real", "relief"), default="real",
-                    help="photo targets drawn at a real head's depth, or their model's tripled (render.head_depth)")
+    ap.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
+                    help="photo targets drawn at a real head's depth (read across the photo's face, or the "
+                         "generic's: the way before), or their model's tripled (render.head_depth)")
     ap.add_argument("--no-lid-depth", action="store_true",
                     help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",

@@ -19,7 +19,8 @@ below; no face mesh or tracker output), the expression's own motion in depth add
 the mouth's bowl and teeth move by the offset of the skin nearest them, an eyeball
 whole by the skin's at its centre, so what lay behind the skin still does. The head
 is then turned and nodded with `DRAWN_RELIEF` and `DRAWN_PITCH_RELIEF` about the
-drawn depth's slant, through `render.posed.head_matrix`.
+drawn depth's slant, through `render.posed.head_matrix`. Across the face the profile
+is read at the photo's own face (`ACROSS`): a wide face falls away over its own width.
 """
 from __future__ import annotations
 
@@ -35,8 +36,15 @@ from streamface.render.lid_depth import upper_lid_ahead
 #: astronaut's turn and nod read 0.65 and 0.61 of what was drawn (obama.jpg 0.51 and
 #: 0.48; `benchmarks/pose_sweep.py`), and at 2 the three franck runs' and cap12's yaw
 #: slopes came out 1.23-1.41 (1.16-1.25 at main's relief 3), their pitch slopes
-#: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod.
-DRAWN_RELIEF = 1.8
+#: 1.04-1.31 (1.12-1.30): the turn is drawn shallower than the nod. With the depth read
+#: across the generic face (`ACROSS` "generic", relief `GENERIC_RELIEF`) a pure turn of
+#: a neutral photo read 0.83 (obama.jpg, the widest face: its outline 0.91 eye distances
+#: out against the generic 0.81) to 1.60 (lwbsza_neutral.png) degrees per degree over
+#: seven photos (`benchmarks/pose_sweep.py`, the observer); read across the photo's own
+#: face ("photo") 0.89-1.20 at this relief ("photo-mouth" 0.98-1.21; at 1.8 it read 1.12-1.27
+#: over five of them; docs/pose.md, session 11).
+DRAWN_RELIEF = 1.55
+GENERIC_RELIEF = 1.8
 DRAWN_PITCH_RELIEF = 2.0
 #: The share of the real head's depth (about the map's 0, at the eyes) the brows are
 #: drawn with: over `BROW_BAND` (y from, full, full, to; eye distances above the eye
@@ -86,6 +94,34 @@ NOSE_WIDTH = 0.08
 SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
 
 
+#: Where `HeadDepth` reads a vertex's place across the face: "photo", the fitted
+#: model's own x (the photo's face as wide as it is: a wide face falls away over its
+#: own width) but in the mouth's area (`mouth_share`), where it stays the generic
+#: vertex's; its height always the generic vertex's (the features' heights, as the
+#: profile's knots name them); turned with `DRAWN_RELIEF`. "photo-mouth": the fitted x
+#: in the mouth's area too (a smiling photo's wide mouth falls back at its corners);
+#: "generic": both from the generic vertex, turned with `GENERIC_RELIEF`, the way before
+#: (every face as wide as the generic one: of seven photos' pure turns the observer read
+#: 0.83 to 1.60 degrees per degree, obama.jpg's, the widest face, shortest).
+ACROSS = ("photo", "photo-mouth", "generic")
+#: The mouth's area (`mouth_share`): below MOUTH_BAND[0] (eye distances under the eye
+#: line) fully from MOUTH_BAND[1], within MOUTH_SIDE[0] of the midline, none beyond
+#: MOUTH_SIDE[1]; linear between. Read across the photo there, obama.jpg's wide smile
+#: drew the corners deeper and the observer's corner lift of cap13 on it fell (r 0.62 ->
+#: 0.52) while its nod read longer.
+MOUTH_BAND = (-0.45, -0.65)
+MOUTH_SIDE = (0.45, 0.55)
+
+
+def mouth_share(xy: np.ndarray) -> np.ndarray:
+    """(K,) in [0, 1]: how much each point (K, 2) of the eye frame lies in the mouth's
+    area (`MOUTH_BAND`, `MOUTH_SIDE`)."""
+    below = np.clip((MOUTH_BAND[0] - xy[:, 1]) / (MOUTH_BAND[0] - MOUTH_BAND[1]), 0.0, 1.0)
+    inside = np.clip((MOUTH_SIDE[1] - np.abs(xy[:, 0])) / (MOUTH_SIDE[1] - MOUTH_SIDE[0]), 0.0, 1.0)
+    return below * inside
+
+
+
 def _knots(y: np.ndarray, knots) -> np.ndarray:
     ky, kz = np.array(knots, float)[::-1].T                 # increasing heights
     return np.interp(y, ky, kz)
@@ -114,16 +150,26 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel, lid_ahead: bool = True):
+    def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True):
         """model: the target's personal model (fitted from the generic one: its vertex
-        i is the generic vertex i, whose position picks the real depth); lid_ahead: the
-        upper lids drawn ahead of the lower ones (`render.lid_depth`; False: as before)."""
+        i is the generic vertex i, whose position picks the real depth); across: where
+        a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
+        ahead of the lower ones (`render.lid_depth`, at the generic vertex's place; False:
+        as before)."""
+        if across not in ACROSS:
+            raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
         eyes = model.feature_points[[POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]]]
-        xy = generic.vertices[:, :2]
+        xy = generic.vertices[:, :2].copy()
+        if across != "generic":      # the photo's own x (outside the mouth's area, for "photo")
+            share = 1.0 if across == "photo-mouth" else 1.0 - mouth_share(generic.vertices[:, :2])
+            xy[:, 0] += share * (model.vertices[:, 0] - xy[:, 0])
+        #: the depth scales a turn and a nod are drawn with (`render.posed.head_matrix`)
+        self.relief = GENERIC_RELIEF if across == "generic" else DRAWN_RELIEF
+        self.pitch_relief = DRAWN_PITCH_RELIEF
         drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
         if lid_ahead:
-            drawn = drawn + upper_lid_ahead(xy)
+            drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)
         self.offset = drawn - drawn[eyes].mean() + model.vertices[eyes, 2].mean() - model.vertices[:, 2]
         self._skin_xy = model.vertices[:, :2]
