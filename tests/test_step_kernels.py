@@ -50,3 +50,44 @@ def test_the_solver_takes_its_steps_by_the_cached_kernel_with_constants_kept_per
     assert s._step_constants(s._no_proj)[0] is not first[0]
     pa0, _ = first
     assert not pa0[:, SPHINCTERS[0]:].any() and pa0[:, :SPHINCTERS[0]].any()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_relaxed_bounds_kernel_gives_the_numpy_expressions_bounds_and_onset(model, seed):
+    from streamface.solve._step_kernels import relaxed_bounds
+    rng = np.random.default_rng(seed)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
+    lower, upper = s._lower, s._upper
+    for _ in range(50):
+        c = rng.uniform(lower, upper) * (rng.random(P.N_CHANNELS) < 0.5)
+        l1 = rng.uniform(0, 1, P.N_CHANNELS) * (rng.random(P.N_CHANNELS) < 0.6)
+        if rng.random() < 0.2:
+            c[l1 > 0] = 0.0                                   # the dead zone kept nothing: no relaxing
+        s._c = c
+        lo, hi, onset = (np.full(P.N_CHANNELS, -7.0) for _ in range(3))
+        relaxed = relaxed_bounds(c, l1, lower, upper, s._deadzone, lo, hi, onset)
+        assert relaxed == bool((c[l1 > 0.0] != 0.0).any())
+        if not relaxed:
+            assert (lo == -7.0).all() and (hi == -7.0).all()  # nothing written
+            continue
+        keep = (c != 0.0) | (l1 == 0.0)
+        assert lo.tobytes() == np.where(keep, lower, 0.0).tobytes()
+        assert hi.tobytes() == np.where(keep, upper, 0.0).tobytes()
+        assert onset.tobytes() == s._onset(l1).tobytes()
+
+
+def test_the_observed_rows_kernel_gives_the_numpy_targets_and_finiteness(model):
+    from streamface.solve._step_kernels import observed_rows
+    rng = np.random.default_rng(1)
+    s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
+    for trial in range(20):
+        expression = s.neutral.vertices + rng.normal(0, 0.01, s.neutral.vertices.shape)
+        if trial % 4 == 3:
+            expression[rng.integers(len(expression)), rng.integers(2)] = np.inf if trial % 8 == 3 else np.nan
+        d = expression[:, :2] - s._xy
+        b = np.empty(2 * len(s.observed))
+        assert observed_rows(expression, s._xy, s.observed, s._w, b) == bool(np.isfinite(d).all())
+        assert b.tobytes() == (s._w * d[s.observed].reshape(-1)).tobytes()
+    with pytest.raises(ValueError):
+        s.solve(expression)                                    # the last one is not finite
+    assert s.solve(s.neutral.vertices[:, :2].tolist()).params.shape == (P.N_CHANNELS,)   # a list: NumPy's way

@@ -37,7 +37,7 @@ from streamface.model.deform import Deformer
 from streamface.model.face import FaceModel
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve import _kernels as K
-from streamface.solve._step_kernels import cached_gauss_newton_step, step_constants
+from streamface.solve._step_kernels import cached_gauss_newton_step, observed_rows, relaxed_bounds, step_constants
 
 VERTICAL, RADIAL = P.CHANNEL_INDEX["orbicularis_oris_vertical"], P.CHANNEL_INDEX["orbicularis_oris_radial"]
 SIGNED_Y = np.array([0] * P.N_LINEAR + [1, 1, 1, 0], np.int64)
@@ -215,6 +215,7 @@ class MuscleSolver:
         self.relax = relax
         self._deadzone = deadzone
         self._steps: dict = {}          # id(proj) -> (proj, pa0, g0): a step's constant part (`_refine`)
+        self._relaxed = tuple(np.empty(P.N_CHANNELS) for _ in range(3))   # the relaxed solve's lo, hi, onset
 
     def jacobian(self) -> np.ndarray:
         """(N, 2, 22): each vertex's x, y displacement per unit of each parameter, model units."""
@@ -229,9 +230,17 @@ class MuscleSolver:
         """
         if method not in METHODS:
             raise ValueError(f"solver must be one of {METHODS}, got {method!r}")
-        d = np.asarray(expression)[:, :2] - self._xy
-        if not np.isfinite(d).all():
-            raise ValueError("expression vertices must be finite")
+        expression = np.asarray(expression)
+        b = None
+        if method != "thesis" and expression.dtype == np.float64 and expression.ndim == 2 \
+                and expression.shape[1] >= 2 and len(expression) == len(self._xy):
+            b = np.empty(2 * len(self.observed))     # the lsq rows' targets, in one kernel
+            if not observed_rows(expression, self._xy, self.observed, self._w, b):
+                raise ValueError("expression vertices must be finite")
+        else:
+            d = expression[:, :2] - self._xy
+            if not np.isfinite(d).all():
+                raise ValueError("expression vertices must be finite")
         conf = np.ones(P.N_CHANNELS) if confidence is None else np.asarray(confidence, float)
         out = np.zeros(P.N_CHANNELS)
         if method == "thesis":
@@ -239,20 +248,18 @@ class MuscleSolver:
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
             G, A, proj, l1 = self._rows[method]
-            b = self._w * d[self.observed].reshape(-1)
+            b = self._w * d[self.observed].reshape(-1) if b is None else b
             self._c[:] = 0.0
             h = A.T @ b
             K.box_ridge(G, h, self._lower, self._upper, self._c, 200, l1)
             for _ in range(refine):
                 self._refine(b, proj, l1, self._lower, self._upper)
             # (a dead zone that kept no channel leaves nothing to relax: the same solve)
-            if self.relax and (self._c[l1 > 0.0] != 0.0).any():
-                # relaxed: the dead zone chose the channels; they are solved without it
-                # (the channels it left at 0 stay there), so a real expression is not
-                # read smaller by the dead zone
-                keep = (self._c != 0.0) | (l1 == 0.0)
-                lo, hi = np.where(keep, self._lower, 0.0), np.where(keep, self._upper, 0.0)
-                onset = self._onset(l1)
+            # relaxed: the dead zone chose the channels; they are solved without it
+            # (the channels it left at 0 stay there), so a real expression is not
+            # read smaller by the dead zone; the bounds and `_onset` in one kernel
+            lo, hi, onset = self._relaxed
+            if self.relax and relaxed_bounds(self._c, l1, self._lower, self._upper, self._deadzone, lo, hi, onset):
                 K.box_ridge(G, h, lo, hi, self._c, 200, self._no_l1)
                 for _ in range(refine):
                     self._refine(b, proj, self._no_l1, lo, hi)
