@@ -188,7 +188,8 @@ def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
     for proj in (s._proj, None):                              # "lsq", "lsq-anchored"
         c_kernel, c_numpy = start.copy(), start.copy()
         s._c = c_kernel
-        s._refine(b, s._no_proj if proj is None else proj, np.zeros(P.N_CHANNELS), s._lower, s._upper)
+        method = "lsq-anchored" if proj is None else "lsq"
+        s._refine(b, s._rows[method][2], np.zeros(P.N_CHANNELS), s._lower, s._upper, s._rows[method][4])
         R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo, hi, FD_STEP, SPHINCTERS[0],
                             lambda G, h, c: K.box_ridge(G, h, lo, hi, c, 200, np.zeros(P.N_CHANNELS)), proj)
         assert np.abs(c_kernel - start).max() > 1e-3              # the step moved
@@ -202,7 +203,7 @@ def test_the_gauss_newton_kernel_matches_its_numpy_oracle(model, seed):
     c_kernel, c_numpy = start.copy(), start.copy()
     c_kernel[held] = c_numpy[held] = 0.0
     s._c = c_kernel
-    s._refine(b, s._proj, l1, lo_h, hi_h)
+    s._refine(b, s._proj, l1, lo_h, hi_h, s._rows["lsq"][4])
     R.gauss_newton_step(s._observed_displacement, s._A, s._ridge, b, c_numpy, lo_h, hi_h, FD_STEP, SPHINCTERS[0],
                         lambda G, h, c: K.box_ridge(G, h, lo_h, hi_h, c, 200, l1), s._proj)
     assert c_kernel[held] == 0.0

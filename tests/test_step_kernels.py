@@ -43,12 +43,15 @@ def test_the_cached_step_is_the_plain_kernels_step_to_the_bit(model, seed):
             assert plain.tobytes() == cached.tobytes()
 
 
-def test_the_solver_takes_its_steps_by_the_cached_kernel_with_constants_kept_per_projection(model):
+def test_the_solver_keeps_each_projections_step_constants_with_its_rows(model):
     s = MuscleSolver(fit_neutral(model, MEAN_SHAPE))
-    first = s._step_constants(s._proj)
-    assert s._step_constants(s._proj)[0] is first[0]          # computed once
-    assert s._step_constants(s._no_proj)[0] is not first[0]
-    pa0, _ = first
+    pa0, g0 = s._rows["lsq"][4]
+    for method in ("lsq", "lsq-anchored"):             # what the kernel computes for that projection
+        proj = s._rows[method][2]
+        want_pa0, want_g0 = np.empty_like(pa0), np.empty_like(g0)
+        step_constants(proj, s._A, SPHINCTERS[0], want_pa0, want_g0)
+        assert np.array_equal(s._rows[method][4][0], want_pa0) and np.array_equal(s._rows[method][4][1], want_g0)
+    assert not np.array_equal(s._rows["lsq-anchored"][4][0], pa0)
     assert not pa0[:, SPHINCTERS[0]:].any() and pa0[:, :SPHINCTERS[0]].any()
 
 

@@ -113,7 +113,9 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
     row of the model's displacement is weighted by w (2K,), as A0 and b already are.
     proj: P (2K, 2K), a projection taking out what the solve must not read (see
     `MuscleSolver`), or an empty (0, 0) array for none. The oracle is
-    `_reference.gauss_newton_step`."""
+    `_reference.gauss_newton_step`. The solver now steps by
+    `_step_kernels.cached_gauss_newton_step`; this kernel stays as its bit-exact oracle
+    (tests/test_step_kernels.py)."""
     m, n = A0.shape
     A, r = linearised(base, ev, ech, evec, elim, lower, upper, xy, w, A0, b, c, fd_step, first_fd)
     if proj.shape[0] > 0:
@@ -133,7 +135,7 @@ def gauss_newton_step(base, ev, ech, evec, elim, lower, upper, xy, w, A0, ridge,
 
 @njit(cache=True)
 def _project(proj, A, r):
-    """(P A, P r) for a projection P (m, m), A (m, n), r (m,)."""
+    """(P A, P r) for a projection P (m, m), A (m, n), r (m,) (`gauss_newton_step`'s, the oracle's)."""
     m, n = A.shape
     pa = np.zeros((m, n))
     pr = np.zeros(m)

@@ -5,7 +5,7 @@ other columns, their projection and their block of the normal matrix are the sam
 every step of a solver and method. `step_constants` computes those once, by the
 loops `_kernels.gauss_newton_step` runs (each sum over the same rows in the same
 order, from the same 0.0), and `cached_gauss_newton_step` adds the rest: the same
-numbers, bit for bit. `_kernels.gauss_newton_step` is its oracle (tests/test_solve.py).
+numbers, bit for bit. `_kernels.gauss_newton_step` is its oracle (tests/test_step_kernels.py).
 """
 from __future__ import annotations
 

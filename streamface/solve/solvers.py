@@ -195,15 +195,20 @@ class MuscleSolver:
         self._A = np.ascontiguousarray(A)
         scale = np.mean(np.einsum("ij,ij->j", A, A))
         self._ridge = ridge * scale * np.where(BROW_CHANNELS, brow_ridge, 1.0)     # (22,) per channel
-        # per lsq method: (G, A, projection) of the rows with its mouth shifts taken out
+        # per lsq method: (G, A, projection, L1 weights, the Gauss-Newton step's constant
+        # part (pa0, g0)) of the rows with its mouth shifts taken out
         # ((P A)' b = A' P b: P is a projection; an empty (0, 0) projection is none)
         self._rows = {}
+        m, n = self._A.shape
         for method, axes in SHIFT_AXES.items():
             proj = mouth_shift_rows(self.observed, neutral.feature_points, self._w, axes)
             PA = np.ascontiguousarray(proj @ A)
             G = np.ascontiguousarray(PA.T @ PA + np.diag(self._ridge))
-            self._rows[method] = (G, PA, np.ascontiguousarray(proj) if axes else np.zeros((0, 0)),
-                                  deadzone * WITH_DEADZONE[method] * LASSO_CHANNELS * np.einsum("ij,ij->j", PA, PA))
+            proj = np.ascontiguousarray(proj) if axes else np.zeros((0, 0))
+            pa0, g0 = np.empty((m, n)), np.empty((n, n))
+            step_constants(proj, self._A, SPHINCTERS[0], pa0, g0)
+            self._rows[method] = (G, PA, proj, deadzone * WITH_DEADZONE[method] * LASSO_CHANNELS
+                                  * np.einsum("ij,ij->j", PA, PA), (pa0, g0))
         self._proj, self._no_proj = self._rows["lsq"][2], self._rows["lsq-anchored"][2]
         self._observed_deformer = self._deformer.restricted(self.observed)   # refine's 18 applies
         self._observed_xy = self._xy[self.observed]
@@ -214,7 +219,6 @@ class MuscleSolver:
         self._no_l1 = np.zeros(P.N_CHANNELS)
         self.relax = relax
         self._deadzone = deadzone
-        self._steps: dict = {}          # id(proj) -> (proj, pa0, g0): a step's constant part (`_refine`)
         self._relaxed = tuple(np.empty(P.N_CHANNELS) for _ in range(3))   # the relaxed solve's lo, hi, onset
 
     def jacobian(self) -> np.ndarray:
@@ -247,13 +251,13 @@ class MuscleSolver:
             K.thesis_params(self._j_mp, np.ascontiguousarray(d[self._mp]), SIGNED_Y, out)
             out[RADIAL if mouth == "vertical" else VERTICAL] = 0.0
         else:
-            G, A, proj, l1 = self._rows[method]
+            G, A, proj, l1, constants = self._rows[method]
             b = self._w * d[self.observed].reshape(-1) if b is None else b
             self._c[:] = 0.0
             h = A.T @ b
             K.box_ridge(G, h, self._lower, self._upper, self._c, 200, l1)
             for _ in range(refine):
-                self._refine(b, proj, l1, self._lower, self._upper)
+                self._refine(b, proj, l1, self._lower, self._upper, constants)
             # (a dead zone that kept no channel leaves nothing to relax: the same solve)
             # relaxed: the dead zone chose the channels; they are solved without it
             # (the channels it left at 0 stay there), so a real expression is not
@@ -262,7 +266,7 @@ class MuscleSolver:
             if self.relax and relaxed_bounds(self._c, l1, self._lower, self._upper, self._deadzone, lo, hi, onset):
                 K.box_ridge(G, h, lo, hi, self._c, 200, self._no_l1)
                 for _ in range(refine):
-                    self._refine(b, proj, self._no_l1, lo, hi)
+                    self._refine(b, proj, self._no_l1, lo, hi, constants)
                 self._c *= onset
             out[:] = self._c
         return SolveResult(P.clamp(out), conf, mouth)
@@ -285,27 +289,16 @@ class MuscleSolver:
         return self._w * out
 
     def _refine(self, b: np.ndarray, proj: np.ndarray, l1: np.ndarray, lower: np.ndarray,
-                upper: np.ndarray) -> None:
+                upper: np.ndarray, constants: tuple[np.ndarray, np.ndarray]) -> None:
         """One Gauss-Newton step on the real model: near their limits the sphincters'
         vertices stop (the lids meet, the lips close), so their columns of the Jacobian
         are re-measured at the current estimate by central differences (one numba
-        kernel, `_step_kernels.cached_gauss_newton_step`, its constant part computed
-        once; `_kernels.gauss_newton_step` and `_reference.gauss_newton_step` are
-        its oracles). proj (2K, 2K): the rows' projection (`_proj`, the mouth's shift
-        taken out, as "lsq"; `_no_proj`, (0, 0), none); l1 (22,): the channels' L1 weights (`box_ridge`); lower,
-        upper (22,): the bounds (a channel held at 0 has both 0)."""
+        kernel, `_step_kernels.cached_gauss_newton_step`; `_kernels.gauss_newton_step`
+        and `_reference.gauss_newton_step` are its oracles). proj (2K, 2K): the rows'
+        projection (`_proj`, the mouth's shift taken out, as "lsq"; `_no_proj`, (0, 0),
+        none); l1 (22,): the channels' L1 weights (`box_ridge`); lower, upper (22,): the
+        bounds (a channel held at 0 has both 0); constants: (pa0, g0) of
+        `_step_kernels.step_constants` for this projection, kept in `_rows`."""
         d = self._observed_deformer
         cached_gauss_newton_step(d._base, d._ev, d._ech, d._evec, d._elim, lower, upper, self._observed_xy, self._w,
-                                 self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200, proj, l1,
-                                 *self._step_constants(proj))
-
-    def _step_constants(self, proj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(pa0, g0) of `_step_kernels.step_constants` for this projection (2K, 2K) or
-        none ((0, 0)), computed once per projection array."""
-        kept = self._steps.get(id(proj))
-        if kept is None or kept[0] is not proj:
-            m, n = self._A.shape
-            pa0, g0 = np.empty((m, n)), np.empty((n, n))
-            step_constants(proj, self._A, SPHINCTERS[0], pa0, g0)
-            kept = self._steps[id(proj)] = (proj, pa0, g0)
-        return kept[1], kept[2]
+                                 self._A, self._ridge, b, self._c, FD_STEP, SPHINCTERS[0], 200, proj, l1, *constants)

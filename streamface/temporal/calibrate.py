@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.params import N_CHANNELS
 from streamface.points import N_POINTS
 from streamface.solve.measures import expression_measures
 from streamface.solve.normalize import DegenerateFrame, normalize_points
@@ -216,7 +215,6 @@ class NeutralCalibration:
         self._head = False                # re-estimated in the head's frame (`start_head`)
         # the head-frame window's rest frames' measures: centre and sd (5,), or None
         self.rest_spread: tuple[np.ndarray, np.ndarray] | None = None
-        self._gate = np.ones(N_CHANNELS)
 
     def fixed(self, neutral_points: np.ndarray) -> None:
         """An explicit neutral (26, 2) image pixels, used as it is (raises DegenerateFrame)."""
@@ -353,8 +351,6 @@ class NeutralCalibration:
         q = np.asarray(q, float)
         self._keep(q)
         self._ramp(time_s)
-        if self.rest_spread is not None:
-            self._gate = factors(rest_measures(q[None])[0], *self.rest_spread)
         out = np.empty(q.shape)          # q + np.nan_to_num(solver_neutral - in_use), in one kernel
         shifted(q, np.asarray(self.solver_neutral, float), np.asarray(self._in_use, float), out)
         return out
@@ -364,7 +360,10 @@ class NeutralCalibration:
         taken at its factor (`temporal.rest_gate.factors`: 0 while the part's measures
         stay within the rest's scatter); unchanged (a copy) before there is a rest
         scatter (the first re-estimate in the head's frame)."""
-        return params * self._gate if self.rest_spread is not None else params.copy()
+        if self.rest_spread is None:
+            return params.copy()
+        last = self._window[(self._count - 1) % len(self._window)]      # what correct_head kept
+        return params * factors(rest_measures(last[None])[0], *self.rest_spread)
 
     @property
     def in_use(self) -> np.ndarray | None:
