@@ -176,6 +176,7 @@ class Skirt:
         self.head_follow = None if head_follow is None else np.asarray(head_follow, float)
         self.rest = self.centre + (rest - self.centre)[None] * scales[:, None, None]   # (rings, L, 2)
         self._inner_centre = self.rest[0].mean(axis=0)             # what the head's growth is about
+        self._about = self.rest - self._inner_centre                # (rings, L, 2) the rings about it
         n_rings, n = self.rest.shape[:2]
         self.texcoords = np.asarray(to_uv(self.rest.reshape(-1, 2)), np.float32)
         self.inside = np.ones(self.rest.shape[:2])                  # (rings, L) the border's ramp
@@ -210,9 +211,8 @@ class Skirt:
             self._out[:, :2] = (rest + self.follow[:, None, None] * d[None]).reshape(-1, 2)
             return self._out
         a = similarity_2d(rest[0], posed_outline_xy)[0] if head is None else np.asarray(head, float)
-        centre = self._inner_centre
-        grown = (rest - centre) @ (a - np.eye(2)).T                  # (rings, L, 2) the head's scale and tilt
-        left = posed_outline_xy - centre - (rest[0] - centre) @ a.T  # (L, 2) its shift, and the rest
+        grown = self._about @ (a - np.eye(2)).T                      # (rings, L, 2) the head's scale and tilt
+        left = posed_outline_xy - self._inner_centre - self._about[0] @ a.T   # (L, 2) its shift, and the rest
         d = self.head_follow[:, None, None] * grown + self.follow[:, None, None] * left[None]
         # near the border only the move into the photo is held back (what moves out takes
         # the photo with it; what moves in would bring the outside in as smeared border)

@@ -14,7 +14,7 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
-from streamface.vision.mouth_opening import OPENING_HALF_W, _inner_lips
+from streamface.vision.mouth_opening import _inner_lips, midline_band
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
@@ -245,7 +245,7 @@ def lip_edge(redness, col, row, step, subpixel=False, profile=None):
 def lip_profile(redness, col):
     """The redness profile (H,) list of floats of window column `col` (0 <= col < W): each
     row's mean over the OPENING_HALF_W columns each side of it, what `lip_edge` reads."""
-    return FK.column_means(redness, max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1).tolist()
+    return FK.column_means(redness, *midline_band(col)).tolist()
 
 
 def _rows_between(red, bounds, lip, lo, hi):

@@ -49,10 +49,16 @@ def _inner_lips(gray, redness, col, vc, r0, c0, teeth=False):
     return a + r0, b + r0
 
 
+def midline_band(col: int) -> tuple[int, int]:
+    """The columns [first, end) a profile at window column `col` averages: OPENING_HALF_W
+    either side of it, cut at the window's left edge."""
+    return max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1
+
+
 def midline_profiles(redness: np.ndarray, gray: np.ndarray, col: int) -> tuple[np.ndarray, np.ndarray]:
     """The mouth window's redness (Lab a*) and luminance (H, W) as (H,) float64 profiles
     at window column `col`: each row's mean over OPENING_HALF_W columns either side."""
-    cols = (max(col - OPENING_HALF_W, 0), col + OPENING_HALF_W + 1)
+    cols = midline_band(col)
     return FK.column_means(redness, *cols), FK.column_means(gray, *cols)
 
 

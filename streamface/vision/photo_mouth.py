@@ -17,6 +17,7 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.vision import mouth, parts
+from streamface.vision.mouth_opening import OPENING_HALF_W
 from streamface.vision.photo_patch import canonical_patch, patch_to_image  # noqa: F401 (re-exported)
 from streamface.vision.shape import Similarity
 
@@ -52,7 +53,7 @@ def inner_lip_rows(bgr: np.ndarray, sim: Similarity, points: np.ndarray, xs: np.
     uv = parts.to_patch(np.c_[xs, lines])
     for j, (u, v) in enumerate(uv):
         col = int(round(u))
-        if not (c0 + mouth.OPENING_HALF_W <= col < c1 - mouth.OPENING_HALF_W):
+        if not (c0 + OPENING_HALF_W <= col < c1 - OPENING_HALF_W):
             continue
         upper, lower = mouth._inner_lips(gray, redness, col, v, r0, c0)
         out[j] = (parts.V0 - upper) / parts.S, (parts.V0 - lower) / parts.S
