@@ -121,7 +121,6 @@ def mouth_share(xy: np.ndarray) -> np.ndarray:
     return below * inside
 
 
-
 def _knots(y: np.ndarray, knots) -> np.ndarray:
     ky, kz = np.array(knots, float)[::-1].T                 # increasing heights
     return np.interp(y, ky, kz)
