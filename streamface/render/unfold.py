@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.model.face import FaceModel
+from streamface.render import _unfold_kernels as K
 
 #: At most this many smoothing passes per frame (each over the folded triangles' vertices).
 PASSES = 6
@@ -57,6 +58,9 @@ class Unfold:
         self._fixed[np.asarray(model.feature_points)] = True
         self._fixed[degree == 0] = True
         self.last_folded = 0                    # folded triangles found on the last frame, before
+        self._bad = np.empty(len(self._tris), np.int64)         # the kernels' buffers, kept across frames
+        self._free = np.empty(n, np.int64)
+        self._mark = np.zeros(n, bool)
 
     def _areas(self, v: np.ndarray) -> np.ndarray:
         x, y = v[:, 0], v[:, 1]
@@ -64,12 +68,30 @@ class Unfold:
         return (x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a])
 
     def folded(self, deformed: np.ndarray) -> np.ndarray:
-        """The indices of the skin triangles turned over in `deformed` (N, 3)."""
+        """The indices (K,) of the skin triangles turned over in `deformed` (N, 3), ascending."""
+        return self._bad[:K.folded_triangles(deformed, self._tris, self._sign, self._bad)].copy()
+
+    def folded_reference(self, deformed: np.ndarray) -> np.ndarray:
+        """`folded` in NumPy: the kernel's oracle."""
         return np.flatnonzero(self._areas(deformed) * self._sign < 0.0)
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Smooth the folds of `deformed` (N, 3), model units, in place; returns it."""
-        bad = self.folded(deformed)
+        n_bad = K.folded_triangles(deformed, self._tris, self._sign, self._bad)
+        self.last_folded = n_bad
+        for _ in range(self.passes):
+            if not n_bad:
+                break
+            n_free = K.free_vertices(self._tris, self._bad, n_bad, self._fixed, self._mark, self._free)
+            if not n_free:
+                break
+            self._smooth(deformed, self._free[:n_free])
+            n_bad = K.folded_triangles(deformed, self._tris, self._sign, self._bad)
+        return deformed
+
+    def apply_reference(self, deformed: np.ndarray) -> np.ndarray:
+        """`apply` in NumPy (`folded_reference`, np.unique): the kernels' oracle."""
+        bad = self.folded_reference(deformed)
         self.last_folded = len(bad)
         for _ in range(self.passes):
             if not len(bad):
@@ -78,8 +100,12 @@ class Unfold:
             idx = idx[~self._fixed[idx]]
             if not len(idx):
                 break
-            nbr = self._nbr[idx]
-            moved = deformed[nbr] - self._rest[nbr]             # (K, width, 3): the neighbours' only
-            deformed[idx] = self._rest[idx] + np.einsum("kw,kwd->kd", self._weight[idx], moved)
-            bad = self.folded(deformed)
+            self._smooth(deformed, idx)
+            bad = self.folded_reference(deformed)
         return deformed
+
+    def _smooth(self, deformed: np.ndarray, idx: np.ndarray) -> None:
+        """One pass: vertices idx (K,) of `deformed` take their neighbours' mean displacement."""
+        nbr = self._nbr[idx]
+        moved = deformed[nbr] - self._rest[nbr]             # (K, width, 3): the neighbours' only
+        deformed[idx] = self._rest[idx] + np.einsum("kw,kwd->kd", self._weight[idx], moved)
