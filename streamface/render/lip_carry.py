@@ -77,7 +77,7 @@ class CornerCarry:
         dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
         dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
         across = ((1.0 - self._s) * dr[0] + self._s * dl[0]) * self.weights
-        return self._rest_carried, np.c_[across, self._toward_r * dr[1] + self._toward_l * dl[1]]
+        return self._rest_carried, np.column_stack((across, self._toward_r * dr[1] + self._toward_l * dl[1]))
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Move the carried vertices of `deformed` (N, 3), model units, in place (across
