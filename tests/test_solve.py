@@ -353,7 +353,7 @@ def test_fitting_some_rows_gives_the_full_fits_numbers_there(model):
 
 
 def test_the_frame_solver_solves_as_from_the_full_fit(model):
-    from streamface.solve.frame import FrameSolver
+    from streamface.solve.frame import FrameSolver, lips_within_thickness
     rng = np.random.default_rng(8)
     neutral_px = MEAN_SHAPE * [100, -100] + [320, 180]
     fs = FrameSolver(neutral_px, model)
@@ -362,6 +362,7 @@ def test_the_frame_solver_solves_as_from_the_full_fit(model):
         r = fs.solve(px)
         q = normalize_points(px)
         fs.missing_parts(q)
+        lips_within_thickness(q, fs.neutral_points, fs.lip_thickness)
         want = fs.solver.solve(fs.fitter.fit(q), fs.method, r.mouth_model)
         assert np.array_equal(r.params, want.params)
 
@@ -411,3 +412,83 @@ def test_a_raised_brow_is_read_at_its_height():
             assert abs(read / lift - 1) < tolerance
         else:
             assert read / lift < 0.97
+
+
+def test_outer_brows_that_move_with_a_nod_as_nearer_points_are_taken_back_by_their_nod_depth():
+    """The finders' outer brows rise and fall with a nod as points `BROW_NOD_DEPTH` nearer
+    the camera would (`solve.frame`): drawn so on a nodded neutral face, the 3-D
+    normalisation gives back their neutral height; at the model's depth alone
+    (brow_nod_depth=0) the nod reads as a brow motion. A turn alone moves them as before."""
+    from streamface.render.posed import head_matrix
+    from streamface.render.renderer import View
+    from streamface.solve.frame import BROW_NOD_DEPTH
+
+    generic = load_generic()
+    verts = generic.vertices[generic.feature_points]
+    outer = [POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"]]
+    nearer = verts.copy()
+    nearer[outer, 2] += BROW_NOD_DEPTH
+    view = View.fit(generic.vertices, 384, 384)
+
+    def drawn(ypr):
+        m = head_matrix(np.r_[ypr, 0.0, 0.0, 1.0])
+        xy = (verts @ m[:3, :3].T + m[:3, 3])[:, :2]
+        xy[outer, 1] = (nearer @ m[:3, :3].T + m[:3, 3])[outer, 1]      # their height as the nearer points'
+        return np.c_[view.ox + view.scale * xy[:, 0], view.oy - view.scale * xy[:, 1]]
+
+    brows = {}
+    for depth in (BROW_NOD_DEPTH, 0.0):
+        s = FrameSolver(drawn((0, 0, 0)), generic, "lsq", "3d", (384, 384), focal=5 * 384, brow_nod_depth=depth)
+        rest = s._normalised(drawn((0, 0, 0)))[outer, 1]
+        moved = []
+        for ypr in [(0, 12, 0), (0, -12, 0), (15, 0, 0)]:
+            s.head.estimator.reset()
+            for k in range(1, 7):                        # nodded in steps, as on video
+                q = s._normalised(drawn(np.multiply(ypr, k / 6)))
+            moved.append(np.abs(q[outer, 1] - rest).max())
+        brows[depth] = moved
+    # the pose estimate itself is not exact (the drawn points are not the pose model's),
+    # so some of the nod stays; with the nod depth far less of it
+    assert max(brows[BROW_NOD_DEPTH][:2]) < 0.5 * min(brows[0.0][:2]), brows
+    assert brows[BROW_NOD_DEPTH][2] == pytest.approx(brows[0.0][2], abs=2e-3), brows      # a turn: about as before
+
+
+def test_a_lip_found_far_thicker_or_thinner_than_at_neutral_is_held_to_the_bounds():
+    from streamface.solve.frame import LIP_THICKNESS, lips_within_thickness
+
+    lo, hi = LIP_THICKNESS
+    up_o, up_i = POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_upper_inner"]
+    low_o, low_i = POINT_INDEX["lip_lower_outer"], POINT_INDEX["lip_lower_inner"]
+    neutral = np.zeros((26, 2))
+    neutral[[up_o, up_i, low_i, low_o], 1] = [-0.50, -0.58, -0.60, -0.68]     # both lips 0.08 thick
+    q = neutral.copy()
+    q[low_o, 1] = -0.60 - 0.08 * 2.7          # the lower lip found 2.7 times as thick
+    q[up_o, 1] = -0.58 + 0.08 * 0.2           # the upper one a fifth as thick
+    lips_within_thickness(q, neutral)
+    assert q[low_o, 1] == pytest.approx(-0.60 - 0.08 * hi) and q[up_o, 1] == pytest.approx(-0.58 + 0.08 * lo)
+    ok = neutral.copy()
+    ok[low_o, 1] = -0.60 - 0.08 * 1.2         # a lip 1.2 times as thick, a lip not found: as they are
+    ok[up_o] = np.nan
+    kept = ok.copy()
+    lips_within_thickness(kept, neutral)
+    assert np.array_equal(kept, ok, equal_nan=True)
+
+
+def test_a_lower_lip_found_on_the_chins_shadow_opens_the_solved_mouth_less_with_the_bound(model, deformer):
+    """Its outer point dropped (the lower lip read 2.5 times as thick): with the bound the
+    solve opens the mouth about as the inner lips say; without it, further."""
+    sim = Similarity(90.0, 0.0, 220.0, 170.0)
+    neutral = frame_points(model, deformer, P.zeros(), sim)
+    pts = frame_points(model, deformer, E.preset("surprise"), sim)
+    q, qn = normalize_points(pts), normalize_points(neutral)
+    low_o, low_i, up_i = POINT_INDEX["lip_lower_outer"], POINT_INDEX["lip_lower_inner"], POINT_INDEX["lip_upper_inner"]
+    q[low_o, 1] = q[low_i, 1] - 2.5 * (qn[low_i, 1] - qn[low_o, 1])
+    from streamface.vision.shape import eye_similarity
+    dropped = eye_similarity(pts).to_image(q)
+    opening = {}
+    for bound in (None, (0.5, 1.5)):
+        fs = FrameSolver(neutral, model, normalise="2d", lip_thickness=bound)
+        verts = Deformer(fs.neutral).apply(fs.solve(dropped).params)[fs.neutral.feature_points]
+        opening[bound] = verts[up_i, 1] - verts[low_i, 1]
+    seen = q[up_i, 1] - q[low_i, 1]
+    assert abs(opening[(0.5, 1.5)] - seen) < 0.6 * abs(opening[None] - seen), (opening, seen)

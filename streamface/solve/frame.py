@@ -49,6 +49,52 @@ EXPRESSION_POSE_POINTS = ("mouth_r_corner", "mouth_l_corner")
 
 
 NORMALISATIONS = ("3d", "2d")
+#: What the brow finder and tracker read at the outer brow points (`vision.parts`,
+#: `vision.brow_tracking`) rises and falls with a nod more than the brow's tail does: its
+#: height error against the reference tracker's falls 0.0023 eye distances per degree of
+#: our pitch (median of both outer points on franck, cap12 and cap13: 0.6-3.0 x 1e-3 per
+#: degree, five of the six 2.0-3.0; the same median without franck; the inner and middle
+#: points -0.7 to +0.2 x 1e-3), as a point 0.13 nearer the camera would. So in the 3-D
+#: normalisation their height is un-nodded at their depth plus this (across they keep the
+#: model's depth); `FrameSolver(brow_nod_depth=0.0)` the earlier way. (pose.py's
+#: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
+BROW_NOD_DEPTH = 0.13
+_OUTER_BROWS = np.array([POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"]])
+#: How thick a lip (its outer point's height beyond its inner one's) may be, as a share of
+#: the neutral's: beyond it the outer point is taken for a finder's error and moved to
+#: the bound (`lips_within_thickness`). The reference tracker's lips stay inside it on
+#: every shared clip (franck, cap12, cap13, swiz3n: 1st-99th percentiles 0.51-0.80 and
+#: 1.16-1.49); ours go 0.22-2.36 (franck 2409: the lower lip 2.7 times as thick, its outer
+#: point on the chin's shadow, and the solve opened the mouth 0.06 further to reach it).
+LIP_THICKNESS = (0.5, 1.5)
+_LIPS = ((POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_upper_inner"], 1.0),
+         (POINT_INDEX["lip_lower_outer"], POINT_INDEX["lip_lower_inner"], -1.0))
+
+
+def lips_within_thickness(q: np.ndarray, neutral: np.ndarray, bounds: tuple[float, float] = LIP_THICKNESS) -> None:
+    """Each lip's outer point of normalised points q (26, 2), in place, moved up or down
+    so that the lip is between bounds[0] and bounds[1] times as thick as in `neutral`
+    (26, 2) (the same units); a lip not found, or not thicker than 0 at neutral, as it is."""
+    for outer, inner, up in _LIPS:
+        rest = up * (neutral[outer, 1] - neutral[inner, 1])
+        now = up * (q[outer, 1] - q[inner, 1])
+        if rest > 0 and now == now:
+            q[outer, 1] = q[inner, 1] + up * min(max(now, bounds[0] * rest), bounds[1] * rest)
+
+
+def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float) -> np.ndarray:
+    """Un-rotated points q0 (26, 2) (`unrotate`'s output) with the outer brows' height
+    taken back as if they lay `extra` (model units) nearer the camera: the part of a
+    point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
+    undone through the same 2x2 map as `unrotate`'s. A new array; q0 itself if extra is 0."""
+    A = rotation[:2, :2]
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    if extra == 0.0 or abs(det) < 1e-3:
+        return q0
+    inv = np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
+    out = np.array(q0, float)
+    out[_OUTER_BROWS] -= (np.array([0.0, extra * rotation[1, 2]]) @ inv.T)
+    return out
 
 
 def _no_face() -> SolveResult:
@@ -75,7 +121,8 @@ class FrameSolver:
     def __init__(self, neutral_points: np.ndarray, generic: FaceModel | None = None,
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
-                 expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None):
+                 expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
+                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = LIP_THICKNESS):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -85,11 +132,17 @@ class FrameSolver:
         nods are not expression; "2d" is the thesis's §4.3 (translation, roll, scale),
         also used where the pose is not known. expression_pose: the pose points taken
         where the last frame's expression put them (`EXPRESSION_POSE_POINTS`; (): none).
-        reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`)."""
+        reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`).
+        brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
+        in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
+        lip_thickness: the bounds of a lip's thickness over its neutral's (`LIP_THICKNESS`,
+        `lips_within_thickness`); None: the lips as found."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
         self.method = method
+        self.brow_nod_depth = float(brow_nod_depth)
+        self.lip_thickness = lip_thickness
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
         # the head pose needs the neutral where the camera saw it (its own pixels)
         pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
@@ -97,7 +150,7 @@ class FrameSolver:
         self.normalise = normalise if self.head is not None else "2d"
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
-            self.neutral_points = unrotate(self.neutral_points, self.head.neutral.seen.rotation, self._depth)
+            self.neutral_points = self._unrotated(self.neutral_points, self.head.neutral.seen.rotation)
         self.neutral: FaceModel = fit_neutral(generic, self.neutral_points, reach)
         self.fitter = ExpressionFitter(self.neutral)
         self.solver = MuscleSolver(self.neutral)
@@ -136,8 +189,12 @@ class FrameSolver:
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
-            return unrotate(q, self.last_pose.seen.rotation, self._depth)
+            return self._unrotated(q, self.last_pose.seen.rotation)
         return q
+
+    def _unrotated(self, q: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+        """§4.3-normalised points q (26, 2) taken into the head's frame (3-D normalisation)."""
+        return un_nodded(unrotate(q, rotation, self._depth), rotation, self.brow_nod_depth)
 
     def missing_parts(self, q: np.ndarray) -> np.ndarray:
         """Hold each part of normalised points q (26, 2) that was not found (NaN) at
@@ -184,6 +241,8 @@ class FrameSolver:
         if correct is not None:
             q = correct(q)
         conf = self.missing_parts(q)
+        if self.lip_thickness is not None:
+            lips_within_thickness(q, self.neutral_points, self.lip_thickness)
         t0 = time.perf_counter()
         self.fitter.fit_rows(q, self._read_rows, self._verts)
         t1 = time.perf_counter()                    # the caller times the whole call
