@@ -352,17 +352,19 @@ def test_fitting_some_rows_gives_the_full_fits_numbers_there(model):
         assert np.array_equal(out[others], A.vertices[others])      # untouched
 
 
-def test_the_frame_solver_solves_as_from_the_full_fit(model):
+@pytest.mark.parametrize("lips", [None, (0.5, 1.5)])
+def test_the_frame_solver_solves_as_from_the_full_fit(model, lips):
     from streamface.solve.frame import FrameSolver, lips_within_thickness
     rng = np.random.default_rng(8)
     neutral_px = MEAN_SHAPE * [100, -100] + [320, 180]
-    fs = FrameSolver(neutral_px, model)
+    fs = FrameSolver(neutral_px, model, lip_thickness=lips)
     for _ in range(20):
         px = neutral_px + rng.normal(0, 2.0, neutral_px.shape)
         r = fs.solve(px)
         q = normalize_points(px)
         fs.missing_parts(q)
-        lips_within_thickness(q, fs.neutral_points, fs.lip_thickness)
+        if fs.lip_thickness is not None:
+            lips_within_thickness(q, fs.neutral_points, fs.lip_thickness)
         want = fs.solver.solve(fs.fitter.fit(q), fs.method, r.mouth_model)
         assert np.array_equal(r.params, want.params)
 

@@ -59,13 +59,17 @@ NORMALISATIONS = ("3d", "2d")
 #: model's depth); `FrameSolver(brow_nod_depth=0.0)` the earlier way. (pose.py's
 #: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
 BROW_NOD_DEPTH = 0.13
-_OUTER_BROWS = np.array([POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"]])
+_OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
 #: How thick a lip (its outer point's height beyond its inner one's) may be, as a share of
 #: the neutral's: beyond it the outer point is taken for a finder's error and moved to
 #: the bound (`lips_within_thickness`). The reference tracker's lips stay inside it on
 #: every shared clip (franck, cap12, cap13, swiz3n: 1st-99th percentiles 0.51-0.80 and
 #: 1.16-1.49); ours go 0.22-2.36 (franck 2409: the lower lip 2.7 times as thick, its outer
 #: point on the chin's shadow, and the solve opened the mouth 0.06 further to reach it).
+#: Off by default (`FrameSolver(lip_thickness=LIP_THICKNESS)` turns it on): on franck's three
+#: runs it moved the rendered mouth open r +0.00..+0.01 but its slope -0.01..-0.03 and the
+#: corner lift's slope -0.02 (franck-self 0.61 -> 0.59), docs/fidelity.md "Solve branch,
+#: session 12".
 LIP_THICKNESS = (0.5, 1.5)
 _LIPS = ((POINT_INDEX["lip_upper_outer"], POINT_INDEX["lip_upper_inner"], 1.0),
          (POINT_INDEX["lip_lower_outer"], POINT_INDEX["lip_lower_inner"], -1.0))
@@ -83,18 +87,20 @@ def lips_within_thickness(q: np.ndarray, neutral: np.ndarray, bounds: tuple[floa
 
 
 def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float) -> np.ndarray:
-    """Un-rotated points q0 (26, 2) (`unrotate`'s output) with the outer brows' height
-    taken back as if they lay `extra` (model units) nearer the camera: the part of a
-    point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
-    undone through the same 2x2 map as `unrotate`'s. A new array; q0 itself if extra is 0."""
-    A = rotation[:2, :2]
-    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    """Un-rotated points q0 (26, 2) (`unrotate`'s output), in place, with the outer brows'
+    height taken back as if they lay `extra` (model units) nearer the camera: the part of
+    a point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
+    undone through the same 2x2 map as `unrotate`'s (its inverse times (0, extra r12)).
+    Returns q0."""
+    a, b = float(rotation[0, 0]), float(rotation[0, 1])
+    det = a * float(rotation[1, 1]) - b * float(rotation[1, 0])
     if extra == 0.0 or abs(det) < 1e-3:
         return q0
-    inv = np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
-    out = np.array(q0, float)
-    out[_OUTER_BROWS] -= (np.array([0.0, extra * rotation[1, 2]]) @ inv.T)
-    return out
+    e = extra * float(rotation[1, 2]) / det
+    for i in _OUTER_BROWS:                     # (scalar indexing: a fraction of a fancy index's cost)
+        q0[i, 0] += b * e
+        q0[i, 1] -= a * e
+    return q0
 
 
 def _no_face() -> SolveResult:
@@ -122,7 +128,7 @@ class FrameSolver:
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
-                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = LIP_THICKNESS):
+                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -135,8 +141,8 @@ class FrameSolver:
         reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`).
         brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
         in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
-        lip_thickness: the bounds of a lip's thickness over its neutral's (`LIP_THICKNESS`,
-        `lips_within_thickness`); None: the lips as found."""
+        lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
+        `lips_within_thickness`); None (the default): the lips as found."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
