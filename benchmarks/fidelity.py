@@ -4,7 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
+                                  [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -336,7 +336,7 @@ def main(argv=None) -> int:
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
-    ap.add_argument("--mouth", choices=("teeth", "upper-teeth", "squeezed"), default="teeth",
+    ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")

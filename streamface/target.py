@@ -12,6 +12,7 @@ from streamface.io.sources import read_image
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.chin import with_chin
 from streamface.model.fitting import fit_neutral
+from streamface.model.mouth_inside import INCISAL_DISPLAY, drawn_teeth, inside_colours
 from streamface.model.teeth import LOWER_TEETH, TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
@@ -24,12 +25,18 @@ from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
-#: band of lower teeth rising behind the lower lip, `model.teeth`, over the dark cavity
-#: bowl, which follows the corners, `render.cavity`), "upper-teeth" (the same without
-#: the lower teeth: the dark inside reaches from the upper teeth down to the lip) or
+#: band of lower teeth rising behind the lower lip, `model.teeth`, over the cavity bowl
+#: coloured as a mouth's inside, `model.mouth_inside`, which follows the corners,
+#: `render.cavity`), "drawn-teeth" (the same, and where the photo's lips are closed a
+#: head's upper teeth drawn behind them: a laugh shows teeth, but the observer reads
+#: the corners' lift and the width less, docs/fidelity.md, session 12), "photo-teeth" (the
+#: photo's teeth only, over the dark bowl, as before), "upper-teeth" (that without the
+#: lower teeth: the dark inside reaches from the upper teeth down to the lip) or
 #: "squeezed" (the earlier way: the inner lips fitted at the midline only, the photo's
 #: opening squeezed onto the static bowl, `inside_the_lips`).
-MOUTH_MODES = ("teeth", "upper-teeth", "squeezed")
+MOUTH_MODES = ("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed")
+#: The modes whose cavity is lit as a mouth's inside (`model.mouth_inside`).
+LIT_INSIDE = ("teeth", "drawn-teeth")
 
 
 @dataclass(frozen=True)
@@ -37,7 +44,9 @@ class Target:
     """model: personal neutral model (model units); image: the photo (H, W, 3) RGB;
     to_image: model (x, y up) -> photo pixels; texcoords (N, 2) and part_texcoords;
     teeth: the photo's opening as bands hanging from the lips (`streamface.model.teeth`;
-    also `model.parts["teeth"]`), None where the photo's lips are closed."""
+    also `model.parts["teeth"]`), None where the photo's lips are closed; there, in the
+    "drawn-teeth" mouth mode, `model.parts["drawn_teeth"]` holds a head's upper teeth
+    (`streamface.model.mouth_inside`)."""
     model: FaceModel
     image: np.ndarray
     to_image: Similarity
@@ -95,15 +104,45 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=LOWER_TEETH if mouth == "teeth" else 0.0)
+                            lower_teeth=0.0 if mouth == "upper-teeth" else LOWER_TEETH)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)
     elif "mouth_cavity" in parts:
         parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
     model = ordered_lip_rows(model)
+    if mouth in LIT_INSIDE and "mouth_cavity" in model.parts:
+        model = _with_drawn_inside(img, sim, model, drawn=teeth is None and mouth == "drawn-teeth")
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts, teeth,
                   mouth)
+
+
+def _photo_colour(img: np.ndarray, sim: Similarity, xy: np.ndarray) -> np.ndarray:
+    """The photo's median colour (3,), RGB in [0, 1], at model points xy (K, 2)."""
+    rows, cols = _pixels_at(sim, xy, img.shape)
+    if not len(rows):
+        return np.full(3, 0.5)
+    return np.median(img[rows, cols, ::-1].astype(float) / 255.0, axis=0)
+
+
+def _with_drawn_inside(img: np.ndarray, sim: Similarity, model: FaceModel, drawn: bool) -> FaceModel:
+    """The model with its cavity bowl coloured as a mouth's inside, in the photo's lip
+    colour, and (drawn) a head's upper teeth behind its mouth, their biting edge
+    `INCISAL_DISPLAY` below the upper inner lip (`model.mouth_inside`)."""
+    v = model.vertices
+    lips = np.concatenate([model.rows[f"lip_{s}_mid"][1:-1] for s in ("upper", "lower")])
+    cavity = model.parts["mouth_cavity"]
+    parts = {**model.parts, "mouth_cavity": replace(cavity, colors=inside_colours(cavity, _photo_colour(img, sim, v[lips, :2])))}
+    if drawn:
+        parts["drawn_teeth"] = drawn_teeth(model, v[model.rows["lip_upper_inner"], 1] - INCISAL_DISPLAY)
+    return replace(model, parts=parts)
+
+
+def _pixels_at(sim: Similarity, xy: np.ndarray, shape: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of the photo's pixels at model points xy (K, 2), those inside the photo."""
+    px = np.round(sim.to_image(xy)).astype(int)
+    ok = (px[:, 0] >= 0) & (px[:, 0] < shape[1]) & (px[:, 1] >= 0) & (px[:, 1] < shape[0])
+    return px[ok, 1], px[ok, 0]
 
 
 def _with_photo_inner_lips(img: np.ndarray, sim: Similarity, pts: np.ndarray, model: FaceModel) -> FaceModel:

@@ -145,24 +145,29 @@ def test_the_cavity_follows_the_corners():
 def test_an_opening_mouth_on_the_astronaut_shows_her_teeth_under_her_lip_and_dark_below():
     from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
-    astro = load_target(D.DATA / "photos" / "astronaut.png")
-    synth = TargetRenderer(None, astro, samples=0)
-    rest = synth.render(P.zeros()).astype(int)
-    pts = astro.to_image.to_image(astro.model.vertices[astro.model.feature_points, :2])
-    x = int(round(pts[POINT_INDEX["lip_upper_inner"], 0]))
-    y_up, y_lo = (int(round(pts[POINT_INDEX[n], 1])) for n in ("lip_upper_inner", "lip_lower_inner"))
-    # at rest the opening is the photo's own
-    window = (slice(y_up - 1, y_lo + 2), slice(x - 15, x + 16))
-    assert np.abs(rest[window] - astro.image[window].astype(int)).mean() < 6
-    opened = synth.render(P.from_dict({"orbicularis_oris_vertical": 1.0})).astype(int)
-    gray = cv2.cvtColor(opened.astype(np.uint8), cv2.COLOR_RGB2GRAY)[:, x - 3:x + 4].mean(axis=1)
-    deformed = synth.deformer.apply(P.from_dict({"orbicularis_oris_vertical": 1.0}))
-    lo_now = astro.to_image.to_image(deformed[astro.model.feature_points[POINT_INDEX["lip_lower_inner"]], None, :2])[0, 1]
-    assert lo_now > y_lo + 6                                        # the lower lip dropped
-    teeth = gray[y_up + 1:y_up + 4].mean()                         # just under the upper lip: her teeth
-    inside = gray[y_lo + 1:y_lo + 4].mean()                        # under where her teeth end: dark
-    lower_teeth = gray[int(lo_now) - 3:int(lo_now) - 1].mean()     # just above the dropped lower lip: teeth
-    assert teeth > 180 and inside < 80 and lower_teeth > 180, (teeth, inside, lower_teeth)
+    seen = {}
+    for mode in ("photo-teeth", "teeth"):                          # her bands alone; with a lit inside behind
+        astro = load_target(D.DATA / "photos" / "astronaut.png", mouth=mode)
+        synth = TargetRenderer(None, astro, samples=0)
+        rest = synth.render(P.zeros()).astype(int)
+        pts = astro.to_image.to_image(astro.model.vertices[astro.model.feature_points, :2])
+        x = int(round(pts[POINT_INDEX["lip_upper_inner"], 0]))
+        y_up, y_lo = (int(round(pts[POINT_INDEX[n], 1])) for n in ("lip_upper_inner", "lip_lower_inner"))
+        # at rest the opening is the photo's own
+        window = (slice(y_up - 1, y_lo + 2), slice(x - 15, x + 16))
+        assert np.abs(rest[window] - astro.image[window].astype(int)).mean() < 6
+        opened = synth.render(P.from_dict({"orbicularis_oris_vertical": 1.0})).astype(int)
+        gray = cv2.cvtColor(opened.astype(np.uint8), cv2.COLOR_RGB2GRAY)[:, x - 3:x + 4].mean(axis=1)
+        deformed = synth.deformer.apply(P.from_dict({"orbicularis_oris_vertical": 1.0}))
+        lo_now = astro.to_image.to_image(deformed[astro.model.feature_points[POINT_INDEX["lip_lower_inner"]], None, :2])[0, 1]
+        assert lo_now > y_lo + 6                                    # the lower lip dropped
+        teeth = gray[y_up + 1:y_up + 4].mean()                     # just under the upper lip: her teeth
+        inside = gray[y_lo + 1:y_lo + 4].mean()                    # under where her teeth end
+        lower_teeth = gray[int(lo_now) - 3:int(lo_now) - 1].mean()  # just above the dropped lower lip: teeth
+        assert teeth > 180 and lower_teeth > 180, (mode, teeth, lower_teeth)
+        seen[mode] = inside
+    assert seen["photo-teeth"] < 80                                 # the dark bowl
+    assert seen["photo-teeth"] + 20 < seen["teeth"] < 160, seen     # a lit inside, darker than teeth
 
 
 def test_the_lower_teeth_rise_above_the_lower_lip_as_it_drops():

@@ -126,7 +126,7 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
         if lower_teeth > 0:
             a, b = low_idx[j], low_idx[j + 1]
             tris += [(a[0], b[0], b[1]), (a[0], b[1], a[1])]
-    z = _depth(model)
+    z = bands_depth(model)
     flat = np.r_[xy.reshape(-1, 2), low_xy.reshape(-1, 2)]
     verts = np.c_[flat, np.r_[np.full(c * 6, z), np.full(c * 2, z - LOWER_TEETH_BACK)]]
     part = Part(verts, np.array(tris, np.int32), np.tile(np.float32(TEETH_COLOUR), (len(verts), 1)))
@@ -136,7 +136,7 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
                       model.vertices[all_anchors, :2].copy())
 
 
-def _depth(model: FaceModel) -> float:
+def bands_depth(model: FaceModel) -> float:
     """The bands' z: halfway between the lips' deepest vertex and the front of the
     cavity bowl behind them (or a little behind the lips without a bowl)."""
     lips = np.concatenate([model.rows[n] for n in ("lip_upper_inner", "lip_lower_inner")])
