@@ -1,4 +1,4 @@
-"""What a photo target's opening mouth shows behind the photo's own: drawn teeth and a lit inside.
+"""What a photo target's opening mouth shows behind the photo's own: a lit inside, drawn teeth.
 
 A photo shows at most the teeth its lips leave visible (`model.teeth` hangs those from
 the lips). Opened wider than the photo, the mouth showed the cavity bowl's near-black
@@ -6,25 +6,27 @@ the lips). Opened wider than the photo, the mouth showed the cavity bowl's near-
 source shows its teeth (franck 3800 onto sbia1a_neutral.png, whose photo shows a sliver
 of teeth; onto franck_neutral.png, whose lips are closed, nothing at all).
 
-Here, behind the photo's bands, a head's upper teeth are drawn (vertex colours, the
-renderer's lit program), fixed to the skull as a head's are: their biting edge
-`INCISAL_DISPLAY` below the upper inner lip at rest (where a relaxed mouth's upper
-incisors end), or the photo's own biting edge where that lies lower (its teeth cover
-them), reaching `TEETH_HEIGHT` up behind the upper lip. Across, they span
-`ARCH_HALF_WIDTH` of the rest mouth's width each side, their widths the front teeth's
-projected widths (`UPPER_TEETH`, shares of the mouth's width), each tooth lighter at its
-middle and darker at its gaps, toward the gum and toward the back of the arch, where
-they curve away in depth. A smile that widens the mouth beyond the teeth shows the dark
-corners beside them, as a real one does. No lower teeth are drawn: rising behind the
-lower lip with the jaw (0.75-0.85 of its drop), the observer read them as the lower lip
-(franck's stored parameters every 20th frame drawn unposed: the opening's gain 0.78 ->
-0.65 on sbia1a_neutral.png, 0.82 -> 0.57 on the astronaut, her corner lift 0.89 -> 0.65;
-docs/fidelity.md, session 12).
+The cavity bowl is coloured as a mouth's inside (`inside_colours`, the "teeth" mouth
+mode's default): the photo's own lip colour darkened, a tongue's at the bottom (`TONGUE`),
+darker up toward the palate and out toward the corners (`BACK`), compensated for the
+renderer's lighting so that a frontal face shows these colours. The observer reads the
+drawn mouth a little more open and wider over it than over the near-black (all six
+fidelity runs: docs/fidelity.md, session 12).
 
-The cavity bowl is coloured as a mouth's inside (`inside_colours`): the photo's own lip
-colour darkened, a tongue's at the bottom (`TONGUE`), darker up toward the palate and
-out toward the corners (`BACK`), compensated for the renderer's lighting so that a
-frontal face shows these colours.
+Where the photo's lips are closed, a head's upper teeth can be drawn behind them
+(`drawn_teeth`, the "drawn-teeth" mouth mode; vertex colours, the renderer's lit
+program), fixed to the skull as a head's are: their biting edge `INCISAL_DISPLAY` below
+the upper inner lip at rest (where a relaxed mouth's upper incisors end), reaching
+`TEETH_HEIGHT` up behind the upper lip. Across, they span `ARCH_HALF_WIDTH` of the rest
+mouth's width each side, their widths the front teeth's projected widths (`UPPER_TEETH`,
+shares of the mouth's width), each tooth lighter at its middle and darker at its gaps,
+toward the gum and toward the back of the arch, where they curve away in depth. A laugh
+then shows teeth, but the observer reads the corners' lift and the width less (franck's
+stored parameters every 20th frame drawn posed onto franck_neutral.png, gains open /
+width / lift: 0.94 / 0.88 / 0.73 over the lit inside, 1.06 / 0.82 / 0.61 with the teeth),
+so they are not the default. Drawn lower teeth, rising behind the lower lip with the
+jaw, the observer read as the lower lip (the opening's gain on the astronaut 0.82 ->
+0.57, her corner lift 0.89 -> 0.65, unposed): none are drawn.
 
     teeth = drawn_teeth(model, edge)             # a Part, fixed to the skull; edge (C,) per inner-lip column
 """
@@ -36,8 +38,9 @@ from streamface.model import _kernels as K
 from streamface.model.face import FaceModel, Part
 from streamface.model.teeth import LOWER_TEETH_BACK, bands_depth
 
-#: How far below the rest mouth line the upper incisors' edge lies (model units, eye
-#: distances; a relaxed mouth shows 2-4 mm of them behind parted lips, 63 mm between the eyes).
+#: How far below the upper inner lip at rest the drawn incisors' edge lies (model units,
+#: eye distances; a relaxed mouth shows 2-4 mm of them behind parted lips, 63 mm between
+#: the eyes).
 INCISAL_DISPLAY = 0.04
 #: The teeth's height (model units), from their biting edge up.
 TEETH_HEIGHT = 0.16
@@ -58,10 +61,11 @@ GAP_SHADE, GUM_SHADE, BACK_SHADE = 0.8, 0.8, 0.35
 #: least behind the skin in front.
 ARCH_DEPTH, BEHIND_BANDS, BEHIND_SKIN = 0.05, 0.02, 0.03
 #: The mouth's inside, as shares of the photo's lip colour: the tongue at the bowl's
-#: bottom, the back (the palate, the far corners). (Franck's stored parameters every 20th
-#: frame drawn unposed: at 0.55 / 0.18 the astronaut's opening, width and corner lift
-#: gains 0.82 / 0.79 / 0.89, at these 0.84 / 0.81 / 0.90; the dark bowl's 0.79 / 0.76 / 0.86.)
-TONGUE, BACK = 0.8, 0.35
+#: bottom, the back (the palate, the far corners). Brighter, 0.8 / 0.35, franck's whole
+#: clip onto his own photo read width 0.88 / 0.71 and corner lift 0.84 / 0.54 (r / slope;
+#: the dark bowl's 0.88 / 0.78 and 0.86 / 0.61): a closed photo's lit inside in its lips'
+#: own colour reads as lip.
+TONGUE, BACK = 0.55, 0.18
 #: The renderer's light (toward it, view space) and ambient share (`render.renderer`'s).
 LIGHT_DIR = np.array([-0.35, 0.45, 0.82]) / np.linalg.norm([-0.35, 0.45, 0.82])
 AMBIENT = 0.28
