@@ -70,7 +70,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         # finder's own fringe check left the astronaut's left brow 0.07-0.11 eye
         # distances above MediaPipe's, photo_brows after the plain finder within 0.05)
         fp = Extractor(smooth=False, mouth_corners="colour", fringe_brows=False, parted_corners="wedge",
-                       upper_lip="colour", teeth_opening=False, subpixel_lips=False, line_inside=False).process(img)
+                       upper_lip="colour", teeth_opening=False, subpixel_lips=False, line_inside=False,
+                       line_follow=False).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points

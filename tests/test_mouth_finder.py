@@ -320,3 +320,28 @@ def test_a_lip_edge_from_a_given_profile_is_the_one_it_computes():
     win = column(red)
     for step, row in ((+1, 5), (-1, 40)):
         assert mouth.lip_edge(win, 4, row, step, True, mouth.lip_profile(win, 4)) == mouth.lip_edge(win, 4, row, step, True)
+
+
+def test_a_line_cut_at_a_shade_on_its_windows_edge_is_looked_for_about_its_own_row():
+    # franck's pressed, arched lips: the arch's faint top has its darkest row on the
+    # window's top row (the shade under the nose), LINE_INSIDE refuses those columns and
+    # the line stops at the centre; a window about the line's own row finds it whole
+    from streamface.vision.parts import MEAN_UV, PATCH_H, PATCH_W
+    mean = MEAN_UV[mouth._MOUTH6]
+    v_line = 0.5 * (mean[4, 1] + mean[5, 1])
+    v0, v1 = int(v_line - 0.12 * S), int(v_line + 0.12 * S)
+    gray = np.full((PATCH_H, PATCH_W), 170, np.uint8)
+    u_r, u_l = int(mean[0, 0]), int(mean[1, 0])
+    cc = int(0.5 * (u_r + u_l))
+    row = int(v_line) + 3
+    gray[row - 1:row + 2, u_r:u_l + 1] = 100                        # the line between the lips
+    gray[row - 1:row + 2, cc - 4:cc + 8] = 140                      # faint at the arch's top
+    gray[v0 - 3:v0 + 1, cc - 4:cc + 8] = 120                        # a shade on the window's top row
+    first = mouth._dark_line(gray, mean, v0, v1, True)
+    assert first is not None and not mouth._corners_ok(*first)       # cut short at the centre
+    got = mouth._followed_line(gray, mean, first, True)
+    assert mouth._corners_ok(*got)
+    assert abs(got[0][0] - (u_r + 0.5)) <= 1 and abs(got[1][0] - (u_l + 0.5)) <= 1
+    assert abs(got[0][1] - (row + 0.5)) <= 1 and abs(got[1][1] - (row + 0.5)) <= 1
+    whole = mouth._dark_line(gray, mean, v0 + 6, v1, True)           # a line that makes a mouth stays
+    assert mouth._followed_line(gray, mean, whole, True) is whole

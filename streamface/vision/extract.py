@@ -95,7 +95,7 @@ class Extractor:
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
-                 colour_on_line: bool = mouth.COLOUR_ON_LINE):
+                 colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -123,7 +123,9 @@ class Extractor:
         line_inside: the lips' line only through columns whose darkest row lies inside its
         window (`mouth.LINE_INSIDE`); False: every column's darkest row, the earlier way.
         colour_on_line: with the line first, the colour's corners (where they are taken) at
-        the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows."""
+        the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
+        line_follow: a lips' line that makes no mouth looked for again in a window about its
+        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -136,7 +138,8 @@ class Extractor:
                 raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
         # find_mouth's options after its expected points
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
-                               bool(subpixel_lips), bool(line_inside), bool(colour_on_line))
+                               bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
+                               bool(line_follow))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's

@@ -16,13 +16,13 @@ from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
+from streamface.vision.mouth_line import (LINE_END_SHARE, LINE_FOLLOW, LINE_FOLLOW_HALF, LINE_FOLLOW_WIDTH,  # noqa: F401
+                                          LINE_INSIDE, LINE_INSIDE_OPEN, LINE_KEEP, MOUTH_TILT, _corners_ok,
+                                          _dark_line, _followed_line, walk_dark_band, walk_dark_band_reference)
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
 LIP_ON_LINE = 0.10                        # how far the colour's corners may lie off the lips' line
-LINE_KEEP = 0.3                           # the lips' line is walked while this share of its darkness holds
-LINE_END_SHARE = 0.6                      # and its corners are where it is still this share of its darkest
-MOUTH_TILT = 0.10                         # how much higher one corner may be than the other
 LIP_EDGE_CONTRAST = 4.0                   # a lip's redness above the skin beyond it (Lab a* levels)
 WINDOW_BELOW = 0.30                       # the colour window reaches this far below the lower lip
 LIP_REACH, SKIN_BEYOND = 0.15, 0.16      # where a lip's reddest row is looked for; the skin beyond it
@@ -38,18 +38,6 @@ PARTED = 0.05                             # lips this far apart (model units) sh
 #: Stage (a) corner lift r up on 10 of the 14 clips, by 0.007 on the mean of the 13
 #: besides franck (bbaf2n 0.50 -> 0.54), down on brbk7n (0.01) and lrwp9a (0.03).
 SUBPIXEL_LIPS = True
-#: The line between the lips only where a column's darkest row lies inside the line's
-#: window (`walk_dark_band`'s `inside`): a darkest row on the window's first or last row
-#: is shading running out of it, a moustache's edge above or the lower lip's shadow
-#: below, not a band. On swiz3n (GRID: a moustache over a dark upper lip, the closed
-#: mouth's line faint) the walk took such columns: the line's length jumped between
-#: 5 and 71 patch pixels from frame to frame (the colour's 31-40), and the corners
-#: between the cues; stage (a) width r 0.35 -> 0.74. Not while the expected opening is
-#: `LINE_INSIDE_OPEN` (model units) or more: a wide-open mouth's dark opening fills the
-#: window (cap13's width r fell 0.62 -> 0.56 with the rule on open mouths too). False:
-#: every column's darkest row, the earlier way (the published method's).
-LINE_INSIDE = True
-LINE_INSIDE_OPEN = 0.12
 #: Which cue gives the corners first. "line": the ends of the dark line between the
 #: lips wherever they make a mouth, the colour's ends only where there is no line. The
 #: colour's ends come from a p-tile of the window's redness, which moves with what
@@ -90,70 +78,6 @@ COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 #: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
 _MOUTH4 = _idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")
 _MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
-
-
-def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                   end_share=0.0, inside=False):
-    """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
-    darkest column near `centre_col`, walked outward while each column's darkest row
-    stays dark (contrast above `keep` times the start's) and continuous (within
-    `max_step` * S rows), allowing gaps of up to `max_gap` columns; with `end_share`,
-    each end then comes back to the outermost column at that share of its side's
-    darkest contrast; with `inside`, a column whose darkest row is the window's first or
-    last row is no part of the band (shading running out of the window; see `LINE_INSIDE`),
-    unless no column near `centre_col` has its darkest row inside (then every column).
-    Returns ((u, v) left end, (u, v) right end) or None. In one kernel
-    (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
-    ends = np.empty(4)
-    found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
-                              max_step * S, end_share, 0.1 * S, bool(inside), ends)
-    if found >= 0:
-        return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
-    return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share,
-                                    inside)
-
-
-def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                             end_share=0.0, inside=False):
-    """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
-    cols = np.arange(int(col0), int(col1) + 1)
-    if cols.size < 3:
-        return None
-    rows = np.empty(len(cols))
-    contrast = np.empty(len(cols))
-    K.column_band_minima(gray, int(cols[0]), int(cols[-1]) + 1, 1, int(v0), int(v1), rows, contrast)
-    inner = np.ones(len(cols), bool)
-    if inside:                   # the darkest row on the profiles' first or last row: no band there
-        inner = (rows != max(int(v0), 1)) & (rows != min(int(v1), gray.shape[0] - 1) - 1)
-    near = np.abs(cols - centre_col) < 0.1 * S
-    if not (near & inner).any():     # the line itself along the window's edge: every column
-        inner[:] = True
-    central = np.flatnonzero(near & inner)
-    if central.size == 0:
-        return None
-    ic = central[np.argmax(contrast[central])]
-    if contrast[ic] < 6:
-        return None
-    strong = (contrast > keep * contrast[ic]) & inner
-    a, b = FK.walk_band(strong, rows, int(ic), max_gap, max_step * S)
-    if end_share > 0:
-        # each end back to the outermost column still at end_share of that side's
-        # darkest: the band fades out past its ends (a mouth's line into the cheeks)
-        left, right = contrast[a:ic + 1], contrast[ic:b + 1]
-        left_max, right_max = left[strong[a:ic + 1]].max(), right[strong[ic:b + 1]].max()   # the strong columns'
-        a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left_max))[0])
-        b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right_max))[-1])
-    return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
-
-
-def _dark_line(gray, mean, v0, v1, inside=False):
-    """The line between the lips (see `walk_dark_band`); `inside` (see `LINE_INSIDE`): only
-    columns whose darkest row lies inside the window, while the expected opening is under
-    `LINE_INSIDE_OPEN`."""
-    inside = inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S
-    return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
-                          0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE,
-                          inside=inside)
 
 
 def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
@@ -262,11 +186,6 @@ def _cols(img, start, stop):
     first, stop, _ = slice(start, stop).indices(img.shape[1])
     return first, max(stop, first)
 
-def _corners_ok(a, b) -> bool:
-    """A mouth's width, and its corners level in the upright patch."""
-    return 0.3 * S < b[0] - a[0] < 0.85 * S and abs(b[1] - a[1]) < MOUTH_TILT * S
-
-
 def _on_line(corner, line_end):
     """The colour's `corner` (u, v) patch pixels at the height of the line's end `line_end`
     if that lies within 0.1 eye distances of it, else as it is (`COLOUR_ON_LINE`)."""
@@ -316,7 +235,7 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
-               line_inside: bool = False, colour_on_line: bool = False):
+               line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -336,7 +255,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `subpixel`: the outer lips' edges between rows (`lip_edge`; the video extractor's
     `SUBPIXEL_LIPS`; photo targets keep the row boundaries); `line_inside`: the line's
     columns only where their darkest row lies inside its window (`LINE_INSIDE`);
-    `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`).
+    `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`);
+    `line_follow`: a line that makes no mouth looked for again about its own row (`LINE_FOLLOW`).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -346,6 +266,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside)
+    if line_follow:
+        line = _followed_line(gray, mean, line, line_inside)
     lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
     chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners, colour_on_line)
     if chosen is None:
