@@ -124,7 +124,7 @@ class Extractor:
         window (`mouth.LINE_INSIDE`); False: every column's darkest row, the earlier way.
         colour_on_line: with the line first, the colour's corners (where they are taken) at
         the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
-        line_follow: a lips' line that makes no mouth looked for again in a window about its
+        line_follow: a lips' line cut at the mouth's centre looked for again in a window about its
         own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")

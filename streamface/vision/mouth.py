@@ -256,7 +256,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `SUBPIXEL_LIPS`; photo targets keep the row boundaries); `line_inside`: the line's
     columns only where their darkest row lies inside its window (`LINE_INSIDE`);
     `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`);
-    `line_follow`: a line that makes no mouth looked for again about its own row (`LINE_FOLLOW`).
+    `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)

@@ -25,14 +25,16 @@ MOUTH_TILT = 0.10                         # how much higher one corner may be th
 #: every column's darkest row, the earlier way (the published method's).
 LINE_INSIDE = True
 LINE_INSIDE_OPEN = 0.12
-#: A line that makes no mouth (shorter than `_corners_ok` wants) and ends within 0.1 eye
-#: distances of the centre (its walk could not leave the centre on one side) is looked
-#: for once more in a window centred on its own row (the mean of its ends' rows), not on
-#: the expected inner lips' middle, `LINE_FOLLOW_HALF` (model units) high each side, and
-#: taken if that one makes a mouth within `LINE_FOLLOW_WIDTH` of the expected width (a
-#: rescue of the tracked mouth, not another: without it swiz3n's width r fell 0.74 ->
-#: 0.71, one frame's line running 54 patch pixels for the reference's 36); only where
-#: `LINE_INSIDE` holds (a closed mouth expected), whose refusals it undoes. franck's pressed, arched lips (frames 1003-1034): the arch's top
+#: A line with an end within 0.1 eye distances of the mouth's centre (its walk could not
+#: leave the centre on that side: no mouth's line ends there) is looked for once more in
+#: a window centred on its own row (the mean of its ends' rows), not on the expected
+#: inner lips' middle, `LINE_FOLLOW_HALF` (model units) high each side, and taken if that
+#: one makes a mouth within `LINE_FOLLOW_WIDTH` of the expected width (a rescue of the
+#: tracked mouth, not another: without it swiz3n's width r fell 0.74 -> 0.71, one frame's
+#: line running 54 patch pixels for the reference's 36); only where `LINE_INSIDE` holds
+#: (a closed mouth expected), whose refusals it undoes. Retried only on lines that made
+#: no mouth, franck kept 10 of his 26 frames with a mouth point 20 patch px off: at 1273
+#: the half line (the right corner to the centre) was 25 px long, a mouth's width. franck's pressed, arched lips (frames 1003-1034): the arch's top
 #: is faint, and in the window about the expected lips its columns had their darkest row
 #: on the window's top row (the shade under his nose, 8-9 patch rows above the line), so
 #: `LINE_INSIDE` cut the line at the centre; the colour's corners then took his chin,
@@ -107,11 +109,12 @@ def _dark_line(gray, mean, v0, v1, inside=False):
 
 
 def _followed_line(gray, mean, line, inside):
-    """`line` (`walk_dark_band`'s ends) or, where it makes no mouth and `_dark_line`'s
-    `inside` holds (a closed mouth expected), the line looked for again in a window
-    centred on its own row, if that one makes a mouth (`LINE_FOLLOW`)."""
+    """`line` (`walk_dark_band`'s ends) or, where it ends near the mouth's centre and
+    `_dark_line`'s `inside` holds (a closed mouth expected), the line looked for again in
+    a window centred on its own row, if that one makes a mouth about as wide as the
+    expected (`LINE_FOLLOW`)."""
     inside = inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S
-    if line is None or not inside or _corners_ok(*line):
+    if line is None or not inside:
         return line
     centre = 0.5 * (mean[0, 0] + mean[1, 0])
     if min(abs(line[0][0] - centre), abs(line[1][0] - centre)) > 0.1 * S:
