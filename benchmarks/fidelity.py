@@ -101,7 +101,9 @@ def render_options(args) -> dict:
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
-            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth}
+            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
+            "jaw": args.jaw == "on" if args.jaw else None,
+            "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
 
 
 def photo_target(path: Path, args):
@@ -340,6 +342,9 @@ def main(argv=None) -> int:
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
+    ap.add_argument("--jaw", choices=("on", "off"), default=None,
+                    help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
+    ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")
     ap.add_argument("--rerender", action="store_true",
                     help="with --reuse: render every target again from the clip's saved parameter stream")

@@ -15,6 +15,7 @@ from streamface.render.cavity import FollowingCavity
 from streamface.render.lip_carry import LipCarry
 from streamface.render.lip_smooth import LipSmooth
 from streamface.render.mouth_skin import MouthSkin
+from streamface.render import jaw_skin
 from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.head_depth import HeadDepth
@@ -83,6 +84,11 @@ class TargetRenderer:
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
         the earlier hard limits (`render.posed.HEAD_MOTIONS`).
+    jaw : bool or None
+        A photo target's skin under the mouth is drawn carried down with the lower lip, as
+        a jaw would (`render.jaw_skin`); None: `jaw_skin.JAW` (off); False: as before.
+    jaw_options : dict or None
+        Keyword arguments of `render.jaw_skin.JawSkin` (share, reach).
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -94,7 +100,7 @@ class TargetRenderer:
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
-                 lid_depth: bool = True):
+                 lid_depth: bool = True, jaw: bool | None = None, jaw_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -127,6 +133,8 @@ class TargetRenderer:
         self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
         self.lip_smooth = LipSmooth(model) if target is not None and lip_smooth else None
         self.mouth_skin = MouthSkin(model) if target is not None and mouth_skin else None
+        jaw = jaw_skin.JAW if jaw is None else bool(jaw)
+        self.jaw = jaw_skin.JawSkin(model, **(jaw_options or {})) if target is not None and jaw else None
         self.unfold = Unfold(model) if target is not None and unfold else None
         self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
         moving = {"mouth_cavity"} if self.cavity is not None else set()
@@ -183,6 +191,8 @@ class TargetRenderer:
             self.lip_carry.apply(self._verts)
         if self.lip_smooth is not None:
             self.lip_smooth.apply(self._verts)
+        if self.jaw is not None:
+            self.jaw.apply(self._verts)
         if self.mouth_skin is not None:
             self.mouth_skin.apply(self._verts)
         if self.unfold is not None:

@@ -1,0 +1,78 @@
+"""The skin under the mouth carried down with the lower lip, as a jaw would, where a target is drawn.
+
+The model opens the mouth with the lips: at full `orbicularis_oris_vertical` the
+astronaut's lower lip drops 0.19 eye distances and the skin 0.3-0.5 under it 0.035,
+so the drawn chin drops 0.15 per unit of the model's opening where the webcam
+subjects' chins drop 0.63-0.75 (they open with the jaw); MediaPipe then reads the
+lower lip short, and the corners' lift (measured against the mouth's middle) short.
+
+Here each skin vertex below the mouth's corners is carried down by a share of the
+lower lip's drop: nothing at the corners' height (the muscles already move the
+corners as the sources' do: +0.40-0.48 per unit of opening against +0.41-0.50),
+rising linearly to `SHARE` at the lower lip's outer point and below it (a jaw is
+rigid: the chin and the skin under the lip move together), across the mouth's width
+all of it, falling linearly to nothing `REACH` eye distances beside the corners.
+`SHARE` is the sources' own: the chin's drop per unit of the lower lip's on the
+reference landmarks (docs/fidelity.md). A vertex keeps its own motion where that
+goes further down (the lower lip's rows), and the lips' rows and the model's
+feature points are not moved. Off by default (`JAW`); see docs/fidelity.md
+(session 12, "The jaw") for what it measured.
+
+    jaw = JawSkin(model)
+    jaw.apply(deformed)              # (N, 3) in place, each frame after the deformation
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.model.face import FaceModel
+from streamface.points import POINT_INDEX
+
+#: Whether TargetRenderer carries the jaw by default.
+JAW = False
+#: The chin's drop per unit of the lower lip's (the sources' reference landmarks).
+SHARE = 0.6
+#: How far beside the mouth's corners (eye distances, across) the jaw's carry reaches.
+REACH = 0.5
+
+
+class JawSkin:
+    """Carries the skin under a model's mouth down with its lower lip (see the module's docstring).
+
+    Parameters
+    ----------
+    model : FaceModel
+        The model drawn, at rest; needs the mouth corners, the lower lip's outer point and the lips' rows.
+    share : float
+        The share of the lower lip's drop the chin takes (`SHARE`).
+    reach : float
+        How far beside the corners the carry reaches, eye distances (`REACH`).
+    """
+
+    def __init__(self, model: FaceModel, share: float = SHARE, reach: float = REACH):
+        fp = model.feature_points
+        self._lip = int(fp[POINT_INDEX["lip_lower_outer"]])
+        r, l = int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]])
+        rest = np.asarray(model.vertices[:, :2], float)
+        self._lip_rest_y = float(rest[self._lip, 1])
+        corner_y = 0.5 * (rest[r, 1] + rest[l, 1])
+        if not corner_y - self._lip_rest_y > 1e-6:
+            raise ValueError("the model's lower lip is not below its mouth's corners: no jaw to carry")
+        lips = [np.asarray(v) for n, v in model.rows.items() if n.startswith("lip_")]
+        skin = np.setdiff1d(np.arange(len(rest)), np.concatenate([*lips, np.asarray(fp)]))
+        x0, x1 = sorted((rest[r, 0], rest[l, 0]))
+        beside = np.maximum(np.maximum(x0 - rest[skin, 0], rest[skin, 0] - x1), 0.0)
+        down = np.clip((corner_y - rest[skin, 1]) / (corner_y - self._lip_rest_y), 0.0, 1.0)
+        weight = float(share) * down * np.clip(1.0 - beside / float(reach), 0.0, 1.0)
+        keep = weight > 0.0
+        self.vertices, self.weights = skin[keep], weight[keep]
+        self._rest_y = rest[self.vertices, 1]
+
+    def apply(self, deformed: np.ndarray) -> np.ndarray:
+        """Move the carried vertices of `deformed` (N, 3), model units (y up), in place; returns it."""
+        drop = max(self._lip_rest_y - float(deformed[self._lip, 1]), 0.0)
+        if drop <= 0.0:
+            return deformed
+        own = deformed[self.vertices, 1] - self._rest_y
+        deformed[self.vertices, 1] = self._rest_y + np.minimum(own, -self.weights * drop)
+        return deformed

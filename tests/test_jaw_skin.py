@@ -1,0 +1,60 @@
+"""The skin under the mouth drawn carried down with the lower lip, as a jaw (`render.jaw_skin`)."""
+import numpy as np
+import pytest
+
+from streamface import params as P
+from streamface.model.deform import Deformer
+from streamface.model.face import load_generic
+from streamface.model.fitting import fit_neutral
+from streamface.points import POINT_INDEX
+from streamface.render import jaw_skin
+from streamface.render.jaw_skin import JawSkin
+from streamface.vision.shape import MEAN_SHAPE
+
+
+@pytest.fixture(scope="module")
+def model():
+    return fit_neutral(load_generic(), MEAN_SHAPE)
+
+
+def _point(model, name):
+    return int(model.feature_points[POINT_INDEX[name]])
+
+
+def test_an_opening_carries_the_chin_down_by_the_share_of_the_lower_lips_drop(model):
+    opened = Deformer(model).apply(P.from_dict({"orbicularis_oris_vertical": 1.0}))
+    jaw = JawSkin(model, share=0.5)
+    carried = jaw.apply(opened.copy())
+    rest, lip = model.vertices, _point(model, "lip_lower_outer")
+    drop = rest[lip, 1] - opened[lip, 1]
+    assert drop > 0.05                                               # the lower lip drops
+    lowest = jaw.vertices[np.argmin(rest[jaw.vertices, 1])]         # the chin, under the mouth
+    own = opened[lowest, 1] - rest[lowest, 1]
+    assert own > -0.3 * drop                                         # the muscles hardly move it
+    assert carried[lowest, 1] - rest[lowest, 1] == pytest.approx(-0.5 * drop)
+    moved = carried[jaw.vertices, 1] - rest[jaw.vertices, 1]
+    assert np.all(moved <= np.minimum(opened[jaw.vertices, 1] - rest[jaw.vertices, 1], 0) + 1e-12)
+    kept = np.setdiff1d(np.arange(len(rest)), jaw.vertices)
+    np.testing.assert_array_equal(carried[kept], opened[kept])       # the lips, corners, the rest
+    np.testing.assert_array_equal(carried[:, ::2], opened[:, ::2])   # up and down only
+
+
+def test_nothing_at_or_above_the_corners_line_is_carried(model):
+    jaw = JawSkin(model)
+    rest = model.vertices
+    corner_y = 0.5 * (rest[_point(model, "mouth_r_corner"), 1] + rest[_point(model, "mouth_l_corner"), 1])
+    assert len(jaw.vertices) > 10
+    assert np.all(rest[jaw.vertices, 1] < corner_y)
+    lips = np.concatenate([model.rows[n] for n in model.rows if n.startswith("lip_")])
+    assert not np.isin(jaw.vertices, lips).any() and not np.isin(jaw.vertices, model.feature_points).any()
+
+
+def test_a_closed_or_pursed_mouth_moves_nothing(model):
+    jaw = JawSkin(model)
+    for p in (P.from_dict({}), P.from_dict({"orbicularis_oris_vertical": -1.0})):
+        deformed = Deformer(model).apply(p)
+        np.testing.assert_array_equal(jaw.apply(deformed.copy()), deformed)
+
+
+def test_the_renderer_leaves_the_jaw_off_unless_asked():
+    assert jaw_skin.JAW is False
