@@ -58,3 +58,14 @@ def test_a_closed_or_pursed_mouth_moves_nothing(model):
 
 def test_the_renderer_leaves_the_jaw_off_unless_asked():
     assert jaw_skin.JAW is False
+
+
+def test_a_held_outline_is_not_carried_and_the_carry_fades_near_it(model):
+    held, carried = JawSkin(model, outline=False), JawSkin(model)
+    outline = np.asarray(model.rows["outline"])
+    assert np.isin(carried.vertices, outline).any()
+    assert not np.isin(held.vertices, outline).any()
+    common = np.intersect1d(held.vertices, carried.vertices)
+    w_held = held.weights[np.searchsorted(held.vertices, common)]
+    w_carried = carried.weights[np.searchsorted(carried.vertices, common)]
+    assert np.all(w_held <= w_carried + 1e-12) and (w_held < w_carried - 1e-6).any()

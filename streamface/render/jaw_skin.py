@@ -13,7 +13,9 @@ rising linearly to `SHARE` at the lower lip's outer point and below it (a jaw is
 rigid: the chin and the skin under the lip move together), across the mouth's width
 all of it, falling linearly to nothing `REACH` eye distances beside the corners.
 `SHARE` is the sources' own: the chin's drop per unit of the lower lip's on the
-reference landmarks (docs/fidelity.md). A vertex keeps its own motion where that
+reference landmarks (docs/fidelity.md). The corners are not carried: per unit of the
+lower lip's drop the sources' drop 0.30-0.34 (cap12, cap13; 0.10-0.41 over the 14
+reference clips) and the model's 0.30 (obama.jpg at cap13's widest opening). A vertex keeps its own motion where that
 goes further down (the lower lip's rows), and the lips' rows and the model's
 feature points are not moved. Off by default (`JAW`); see docs/fidelity.md
 (session 12, "The jaw") for what it measured.
@@ -30,10 +32,16 @@ from streamface.points import POINT_INDEX
 
 #: Whether TargetRenderer carries the jaw by default.
 JAW = False
-#: The chin's drop per unit of the lower lip's (the sources' reference landmarks).
-SHARE = 0.6
+#: The chin's drop per unit of the lower lip's: the median of the 14 reference clips' (MediaPipe's
+#: 152 against 17 in the eyes' frame, 0.24-0.77; cap12 and cap13 0.50, franck 0.59).
+SHARE = 0.5
 #: How far beside the mouth's corners (eye distances, across) the jaw's carry reaches.
 REACH = 0.5
+#: Whether the face's outline (and with it the photo around it, `render.posed`: a collar
+#: under the chin) is carried too; False: held, the carry fading to nothing within
+#: `OUTLINE_MARGIN` (eye distances) of it.
+CARRY_OUTLINE = True
+OUTLINE_MARGIN = 0.15
 
 
 class JawSkin:
@@ -47,9 +55,12 @@ class JawSkin:
         The share of the lower lip's drop the chin takes (`SHARE`).
     reach : float
         How far beside the corners the carry reaches, eye distances (`REACH`).
+    outline : bool
+        Carry the face's outline too (`CARRY_OUTLINE`); False: hold it.
     """
 
-    def __init__(self, model: FaceModel, share: float = SHARE, reach: float = REACH):
+    def __init__(self, model: FaceModel, share: float = SHARE, reach: float = REACH,
+                 outline: bool = CARRY_OUTLINE):
         fp = model.feature_points
         self._lip = int(fp[POINT_INDEX["lip_lower_outer"]])
         r, l = int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]])
@@ -58,12 +69,16 @@ class JawSkin:
         corner_y = 0.5 * (rest[r, 1] + rest[l, 1])
         if not corner_y - self._lip_rest_y > 1e-6:
             raise ValueError("the model's lower lip is not below its mouth's corners: no jaw to carry")
-        lips = [np.asarray(v) for n, v in model.rows.items() if n.startswith("lip_")]
+        lips = [np.asarray(v) for n, v in model.rows.items() if n.startswith("lip_") or (n == "outline" and not outline)]
         skin = np.setdiff1d(np.arange(len(rest)), np.concatenate([*lips, np.asarray(fp)]))
         x0, x1 = sorted((rest[r, 0], rest[l, 0]))
         beside = np.maximum(np.maximum(x0 - rest[skin, 0], rest[skin, 0] - x1), 0.0)
         down = np.clip((corner_y - rest[skin, 1]) / (corner_y - self._lip_rest_y), 0.0, 1.0)
         weight = float(share) * down * np.clip(1.0 - beside / float(reach), 0.0, 1.0)
+        if not outline:
+            edge = rest[np.asarray(model.rows["outline"])]
+            to_outline = np.linalg.norm(rest[skin, None] - edge[None], axis=2).min(axis=1)
+            weight *= np.clip(to_outline / OUTLINE_MARGIN, 0.0, 1.0)
         keep = weight > 0.0
         self.vertices, self.weights = skin[keep], weight[keep]
         self._rest_y = rest[self.vertices, 1]
