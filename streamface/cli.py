@@ -103,7 +103,8 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     """retarget, live and bench: a source through the frame loop."""
     rt = sub.add_parser("retarget", parents=[tracked, drive,
                                              O.options(O.target_video, O.live_outputs, O.solver, add_vmc, O.neutral,
-                                                       cli_pose.add_pose_normalise, published.add_option),
+                                                       cli_pose.add_pose_normalise, cli_pose.add_pose_ahead,
+                                                       published.add_option),
                                              O.msaa(4)],
                         help="drive a target face with the expressions of a source",
                         description="Track the face in SOURCE (video, image, folder of frames or camera "
@@ -210,7 +211,7 @@ def _run_retarget(args) -> int:
                      calibration_s=args.calibration, fps=args.fps, smoothing=smoothing, msaa=args.msaa,
                      realtime=args.realtime, zones=args.zones, framing=args.framing, mouth=args.mouth,
                      lids=args.lids, vmc=args.vmc, fixed_neutral=args.fixed_neutral, published=args.published,
-                     **cli_pose.pose_kwargs(args))
+                     pose_ahead=args.pose_ahead, **cli_pose.pose_kwargs(args))
     t = ", ".join(f"{k} {v:.2f} ms" for k, v in r["timings_ms"].items())
     rate = r["frames"] / max(r["wall_s"], 1e-9)
     warn_about_stream(args.source, r)

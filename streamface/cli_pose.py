@@ -31,6 +31,13 @@ def add_pose_normalise(p) -> None:
                         "the way before, 2-3 frames late)")
 
 
+def add_pose_ahead(p) -> None:
+    """--pose-ahead N: a file's frames drawn with the filtered pose N frames later."""
+    p.add_argument("--pose-ahead", type=int, choices=range(0, 11), default=None, metavar="N",
+                   help="draw each frame of a file with the filtered head pose of the frame N later, "
+                        "so the turn is not late (default: 1; 0: as it arrives; a camera never waits)")
+
+
 def add_pose_options(p) -> None:
     """Both: --no-pose and --pose-normalise (with --pose-points)."""
     add_pose(p)

@@ -75,6 +75,7 @@ def test_the_retargeter_holds_decoding_while_it_extracts_and_releases_it_to_rend
     for i in range(6):
         results += rt.push(i, i / 25, frame)
         assert not DECODING.held                     # released between frames
+    results += rt.flush()                            # the last frame waits for the next's pose
     assert len(results) == 6 and all(r.found for r in results)
     assert seen["extract"] == [False] + [True] * 5   # calibrating: nothing rendered, nothing held
     assert seen["render"] == [False] * 6

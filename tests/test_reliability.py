@@ -58,6 +58,7 @@ def test_an_exception_in_one_stage_skips_that_frame_only():
     results = []
     for i in range(10):
         results += rt.push(i, i / 25, frame)
+    results += rt.flush()                 # the last frame waits for the pose after it (pipeline.pose_ahead)
     assert [r.index for r in results] == list(range(10))
     assert rt.errors == 1 and "GPU hiccup" in rt.last_error
     assert all(r.image is not None for r in results)

@@ -25,11 +25,10 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                  smoothing: Smoothing | None = None, progress: bool | None = None, msaa: int = 4,
                  realtime: bool = False, zones: str = "shared", framing: str = "photo", mouth: str = "teeth", lids: str = "shut",
                  vmc: str | None = None, fixed_neutral: bool = False, pose: bool = True, pose_normalise: str = "3d",
-                 pose_points: str = "unfiltered", published: bool = False, neutral_frame="head", rest_gate=False) -> dict:
+                 pose_points: str = "unfiltered", published=False, neutral_frame="head", rest_gate=False, pose_ahead=None) -> dict:
     """A source's expressions onto a target, one output frame per input frame.
 
-    A camera is read through a newest-frame grabber: stale frames are dropped, not
-    queued, so a slow frame cannot build up a backlog.
+    A camera is read through a newest-frame grabber: stale frames are dropped, not queued.
 
     Parameters
     ----------
@@ -53,10 +52,9 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     gain, calibration_s : float
         Scale of the expressions; the first neutral estimate's window, seconds
         (default: `first_window_s`).
-    fps : float or None; smoothing : Smoothing or None
-        Frame rate of a folder of frames; One Euro settings per channel group (None: the defaults).
-    progress : bool or None; msaa : int
-        Show a progress bar; multisampling of the render.
+    fps : float or None; smoothing : Smoothing or None; progress : bool or None; msaa : int
+        Frame rate of a folder of frames; One Euro settings per channel group (None: the
+        defaults); show a progress bar; multisampling of the render.
     realtime : bool
         Pace a file source by its timestamps instead of reading it as fast as possible.
     zones : str
@@ -68,8 +66,9 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         HOST:PORT of an avatar app to send each frame's expression to (VMC protocol, `io.vmc`).
     fixed_neutral : bool
         The plain median of the first `calibration_s` seconds, never re-estimated.
-    pose, pose_normalise, pose_points, neutral_frame, rest_gate : bool, str ("3d" or "2d"), str ("unfiltered"
-        or "filtered"), str ("head" or "image"), bool: the head pose on the target, the neutral; see `Retargeter`.
+    pose, pose_normalise, pose_points, neutral_frame, rest_gate, pose_ahead : bool, str ("3d" or "2d"), str
+        ("unfiltered" or "filtered"), str ("head" or "image"), bool, int or None (0 for a camera or `realtime`):
+        the head pose on the target, the neutral; see `Retargeter`.
     published : bool
         The published method's extractor, reach and drawing too (`streamface.published`).
 
@@ -82,7 +81,8 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     """
     renderer = _renderer(target_photo, target_video, size, msaa, zones, framing, mouth, lids, published)
     neutral_pts = points_of_image(neutral) if neutral is not None else None
-    calibration_s = first_window_s(calibration_s, source.isdigit(), fixed_neutral)
+    camera = source.isdigit()
+    calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
     with open_source(source, fps) as src, open_sink(out, src.fps) as sink, \
             (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
             (VmcSender(vmc) if vmc else nullcontext()) as sender, \
@@ -90,9 +90,9 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
                         gain, side_by_side, adaptive_neutral=not fixed_neutral, pose=pose,
                         pose_normalise=pose_normalise, pose_points=pose_points, neutral_frame=neutral_frame,
-                        rest_gate=rest_gate, **retargeter_options(published))
+                        rest_gate=rest_gate, pose_ahead=0 if camera or realtime else pose_ahead, **retargeter_options(published))
         write = ResultWriter(sink, recorder, sender, bar)
-        arrivals = live_arrivals(LatestFrameSource(src)) if source.isdigit() else file_arrivals(src, realtime, READ_AHEAD)
+        arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, realtime, READ_AHEAD)
         report = run_loop(arrivals, [Lane(rt, write)], flush=True)
         return {"frames": sink.frames, "found": write.found, "interrupted": report.interrupted,
                 "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,

@@ -27,6 +27,7 @@ from streamface.temporal.blink import BlinkTracker
 from streamface.temporal.calibrate import RAMP_GROWTH, NeutralCalibration
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
+from streamface.pipeline.pose_ahead import POSE_AHEAD_FRAMES, PoseAhead
 from streamface.pipeline.timing import Timings
 from streamface.vision.extract import Extractor, as_bgr
 from streamface.vision.overlay import draw_points
@@ -117,7 +118,7 @@ class Retargeter:
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
-                 rest_gate: bool = False):
+                 rest_gate: bool = False, pose_ahead: int | None = None):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -139,7 +140,9 @@ class Retargeter:
         `temporal.calibrate`. rest_gate: a part's channels are held at rest while its
         measures stay within the rest frames' own scatter, once the neutral has been
         re-estimated in the head's frame (`temporal.rest_gate`; off by default: it costs
-        small motions' slopes, docs/fidelity.md)."""
+        small motions' slopes, docs/fidelity.md). pose_ahead: frames each frame is
+        drawn with the filtered pose of that many frames later (`pipeline.pose_ahead`;
+        None: `POSE_AHEAD_FRAMES`, 0 when live or without a pose; 0: the way before)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
@@ -175,6 +178,8 @@ class Retargeter:
         self._last = P.zeros()
         self._last_image: np.ndarray | None = None
         self.errors = 0
+        ahead = POSE_AHEAD_FRAMES if pose_ahead is None else pose_ahead
+        self._ahead = PoseAhead(0 if live or not pose else ahead)
         self.last_error = ""
         self.timings = Timings()
 
@@ -229,8 +234,8 @@ class Retargeter:
                 return []
         n = len(self._pending)
         draws = self.renderer is not None
-        out = [self._finish(*item, render=draws and (not self.live or k == n - 1))
-               for k, item in enumerate(self._pending)]
+        out = [r for k, item in enumerate(self._pending)
+               for r in self._finish(*item, render=draws and (not self.live or k == n - 1))]
         self._pending = []
         return out
 
@@ -238,9 +243,9 @@ class Retargeter:
         """At the end of a source: frames still waiting for calibration, as neutral."""
         if self.solver is None and self.calibration.estimate_now():
             self._start_solver()
-        out = [self._finish(*item, render=self.renderer is not None) for item in self._pending]
+        out = [r for item in self._pending for r in self._finish(*item, render=self.renderer is not None)]
         self._pending = []
-        return out
+        return out + [self._draw(s, pose) for s, pose in self._ahead.drain()]
 
     def _start_solver(self) -> bool:
         """The solver of the calibration's first estimate; False (and calibrating
@@ -256,18 +261,34 @@ class Retargeter:
             return False
         return True
 
-    def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> FrameResult:
-        """One frame through solving, smoothing and rendering. An exception in any of
-        them is counted (`errors`, `last_error`) and the frame shows the last output."""
+    def _finish(self, index, time_s, image, fp: FacePoints, render: bool = True) -> list[FrameResult]:
+        """One frame through solving and smoothing, then the frames whose drawn pose is
+        now known (`pose_ahead` frames back) through rendering. An exception in either
+        is counted (`errors`, `last_error`) and the frame shows the last output."""
         try:
-            return self._finish_frame(index, time_s, image, fp, render)
+            state = self._solve_frame(index, time_s, image, fp, render)
         except Exception as e:  # one bad frame must not end the stream
-            self.errors += 1
-            self.last_error = f"frame {index}: {type(e).__name__}: {e}"
-            if self._last_image is None and render:
-                self._last_image = self.renderer.render(self._last)
-            return FrameResult(index, time_s, False, self._last.copy(), np.full(2, np.nan),
-                               np.zeros(2, bool), self._last_image if render else None, fp)
+            self._count_error(index, e)
+            pose = self._motion.last.copy() if self._motion is not None else NEUTRAL6.copy()
+            state = _Solved(index, time_s, image, fp, render, None, None, None, pose)
+        return [self._draw(s, pose) for s, pose in self._ahead.push(state, state.pose)]
+
+    def _count_error(self, index: int, e: Exception) -> None:
+        self.errors += 1
+        self.last_error = f"frame {index}: {type(e).__name__}: {e}"
+
+    def _draw(self, s: "_Solved", pose: np.ndarray) -> FrameResult:
+        """A solved frame rendered with `pose` (6,); a frame that failed, or whose
+        render fails, shows the last output."""
+        if s.params is not None:
+            try:
+                return self._draw_frame(s, pose)
+            except Exception as e:  # one bad frame must not end the stream
+                self._count_error(s.index, e)
+        if self._last_image is None and s.render:
+            self._last_image = self.renderer.render(self._last)
+        return FrameResult(s.index, s.time_s, False, self._last.copy(), np.full(2, np.nan),
+                           np.zeros(2, bool), self._last_image if s.render else None, s.fp)
 
     def _drawn_pose(self, fp: FacePoints) -> HeadPose | None:
         """The solved frame's absolute head pose to draw: of its points as measured
@@ -276,7 +297,7 @@ class Retargeter:
             return self.solver.head.estimate_motion(fp.measured)
         return self.solver.last_pose
 
-    def _finish_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> FrameResult:
+    def _solve_frame(self, index, time_s, image, fp: FacePoints, render: bool) -> "_Solved":
         if render:
             DECODING.hold()                           # (again, for each frame of a batch)
         t0 = time.perf_counter()
@@ -306,14 +327,18 @@ class Retargeter:
         if self.eyes_from_ear and fp.found:
             params[EYES] = closure                    # closing, shut, or opened wider
         self._last = params
-        t2 = time.perf_counter()
+        self.timings.add("smooth", time.perf_counter() - t1)
         DECODING.release()                            # the render's wait: decoding's turn
+        return _Solved(index, time_s, image, fp, render, params, raw, blinking, pose)
+
+    def _draw_frame(self, s: "_Solved", pose: np.ndarray) -> FrameResult:
+        render, params = s.render, s.params
+        t2 = time.perf_counter()
         rendered = (self.renderer.render(params, pose) if self.pose else self.renderer.render(params)) \
             if render else None
         t3 = time.perf_counter()
         if self.side_by_side and rendered is not None:
-            rendered = side_by_side(image, fp, rendered)
-        self.timings.add("smooth", t2 - t1)
+            rendered = side_by_side(s.image, s.fp, rendered)
         if render:
             deform = self.renderer.last_deform_s
             readback = self.renderer.renderer.last_readback_s
@@ -322,7 +347,22 @@ class Retargeter:
             self.timings.add("readback", readback)
         if rendered is not None:
             self._last_image = rendered
-        return FrameResult(index, time_s, fp.found, params.copy(), fp.ear, blinking, rendered, fp, raw, pose)
+        return FrameResult(s.index, s.time_s, s.fp.found, params.copy(), s.fp.ear, s.blinking, rendered, s.fp,
+                           s.raw, np.array(pose, float))
+
+
+@dataclass
+class _Solved:
+    """A frame solved and smoothed, not yet drawn (params None: it failed)."""
+    index: int
+    time_s: float
+    image: np.ndarray | None
+    fp: FacePoints
+    render: bool
+    params: np.ndarray | None
+    raw: np.ndarray | None
+    blinking: np.ndarray | None
+    pose: np.ndarray
 
 
 def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:
