@@ -32,7 +32,8 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).
-RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False, "mouth_skin": False, "lip_smooth": False}
+RENDERER = {"lip_carry": False, "unfold": False, "eye_stretch": False, "mouth_skin": False, "lip_smooth": False,
+            "jaw": False}
 #: The command-line options --published sets, as argparse destinations and values.
 OPTIONS = {"solver": "thesis", "zones": "exclusive", "pose_normalise": "2d", "no_pose": True,
            "fixed_neutral": True, "mouth": "squeezed", "lids": "stretched", "rest_gate": "off"}
