@@ -1,9 +1,12 @@
 """The eyes over whole clips: openness, closures and blinks against the references.
 
     python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob] [--series DIR]
+                              [--no-pair-eyes]
 
 Per clip, over every frame: our eye aspect ratio against the reference's (Pearson r
-per eye, found frames); the share of eye-frames closed (EAR under 0.6 of that eye's
+per eye, found frames): the extractor's, and as the blink tracker reads the two eyes
+together (`temporal.blink.EyePair`, what the lids are drawn from; `--no-pair-eyes`: each
+eye on its own, then the two columns agree); the share of eye-frames closed (EAR under 0.6 of that eye's
 clip median, the rule of the reference's `blink_pseudo`) in ours and in the
 reference; the share of frames with our blink flag on (either eye); our blink
 events (both eyes, `temporal.blink`) against the reference's closure flags
@@ -24,7 +27,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from streamface.temporal.blink import BlinkTracker, blink_events  # noqa: E402
+from streamface.temporal.blink import PAIR_NOISE, BlinkTracker, blink_events  # noqa: E402
 from streamface.vision.extract import Extractor  # noqa: E402
 
 CLIPS = ("franck", "cap12_edit", "cap13_edit2")
@@ -49,13 +52,13 @@ def match(ours: list[tuple[int, int]], theirs: list[tuple[int, int]], slack: int
     return {"n_ours": len(ours), "n_theirs": len(theirs), "precision": p, "recall": r, "f1": f1}
 
 
-def track(name: str, lids: str) -> dict:
+def track(name: str, lids: str, pair: bool = True) -> dict:
     """Run the extractor and the blink tracker over a whole clip."""
     ref = D.reference(name)
     fps = float(ref["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(name)))
-    ex, bt = Extractor(lids=lids), BlinkTracker()
-    ear, flag = [], []
+    ex, bt = Extractor(lids=lids), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
+    ear, flag, paired = [], [], []
     while True:
         ok, frame = cap.read()
         if not ok:
@@ -64,9 +67,10 @@ def track(name: str, lids: str) -> dict:
         fp = ex.process(frame, t)
         ear.append(fp.ear)
         flag.append(bt.update(fp.ear, t)[1])
+        paired.append(bt.ear)
     events = [(round(e.start_s * fps), round(e.end_s * fps) - 1)
               for e in blink_events(tuple(e.events for e in bt.eyes))]
-    return {"ear": np.array(ear), "flag": np.array(flag), "events": events, "ref": ref}
+    return {"ear": np.array(ear), "paired": np.array(paired), "flag": np.array(flag), "events": events, "ref": ref}
 
 
 def closed_share(ear: np.ndarray) -> float:
@@ -75,18 +79,19 @@ def closed_share(ear: np.ndarray) -> float:
     return float((ear < 0.6 * np.nanmedian(ear, axis=0)).sum() / max(ok.sum(), 1))
 
 
-def score(name: str, lids: str, series: Path | None = None) -> dict:
-    tr = track(name, lids)
+def score(name: str, lids: str, series: Path | None = None, pair: bool = True) -> dict:
+    tr = track(name, lids, pair)
     ear, ref = tr["ear"], tr["ref"]
     n = len(ear)
     r_ear = ref["ear"][:n]
     if series is not None:
         series.mkdir(parents=True, exist_ok=True)
-        np.savez(series / f"{name}.eyes.npz", ear=ear, ref_ear=r_ear, flag=tr["flag"])
+        np.savez(series / f"{name}.eyes.npz", ear=ear, paired=tr["paired"], ref_ear=r_ear, flag=tr["flag"])
     row = {"clip": name, "frames": n}
     for k, side in enumerate("rl"):
-        ok = np.isfinite(ear[:, k]) & np.isfinite(r_ear[:, k])
-        row[f"r_{side}"] = float(np.corrcoef(ear[ok, k], r_ear[ok, k])[0, 1])
+        for key, ours in (("r", ear), ("paired_r", tr["paired"])):
+            ok = np.isfinite(ours[:, k]) & np.isfinite(r_ear[:, k])
+            row[f"{key}_{side}"] = float(np.corrcoef(ours[ok, k], r_ear[ok, k])[0, 1])
     row["closed"], row["closed_ref"] = closed_share(ear), closed_share(r_ear)
     row["flag"] = float(tr["flag"].any(axis=1).mean())
     row["flag_ref"] = float(ref["blink_pseudo"][:n].mean())
@@ -103,20 +108,22 @@ def main(argv=None) -> int:
     ap.add_argument("--clips", default=",".join(CLIPS))
     ap.add_argument("--lids", default="window", choices=("window", "blob"))
     ap.add_argument("--series", default=None, help="write each clip's per-frame series to this folder")
+    ap.add_argument("--no-pair-eyes", action="store_true", help="the blink tracker reads each eye on its own")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"shared data not found under {D.DATA}", file=sys.stderr)
         return 1
-    print("| clip | frames | EAR r (right, left) | closed: ours / reference | blink flag on: ours / "
+    print("| clip | frames | EAR r (right, left) | paired EAR r (right, left) | closed: ours / reference | blink flag on: ours / "
           "reference's closure flag | events vs reference's closure flags P / R / F1 (n ours, n theirs) "
           "| vs human labels P / R / F1 |")
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     for name in args.clips.split(","):
-        r = score(name, args.lids, Path(args.series) if args.series else None)
+        r = score(name, args.lids, Path(args.series) if args.series else None, not args.no_pair_eyes)
         v = r["vs_ref"]
         h = r.get("vs_human")
         human = f"{h['precision']:.2f} / {h['recall']:.2f} / {h['f1']:.2f}" if h else ""
-        print(f"| {name} | {r['frames']} | {r['r_r']:.2f}, {r['r_l']:.2f} | {100 * r['closed']:.1f}% / "
+        print(f"| {name} | {r['frames']} | {r['r_r']:.2f}, {r['r_l']:.2f} | {r['paired_r_r']:.2f}, "
+              f"{r['paired_r_l']:.2f} | {100 * r['closed']:.1f}% / "
               f"{100 * r['closed_ref']:.1f}% | {100 * r['flag']:.1f}% / {100 * r['flag_ref']:.1f}% | "
               f"{v['precision']:.2f} / {v['recall']:.2f} / {v['f1']:.2f} ({v['n_ours']}, {v['n_theirs']}) | "
               f"{human} |", flush=True)

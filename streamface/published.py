@@ -48,11 +48,12 @@ def published_target(target):
 
 def retargeter_options(published: bool) -> dict:
     """`Retargeter` keyword arguments that --published adds ({} without it): the
-    published extractor, reach, and the lids from the solver instead of the EAR."""
+    published extractor, reach, the lids from the solver instead of the EAR, and each eye's
+    blinks on its own."""
     if not published:
         return {}
     from streamface.vision.extract import Extractor
-    return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False}
+    return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False, "pair_eyes": False}
 
 
 def load_published_target(photo):

@@ -23,7 +23,7 @@ from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
-from streamface.temporal.blink import BlinkTracker
+from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
 from streamface.temporal.calibrate import RAMP_GROWTH, NeutralCalibration
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
@@ -117,7 +117,7 @@ class Retargeter:
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
-                 rest_gate: bool = False):
+                 rest_gate: bool = False, pair_eyes: bool = True):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -139,7 +139,8 @@ class Retargeter:
         `temporal.calibrate`. rest_gate: a part's channels are held at rest while its
         measures stay within the rest frames' own scatter, once the neutral has been
         re-estimated in the head's frame (`temporal.rest_gate`; off by default: it costs
-        small motions' slopes, docs/fidelity.md)."""
+        small motions' slopes, docs/fidelity.md). pair_eyes: the two EARs read as one
+        openness and a difference (`temporal.blink.EyePair`; False: each eye on its own)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
@@ -156,7 +157,7 @@ class Retargeter:
         self.reach = reach
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
-        self.blinks = BlinkTracker()
+        self.blinks = BlinkTracker(pair_noise=PAIR_NOISE if pair_eyes else 0.0)
         self.gain = gain
         self.side_by_side = side_by_side
         self.eyes_from_ear = eyes_from_ear

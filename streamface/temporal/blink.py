@@ -23,6 +23,13 @@ closes. The ratio of the EAR to them gives
 Both eyes shut together in a blink, and one eye's measure may lag the other's: an
 eye partly closed (below OPEN_AT) while the other is closed (below CLOSE_AT) counts
 as closed as the other (`BlinkTracker`); an eye that stays open makes a wink.
+
+The two eyes also open and narrow together: the reference's two EARs correlate 0.88-0.94
+on the shared webcam clips, ours 0.73-0.90, since each eye's lid finder errs on its own.
+So the two EARs are read as one openness and a difference between the eyes
+(`EyePair`): a difference that lasts (one eye held narrower) is kept, and of a quick one
+only what exceeds PAIR_NOISE of the open level, so a wink stays a wink and a one-frame
+error of one eye's lids counts half in each eye.
 """
 from __future__ import annotations
 
@@ -43,6 +50,8 @@ REOPEN = 0.25                          # risen this much from its lowest, a clos
 MAX_BLINK_S = 0.5                      # a blink reopens within this of its fall
 LEVEL_S = 1.0                          # the closure's open level: the median of this first stretch,
 LEVEL_TAU_S = 60.0                     # then this time constant while the eye is open
+PAIR_NOISE = 0.1                       # a quick difference between the eyes' ratios up to this is noise
+PAIR_TAU_S = 5.0                       # the lasting difference's time constant, both eyes open
 
 
 def closure_of(ratio: float, narrow_cap: float = NARROW_CAP) -> float:
@@ -113,6 +122,12 @@ class EyeBlink:
         self._lowest = 1.0
         self._recent: deque[tuple[float, float]] = deque(maxlen=64)    # (t, ratio)
 
+    @property
+    def open_level(self) -> float | None:
+        """The open EAR the closure is drawn against (the event baseline without a
+        level), None before the first EAR."""
+        return self.level.value if self.level is not None and self.level.value is not None else self.baseline
+
     def ratio(self, ear: float, t: float) -> float:
         """This frame's EAR over the open-eye baseline (NaN if either is unknown)."""
         if not math.isfinite(ear):
@@ -163,15 +178,53 @@ class EyeBlink:
             self.blinking = False
 
 
+class EyePair:
+    """The two eyes' EARs read together: pool(ear (2,), level (2,), t) -> (2,) EARs
+    whose ratios to their open levels share their mean, and whose difference is the
+    lasting one (an exponential follower, time constant PAIR_TAU_S, of the difference
+    while both eyes are open) plus what the quick rest exceeds `noise` by. A missing
+    eye or level leaves the EARs as they are."""
+
+    def __init__(self, noise: float = PAIR_NOISE) -> None:
+        self.noise = noise
+        self.lasting: float | None = None       # the eyes' lasting ratio difference, right - left
+        self._t: float | None = None
+
+    def pool(self, ear: np.ndarray, level: tuple, t: float) -> np.ndarray:
+        """This frame's EARs (2,) at time t (s), each eye's open `level` (None if unknown)."""
+        ear = np.asarray(ear, dtype=float)
+        if any(v is None for v in level) or not np.isfinite(ear).all():
+            return ear
+        x = ear / np.maximum(level, 1e-6)
+        d = float(x[0] - x[1])
+        if self.lasting is None:
+            self.lasting = d
+        elif min(x) > CLOSE_AT:
+            dt = max(t - self._t, 1e-3)
+            self.lasting += (1.0 - math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
+        self._t = t
+        quick = d - self.lasting
+        d = self.lasting + math.copysign(max(abs(quick) - self.noise, 0.0), quick)
+        mean = 0.5 * float(x[0] + x[1])
+        return np.array([(mean + 0.5 * d) * level[0], (mean - 0.5 * d) * level[1]])
+
+
 class BlinkTracker:
     """Both eyes: update(ear (2,), t) -> (closure (2,), blinking (2,) bool).
-    level_tau_s: see `EyeBlink` (None: the closure against the event baseline, as before)."""
+    level_tau_s: see `EyeBlink` (None: the closure against the event baseline, as before);
+    pair_noise: `EyePair`'s noise (0: each eye on its own, as before). `.ear` is the
+    last frame's EARs as the eyes were read (paired)."""
 
-    def __init__(self, level_tau_s: float | None = LEVEL_TAU_S) -> None:
+    def __init__(self, level_tau_s: float | None = LEVEL_TAU_S, pair_noise: float = PAIR_NOISE) -> None:
         self.eyes = (EyeBlink(level_tau_s), EyeBlink(level_tau_s))
+        self.pair = EyePair(pair_noise) if pair_noise > 0 else None
+        self.ear = np.full(2, np.nan)
 
     def update(self, ear: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Closure and blink flags of [right, left] for this frame's EARs at time t (s)."""
+        if self.pair is not None:
+            ear = self.pair.pool(ear, tuple(e.open_level for e in self.eyes), t)
+        self.ear = np.asarray(ear, dtype=float)
         r = [e.ratio(float(x), t) for e, x in zip(self.eyes, ear)]
         both = list(r)
         for k in (0, 1):
