@@ -27,9 +27,10 @@ as closed as the other (`BlinkTracker`); an eye that stays open makes a wink.
 The two eyes also open and narrow together: the reference's two EARs correlate 0.88-0.94
 on the shared webcam clips, ours 0.73-0.90, since each eye's lid finder errs on its own.
 So the two EARs are read as one openness and a difference between the eyes
-(`EyePair`): a difference that lasts (one eye held narrower) is kept, and of a quick one
-only what exceeds PAIR_NOISE of the open level, so a wink stays a wink and a one-frame
-error of one eye's lids counts half in each eye.
+(`EyePair`): a difference that lasts (one eye held narrower) is kept, and a quick one
+loses PAIR_SHARE of itself up to PAIR_NOISE of the open level, so a wink stays a wink
+and a one-frame error of one eye's lids moves that eye by three quarters of it, the
+other by a quarter.
 """
 from __future__ import annotations
 
@@ -50,7 +51,8 @@ REOPEN = 0.25                          # risen this much from its lowest, a clos
 MAX_BLINK_S = 0.5                      # a blink reopens within this of its fall
 LEVEL_S = 1.0                          # the closure's open level: the median of this first stretch,
 LEVEL_TAU_S = 60.0                     # then this time constant while the eye is open
-PAIR_NOISE = 0.1                       # a quick difference between the eyes' ratios up to this is noise
+PAIR_NOISE = 0.2                       # a quick difference between the eyes' ratios up to this ...
+PAIR_SHARE = 0.5                       # ... is this much noise (the rest, and beyond it, kept)
 PAIR_TAU_S = 5.0                       # the lasting difference's time constant, both eyes open
 
 
@@ -180,13 +182,14 @@ class EyeBlink:
 
 class EyePair:
     """The two eyes' EARs read together: pool(ear (2,), level (2,), t) -> (2,) EARs
-    whose ratios to their open levels share their mean, and whose difference is the
+    whose ratios to their open levels keep their mean, and whose difference is the
     lasting one (an exponential follower, time constant PAIR_TAU_S, of the difference
-    while both eyes are open) plus what the quick rest exceeds `noise` by. A missing
-    eye or level leaves the EARs as they are."""
+    while both eyes are open) plus the quick rest less `share` of it up to `noise` (the
+    share of the eyes' independent errors taken out; a difference beyond `noise`, a wink,
+    loses only share * noise). A missing eye or level leaves the EARs as they are."""
 
-    def __init__(self, noise: float = PAIR_NOISE) -> None:
-        self.noise = noise
+    def __init__(self, noise: float = PAIR_NOISE, share: float = PAIR_SHARE) -> None:
+        self.noise, self.share = noise, share
         self.lasting: float | None = None       # the eyes' lasting ratio difference, right - left
         self._t: float | None = None
 
@@ -204,7 +207,7 @@ class EyePair:
             self.lasting += (1.0 - math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
         self._t = t
         quick = d - self.lasting
-        d = self.lasting + math.copysign(max(abs(quick) - self.noise, 0.0), quick)
+        d = self.lasting + quick - self.share * min(max(quick, -self.noise), self.noise)
         mean = 0.5 * float(x[0] + x[1])
         return np.array([(mean + 0.5 * d) * level[0], (mean - 0.5 * d) * level[1]])
 
