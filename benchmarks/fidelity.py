@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
-                                  [--neutral-frame head|image] [--rest-gate on|off]
+                                  [--neutral-frame head|image] [--rest-gate on|off] [--no-pair-eyes]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -115,7 +115,8 @@ def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
     return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
-                                                           "rest_gate": args.rest_gate == "on"}
+                                                           "rest_gate": args.rest_gate == "on",
+                                                           "pair_eyes": not args.no_pair_eyes}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -332,6 +333,8 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--no-pair-eyes", action="store_true",
+                    help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
