@@ -113,19 +113,24 @@ def test_slow_narrowing_reaches_the_lids_and_the_event_baseline_does_not_take_it
 
 def test_the_eyes_are_read_together_but_a_wink_stays_a_wink():
     """EyePair: a quick one-eye error under PAIR_NOISE moves that eye by three quarters of
-    it and the other by a quarter, a wink is kept but for PAIR_SHARE * PAIR_NOISE, a
-    lasting difference (one eye held narrower) is kept."""
+    it and the other by a quarter, a lasting difference (one eye held narrower) is kept, a
+    wink is left as it is (with open_only=False: kept but for PAIR_SHARE * PAIR_NOISE)."""
     from streamface.temporal.blink import PAIR_NOISE, PAIR_SHARE, EyePair
-    pair, level = EyePair(), (0.3, 0.25)
-    for k in range(250):                                    # 10 s, the right eye 0.9 of its level
-        out = pair.pool(np.array([0.27, 0.25]), level, k / 25)
-    assert np.allclose(out, [0.27, 0.25], atol=1e-3)      # the lasting difference is kept
-    err = pair.pool(np.array([0.27 - 0.3 * 0.08, 0.25]), level, 250 / 25)  # one frame, right lids 0.08 low
-    assert abs(err[0] / 0.3 - (0.9 - 0.06)) < 2e-3 and abs(err[1] / 0.25 - (1.0 - 0.02)) < 2e-3
-    wink = pair.pool(np.array([0.3 * 0.2, 0.25]), level, 251 / 25)          # the right eye shut
-    quick = (0.2 - 1.0) - (0.9 - 1.0)
-    assert abs((wink[0] / 0.3 - wink[1] / 0.25) - (-0.1 + quick + PAIR_SHARE * PAIR_NOISE)) < 5e-3
-    assert wink[0] / 0.3 < 0.35 and wink[1] / 0.25 > 0.9
+    level = (0.3, 0.25)
+    for open_only in (True, False):
+        pair = EyePair(open_only=open_only)
+        for k in range(250):                                # 10 s, the right eye 0.9 of its level
+            out = pair.pool(np.array([0.27, 0.25]), level, k / 25)
+        assert np.allclose(out, [0.27, 0.25], atol=1e-3)  # the lasting difference is kept
+        err = pair.pool(np.array([0.27 - 0.3 * 0.08, 0.25]), level, 250 / 25)  # one frame, right lids 0.08 low
+        assert abs(err[0] / 0.3 - (0.9 - 0.06)) < 2e-3 and abs(err[1] / 0.25 - (1.0 - 0.02)) < 2e-3
+        wink = pair.pool(np.array([0.3 * 0.2, 0.25]), level, 251 / 25)      # the right eye shut
+        if open_only:
+            assert np.array_equal(wink, [0.3 * 0.2, 0.25])
+        else:
+            quick = (0.2 - 1.0) - (0.9 - 1.0)
+            assert abs((wink[0] / 0.3 - wink[1] / 0.25) - (-0.1 + quick + PAIR_SHARE * PAIR_NOISE)) < 5e-3
+            assert wink[0] / 0.3 < 0.35 and wink[1] / 0.25 > 0.9
     assert np.isnan(pair.pool(np.array([np.nan, 0.25]), level, 252 / 25)[0])
     assert np.array_equal(pair.pool(np.array([0.1, 0.2]), (None, 0.25), 0.0), [0.1, 0.2])
 

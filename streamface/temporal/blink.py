@@ -27,10 +27,11 @@ as closed as the other (`BlinkTracker`); an eye that stays open makes a wink.
 The two eyes also open and narrow together: the reference's two EARs correlate 0.88-0.94
 on the shared webcam clips, ours 0.73-0.90, since each eye's lid finder errs on its own.
 So the two EARs are read as one openness and a difference between the eyes
-(`EyePair`): a difference that lasts (one eye held narrower) is kept, and a quick one
-loses PAIR_SHARE of itself up to PAIR_NOISE of the open level, so a wink stays a wink
-and a one-frame error of one eye's lids moves that eye by three quarters of it, the
-other by a quarter.
+(`EyePair`) while both are open (above CLOSE_AT): a difference that lasts (one eye held
+narrower) is kept, and a quick one loses PAIR_SHARE of itself up to PAIR_NOISE of the
+open level, so a one-frame error of one eye's lids moves that eye by three quarters of
+it, the other by a quarter; a closing or closed eye is read on its own, so blinks and
+winks are as before.
 """
 from __future__ import annotations
 
@@ -185,11 +186,12 @@ class EyePair:
     whose ratios to their open levels keep their mean, and whose difference is the
     lasting one (an exponential follower, time constant PAIR_TAU_S, of the difference
     while both eyes are open) plus the quick rest less `share` of it up to `noise` (the
-    share of the eyes' independent errors taken out; a difference beyond `noise`, a wink,
-    loses only share * noise). A missing eye or level leaves the EARs as they are."""
+    share of the eyes' independent errors taken out; a difference beyond `noise` loses
+    only share * noise). A missing eye or level, and with `open_only` an eye at or below
+    CLOSE_AT of its level (closing, shut: a blink or a wink), leave the EARs as they are."""
 
-    def __init__(self, noise: float = PAIR_NOISE, share: float = PAIR_SHARE) -> None:
-        self.noise, self.share = noise, share
+    def __init__(self, noise: float = PAIR_NOISE, share: float = PAIR_SHARE, open_only: bool = True) -> None:
+        self.noise, self.share, self.open_only = noise, share, open_only
         self.lasting: float | None = None       # the eyes' lasting ratio difference, right - left
         self._t: float | None = None
 
@@ -200,10 +202,12 @@ class EyePair:
             return ear
         x = ear / np.maximum(level, 1e-6)
         d = float(x[0] - x[1])
+        if self.open_only and min(x) <= CLOSE_AT:
+            return ear
         if self.lasting is None:
             self.lasting = d
         elif min(x) > CLOSE_AT:
-            dt = max(t - self._t, 1e-3)
+            dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
             self.lasting += (1.0 - math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
         self._t = t
         quick = d - self.lasting
