@@ -187,23 +187,27 @@ class EyePair:
     lasting one (an exponential follower, time constant PAIR_TAU_S, of the difference
     while both eyes are open) plus the quick rest less `share` of it up to `noise` (the
     share of the eyes' independent errors taken out; a difference beyond `noise` loses
-    only share * noise). A missing eye or level, and with `open_only` an eye at or below
-    CLOSE_AT of its level (closing, shut: a blink or a wink), leave the EARs as they are."""
+    only share * noise). A missing eye or level, the first LEVEL_S (the open levels' own
+    first stretch) and with `open_only` an eye at or below CLOSE_AT of its level (closing,
+    shut: a blink or a wink) leave the EARs as they are."""
 
     def __init__(self, noise: float = PAIR_NOISE, share: float = PAIR_SHARE, open_only: bool = True) -> None:
         self.noise, self.share, self.open_only = noise, share, open_only
         self.lasting: float | None = None       # the eyes' lasting ratio difference, right - left
         self._t: float | None = None
+        self._start: float | None = None
 
     def pool(self, ear: np.ndarray, level: tuple, t: float) -> np.ndarray:
         """This frame's EARs (2,) at time t (s), each eye's open `level` (None if unknown)."""
         ear = np.asarray(ear, dtype=float)
         if any(v is None for v in level) or not np.isfinite(ear).all():
             return ear
+        if self._start is None:
+            self._start = t
         x = ear / np.maximum(level, 1e-6)
         d = float(x[0] - x[1])
-        if self.open_only and min(x) <= CLOSE_AT:
-            return ear
+        if t - self._start < LEVEL_S or (self.open_only and min(x) <= CLOSE_AT):
+            return ear                          # the first second teaches the open levels as before
         if self.lasting is None:
             self.lasting = d
         elif min(x) > CLOSE_AT:
