@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
-                                  [--neutral-frame head|image] [--rest-gate on|off]
+                                  [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target
@@ -101,7 +101,9 @@ def render_options(args) -> dict:
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
-            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth}
+            "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
+            "jaw": args.jaw == "on" if args.jaw else None,
+            "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
 
 
 def photo_target(path: Path, args):
@@ -115,7 +117,9 @@ def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
     return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
-                                                           "rest_gate": args.rest_gate == "on"}
+                                                           "rest_gate": args.rest_gate == "on",
+                                                           "pose_ahead": args.pose_ahead,
+                                                           "pair_eyes": not args.no_pair_eyes}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -332,6 +336,10 @@ def main(argv=None) -> int:
                     help="seconds of the neutral's first window (default: retarget's for a file, 10)")
     ap.add_argument("--fixed-neutral", action="store_true",
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--pose-ahead", type=int, default=None,
+                    help="Retargeter's pose_ahead (pipeline.pose_ahead; default: its own, 1; 0: the way before)")
+    ap.add_argument("--no-pair-eyes", action="store_true",
+                    help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
@@ -340,6 +348,9 @@ def main(argv=None) -> int:
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
+    ap.add_argument("--jaw", choices=("on", "off"), default=None,
+                    help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
+    ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
     ap.add_argument("--reuse", action="store_true", help="reuse videos and arrays already in --work")
     ap.add_argument("--rerender", action="store_true",
                     help="with --reuse: render every target again from the clip's saved parameter stream")
