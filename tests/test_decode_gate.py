@@ -79,31 +79,3 @@ def test_the_retargeter_holds_decoding_while_it_extracts_and_releases_it_to_rend
     assert len(results) == 6 and all(r.found for r in results)
     assert seen["extract"] == [False] + [True] * 5   # calibrating: nothing rendered, nothing held
     assert seen["render"] == [False] * 6
-
-
-def test_a_loop_holding_each_frame_wakes_the_reader_only_at_its_release(monkeypatch):
-    """Taking a frame frees room, but the loop holds the gate for each frame: the reader
-    decodes the next frame after the loop's release, not in the gap before its hold."""
-    monkeypatch.setattr(decode_gate, "MAX_HOLD_S", 5.0)
-    gate, src, released, taken = DecodeGate(), TimedSource(), [], []
-    for frame in read_ahead(src, 1, gate):
-        taken.append(frame.index)
-        time.sleep(0.03)             # taken, not yet held (a retargeter's push holds later)
-        gate.hold()
-        time.sleep(0.03)
-        released.append(time.perf_counter())
-        gate.release()
-    assert taken == list(range(6)) and not gate.held
-    assert all(src.started[k + 1] >= released[k] for k in range(1, 5))
-
-
-def test_a_loop_leaving_after_taking_a_frame_leaves_the_gate_open():
-    gate = DecodeGate()
-    it = read_ahead(TimedSource(), 1, gate)
-    next(it)
-    gate.hold()
-    gate.release()
-    next(it)                         # held for the loop, which leaves without its release
-    assert gate.held
-    it.close()
-    assert not gate.held

@@ -2,8 +2,7 @@
 
     DECODING.hold()       # the loop's thread: a frame's extraction and solve begin
     DECODING.release()    # its render begins (the wait for llvmpipe), or the frame is done
-    room.wait()           # the read-ahead thread, before it decodes each frame (io.read_ahead_room)
-    room.free()           # the loop's thread, as it takes a decoded frame
+    DECODING.wait()       # the read-ahead thread, before it decodes each frame
 
 On two cores, a file decoded two frames ahead in a thread beside the extractor
 slowed the extractor by about 0.8 ms a frame (its CPU time unchanged: it waited),
@@ -12,12 +11,6 @@ the thread started each decode the moment the loop took a frame, that is, as the
 extraction began. Held, the reader decodes while the frame is rendered and read
 back. A hold lapses after `MAX_HOLD_S`, so a reader never waits long on a loop that
 did not release it.
-
-The reader waits for room in its queue and for the gate as one event (`ReadAheadRoom`),
-so it wakes once a frame, at the release: the room a taken frame frees does not wake it
-while the loop holds the gate for each frame (the frame is taken, then its extraction
-holds the gate: a wake for the room fell inside the extraction, where the reader's
-few Python lines took the interpreter's lock from it).
 """
 from __future__ import annotations
 
@@ -34,42 +27,31 @@ class DecodeGate:
     ----------
     enabled : bool
         False: `hold` does nothing; readers decode whenever they have room.
-    holds : int
-        How many times `hold` took effect (a reader's room tells from it whether
-        its loop holds the gate for each frame).
     """
 
     def __init__(self, enabled: bool = True):
         self.enabled = enabled
-        self.holds = 0
-        self.changed = threading.Condition()     # notified when released (readers wait on it)
-        self._held = False
+        self._open = threading.Event()
+        self._open.set()
 
     def hold(self) -> None:
         """Hold decoding back from now (if `enabled`) until `release`."""
         if self.enabled:
-            with self.changed:
-                self._held = True
-                self.holds += 1
+            self._open.clear()
 
     def release(self) -> None:
         """Let decoding go on."""
-        with self.changed:
-            if self._held:
-                self._held = False
-                self.changed.notify_all()
+        self._open.set()
 
     @property
     def held(self) -> bool:
         """Whether decoding is held back now."""
-        return self._held
+        return not self._open.is_set()
 
-    def hold_for_loop(self) -> None:
-        """Hold decoding back (if `enabled`) for a loop that holds it each frame and
-        will release it; not counted in `holds`."""
-        if self.enabled:
-            with self.changed:
-                self._held = True
+    def wait(self, timeout: float | None = None) -> bool:
+        """The reader's side: block while held, at most `timeout` seconds (default
+        `MAX_HOLD_S`); True if released by then."""
+        return self._open.wait(MAX_HOLD_S if timeout is None else timeout)
 
 
 #: the gate of the process's read-ahead threads and retargeters

@@ -25,7 +25,6 @@ import numpy as np
 
 from streamface.errors import StreamfaceError
 from streamface.io.decode_gate import DECODING, DecodeGate
-from streamface.io.read_ahead_room import ReadAheadRoom
 
 # a file may end this much before the length its container states without counting as cut
 CUT_TOLERANCE_S = 0.25
@@ -314,12 +313,14 @@ def read_ahead(source: FrameSource, depth: int = 2, gate: DecodeGate = DECODING)
     Frame
     """
     waiting: queue.Queue = queue.Queue()
-    room = ReadAheadRoom(depth, gate)          # frames decoded, or being decoded, not yet taken
+    room = threading.Semaphore(max(1, int(depth)))    # frames decoded, or being decoded, not yet taken
+    stop = threading.Event()
 
     def read() -> None:
         try:
             frames = frames_until_failure(source)
-            while room.wait():                     # room, and the gate open: one wake a frame
+            while room.acquire() and not stop.is_set():
+                gate.wait()                            # room first: no frame is decoded to wait
                 frame = next(frames, _END)
                 if frame is _END:
                     return
@@ -331,8 +332,9 @@ def read_ahead(source: FrameSource, depth: int = 2, gate: DecodeGate = DECODING)
     reader.start()
     try:
         while (frame := waiting.get()) is not _END:
-            room.free()
+            room.release()
             yield frame
     finally:
-        room.stop()                        # a reader waiting for room wakes and sees stop
+        stop.set()
+        room.release()                     # a reader waiting for room wakes and sees stop
         reader.join()
