@@ -6,6 +6,7 @@
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
+                                  [--jaw on|off] [--jaw-options JSON]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target

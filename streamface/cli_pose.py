@@ -35,7 +35,7 @@ def add_pose_ahead(p) -> None:
     """--pose-ahead N: a file's frames drawn with the filtered pose N frames later."""
     p.add_argument("--pose-ahead", type=int, choices=range(0, 11), default=None, metavar="N",
                    help="draw each frame of a file with the filtered head pose of the frame N later, "
-                        "so the turn is not late (default: 1; 0: as it arrives; a camera never waits)")
+                        "so the turn is not late (default: 1; 0: as it arrives; a camera or --realtime never waits)")
 
 
 def add_pose_options(p) -> None:

@@ -44,3 +44,26 @@ def test_a_file_draws_each_frame_with_the_next_frames_pose_and_a_camera_does_not
     assert np.array_equal(live, before)
     _, unposed = drawn(frames, pose=False)          # nothing drawn with a pose: nothing held
     assert np.array_equal(unposed, before)
+
+
+def test_a_frame_that_fails_to_solve_records_the_parameters_before_it_not_after():
+    frames = frames_of(yaw_track())
+    rt = Retargeter(None, calibration_frames=10, adaptive_neutral=False, smoothing=None)
+    rt.extractor = Replayed(frames)
+    img = np.zeros((H, W, 3), np.uint8)
+    solve = rt._solve_frame
+    bad = 20
+
+    def flaky(index, *a):
+        if index == bad:
+            raise RuntimeError("solver hiccup")
+        s = solve(index, *a)
+        s.params[:] = index                  # each frame's parameters say which frame it is
+        rt._last = s.params
+        return s
+
+    rt._solve_frame = flaky
+    res = [r for i in range(len(frames)) for r in rt.push(i, i / FPS, img)] + rt.flush()
+    assert [r.index for r in res] == list(range(len(frames))) and rt.errors == 1
+    assert not res[bad].found and np.all(res[bad].params == bad - 1)   # not frame bad + 1's
+    assert np.all(res[bad + 1].params == bad + 1)

@@ -73,6 +73,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
                         max(1, round(calibration_s * src.fps)),
                         adaptive_neutral=not fixed_neutral, pose_normalise=pose_normalise, zones=zones,
                         pose_points=pose_points, neutral_frame=neutral_frame, rest_gate=rest_gate,
+                        pose_ahead=0 if camera else None,          # a camera's rows never wait
                         **{**retargeter_options(published), "eyes_from_ear": False})
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)

@@ -272,7 +272,7 @@ class Retargeter:
         except Exception as e:  # one bad frame must not end the stream
             self._count_error(index, e)
             pose = self._motion.last.copy() if self._motion is not None else NEUTRAL6.copy()
-            state = _Solved(index, time_s, image, fp, render, None, None, None, pose)
+            state = _Solved(index, time_s, image, fp, render, None, None, None, pose, self._last.copy())
         return [self._draw(s, pose) for s, pose in self._ahead.push(state, state.pose)]
 
     def _count_error(self, index: int, e: Exception) -> None:
@@ -281,15 +281,16 @@ class Retargeter:
 
     def _draw(self, s: "_Solved", pose: np.ndarray) -> FrameResult:
         """A solved frame rendered with `pose` (6,); a frame that failed, or whose
-        render fails, shows the last output."""
+        render fails, shows the last output (and records the parameters it had then)."""
         if s.params is not None:
             try:
                 return self._draw_frame(s, pose)
             except Exception as e:  # one bad frame must not end the stream
                 self._count_error(s.index, e)
+        held = s.params if s.params is not None else s.held
         if self._last_image is None and s.render:
-            self._last_image = self.renderer.render(self._last)
-        return FrameResult(s.index, s.time_s, False, self._last.copy(), np.full(2, np.nan),
+            self._last_image = self.renderer.render(held)
+        return FrameResult(s.index, s.time_s, False, held.copy(), np.full(2, np.nan),
                            np.zeros(2, bool), self._last_image if s.render else None, s.fp)
 
     def _drawn_pose(self, fp: FacePoints) -> HeadPose | None:
@@ -355,7 +356,9 @@ class Retargeter:
 
 @dataclass
 class _Solved:
-    """A frame solved and smoothed, not yet drawn (params None: it failed)."""
+    """A frame solved and smoothed, not yet drawn (params None: it failed, and `held` is
+    the last frame's parameters when it did, which a frame held for the pose ahead must not
+    take from frames solved after it)."""
     index: int
     time_s: float
     image: np.ndarray | None
@@ -365,6 +368,7 @@ class _Solved:
     raw: np.ndarray | None
     blinking: np.ndarray | None
     pose: np.ndarray
+    held: np.ndarray | None = None
 
 
 def side_by_side(source: np.ndarray, fp: FacePoints, target_rgb: np.ndarray) -> np.ndarray:

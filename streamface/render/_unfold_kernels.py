@@ -1,5 +1,5 @@
 """Numba kernels of `render.unfold`'s passes; `Unfold.folded_reference` and
-`Unfold.free_vertices_reference` (NumPy) are their oracles, equal to the bit.
+`Unfold.apply_reference` (NumPy) are their oracles, equal to the bit.
 
 A frame's unfolding tests every skin triangle's orientation up to seven times (once,
 then after each smoothing pass): in NumPy each test built eight (T,) temporaries for

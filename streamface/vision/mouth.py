@@ -16,8 +16,7 @@ from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
-from streamface.vision.mouth_line import (LINE_END_SHARE, LINE_FOLLOW, LINE_FOLLOW_HALF, LINE_FOLLOW_WIDTH,  # noqa: F401
-                                          LINE_INSIDE, LINE_INSIDE_OPEN, LINE_KEEP, MOUTH_TILT, _corners_ok,
+from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, MOUTH_TILT, _corners_ok,  # noqa: F401
                                           _dark_line, _followed_line, walk_dark_band, walk_dark_band_reference)
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 

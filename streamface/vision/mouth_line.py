@@ -34,8 +34,8 @@ LINE_INSIDE_OPEN = 0.12
 #: line running 54 patch pixels for the reference's 36); only where `LINE_INSIDE` holds
 #: (a closed mouth expected), whose refusals it undoes. Retried only on lines that made
 #: no mouth, franck kept 10 of his 26 frames with a mouth point 20 patch px off: at 1273
-#: the half line (the right corner to the centre) was 25 px long, a mouth's width. franck's pressed, arched lips (frames 1003-1034): the arch's top
-#: is faint, and in the window about the expected lips its columns had their darkest row
+#: the half line (the right corner to the centre) was 25 px long, a mouth's width.
+#: franck's pressed, arched lips (frames 1003-1034): the arch's top is faint, and in the window about the expected lips its columns had their darkest row
 #: on the window's top row (the shade under his nose, 8-9 patch rows above the line), so
 #: `LINE_INSIDE` cut the line at the centre; the colour's corners then took his chin,
 #: the next window followed them down and the lips' line ran along its top row. False:
