@@ -55,7 +55,6 @@ LEVEL_TAU_S = 60.0                     # then this time constant while the eye i
 PAIR_NOISE = 0.2                       # a quick difference between the eyes' ratios up to this ...
 PAIR_SHARE = 0.5                       # ... is this much noise (the rest, and beyond it, kept)
 PAIR_TAU_S = 5.0                       # the lasting difference's time constant, both eyes open
-MAX_PAIR_STEP_S = 0.1                  # the follower's longest step (s): a face lost does not make it jump
 
 
 def closure_of(ratio: float, narrow_cap: float = NARROW_CAP) -> float:
@@ -207,14 +206,14 @@ class EyePair:
             self._start = t
         x = ear / np.maximum(level, 1e-6)
         d = float(x[0] - x[1])
-        last_t, self._t = self._t, t            # (a shut eye's frames count no time for the follower)
         if t - self._start < LEVEL_S or (self.open_only and min(x) <= CLOSE_AT):
             return ear                          # the first second teaches the open levels as before
         if self.lasting is None:
             self.lasting = d
         elif min(x) > CLOSE_AT:
-            dt = min(max(t - last_t, 1e-3), MAX_PAIR_STEP_S)   # (a face lost: no jump)
+            dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
             self.lasting += (1.0 - math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
+        self._t = t
         quick = d - self.lasting
         d = self.lasting + quick - self.share * min(max(quick, -self.noise), self.noise)
         mean = 0.5 * float(x[0] + x[1])
