@@ -36,6 +36,7 @@ import numpy as np
 
 from streamface.model import _kernels as K
 from streamface.model.face import FaceModel, Part
+from streamface.model.light import AMBIENT, LIGHT_DIR
 from streamface.model.teeth import LOWER_TEETH_BACK, bands_depth
 
 #: How far below the upper inner lip at rest the drawn incisors' edge lies (model units,
@@ -66,9 +67,6 @@ ARCH_DEPTH, BEHIND_BANDS, BEHIND_SKIN = 0.05, 0.02, 0.03
 #: the dark bowl's 0.88 / 0.78 and 0.86 / 0.61): a closed photo's lit inside in its lips'
 #: own colour reads as lip.
 TONGUE, BACK = 0.55, 0.18
-#: The renderer's light (toward it, view space) and ambient share (`render.renderer`'s).
-LIGHT_DIR = np.array([-0.35, 0.45, 0.82]) / np.linalg.norm([-0.35, 0.45, 0.82])
-AMBIENT = 0.28
 
 
 def _tooth_columns(widths: tuple, half: float, scale: float, gap: float) -> tuple[np.ndarray, np.ndarray]:

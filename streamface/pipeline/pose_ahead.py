@@ -44,12 +44,11 @@ class PoseAhead:
     def push(self, item, pose: np.ndarray) -> list[tuple[object, np.ndarray]]:
         """Add a frame's item and pose; returns the (item, pose to draw it with) pairs
         now ready, oldest first (one once `frames` are held, none before)."""
-        self._held.append((item, np.asarray(pose, float)))
-        out = []
-        while len(self._held) > self.frames:
-            first, _ = self._held.popleft()
-            out.append((first, self._held[-1][1] if self._held else np.asarray(pose, float)))
-        return out
+        pose = np.asarray(pose, float)
+        self._held.append((item, pose))
+        if len(self._held) <= self.frames:
+            return []
+        return [(self._held.popleft()[0], pose)]           # the newest pose is this one
 
     def drain(self) -> list[tuple[object, np.ndarray]]:
         """Every held frame, each with the pose `frames` later or the last one known."""

@@ -19,6 +19,7 @@ import numpy as np
 
 from streamface.model import _kernels as K
 from streamface.model.face import FaceModel
+from streamface.model.light import AMBIENT, LIGHT_DIR
 from streamface.render import shaders
 from streamface.render.context import create_headless_context
 
@@ -173,9 +174,8 @@ class Renderer:
             self._resolve = ctx.framebuffer(ctx.renderbuffer((self.width, self.height), 4))
         else:
             self._resolve = self._fbo
-        light = np.array([-0.35, 0.45, 0.82])
-        self._prog["light_dir"].value = tuple(light / np.linalg.norm(light))
-        self._prog["ambient"].value = 0.28
+        self._prog["light_dir"].value = tuple(LIGHT_DIR)
+        self._prog["ambient"].value = AMBIENT
         self._tex_prog["tex"].value = 0
         self._bg_prog["tex"].value = 0
         self.set_background_rect((0.0, 0.0, 1.0, 1.0))

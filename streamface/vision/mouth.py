@@ -17,7 +17,8 @@ from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, MOUTH_TILT, _corners_ok,  # noqa: F401
-                                          _dark_line, _followed_line, walk_dark_band, walk_dark_band_reference)
+                                          _dark_line, _followed_line, inside_holds, walk_dark_band,
+                                          walk_dark_band_reference)
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
 # The finder's constants (fractions and model units), chosen on benchmarks/accuracy_extract.py.
@@ -264,6 +265,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     lips, r0, c0 = _lip_blob(redness, expect)
     redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
+    line_inside = inside_holds(mean, line_inside)
     line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside)
     if line_follow:
         line = _followed_line(gray, mean, line, line_inside)

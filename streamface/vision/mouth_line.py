@@ -35,8 +35,9 @@ LINE_INSIDE_OPEN = 0.12
 #: (a closed mouth expected), whose refusals it undoes. Retried only on lines that made
 #: no mouth, franck kept 10 of his 26 frames with a mouth point 20 patch px off: at 1273
 #: the half line (the right corner to the centre) was 25 px long, a mouth's width.
-#: franck's pressed, arched lips (frames 1003-1034): the arch's top is faint, and in the window about the expected lips its columns had their darkest row
-#: on the window's top row (the shade under his nose, 8-9 patch rows above the line), so
+#: franck's pressed, arched lips (frames 1003-1034): the arch's top is faint, and in the
+#: window about the expected lips its columns had their darkest row on the window's top
+#: row (the shade under his nose, 8-9 patch rows above the line), so
 #: `LINE_INSIDE` cut the line at the centre; the colour's corners then took his chin,
 #: the next window followed them down and the lips' line ran along its top row. False:
 #: the one window, the earlier way (the published method's).
@@ -98,11 +99,15 @@ def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
 
 
+def inside_holds(mean: np.ndarray, inside: bool) -> bool:
+    """`LINE_INSIDE` for the expected mouth points mean (6, 2) (patch pixels): on, and
+    the expected opening under `LINE_INSIDE_OPEN` (a closed mouth expected)."""
+    return bool(inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S)
+
+
 def _dark_line(gray, mean, v0, v1, inside=False):
-    """The line between the lips (see `walk_dark_band`); `inside` (see `LINE_INSIDE`): only
-    columns whose darkest row lies inside the window, while the expected opening is under
-    `LINE_INSIDE_OPEN`."""
-    inside = inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S
+    """The line between the lips (see `walk_dark_band`); `inside` (see `LINE_INSIDE`, and
+    `inside_holds`): only columns whose darkest row lies inside the window."""
     return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
                           0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE,
                           inside=inside)
@@ -113,7 +118,6 @@ def _followed_line(gray, mean, line, inside):
     `_dark_line`'s `inside` holds (a closed mouth expected), the line looked for again in
     a window centred on its own row, if that one makes a mouth about as wide as the
     expected (`LINE_FOLLOW`)."""
-    inside = inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S
     if line is None or not inside:
         return line
     centre = 0.5 * (mean[0, 0] + mean[1, 0])
