@@ -23,6 +23,10 @@ import numpy as np
 from streamface.model.face import FaceModel, LinearMuscles, Part, Sphincters
 from streamface.points import POINT_INDEX
 
+DEPTH_RTOL = 1e-9
+"""A chin this close (relative) to the wanted depth counts as deep enough: stretching one
+again, after rounding, would move it by less than a float's error."""
+
 
 def chin_depth(model: FaceModel) -> float:
     """How far the model's lowest vertex lies below its lower lip's outer point (model units)."""
@@ -48,7 +52,7 @@ def with_chin(model: FaceModel) -> FaceModel:
         return model
     want = chin_depth(model.generic) * abs(model.prealign[0])
     have = chin_depth(model)
-    if not (have > 1e-6 and want > have):
+    if not (have > 1e-6 and want > have * (1 + DEPTH_RTOL)):
         return model
     line = float(model.vertices[model.feature_points[POINT_INDEX["lip_lower_outer"]], 1])
     k = want / have
