@@ -5,7 +5,8 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
-                                  [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
+                                  [--neutral-frame head|image] [--brow-neutral held|followed]
+                                  [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -118,6 +119,8 @@ def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
     return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
+                                                           "neutral_held": () if args.brow_neutral == "followed"
+                                                           else ("brows",),
                                                            "rest_gate": args.rest_gate == "on",
                                                            "pose_ahead": args.pose_ahead,
                                                            "pair_eyes": not args.no_pair_eyes}
@@ -343,6 +346,9 @@ def main(argv=None) -> int:
                     help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
+    ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
+                    help="the brows' adaptive neutral held at the first estimate (default) or re-estimated "
+                         "with the other parts' (followed: as before); Retargeter's neutral_held")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",

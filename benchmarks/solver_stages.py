@@ -1,7 +1,7 @@
 """Where the solve loses the expression, per measure: a fidelity run's points replayed.
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
-                                       [--replay-method lsq] [--rest-gate on|off]
+                                       [--replay-method lsq] [--rest-gate on|off] [--brow-neutral held|followed]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
 points (`CLIP.npz`) and the observer's own series of the source
@@ -53,6 +53,7 @@ from streamface.points import POINT_NAMES, FacePoints, eye_aspect_ratio  # noqa:
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points  # noqa: E402
 from streamface.solve.unrotate import unrotate  # noqa: E402
+from streamface.temporal.calibrate import HELD_PARTS  # noqa: E402
 from streamface.solve.solvers import MuscleSolver  # noqa: E402
 
 FIVE = ("mouth_open", "mouth_width", "corner_lift", "brow_r", "brow_l")
@@ -102,12 +103,14 @@ def recording(log: list):
         FrameSolver.solve = solve
 
 
-def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False) -> dict:
+def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
+           neutral_held: tuple[str, ...] = HELD_PARTS) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
     is drawn with), (K, 22) the Retargeter's own solve (`FrameResult.solved`: after the
-    rest gate, before gain and smoothing) and the FrameSolver."""
+    rest gate, before gain and smoothing) and the FrameSolver. neutral_held: the parts
+    whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`)."""
     z = np.load(work / f"{clip}.npz")
     pts, fps = z["points"], float(z["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(clip)))
@@ -115,7 +118,7 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False) 
     cap.release()
     image = np.zeros_like(frame)
     rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
-                    rest_gate=rest_gate)
+                    rest_gate=rest_gate, neutral_held=neutral_held)
     rt.extractor = StoredPoints(pts)
     log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
     raw = delivered.copy()
@@ -230,8 +233,11 @@ def main(argv=None) -> int:
     ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
                     help="the Retargeter's rest gate (temporal.rest_gate; off, the default: none)")
+    ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
+                    help="the brows' adaptive neutral held at the first estimate (default) or re-estimated (followed)")
     args = ap.parse_args(argv)
     work = Path(args.work)
+    held = () if args.brow_neutral == "followed" else ("brows",)
     rest_rows, own_rows, residual_rows = [], [], []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
@@ -242,7 +248,7 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work, args.replay_method, args.rest_gate == "on")
+        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))

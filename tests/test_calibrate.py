@@ -271,3 +271,66 @@ def test_the_ramp_slows_unless_the_neutral_frame_is_the_image():
     for normalise in ("3d", "2d"):
         assert Retargeter(None, pose_normalise=normalise).calibration.ramp_growth == RAMP_GROWTH > 0
         assert Retargeter(None, pose_normalise=normalise, neutral_frame="image").calibration.ramp_growth == 0.0
+
+
+BROW_POINTS = list(range(6))
+
+
+def brows_then(first, later, first_frames, later_frames, rng):
+    """A stream of pixels: `first_frames` at the parameters `first`, then `later_frames` at
+    `later`, a little talking throughout (as `face_points`, each pose deformed once)."""
+    model = load_generic()
+    deformer = Deformer(model)
+    talk = P.from_dict({"orbicularis_oris_vertical": 0.4})
+    shapes = {id(p): deformer.apply(p)[model.feature_points, :2] for p in (first, later, talk)}
+    out = []
+    for i in range(first_frames + later_frames):
+        p = (first if i < first_frames else later) if (i // 10) % 4 != 3 else talk
+        q = shapes[id(p)] + rng.normal(0, 0.004, (len(model.feature_points), 2))
+        sim = Similarity(200.0, rng.normal(0, 0.03), 320 + rng.normal(0, 5), 240 + rng.normal(0, 5))
+        out.append(sim.to_image(q))
+    return out
+
+
+def in_use_after(frames, initial, **kw):
+    """The neutral in use (26, 2) after the stream, and the first estimate."""
+    cal = NeutralCalibration(initial, ramp_s=0.5, ramp_growth=0.0, **kw)
+    for i, p in enumerate(frames):
+        cal.add(p)
+        cal.correct(p, i / FPS)
+    return cal.in_use, cal.solver_neutral
+
+
+def test_a_file_holds_the_brows_neutral_and_follows_the_mouths():
+    """With a file's 10 s first estimate the brows' neutral stays there when the subject's
+    brows are later held lower (their slow motion is expression, not drift), while the
+    mouth's follows a later rest; held=() follows both, the way before."""
+    rng = np.random.default_rng(11)
+    lowered = P.from_dict({"corrugator_r": 0.8, "corrugator_l": 0.8})
+    frames = brows_then(P.zeros(), lowered, 10 * FPS, 32 * FPS, rng)     # past the 30 s window
+    before = np.array([normalize_points(p) for p in frames[:10 * FPS]])
+    after = np.array([normalize_points(p) for p in frames[10 * FPS:]])
+    drop = np.median(before[:, BROW_POINTS, 1]) - np.median(after[:, BROW_POINTS, 1])
+    assert drop > 0.01                                            # the brows do come down
+    held, first = in_use_after(frames, 10 * FPS)
+    followed, _ = in_use_after(frames, 10 * FPS, held=())
+    assert np.array_equal(held[BROW_POINTS], first[BROW_POINTS])
+    assert np.median(first[BROW_POINTS, 1] - followed[BROW_POINTS, 1]) > 0.5 * drop
+    np.testing.assert_array_equal(held[6:], followed[6:])            # the other parts as before
+
+
+def test_live_follows_the_brows_until_an_estimate_rests_on_ten_seconds():
+    """Live (a 1 s first estimate) raised brows in the first second do not become the
+    brows' neutral: the estimates are followed until one rests on `HOLD_FRAMES` frames,
+    and held there: brows lowered later are not followed."""
+    rng = np.random.default_rng(12)
+    raised = P.from_dict({f"frontalis_{k}_{s}": 0.8 for k in ("inner", "major", "outer") for s in "rl"})
+    lowered = P.from_dict({"corrugator_r": 0.8, "corrugator_l": 0.8})
+    start = brows_then(raised, P.zeros(), FPS, 14 * FPS, rng)
+    rest_q = np.median([normalize_points(p) for p in start[2 * FPS:]], axis=0)
+    at_rest, first = in_use_after(start, FPS)
+    assert np.mean(first[BROW_POINTS, 1] - rest_q[BROW_POINTS, 1]) > 0.02       # the raised first second
+    assert np.abs(at_rest[BROW_POINTS, 1] - rest_q[BROW_POINTS, 1]).max() < 0.01   # followed to the rest
+    later = start + brows_then(lowered, lowered, 0, 32 * FPS, rng)          # past the 30 s window
+    held, _ = in_use_after(later, FPS)
+    assert np.abs(held[BROW_POINTS, 1] - rest_q[BROW_POINTS, 1]).max() < 0.01      # held at the rest

@@ -24,7 +24,7 @@ from streamface.solve.frame import FrameSolver
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
-from streamface.temporal.calibrate import RAMP_GROWTH, NeutralCalibration
+from streamface.temporal.calibrate import HELD_PARTS, RAMP_GROWTH, NeutralCalibration
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.pose_ahead import POSE_AHEAD_FRAMES, PoseAhead
@@ -118,7 +118,8 @@ class Retargeter:
                  live: bool = False, adaptive_neutral: bool = True, pose: bool = True,
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
-                 rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True):
+                 rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
+                 neutral_held: tuple[str, ...] = HELD_PARTS):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -144,7 +145,9 @@ class Retargeter:
         drawn with the filtered pose of that many frames later (`pipeline.pose_ahead`;
         None: `POSE_AHEAD_FRAMES`, 0 when live or without a pose; 0: the way before).
         pair_eyes: the two EARs read as one openness and a difference
-        (`temporal.blink.EyePair`; False: each eye on its own)."""
+        (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
+        parts whose adaptive neutral is held at the first estimate resting on 10 s of frames
+        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
@@ -167,7 +170,8 @@ class Retargeter:
         self.eyes_from_ear = eyes_from_ear
         self.calibration_frames = max(1, calibration_frames)
         self.calibration = NeutralCalibration(self.calibration_frames, adaptive_neutral,
-                                              ramp_growth=RAMP_GROWTH if neutral_frame == "head" else 0.0)
+                                              ramp_growth=RAMP_GROWTH if neutral_frame == "head" else 0.0,
+                                              held=neutral_held)
         self.solver: FrameSolver | None = None
         # the subject is solved with the target's model variant (exclusive or overlapping zones)
         self._generic = load_generic(zones or getattr(renderer, "zones", "shared"))

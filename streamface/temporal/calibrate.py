@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.points import N_POINTS
+from streamface.points import N_POINTS, PARTS
 from streamface.solve.measures import expression_measures
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.temporal._calibrate_kernels import ramp_toward, shifted
@@ -74,6 +74,17 @@ LIVE_CALIBRATION_S = 1.0
 #: estimate (0: always `ramp_s`, as before), up to RAMP_MAX_S.
 RAMP_GROWTH = 0.5
 RAMP_MAX_S = 60.0
+#: The parts whose neutral is held, not re-estimated, once an estimate rests on `HOLD_FRAMES`
+#: frames: the brows. Tracked against a template of the face's own first frames
+#: (`vision.brow_tracking`), their heights accumulate no drift for a re-estimate to take out;
+#: it followed the subject's own slow brow motion (franck: the brows' shift grew to +0.012 eye
+#: distances over the clip; the solver input's brows against the observer r 0.67 / 0.49
+#: followed, 0.74 / 0.56 held; docs/fidelity.md, "The brows' neutral held, their lag").
+HELD_PARTS = ("brows",)
+#: How many frames an estimate must rest on before the held parts are held at it (10 s at 25
+#: fps: a file's first estimate, which looks ahead that far; live, the estimates of the first
+#: seconds are followed, as every part's, until one rests on this many).
+HOLD_FRAMES = 250
 
 
 def first_window_s(calibration_s: float | None, camera: bool, fixed: bool = False) -> float:
@@ -183,10 +194,16 @@ class NeutralCalibration:
     """
 
     def __init__(self, initial_frames: int, adaptive: bool = True, window_frames: int = 750,
-                 update_frames: int = 25, ramp_s: float = 3.0, ramp_growth: float = RAMP_GROWTH):
+                 update_frames: int = 25, ramp_s: float = 3.0, ramp_growth: float = RAMP_GROWTH,
+                 held: tuple[str, ...] = HELD_PARTS, hold_frames: int = HOLD_FRAMES):
         """ramp_growth: the ramp's time constant is max(ramp_s, ramp_growth * the time since
-        the first corrected frame), at most `RAMP_MAX_S` (0: ramp_s throughout)."""
+        the first corrected frame), at most `RAMP_MAX_S` (0: ramp_s throughout). held: the
+        parts (`points.PARTS` names) whose neutral is held at the first estimate that rests on
+        at least `hold_frames` frames of the window (`HELD_PARTS`, `HOLD_FRAMES`; (): all
+        re-estimated, the way before)."""
         self.initial_frames = max(1, int(initial_frames))
+        self._held = np.array(sorted({i for part in held for i in PARTS[part]}), int)
+        self.hold_frames = int(hold_frames)
         self.adaptive = adaptive
         self.update_frames = max(1, int(update_frames))
         self.ramp_s = float(ramp_s)
@@ -213,6 +230,7 @@ class NeutralCalibration:
         self._last_t: float | None = None
         self._first_t: float | None = None
         self._head = False                # re-estimated in the head's frame (`start_head`)
+        self._held_at: np.ndarray | None = None    # the held parts' neutral, once held
         # the head-frame window's rest frames' measures: centre and sd (5,), or None
         self.rest_spread: tuple[np.ndarray, np.ndarray] | None = None
 
@@ -258,6 +276,10 @@ class NeutralCalibration:
         # as many frames as the first estimate did)
         if self._since_update >= self.update_frames and (not self._head or self._count >= self.initial_frames):
             self._target = self._rest_neutral()
+            if self._held_at is None and self._count >= self.hold_frames:
+                self._held_at = self._target[self._held].copy()
+            if self._held_at is not None:
+                self._target[self._held] = self._held_at          # those parts are not followed
             self._since_update = 0
 
     def _frames(self) -> np.ndarray:
@@ -294,7 +316,12 @@ class NeutralCalibration:
         else:
             neutral = self._rest_neutral()
         self.solver_neutral = self._target = self._in_use = neutral
+        self._hold_first()
         return True
+
+    def _hold_first(self) -> None:
+        """Hold the held parts at the first estimate if it rests on `hold_frames` frames."""
+        self._held_at = self.solver_neutral[self._held].copy() if self.initial_frames >= self.hold_frames else None
 
     def neutral_pixels(self) -> np.ndarray:
         """The first estimate (26, 2) as pixels for `FrameSolver`."""
@@ -341,6 +368,7 @@ class NeutralCalibration:
         self.rest_spread = None
         self._count = self._measured = self._since_update = 0
         self.solver_neutral = self._target = self._in_use = np.asarray(neutral, float).copy()
+        self._hold_first()
 
     def correct_head(self, q: np.ndarray, time_s: float) -> np.ndarray:
         """A frame's normalised points in the head's frame (26, 2, NaN where missing),
