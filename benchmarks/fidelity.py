@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
-                                  [--neutral-frame head|image] [--brow-neutral held|followed]
+                                  [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
@@ -57,12 +57,13 @@ from streamface.io.video import VideoWriter  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
 from streamface.pipeline.loop import Lane, file_arrivals, run_loop  # noqa: E402
 from streamface.pipeline.playback import write_video  # noqa: E402
-from streamface.pipeline.retargeter import Retargeter  # noqa: E402
+from streamface.pipeline.retargeter import Retargeter, Smoothing  # noqa: E402
 from streamface.points import POINT_NAMES  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
+from streamface.cli_types import parse_pair  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
@@ -123,7 +124,9 @@ def retargeter_options(args) -> dict:
                                                            else ("brows",),
                                                            "rest_gate": args.rest_gate == "on",
                                                            "pose_ahead": args.pose_ahead,
-                                                           "pair_eyes": not args.no_pair_eyes}
+                                                           "pair_eyes": not args.no_pair_eyes,
+                                                           **({"smoothing": Smoothing(brows=args.smooth_brows)}
+                                                              if args.smooth_brows else {})}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -349,6 +352,8 @@ def main(argv=None) -> int:
     ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated "
                          "with the other parts' (followed: as before); Retargeter's neutral_held")
+    ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="the brow channels' One Euro (default: Smoothing's, retargeter.BROW_SMOOTHING; 1,1.5: as before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",

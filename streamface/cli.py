@@ -113,8 +113,8 @@ def _add_stream_commands(sub, drive, tracked) -> None:
                                     "model. One output frame per input frame.")
     rt.add_argument("--out", required=True, help=OUT_HELP)
     rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
-    rt.add_argument("--smooth-brows", type=parse_pair, default=(1.0, 1.5), metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the brow channels (default: 1,1.5)")
+    rt.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="One Euro min cutoff and beta of the brow channels (default: 1,10; 1,1.5: the earlier way)")
     rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
                     help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
     rt.add_argument("--smooth-eyes", type=parse_pair, default=None, metavar="HZ,BETA",
@@ -201,10 +201,10 @@ def _run_synth(args) -> int:
 
 def _run_retarget(args) -> int:
     from streamface.commands.retarget import run_retarget
-    from streamface.pipeline.retargeter import Smoothing
+    from streamface.pipeline.retargeter import BROW_SMOOTHING, Smoothing
 
     smoothing = Smoothing(None, None, None) if args.no_smooth else \
-        Smoothing(args.smooth_brows, args.smooth_mouth, args.smooth_eyes)
+        Smoothing(args.smooth_brows or BROW_SMOOTHING, args.smooth_mouth, args.smooth_eyes)
     r = run_retarget(args.source, args.out, args.target, target_video=args.target_video,
                      neutral=args.neutral, params_out=args.params_out,
                      side_by_side=args.side_by_side, size=args.size, method=args.solver, gain=args.gain,

@@ -35,3 +35,18 @@ def test_eyes_are_not_smoothed_by_default_and_off_means_off():
     y = run(Smoothing(), x)
     assert np.array_equal(y[:, EYES], x[:, EYES])
     assert Smoothing(None, None, None).filter() is None
+
+
+def test_the_brows_default_follows_a_raise_without_a_frame_of_lag():
+    """A 0.6 s brow raise and return with a little noise: the default brow filter's output
+    matches the input best in time (lag 0), the earlier (1.0, 1.5) a frame late."""
+    rng = np.random.default_rng(3)
+    t = np.arange(200)
+    x = np.zeros((len(t), P.N_CHANNELS)) + (0.5 * (1 - np.cos(2 * np.pi * np.clip((t - 50) / 15.0, 0, 1))))[:, None]
+    x += rng.normal(0, 0.01, x.shape)
+
+    def best_lag(smoothing):
+        y = run(smoothing, x)[:, BROWS[0]]
+        return int(np.argmax([np.corrcoef(x[20:195, BROWS[0]], y[20 + k:195 + k])[0, 1] for k in range(5)]))
+    assert best_lag(Smoothing()) == 0
+    assert best_lag(Smoothing(brows=(1.0, 1.5))) >= 1
