@@ -3,7 +3,7 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
-                                  [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
+                                  [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
@@ -103,6 +103,7 @@ def render_options(args) -> dict:
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
             "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
+            "jaw_outline": not args.no_jaw_outline,
             "jaw": args.jaw == "on" if args.jaw else None,
             "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
 
@@ -370,6 +371,9 @@ def main(argv=None) -> int:
                          "generic's: the way before), or their model's tripled (render.head_depth)")
     ap.add_argument("--no-lid-depth", action="store_true",
                     help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
+    ap.add_argument("--no-jaw-outline", action="store_true",
+                    help="photo targets' sides below the eyes fall from a fixed distance off the midline, not from "
+                         "their own outline (render.head_depth.side_from): the way before")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")

@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
                                                      [--head-depth real|real-mouth|real-generic|relief] [--no-lid-depth]
+                                                     [--no-jaw-outline]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
@@ -20,7 +21,8 @@ venv: MediaPipe) reads the video's head rotation as `../shared/tools/fidelity.py
 does (Umeyama on its rigid points, away from the first second) and regresses each
 observed angle on the three commanded ones: per degree commanded, the degrees read
 (the diagonal is the render's gain, the rest its crosstalk; a faithful render gives
-the identity).
+the identity), and on the pure turn what is read per degree of |yaw| (a turn
+either way round read as a nod: the even part).
 
 Both print each angle's gain on its own sweep's two halves apart too (a turn one way
 and the other). `ours` reads the same video with our own extractor and the drawn
@@ -133,7 +135,7 @@ def render(args) -> int:
     if target is None:
         return 2
     synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion, head_depth=args.head_depth,
-                           lid_depth=not args.no_lid_depth)
+                           lid_depth=not args.no_lid_depth, jaw_outline=not args.no_jaw_outline)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -208,6 +210,19 @@ def print_gains(name: str, cmd: np.ndarray, seen: np.ndarray) -> None:
     for j, n in enumerate(("yaw", "pitch", "roll")):
         print(f"{n:8s} " + " ".join(f"{coef[i, j]:7.3f}" for i in range(3))
               + f"   {sides[j, 0]:8.3f} {sides[j, 1]:8.3f}")
+    even = turn_even(cmd, seen, ok)
+    print("on the pure turn, read per degree of |yaw| (either way round; 0 for a faithful render): "
+          + ", ".join(f"{n} {even[j]:.3f}" for j, n in enumerate(("yaw", "pitch", "roll"))))
+
+
+def turn_even(cmd: np.ndarray, seen: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """(3,): on the pure-turn frames (and the still second), each read angle's slope on
+    |commanded yaw| fitted with yaw itself and a constant: what a turn reads as either way
+    round (a turned smiling photo read nodded up, session 12)."""
+    pure = ok & (np.abs(cmd[:, 1:]).sum(1) == 0)
+    X = np.c_[cmd[pure, 0], np.abs(cmd[pure, 0]), np.ones(pure.sum())]
+    coef, *_ = np.linalg.lstsq(X, seen[pure], rcond=None)
+    return coef[1]
 
 
 def ours(args) -> int:
@@ -247,6 +262,9 @@ def main(argv=None) -> int:
                    help="TargetRenderer's head_depth (render.head_depth.ACROSS: real-generic is the way before)")
     r.add_argument("--no-lid-depth", action="store_true",
                    help="the upper lids drawn as deep as the lower ones (TargetRenderer's lid_depth=False)")
+    r.add_argument("--no-jaw-outline", action="store_true",
+                   help="the sides below the eyes fall from a fixed distance off the midline (TargetRenderer's "
+                        "jaw_outline=False: the way before)")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")

@@ -148,3 +148,36 @@ def test_a_wide_face_falls_away_over_its_own_width():
     assert (own.relief, mouth.relief, before.relief) == (DRAWN_RELIEF, DRAWN_RELIEF, GENERIC_RELIEF)
     with pytest.raises(ValueError, match="across"):
         HeadDepth(g, "sideways")
+
+
+def test_the_sides_fall_from_the_outline_below_the_eyes_and_from_a_fixed_width_above():
+    from streamface.render.head_depth import SIDE_BAND, SIDE_FROM, side_from
+    ys = np.linspace(0.7, -1.3, 41)
+    half = np.where(ys < -0.6, 0.8 - 0.9 * (-0.6 - ys), 0.8)          # a jaw narrowing to the chin
+    outline = np.r_[np.c_[-half, ys], np.c_[half, ys]]
+    at = np.array([[0.3, 0.4], [-0.3, 0.2], [0.3, -0.9], [-0.3, -0.9], [0.1, -1.25]])
+    start = side_from(at, outline)
+    assert np.allclose(start[:2], SIDE_FROM)                             # above the eye line: as before
+    jaw = 0.8 - 0.9 * 0.3
+    assert np.allclose(start[2:4], jaw - SIDE_BAND)                      # both sides alike
+    assert start[4] == 0.0                                               # never inside the midline
+    assert np.all(real_depth(at, start) <= real_depth(at) + 1e-12)       # a narrow jaw only falls further
+
+
+@needs_data
+def test_a_turned_jaw_does_not_stand_out_of_its_outline():
+    """Along the face's outline below the eyes the drawn depth changes smoothly (the jaw's
+    outline below the mouth stood 0.4-0.5 eye distances ahead of the cheek's just above
+    it, which a turn drew as a step in the far cheek's edge); jaw_outline=False keeps it."""
+    from streamface.target import load_target
+
+    for photo in ("astronaut.png", "obama.jpg"):
+        model = load_target(D.DATA / "photos" / photo).model
+        loop = np.asarray(model.rows["outline"])
+        steps = {}
+        for on in (True, False):
+            z = model.vertices[loop, 2] + HeadDepth(model, jaw_outline=on).offset[loop]
+            low = model.vertices[loop, 1] < -0.3
+            dz = np.abs(np.diff(np.r_[z, z[:1]]))[low & np.roll(low, -1)]
+            steps[on] = dz.max()
+        assert steps[True] < 0.25 < steps[False], (photo, steps)

@@ -42,10 +42,16 @@ from streamface.render.lid_depth import upper_lid_ahead
 #: out against the generic 0.81) to 1.60 (lwbsza_neutral.png) degrees per degree over
 #: seven photos (`benchmarks/pose_sweep.py`, the observer); read across the photo's own
 #: face ("photo") 0.89-1.20 at this relief ("photo-mouth" 0.98-1.21; at 1.8 it read 1.12-1.27
-#: over five of them; docs/pose.md, session 11).
-DRAWN_RELIEF = 1.55
+#: over five of them; docs/pose.md, session 11). With the sides below the eyes falling
+#: from the face's own outline (`side_from`, session 13) the lower face is deeper and a
+#: turn and a nod read longer at the same relief (pure turn / nod at 1.55 / 2.0, per degree:
+#: obama.jpg 0.89 -> 1.00 / 0.88 -> 0.97, the astronaut 0.93 -> 1.18 / 1.16 -> 1.38,
+#: sbia1a_neutral.png 1.08 -> 1.25 / 0.89 -> 1.12), so it is drawn with the shallower pair;
+#: MIDLINE_RELIEF is the pair the way before (`HeadDepth`'s jaw_outline=False).
+DRAWN_RELIEF = 1.25
 GENERIC_RELIEF = 1.8
-DRAWN_PITCH_RELIEF = 2.0
+DRAWN_PITCH_RELIEF = 1.65
+MIDLINE_RELIEF = (1.55, 2.0)
 #: The share of the real head's depth (about the map's 0, at the eyes) the brows are
 #: drawn with: over `BROW_BAND` (y from, full, full, to; eye distances above the eye
 #: line) beside the midline (|x| from BROW_SIDE[0], fully from BROW_SIDE[1]; the
@@ -92,6 +98,16 @@ NOSE_WIDTH = 0.08
 #: back toward the ears: SIDE_FALL (|x| - SIDE_FROM)^2 more (the face's outline, 0.8 out,
 #: about 0.5 behind the outer eye corners); the deepest they fall is SIDE_FLOOR.
 SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
+#: Below the eye line the side fall is measured from the face's own outline at each
+#: height (`side_from`): it begins SIDE_BAND inside the outline where the outline runs
+#: nearer the midline than SIDE_FROM + SIDE_BAND (the jaw narrowing to the chin), fully
+#: from JAW_RAMP[1] below the eye line, not above JAW_RAMP[0]. Measured from the midline
+#: alone, the jaw's outline below the mouth corners (obama.jpg: 0.64 eye distances out
+#: at 0.88 below the eye line) stood 0.5 eye distances ahead of the cheek's just above it
+#: (-0.27 against -0.83): turned, the far jaw stuck out past the cheek (cap12-astronaut
+#: frame 744's step) and the observer read the turn as a nod.
+SIDE_BAND = 0.3
+JAW_RAMP = (0.0, -0.3)
 
 
 #: Where `HeadDepth` reads a vertex's place across the face: "photo", the fitted
@@ -126,16 +142,32 @@ def _knots(y: np.ndarray, knots) -> np.ndarray:
     return np.interp(y, ky, kz)
 
 
-def real_depth(xy: np.ndarray) -> np.ndarray:
+def real_depth(xy: np.ndarray, side_from: np.ndarray | float = SIDE_FROM) -> np.ndarray:
     """A head's depth (K,) at points (K, 2) of the eye frame (eye distances, y up; 0
     at the outer eye corners, toward the camera): the face's midline (`MIDLINE`)
-    falling away to the sides (`CURVE`, `SIDE_FALL`), the nose on it (`NOSE`), at least
-    `SIDE_FLOOR`."""
+    falling away to the sides (`CURVE`, `SIDE_FALL` beyond |x| = side_from, a scalar or
+    (K,)), the nose on it (`NOSE`), at least `SIDE_FLOOR`."""
     x, y = xy[:, 0], xy[:, 1]
     z = _knots(y, MIDLINE) - _knots(y, CURVE) * x ** 2
     z = z + _knots(y, NOSE) * np.exp(-0.5 * (x / NOSE_WIDTH) ** 2)
-    z = z - SIDE_FALL * np.maximum(np.abs(x) - SIDE_FROM, 0.0) ** 2
+    z = z - SIDE_FALL * np.maximum(np.abs(x) - side_from, 0.0) ** 2
     return np.maximum(z, SIDE_FLOOR)
+
+
+def side_from(xy: np.ndarray, outline_xy: np.ndarray) -> np.ndarray:
+    """(K,): where the side fall begins (|x|, eye distances) for points (K, 2) of the eye
+    frame, given the face's outline (L, 2) in the same frame: `SIDE_FROM`, but below the
+    eye line at most SIDE_BAND inside the outline's half-width at the point's height on
+    its own side (ramped in over `JAW_RAMP`)."""
+    x, y = xy[:, 0], xy[:, 1]
+    out = np.full(len(xy), SIDE_FROM)
+    for side, mine in ((outline_xy[:, 0] < 0, x < 0), (outline_xy[:, 0] >= 0, x >= 0)):
+        oy, ox = outline_xy[side, 1], np.abs(outline_xy[side, 0])
+        order = np.argsort(oy)
+        half = np.interp(y, oy[order], ox[order])       # the outline's half-width at each height
+        out = np.where(mine, np.clip(half - SIDE_BAND, 0.0, SIDE_FROM), out)
+    ramp = np.clip((JAW_RAMP[0] - y) / (JAW_RAMP[0] - JAW_RAMP[1]), 0.0, 1.0)
+    return SIDE_FROM + ramp * (out - SIDE_FROM)
 
 
 def brow_share(xy: np.ndarray) -> np.ndarray:
@@ -149,12 +181,15 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True):
+    def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True, jaw_outline: bool = True):
         """model: the target's personal model (fitted from the generic one: its vertex
         i is the generic vertex i, whose position picks the real depth); across: where
         a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
         ahead of the lower ones (`render.lid_depth`, at the generic vertex's place; False:
-        as before)."""
+        as before); jaw_outline: below the eye line the sides fall from the face's own
+        outline (`side_from`), turned and nodded with `DRAWN_RELIEF` and
+        `DRAWN_PITCH_RELIEF`; False: from `SIDE_FROM` everywhere, with `MIDLINE_RELIEF`,
+        the way before."""
         if across not in ACROSS:
             raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
@@ -164,9 +199,11 @@ class HeadDepth:
             share = 1.0 if across == "photo-mouth" else 1.0 - mouth_share(generic.vertices[:, :2])
             xy[:, 0] += share * (model.vertices[:, 0] - xy[:, 0])
         #: the depth scales a turn and a nod are drawn with (`render.posed.head_matrix`)
-        self.relief = GENERIC_RELIEF if across == "generic" else DRAWN_RELIEF
-        self.pitch_relief = DRAWN_PITCH_RELIEF
-        drawn = real_depth(xy) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
+        self.relief, self.pitch_relief = (DRAWN_RELIEF, DRAWN_PITCH_RELIEF) if jaw_outline else MIDLINE_RELIEF
+        if across == "generic":
+            self.relief = GENERIC_RELIEF
+        start = side_from(xy, xy[np.asarray(model.rows["outline"])]) if jaw_outline else SIDE_FROM
+        drawn = real_depth(xy, start) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
         if lid_ahead:
             drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)

@@ -80,6 +80,10 @@ class TargetRenderer:
     lid_depth : bool
         With a real head depth, a photo target's upper lids are drawn ahead of its lower
         ones (`render.lid_depth`), so a nod does not read as the eyes opening; False: as before.
+    jaw_outline : bool
+        With a real head depth, a photo target's sides below the eye line fall away from
+        its own outline, so the jaw narrowing to the chin lies as deep as the cheeks above
+        (`head_depth.side_from`); False: from a fixed distance off the midline, as before.
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
@@ -100,7 +104,8 @@ class TargetRenderer:
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
-                 lid_depth: bool = True, jaw: bool | None = None, jaw_options: dict | None = None):
+                 lid_depth: bool = True, jaw: bool | None = None, jaw_options: dict | None = None,
+                 jaw_outline: bool = True):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -120,7 +125,7 @@ class TargetRenderer:
         if head_depth not in HEAD_DEPTHS:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
         across = {"real-generic": "generic", "real-mouth": "photo-mouth"}.get(head_depth, "photo")
-        self.depth = HeadDepth(model, across, lid_ahead=lid_depth) if target is not None and head_depth != "relief" \
+        self.depth = HeadDepth(model, across, lid_ahead=lid_depth, jaw_outline=jaw_outline) if target is not None and head_depth != "relief" \
             else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
