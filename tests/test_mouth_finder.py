@@ -193,7 +193,8 @@ def test_the_dark_band_walks_kernel_gives_the_numpy_ends():
         g = np.clip(g, 0, 255).astype(np.uint8)
         args = (g, rng.uniform(-5, 20), rng.uniform(40, 95), rng.uniform(30, 60), int(rng.integers(5, 25)),
                 int(rng.integers(30, 58)), float(rng.choice([0.3, 0.5])), int(rng.integers(1, 4)),
-                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])), bool(rng.integers(2)))
+                float(rng.choice([0.05, 0.02])), float(rng.choice([0.0, 0.6])), bool(rng.integers(2)),
+                float(rng.choice([0.0, 0.1, 0.25])))
         got, want = walk_dark_band(*args), walk_dark_band_reference(*args)
         assert (got is None and want is None) or (got is not None and want is not None and
                                                   np.array_equal(np.array(got), np.array(want))), k
@@ -345,3 +346,24 @@ def test_a_line_cut_at_a_shade_on_its_windows_edge_is_looked_for_about_its_own_r
     assert abs(got[0][1] - (row + 0.5)) <= 1 and abs(got[1][1] - (row + 0.5)) <= 1
     whole = mouth._dark_line(gray, mean, v0 + 6, v1, True)           # a line that makes a mouth stays
     assert mouth._followed_line(gray, mean, whole, True) is whole
+
+
+def test_a_line_darker_at_its_centre_ends_by_its_darkness_near_each_corner():
+    # cap12's closed mouth: the line darkest at the centre, a long faint stretch out to
+    # one corner (0.45 of the centre's contrast); the side's share stops at that
+    # stretch's inner end, the darkness near the end runs it out to the corner
+    gray = np.full((40, 120), 200, np.uint8)
+    gray[19:22, 30:90] = 155                     # the faint stretch (contrast 45)
+    gray[19:22, 52:69] = 100                     # the dark centre (contrast 100)
+    gray[19:22, 69:90] = 140                     # the other side (contrast 60)
+    side = mouth.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.3, end_share=0.6)
+    near = mouth.walk_dark_band(gray, 5, 115, 60, 10, 30, keep=0.3, end_share=0.6, end_reach=0.25)
+    assert side[0][0] == pytest.approx(51.5, abs=1)             # stopped at the stretch's inner end
+    assert near[0][0] == pytest.approx(30.5, abs=1)             # out to the corner
+    assert side[1][0] == pytest.approx(89.5, abs=1) and near[1][0] == pytest.approx(89.5, abs=1)
+
+
+def test_the_extractor_passes_the_local_line_end_to_the_finder():
+    from streamface.vision.extract import Extractor
+    assert Extractor()._mouth_options[-1] is mouth.LINE_LOCAL_END
+    assert Extractor(line_local_end=False)._mouth_options[-1] is False

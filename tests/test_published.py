@@ -43,8 +43,8 @@ def test_published_extractor_and_target():
     ex = PUB.retargeter_options(True)["extractor"]
     assert ex._brows is None and ex._eyes is None and not ex._fringe_brows     # the band brows, the blob lids
     # colour corners (at the colour's rows), no teeth cue, lips on rows, the lips' line through every
-    # column, in the one window about the expected lips
-    assert ex._mouth_options == ("colour", "wedge", False, False, False, False, False, False)
+    # column, in the one window about the expected lips, its ends by each side's darkest
+    assert ex._mouth_options == ("colour", "wedge", False, False, False, False, False, False, False)
     assert PUB.retargeter_options(False) == {}
     from streamface.target import load_target
     target = load_target(PHOTO, "exclusive", "squeezed")

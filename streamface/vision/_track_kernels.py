@@ -173,14 +173,17 @@ def _first_argmax(values, idx):
 
 
 @njit(cache=True)
-def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px, end_share, central_px, inside, out):
+def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px, end_share, central_px, inside, out,
+                   end_reach_px=0.0):
     """`mouth.walk_dark_band` after its int() of the bounds, in one call: the band over
     columns c0..c1 (inclusive) and rows v0..v1 (`_kernels.column_band_minima`), its
     darkest column within `central_px` of `centre_col`, the walk (`_finder_kernels.walk_band`)
     and the ends' return to `end_share` of their side's darkest; with `inside`, a column
     whose darkest row is the window's first or last is no part of the band (neither the
     start nor strong), unless no central column's is inside (the line itself along the
-    window's edge: every column as without it). out (4,) = left (u, v), right (u, v). Returns 1 (found), 0 (none) or -1 (a NaN contrast, or no end column:
+    window's edge: every column as without it); with `end_reach_px` > 0, each side's darkest
+    only over its strong columns within that many columns of the walk's end (the line's
+    darkness near its corner, `mouth_line.LINE_END_REACH`). out (4,) = left (u, v), right (u, v). Returns 1 (found), 0 (none) or -1 (a NaN contrast, or no end column:
     the caller's NumPy way decides, raising where it raised)."""
     n = c1 - c0 + 1
     if n < 3:
@@ -216,11 +219,14 @@ def walk_dark_band(gray, c0, c1, centre_col, v0, v1, keep, max_gap, max_step_px,
         strong[k] = contrast[k] > keep * contrast[ic] and inner[k]
     a, b = walk_band(strong, rows, ic, max_gap, max_step_px)
     if end_share > 0:
-        left_max, right_max = contrast[a], contrast[ic]        # the strong columns' darkest
-        for k in range(a, ic + 1):
+        la, rb = ic, ic                   # the columns each side's darkest is read over
+        if end_reach_px > 0:
+            la, rb = min(a + int(end_reach_px), ic), max(b - int(end_reach_px), ic)
+        left_max, right_max = contrast[a], contrast[b if end_reach_px > 0 else ic]   # the strong columns' darkest
+        for k in range(a, la + 1):
             if strong[k]:
                 left_max = max(left_max, contrast[k])
-        for k in range(ic, b + 1):
+        for k in range(rb, b + 1):
             if strong[k]:
                 right_max = max(right_max, contrast[k])
         na, nb = -1, -1             # (none: only where keep >= 1 or end_share > 1; NumPy's way raises)

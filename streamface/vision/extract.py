@@ -95,7 +95,8 @@ class Extractor:
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
-                 colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW):
+                 colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
+                 line_local_end: bool = mouth.LINE_LOCAL_END):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -125,7 +126,9 @@ class Extractor:
         colour_on_line: with the line first, the colour's corners (where they are taken) at
         the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its
-        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way."""
+        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way.
+        line_local_end: each end of the lips' line at its share of the line's darkness near that end
+        (`mouth_line.LINE_LOCAL_END`); False: of the whole side's darkest, the earlier way."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -139,7 +142,7 @@ class Extractor:
         # find_mouth's options after its expected points
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
-                               bool(line_follow))
+                               bool(line_follow), bool(line_local_end))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker() if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's

@@ -16,8 +16,8 @@ from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
 from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
-from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, MOUTH_TILT, _corners_ok,  # noqa: F401
-                                          _dark_line, _followed_line, inside_holds, walk_dark_band,
+from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, LINE_LOCAL_END, MOUTH_TILT,  # noqa: F401
+                                          _corners_ok, _dark_line, _followed_line, inside_holds, walk_dark_band,
                                           walk_dark_band_reference)
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
 
@@ -235,7 +235,8 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
 
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
-               line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False):
+               line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False,
+               local_end: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -256,7 +257,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `SUBPIXEL_LIPS`; photo targets keep the row boundaries); `line_inside`: the line's
     columns only where their darkest row lies inside its window (`LINE_INSIDE`);
     `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`);
-    `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`).
+    `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`);
+    `local_end`: each end of the line by its darkness near that end (`LINE_LOCAL_END`).
     """
     mean = expect[_MOUTH6]
     out = np.full((6, 2), np.nan)
@@ -266,9 +268,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     redness = redness[:mouth_window(expect, 0.12)[1] - r0]
     v_line = 0.5 * (mean[4, 1] + mean[5, 1])
     line_inside = inside_holds(mean, line_inside)
-    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside)
+    line = _dark_line(gray, mean, int(v_line - 0.12 * S), int(v_line + 0.12 * S), line_inside, local_end)
     if line_follow:
-        line = _followed_line(gray, mean, line, line_inside)
+        line = _followed_line(gray, mean, line, line_inside, local_end)
     lip_c0, lip_c1, lip_v0, lip_v1 = FK.column_ends(lips, True) if lips is not None else (-1, -1, 0.0, 0.0)
     chosen = _corners(lips, line, (lip_c0, lip_c1, lip_v0, lip_v1), r0, c0, v_line, corners, colour_on_line)
     if chosen is None:

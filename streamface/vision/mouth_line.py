@@ -44,9 +44,18 @@ LINE_INSIDE_OPEN = 0.12
 LINE_FOLLOW = True
 LINE_FOLLOW_HALF = 0.08
 LINE_FOLLOW_WIDTH = 0.1
+#: Each end of the line at `LINE_END_SHARE` of the line's darkest within `LINE_END_REACH`
+#: (model units) of the walk's end on its side, not of the whole side's darkest: the
+#: darkest column of a side is the centre's, and where the line is darker there (lips
+#: pressed, shaded; cap12's closed mouths: 50 grey levels at the centre, a fade of
+#: 15-30 over the 15 columns to the corner) the side's share stopped 7-9 patch columns
+#: inside the corner in 19% of cap12's closed frames. The darkness near the end moves
+#: with the corner's own contrast. False: the side's darkest, the earlier way.
+LINE_LOCAL_END = True
+LINE_END_REACH = 0.25
 
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                   end_share=0.0, inside=False):
+                   end_share=0.0, inside=False, end_reach=0.0):
     """Ends of a dark band running across columns col0..col1 (rows v0..v1): from its
     darkest column near `centre_col`, walked outward while each column's darkest row
     stays dark (contrast above `keep` times the start's) and continuous (within
@@ -54,20 +63,21 @@ def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, ma
     each end then comes back to the outermost column at that share of its side's
     darkest contrast; with `inside`, a column whose darkest row is the window's first or
     last row is no part of the band (shading running out of the window; see `LINE_INSIDE`),
-    unless no column near `centre_col` has its darkest row inside (then every column).
-    Returns ((u, v) left end, (u, v) right end) or None. In one kernel
+    unless no column near `centre_col` has its darkest row inside (then every column);
+    with `end_reach` > 0 (model units), each side's darkest is read only within that of
+    the walk's end (`LINE_LOCAL_END`). Returns ((u, v) left end, (u, v) right end) or None. In one kernel
     (`_track_kernels.walk_dark_band`); `walk_dark_band_reference` is its NumPy way."""
     ends = np.empty(4)
     found = TK.walk_dark_band(gray, int(col0), int(col1), float(centre_col), int(v0), int(v1), keep, max_gap,
-                              max_step * S, end_share, 0.1 * S, bool(inside), ends)
+                              max_step * S, end_share, 0.1 * S, bool(inside), ends, end_reach * S)
     if found >= 0:
         return ((ends[0], ends[1]), (ends[2], ends[3])) if found else None
     return walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep, max_gap, max_step, end_share,
-                                    inside)
+                                    inside, end_reach)
 
 
 def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
-                             end_share=0.0, inside=False):
+                             end_share=0.0, inside=False, end_reach=0.0):
     """`walk_dark_band` in NumPy: the oracle of its kernel, and its way where a contrast is NaN."""
     cols = np.arange(int(col0), int(col1) + 1)
     if cols.size < 3:
@@ -93,7 +103,11 @@ def walk_dark_band_reference(gray, col0, col1, centre_col, v0, v1, keep=0.3, max
         # each end back to the outermost column still at end_share of that side's
         # darkest: the band fades out past its ends (a mouth's line into the cheeks)
         left, right = contrast[a:ic + 1], contrast[ic:b + 1]
-        left_max, right_max = left[strong[a:ic + 1]].max(), right[strong[ic:b + 1]].max()   # the strong columns'
+        la, rb = ic, ic              # each side's darkest over its strong columns in a..la, rb..b
+        if end_reach > 0:            # (near the walk's end only: LINE_LOCAL_END)
+            la, rb = min(a + int(end_reach * S), ic), max(b - int(end_reach * S), ic)
+        left_max = contrast[a:la + 1][strong[a:la + 1]].max()
+        right_max = contrast[rb:b + 1][strong[rb:b + 1]].max()
         a += int(np.flatnonzero(strong[a:ic + 1] & (left >= end_share * left_max))[0])
         b = ic + int(np.flatnonzero(strong[ic:b + 1] & (right >= end_share * right_max))[-1])
     return (cols[a] + 0.5, rows[a] + 0.5), (cols[b] + 0.5, rows[b] + 0.5)
@@ -105,26 +119,28 @@ def inside_holds(mean: np.ndarray, inside: bool) -> bool:
     return bool(inside and mean[5, 1] - mean[4, 1] < LINE_INSIDE_OPEN * S)
 
 
-def _dark_line(gray, mean, v0, v1, inside=False):
+def _dark_line(gray, mean, v0, v1, inside=False, local_end=False):
     """The line between the lips (see `walk_dark_band`); `inside` (see `LINE_INSIDE`, and
-    `inside_holds`): only columns whose darkest row lies inside the window."""
+    `inside_holds`): only columns whose darkest row lies inside the window; `local_end`:
+    each end by the line's darkness near it (`LINE_LOCAL_END`)."""
     return walk_dark_band(gray, mean[0, 0] - 0.18 * S, mean[1, 0] + 0.18 * S,
                           0.5 * (mean[0, 0] + mean[1, 0]), v0, v1, keep=LINE_KEEP, end_share=LINE_END_SHARE,
-                          inside=inside)
+                          inside=inside, end_reach=LINE_END_REACH if local_end else 0.0)
 
 
-def _followed_line(gray, mean, line, inside):
+def _followed_line(gray, mean, line, inside, local_end=False):
     """`line` (`walk_dark_band`'s ends) or, where it ends near the mouth's centre and
     `_dark_line`'s `inside` holds (a closed mouth expected), the line looked for again in
     a window centred on its own row, if that one makes a mouth about as wide as the
-    expected (`LINE_FOLLOW`)."""
+    expected (`LINE_FOLLOW`); `local_end` as `_dark_line`'s."""
     if line is None or not inside:
         return line
     centre = 0.5 * (mean[0, 0] + mean[1, 0])
     if min(abs(line[0][0] - centre), abs(line[1][0] - centre)) > 0.1 * S:
         return line          # walked out on both sides: not cut at the centre
     v_own = 0.5 * (line[0][1] + line[1][1])
-    again = _dark_line(gray, mean, int(v_own - LINE_FOLLOW_HALF * S), int(v_own + LINE_FOLLOW_HALF * S), inside)
+    again = _dark_line(gray, mean, int(v_own - LINE_FOLLOW_HALF * S), int(v_own + LINE_FOLLOW_HALF * S), inside,
+                       local_end)
     if again is None or not _corners_ok(*again):
         return line
     # a rescue of the tracked mouth, not another one: about as wide as the expected
