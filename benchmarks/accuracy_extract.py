@@ -1,6 +1,7 @@
 """Extraction accuracy against the reference landmarks of every shared clip.
 
     python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points] [--measures]
+                                          [--line-local-end]
     python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
     python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 
@@ -168,6 +169,8 @@ def main(argv=None) -> int:
                     help="measure the finders' offsets from the reference (for parts.POINT_OFFSETS)")
     ap.add_argument("--cross-validate", action="store_true",
                     help="score each clip with offsets measured on the other subjects' clips only")
+    ap.add_argument("--line-local-end", action="store_true",
+                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
     args = ap.parse_args(argv)
     # a frame or point the reference has no landmark for scores NaN, as meant; not a warning each time
     warnings.filterwarnings("ignore", "Mean of empty slice", RuntimeWarning)
@@ -193,10 +196,10 @@ def main(argv=None) -> int:
     print("-" * len(hdr))
     rows = []
     for name in names:
-        extractor_args = None
+        extractor_args = {"line_local_end": True} if args.line_local_end else None
         if args.cross_validate:
             others = {k: v for k, v in raw.items() if subject(k) != subject(name)}
-            extractor_args = pooled_offsets(others)
+            extractor_args = {**(extractor_args or {}), **pooled_offsets(others)}
         r = run_clip(name, args.max_frames, extractor_args)
         rows.append(r)
         print_row(r, args.points)

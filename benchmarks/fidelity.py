@@ -6,6 +6,7 @@
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
+                                  [--line-local-end]
                                   [--jaw on|off] [--jaw-options JSON]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -58,6 +59,7 @@ from streamface.pipeline.loop import Lane, file_arrivals, run_loop  # noqa: E402
 from streamface.pipeline.playback import write_video  # noqa: E402
 from streamface.pipeline.retargeter import Retargeter  # noqa: E402
 from streamface.points import POINT_NAMES  # noqa: E402
+from streamface.vision.extract import Extractor  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
@@ -116,11 +118,13 @@ def photo_target(path: Path, args):
 
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
-    --neutral-frame: where the adaptive neutral is re-estimated)."""
-    return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
-                                                           "rest_gate": args.rest_gate == "on",
-                                                           "pose_ahead": args.pose_ahead,
-                                                           "pair_eyes": not args.no_pair_eyes}
+    --neutral-frame: where the adaptive neutral is re-estimated; --line-local-end: the
+    extractor's `mouth_line.LINE_LOCAL_END` on)."""
+    if args.published:
+        return PUB.retargeter_kwargs()
+    extra = {"extractor": Extractor(line_local_end=True)} if getattr(args, "line_local_end", False) else {}
+    return {"neutral_frame": args.neutral_frame, "rest_gate": args.rest_gate == "on",
+            "pose_ahead": args.pose_ahead, "pair_eyes": not args.no_pair_eyes, **extra}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -339,6 +343,8 @@ def main(argv=None) -> int:
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
     ap.add_argument("--pose-ahead", type=int, default=None,
                     help="Retargeter's pose_ahead (pipeline.pose_ahead; default: its own, 1; 0: the way before)")
+    ap.add_argument("--line-local-end", action="store_true",
+                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
     ap.add_argument("--no-pair-eyes", action="store_true",
                     help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",

@@ -365,5 +365,5 @@ def test_a_line_darker_at_its_centre_ends_by_its_darkness_near_each_corner():
 
 def test_the_extractor_passes_the_local_line_end_to_the_finder():
     from streamface.vision.extract import Extractor
-    assert Extractor()._mouth_options[-1] is mouth.LINE_LOCAL_END
-    assert Extractor(line_local_end=False)._mouth_options[-1] is False
+    assert Extractor()._mouth_options[-1] is mouth.LINE_LOCAL_END is False       # off by default
+    assert Extractor(line_local_end=True)._mouth_options[-1] is True

@@ -128,7 +128,7 @@ class Extractor:
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its
         own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way.
         line_local_end: each end of the lips' line at its share of the line's darkness near that end
-        (`mouth_line.LINE_LOCAL_END`); False: of the whole side's darkest, the earlier way."""
+        (`mouth_line.LINE_LOCAL_END`, off by default); False: of the whole side's darkest."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
