@@ -135,6 +135,57 @@ def test_the_eyes_are_read_together_but_a_wink_stays_a_wink():
     assert np.array_equal(pair.pool(np.array([0.1, 0.2]), (None, 0.25), 0.0), [0.1, 0.2])
 
 
+class _EyePairReference:
+    """EyePair.pool as it was on NumPy arrays (session 12): the oracle of the float version."""
+
+    def __init__(self, noise, share, open_only):
+        import math
+        self.math, self.noise, self.share, self.open_only = math, noise, share, open_only
+        self.lasting = self._t = self._start = None
+
+    def pool(self, ear, level, t):
+        from streamface.temporal.blink import CLOSE_AT, LEVEL_S, PAIR_TAU_S
+        ear = np.asarray(ear, dtype=float)
+        if any(v is None for v in level) or not np.isfinite(ear).all():
+            return ear
+        if self._start is None:
+            self._start = t
+        x = ear / np.maximum(level, 1e-6)
+        d = float(x[0] - x[1])
+        if t - self._start < LEVEL_S or (self.open_only and min(x) <= CLOSE_AT):
+            return ear
+        if self.lasting is None:
+            self.lasting = d
+        elif min(x) > CLOSE_AT:
+            dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
+            self.lasting += (1.0 - self.math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
+        self._t = t
+        quick = d - self.lasting
+        d = self.lasting + quick - self.share * min(max(quick, -self.noise), self.noise)
+        mean = 0.5 * float(x[0] + x[1])
+        return np.array([(mean + 0.5 * d) * level[0], (mean - 0.5 * d) * level[1]])
+
+
+def test_eye_pair_on_floats_equals_its_numpy_oracle():
+    """EyePair.pool's plain-float arithmetic gives the NumPy version's EARs bit for bit:
+    open eyes, blinks and winks, missing EARs and levels, levels near 0."""
+    from streamface.temporal.blink import EyePair
+    rng = np.random.default_rng(7)
+    for open_only in (True, False):
+        pair, ref = EyePair(0.2, 0.5, open_only), _EyePairReference(0.2, 0.5, open_only)
+        for k in range(600):
+            ear = 0.28 * rng.uniform(0.1, 1.3, 2)
+            if k % 97 == 5:
+                ear[rng.integers(2)] = np.nan
+            level = (0.3 + 0.01 * rng.normal(), 1e-7 if k % 53 == 0 else 0.25)
+            if k % 71 == 3:
+                level = (None, 0.25)
+            t = k / 25 + (0.5 if k > 300 else 0.0)
+            got, want = pair.pool(ear, level, t), ref.pool(ear, level, t)
+            assert np.array_equal(got, want, equal_nan=True) and got.tobytes() == want.tobytes()
+            assert pair.lasting == ref.lasting
+
+
 def test_a_one_eye_error_moves_the_lids_less_when_paired():
     rng = np.random.default_rng(1)
     ear = np.full((300, 2), 0.28) + rng.normal(0, 0.004, (300, 2))

@@ -163,7 +163,7 @@ class EyeBlink:
     def _events(self, ratio: float, t: float) -> None:
         while self._recent and t - self._recent[0][0] > FALL_S:
             self._recent.popleft()
-        peak = max((r for _, r in self._recent), default=ratio)
+        peak = max([r for _, r in self._recent], default=ratio)
         self._recent.append((t, ratio))
         if self.closed and (ratio > OPEN_AT or ratio > self._lowest + REOPEN):
             if self._fell_at is not None and t - self._fell_at <= MAX_BLINK_S:
@@ -200,24 +200,29 @@ class EyePair:
     def pool(self, ear: np.ndarray, level: tuple, t: float) -> np.ndarray:
         """This frame's EARs (2,) at time t (s), each eye's open `level` (None if unknown)."""
         ear = np.asarray(ear, dtype=float)
-        if any(v is None for v in level) or not np.isfinite(ear).all():
+        l0, l1 = level
+        if l0 is None or l1 is None:
+            return ear
+        e0, e1 = ear.tolist()                   # plain floats: NumPy's arithmetic, a fraction of its cost
+        if not (math.isfinite(e0) and math.isfinite(e1)):
             return ear
         if self._start is None:
             self._start = t
-        x = ear / np.maximum(level, 1e-6)
-        d = float(x[0] - x[1])
-        if t - self._start < LEVEL_S or (self.open_only and min(x) <= CLOSE_AT):
+        x0, x1 = e0 / max(l0, 1e-6), e1 / max(l1, 1e-6)
+        d = x0 - x1
+        low = min(x0, x1)
+        if t - self._start < LEVEL_S or (self.open_only and low <= CLOSE_AT):
             return ear                          # the first second teaches the open levels as before
         if self.lasting is None:
             self.lasting = d
-        elif min(x) > CLOSE_AT:
+        elif low > CLOSE_AT:
             dt = max(t - self._t, 1e-3) if self._t is not None else 0.04
             self.lasting += (1.0 - math.exp(-dt / PAIR_TAU_S)) * (d - self.lasting)
         self._t = t
         quick = d - self.lasting
         d = self.lasting + quick - self.share * min(max(quick, -self.noise), self.noise)
-        mean = 0.5 * float(x[0] + x[1])
-        return np.array([(mean + 0.5 * d) * level[0], (mean - 0.5 * d) * level[1]])
+        mean = 0.5 * (x0 + x1)
+        return np.array([(mean + 0.5 * d) * l0, (mean - 0.5 * d) * l1])
 
 
 class BlinkTracker:
@@ -234,7 +239,8 @@ class BlinkTracker:
     def update(self, ear: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Closure and blink flags of [right, left] for this frame's EARs at time t (s)."""
         if self.pair is not None:
-            ear = self.pair.pool(ear, tuple(e.open_level for e in self.eyes), t)
+            right, left = self.eyes
+            ear = self.pair.pool(ear, (right.open_level, left.open_level), t)
         self.ear = np.asarray(ear, dtype=float)
         r = [e.ratio(float(x), t) for e, x in zip(self.eyes, ear)]
         both = list(r)
