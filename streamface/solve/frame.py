@@ -208,7 +208,7 @@ class FrameSolver:
         conf = np.ones(P.N_CHANNELS)
         found = np.isfinite(q).all(axis=1).tolist()        # each point's both coordinates
         for part, idx in _PART_POINTS.items():
-            if not all(found[i] for i in idx):       # a part that was not found stays neutral
+            if not all(map(found.__getitem__, idx)):       # a part that was not found stays neutral
                 conf[_PART_CHANNELS[part]] = 0.0
                 q[idx] = self.neutral_points[idx]
         return conf

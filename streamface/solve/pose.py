@@ -157,7 +157,7 @@ class HeadPose:
         camera's axis that faces the camera is seen frontal, as a viewer (and a 2-D
         tracker) sees it, and as a photo target, drawn without perspective, shows it.
         (On franck against the observer: yaw r 0.74 -> 0.82, pitch 0.80 -> 0.85.)"""
-        x, y, z = (float(v) for v in self.translation)
+        x, y, z = self.translation.tolist()
         yaw, pitch = math.atan2(x, -z), math.atan2(-y, math.hypot(x, z))
         cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
         # the line of sight's rotation Ry(-yaw) Rx(-pitch), transposed: Rx(pitch) Ry(yaw)
@@ -255,7 +255,8 @@ class PoseEstimator:
         if (ok & self._first).sum() < 4:                           # fewer than 4 points found
             self.reset()
             return None
-        obj, img, w = (np.ascontiguousarray(a[ok]) for a in (self._obj, img, self._weight))
+        obj, img, w = np.ascontiguousarray(self._obj[ok]), np.ascontiguousarray(img[ok]), \
+            np.ascontiguousarray(self._weight[ok])
         iterations = self.iterations
         if self._R is None:
             self._R, self._t = facing_pose(obj, img, self.camera)

@@ -39,6 +39,7 @@ from streamface.vision.median import median_of
 
 #: the six brow points, right then left, inner / mid / outer
 BROWS = [POINT_INDEX[f"brow_{s}_{k}"] for s in "rl" for k in ("inner", "mid", "outer")]
+_NAN_ROWS = np.full(len(BROWS), np.nan)      # copied per frame: a fraction of np.full's cost
 TEMPLATE_FRAMES = 50          # frames whose median profile is the template (2 s at 25 fps)
 ABOVE, BELOW = 0.16, 0.08     # the template's rows around the mean brow point, model units
 MAX_SHIFT = 0.10              # how far a brow may move from its template, model units
@@ -140,7 +141,7 @@ class BrowTracker:
         """
         if self.ready and len(self._profiles) > 1:      # the template fixed: one kernel call
             rows = np.asarray(finder_rows, float).copy()
-            score = np.full(len(BROWS), np.nan)
+            score = _NAN_ROWS.copy()
             if tracked_brow_rows(gray, self._r0, self._cols, self._half_w, self._max, self._n, self._template,
                                  self._base, rows, score):
                 return rows, score

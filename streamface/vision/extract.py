@@ -48,6 +48,7 @@ LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{
 _LID_U, _LID_L = (np.array(ids) for ids in zip(*LID_COLUMNS))
 _LIDS = np.r_[_LID_U, _LID_L]
 _NOSE_LIST, _LIDS_LIST = _NOSE.tolist(), _LIDS.tolist()
+_NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction of np.full's cost
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
@@ -329,13 +330,14 @@ class Extractor:
         gray = cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY)
         r0, r1, c0, c1 = mouth.mouth_window(expect)
         redness = np.ascontiguousarray(cv2.cvtColor(patch[r0:r1, c0:c1], cv2.COLOR_BGR2LAB)[:, :, 1])
-        uv = np.full((N_POINTS, 2), np.nan)
+        uv = _NAN_POINTS.copy()
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
             p, c = eyes.find_eye(gray, side, expect)
             uv[idx], conf[idx] = p, c
-            eyes_found += all(math.isfinite(x) for x in (p[0, 0], p[0, 1], p[3, 0], p[3, 1]))   # both corners
+            (u0, v0), (u3, v3) = p[0].tolist(), p[3].tolist()
+            eyes_found += math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u3) and math.isfinite(v3)
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)

@@ -43,6 +43,7 @@ EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into t
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
+_NAN6 = np.full((6, 2), np.nan)            # copied: a fraction of np.full's cost
 
 
 def eye_names(side: str) -> list[str]:
@@ -65,7 +66,7 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
     """
     names = _EYE_NAMES[side]
     mean = expect[_EYE_IDX[side]]
-    out = np.full((6, 2), np.nan)
+    out = _NAN6.copy()
     conf = np.zeros(6)
     lo_u, hi_u = min(mean[0, 0], mean[3, 0]), max(mean[0, 0], mean[3, 0])
     mu, mv = float(mean[:, 0].sum()) / 6.0, float(mean[:, 1].sum()) / 6.0
@@ -108,7 +109,7 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     lash line, and the dark run through the iris less the lash line's thickness.
     Fills out (6, 2) and conf (6,) in place and returns them."""
     # plain floats: the same arithmetic as on NumPy scalars, without their overhead
-    ox, oy, ix, iy = (float(x) for x in (out[0, 0], out[0, 1], out[3, 0], out[3, 1]))
+    (ox, oy), (ix, iy) = out[0].tolist(), out[3].tolist()
     m0, span = float(mean[0, 0]), float(mean[3, 0] - mean[0, 0])
     # the upper lid: where each lid column first turns dark (the lash line)
     frac = {slot: (float(mean[slot, 0]) - m0) / span for slot in (1, 2, 4, 5)}
@@ -122,7 +123,8 @@ def blob_lids(gray: np.ndarray, out: np.ndarray, conf: np.ndarray, mean: np.ndar
     # the opening: the dark run from the lash line through the iris at the pupil's column
     # (the darkest of the eye's middle); a closed eye leaves only the lash line
     cols = np.arange(int(ox + 0.25 * (ix - ox)), int(ox + 0.75 * (ix - ox)) + 1, 1 if ix > ox else -1)
-    if cols.size == 0 or not all(math.isfinite(v) for v in (out[1, 0], out[1, 1], out[2, 0], out[2, 1])):
+    (u1, v1), (u2, v2) = out[1].tolist(), out[2].tolist()
+    if cols.size == 0 or not (math.isfinite(u1) and math.isfinite(v1) and math.isfinite(u2) and math.isfinite(v2)):
         return out, conf
     # gray[rows, cols].mean(axis=0): each column's mean over the rows, by one kernel, at cols
     r_lo, r_hi, _ = slice(max(int(line - 0.05 * S), 0), int(line + 0.05 * S)).indices(gray.shape[0])
@@ -309,7 +311,7 @@ class EyeOpenness:
         rows = self._rows.tolist()          # plain floats: the same arithmetic, without NumPy's overhead
         m = measures(rows)
         self.pending[side] = None
-        if not (all(math.isfinite(r) for r in rows) and min(m) > 0):
+        if not (all(map(math.isfinite, rows)) and min(m) > 0):
             return np.nan, np.nan, np.nan
         lv = self.levels[side]
         levels = [x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)]

@@ -78,6 +78,7 @@ COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
 #: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
 _MOUTH4 = _idx("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer")
 _MOUTH6 = _MOUTH4 + _idx("lip_upper_inner", "lip_lower_inner")
+_NAN6 = np.full((6, 2), np.nan)              # copied per frame: a fraction of np.full's cost
 
 
 def mouth_window(expect: np.ndarray = MEAN_UV, below: float = WINDOW_BELOW):
@@ -259,7 +260,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`).
     """
     mean = expect[_MOUTH6]
-    out = np.full((6, 2), np.nan)
+    out = _NAN6.copy()
     conf = np.zeros(6)
     below = redness                              # with the skin under the lower lip
     lips, r0, c0 = _lip_blob(redness, expect)

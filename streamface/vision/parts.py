@@ -119,9 +119,13 @@ _BROW_SHAPE = {s: [(float(u), float(v)) for u, v in MEAN_UV[BROW_IDX[s]]] for s 
 def _placed_by(found, shape, i):
     """Point i (u, v) where the brow's other two `found` points place it by the mean
     `shape`: from the first, plus half the second's departure from the shape."""
-    j, k = [x for x in range(3) if x != i]
-    return tuple(found[j][c] + (shape[i][c] - shape[j][c]) + 0.5 * ((found[k][c] - found[j][c]) - (shape[k][c] - shape[j][c]))
-                 for c in (0, 1))
+    j, k = _OTHER_TWO[i]
+    fj, fk, si, sj, sk = found[j], found[k], shape[i], shape[j], shape[k]
+    return (fj[0] + (si[0] - sj[0]) + 0.5 * ((fk[0] - fj[0]) - (sk[0] - sj[0])),
+            fj[1] + (si[1] - sj[1]) + 0.5 * ((fk[1] - fj[1]) - (sk[1] - sj[1])))
+
+
+_OTHER_TWO = ((1, 2), (0, 2), (0, 1))      # a brow point's other two, in order
 
 
 def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe: bool = True):
@@ -153,7 +157,7 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe:
     # shape check: a point far from where the other two place it (by the mean brow's
     # shape) has found hair or a lid crease; it takes the predicted place instead
     shape = _BROW_SHAPE[side]
-    n_found = sum(f is not None for f in found)
+    n_found = 3 - found.count(None)
     if n_found == 3:
         pred = [_placed_by(found, shape, i) for i in range(3)]
         dev = [abs(found[i][1] - pred[i][1]) for i in range(3)]
@@ -177,8 +181,11 @@ def find_brow(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, fringe:
         i = dropped.index(True)
         found[i] = (float(expect[idx[i], 0]), _placed_by(found, shape, i)[1])
         conf[i] = 0.2
-    out = np.array([f if f is not None else (np.nan, np.nan) for f in found], float)
+    out = np.array([_NAN2 if f is None else f for f in found], float)
     return out, conf
+
+
+_NAN2 = (np.nan, np.nan)
 
 
 def on_a_fringe_edge(gray: np.ndarray, u: float, v: float) -> bool:

@@ -68,7 +68,8 @@ def _region(corners: np.ndarray, width: int, height: int) -> tuple[int, int, int
     side. np.floor / np.ceil's box, by math.floor / ceil on plain floats where finite."""
     xs, ys = corners[:, 0].tolist(), corners[:, 1].tolist()
     lo_x, lo_y, hi_x, hi_y = min(xs), min(ys), max(xs), max(ys)
-    if all(math.isfinite(v) and abs(v) < 1e9 for v in (lo_x, lo_y, hi_x, hi_y)):
+    if (math.isfinite(lo_x) and abs(lo_x) < 1e9 and math.isfinite(lo_y) and abs(lo_y) < 1e9
+            and math.isfinite(hi_x) and abs(hi_x) < 1e9 and math.isfinite(hi_y) and abs(hi_y) < 1e9):
         x0, y0 = max(math.floor(lo_x) - 2, 0), max(math.floor(lo_y) - 2, 0)
         x1, y1 = min(math.ceil(hi_x) + 2, width), min(math.ceil(hi_y) + 2, height)
     else:
