@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
+                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-eye-squeeze] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
@@ -102,6 +102,7 @@ def render_options(args) -> dict:
     return {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
+            "eye_squeeze": not args.no_eye_squeeze,
             "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
             "jaw": args.jaw == "on" if args.jaw else None,
             "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
@@ -359,6 +360,8 @@ def main(argv=None) -> int:
                     help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
     ap.add_argument("--no-eye-stretch", action="store_true",
                     help="photo targets' eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
+    ap.add_argument("--no-eye-squeeze", action="store_true",
+                    help="photo targets' eyeballs stretched only, not squeezed as the lids close (render.eye_stretch)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-mouth-skin", action="store_true",

@@ -14,6 +14,14 @@ drawn depth an eyeball stood up to 0.007 eye distances in front of a shut lid's 
 near the corners (obama.jpg, astronaut.png), where the photo's eye corners showed
 through as dark hooks at the ends of the lash line.
 
+A closing eye's eyeball is squeezed alike (`squeeze`, down to LEAST): the photo's lower
+lid margin lies inside the fitted lower lid row (0.8-1.5 px: obama.jpg, astronaut.png),
+so it is drawn by the eyeball, and the rising lid first slid skin over the eyeball's
+strip of photo skin: the visible opening (the middle column's half-way grey crossings,
+lash line to lower margin) was 0.79-0.83 of open at the channel's 0.3 and 0.47-0.53 at
+0.6, where the model's lids stood 0.67-0.69 / 0.34-0.37 apart. Squeezed, the photo's
+margins inside the eyeball move with the lids: 0.70-0.77 / 0.35-0.46.
+
     stretch = EyeStretch(target.model)                 # once per photo target
     for name, verts in stretch.parts(deformed_skin):   # each frame, before the skin's depth
         renderer.move_part(name, verts)
@@ -37,6 +45,11 @@ MOST = 2.0
 #: width r 0.11 -> 0.04, brows 0.21 / 0.21 -> 0.18 / 0.12).
 SINK = 0.02
 SINK_FROM = 0.9
+#: The least a closing eye's eyeball is squeezed to (`EyeStretch` squeeze), at this share
+#: of the photo's gap; below it the lids bound what shows, and the eyeball grows back to
+#: its own size at shut, where it is drawn fading to the shut image under the lids'
+#: folds (`render.shut_layer`; squeezed there, pixel-wide cracks showed around it).
+LEAST = 0.2
 
 
 def _gap(vertices: np.ndarray, up: np.ndarray, lo: np.ndarray) -> float:
@@ -54,8 +67,10 @@ class EyeStretch:
         "lid_upper_r", "lid_lower_r", "lid_upper_l", "lid_lower_l".
     """
 
-    def __init__(self, model: FaceModel, sink: bool = True):
-        """sink: a closing eye's eyeball sinks back behind its lids (False: it stays, as before)."""
+    def __init__(self, model: FaceModel, sink: bool = True, squeeze: bool = True):
+        """sink: a closing eye's eyeball sinks back behind its lids (False: it stays, as before);
+        squeeze: a closing eye's eyeball squeezed with its lids' gap, to LEAST (False:
+        only stretched, never squeezed, as before)."""
         self._eyes = []
         for side in ("r", "l"):
             up = np.asarray(model.rows[f"lid_upper_{side}"])[MIDDLE]
@@ -67,11 +82,18 @@ class EyeStretch:
         self.scales = np.ones(2)
         self.sinks = np.zeros(2)
         self.sink = sink
+        self.squeeze = squeeze
 
     def scale(self, k: int, vertices: np.ndarray) -> float:
         """Eye k's stretch (0 right, 1 left) for the deformed skin `vertices` (N, 3):
-        the lids' middle gap over the photo's, at least 1, at most MOST."""
-        return float(min(max(self._opening(k, vertices), 1.0), MOST))
+        the lids' middle gap over the photo's, at most MOST; at least 1 without
+        `squeeze`, else down to LEAST, and from there back up to 1 as the gap shuts."""
+        opening = self._opening(k, vertices)
+        if not self.squeeze:
+            return float(min(max(opening, 1.0), MOST))
+        if opening >= LEAST:
+            return float(min(opening, MOST))
+        return float(LEAST + (1.0 - LEAST) * (1.0 - max(opening, 0.0) / LEAST))
 
     def depth_back(self, k: int, vertices: np.ndarray) -> float:
         """How far eye k's eyeball sinks back (model units) for the deformed skin

@@ -70,6 +70,8 @@ class TargetRenderer:
     eye_stretch : bool
         A photo target's eyeballs stretched as its lids open wider than the photo's
         (`render.eye_stretch`); False: the eyeballs stay as the photo shows them, as before.
+    eye_squeeze : bool
+        ... and squeezed as they close (`EyeStretch` squeeze); False: only stretched.
     head_depth : str
         "real": a photo target is drawn at a real head's depth, turned with its relief
         doubled (`render.head_depth`), read across the photo's own face but in the mouth's
@@ -100,7 +102,7 @@ class TargetRenderer:
                  zones: str = "shared", framing: str = "photo", shut_eyes: bool = True, lip_carry: bool = True,
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
-                 lid_depth: bool = True, jaw: bool | None = None, jaw_options: dict | None = None):
+                 lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None, jaw_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -136,7 +138,7 @@ class TargetRenderer:
         jaw = jaw_skin.JAW if jaw is None else bool(jaw)
         self.jaw = jaw_skin.JawSkin(model, **(jaw_options or {})) if target is not None and jaw else None
         self.unfold = Unfold(model) if target is not None and unfold else None
-        self.eye_stretch = EyeStretch(model) if target is not None and eye_stretch else None
+        self.eye_stretch = EyeStretch(model, squeeze=eye_squeeze) if target is not None and eye_stretch else None
         moving = {"mouth_cavity"} if self.cavity is not None else set()
         moving |= {"teeth"} if self.teeth is not None else set()
         self._part_out = {}                 # each moving part's drawn-depth buffer (K, 3), by name
