@@ -3,7 +3,7 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
-                                  [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--head-motion whole|outline] [--published]
+                                  [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--jaw-smooth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
@@ -105,7 +105,7 @@ def render_options(args) -> dict:
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
             "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
-            "jaw_outline": not args.no_jaw_outline,
+            "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
             "jaw": args.jaw == "on" if args.jaw else None,
             "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
 
@@ -385,6 +385,9 @@ def main(argv=None) -> int:
     ap.add_argument("--no-jaw-outline", action="store_true",
                     help="photo targets' sides below the eyes fall from a fixed distance off the midline, not from "
                          "their own outline (render.head_depth.side_from): the way before")
+    ap.add_argument("--jaw-smooth", action="store_true",
+                    help="photo targets' jaw fall smoothed over the mesh (render.head_depth.smooth_band): no crease "
+                         "on a turned, nodded jaw, the turn read shorter (off by default)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")

@@ -122,22 +122,23 @@ def test_a_wide_face_falls_away_over_its_own_width():
     generic one is drawn deeper at its sides and as before on its midline and in the
     mouth's area ("photo-mouth": there too); read across the generic face ("generic",
     the way before) every face's sides get the generic's depth, however wide. Each way
-    turns with its own relief."""
+    turns with its own relief. (The jaw's smoothing off: it reaches the corners of so
+    wide a mouth, 0.01 eye distances.)"""
     from dataclasses import replace
 
     from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF, mouth_share
 
     g = load_generic()
     wide = replace(g, vertices=g.vertices * [1.12, 1.0, 1.0], generic=g)
-    own, mouth, before = HeadDepth(wide), HeadDepth(wide, "photo-mouth"), HeadDepth(wide, "generic")
-    as_generic = HeadDepth(replace(g, generic=g))
+    own, mouth, before = (HeadDepth(wide, a, jaw_smooth=False) for a in ("photo", "photo-mouth", "generic"))
+    as_generic = HeadDepth(replace(g, generic=g), jaw_smooth=False)
     outline = np.asarray(g.rows["outline"])
     side = outline[(np.abs(g.vertices[outline, 0]) > 0.6) & (g.vertices[outline, 1] > -0.4)]
     mid = np.flatnonzero((np.abs(g.vertices[:, 0]) < 0.02) & (np.abs(g.vertices[:, 1]) < 1.0))
     corners = [g.feature_points[POINT_INDEX[n]] for n in ("mouth_r_corner", "mouth_l_corner")]
     assert len(side) > 4 and len(mid) > 4
     assert np.allclose(before.offset, as_generic.offset)
-    assert np.allclose(HeadDepth(replace(g, generic=g)).offset, as_generic.offset, atol=1e-9)
+    assert np.allclose(HeadDepth(replace(g, generic=g), jaw_smooth=False).offset, as_generic.offset, atol=1e-9)
     for d in (own.offset - before.offset, mouth.offset - before.offset):   # both hold the eyes' depth
         assert np.ptp(d[mid]) < 0.02
         assert d[side].mean() - d[mid].mean() < -0.1
@@ -181,3 +182,48 @@ def test_a_turned_jaw_does_not_stand_out_of_its_outline():
             dz = np.abs(np.diff(np.r_[z, z[:1]]))[low & np.roll(low, -1)]
             steps[on] = dz.max()
         assert steps[True] < 0.25 < steps[False], (photo, steps)
+
+
+def test_smoothing_a_band_evens_a_step_and_leaves_the_rest():
+    from streamface.render.head_depth import smooth_band
+    # a strip of 2 x 6 vertices, a step in depth at its middle
+    xs = np.arange(6.0)
+    tris = np.array([(i, i + 1, i + 6) for i in range(5)] + [(i + 1, i + 7, i + 6) for i in range(5)])
+    z = np.r_[np.where(xs < 3, 0.0, -1.0)] * np.ones((2, 1))
+    z = z.ravel()
+    w = np.ones(12)
+    out = smooth_band(z, tris, w * 0.5, 10)
+    jumps = np.abs(np.diff(out[:6]))
+    assert jumps.max() < 0.5 < np.abs(np.diff(z[:6])).max()                # the step spread out
+    assert np.allclose(smooth_band(z, tris, 0.0 * w, 10), z)              # weight 0: untouched
+    assert np.allclose(smooth_band(np.full(12, 0.3), tris, w, 10), 0.3)   # a flat depth stays flat
+
+
+@needs_data
+def test_a_turned_nodded_jaw_does_not_fold_edge_on():
+    """Turned 18 degrees and nodded 14 (cap12-astronaut frame 580) the near jaw's band
+    next to the outline folded nearly edge-on (a crease against the photo around it):
+    the skin triangles touching the outline on the near side keep a fair share of their
+    width with jaw_smooth, and not without."""
+    from streamface.render.posed import depth_slant, head_matrix, photo_roll
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    model = target.model
+    loop = np.asarray(model.rows["outline"])
+    tris = model.triangles[np.isin(model.triangles, loop).any(1)]
+    rest = model.vertices[:, :2]
+    e1, e2 = rest[tris[:, 1]] - rest[tris[:, 0]], rest[tris[:, 2]] - rest[tris[:, 0]]
+    inv = np.linalg.inv(np.stack([e1, e2], -1))
+    near = rest[tris].mean(1)[:, 0] < 0                                   # yaw > 0 brings x < 0 nearer
+    least = {}
+    for smooth in (True, False):
+        depth = HeadDepth(model, jaw_smooth=smooth)
+        v = depth.skin(model.vertices, np.empty_like(model.vertices))
+        m = head_matrix(np.array([18.0, 14.0, 0.0, 0.0, 0.0, 1.0]), None, depth.relief,
+                        photo_roll=photo_roll(target), slant=depth_slant(v), pitch_relief=depth.pitch_relief)
+        p = (v @ m[:3, :3].T + m[:3, 3])[:, :2]
+        g1, g2 = p[tris[:, 1]] - p[tris[:, 0]], p[tris[:, 2]] - p[tris[:, 0]]
+        s = np.linalg.svd(np.stack([g1, g2], -1) @ inv, compute_uv=False)
+        least[smooth] = np.sort(s[near, 1])[:3].mean()                    # the three most squeezed
+    assert least[False] < 0.1 < least[True], least

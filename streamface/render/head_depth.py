@@ -108,6 +108,19 @@ SIDE_FROM, SIDE_FALL, SIDE_FLOOR = 0.5, 4.0, -0.7
 #: frame 744's step) and the observer read the turn as a nod.
 SIDE_BAND = 0.3
 JAW_RAMP = (0.0, -0.3)
+#: The jaw's side fall smoothed over the mesh (`smooth_band`): JAW_SMOOTH umbrella
+#: steps of weight up to JAW_SMOOTH_WEIGHT on the skin within JAW_SMOOTH_REACH (eye
+#: distances, across) inside where the fall begins, below the eye line (`JAW_RAMP`).
+#: Unsmoothed, the fall's last 0.3 before the outline dropped up to 0.36 more (slope
+#: 2.4 at the outline, on top of `CURVE`'s) and the outline's depth changed fastest
+#: where it turns from the cheek to the jaw (the astronaut's -0.83 to -0.62 over 0.09 of
+#: outline): nodded down 14 degrees and turned 18 (cap12-astronaut frame 580) the
+#: near jaw's band folded nearly edge-on (its triangles squeezed to 0.05-0.2 across,
+#: stretched 4-6 along) against the photo around it, a diagonal crease. Smoothed, the
+#: outline lies shallower and a turn reads shorter (cap12, cap13, franck-astronaut yaw
+#: slopes 1.17 / 1.06 / 1.06 -> 0.97 / 0.96 / 0.87) and cap12's roll 0.852 -> 0.847, the
+#: astronaut's left brow -0.04: off by default (docs/pose.md).
+JAW_SMOOTH, JAW_SMOOTH_WEIGHT, JAW_SMOOTH_REACH = 10, 0.5, 0.15
 
 
 #: Where `HeadDepth` reads a vertex's place across the face: "photo", the fitted
@@ -170,6 +183,31 @@ def side_from(xy: np.ndarray, outline_xy: np.ndarray) -> np.ndarray:
     return SIDE_FROM + ramp * (out - SIDE_FROM)
 
 
+def smooth_band(depth: np.ndarray, triangles: np.ndarray, weight: np.ndarray, steps: int) -> np.ndarray:
+    """(N,): the depth (N,) of a mesh (triangles (T, 3)) after `steps` umbrella steps,
+    each vertex moved `weight` (N,) in [0, 1] of the way to its neighbours' mean."""
+    n = len(depth)
+    i = np.concatenate([triangles[:, 0], triangles[:, 1], triangles[:, 2]] * 2)
+    j = np.concatenate([triangles[:, 1], triangles[:, 2], triangles[:, 0],
+                        triangles[:, 2], triangles[:, 0], triangles[:, 1]])
+    key = np.unique(i.astype(np.int64) * n + j)            # each edge once each way
+    i, j = key // n, key % n
+    deg = np.bincount(i, minlength=n).astype(float)
+    z = np.asarray(depth, float).copy()
+    for _ in range(steps):
+        mean = np.bincount(i, weights=z[j], minlength=n) / np.maximum(deg, 1.0)
+        z = z + weight * np.where(deg > 0, mean - z, 0.0)
+    return z
+
+
+def jaw_band(xy: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """(K,) in [0, 1]: how much each point (K, 2) of the eye frame lies in the jaw's
+    side-fall band: within `JAW_SMOOTH_REACH` inside where its fall begins (`start`,
+    (K,)) or beyond, below the eye line (ramped as `JAW_RAMP`)."""
+    ramp = np.clip((JAW_RAMP[0] - xy[:, 1]) / (JAW_RAMP[0] - JAW_RAMP[1]), 0.0, 1.0)
+    return ramp * np.clip((np.abs(xy[:, 0]) - start + JAW_SMOOTH_REACH) / JAW_SMOOTH_REACH, 0.0, 1.0)
+
+
 def brow_share(xy: np.ndarray) -> np.ndarray:
     """(K,) in [0, 1]: how much each point (K, 2) of the eye frame lies in the brows'
     band (`BROW_BAND`, `BROW_SIDE`), ramped linearly at its edges."""
@@ -181,7 +219,8 @@ def brow_share(xy: np.ndarray) -> np.ndarray:
 class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
-    def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True, jaw_outline: bool = True):
+    def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True, jaw_outline: bool = True,
+                 jaw_smooth: bool = False):
         """model: the target's personal model (fitted from the generic one: its vertex
         i is the generic vertex i, whose position picks the real depth); across: where
         a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
@@ -189,7 +228,8 @@ class HeadDepth:
         as before); jaw_outline: below the eye line the sides fall from the face's own
         outline (`side_from`), turned and nodded with `DRAWN_RELIEF` and
         `DRAWN_PITCH_RELIEF`; False: from `SIDE_FROM` everywhere, with `MIDLINE_RELIEF`,
-        the way before."""
+        the way before; jaw_smooth: with jaw_outline, the jaw's fall smoothed over the mesh
+        (`smooth_band`, `JAW_SMOOTH`; False, the default: unsmoothed, as before)."""
         if across not in ACROSS:
             raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
@@ -204,6 +244,8 @@ class HeadDepth:
             self.relief = GENERIC_RELIEF
         start = side_from(xy, xy[np.asarray(model.rows["outline"])]) if jaw_outline else SIDE_FROM
         drawn = real_depth(xy, start) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
+        if jaw_outline and jaw_smooth:
+            drawn = smooth_band(drawn, model.triangles, JAW_SMOOTH_WEIGHT * jaw_band(xy, start), JAW_SMOOTH)
         if lid_ahead:
             drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)
