@@ -226,7 +226,7 @@ class HeadDepth:
         a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
         ahead of the lower ones (`render.lid_depth`, at the generic vertex's place; False:
         as before); jaw_outline: below the eye line the sides fall from the face's own
-        outline (`side_from`), turned and nodded with `DRAWN_RELIEF` and
+        outline (`side_from`; never across "generic"), turned and nodded with `DRAWN_RELIEF` and
         `DRAWN_PITCH_RELIEF`; False: from `SIDE_FROM` everywhere, with `MIDLINE_RELIEF`,
         the way before; jaw_smooth: with jaw_outline, the jaw's fall smoothed over the mesh
         (`smooth_band`, `JAW_SMOOTH`; False, the default: unsmoothed, as before)."""
@@ -238,6 +238,7 @@ class HeadDepth:
         if across != "generic":      # the photo's own x (outside the mouth's area, for "photo")
             share = 1.0 if across == "photo-mouth" else 1.0 - mouth_share(generic.vertices[:, :2])
             xy[:, 0] += share * (model.vertices[:, 0] - xy[:, 0])
+        jaw_outline = jaw_outline and across != "generic"      # "generic" stays the way before
         #: the depth scales a turn and a nod are drawn with (`render.posed.head_matrix`)
         self.relief, self.pitch_relief = (DRAWN_RELIEF, DRAWN_PITCH_RELIEF) if jaw_outline else MIDLINE_RELIEF
         if across == "generic":
