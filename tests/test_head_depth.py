@@ -122,23 +122,24 @@ def test_a_wide_face_falls_away_over_its_own_width():
     generic one is drawn deeper at its sides and as before on its midline and in the
     mouth's area ("photo-mouth": there too); read across the generic face ("generic",
     the way before) every face's sides get the generic's depth, however wide. Each way
-    turns with its own relief. (The jaw's smoothing off: it reaches the corners of so
-    wide a mouth, 0.01 eye distances.)"""
+    turns with its own relief. (The jaw outline off: "generic" never has it, and its
+    smoothing reaches the corners of so wide a mouth, 0.01 eye distances.)"""
     from dataclasses import replace
 
-    from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF, mouth_share
+    from streamface.render.head_depth import DRAWN_RELIEF, GENERIC_RELIEF, MIDLINE_RELIEF, mouth_share
 
     g = load_generic()
     wide = replace(g, vertices=g.vertices * [1.12, 1.0, 1.0], generic=g)
-    own, mouth, before = (HeadDepth(wide, a, jaw_smooth=False) for a in ("photo", "photo-mouth", "generic"))
-    as_generic = HeadDepth(replace(g, generic=g), jaw_smooth=False)
+    own, mouth, before = (HeadDepth(wide, a, jaw_outline=False) for a in ("photo", "photo-mouth", "generic"))
+    as_generic = HeadDepth(replace(g, generic=g), jaw_outline=False)
+    assert np.array_equal(HeadDepth(wide, "generic").offset, before.offset)   # "generic": never the jaw outline
     outline = np.asarray(g.rows["outline"])
     side = outline[(np.abs(g.vertices[outline, 0]) > 0.6) & (g.vertices[outline, 1] > -0.4)]
     mid = np.flatnonzero((np.abs(g.vertices[:, 0]) < 0.02) & (np.abs(g.vertices[:, 1]) < 1.0))
     corners = [g.feature_points[POINT_INDEX[n]] for n in ("mouth_r_corner", "mouth_l_corner")]
     assert len(side) > 4 and len(mid) > 4
     assert np.allclose(before.offset, as_generic.offset)
-    assert np.allclose(HeadDepth(replace(g, generic=g), jaw_smooth=False).offset, as_generic.offset, atol=1e-9)
+    assert np.allclose(HeadDepth(replace(g, generic=g), jaw_outline=False).offset, as_generic.offset, atol=1e-9)
     for d in (own.offset - before.offset, mouth.offset - before.offset):   # both hold the eyes' depth
         assert np.ptp(d[mid]) < 0.02
         assert d[side].mean() - d[mid].mean() < -0.1
@@ -146,7 +147,8 @@ def test_a_wide_face_falls_away_over_its_own_width():
     d, dm = own.offset - before.offset, mouth.offset - before.offset
     assert np.allclose(d[corners], d[mid].mean(), atol=1e-6)            # the mouth's corners as before
     assert np.all(dm[corners] - dm[mid].mean() < -0.01)                 # ... or further back, wide
-    assert (own.relief, mouth.relief, before.relief) == (DRAWN_RELIEF, DRAWN_RELIEF, GENERIC_RELIEF)
+    assert (own.relief, mouth.relief, before.relief) == (MIDLINE_RELIEF[0], MIDLINE_RELIEF[0], GENERIC_RELIEF)
+    assert (HeadDepth(wide).relief, HeadDepth(wide, "generic").pitch_relief) == (DRAWN_RELIEF, MIDLINE_RELIEF[1])
     with pytest.raises(ValueError, match="across"):
         HeadDepth(g, "sideways")
 
