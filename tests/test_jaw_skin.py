@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+import shared_data as D
 from streamface import params as P
 from streamface.model.deform import Deformer
 from streamface.model.face import load_generic
@@ -69,3 +70,40 @@ def test_a_held_outline_is_not_carried_and_the_carry_fades_near_it(model):
     w_held = held.weights[np.searchsorted(held.vertices, common)]
     w_carried = carried.weights[np.searchsorted(carried.vertices, common)]
     assert np.all(w_held <= w_carried + 1e-12) and (w_held < w_carried - 1e-6).any()
+
+
+def test_held_takes_the_jaws_drop_back_out_for_the_photo_around_the_face(model):
+    opened = Deformer(model).apply(P.from_dict({"orbicularis_oris_vertical": 1.0}))
+    outline = np.asarray(model.rows["outline"])
+    jaw, following = JawSkin(model), JawSkin(model, skirt=True)
+    assert jaw.skirt_follows is jaw_skin.SKIRT_FOLLOWS is False
+    carried = jaw.apply(opened.copy())
+    assert (carried[outline, 1] < opened[outline, 1] - 1e-3).any()            # the chin's edge drops
+    np.testing.assert_allclose(jaw.held(carried, outline), opened[outline], atol=1e-12)
+    # a layer after the jaw that moves the outline across still reaches the photo around it
+    carried[outline, 0] += 0.01
+    np.testing.assert_allclose(jaw.held(carried, outline)[:, 0], opened[outline, 0] + 0.01, atol=1e-12)
+    assert not np.shares_memory(jaw.held(carried, outline), carried)
+    following.apply(opened.copy())
+    np.testing.assert_array_equal(following.held(carried, outline), carried[outline])
+    jaw.apply(Deformer(model).apply(P.from_dict({})))                          # closed: nothing to take out
+    np.testing.assert_array_equal(jaw.held(carried, outline), carried[outline])
+
+
+@pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+def test_a_posed_photos_skirt_stays_under_a_dropped_jaw_unless_it_follows():
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    pose, opened = np.array([0, 0, 0, 0, 0, 1.0]), P.from_dict({"orbicularis_oris_vertical": 1.0})
+    rings = {}
+    for name, opts in (("off", {}), ("held", {"jaw": True}), ("follows", {"jaw": True, "jaw_options": {"skirt": True}})):
+        r = TargetRenderer((128, 128), target, samples=0, **opts)
+        calls = []
+        frame = r.head.frame
+        r.head.frame = lambda v, p, o=None: calls.append(frame(v, p, o)[1].copy()) or frame(v, p, o)
+        r.render(opened, pose)
+        rings[name] = calls[0]
+    np.testing.assert_allclose(rings["held"], rings["off"], atol=1e-6)
+    assert np.abs(rings["follows"] - rings["off"]).max() > 1e-3

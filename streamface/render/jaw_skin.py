@@ -42,6 +42,14 @@ REACH = 0.5
 #: `OUTLINE_MARGIN` (eye distances) of it.
 CARRY_OUTLINE = True
 OUTLINE_MARGIN = 0.15
+#: Whether the photo around the face (the posed skirt, `render.posed`: the neck, a collar)
+#: follows the jaw's drop of the outline; False: it follows the outline as the other layers
+#: leave it, and the dropped chin is drawn over it, as a jaw drops in front of the neck.
+#: Followed, obama.jpg's collar and tie came down with his chin and the observer read his
+#: corners lower (cap13's stream, every 3rd frame, corner lift r against the target model:
+#: unposed, where no skirt is drawn, 0.81 -> 0.82 with the jaw; posed 0.81 -> 0.75; at a
+#: zero pose, the skirt drawn, 0.83 -> 0.68): see docs/fidelity.md (session 13).
+SKIRT_FOLLOWS = False
 
 
 class JawSkin:
@@ -57,10 +65,14 @@ class JawSkin:
         How far beside the corners the carry reaches, eye distances (`REACH`).
     outline : bool
         Carry the face's outline too (`CARRY_OUTLINE`); False: hold it.
+    skirt : bool or None
+        Whether the photo around the face follows the jaw's drop of the outline
+        (`SKIRT_FOLLOWS`; None: that); False: `held` takes the drop back out for it.
     """
 
     def __init__(self, model: FaceModel, share: float = SHARE, reach: float = REACH,
-                 outline: bool = CARRY_OUTLINE):
+                 outline: bool = CARRY_OUTLINE, skirt: bool | None = None):
+        self.skirt_follows = SKIRT_FOLLOWS if skirt is None else bool(skirt)
         fp = model.feature_points
         self._lip = int(fp[POINT_INDEX["lip_lower_outer"]])
         r, l = int(fp[POINT_INDEX["mouth_r_corner"]]), int(fp[POINT_INDEX["mouth_l_corner"]])
@@ -82,12 +94,30 @@ class JawSkin:
         keep = weight > 0.0
         self.vertices, self.weights = skin[keep], weight[keep]
         self._rest_y = rest[self.vertices, 1]
+        self._slot = np.full(len(rest), -1)              # vertex -> its place in `vertices`, -1: not carried
+        self._slot[self.vertices] = np.arange(len(self.vertices))
+        self._moved = np.zeros(len(self.vertices))       # the last apply's own drop per carried vertex
+
+    def held(self, deformed: np.ndarray, index: np.ndarray) -> np.ndarray:
+        """The vertices `index` (K,) of `deformed` (N, 3) with the last `apply`'s drop taken
+        back out: (K, 3), a new array (what the photo around the face follows unless
+        `skirt_follows`, when it is `deformed[index]` itself)."""
+        out = np.array(deformed[index])
+        if self.skirt_follows:
+            return out
+        slot = self._slot[index]
+        carried = slot >= 0
+        out[carried, 1] -= self._moved[slot[carried]]
+        return out
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Move the carried vertices of `deformed` (N, 3), model units (y up), in place; returns it."""
         drop = max(self._lip_rest_y - float(deformed[self._lip, 1]), 0.0)
         if drop <= 0.0:
+            self._moved[:] = 0.0
             return deformed
         own = deformed[self.vertices, 1] - self._rest_y
-        deformed[self.vertices, 1] = self._rest_y + np.minimum(own, -self.weights * drop)
+        carried = np.minimum(own, -self.weights * drop)
+        self._moved = carried - own
+        deformed[self.vertices, 1] = self._rest_y + carried
         return deformed

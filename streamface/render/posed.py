@@ -299,9 +299,11 @@ class PosedHead:
             self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow)
             renderer.set_backdrop(self.skirt.triangles, self.skirt.texcoords)
 
-    def frame(self, vertices: np.ndarray, pose: np.ndarray | None):
+    def frame(self, vertices: np.ndarray, pose: np.ndarray | None, outline: np.ndarray | None = None):
         """(model matrix (4, 4) or None, skirt vertices (K, 3) or None) for a frame's
-        deformed vertices (N, 3) and pose (6,) or None (the head as in the photo)."""
+        deformed vertices (N, 3) and pose (6,) or None (the head as in the photo);
+        `outline` (K, 3): where the skirt's inner ring follows the outline instead of
+        `vertices[skirt.outline]` (a jaw dropped in front of the neck, `render.jaw_skin`)."""
         if pose is None:
             return None, None
         p = self.limits.clip(pose)
@@ -309,5 +311,5 @@ class PosedHead:
                         pitch_relief=self.pitch_relief)
         if self.skirt is None:
             return m, None
-        o = vertices[self.skirt.outline]
+        o = vertices[self.skirt.outline] if outline is None else outline
         return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], p[5] * np.eye(2))

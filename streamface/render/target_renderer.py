@@ -88,7 +88,8 @@ class TargetRenderer:
         A photo target's skin under the mouth is drawn carried down with the lower lip, as
         a jaw would (`render.jaw_skin`); None: `jaw_skin.JAW` (off); False: as before.
     jaw_options : dict or None
-        Keyword arguments of `render.jaw_skin.JawSkin` (share, reach).
+        Keyword arguments of `render.jaw_skin.JawSkin` (share, reach, outline, skirt: whether
+        the photo around the face follows the jaw's drop, `jaw_skin.SKIRT_FOLLOWS`).
 
     A target whose `mouth` is not "squeezed" (`streamface.target.MOUTH_MODES`) has its
     cavity bowl carried with the mouth's corners (`render.cavity`) and its teeth bands
@@ -213,7 +214,9 @@ class TargetRenderer:
                 self._shut_layer.write(self.shut_lids.weights, self.shut_lids.uv, self.shut_lids.fades)
             else:
                 self._shut_layer.active = False
-        m, backdrop = self.head.frame(verts, pose)
+        held = self.jaw is not None and not self.jaw.skirt_follows and self.head.skirt is not None
+        outline = self.jaw.held(verts, self.head.skirt.outline) if held and pose is not None else None
+        m, backdrop = self.head.frame(verts, pose, outline)
         if self.target is None:
             return self.renderer.render(verts, model_matrix=m)
         return self.renderer.render(verts, mode="textured", background_image=True,
