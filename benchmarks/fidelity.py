@@ -4,7 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
+                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
@@ -62,7 +62,7 @@ from streamface.solve.measures import MEASURES, agreement, expression_measures  
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
-from streamface.target import load_target  # noqa: E402
+from streamface.target import MOUTH_MODES, load_target  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
@@ -345,7 +345,7 @@ def main(argv=None) -> int:
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
-    ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",
+    ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")

@@ -47,14 +47,14 @@ def zones(p) -> None:
 
 def mouth(p) -> None:
     """Add --mouth and --lids: how a photo target opens its mouth and closes its eyes."""
-    p.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"),
-                   default="teeth",
+    p.add_argument("--mouth", choices=("teeth", "lit-upper-teeth", "drawn-teeth", "photo-teeth", "upper-teeth",
+                                       "squeezed"), default="teeth",
                    help="a photo target's open mouth: its own opening, fitted along the lips, hanging "
                         "from them, lower teeth rising behind the lower lip, over a lit inside (teeth, "
-                        "default); the same with a head's upper teeth drawn where the photo's lips are "
-                        "closed (drawn-teeth); over a dark inside (photo-teeth, before); that without the "
-                        "lower teeth (upper-teeth); or squeezed onto the cavity behind the lips (squeezed, "
-                        "the earlier way)")
+                        "default); that without the lower teeth (lit-upper-teeth); teeth with a head's "
+                        "upper teeth drawn where the photo's lips are closed (drawn-teeth); over a dark "
+                        "inside (photo-teeth, before); that without the lower teeth (upper-teeth); or "
+                        "squeezed onto the cavity behind the lips (squeezed, the earlier way)")
     p.add_argument("--lids", choices=("shut", "stretched"), default="shut",
                    help="a photo target's closing eyes: fading to the photo's own eyes shut (shut, "
                         "default) or its lids stretched over them (stretched, the earlier way)")

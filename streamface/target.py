@@ -27,16 +27,26 @@ PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows 
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
 #: band of lower teeth rising behind the lower lip, `model.teeth`, over the cavity bowl
 #: coloured as a mouth's inside, `model.mouth_inside`, which follows the corners,
-#: `render.cavity`), "drawn-teeth" (the same, and where the photo's lips are closed a
-#: head's upper teeth drawn behind them: a laugh shows teeth, but the observer reads
-#: the corners' lift and the width less, docs/fidelity.md, session 12), "photo-teeth" (the
-#: photo's teeth only, over the dark bowl, as before), "upper-teeth" (that without the
-#: lower teeth: the dark inside reaches from the upper teeth down to the lip) or
-#: "squeezed" (the earlier way: the inner lips fitted at the midline only, the photo's
-#: opening squeezed onto the static bowl, `inside_the_lips`).
-MOUTH_MODES = ("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed")
+#: `render.cavity`), "lit-upper-teeth" (that without the lower teeth: the lit inside reaches
+#: down to the lower lip, as the shared clips' open mouths show it; the observer reads the
+#: astronaut's corners' lift much better and obama.jpg's worse, docs/fidelity.md, session
+#: 13), "drawn-teeth" (as "teeth", and where the photo's lips are closed a head's upper
+#: teeth drawn behind them: a laugh shows teeth, but the observer reads the corners' lift
+#: and the width less, docs/fidelity.md, session 12), "photo-teeth" (the photo's teeth
+#: only, over the dark bowl, as before), "upper-teeth" (that without the lower teeth: the
+#: dark inside reaches from the upper teeth down to the lip) or "squeezed" (the earlier
+#: way: the inner lips fitted at the midline only, the photo's opening squeezed onto the
+#: static bowl, `inside_the_lips`).
+MOUTH_MODES = ("teeth", "lit-upper-teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed")
 #: The modes whose cavity is lit as a mouth's inside (`model.mouth_inside`).
-LIT_INSIDE = ("teeth", "drawn-teeth")
+LIT_INSIDE = ("teeth", "lit-upper-teeth", "drawn-teeth")
+#: The modes drawn without the band of lower teeth behind the lower lip.
+WITHOUT_LOWER_TEETH = ("upper-teeth", "lit-upper-teeth")
+
+
+def lower_teeth_share(mouth: str) -> float:
+    """The band of lower teeth's height (`model.teeth.teeth_bands`' lower_teeth) a mouth mode draws."""
+    return 0.0 if mouth in WITHOUT_LOWER_TEETH else LOWER_TEETH
 
 
 @dataclass(frozen=True)
@@ -105,7 +115,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=0.0 if mouth == "upper-teeth" else LOWER_TEETH)
+                            lower_teeth=lower_teeth_share(mouth))
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)

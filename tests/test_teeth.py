@@ -143,10 +143,12 @@ def test_the_cavity_follows_the_corners():
 
 @needs_data
 def test_an_opening_mouth_on_the_astronaut_shows_her_teeth_under_her_lip_and_dark_below():
+    # photo-teeth and teeth: a band of lower teeth rises above the dropped lower lip;
+    # lit-upper-teeth: the lit inside reaches down to it
     from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     seen = {}
-    for mode in ("photo-teeth", "teeth"):                          # her bands alone; with a lit inside behind
+    for mode in ("photo-teeth", "teeth", "lit-upper-teeth"):       # her bands alone; with a lit inside behind
         astro = load_target(D.DATA / "photos" / "astronaut.png", mouth=mode)
         synth = TargetRenderer(None, astro, samples=0)
         rest = synth.render(P.zeros()).astype(int)
@@ -163,11 +165,13 @@ def test_an_opening_mouth_on_the_astronaut_shows_her_teeth_under_her_lip_and_dar
         assert lo_now > y_lo + 6                                    # the lower lip dropped
         teeth = gray[y_up + 1:y_up + 4].mean()                     # just under the upper lip: her teeth
         inside = gray[y_lo + 1:y_lo + 4].mean()                    # under where her teeth end
-        lower_teeth = gray[int(lo_now) - 3:int(lo_now) - 1].mean()  # just above the dropped lower lip: teeth
-        assert teeth > 180 and lower_teeth > 180, (mode, teeth, lower_teeth)
+        lower_teeth = gray[int(lo_now) - 3:int(lo_now) - 1].mean()  # just above the dropped lower lip
+        assert teeth > 180, (mode, teeth)
+        assert lower_teeth > 180 if mode != "lit-upper-teeth" else lower_teeth < 160, (mode, lower_teeth)
         seen[mode] = inside
     assert seen["photo-teeth"] < 80                                 # the dark bowl
     assert seen["photo-teeth"] + 20 < seen["teeth"] < 160, seen     # a lit inside, darker than teeth
+    assert abs(seen["lit-upper-teeth"] - seen["teeth"]) < 3, seen   # the same inside either way
 
 
 def test_the_lower_teeth_rise_above_the_lower_lip_as_it_drops():
@@ -221,3 +225,11 @@ def test_the_inner_lip_rows_are_smoothed_from_corner_to_corner():
     true = rows[:, 0] - rows[:, 1]
     assert (gap >= 0).all() and gap[1] > 0.2 * true[1] and gap[13] > 0.2 * true[13]
     assert np.abs(np.diff(gap)).max() < 0.5 * np.abs(np.diff(jagged[:, 0] - jagged[:, 1])).max()
+
+
+def test_the_lower_teeth_are_left_out_only_where_asked():
+    from streamface import target as T
+    assert T.lower_teeth_share("teeth") == T.lower_teeth_share("drawn-teeth") == T.lower_teeth_share("photo-teeth")
+    assert T.lower_teeth_share("teeth") == T.LOWER_TEETH > 0
+    assert T.lower_teeth_share("lit-upper-teeth") == T.lower_teeth_share("upper-teeth") == 0
+    assert set(T.LIT_INSIDE) <= set(T.MOUTH_MODES) and "lit-upper-teeth" in T.LIT_INSIDE

@@ -43,7 +43,7 @@ def run_play(recordings: list[Path], out: str | Path, target_photo: Path | None 
     framing : str
         "photo" (the whole photo) or "face" (a steady head-and-shoulders crop).
     mouth : str
-        How a photo target's open mouth is drawn: "teeth", "drawn-teeth", "photo-teeth",
+        How a photo target's open mouth is drawn: "teeth", "lit-upper-teeth", "drawn-teeth", "photo-teeth",
         "upper-teeth" or "squeezed" (the earlier way; see `streamface.target.MOUTH_MODES`).
     lids : str
         How a photo target's eyes shut: "shut" (fading to the photo's eyes shut) or
