@@ -4,7 +4,7 @@
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
+                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
@@ -111,7 +111,7 @@ def photo_target(path: Path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --published)."""
     if args.published:
         return PUB.load_published_target(path)
-    return load_target(path, mouth=args.mouth)
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper)
 
 
 def retargeter_options(args) -> dict:
@@ -347,6 +347,8 @@ def main(argv=None) -> int:
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
+    ap.add_argument("--lower-teeth-taper", type=float, default=None,
+                    help="load_target's lower_teeth_taper (model.teeth.LOWER_TEETH_TAPER; 0: the way before)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,

@@ -25,7 +25,7 @@ from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
-#: band of lower teeth rising behind the lower lip, `model.teeth`, over the cavity bowl
+#: band of lower teeth rising behind the lower lip in the mouth's middle, `model.teeth`, over the cavity bowl
 #: coloured as a mouth's inside, `model.mouth_inside`, which follows the corners,
 #: `render.cavity`), "lit-upper-teeth" (that without the lower teeth: the lit inside reaches
 #: down to the lower lip, as the shared clips' open mouths show it; the observer reads the
@@ -68,7 +68,7 @@ class Target:
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
-                      chin: bool = True) -> Target:
+                      chin: bool = True, lower_teeth_taper: float | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -76,7 +76,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     mouth: one of `MOUTH_MODES`; fringe_brows: brow points found on the edge of a
     fringe of hair are looked for again below it (`vision.photo_brows`; False: as
     the extractor found them); chin: the face below the lower lip kept at least as deep
-    as the generic face's (`with_chin`; False: as the fit leaves it)."""
+    as the generic face's (`with_chin`; False: as the fit leaves it); lower_teeth_taper:
+    `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -115,7 +116,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=lower_teeth_share(mouth))
+                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)
@@ -261,7 +262,8 @@ def lips_parted(points: np.ndarray) -> bool:
     return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
-def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -> Target:
+def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
+                lower_teeth_taper: float | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -272,6 +274,9 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -
         "shared", "exclusive" or "overlap": the model variant to fit.
     mouth : str
         How its open mouth is drawn, one of `MOUTH_MODES`.
+    lower_teeth_taper : float or None
+        How the lower teeth's lag tapers toward the corners (`model.teeth.LOWER_TEETH_TAPER`;
+        None: that; 0: the same lag across, the way before).
 
     Returns
     -------
@@ -288,7 +293,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -
     img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
-    return target_from_image(img, str(path), zones=zones, mouth=mouth)
+    return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"

@@ -181,7 +181,7 @@ def test_the_lower_teeth_rise_above_the_lower_lip_as_it_drops():
     model = fit_neutral(load_generic(), MEAN_SHAPE)
     up, lo = (np.asarray(model.rows[n]) for n in ("lip_upper_inner", "lip_lower_inner"))
     model.vertices[up[1:-1], 1] += 0.06                            # an opening to hold teeth
-    bands = teeth_bands(model, np.ones(len(up)))                   # all the photo's teeth are upper ones
+    bands = teeth_bands(model, np.ones(len(up)), taper=0.0)       # all the photo's teeth are upper ones; an even lag
     c = len(up)
     rest = bands.vertices(model.vertices)[6 * c:].reshape(c, 2, 3)
     assert np.allclose(rest[:, 0, :2], model.vertices[lo, :2])     # at rest behind the lower lip, top on its edge
@@ -233,3 +233,25 @@ def test_the_lower_teeth_are_left_out_only_where_asked():
     assert T.lower_teeth_share("teeth") == T.LOWER_TEETH > 0
     assert T.lower_teeth_share("lit-upper-teeth") == T.lower_teeth_share("upper-teeth") == 0
     assert set(T.LIT_INSIDE) <= set(T.MOUTH_MODES) and "lit-upper-teeth" in T.LIT_INSIDE
+
+
+def test_the_lower_teeth_lag_can_taper_to_nothing_at_the_corners(monkeypatch):
+    from streamface.model import teeth as T
+    from streamface.model.face import load_generic
+    from streamface.model.fitting import fit_neutral
+    model = fit_neutral(load_generic(), MEAN_SHAPE)
+    up = np.asarray(model.rows["lip_upper_inner"])
+    model.vertices[up[1:-1], 1] += 0.06
+    c = len(up)
+    tops = {}
+    for taper in (0.0, 1.0):
+        monkeypatch.setattr(T, "LOWER_TEETH_TAPER", taper)
+        tops[taper] = T.teeth_bands(model, np.ones(c)).follow[6 * c::2]            # each column's top
+    assert np.allclose(tops[0.0], T.LOWER_TEETH_FOLLOW)                            # the same lag across
+    assert np.isclose(tops[1.0][0], 1.0) and np.isclose(tops[1.0][-1], 1.0)        # none at the corners
+    middle = tops[1.0][c // 2 - 1:c // 2 + 1].min()
+    assert middle < 1.0 - 0.8 * (1.0 - T.LOWER_TEETH_FOLLOW)                       # most of it in the middle
+    assert np.all(tops[1.0] >= tops[0.0] - 1e-12)
+    monkeypatch.undo()
+    assert T.LOWER_TEETH_TAPER == 1.0
+    np.testing.assert_array_equal(T.teeth_bands(model, np.ones(c), taper=0.0).follow[6 * c::2], tops[0.0])

@@ -18,10 +18,11 @@ Behind them a third band stands for the lower teeth, which a smiling photo hides
 behind its lower lip: at rest it lies behind that lip (from the lower inner lip down,
 `LOWER_TEETH` of the upper teeth's height), drawn with the photo's upper teeth
 upside down (its top edge is their biting edge); its top follows the lower lip only
-`LOWER_TEETH_FOLLOW` of the way, as a jaw's teeth lag the lip that opens over them,
-its bottom all the way. So an opening shows the lower teeth's edges rising above the
-lower lip and the dark inside between them and the upper teeth, not a black band
-from the upper teeth down to the lip (`teeth_bands(..., lower_teeth=0)` leaves it out).
+`LOWER_TEETH_FOLLOW` of the way in the mouth's middle, as a jaw's teeth lag the lip that
+opens over them, and all the way at the corners (`LOWER_TEETH_TAPER`), its bottom all the
+way. So an opening shows the lower teeth's edges rising above the lower lip in the middle
+and the dark inside between them and the upper teeth, not a black band from the upper
+teeth down to the lip (`teeth_bands(..., lower_teeth=0)` leaves it out).
 
     bands = teeth_bands(model, split)            # rest geometry
     part_vertices = bands.vertices(deformed)     # (K, 3) per frame
@@ -44,6 +45,14 @@ TEETH_COLOUR = (0.85, 0.82, 0.76)
 #: (less what the photo shows of its lower teeth there); how much of the lower lip's
 #: motion its top edge follows; how far behind the other bands it lies (model units).
 LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.75, 0.01
+#: How the lower teeth's lag behind the lower lip tapers toward the mouth's corners: 0 the
+#: same lag across the mouth (before session 13: at a wide opening a white rim ran along the
+#: bowl's lower edge out to the corners, and the observer read the astronaut's corners lower
+#: and closer together); 1 the whole lag in the middle falling linearly to none at the corners
+#: (the lower lip covers the lower teeth there, so they show only in the middle as a mouth
+#: opens). cap12 -> astronaut (c) corner lift r 0.52 -> 0.60, cap13 -> obama.jpg 0.63 -> 0.64:
+#: docs/fidelity.md, session 13.
+LOWER_TEETH_TAPER = 1.0
 
 
 @dataclass(frozen=True)
@@ -78,7 +87,7 @@ class TeethBands:
 
 
 def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_LIP,
-                lower_teeth: float = LOWER_TEETH) -> TeethBands:
+                lower_teeth: float = LOWER_TEETH, taper: float | None = None) -> TeethBands:
     """The bands of a model's opening (see the module's docstring).
 
     Parameters
@@ -93,6 +102,9 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
         How far each band reaches behind its lip, model units.
     lower_teeth : float
         The lower teeth's band's height, a share of the upper teeth's (0: no band).
+    taper : float or None
+        How its top's lag behind the lower lip tapers toward the corners (`LOWER_TEETH_TAPER`;
+        None: that; 0: the same lag across, as before).
 
     Returns
     -------
@@ -131,7 +143,11 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
     verts = np.c_[flat, np.r_[np.full(c * 6, z), np.full(c * 2, z - LOWER_TEETH_BACK)]]
     part = Part(verts, np.array(tris, np.int32), np.tile(np.float32(TEETH_COLOUR), (len(verts), 1)))
     all_anchors = np.r_[anchors.reshape(-1), np.repeat(lower, 2)].astype(np.int64)
-    follow = np.r_[np.ones(c * 6), np.tile([LOWER_TEETH_FOLLOW, 1.0], c)]
+    xs = l0[:, 0]
+    across = np.abs(2.0 * (xs - xs.min()) / max(float(np.ptp(xs)), 1e-12) - 1.0)     # 0 the middle, 1 a corner
+    taper = LOWER_TEETH_TAPER if taper is None else float(taper)
+    top = 1.0 - (1.0 - LOWER_TEETH_FOLLOW) * (1.0 - taper * across)
+    follow = np.r_[np.ones(c * 6), np.column_stack((top, np.ones(c))).reshape(-1)]
     return TeethBands(part, all_anchors, follow, np.r_[flat[:c * 6], low_tex.reshape(-1, 2)],
                       model.vertices[all_anchors, :2].copy())
 
