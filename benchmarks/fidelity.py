@@ -3,9 +3,11 @@
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-lip-carry] [--no-mouth-skin]
-                                  [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F] [--head-depth real|real-mouth|real-generic|relief]
-                                  [--neutral-frame head|image] [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
+                                  [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--head-motion whole|outline] [--published]
+                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F]
+                                  [--head-depth real|real-mouth|real-generic|relief]
+                                  [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
+                                  [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
@@ -56,12 +58,13 @@ from streamface.io.video import VideoWriter  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
 from streamface.pipeline.loop import Lane, file_arrivals, run_loop  # noqa: E402
 from streamface.pipeline.playback import write_video  # noqa: E402
-from streamface.pipeline.retargeter import Retargeter  # noqa: E402
+from streamface.pipeline.retargeter import Retargeter, Smoothing  # noqa: E402
 from streamface.points import POINT_NAMES  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
+from streamface.cli_types import parse_pair  # noqa: E402
 from streamface.target import MOUTH_MODES, load_target  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
@@ -103,6 +106,7 @@ def render_options(args) -> dict:
             "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
             "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
             "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
+            "jaw_outline": not args.no_jaw_outline,
             "jaw": args.jaw == "on" if args.jaw else None,
             "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
 
@@ -118,9 +122,13 @@ def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated)."""
     return PUB.retargeter_kwargs() if args.published else {"neutral_frame": args.neutral_frame,
+                                                           "neutral_held": () if args.brow_neutral == "followed"
+                                                           else ("brows",),
                                                            "rest_gate": args.rest_gate == "on",
                                                            "pose_ahead": args.pose_ahead,
-                                                           "pair_eyes": not args.no_pair_eyes}
+                                                           "pair_eyes": not args.no_pair_eyes,
+                                                           **({"smoothing": Smoothing(brows=args.smooth_brows)}
+                                                              if args.smooth_brows else {})}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -343,6 +351,11 @@ def main(argv=None) -> int:
                     help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
                     help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
+    ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
+                    help="the brows' adaptive neutral held at the first estimate (default) or re-estimated "
+                         "with the other parts' (followed: as before); Retargeter's neutral_held")
+    ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="the brow channels' One Euro (default: Smoothing's, retargeter.BROW_SMOOTHING; 1,1.5: as before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -372,6 +385,9 @@ def main(argv=None) -> int:
                          "generic's: the way before), or their model's tripled (render.head_depth)")
     ap.add_argument("--no-lid-depth", action="store_true",
                     help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
+    ap.add_argument("--no-jaw-outline", action="store_true",
+                    help="photo targets' sides below the eyes fall from a fixed distance off the midline, not from "
+                         "their own outline (render.head_depth.side_from): the way before")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")
