@@ -5,7 +5,8 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-eye-squeeze] [--no-lip-carry]
                                   [--no-mouth-skin] [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--jaw-smooth]
                                   [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
+                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F]
+                                  [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes] [--line-local-end]
                                   [--jaw on|off] [--jaw-options JSON]
@@ -66,7 +67,7 @@ from streamface.solve.normalize import DegenerateFrame, normalize_points  # noqa
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
 from streamface.cli_types import parse_pair  # noqa: E402
-from streamface.target import load_target  # noqa: E402
+from streamface.target import MOUTH_MODES, load_target  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
@@ -117,7 +118,7 @@ def photo_target(path: Path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --published)."""
     if args.published:
         return PUB.load_published_target(path)
-    return load_target(path, mouth=args.mouth)
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper)
 
 
 def retargeter_options(args) -> dict:
@@ -364,8 +365,10 @@ def main(argv=None) -> int:
                     help="the brow channels' One Euro (default: Smoothing's, retargeter.BROW_SMOOTHING; 1,1.5: as before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
-    ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",
+    ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
                     help="a photo target's open mouth (retarget's --mouth)")
+    ap.add_argument("--lower-teeth-taper", type=float, default=None,
+                    help="load_target's lower_teeth_taper (model.teeth.LOWER_TEETH_TAPER; 0: the way before)")
     ap.add_argument("--work", default=str(Path(os.environ.get("TMPDIR", "/tmp")) / "streamface-fidelity"),
                     help="folder for the rendered videos and per-clip arrays")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,

@@ -25,18 +25,28 @@ from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
-#: band of lower teeth rising behind the lower lip, `model.teeth`, over the cavity bowl
+#: band of lower teeth rising behind the lower lip in the mouth's middle, `model.teeth`, over the cavity bowl
 #: coloured as a mouth's inside, `model.mouth_inside`, which follows the corners,
-#: `render.cavity`), "drawn-teeth" (the same, and where the photo's lips are closed a
-#: head's upper teeth drawn behind them: a laugh shows teeth, but the observer reads
-#: the corners' lift and the width less, docs/fidelity.md, session 12), "photo-teeth" (the
-#: photo's teeth only, over the dark bowl, as before), "upper-teeth" (that without the
-#: lower teeth: the dark inside reaches from the upper teeth down to the lip) or
-#: "squeezed" (the earlier way: the inner lips fitted at the midline only, the photo's
-#: opening squeezed onto the static bowl, `inside_the_lips`).
-MOUTH_MODES = ("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed")
+#: `render.cavity`), "lit-upper-teeth" (that without the lower teeth: the lit inside reaches
+#: down to the lower lip, as the shared clips' open mouths show it; the observer reads the
+#: astronaut's corners' lift much better and obama.jpg's worse, docs/fidelity.md, session
+#: 13), "drawn-teeth" (as "teeth", and where the photo's lips are closed a head's upper
+#: teeth drawn behind them: a laugh shows teeth, but the observer reads the corners' lift
+#: and the width less, docs/fidelity.md, session 12), "photo-teeth" (the photo's teeth
+#: only, over the dark bowl, as before), "upper-teeth" (that without the lower teeth: the
+#: dark inside reaches from the upper teeth down to the lip) or "squeezed" (the earlier
+#: way: the inner lips fitted at the midline only, the photo's opening squeezed onto the
+#: static bowl, `inside_the_lips`).
+MOUTH_MODES = ("teeth", "lit-upper-teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed")
 #: The modes whose cavity is lit as a mouth's inside (`model.mouth_inside`).
-LIT_INSIDE = ("teeth", "drawn-teeth")
+LIT_INSIDE = ("teeth", "lit-upper-teeth", "drawn-teeth")
+#: The modes drawn without the band of lower teeth behind the lower lip.
+WITHOUT_LOWER_TEETH = ("upper-teeth", "lit-upper-teeth")
+
+
+def lower_teeth_share(mouth: str) -> float:
+    """The band of lower teeth's height (`model.teeth.teeth_bands`' lower_teeth) a mouth mode draws."""
+    return 0.0 if mouth in WITHOUT_LOWER_TEETH else LOWER_TEETH
 
 
 @dataclass(frozen=True)
@@ -58,7 +68,7 @@ class Target:
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
-                      chin: bool = True) -> Target:
+                      chin: bool = True, lower_teeth_taper: float | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -66,7 +76,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     mouth: one of `MOUTH_MODES`; fringe_brows: brow points found on the edge of a
     fringe of hair are looked for again below it (`vision.photo_brows`; False: as
     the extractor found them); chin: the face below the lower lip kept at least as deep
-    as the generic face's (`with_chin`; False: as the fit leaves it)."""
+    as the generic face's (`with_chin`; False: as the fit leaves it); lower_teeth_taper:
+    `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -105,7 +116,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=0.0 if mouth == "upper-teeth" else LOWER_TEETH)
+                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)
@@ -251,7 +262,8 @@ def lips_parted(points: np.ndarray) -> bool:
     return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
 
 
-def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -> Target:
+def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
+                lower_teeth_taper: float | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -262,6 +274,9 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -
         "shared", "exclusive" or "overlap": the model variant to fit.
     mouth : str
         How its open mouth is drawn, one of `MOUTH_MODES`.
+    lower_teeth_taper : float or None
+        How the lower teeth's lag tapers toward the corners (`model.teeth.LOWER_TEETH_TAPER`;
+        None: that; 0: the same lag across, the way before).
 
     Returns
     -------
@@ -278,7 +293,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth") -
     img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
-    return target_from_image(img, str(path), zones=zones, mouth=mouth)
+    return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"
