@@ -6,6 +6,7 @@
                                   [--no-lip-smooth] [--no-lid-depth] [--head-motion whole|outline] [--published]
                                   [--mouth teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
+                                  [--brow-window ABOVE,BELOW]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes]
                                   [--jaw on|off] [--jaw-options JSON]
 
@@ -65,6 +66,7 @@ from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
 from streamface.cli_types import parse_pair  # noqa: E402
 from streamface.target import load_target  # noqa: E402
+from streamface.vision.extract import Extractor  # noqa: E402
 from streamface.temporal.calibrate import first_window_s  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
@@ -126,7 +128,9 @@ def retargeter_options(args) -> dict:
                                                            "pose_ahead": args.pose_ahead,
                                                            "pair_eyes": not args.no_pair_eyes,
                                                            **({"smoothing": Smoothing(brows=args.smooth_brows)}
-                                                              if args.smooth_brows else {})}
+                                                              if args.smooth_brows else {}),
+                                                           **({"extractor": Extractor(brow_window=args.brow_window)}
+                                                              if args.brow_window else {})}
 
 
 def clip_pass(clip: str, target, out_video: Path, frames: int | None, calibration_s: float,
@@ -354,6 +358,9 @@ def main(argv=None) -> int:
                          "with the other parts' (followed: as before); Retargeter's neutral_held")
     ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
                     help="the brow channels' One Euro (default: Smoothing's, retargeter.BROW_SMOOTHING; 1,1.5: as before)")
+    ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
+                    help="the brow tracker's profile rows about the mean brow point, model units "
+                         "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=("teeth", "drawn-teeth", "photo-teeth", "upper-teeth", "squeezed"), default="teeth",

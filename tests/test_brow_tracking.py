@@ -13,7 +13,9 @@ from streamface.solve.normalize import normalize_points
 from streamface.vision import _brow_reference as R
 from streamface.vision import parts
 from streamface.vision._brow_kernels import profile_shift
-from streamface.vision.brow_tracking import BROWS, MAX_SHIFT, BrowTracker, profile_columns, template_levels
+from streamface.vision.brow_tracking import (BROWS, HALF_WIDTH, MAX_SHIFT, NARROW_WINDOW, WIDE_WINDOW,
+                                             BrowTracker, profile_columns,
+                                             template_levels)
 from streamface.vision.extract import Extractor
 
 MAX = int(round(MAX_SHIFT * parts.S))
@@ -77,6 +79,34 @@ def test_tracker_follows_the_brows_not_the_light():
     assert np.allclose(base, finder, atol=0.6)          # the level: the finder's median over the template
     tracker.reset()
     assert not tracker.ready
+
+
+def crease_patch(crease_dy):
+    """A patch with still brows and, in each brow's own columns, a dark crease 0.10 model
+    units below that brow's mean point, moved `crease_dy` rows."""
+    g = np.full((parts.PATCH_H, parts.PATCH_W), 170.0)
+    rows = np.arange(parts.PATCH_H, dtype=float)
+    half = int(round(HALF_WIDTH * parts.S))
+    for u, v in zip(np.round(profile_columns()).astype(int), parts.MEAN_UV[BROWS, 1]):
+        column = (170.0 - 40 * np.exp(-0.5 * ((rows - v) / 2.5) ** 2)
+                  - 70 * np.exp(-0.5 * ((rows - v - 0.10 * parts.S - crease_dy) / 1.5) ** 2))
+        g[:, u - half:u + half + 1] = column[:, None]
+    return np.clip(g, 0, 255).astype(np.uint8)
+
+
+@pytest.mark.parametrize("window, moves", [(NARROW_WINDOW, False), (WIDE_WINDOW, True)])
+def test_the_window_sets_the_rows_the_profile_holds(window, moves):
+    """A crease 0.10 below the brows lies outside the narrow window (0.08 below) and
+    inside the wide one (0.12): only there does its motion move the inner and outer
+    brows' rows (the profiles' row differences match the crease's as well as the brow's)."""
+    tracker = BrowTracker(template_frames=3, window=window)
+    finder = parts.MEAN_UV[BROWS, 1].copy()
+    for _ in range(3):
+        tracker.rows(crease_patch(0.0), finder)
+    still, _ = tracker.rows(crease_patch(0.0), finder)
+    moved, _ = tracker.rows(crease_patch(3.0), finder)
+    change = np.abs(moved - still)[[0, 2, 3, 5]]
+    assert (change > 2.0).all() if moves else (change < 1.0).all()
 
 
 def test_a_single_frame_gives_the_finders_rows():

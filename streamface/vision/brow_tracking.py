@@ -40,7 +40,11 @@ from streamface.vision.median import median_of
 #: the six brow points, right then left, inner / mid / outer
 BROWS = [POINT_INDEX[f"brow_{s}_{k}"] for s in "rl" for k in ("inner", "mid", "outer")]
 TEMPLATE_FRAMES = 50          # frames whose median profile is the template (2 s at 25 fps)
-ABOVE, BELOW = 0.16, 0.08     # the template's rows around the mean brow point, model units
+#: the template's profile rows around the mean brow point, model units: (above, below).
+#: WIDE_WINDOW (session 13) takes in more of the forehead and of the lid's crease; replayed
+#: against the observer it tracked the brows better on franck, cap12 and cap13 (docs/fidelity.md)
+NARROW_WINDOW, WIDE_WINDOW = (0.16, 0.08), (0.22, 0.12)
+ABOVE, BELOW = NARROW_WINDOW
 MAX_SHIFT = 0.10              # how far a brow may move from its template, model units
 HALF_WIDTH = 0.09             # columns averaged either side of the brow's column, model units
 OUTER_AT = 0.5                # the outer profile's column: this far from the middle to the outer
@@ -91,15 +95,18 @@ class BrowTracker:
         rows, score = tracker.rows(gray_patch, finder_rows)   # (6,) patch rows, (6,) NCC
     """
 
-    def __init__(self, template_frames: int = TEMPLATE_FRAMES):
-        """template_frames: how many frames' median profiles make the template (>= 1)."""
+    def __init__(self, template_frames: int = TEMPLATE_FRAMES, window: tuple[float, float] = (ABOVE, BELOW)):
+        """template_frames: how many frames' median profiles make the template (>= 1).
+        window: the profile's rows (above, below) the mean brow point, model units
+        (default `ABOVE`, `BELOW`)."""
+        above, below = (float(w) for w in window)
         self.template_frames = max(1, int(template_frames))
         self._cols = np.round(profile_columns()).astype(int)
         self._half_w = int(round(HALF_WIDTH * parts.S))
         self._max = int(round(MAX_SHIFT * parts.S))
         v = parts.MEAN_UV[BROWS, 1]
-        self._r0 = np.round(v - ABOVE * parts.S).astype(int)
-        self._n = int(round((ABOVE + BELOW) * parts.S))
+        self._r0 = np.round(v - above * parts.S).astype(int)
+        self._n = int(round((above + below) * parts.S))
         self.reset()
 
     def reset(self) -> None:

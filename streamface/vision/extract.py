@@ -22,7 +22,7 @@ import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
 from streamface.temporal.one_euro import OneEuro
-from streamface.vision import eyes, mouth, parts
+from streamface.vision import brow_tracking, eyes, mouth, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
@@ -95,7 +95,8 @@ class Extractor:
                  brows: str = "track", mouth_corners: str = "line", fringe_brows: bool = True,
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
-                 colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW):
+                 colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
+                 brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
         distance per second), so a still face gives still points and fast motion
         passes; each lid pair keeps its unfiltered gap about its filtered middle
@@ -125,7 +126,9 @@ class Extractor:
         colour_on_line: with the line first, the colour's corners (where they are taken) at
         the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its
-        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way."""
+        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. brow_window: the
+        brow tracker's profile rows (above, below) the mean brow point, model units
+        (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -141,7 +144,7 @@ class Extractor:
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow))
         self._fringe_brows = bool(fringe_brows)
-        self._brows = BrowTracker() if brows == "track" else None
+        self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness() if lids == "window" else None
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
