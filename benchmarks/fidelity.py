@@ -8,6 +8,7 @@
                                   [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F]
                                   [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
+                                  [--brow-window ABOVE,BELOW]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes] [--line-local-end]
                                   [--jaw on|off] [--jaw-options JSON]
 
@@ -124,10 +125,12 @@ def photo_target(path: Path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--published: the published method's;
     --neutral-frame: where the adaptive neutral is re-estimated; --line-local-end: the
-    extractor's `mouth_line.LINE_LOCAL_END` on)."""
+    extractor's `mouth_line.LINE_LOCAL_END` on; --brow-window: its brow tracker's rows)."""
     if args.published:
         return PUB.retargeter_kwargs()
-    extra = {"extractor": Extractor(line_local_end=True)} if getattr(args, "line_local_end", False) else {}
+    extractor = {k: v for k, v in (("line_local_end", bool(getattr(args, "line_local_end", False)) or None),
+                                   ("brow_window", args.brow_window)) if v}
+    extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
     return {"neutral_frame": args.neutral_frame,
@@ -363,6 +366,9 @@ def main(argv=None) -> int:
                          "with the other parts' (followed: as before); Retargeter's neutral_held")
     ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
                     help="the brow channels' One Euro (default: Smoothing's, retargeter.BROW_SMOOTHING; 1,1.5: as before)")
+    ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
+                    help="the brow tracker's profile rows about the mean brow point, model units "
+                         "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
