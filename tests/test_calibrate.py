@@ -319,6 +319,31 @@ def test_a_file_holds_the_brows_neutral_and_follows_the_mouths():
     np.testing.assert_array_equal(held[6:], followed[6:])            # the other parts as before
 
 
+def test_the_head_frame_re_estimates_hold_the_brows_too():
+    """The default path (`start_head`, then `correct_head` with the pose taken out) holds the
+    brows' neutral as the image-frame path does, and held=() follows them there too."""
+    rng = np.random.default_rng(13)
+    lowered = P.from_dict({"corrugator_r": 0.8, "corrugator_l": 0.8})
+    frames = brows_then(P.zeros(), lowered, 10 * FPS, 32 * FPS, rng)
+
+    def in_use_in_the_head_frame(**kw):
+        cal = NeutralCalibration(10 * FPS, ramp_s=0.5, ramp_growth=0.0, **kw)
+        for i, p in enumerate(frames):
+            if not cal.ready:
+                cal.add(p)
+                continue
+            if not cal._head:
+                cal.start_head(cal.solver_neutral)
+            cal.correct_head(normalize_points(p), i / FPS)
+        return cal.in_use, cal.solver_neutral
+
+    held, first = in_use_in_the_head_frame()
+    followed, _ = in_use_in_the_head_frame(held=())
+    assert np.array_equal(held[BROW_POINTS], first[BROW_POINTS])
+    assert np.median(first[BROW_POINTS, 1] - followed[BROW_POINTS, 1]) > 0.005    # followed down
+    np.testing.assert_array_equal(held[6:], followed[6:])
+
+
 def test_live_follows_the_brows_until_an_estimate_rests_on_ten_seconds():
     """Live (a 1 s first estimate) raised brows in the first second do not become the
     brows' neutral: the estimates are followed until one rests on `HOLD_FRAMES` frames,

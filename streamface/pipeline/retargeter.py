@@ -156,7 +156,7 @@ class Retargeter:
         None: `POSE_AHEAD_FRAMES`, 0 when live or without a pose; 0: the way before).
         pair_eyes: the two EARs read as one openness and a difference
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
-        parts whose adaptive neutral is held at the first estimate resting on 10 s of frames
+        parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
         (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")

@@ -25,7 +25,7 @@ by (first estimate - neutral in use), so a face equal to the neutral in use solv
 rest. An explicit neutral (`--neutral IMAGE`, or a recalibration the user asked for)
 is trusted and not re-estimated.
 
-Two refinements over that (both on by default, both selectable off):
+Three refinements over that (all on by default, each selectable off):
 
 * the re-estimates in the head's own frame (`start_head`, `correct_head`): once the
   solver knows the head's pose, the window holds each frame's points with the pose
@@ -42,7 +42,10 @@ Two refinements over that (both on by default, both selectable off):
   (cap12 holds its corners lower for 40 s: the shift took 0.018 eye distances of
   corner lift out, the solver input's corner lift r / slope against the observer
   0.71 / 0.83 with the first estimate alone, 0.59 / 0.60 with the 3 s ramp, 0.63 /
-  0.65 now). `Retargeter(neutral_frame="image")` keeps the earlier way (both off).
+  0.65 now). `Retargeter(neutral_frame="image")` keeps the earlier way (both off);
+* the brows' neutral held (`HELD_PARTS`, `HOLD_FRAMES`): once an estimate rests on
+  `hold_frames` frames the brows stay at it while the other parts are re-estimated
+  (`NeutralCalibration(held=())`, `Retargeter(neutral_held=())`: re-estimated as before).
 """
 from __future__ import annotations
 
@@ -81,9 +84,10 @@ RAMP_MAX_S = 60.0
 #: distances over the clip; the solver input's brows against the observer r 0.67 / 0.49
 #: followed, 0.74 / 0.56 held; docs/fidelity.md, "The brows' neutral held, their lag").
 HELD_PARTS = ("brows",)
-#: How many frames an estimate must rest on before the held parts are held at it (10 s at 25
-#: fps: a file's first estimate, which looks ahead that far; live, the estimates of the first
-#: seconds are followed, as every part's, until one rests on this many).
+#: How many frames an estimate must rest on before the held parts are held at it: a count of
+#: frames, not seconds (10 s at 25 fps; a 24 fps file's first estimate rests on 240, so its brows
+#: follow one re-estimate and are held from about frame 265; live, the estimates of the first
+#: seconds are followed, as every part's, until one rests on this many: 4 s at 60 fps, 17 s at 15).
 HOLD_FRAMES = 250
 
 
