@@ -43,9 +43,7 @@ Three refinements over that (all on by default, each selectable off):
   corner lift out, the solver input's corner lift r / slope against the observer
   0.71 / 0.83 with the first estimate alone, 0.59 / 0.60 with the 3 s ramp, 0.63 /
   0.65 now). `Retargeter(neutral_frame="image")` keeps the earlier way (both off);
-* the brows' neutral held (`HELD_PARTS`, `HOLD_FRAMES`): once an estimate rests on
-  `hold_frames` frames the brows stay at it while the other parts are re-estimated
-  (`NeutralCalibration(held=())`, `Retargeter(neutral_held=())`: re-estimated as before).
+* the brows held at an estimate resting on `HOLD_FRAMES` frames (`HELD_PARTS`; `held=()`).
 """
 from __future__ import annotations
 
@@ -84,10 +82,9 @@ RAMP_MAX_S = 60.0
 #: distances over the clip; the solver input's brows against the observer r 0.67 / 0.49
 #: followed, 0.74 / 0.56 held; docs/fidelity.md, "The brows' neutral held, their lag").
 HELD_PARTS = ("brows",)
-#: How many frames an estimate must rest on before the held parts are held at it: a count of
-#: frames, not seconds (10 s at 25 fps; a 24 fps file's first estimate rests on 240, so its brows
-#: follow one re-estimate and are held from about frame 265; live, the estimates of the first
-#: seconds are followed, as every part's, until one rests on this many: 4 s at 60 fps, 17 s at 15).
+#: Frames (not seconds) an estimate must rest on for the held parts to be held at it: 10 s at 25
+#: fps (a 24 fps file's first estimate rests on 240: its brows follow one re-estimate, held from
+#: about frame 265); live, followed until one rests on this many (4 s at 60 fps, 17 s at 15).
 HOLD_FRAMES = 250
 
 

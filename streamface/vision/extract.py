@@ -99,40 +99,33 @@ class Extractor:
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
-        """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye
-        distance per second), so a still face gives still points and fast motion
-        passes; each lid pair keeps its unfiltered gap about its filtered middle
-        (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26, 2) model
-        units and lid_gain: from the finders' points to the named points on output
-        (defaults `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the
-        finders' own points). lids: "window" places the lids from each eye's
-        openness in its own window (`eyes.EyeOpenness`); "blob" keeps the patch
-        finder's lids (the lash line and the dark run through the iris). brows: "track"
-        measures each brow's height as its profile's shift against the face's own first
-        frames (`brow_tracking.BrowTracker`); "band" keeps the patch finder's band centre
-        of every frame. mouth_corners: which cue gives the mouth's corners first
-        (`mouth.CORNER_CUES`: "line", the dark line between the lips; "colour", the
-        lips' colour, the earlier way, with its own corner offsets). fringe_brows: a brow
-        band found on the edge of hair above it is looked for again below
-        (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either way
-        of two points found, one far off the mean brow's shape is dropped). parted_corners:
-        how a parted mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`:
-        "valley", where the lips meet; "wedge", to the dark corner wedge, the earlier way).
-        upper_lip: the outer upper lip at its "edge" in the redness profile, or at the top
-        of the lips' "colour" (the earlier way). teeth_opening: teeth open the mouth too,
-        bright under a pale upper lip or between two dark lines (`mouth_opening`); False:
-        the redness's and the darkness's openings only, the earlier way. subpixel_lips: the outer
-        lips' edges between rows (`mouth.SUBPIXEL_LIPS`); False: on row boundaries, the earlier way.
-        line_inside: the lips' line only through columns whose darkest row lies inside its
-        window (`mouth.LINE_INSIDE`); False: every column's darkest row, the earlier way.
-        colour_on_line: with the line first, the colour's corners (where they are taken) at
-        the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
-        line_follow: a lips' line cut at the mouth's centre looked for again in a window about its
-        own row (`mouth.LINE_FOLLOW`); False: the one window, the earlier way.
-        line_local_end: each end of the lips' line at its share of the line's darkness near that end
-        (`mouth_line.LINE_LOCAL_END`, off by default); False: of the whole side's darkest.
-        brow_window: the brow tracker's profile rows (above, below) the mean brow point, model
-        units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
+        """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
+        still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
+        filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
+        2) model units and lid_gain: from the finders' points to the named points on output (defaults
+        `parts.POINT_OFFSETS`, `parts.LOWER_LID_GAIN`; zeros give the finders' own points). lids: "window"
+        places the lids from each eye's openness in its own window (`eyes.EyeOpenness`); "blob" keeps the patch
+        finder's lids (the lash line and the dark run through the iris). brows: "track" measures each brow's
+        height as its profile's shift against the face's own first frames (`brow_tracking.BrowTracker`); "band"
+        keeps the patch finder's band centre of every frame. mouth_corners: which cue gives the mouth's corners
+        first (`mouth.CORNER_CUES`: "line", the dark line between the lips; "colour", the lips' colour, the
+        earlier way, with its own corner offsets). fringe_brows: a brow band found on the edge of hair above it
+        is looked for again below (`parts.find_brow`'s fringe); False: the darkest band wherever it is (either
+        way of two points found, one far off the mean brow's shape is dropped). parted_corners: how a parted
+        mouth's corners go out from the lips' line (`mouth.PARTED_CORNERS`: "valley", where the lips meet;
+        "wedge", to the dark corner wedge, the earlier way). upper_lip: the outer upper lip at its "edge" in the
+        redness profile, or at the top of the lips' "colour" (the earlier way). teeth_opening: teeth open the
+        mouth too, bright under a pale upper lip or between two dark lines (`mouth_opening`); False: the
+        redness's and the darkness's openings only, the earlier way. subpixel_lips: the outer lips' edges
+        between rows (`mouth.SUBPIXEL_LIPS`); False: on row boundaries, the earlier way. line_inside: the lips'
+        line only through columns whose darkest row lies inside its window (`mouth.LINE_INSIDE`); False: every
+        column's darkest row, the earlier way. colour_on_line: with the line first, the colour's corners (where
+        they are taken) at the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
+        line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
+        (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
+        line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
+        False: of the whole side's darkest. brow_window: the brow tracker's profile rows (above, below) the mean
+        brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
