@@ -69,7 +69,7 @@ from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface import published as PUB  # noqa: E402
 from streamface.cli_types import parse_pair  # noqa: E402
 from streamface.target import MOUTH_MODES, load_target  # noqa: E402
-from streamface.temporal.calibrate import first_window_s  # noqa: E402
+from streamface.temporal.calibrate import HELD_PARTS, first_window_s  # noqa: E402
 
 TOOLS = D.ROOT.parent / "shared" / "tools"
 #: run name -> (clip, target photo under photos/)
@@ -128,13 +128,16 @@ def retargeter_options(args) -> dict:
     extractor's `mouth_line.LINE_LOCAL_END` on; --brow-window: its brow tracker's rows)."""
     if args.published:
         return PUB.retargeter_kwargs()
-    extractor = {k: v for k, v in (("line_local_end", bool(getattr(args, "line_local_end", False)) or None),
-                                   ("brow_window", args.brow_window)) if v}
+    extractor = {}
+    if args.line_local_end:
+        extractor["line_local_end"] = True
+    if args.brow_window:
+        extractor["brow_window"] = args.brow_window
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
     return {"neutral_frame": args.neutral_frame,
-            "neutral_held": () if args.brow_neutral == "followed" else ("brows",),
+            "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
             "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,
             "pair_eyes": not args.no_pair_eyes, **extra}
 

@@ -237,7 +237,7 @@ def main(argv=None) -> int:
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated (followed)")
     args = ap.parse_args(argv)
     work = Path(args.work)
-    held = () if args.brow_neutral == "followed" else ("brows",)
+    held = () if args.brow_neutral == "followed" else HELD_PARTS
     rest_rows, own_rows, residual_rows = [], [], []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
