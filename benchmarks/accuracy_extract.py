@@ -150,7 +150,8 @@ def print_row(r: dict, points: bool) -> None:
 
 def stage_a(name: str, pts: np.ndarray) -> str:
     """fidelity.py's stage (a) of one clip's points (K, 26, 2) pixels: r / slope per measure."""
-    from fidelity import FIVE, normalised
+    from fidelity_stages import normalised
+    from fidelity_table import FIVE
     from streamface.solve.measures import agreement, expression_measures
 
     ref = D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float)

@@ -37,7 +37,7 @@ from streamface.target import load_target  # noqa: E402
 from streamface.temporal.blink import closure_of  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fidelity import observe, observer_python  # noqa: E402
+from fidelity_observer import observe, observer_python  # noqa: E402
 
 EYES = (("orbicularis_oculi_r", "eye_open_r"), ("orbicularis_oculi_l", "eye_open_l"))
 

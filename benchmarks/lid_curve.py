@@ -33,7 +33,7 @@ from streamface.render.target_renderer import TargetRenderer  # noqa: E402
 from streamface.target import load_target  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fidelity import observer_python  # noqa: E402
+from fidelity_observer import observer_python  # noqa: E402
 
 TARGETS = ("generic", "astronaut.png", "obama.jpg", "franck_neutral.png", "sbia1a_neutral.png")
 LEVELS = (-0.5, 0.0, 0.2, 0.4, 0.6, 0.7, 0.8, 0.9, 1.0)

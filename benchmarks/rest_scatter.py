@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
 from brow_errors import normalised_by  # noqa: E402  (benchmarks/)
-from fidelity import rest_frames  # noqa: E402  (benchmarks/)
+from fidelity_stages import rest_frames  # noqa: E402  (benchmarks/)
 from streamface.points import POINT_INDEX, POINT_NAMES  # noqa: E402
 from streamface.solve.measures import expression_measures  # noqa: E402
 

@@ -44,7 +44,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import shared_data as D  # noqa: E402
 
-from fidelity import NOT_EYES, reference_measures, rest_frames  # noqa: E402  (benchmarks/)
+from fidelity_stages import NOT_EYES, reference_measures, rest_frames  # noqa: E402  (benchmarks/)
 from streamface import params as P  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
 from streamface.pipeline.retargeter import Retargeter  # noqa: E402

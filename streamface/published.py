@@ -89,14 +89,15 @@ def add_option(p) -> None:
                         "(streamface/published.py lists them)")
 
 
-def apply_to_args(args, parser, argv: list[str]) -> None:
-    """Set `OPTIONS` on parsed `args` when `args.published`; a `StreamfaceError` if the
-    command line (`argv`) also chose one of them otherwise (`parser`, the sub-command's,
-    gives each one's default; an option named in `argv` counts even at its default)."""
+def apply_to_args(args, parser, argv: list[str], options: dict | None = None) -> None:
+    """Set `options` (default `OPTIONS`: argparse destination -> value) on parsed `args`
+    when `args.published`; a `StreamfaceError` if the command line (`argv`) also chose one
+    of them otherwise (`parser`, the sub-command's, gives each one's default; an option
+    named in `argv` counts even at its default)."""
     if not getattr(args, "published", False):
         return
     from streamface.errors import StreamfaceError
-    for dest, value in OPTIONS.items():
+    for dest, value in (OPTIONS if options is None else options).items():
         if not hasattr(args, dest):
             continue
         flag = "--" + dest.replace("_", "-")

@@ -1,0 +1,153 @@
+"""`benchmarks/fidelity.py`'s method options: their flags, --published's values, and the
+`TargetRenderer`, `Retargeter` and target keyword arguments they give.
+
+--published sets every method option at once (`PUBLISHED`, applied as `retarget
+--published` applies `streamface.published.OPTIONS`: a method option named otherwise on
+the command line is refused), so a run is the published method end to end, as
+`streamface retarget --published` draws it.
+"""
+from __future__ import annotations
+
+import json
+
+from streamface import published as PUB
+from streamface.cli_types import parse_pair
+from streamface.pipeline.retargeter import Smoothing
+from streamface.target import MOUTH_MODES, load_target
+from streamface.temporal.calibrate import HELD_PARTS
+from streamface.vision.extract import Extractor
+
+#: --published's value of every method option (argparse destinations). From
+#: `streamface.published` where it names the option; the way before where the option has
+#: no effect on the published method (a fixed neutral: nothing re-estimated, so no brows
+#: held nor a frame to re-estimate in; no head pose, so no pose ahead nor head motion; no
+#: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper; the band brows no
+#: tracker window; no jaw skin); and `retarget --published`'s own (the renderer's
+#: defaults) for the drawn depth, which changes the unposed drawing too and which
+#: `streamface.published` leaves at streamface's way.
+PUBLISHED = {
+    "fixed_neutral": PUB.OPTIONS["fixed_neutral"], "rest_gate": PUB.OPTIONS["rest_gate"],
+    "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
+    "no_pair_eyes": not PUB.retargeter_options(True)["pair_eyes"],
+    "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
+    "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
+    "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
+    "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
+    "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0,
+    "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
+    "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
+}
+
+
+def add_options(ap) -> None:
+    """The method options (every one of `PUBLISHED`) and --published on argparse parser `ap`."""
+    ap.add_argument("--fixed-neutral", action="store_true",
+                    help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
+    ap.add_argument("--pose-ahead", type=int, default=None,
+                    help="Retargeter's pose_ahead (pipeline.pose_ahead; default: its own, 1; 0: the way before)")
+    ap.add_argument("--line-local-end", action="store_true",
+                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+    ap.add_argument("--no-pair-eyes", action="store_true",
+                    help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
+    ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
+                    help="Retargeter's rest_gate (temporal.rest_gate; off, the default: none)")
+    ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
+                    help="the brows' adaptive neutral held at the first estimate (default) or re-estimated "
+                         "with the other parts' (followed: as before); Retargeter's neutral_held")
+    ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
+                    help="the brow channels' One Euro (default: Smoothing's, temporal.BROW_SMOOTHING; 1,1.5: as before)")
+    ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
+                    help="the brow tracker's profile rows about the mean brow point, model units "
+                         "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
+    ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
+                    help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
+    ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
+                    help="a photo target's open mouth (retarget's --mouth)")
+    ap.add_argument("--lower-teeth-taper", type=float, default=None,
+                    help="load_target's lower_teeth_taper (model.teeth.LOWER_TEETH_TAPER; 0: the way before)")
+    ap.add_argument("--jaw", choices=("on", "off"), default=None,
+                    help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
+    ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
+    add_render_options(ap)
+    ap.add_argument("--published", action="store_true",
+                    help="the published method end to end (retarget's --published): sets every option "
+                         "above (fidelity_options.PUBLISHED); one of them named otherwise is refused")
+
+
+def add_render_options(ap) -> None:
+    """The photo targets' drawing options on `ap` (`TargetRenderer`'s switches)."""
+    ap.add_argument("--no-shut-eyes", action="store_true",
+                    help="photo targets' lids stretched shut, without the shut-eye image (render.closed_lids)")
+    ap.add_argument("--no-eye-stretch", action="store_true",
+                    help="photo targets' eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
+    ap.add_argument("--no-eye-squeeze", action="store_true",
+                    help="photo targets' eyeballs stretched only, not squeezed as the lids close (render.eye_stretch)")
+    ap.add_argument("--no-lip-carry", action="store_true",
+                    help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
+    ap.add_argument("--no-mouth-skin", action="store_true",
+                    help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
+    ap.add_argument("--no-lip-smooth", action="store_true",
+                    help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
+    ap.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
+                    help="photo targets drawn at a real head's depth (read across the photo's face, or the "
+                         "generic's: the way before), or their model's tripled (render.head_depth)")
+    ap.add_argument("--no-lid-depth", action="store_true",
+                    help="photo targets' upper lids drawn as deep as the lower ones when posed (render.lid_depth)")
+    ap.add_argument("--no-jaw-outline", action="store_true",
+                    help="photo targets' sides below the eyes fall from a fixed distance off the midline, not from "
+                         "their own outline (render.head_depth.side_from): the way before")
+    ap.add_argument("--jaw-smooth", action="store_true",
+                    help="photo targets' jaw fall smoothed over the mesh (render.head_depth.smooth_band): no crease "
+                         "on a turned, nodded jaw, the turn read shorter (off by default)")
+    ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
+                    help="a photo's hair and ears move with its head within soft limits, or the earlier "
+                         "skirt and hard limits (render.posed.HEAD_MOTIONS)")
+
+
+def apply_published(args, ap, argv: list[str]) -> None:
+    """With args.published, set `PUBLISHED` on the parsed `args` (a `StreamfaceError` if
+    `argv` names one of them with another value; `ap` gives the defaults)."""
+    PUB.apply_to_args(args, ap, argv, PUBLISHED)
+
+
+def render_options(args) -> dict:
+    """The photo targets' TargetRenderer options the command line chose (--published:
+    with `streamface.published`'s zones and drawing, which have no option here)."""
+    chosen = {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
+              "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
+              "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
+              "eye_squeeze": not args.no_eye_squeeze,
+              "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
+              "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
+              "jaw": args.jaw == "on" if args.jaw else None,
+              "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
+    return {**chosen, **PUB.renderer_options()} if args.published else chosen
+
+
+def photo_target(path, args):
+    """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper;
+    --published: on its zones, its muscles reaching as the thesis's)."""
+    if args.published:
+        return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper))
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper)
+
+
+def retargeter_options(args) -> dict:
+    """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
+    neutral is re-estimated; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
+    on; --brow-window: its brow tracker's rows; --published: with the published solver,
+    normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
+    extractor = {}
+    if args.line_local_end:
+        extractor["line_local_end"] = True
+    if args.brow_window:
+        extractor["brow_window"] = args.brow_window
+    extra = {"extractor": Extractor(**extractor)} if extractor else {}
+    if args.smooth_brows:
+        extra["smoothing"] = Smoothing(brows=args.smooth_brows)
+    chosen = {"neutral_frame": args.neutral_frame,
+              "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
+              "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,
+              "pair_eyes": not args.no_pair_eyes, **extra}
+    return {**chosen, **PUB.retargeter_kwargs()} if args.published else chosen
