@@ -363,7 +363,30 @@ def test_a_line_darker_at_its_centre_ends_by_its_darkness_near_each_corner():
     assert side[1][0] == pytest.approx(89.5, abs=1) and near[1][0] == pytest.approx(89.5, abs=1)
 
 
-def test_the_extractor_passes_the_local_line_end_to_the_finder():
+def test_the_extractors_local_line_end_finds_a_faint_corner_its_default_stops_short_of():
+    # a mouth patch (the extractor's own measurement, its patch the image): the line between
+    # the lips dark at the centre (grey 70) and faint (135) over 25 columns out to the right
+    # corner, on skin (about 177) and lips as bright as the skin; the centre's darkness
+    # stops the default's end 25 columns inside, the darkness near the end takes it out
+    from streamface.points import POINT_INDEX
     from streamface.vision.extract import Extractor
-    assert Extractor()._mouth_options[-1] is mouth.LINE_LOCAL_END is False       # off by default
-    assert Extractor(line_local_end=True)._mouth_options[-1] is True
+    from streamface.vision.parts import MEAN_UV, PATCH_H, PATCH_W, U0, V0
+    from streamface.vision.shape import Similarity
+    mean = MEAN_UV[mouth._MOUTH6]
+    row = int(round(0.5 * (mean[4, 1] + mean[5, 1])))
+    right, left = int(mean[0, 0]) - 12, int(mean[1, 0]) + 4        # the corners' columns
+    cc = int(0.5 * (mean[0, 0] + mean[1, 0]))
+    bgr = np.empty((PATCH_H, PATCH_W, 3), np.uint8)
+    bgr[:] = (150, 170, 200)                                          # skin
+    bgr[row - 7:row + 8, cc - 12:cc + 13] = (140, 150, 230)           # the lips' colour at the centre
+    bgr[row - 1:row + 2, right:left + 1] = (135, 135, 135)            # the faint line, corner to corner
+    bgr[row - 1:row + 2, cc - 10:cc + 11] = (70, 70, 70)              # dark at the centre
+    bgr[row - 1:row + 2, cc + 11:left + 1] = (115, 115, 115)          # less faint on the other side
+    identity = Similarity(S, 0.0, U0, V0)                             # patch pixels = image pixels
+    corner = {}
+    for on in (False, True):
+        pts, _, _ = Extractor(smooth=False, line_local_end=on)._measure(bgr, identity, tracking=False)
+        corner[on] = pts[POINT_INDEX["mouth_r_corner"]]
+        assert abs(pts[POINT_INDEX["mouth_l_corner"], 0] - (left + 0.5)) <= 1.5       # the other side either way
+    assert abs(corner[True][0] - (right + 0.5)) <= 1.5 and abs(corner[True][1] - (row + 0.5)) <= 1
+    assert corner[False][0] > right + 20                              # the default: at the dark centre's end
