@@ -42,9 +42,19 @@ def test_published_refuses_an_option_it_sets_otherwise():
 def test_published_extractor_and_target():
     ex = PUB.retargeter_options(True)["extractor"]
     assert ex._brows is None and ex._eyes is None and not ex._fringe_brows     # the band brows, the blob lids
-    # colour corners (at the colour's rows), no teeth cue, lips on rows, the lips' line through every
-    # column, in the one window about the expected lips, its ends by each side's darkest
-    assert ex._mouth_options == ("colour", "wedge", False, False, False, False, False, False, False)
+    # every way of extracting is decided for --published (a new Extractor switch must be), and
+    # each one it sets otherwise than streamface reaches the extractor
+    import inspect
+    from streamface.vision.extract import Extractor
+    keywords = inspect.signature(Extractor).parameters
+    not_ways = {"detector", "lost_after", "smooth", "min_cutoff", "beta", "offsets", "lid_gain", "brow_window"}
+    assert set(PUB.EXTRACTOR) == set(keywords) - not_ways       # (tracking, its filter, offsets, a window)
+
+    def state(e):
+        return e._mouth_options, e._fringe_brows, e._brows is None, e._eyes is None
+
+    for key, value in PUB.EXTRACTOR.items():
+        assert (state(Extractor(**{key: value})) != state(Extractor())) == (value != keywords[key].default), key
     assert PUB.retargeter_options(False) == {}
     from streamface.target import load_target
     target = load_target(PHOTO, "exclusive", "squeezed")
