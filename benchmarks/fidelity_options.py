@@ -56,7 +56,7 @@ def add_options(ap) -> None:
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated "
                          "with the other parts' (followed: as before); Retargeter's neutral_held")
     ap.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
-                    help="the brow channels' One Euro (default: Smoothing's, temporal.BROW_SMOOTHING; 1,1.5: as before)")
+                    help="the brow channels' One Euro (default: Smoothing's, temporal.channel_smoothing.BROW_SMOOTHING; 1,1.5: as before)")
     ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
                     help="the brow tracker's profile rows about the mean brow point, model units "
                          "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")

@@ -20,6 +20,7 @@ from streamface.cli_outputs import (OUT_HELP, add_framing, add_plot_parser, add_
                                    exit_code, refuse_overwriting_inputs, report_vmc, warn_about_stream,
                                    warn_if_no_face)
 from streamface.errors import StreamfaceError
+from streamface.temporal.channel_smoothing import BROW_SMOOTHING, MOUTH_SMOOTHING, as_flag
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -114,9 +115,10 @@ def _add_stream_commands(sub, drive, tracked) -> None:
     rt.add_argument("--out", required=True, help=OUT_HELP)
     rt.add_argument("--gain", type=positive_float, default=1.0, help="exaggerate (>1) or tone down (<1) expressions")
     rt.add_argument("--smooth-brows", type=parse_pair, default=None, metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the brow channels (default: 1,10; 1,1.5: the earlier way)")
-    rt.add_argument("--smooth-mouth", type=parse_pair, default=(1.5, 1.5), metavar="HZ,BETA",
-                    help="One Euro min cutoff and beta of the mouth channels (default: 1.5,1.5)")
+                    help=f"One Euro min cutoff and beta of the brow channels (default: {as_flag(BROW_SMOOTHING)}; "
+                         "1,1.5: the earlier way)")
+    rt.add_argument("--smooth-mouth", type=parse_pair, default=MOUTH_SMOOTHING, metavar="HZ,BETA",
+                    help=f"One Euro min cutoff and beta of the mouth channels (default: {as_flag(MOUTH_SMOOTHING)})")
     rt.add_argument("--smooth-eyes", type=parse_pair, default=None, metavar="HZ,BETA",
                     help="One Euro on the eyelid channels too (default: off; the EAR drives them)")
     rt.add_argument("--no-smooth", action="store_true", help="no temporal smoothing")
@@ -201,7 +203,7 @@ def _run_synth(args) -> int:
 
 def _run_retarget(args) -> int:
     from streamface.commands.retarget import run_retarget
-    from streamface.pipeline.retargeter import BROW_SMOOTHING, Smoothing
+    from streamface.pipeline.retargeter import Smoothing
 
     smoothing = Smoothing(None, None, None) if args.no_smooth else \
         Smoothing(args.smooth_brows or BROW_SMOOTHING, args.smooth_mouth, args.smooth_eyes)

@@ -50,3 +50,17 @@ def test_the_brows_default_follows_a_raise_without_a_frame_of_lag():
         return int(np.argmax([np.corrcoef(x[20:195, BROWS[0]], y[20 + k:195 + k])[0, 1] for k in range(5)]))
     assert best_lag(Smoothing()) == 0
     assert best_lag(Smoothing(brows=(1.0, 1.5))) >= 1
+
+
+def test_the_command_lines_smoothing_defaults_are_smoothings():
+    """retarget's --smooth-brows / --smooth-mouth help and defaults are `Smoothing`'s own
+    (temporal.channel_smoothing), not a copy that could drift from them."""
+    from streamface.cli import build_parser
+    from streamface.temporal.channel_smoothing import as_flag
+    ap = build_parser()
+    args = ap.parse_args(["retarget", "x", "--out", "null"])
+    assert args.smooth_mouth == Smoothing().mouth and args.smooth_brows is None
+    helps = {a.dest: a.help for a in args.subparser._actions}
+    assert f"default: {as_flag(Smoothing().brows)};" in helps["smooth_brows"]
+    assert f"default: {as_flag(Smoothing().mouth)})" in helps["smooth_mouth"]
+    assert as_flag((1.0, 10.0)) == "1,10" and as_flag((0.5, 1.5)) == "0.5,1.5"

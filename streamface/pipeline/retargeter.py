@@ -25,6 +25,7 @@ from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
 from streamface.temporal.calibrate import HELD_PARTS, RAMP_GROWTH, NeutralCalibration
+from streamface.temporal.channel_smoothing import BROW_SMOOTHING, MOUTH_SMOOTHING
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.pose_ahead import POSE_AHEAD_FRAMES, PoseAhead
@@ -41,21 +42,11 @@ POSE_POINT_SOURCES = ("unfiltered", "filtered")
 NEUTRAL_FRAMES = ("head", "image")
 
 
-#: The brow channels' One Euro (min cutoff Hz, beta Hz per unit/s). Their points are filtered
-#: by the extractor already; the earlier (1.0, 1.5) put the delivered brows a further 1.5 frames
-#: behind the source (franck's target model against the observer: r 0.62 / 0.43 in time, 0.70 /
-#: 0.52 three frames on). Replayed, delivered brows r (1.0, 1.5) -> (1.0, 10.0): franck 0.69 / 0.51
-#: -> 0.72 / 0.54, cap12 0.78 / 0.78 -> 0.78 / 0.79, cap13 0.89 / 0.88 -> 0.90 / 0.89; their
-#: jitter at rest about the observer's reading of the source's (docs/fidelity.md, "The brows'
-#: neutral held, their lag").
-BROW_SMOOTHING = (1.0, 10.0)
-
-
 @dataclass
 class Smoothing:
     """One Euro settings (min_cutoff Hz, beta Hz per unit/s) per channel group; None = off."""
     brows: tuple[float, float] | None = BROW_SMOOTHING
-    mouth: tuple[float, float] | None = (1.5, 1.5)
+    mouth: tuple[float, float] | None = MOUTH_SMOOTHING
     eyes: tuple[float, float] | None = None          # the EAR drives the lids: crisp blinks
 
     def filter(self) -> OneEuro | None:
