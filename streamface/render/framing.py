@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-FRAMINGS = ("face", "photo")
 FACE_WIDTH_EYES = 1.0 / 0.30
 CENTER_BELOW_EYES = 0.30
 
