@@ -252,15 +252,12 @@ class BlinkTracker:
         return c, np.array([e.blinking for e in self.eyes])
 
 
-def blink_events(per_eye: tuple[list[BlinkEvent], list[BlinkEvent]], both: bool = True) -> list[BlinkEvent]:
-    """Blinks of both eyes (`both`: events of the two eyes that overlap, merged) or
-    winks and blinks alike (any eye's event, overlapping ones merged)."""
+def blink_events(per_eye: tuple[list[BlinkEvent], list[BlinkEvent]]) -> list[BlinkEvent]:
+    """Blinks of both eyes: the events of the two eyes (right, left) that overlap, each
+    pair as one event from the earlier start to the later end, overlapping ones merged."""
     right, left = per_eye
-    if both:
-        pairs = [BlinkEvent(min(a.start_s, b.start_s), max(a.end_s, b.end_s))
-                 for a in right for b in left if a.start_s <= b.end_s and b.start_s <= a.end_s]
-    else:
-        pairs = list(right) + list(left)
+    pairs = [BlinkEvent(min(a.start_s, b.start_s), max(a.end_s, b.end_s))
+             for a in right for b in left if a.start_s <= b.end_s and b.start_s <= a.end_s]
     merged: list[BlinkEvent] = []
     for e in sorted(pairs, key=lambda e: e.start_s):
         if merged and e.start_s <= merged[-1].end_s:
