@@ -56,23 +56,21 @@ def quaternion_xyzw(rotation: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
-def head_bone(rotation: np.ndarray | None = None, position=None) -> tuple[float, ...]:
-    """The Head bone's 7 floats (position x y z, quaternion x y z w) in Unity's frame.
+def head_bone(rotation: np.ndarray | None = None) -> tuple[float, ...]:
+    """The Head bone's 7 floats (position x y z, always 0: streamface sends no head
+    offset; quaternion x y z w) in Unity's frame.
 
     Parameters
     ----------
     rotation : (3, 3) head rotation in streamface's model frame, or None (identity)
-    position : (3,) head offset in metres in streamface's frame, or None (0)
     """
-    pos = np.zeros(3) if position is None else np.asarray(position, float) * [-1.0, 1.0, 1.0]
     if rotation is None:
-        return tuple(float(v) for v in pos) + IDENTITY[3:]
+        return IDENTITY
     x, y, z, w = quaternion_xyzw(rotation)
-    return tuple(float(v) for v in (*pos, x, -y, -z, w))       # mirrored x: (x, y, z) -> (x, -y, -z)
+    return tuple(float(v) for v in (0.0, 0.0, 0.0, x, -y, -z, w))       # mirrored x: (x, y, z) -> (x, -y, -z)
 
 
-def frame_bundle(t: float, params: np.ndarray, blinking=(False, False), head_rotation=None,
-                 head_position=None) -> bytes:
+def frame_bundle(t: float, params: np.ndarray, blinking=(False, False), head_rotation=None) -> bytes:
     """One frame's VMC bundle (see the module table).
 
     Parameters
@@ -80,11 +78,11 @@ def frame_bundle(t: float, params: np.ndarray, blinking=(False, False), head_rot
     t : seconds since the stream started
     params : (22,) muscle parameters
     blinking : (2,) bool, the subject's (right, left) eye blinking
-    head_rotation, head_position : the head pose, as in `head_bone` (None: identity)
+    head_rotation : the head's rotation, as in `head_bone` (None: identity)
     """
     msgs = [message("/VMC/Ext/OK", 1), message("/VMC/Ext/T", float(t)),
             message("/VMC/Ext/Root/Pos", "root", *IDENTITY),
-            message("/VMC/Ext/Bone/Pos", "Head", *head_bone(head_rotation, head_position))]
+            message("/VMC/Ext/Bone/Pos", "Head", *head_bone(head_rotation))]
     msgs += [message("/VMC/Ext/Blend/Val", name, float(v)) for name, v in blendshapes(params, blinking).items()]
     msgs.append(message("/VMC/Ext/Blend/Apply"))
     return bundle(msgs)
@@ -109,10 +107,9 @@ class VmcSender:
         self.send_errors = 0
         self.last_error = ""
 
-    def send(self, t: float, params: np.ndarray, blinking=(False, False), head_rotation=None,
-             head_position=None) -> bool:
+    def send(self, t: float, params: np.ndarray, blinking=(False, False), head_rotation=None) -> bool:
         """Send one frame; returns whether the datagram left (False: counted, not raised)."""
-        packet = frame_bundle(t, params, blinking, head_rotation, head_position)
+        packet = frame_bundle(t, params, blinking, head_rotation)
         try:
             self._sock.sendto(packet, self.address)
         except OSError as e:
