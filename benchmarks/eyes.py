@@ -1,7 +1,7 @@
 """The eyes over whole clips: openness, closures and blinks against the references.
 
     python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob] [--series DIR]
-                              [--no-pair-eyes]
+                              [--no-pair-eyes] [--register-lids]
 
 Per clip, over every frame: our eye aspect ratio against the reference's (Pearson r
 per eye, found frames): the extractor's, and as the blink tracker reads the two eyes
@@ -52,12 +52,12 @@ def match(ours: list[tuple[int, int]], theirs: list[tuple[int, int]], slack: int
     return {"n_ours": len(ours), "n_theirs": len(theirs), "precision": p, "recall": r, "f1": f1}
 
 
-def track(name: str, lids: str, pair: bool = True) -> dict:
+def track(name: str, lids: str, pair: bool = True, register: bool = False) -> dict:
     """Run the extractor and the blink tracker over a whole clip."""
     ref = D.reference(name)
     fps = float(ref["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(name)))
-    ex, bt = Extractor(lids=lids), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
+    ex, bt = Extractor(lids=lids, register_lids=register), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
     ear, flag, paired = [], [], []
     while True:
         ok, frame = cap.read()
@@ -79,8 +79,8 @@ def closed_share(ear: np.ndarray) -> float:
     return float((ear < 0.6 * np.nanmedian(ear, axis=0)).sum() / max(ok.sum(), 1))
 
 
-def score(name: str, lids: str, series: Path | None = None, pair: bool = True) -> dict:
-    tr = track(name, lids, pair)
+def score(name: str, lids: str, series: Path | None = None, pair: bool = True, register: bool = False) -> dict:
+    tr = track(name, lids, pair, register)
     ear, ref = tr["ear"], tr["ref"]
     n = len(ear)
     r_ear = ref["ear"][:n]
@@ -109,6 +109,8 @@ def main(argv=None) -> int:
     ap.add_argument("--lids", default="window", choices=("window", "blob"))
     ap.add_argument("--series", default=None, help="write each clip's per-frame series to this folder")
     ap.add_argument("--no-pair-eyes", action="store_true", help="the blink tracker reads each eye on its own")
+    ap.add_argument("--register-lids", action="store_true",
+                    help="an open eye's lid edges from its registered window (`eyes.REGISTER_LIDS`)")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"shared data not found under {D.DATA}", file=sys.stderr)
@@ -118,7 +120,7 @@ def main(argv=None) -> int:
           "| vs human labels P / R / F1 |")
     print("|---|---|---|---|---|---|---|---|")
     for name in args.clips.split(","):
-        r = score(name, args.lids, Path(args.series) if args.series else None, not args.no_pair_eyes)
+        r = score(name, args.lids, Path(args.series) if args.series else None, not args.no_pair_eyes, args.register_lids)
         v = r["vs_ref"]
         h = r.get("vs_human")
         human = f"{h['precision']:.2f} / {h['recall']:.2f} / {h['f1']:.2f}" if h else ""

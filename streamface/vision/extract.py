@@ -98,7 +98,8 @@ class Extractor:
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END,
-                 brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
+                 brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
+                 register_lids: bool = eyes.REGISTER_LIDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -125,7 +126,8 @@ class Extractor:
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
         line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
         False: of the whole side's darkest. brow_window: the brow tracker's profile rows (above, below) the mean
-        brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
+        brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`). register_lids: an open eye's
+        lid edges from its window registered to its template (`lid_register`, off by default)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -143,7 +145,7 @@ class Extractor:
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
-        self._eyes = eyes.EyeOpenness() if lids == "window" else None
+        self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -179,6 +181,8 @@ class Extractor:
             self._brows.reset()
         if self._eyes is not None:
             self._eyes.hold.reset()
+            if self._eyes.register is not None:
+                self._eyes.register.reset()
 
     # ------------------------------------------------------------------ frame
     def process(self, frame: np.ndarray, t: float | None = None) -> FacePoints:

@@ -31,6 +31,8 @@ from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
+from streamface.vision.eye_openness import BAND_FLOOR, BLEND, MAX_OPENNESS, SHAPE_MARGIN, measures, openness  # noqa: F401
+from streamface.vision.lid_register import LidRegister
 from streamface.vision.median import median_of
 from streamface.vision.numpy_exact import interp2
 from streamface.vision.parts import MEAN_UV, S, _idx, _window
@@ -179,21 +181,10 @@ _MEAN_LID_GAPS = {tuple(eye_names(side)): _mean_lid_gaps(eye_names(side)) for si
 WINDOW_SCALE = 100.0          # pixels per model unit (outer-eye-corner distance) in an eye window
 WINDOW_HALF = (0.22, 0.20)    # half width, half height of a window, model units
 EYE_CENTRES = {"r": -0.346, "l": 0.346}   # window centres on the eye line, model x
-#: A closed eye's dark band (its lash line and shadow) against the open eye's: the band's
-#: height is mapped to openness 0 at BAND_FLOOR times the open level and 1 at the open level.
-BAND_FLOOR = 0.5
-#: The lid edges give the openness while the band says at least BLEND[1] open, the band
-#: below BLEND[0], a mix in between.
-BLEND = (0.3, 0.7)
 #: Lid margin gap of an open eye per unit of its edge distance (the edges lie outside the
 #: margins): 0.72-0.75 on franck.mp4, cap12 and cap13 by the reference's EAR, raised to
 #: 0.80 as the reference's gaps exceeded ours by a median 10% over the 14 shared clips.
 GAP_PER_EDGE = 0.80
-MAX_OPENNESS = 1.8
-#: The band's height over the dark width caps the openness only once it falls below this
-#: share of its open level: the dark width flips between the iris alone and the whole
-#: eye (25 and 31 px on the shaded model, 13 and 30 on cap13) while the eye stays open.
-SHAPE_MARGIN = 0.9
 #: The lids' columns lie between the found corners and the mean eye's (equal shares):
 #: a corner found in a shadow drags them less (brbk7n's right outer corner).
 LID_X_FROM_CORNERS = 0.5
@@ -214,6 +205,10 @@ BAND_ROW = 0.45
 #: skin between a shut eye's lash line and crease (the tall box alone filled it in:
 #: franck's shut right eye at frames 165-166 read 0.8 open).
 SPECK_BOX = (5, 3)
+#: Whether an open eye's lid edges come from its window registered to its own template
+#: (`lid_register`): on GRID's clips (still heads, a jittering tracked face) its EAR
+#: follows the reference's better, on the webcam clips and franck worse (docs/extraction.md).
+REGISTER_LIDS = False
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -249,47 +244,17 @@ def without_specks(win: np.ndarray) -> np.ndarray:
     return max_of_openings(win, *SPECK_BOX)
 
 
-def openness(rows: np.ndarray, levels: np.ndarray) -> float:
-    """How open an eye is (1: this subject's open eye, 0: closed).
-
-    Parameters
-    ----------
-    rows : (5,) array or sequence of float
-        The kernel's measures of one eye window (`_eye_kernels.eye_opening`).
-    levels : (3,) array or sequence of float
-        This subject's open-eye band height, edge distance and band height over dark
-        width (`shape`).
-
-    Returns
-    -------
-    The lesser of two readings: the lid edges' distance while the band says the eye
-    is open, the band's height as it closes (a mix in between); and the dark region's
-    height over its width, once under SHAPE_MARGIN of its open level (a downcast or
-    closed lid's crescent is long and low).
-    """
-    band, edges, shape = measures(rows)
-    band_open, edges_open, shape_open = levels
-    b = (band - BAND_FLOOR * band_open) / max((1.0 - BAND_FLOOR) * band_open, 1e-6)
-    w = min(max((b - BLEND[0]) / (BLEND[1] - BLEND[0]), 0.0), 1.0)
-    v = w * edges / max(edges_open, 1e-6) + (1.0 - w) * b
-    v = min(v, shape / max(SHAPE_MARGIN * shape_open, 1e-6))
-    return min(max(v, 0.0), MAX_OPENNESS)
-
-
-def measures(rows: np.ndarray) -> tuple[float, float, float]:
-    """(band height, edge distance, band height / dark width) from the kernel's rows."""
-    top, bottom, up, down, width = rows
-    return bottom - top, down - up, (bottom - top) / max(width, 1.0)
-
-
 class EyeOpenness:
     """Both eyes' openness from their eye windows, adapted to the subject: each eye's
     open levels are running medians of its measures while it is open."""
 
-    def __init__(self, follow: bool = True, clear_specks: bool = True, both_open: bool = True) -> None:
+    def __init__(self, follow: bool = True, clear_specks: bool = True, both_open: bool = True,
+                 register: bool | None = None) -> None:
         """follow: each window follows its eye's height (False: centred on the eye line,
         as before); clear_specks: the window's catchlights are cleared (`SPECK_BOX`);
-        both_open: see `eye_levels.teaches` (False: each eye's own reading alone, as before)."""
+        both_open: see `eye_levels.teaches` (False: each eye's own reading alone, as before);
+        register: an open eye's lid edges from its window registered to its template
+        (`lid_register`; False: the window kernel's edges alone, as before; None: REGISTER_LIDS)."""
         self.clear_specks = clear_specks
         self.levels = {side: [OpenLevel() for _ in range(3)] for side in "rl"}
         self.widths = {side: OpenLevel() for side in "rl"}    # each eye's corner distance, model units
@@ -299,6 +264,9 @@ class EyeOpenness:
         self.both_open = both_open
         self.pending: dict = {side: None for side in "rl"}   # each eye's last measures and openness
         self._rows = np.zeros(5)
+        self.shape_cap_registered = False     # the shape's cap on a registered reading (`openness`)
+        on = REGISTER_LIDS if register is None else register
+        self.register = LidRegister(without_specks if clear_specks else np.asarray) if on else None
 
     def measure_eye(self, bgr: np.ndarray, sim: Similarity, side: str,
                     learn: bool = True) -> tuple[float, float, float]:
@@ -316,6 +284,15 @@ class EyeOpenness:
         lv = self.levels[side]
         levels = [x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)]
         v = openness(rows, levels)
+        if self.register is not None:
+            band_open = openness(rows, levels, False) > BLEND[1]        # the dark shape's cap aside
+            fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open)
+            if band_open and math.isfinite(fine) and fine > 0:
+                rows[3] = rows[2] + fine
+                self._rows[3] = rows[3]
+                m = measures(rows)
+                levels = [x.value() if x.level is not None or x.first else mi for x, mi in zip(lv, m)]
+                v = openness(rows, levels, self.shape_cap_registered)
         self.pending[side] = (m, v)
         if learn:
             self.learn_levels(side, True)
