@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from streamface.vision import _lid_register_reference as R
-from streamface.vision._lid_register_kernels import register_step
-from streamface.vision.lid_register import LidRegister, unshifted
+from streamface.vision._lid_register_kernels import learn_template, normal_matrix, register_step
+from streamface.vision.lid_register import LidRegister, gray_window, moved
 
 
 def frame(lower_shift: float = 0.0, size: int = 200) -> np.ndarray:
@@ -32,9 +32,12 @@ def window_map(dx: float = 0.0, dy: float = 0.0, turn_deg: float = 0.0) -> np.nd
     return np.array([[c, -s, x0], [s, c, y0]])
 
 
-def first_window(reg: LidRegister, bgr: np.ndarray, m: np.ndarray) -> np.ndarray:
-    from streamface.vision.lid_register import gray_window
-    return gray_window(bgr, m, (44, 40))
+def test_moved_is_the_window_turned_and_shifted():
+    m = window_map(0.7, -0.4, 3.0)
+    turned = moved(m, np.array([1.0, -2.0, math.radians(10.0), 0.0, 0.0]), 40, 44)
+    direct = window_map(0.7 + 0.8 * 1.0 * math.cos(math.radians(3)) + 0.8 * 2.0 * math.sin(math.radians(3)),
+                        -0.4 + 0.8 * 1.0 * math.sin(math.radians(3)) - 0.8 * 2.0 * math.cos(math.radians(3)), 13.0)
+    np.testing.assert_allclose(turned, direct, atol=1e-9)
 
 
 def test_kernel_matches_its_oracle():
@@ -44,7 +47,9 @@ def test_kernel_matches_its_oracle():
         cur = (np.roll(tpl, 1, axis=0) + rng.normal(0, 1, tpl.shape)).astype(np.float32)
         p0 = rng.normal(0, 0.5, 5)
         p1, p2 = p0.copy(), p0.copy()
-        register_step(cur, tpl, 13, 25, 3, 12, 33, p1)
+        chol = np.zeros((5, 5))
+        normal_matrix(tpl, 13, 25, 3, 12, 33, chol)
+        register_step(cur, tpl, 13, 25, 3, 12, 33, chol, p1)
         R.register_step(cur, tpl, 13, 25, 3, 12, 33, p2)
         np.testing.assert_allclose(p1, p2, rtol=1e-7, atol=1e-9)
 
@@ -53,14 +58,14 @@ def test_a_subpixel_opening_is_read_through_a_jittering_window():
     reg = LidRegister(np.asarray, rate=0.0)
     still = frame()
     m0 = window_map()
-    assert math.isnan(reg.edges(still, m0, "r", first_window(reg, still, m0), True))    # the template
+    assert math.isnan(reg.edges(still, m0, "r", gray_window(still, m0, (44, 40)), True))    # the template
     readings = {}
     for shift in (0.0, 0.4):
         bgr = frame(shift)
         got = []
         for dx, dy, turn in ((1.2, -0.8, 1.5), (-1.0, 1.3, -2.0), (0.4, 0.9, 0.5)):
             m = window_map(dx, dy, turn)
-            got.append(reg.edges(bgr, m, "r", first_window(reg, bgr, m), False))
+            got.append(reg.edges(bgr, m, "r", gray_window(bgr, m, (44, 40)), False))
         readings[shift] = np.array(got)
     base = readings[0.0]
     assert np.all(np.isfinite(base))
@@ -73,13 +78,23 @@ def test_a_large_shift_is_left_to_the_window_kernel():
     reg = LidRegister(np.asarray, rate=0.0)
     m = window_map()
     still = frame()
-    reg.edges(still, m, "r", first_window(reg, still, m), True)
+    reg.edges(still, m, "r", gray_window(still, m, (44, 40)), True)
     far = window_map(0.0, 0.0, 12.0)       # a turn past MAX_TURN: not the same eye's window
-    assert math.isnan(reg.edges(still, far, "r", first_window(reg, still, far), False))
+    assert math.isnan(reg.edges(still, far, "r", gray_window(still, far, (44, 40)), False))
 
 
 def test_unshifted_moves_a_band_back():
     win = np.tile(np.arange(40.0)[:, None], (1, 44))
-    out = unshifted(win, 13, 25, 3, 12, 33, 0.5, -0.25)
+    out = R.unshifted(win, 13, 25, 3, 12, 33, 0.5, -0.25)
     assert out[13, 20] == pytest.approx(13.5) and out[25, 20] == pytest.approx(24.75)
     assert out[13, 5] == 13.0 and out[19, 20] == 19.0
+
+
+def test_learn_template_matches_its_oracle():
+    rng = np.random.default_rng(5)
+    tpl = rng.normal(100, 20, (40, 44))
+    cur = rng.normal(100, 20, (40, 44)).astype(np.float32)
+    a, b = tpl.copy(), tpl.copy()
+    learn_template(a, cur, 13, 18, 3, 12, 33, 0.4, -0.7, 0.05)         # the bands overlap: the upper's rows win
+    R.learn_template(b, cur, 13, 18, 3, 12, 33, 0.4, -0.7, 0.05)
+    np.testing.assert_allclose(a, b, rtol=1e-6)

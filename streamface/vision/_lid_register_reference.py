@@ -1,4 +1,5 @@
-"""Plain NumPy version of `_lid_register_kernels.register_step` (its test oracle)."""
+"""Plain NumPy versions of `_lid_register_kernels.register_step` (it forms and solves the
+normal equations itself) and `learn_template` (their test oracles)."""
 from __future__ import annotations
 
 import numpy as np
@@ -24,3 +25,26 @@ def register_step(cur: np.ndarray, tpl: np.ndarray, up: int, down: int, half: in
     x = np.linalg.solve(a.T @ a + 1e-9 * np.eye(5), a.T @ e)
     p[:3] -= x[:3]
     p[3:] = -x[3:]
+
+
+def learn_template(tpl: np.ndarray, cur: np.ndarray, up: int, down: int, half: int, c0: int, c1: int,
+                   d_up: float, d_low: float, rate: float) -> None:
+    """See the kernel: tpl updated in place."""
+    tpl += rate * (unshifted(cur, up, down, half, c0, c1, d_up, d_low) - tpl)
+
+
+def unshifted(win: np.ndarray, up: int, down: int, half: int, c0: int, c1: int, d_up: float, d_low: float) -> np.ndarray:
+    """The registered window (H, W) with its lid bands moved back by their shifts (rows
+    up +- half by d_up, down +- half by d_low, columns c0..c1-1; linear along the rows),
+    so the template keeps its lids where they were. A new array."""
+    out = np.array(win, np.float64)
+    h = out.shape[0]
+    taken = set()
+    for mid, d in ((up, d_up), (down, d_low)):
+        rows = np.array([r for r in range(max(mid - half, 0), min(mid + half + 1, h)) if r not in taken], int)
+        taken.update(rows.tolist())
+        y = np.clip(rows + d, 0, h - 1.001)
+        y0 = np.floor(y).astype(int)
+        f = (y - y0)[:, None]
+        out[rows, c0:c1] = win[y0, c0:c1] * (1 - f) + win[y0 + 1, c0:c1] * f
+    return out

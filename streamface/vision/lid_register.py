@@ -20,7 +20,7 @@ import cv2
 import numpy as np
 
 from streamface.vision._eye_kernels import eye_opening
-from streamface.vision._lid_register_kernels import register_step
+from streamface.vision._lid_register_kernels import learn_template, normal_matrix, register_step
 
 #: Gauss-Newton steps per frame (each one warp of the window and one solve).
 ITERATIONS = 4
@@ -34,35 +34,27 @@ TEMPLATE_RATE = 0.02
 #: the window kernel's reading stands.
 MAX_SHIFT = 2.0
 MAX_TURN = 0.1
+#: The template's lid edges are read again (the window kernel) every this many open frames.
+READ_EVERY = 5
+#: The template learns the registered window with its lid bands read back by their shifts,
+#: so it keeps its lids where they were (False: as they are).
 UNSHIFT = True
 
 
-def unshifted(win: np.ndarray, up: int, down: int, half: int, c0: int, c1: int, d_up: float, d_low: float) -> np.ndarray:
-    """The registered window (H, W) with its lid bands moved back by their shifts (rows
-    up +- half by d_up, down +- half by d_low, columns c0..c1-1; linear along the rows),
-    so the template keeps its lids where they were. A new array."""
-    out = np.array(win, np.float64)
-    h = out.shape[0]
-    for mid, d in ((up, d_up), (down, d_low)):
-        rows = np.arange(max(mid - half, 0), min(mid + half + 1, h))
-        y = np.clip(rows + d, 0, h - 1.001)
-        y0 = np.floor(y).astype(int)
-        f = (y - y0)[:, None]
-        out[rows, c0:c1] = win[y0, c0:c1] * (1 - f) + win[y0 + 1, c0:c1] * f
-    return out
-
-
-def _turned(m: np.ndarray, p: np.ndarray, h: int, w: int) -> np.ndarray:
-    """The window -> image map (2, 3) `m` composed with a turn p[2] (radians) about the
-    window's centre and a shift (p[0], p[1]) window pixels."""
+def moved(m: np.ndarray, p: np.ndarray, h: int, w: int) -> np.ndarray:
+    """The window -> image map (2, 3) `m` composed with the window's motion p[:3]: a shift
+    (p[0], p[1]) window pixels and a turn p[2] (radians) about the centre of an (h, w) window."""
+    (a, b, e), (c, d, f) = m.tolist()
     cy, cx = 0.5 * (h - 1), 0.5 * (w - 1)
-    c, s = math.cos(p[2]), math.sin(p[2])
-    r = np.array([[c, -s, cx - c * cx + s * cy + p[0]], [s, c, cy - s * cx - c * cy + p[1]], [0.0, 0.0, 1.0]])
-    return (np.vstack([m, [0.0, 0.0, 1.0]]) @ r)[:2]
+    co, si = math.cos(p[2]), math.sin(p[2])
+    tx, ty = cx - co * cx + si * cy + p[0], cy - si * cx - co * cy + p[1]
+    return np.array([[a * co + b * si, -a * si + b * co, a * tx + b * ty + e],
+                     [c * co + d * si, -c * si + d * co, c * tx + d * ty + f]])
 
 
 def gray_window(bgr: np.ndarray, m: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """The window (H, W) float32 gray levels sampled from `bgr` by the window -> image map m (2, 3)."""
+    """The window (H, W) float32 gray levels sampled from `bgr` by the window -> image map m
+    (2, 3), as `eyes.eye_window` samples it; size (W, H)."""
     patch = cv2.warpAffine(bgr, m, size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
     return cv2.cvtColor(patch, cv2.COLOR_BGR2GRAY).astype(np.float32)
 
@@ -80,11 +72,14 @@ class LidRegister:
         self.template: dict = {}        # side -> (H, W) float64 template
         self.template_rows: dict = {}   # side -> (5,) the window kernel's rows of the template
         self._rows = np.zeros(5)
+        self._chol = np.zeros((5, 5))
+        self._reads: dict = {}          # side -> template reads so far (`_read`)
 
     def reset(self) -> None:
         """Forget the templates (a new face)."""
         self.template.clear()
         self.template_rows.clear()
+        self._reads.clear()
 
     def edges(self, bgr: np.ndarray, m: np.ndarray, side: str, win: np.ndarray, is_open: bool) -> float:
         """The lid edges' distance (window pixels) of eye `side` this frame, NaN where
@@ -92,38 +87,41 @@ class LidRegister:
 
         Parameters
         ----------
-        bgr : the frame; m : (2, 3) the eye window -> image map (`eyes.window_matrix`).
-        win : (H, W) float32 this frame's window as sampled by m (its first template).
+        bgr : the frame (h, w, 3) uint8; m : (2, 3) the eye window -> image map (`eyes.window_matrix`).
+        win : (H, W) float32 the window sampled by m (`eyes.eye_window`; the first step's).
         is_open : whether the window kernel reads the eye open (only then the template learns).
         """
         t = self.template.get(side)
         if t is None:
             if is_open:
-                self._learn(side, np.asarray(win, np.float64))
+                self.template[side] = np.array(win, np.float64)
+                self._reads[side] = 0
+                self._read(side)
             return float("nan")
         h, w = t.shape
         rows = self.template_rows[side]
         c0, c1 = int(w * (0.5 - BAND_COLS)), int(w * (0.5 + BAND_COLS)) + 1
         up, down = int(round(rows[2])), int(round(rows[3]))
         p = np.zeros(5)
+        normal_matrix(t, up, down, BAND_HALF, c0, c1, self._chol)
         cur = win
         for k in range(self.iterations):
             if k:
-                cur = gray_window(bgr, _turned(m, p, h, w), (w, h))
-            register_step(cur, t, up, down, BAND_HALF, c0, c1, p)
+                cur = gray_window(bgr, moved(m, p, h, w), (w, h))
+            register_step(cur, t, up, down, BAND_HALF, c0, c1, self._chol, p)
         if not (abs(p[3]) < MAX_SHIFT and abs(p[4]) < MAX_SHIFT and abs(p[2]) < MAX_TURN):
             return float("nan")
         if is_open:
-            reg = gray_window(bgr, _turned(m, p, h, w), (w, h))
-            if self.unshift:
-                reg = unshifted(reg, up, down, BAND_HALF, c0, c1, p[3], p[4])
-            self._learn(side, reg)
+            d_up, d_low = (p[3], p[4]) if self.unshift else (0.0, 0.0)
+            learn_template(t, gray_window(bgr, moved(m, p, h, w), (w, h)), up, down, BAND_HALF, c0, c1,
+                           d_up, d_low, self.rate)
+            self._read(side)
         return float(rows[3] - rows[2] + p[4] - p[3])
 
-    def _learn(self, side: str, win: np.ndarray) -> None:
-        """Move eye `side`'s template toward the registered window `win` and read it again."""
-        t = self.template.get(side)
-        t = np.array(win, np.float64) if t is None else t + self.rate * (win - t)
-        self.template[side] = t
-        eye_opening(self.clean(t.astype(np.float32)), self._rows)
-        self.template_rows[side] = self._rows.copy()
+    def _read(self, side: str) -> None:
+        """The window kernel's rows of eye `side`'s template, again every READ_EVERY calls."""
+        n = self._reads.get(side, 0)
+        self._reads[side] = n + 1
+        if n % READ_EVERY == 0:
+            eye_opening(self.clean(self.template[side].astype(np.float32)), self._rows)
+            self.template_rows[side] = self._rows.copy()
