@@ -286,7 +286,8 @@ class EyeOpenness:
         v = openness(rows, levels)
         if self.register is not None:
             band_open = openness(rows, levels, False) > BLEND[1]        # the dark shape's cap aside
-            fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open)
+            fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open,
+                                       dy * WINDOW_SCALE)
             if band_open and math.isfinite(fine) and fine > 0:
                 rows[3] = rows[2] + fine
                 self._rows[3] = rows[3]

@@ -34,6 +34,9 @@ TEMPLATE_RATE = 0.02
 #: the window kernel's reading stands.
 MAX_SHIFT = 2.0
 MAX_TURN = 0.1
+#: Nor is one whose last step still moved the window or a lid by this much (window pixels):
+#: the registration has not settled.
+CONVERGED = 0.1
 #: The template's lid edges are read again (the window kernel) every this many open frames.
 READ_EVERY = 5
 #: The template learns the registered window with its lid bands read back by their shifts,
@@ -74,6 +77,7 @@ class LidRegister:
         self._rows = np.zeros(5)
         self._chol = np.zeros((5, 5))
         self._reads: dict = {}          # side -> template reads so far (`_read`)
+        self._lift: dict = {}           # side -> the template window's lift (`edges`)
 
     def reset(self) -> None:
         """Forget the templates (a new face)."""
@@ -81,20 +85,25 @@ class LidRegister:
         self.template_rows.clear()
         self._reads.clear()
 
-    def edges(self, bgr: np.ndarray, m: np.ndarray, side: str, win: np.ndarray, is_open: bool) -> float:
+    def edges(self, bgr: np.ndarray, m: np.ndarray, side: str, win: np.ndarray, is_open: bool,
+              lift: float = 0.0) -> float:
         """The lid edges' distance (window pixels) of eye `side` this frame, NaN where
-        the registration does not stand (no template yet, or a shift past MAX_SHIFT).
+        the registration does not stand (no template yet, a shift past MAX_SHIFT or a
+        turn past MAX_TURN, or not settled within the steps: CONVERGED).
 
         Parameters
         ----------
         bgr : the frame (h, w, 3) uint8; m : (2, 3) the eye window -> image map (`eyes.window_matrix`).
         win : (H, W) float32 the window sampled by m (`eyes.eye_window`; the first step's).
         is_open : whether the window kernel reads the eye open (only then the template learns).
+        lift : how far the window sits above the eye line (window pixels; `EyeOpenness`'s
+            windows follow their eyes): the registration starts from the template's height.
         """
         t = self.template.get(side)
         if t is None:
             if is_open:
                 self.template[side] = np.array(win, np.float64)
+                self._lift[side] = lift
                 self._reads[side] = 0
                 self._read(side)
             return float("nan")
@@ -103,13 +112,16 @@ class LidRegister:
         c0, c1 = int(w * (0.5 - BAND_COLS)), int(w * (0.5 + BAND_COLS)) + 1
         up, down = int(round(rows[2])), int(round(rows[3]))
         p = np.zeros(5)
+        p[1] = lift - self._lift[side]            # the template's rows in this window
         normal_matrix(t, up, down, BAND_HALF, c0, c1, self._chol)
         cur = win
         for k in range(self.iterations):
-            if k:
+            if k or p[1] != 0.0:
                 cur = gray_window(bgr, moved(m, p, h, w), (w, h))
+            last = p.tolist()
             register_step(cur, t, up, down, BAND_HALF, c0, c1, self._chol, p)
-        if not (abs(p[3]) < MAX_SHIFT and abs(p[4]) < MAX_SHIFT and abs(p[2]) < MAX_TURN):
+        step = max(abs(p[0] - last[0]), abs(p[1] - last[1]), abs(p[3] - last[3]), abs(p[4] - last[4]))
+        if not (abs(p[3]) < MAX_SHIFT and abs(p[4]) < MAX_SHIFT and abs(p[2]) < MAX_TURN and step < CONVERGED):
             return float("nan")
         if is_open:
             d_up, d_low = (p[3], p[4]) if self.unshift else (0.0, 0.0)
