@@ -98,3 +98,25 @@ def test_learn_template_matches_its_oracle():
     learn_template(a, cur, 13, 18, 3, 12, 33, 0.4, -0.7, 0.05)         # the bands overlap: the upper's rows win
     R.learn_template(b, cur, 13, 18, 3, 12, 33, 0.4, -0.7, 0.05)
     np.testing.assert_allclose(a, b, rtol=1e-6)
+
+
+def test_a_still_eye_in_a_jittering_window_reads_steadier_registered():
+    """The tracked face's similarity jitters by a pixel or two and a degree or two (as
+    on GRID's clips) over a still eye: the registered edges keep its openness steadier
+    than the window kernel's alone; a half-closed eye still reads half closed."""
+    from test_eyes import _face_with_eye
+    from streamface.vision import eyes
+    from streamface.vision.shape import Similarity
+    rng = np.random.default_rng(1)
+    reads = {True: [], False: []}
+    readers = {on: eyes.EyeOpenness(register=on) for on in (True, False)}
+    for k in range(60):
+        bgr, sim = _face_with_eye(11.0, 0.0, seed=k)
+        dx, dy, turn = rng.normal(0, 1.0), rng.normal(0, 1.0), rng.normal(0, math.radians(1.5))
+        jittered = Similarity(sim.scale, turn, sim.tx + dx, sim.ty + dy)
+        for on, eo in readers.items():
+            reads[on].append(eo.measure_eye(bgr, jittered, "r")[0])
+    spread = {on: np.std(reads[on][30:]) for on in reads}
+    assert spread[True] < 0.7 * spread[False], spread
+    half = {on: eo.measure_eye(*_face_with_eye(5.0, 0.0, seed=99), "r")[0] for on, eo in readers.items()}
+    assert half[True] < 0.75 and abs(half[True] - half[False]) < 0.1, half

@@ -209,6 +209,10 @@ SPECK_BOX = (5, 3)
 #: (`lid_register`): on GRID's clips (still heads, a jittering tracked face) its EAR
 #: follows the reference's better, on the webcam clips and franck worse (docs/extraction.md).
 REGISTER_LIDS = False
+#: The registered edges stand only within this share of the open edge level of the window
+#: kernel's: a lowered lid's larger shift is under-read by the registration's linear step
+#: (franck's glance down at frames 60-67 read open again three frames early, a blink).
+AGREE = 0.25
 #: Per frame the window's centre moves this share of the way to where the open eye's
 #: band middle would sit at BAND_ROW (a time constant of about 10 frames).
 CENTRE_RATE = 0.1
@@ -288,7 +292,7 @@ class EyeOpenness:
             band_open = openness(rows, levels, False) > BLEND[1]        # the dark shape's cap aside
             fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open,
                                        dy * WINDOW_SCALE)
-            if band_open and math.isfinite(fine) and fine > 0:
+            if band_open and math.isfinite(fine) and abs(fine - m[1]) < AGREE * levels[1]:
                 rows[3] = rows[2] + fine
                 self._rows[3] = rows[3]
                 m = measures(rows)

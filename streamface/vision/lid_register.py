@@ -32,7 +32,7 @@ BAND_COLS = 0.24
 TEMPLATE_RATE = 0.02
 #: A lid shift (window pixels) or turn (radians) past these is not an open eye's frame:
 #: the window kernel's reading stands.
-MAX_SHIFT = 2.0
+MAX_SHIFT = 1.0
 MAX_TURN = 0.1
 #: Nor is one whose last step still moved the window or a lid by this much (window pixels):
 #: the registration has not settled.
