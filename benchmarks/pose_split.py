@@ -16,7 +16,11 @@ cached there; nothing is re-rendered). Per run and angle, r / slope of:
 And the render's error (observed minus commanded) split by least squares: the share
 of its variance (R^2, adjusted for the regressors' count) explained by the other two commanded angles (the render's
 crosstalk) and by the 22 delivered parameters (an expression of the target read as
-head pose), with the r the total would have without each.
+head pose), with the r the total would have without each. Then the other two angles
+with their sizes (|yaw|: a turn read as a nod whichever way it turns, obama.jpg's
+0.14 degrees of pitch per degree of |yaw|), and the expression's share beyond them:
+a smile that comes with the turns (cap13's zygomatic_major_l, r 0.72 with |yaw|)
+counts in the expression's R^2 alone but not beyond the turns.
 """
 from __future__ import annotations
 
@@ -71,11 +75,19 @@ def split_run(source_deg: np.ndarray, output_deg: np.ndarray, commanded: np.ndar
         others = [k for k in range(3) if k != j]
         r2_x, fit_x = explained(err, C[:, others])
         r2_e, fit_e = explained(err, Q)
+        # the other angles either way round too (a turn read as a nod whichever way it
+        # turns), and the expression's share beyond what those explain
+        turns = np.c_[C[:, others], np.abs(C[:, others])]
+        r2_t, fit_t = explained(err, turns)
+        r2_b, fit_b = explained(err, np.c_[turns, Q])
         out[name] = {"est": r_slope(S[:, j], C[:, j]), "render": r_slope(C[:, j], O[:, j]),
                      "total": r_slope(S[:, j], O[:, j]), "render_err_sd": float(err.std()),
                      "crosstalk_r2": r2_x, "expression_r2": r2_e,
                      "total_r_without_crosstalk": r_slope(S[:, j], O[:, j] - fit_x)[0],
-                     "total_r_without_expression": r_slope(S[:, j], O[:, j] - fit_e)[0]}
+                     "total_r_without_expression": r_slope(S[:, j], O[:, j] - fit_e)[0],
+                     "turns_r2": r2_t, "expression_beyond_turns_r2": r2_b - r2_t,
+                     "total_r_without_turns": r_slope(S[:, j], O[:, j] - fit_t)[0],
+                     "total_r_without_both": r_slope(S[:, j], O[:, j] - fit_b)[0]}
     return out
 
 
@@ -106,7 +118,9 @@ def main(argv=None) -> int:
             print(f"  {ang:5s} {cells} | err sd {s['render_err_sd']:.2f} deg, "
                   f"crosstalk {s['crosstalk_r2']:.2f} -> {s['total_r_without_crosstalk']:.2f}, "
                   f"expression {s['expression_r2']:.2f} "
-                  f"-> {s['total_r_without_expression']:.2f}")
+                  f"-> {s['total_r_without_expression']:.2f}; turns either way {s['turns_r2']:.2f} -> "
+                  f"{s['total_r_without_turns']:.2f}, expression beyond them {s['expression_beyond_turns_r2']:.2f}, "
+                  f"both -> {s['total_r_without_both']:.2f}")
     if a.json:
         a.json.write_text(json.dumps(result, indent=1))
     return 0

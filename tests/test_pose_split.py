@@ -44,3 +44,16 @@ def test_frames_with_nan_are_left_out():
     s = pose_split.split_run(source, output, commanded, params)
     assert s["frames"] == 300 - 11
     assert s["roll"]["render"][0] > 0.999
+
+
+def test_a_turn_read_as_nod_either_way_is_not_counted_as_the_expression_that_comes_with_it():
+    source, commanded, params, rng = _series()
+    params[:, 0] = np.clip(np.abs(commanded[:, 0]) / 8 + rng.normal(0, 0.05, len(params)), 0, 1)  # a smile with turns
+    output = commanded + rng.normal(0, 0.05, commanded.shape)
+    output[:, 1] += 0.2 * np.abs(commanded[:, 0])                    # a turn either way read as a nod
+    s = pose_split.split_run(source, output, commanded, params)["pitch"]
+    assert s["expression_r2"] > 0.5                                 # the smile alone seems to explain it
+    assert s["turns_r2"] > 0.9 and s["expression_beyond_turns_r2"] < 0.05
+    assert s["crosstalk_r2"] < 0.1                                   # the turn's odd part alone does not
+    assert abs(s["total_r_without_turns"] - s["est"][0]) < 0.01
+    assert abs(s["total_r_without_both"] - s["est"][0]) < 0.01
