@@ -49,6 +49,7 @@ from streamface import params as P  # noqa: E402
 from streamface.model.deform import Deformer  # noqa: E402
 from streamface.pipeline.retargeter import Retargeter  # noqa: E402
 from streamface.solve.frame import FrameSolver  # noqa: E402
+from streamface.solve.head_size import SCALE, SCALES  # noqa: E402
 from streamface.points import POINT_NAMES, FacePoints, eye_aspect_ratio  # noqa: E402
 from streamface.solve.measures import MEASURES, agreement, expression_measures  # noqa: E402
 from streamface.solve.normalize import DegenerateFrame, mouth_model, normalize_points  # noqa: E402
@@ -104,7 +105,7 @@ def recording(log: list):
 
 
 def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
-           neutral_held: tuple[str, ...] = HELD_PARTS) -> dict:
+           neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
@@ -118,7 +119,7 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
     cap.release()
     image = np.zeros_like(frame)
     rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
-                    rest_gate=rest_gate, neutral_held=neutral_held)
+                    rest_gate=rest_gate, neutral_held=neutral_held, scale=scale)
     rt.extractor = StoredPoints(pts)
     log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
     raw = delivered.copy()
@@ -229,6 +230,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--work", required=True, help="a benchmarks/fidelity.py --work folder")
     ap.add_argument("--clips", default="franck,cap12_edit,cap13_edit2,swiz3n")
+    ap.add_argument("--scale", choices=SCALES, default=SCALE,
+                    help="the unit the solver measures the mouth in (solve.head_size.SCALES; eyes: the earlier way)")
     ap.add_argument("--methods", default="lsq,lsq-anchored,thesis")
     ap.add_argument("--replay-method", default="lsq", help="the Retargeter's own solver (its delivered parameters)")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
@@ -248,7 +251,7 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held)
+        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held, args.scale)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))

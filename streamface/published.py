@@ -10,7 +10,7 @@ it):
 - fitting (§3): the muscles' reach scaled by the pre-alignment (`REACH`), on the
   thesis's exclusive zones (one muscle per vertex);
 - the neutral: the plain median of the first second, kept (no `temporal.rest_gate`);
-- normalisation (§4.3): translation, roll and scale only; no head pose drawn;
+- normalisation (§4.3): translation, roll and scale (the outer eye corners') only; no head pose drawn;
 - parameters (eq. 4.1-4.4): the thesis solver, the lids from it (not from the EAR);
 - synthesis (§4.5): the deformed personal model drawn with its photo, without the
   later layers (teeth bands, the photo's shut eyes, lips and the skin around the
@@ -50,12 +50,13 @@ def published_target(target):
 
 def retargeter_options(published: bool) -> dict:
     """`Retargeter` keyword arguments that --published adds ({} without it): the
-    published extractor, reach, the lids from the solver instead of the EAR, and each eye's
-    blinks on its own."""
+    published extractor, reach, the lids from the solver instead of the EAR, each eye's
+    blinks on its own, and the whole face in units of the outer eye corners' distance."""
     if not published:
         return {}
     from streamface.vision.extract import Extractor
-    return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False, "pair_eyes": False}
+    return {"extractor": Extractor(**EXTRACTOR), "reach": REACH, "eyes_from_ear": False, "pair_eyes": False,
+            "scale": "eyes"}
 
 
 def load_published_target(photo):

@@ -21,6 +21,7 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
+from streamface.solve.head_size import SCALE, SCALES
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
@@ -129,7 +130,7 @@ class Retargeter:
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
-                 neutral_held: tuple[str, ...] = HELD_PARTS):
+                 neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -157,11 +158,16 @@ class Retargeter:
         pair_eyes: the two EARs read as one openness and a difference
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
-        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
+        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
+        scale: the unit the solver measures each frame's mouth in (`solve.head_size.SCALES`:
+        `SCALE` the head's size from its pose; "eyes" the outer eye corners', the earlier way)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
         self.rest_gate = rest_gate
+        if scale not in SCALES:
+            raise ValueError(f"scale must be one of {SCALES}, not {scale!r}")
+        self.scale = scale
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -203,7 +209,7 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral, reach=self.reach)
+                             pose_neutral_points=pose_neutral, reach=self.reach, scale=self.scale)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver

@@ -20,6 +20,7 @@ from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS, POINT_INDEX
+from streamface.solve.head_size import SCALE, HeadSize
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
 from streamface.solve.pose import HeadPose, head_tracker
 from streamface.solve.unrotate import unrotate
@@ -128,7 +129,8 @@ class FrameSolver:
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
-                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None):
+                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None,
+                 scale: str = SCALE):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -142,7 +144,9 @@ class FrameSolver:
         brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
         in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
         lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
-        `lips_within_thickness`); None (the default): the lips as found."""
+        `lips_within_thickness`); None (the default): the lips as found. scale: the unit each
+        frame's points are normalised by (`head_size.SCALES`; "eyes": §4.3's outer eye corners
+        alone, the earlier way)."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
@@ -154,6 +158,7 @@ class FrameSolver:
         pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
         self.head = head_tracker(pose_neutral, generic, frame_size, focal)
         self.normalise = normalise if self.head is not None else "2d"
+        self.size = HeadSize(pose_neutral, scale, self.head.neutral if self.head is not None else None)
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
             self.neutral_points = self._unrotated(self.neutral_points, self.head.neutral.seen.rotation)
@@ -190,10 +195,11 @@ class FrameSolver:
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
         t0 = time.perf_counter()
-        self.last_pose = self.head.estimate(points if pose_points is None else pose_points) \
-            if self.head is not None else None
+        seen = points if pose_points is None else pose_points
+        self.last_pose = self.head.estimate(seen) if self.head is not None else None
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
+        self.size.apply(q, seen, self.last_pose)          # (seen: the pixels the pose is of)
         if self.normalise == "3d" and self.last_pose is not None:
             return self._unrotated(q, self.last_pose.seen.rotation)
         return q
