@@ -13,6 +13,7 @@ import json
 from streamface import published as PUB
 from streamface.cli_types import parse_pair
 from streamface.pipeline.retargeter import Smoothing
+from streamface.solve.head_size import SCALE, SCALES
 from streamface.target import MOUTH_MODES, load_target
 from streamface.temporal.calibrate import HELD_PARTS
 from streamface.vision.extract import Extractor
@@ -37,6 +38,7 @@ PUBLISHED = {
     "no_eye_squeeze": True, "lower_teeth_taper": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
+    "scale": PUB.retargeter_options(True)["scale"],
 }
 
 
@@ -60,6 +62,9 @@ def add_options(ap) -> None:
     ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
                     help="the brow tracker's profile rows about the mean brow point, model units "
                          "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
+    ap.add_argument("--scale", choices=SCALES, default=SCALE,
+                    help="the unit the solver measures the mouth in (Retargeter's scale, solve.head_size; "
+                         "eyes: the outer eye corners', as before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -135,7 +140,7 @@ def photo_target(path, args):
 
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
-    neutral is re-estimated; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
+    neutral is re-estimated; --scale: the solver's unit; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
     on; --brow-window: its brow tracker's rows; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = {}
@@ -149,5 +154,5 @@ def retargeter_options(args) -> dict:
     chosen = {"neutral_frame": args.neutral_frame,
               "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
               "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,
-              "pair_eyes": not args.no_pair_eyes, **extra}
+              "pair_eyes": not args.no_pair_eyes, "scale": args.scale, **extra}
     return {**chosen, **PUB.retargeter_kwargs()} if args.published else chosen

@@ -57,7 +57,7 @@ def test_published_switches_draw_and_solve_as_streamface_published():
         {k: v for k, v in pub_render.items() if k in own_render}
     pub_rt = PUB.retargeter_kwargs()
     shared = set(own_rt) & set(pub_rt)
-    assert {"rest_gate", "pair_eyes"} <= shared and {k: own_rt[k] for k in shared} == {k: pub_rt[k] for k in shared}
+    assert {"rest_gate", "pair_eyes", "scale"} <= shared and {k: own_rt[k] for k in shared} == {k: pub_rt[k] for k in shared}
     assert "extractor" not in own_rt           # the published extractor (PUB.EXTRACTOR) is not overridden
     args.published = True
     assert FO.render_options(args)["zones"] == "exclusive" and FO.retargeter_options(args)["method"] == "thesis"
