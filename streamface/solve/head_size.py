@@ -30,17 +30,18 @@ SCALES = ("eyes", "pose", "pose-mouth")
 #: r (5) +0.000..+0.003.
 SCALE = "pose-mouth"
 _RO, _LO = POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]
-_MOUTH = list(PARTS["mouth"])
+_M0, _M1 = min(PARTS["mouth"]), max(PARTS["mouth"]) + 1
+assert tuple(PARTS["mouth"]) == tuple(range(_M0, _M1))      # (one slice: a view, no fancy index)
 
 
 def _eye_distance(p: np.ndarray) -> float:
     """The outer eye corners' distance of points p (26, 2); NaN where one is missing."""
-    return math.hypot(float(p[_LO, 0] - p[_RO, 0]), float(p[_LO, 1] - p[_RO, 1]))
+    return math.hypot(p.item(_LO, 0) - p.item(_RO, 0), p.item(_LO, 1) - p.item(_RO, 1))
 
 
 def _eye_line_scale(rotation: np.ndarray) -> float:
     """How long the unit eye line of a head turned by `rotation` (3, 3) looks in the image."""
-    return math.hypot(float(rotation[0, 0]), float(rotation[1, 0]))
+    return math.hypot(rotation.item(0, 0), rotation.item(1, 0))
 
 
 class HeadSize:
@@ -73,7 +74,7 @@ class HeadSize:
         is unknown, and with "eyes"."""
         if self.scale == "eyes" or pose is None or not self._unit == self._unit:   # (NaN: no neutral pose)
             return 1.0
-        z = -float(pose.translation[2])
+        z = -pose.translation.item(2)
         s = _eye_line_scale(pose.seen.rotation)
         k = _eye_distance(points) * z / (s * self._unit) if z > 1e-9 and s > 1e-6 else 1.0
         return k if k == k else 1.0
@@ -88,7 +89,9 @@ class HeadSize:
         if self.scale == "pose":
             q *= k
             return q
-        m = q[_MOUTH]
-        c = m.mean(axis=0)
-        q[_MOUTH] = c + k * (m - c)
+        m = q[_M0:_M1]                                   # c + k (m - c), c their mean, in place
+        cx, cy = (sum(m[:, 0].tolist()) / len(m), sum(m[:, 1].tolist()) / len(m))
+        m *= k
+        m[:, 0] += (1.0 - k) * cx
+        m[:, 1] += (1.0 - k) * cy
         return q
