@@ -91,3 +91,11 @@ def test_the_size_is_read_from_the_pixels_the_pose_is_of_not_from_corrected_poin
         s.head.estimator.reset()
     a, b = eyes._normalised(moved, frame), pose._normalised(moved, frame)
     assert abs(expression_measures(a)[WIDTH] - expression_measures(b)[WIDTH]) < 0.01 * expression_measures(a)[WIDTH]
+
+
+def test_the_2d_normalisation_stays_the_eye_corners():
+    out = drawn(0, 0, -5)
+    out[R_OUTER, 0] -= 0.04 * np.linalg.norm(out[POINT_INDEX["eye_l_outer"]] - out[R_OUTER])
+    a = FrameSolver(drawn(), GENERIC, "lsq", "2d", (360, 288), scale="eyes")
+    b = FrameSolver(drawn(), GENERIC, "lsq", "2d", (360, 288), scale="pose-mouth")
+    assert np.array_equal(a._normalised(out), b._normalised(out))

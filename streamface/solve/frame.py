@@ -199,8 +199,8 @@ class FrameSolver:
         self.last_pose = self.head.estimate(seen) if self.head is not None else None
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
-        self.size.apply(q, seen, self.last_pose)          # (seen: the pixels the pose is of)
         if self.normalise == "3d" and self.last_pose is not None:
+            self.size.apply(q, seen, self.last_pose)      # (seen: the pixels the pose is of)
             return self._unrotated(q, self.last_pose.seen.rotation)
         return q
 

@@ -15,6 +15,9 @@ follows the reference's (r 0.88 on cap12, its error sd 0.017 against 0.033). `SC
   nearer the head is than at the neutral (the brows then read worse: their tracker finds
   them in the patch the eye corners set, docs/extraction.md);
 * "pose-mouth": the mouth's points only by the pose's size, about their own centre.
+
+Only in the 3-D normalisation (`FrameSolver(normalise="3d")`, where the pose is taken out):
+"2d" stays §4.3's.
 """
 from __future__ import annotations
 
