@@ -21,7 +21,7 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
-from streamface.solve.head_size import SCALE, SCALES
+from streamface.solve.head_size import SCALE
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
@@ -159,15 +159,11 @@ class Retargeter:
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
         (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
-        scale: the unit the solver measures each frame's mouth in (`solve.head_size.SCALES`:
-        `SCALE` the head's size from its pose; "eyes" the outer eye corners', the earlier way)."""
+        scale: the unit of the solver's mouth (`solve.head_size.SCALES`; "eyes": the earlier way)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
-        self.rest_gate = rest_gate
-        if scale not in SCALES:
-            raise ValueError(f"scale must be one of {SCALES}, not {scale!r}")
-        self.scale = scale
+        self.rest_gate, self.scale = rest_gate, scale          # (a scale not in SCALES: FrameSolver raises)
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
