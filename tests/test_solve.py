@@ -455,6 +455,59 @@ def test_outer_brows_that_move_with_a_nod_as_nearer_points_are_taken_back_by_the
     assert brows[BROW_NOD_DEPTH][2] == pytest.approx(brows[0.0][2], abs=2e-3), brows      # a turn: about as before
 
 
+def test_the_far_sides_middle_and_outer_brows_alone_are_un_nodded_more_with_the_turn():
+    """`un_nodded`'s far term moves only the middle and outer brow points of the side
+    turned away from the camera (the subject's left for yaw > 0), more the more it is
+    turned, and only with a nod; without a nod or without the term nothing moves."""
+    from streamface.solve.frame import FAR_BROW_NOD_DEPTH, un_nodded
+    from streamface.solve.pose import rotation_from_euler
+
+    far = {"l": [POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]],
+           "r": [POINT_INDEX["brow_r_mid"], POINT_INDEX["brow_r_outer"]]}
+
+    def moved(yaw, pitch, depth=FAR_BROW_NOD_DEPTH):
+        q = un_nodded(np.zeros((26, 2)), rotation_from_euler(yaw, pitch, 0.0), 0.0, depth)
+        return np.abs(q).max(axis=1)
+
+    for yaw, side in ((15.0, "l"), (-15.0, "r")):
+        m = moved(yaw, 10.0)
+        assert (m[far[side]] > 1e-3).all()
+        assert np.delete(m, far[side]).max() == 0.0                 # the near side and the rest stay
+        assert moved(2 * yaw, 10.0)[far[side]].min() > 1.8 * m[far[side]].max()      # grows with the turn
+    assert moved(15.0, 0.0).max() < 1e-12 and moved(15.0, 10.0, 0.0).max() == 0.0
+
+
+def test_a_far_brow_read_as_nearer_with_a_turned_nod_gets_its_height_back():
+    """A face turned 15 degrees and nodded 12, seen orthographically, with the far (left)
+    side's middle and outer brows drawn `FAR_BROW_NOD_DEPTH` x sin 15 degrees nearer than
+    the model: un-rotated at the model's depth their height is off by the nod's share of
+    that depth; with the far term it comes back (across they keep the model's depth)."""
+    from streamface.solve.frame import FAR_BROW_NOD_DEPTH, un_nodded
+    from streamface.solve.pose import rotation_from_euler
+    from streamface.solve.unrotate import unrotate
+
+    generic = load_generic()
+    model = generic.vertices[generic.feature_points].astype(float)
+    r, l = POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]
+    model = (model - (model[r] + model[l]) / 2) / np.linalg.norm(model[l, :2] - model[r, :2])
+    left = [POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]]
+    rotation = rotation_from_euler(15.0, 12.0, 0.0)
+
+    def seen(nearer):                                   # orthographic pixels, y down
+        m = model.copy()
+        m[left, 2] += nearer
+        x = m @ rotation.T
+        return np.c_[200 + 80 * x[:, 0], 200 - 80 * x[:, 1]]
+
+    nearer = FAR_BROW_NOD_DEPTH * np.sin(np.radians(15.0))
+    q = unrotate(normalize_points(seen(nearer)), rotation, model[:, 2] - model[r, 2])
+    assert np.abs(unrotate(normalize_points(seen(0.0)), rotation, model[:, 2])[:, 1] - model[:, 1]).max() < 1e-9
+    assert np.abs(q[left, 1] - model[left, 1]).min() > 0.01
+    back = un_nodded(q.copy(), rotation, 0.0, FAR_BROW_NOD_DEPTH)
+    assert np.abs(back[left, 1] - model[left, 1]).max() < 2e-3
+    assert np.array_equal(np.delete(back, left, axis=0), np.delete(q, left, axis=0))
+
+
 def test_a_lip_found_far_thicker_or_thinner_than_at_neutral_is_held_to_the_bounds():
     from streamface.solve.frame import LIP_THICKNESS, lips_within_thickness
 
@@ -494,3 +547,14 @@ def test_a_lower_lip_found_on_the_chins_shadow_opens_the_solved_mouth_less_with_
         opening[bound] = verts[up_i, 1] - verts[low_i, 1]
     seen = q[up_i, 1] - q[low_i, 1]
     assert abs(opening[(0.5, 1.5)] - seen) < 0.6 * abs(opening[None] - seen), (opening, seen)
+
+
+def test_the_retargeter_hands_its_far_brow_nod_depth_to_the_solver():
+    from streamface.pipeline.retargeter import Retargeter
+    from streamface.solve.frame import FAR_BROW_NOD_DEPTH
+
+    generic = load_generic()
+    pixels = np.c_[200 + 100 * generic.vertices[generic.feature_points, 0],
+                   200 - 100 * generic.vertices[generic.feature_points, 1]]
+    assert Retargeter(None, neutral_points=pixels).solver.far_brow_nod_depth == FAR_BROW_NOD_DEPTH > 0
+    assert Retargeter(None, neutral_points=pixels, far_brow_nod=0.0).solver.far_brow_nod_depth == 0.0

@@ -129,7 +129,7 @@ class Retargeter:
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
-                 neutral_held: tuple[str, ...] = HELD_PARTS):
+                 neutral_held: tuple[str, ...] = HELD_PARTS, far_brow_nod: float | None = None):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -157,7 +157,8 @@ class Retargeter:
         pair_eyes: the two EARs read as one openness and a difference
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
-        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
+        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
+        far_brow_nod: `FrameSolver(far_brow_nod_depth=)` (None: `solve.frame.FAR_BROW_NOD_DEPTH`; 0: none)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
@@ -172,6 +173,7 @@ class Retargeter:
         self.method = method
         self.extractor = extractor or Extractor()
         self.reach = reach
+        self._solver_kw = {} if far_brow_nod is None else {"far_brow_nod_depth": far_brow_nod}
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker(pair_noise=PAIR_NOISE if pair_eyes else 0.0)
@@ -203,7 +205,7 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral, reach=self.reach)
+                             pose_neutral_points=pose_neutral, reach=self.reach, **self._solver_kw)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver

@@ -60,6 +60,17 @@ NORMALISATIONS = ("3d", "2d")
 #: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
 BROW_NOD_DEPTH = 0.13
 _OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
+#: ... and on the side turned away from the camera more, growing with the turn: on franck
+#: (turned 9 degrees, median) the far (left) brow's middle and outer points' height error
+#: against the reference tracker's, both un-rotated by our pose, falls with the nod as if
+#: they lay 0.066 and 0.086 eye distances nearer per 10 degrees of turn beyond
+#: BROW_NOD_DEPTH (least squares on -nod x turn, the near side's -0.02). So the far
+#: side's middle and outer brow points are un-nodded this much nearer per unit of the
+#: turn's sine (0.44 x sin 10 degrees = 0.076); `FrameSolver(far_brow_nod_depth=0.0)`
+#: the earlier way. cap12 and cap13 face the camera (turns within 5 degrees): little changes.
+FAR_BROW_NOD_DEPTH = 0.44
+_FAR_BROWS = ((POINT_INDEX["brow_r_mid"], POINT_INDEX["brow_r_outer"]),      # far when turned right (yaw < 0)
+              (POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]))      # far when turned left (yaw > 0)
 #: How thick a lip (its outer point's height beyond its inner one's) may be, as a share of
 #: the neutral's: beyond it the outer point is taken for a finder's error and moved to
 #: the bound (`lips_within_thickness`). The reference tracker's lips stay inside it on
@@ -86,20 +97,28 @@ def lips_within_thickness(q: np.ndarray, neutral: np.ndarray, bounds: tuple[floa
             q[outer, 1] = q[inner, 1] + up * min(max(now, bounds[0] * rest), bounds[1] * rest)
 
 
-def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float) -> np.ndarray:
+def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0.0) -> np.ndarray:
     """Un-rotated points q0 (26, 2) (`unrotate`'s output), in place, with the outer brows'
     height taken back as if they lay `extra` (model units) nearer the camera: the part of
     a point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
     undone through the same 2x2 map as `unrotate`'s (its inverse times (0, extra r12)).
-    Returns q0."""
+    far: the same, more, on the middle and outer brow points of the side turned away,
+    `far` times the turn's sine (rotation's [0, 2]; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
     a, b = float(rotation[0, 0]), float(rotation[0, 1])
     det = a * float(rotation[1, 1]) - b * float(rotation[1, 0])
-    if extra == 0.0 or abs(det) < 1e-3:
+    if (extra == 0.0 and far == 0.0) or abs(det) < 1e-3:
         return q0
-    e = extra * float(rotation[1, 2]) / det
+    nod = float(rotation[1, 2]) / det
+    e = extra * nod
     for i in _OUTER_BROWS:                     # (scalar indexing: a fraction of a fancy index's cost)
         q0[i, 0] += b * e
         q0[i, 1] -= a * e
+    turn = float(rotation[0, 2])
+    if far != 0.0 and turn != 0.0:
+        e = far * abs(turn) * nod
+        for i in _FAR_BROWS[turn > 0.0]:
+            q0[i, 0] += b * e
+            q0[i, 1] -= a * e
     return q0
 
 
@@ -128,7 +147,8 @@ class FrameSolver:
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
-                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None):
+                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None,
+                 far_brow_nod_depth: float = FAR_BROW_NOD_DEPTH):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -141,6 +161,8 @@ class FrameSolver:
         reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`).
         brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
         in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
+        far_brow_nod_depth: the far side's middle and outer brows' more, per unit of the
+        turn's sine (`FAR_BROW_NOD_DEPTH`; 0: none).
         lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
         `lips_within_thickness`); None (the default): the lips as found."""
         if normalise not in NORMALISATIONS:
@@ -148,6 +170,7 @@ class FrameSolver:
         generic = generic or load_generic()
         self.method = method
         self.brow_nod_depth = float(brow_nod_depth)
+        self.far_brow_nod_depth = float(far_brow_nod_depth)
         self.lip_thickness = lip_thickness
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
         # the head pose needs the neutral where the camera saw it (its own pixels)
@@ -200,7 +223,7 @@ class FrameSolver:
 
     def _unrotated(self, q: np.ndarray, rotation: np.ndarray) -> np.ndarray:
         """§4.3-normalised points q (26, 2) taken into the head's frame (3-D normalisation)."""
-        return un_nodded(unrotate(q, rotation, self._depth), rotation, self.brow_nod_depth)
+        return un_nodded(unrotate(q, rotation, self._depth), rotation, self.brow_nod_depth, self.far_brow_nod_depth)
 
     def missing_parts(self, q: np.ndarray) -> np.ndarray:
         """Hold each part of normalised points q (26, 2) that was not found (NaN) at
