@@ -458,7 +458,8 @@ def test_outer_brows_that_move_with_a_nod_as_nearer_points_are_taken_back_by_the
 def test_the_far_sides_middle_and_outer_brows_alone_are_un_nodded_more_with_the_turn():
     """`un_nodded`'s far term moves only the middle and outer brow points of the side
     turned away from the camera (the subject's left for yaw > 0), more the more it is
-    turned, and only with a nod; without a nod or without the term nothing moves."""
+    turned, and only with the chin up (pitch < 0); without a nod, nodded down or without
+    the term nothing moves."""
     from streamface.solve.frame import FAR_BROW_NOD_DEPTH, un_nodded
     from streamface.solve.pose import rotation_from_euler
 
@@ -470,15 +471,16 @@ def test_the_far_sides_middle_and_outer_brows_alone_are_un_nodded_more_with_the_
         return np.abs(q).max(axis=1)
 
     for yaw, side in ((15.0, "l"), (-15.0, "r")):
-        m = moved(yaw, 10.0)
+        m = moved(yaw, -10.0)
         assert (m[far[side]] > 1e-3).all()
         assert np.delete(m, far[side]).max() == 0.0                 # the near side and the rest stay
-        assert moved(2 * yaw, 10.0)[far[side]].min() > 1.8 * m[far[side]].max()      # grows with the turn
-    assert moved(15.0, 0.0).max() < 1e-12 and moved(15.0, 10.0, 0.0).max() == 0.0
+        assert moved(2 * yaw, -10.0)[far[side]].min() > 1.8 * m[far[side]].max()      # grows with the turn
+    assert moved(15.0, 0.0).max() < 1e-12 and moved(15.0, -10.0, 0.0).max() == 0.0
+    assert moved(15.0, 10.0).max() == 0.0                           # nodded down: as before
 
 
 def test_a_far_brow_read_as_nearer_with_a_turned_nod_gets_its_height_back():
-    """A face turned 15 degrees and nodded 12, seen orthographically, with the far (left)
+    """A face turned 15 degrees, its chin up 12, seen orthographically, with the far (left)
     side's middle and outer brows drawn `FAR_BROW_NOD_DEPTH` x sin 15 degrees nearer than
     the model: un-rotated at the model's depth their height is off by the nod's share of
     that depth; with the far term it comes back (across they keep the model's depth)."""
@@ -491,7 +493,7 @@ def test_a_far_brow_read_as_nearer_with_a_turned_nod_gets_its_height_back():
     r, l = POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]
     model = (model - (model[r] + model[l]) / 2) / np.linalg.norm(model[l, :2] - model[r, :2])
     left = [POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]]
-    rotation = rotation_from_euler(15.0, 12.0, 0.0)
+    rotation = rotation_from_euler(15.0, -12.0, 0.0)
 
     def seen(nearer):                                   # orthographic pixels, y down
         m = model.copy()

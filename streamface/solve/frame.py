@@ -60,14 +60,16 @@ NORMALISATIONS = ("3d", "2d")
 #: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
 BROW_NOD_DEPTH = 0.13
 _OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
-#: ... and on the side turned away from the camera more, growing with the turn: on franck
-#: (turned 9 degrees, median) the far (left) brow's middle and outer points' height error
-#: against the reference tracker's, both un-rotated by our pose, falls with the nod as if
-#: they lay 0.066 and 0.086 eye distances nearer per 10 degrees of turn beyond
-#: BROW_NOD_DEPTH (least squares on -nod x turn, the near side's -0.02). So the far
-#: side's middle and outer brow points are un-nodded this much nearer per unit of the
-#: turn's sine (0.44 x sin 10 degrees = 0.076); `FrameSolver(far_brow_nod_depth=0.0)`
-#: the earlier way. cap12 and cap13 face the camera (turns within 5 degrees): little changes.
+#: ... and on the side turned away from the camera more, growing with the turn, with the
+#: chin up: on franck (turned 9 degrees, median) the far (left) brow's middle and outer
+#: points' height error against the reference tracker's, both un-rotated by our pose,
+#: moves with the nod as if they lay 0.066 and 0.086 eye distances nearer per 10 degrees
+#: of turn beyond BROW_NOD_DEPTH (least squares on nod x turn; the near side's -0.02).
+#: So the far side's middle and outer brow points are un-nodded this much nearer per unit
+#: of the turn's sine (0.44 x sin 10 degrees = 0.076); `FrameSolver(far_brow_nod_depth=0.0)`
+#: the earlier way. Measured with the chin up only (franck: 4751 of 4800 frames; turned
+#: over 5 degrees and nodded down over 2: 14), so a nod down is left as before (cap12's
+#: frames 570-585, a nod of 14 degrees that our pose reads turned 15-19, the source 2).
 FAR_BROW_NOD_DEPTH = 0.44
 _FAR_BROWS = ((POINT_INDEX["brow_r_mid"], POINT_INDEX["brow_r_outer"]),      # far when turned right (yaw < 0)
               (POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]))      # far when turned left (yaw > 0)
@@ -103,7 +105,8 @@ def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0
     a point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
     undone through the same 2x2 map as `unrotate`'s (its inverse times (0, extra r12)).
     far: the same, more, on the middle and outer brow points of the side turned away,
-    `far` times the turn's sine (rotation's [0, 2]; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
+    `far` times the turn's sine (rotation's [0, 2]), with the chin up only (rotation's
+    [1, 2] > 0; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
     a, b = float(rotation[0, 0]), float(rotation[0, 1])
     det = a * float(rotation[1, 1]) - b * float(rotation[1, 0])
     if (extra == 0.0 and far == 0.0) or abs(det) < 1e-3:
@@ -114,7 +117,7 @@ def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0
         q0[i, 0] += b * e
         q0[i, 1] -= a * e
     turn = float(rotation[0, 2])
-    if far != 0.0 and turn != 0.0:
+    if far != 0.0 and turn != 0.0 and float(rotation[1, 2]) > 0.0:          # the chin up
         e = far * abs(turn) * nod
         for i in _FAR_BROWS[turn > 0.0]:
             q0[i, 0] += b * e
