@@ -22,9 +22,9 @@ from streamface.vision.extract import Extractor
 #: no effect on the published method (a fixed neutral: nothing re-estimated, so no brows
 #: held nor a frame to re-estimate in; no head pose, so no pose ahead nor head motion; no
 #: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper; the band brows no
-#: tracker window; no jaw skin); and `retarget --published`'s own (the renderer's
-#: defaults) for the drawn depth, which changes the unposed drawing too and which
-#: `streamface.published` leaves at streamface's way.
+#: tracker window; no jaw skin; the 2-D normalisation no far brows' nod depth); and
+#: `retarget --published`'s own (the renderer's defaults) for the drawn depth, which
+#: changes the unposed drawing too and which `streamface.published` leaves at streamface's way.
 PUBLISHED = {
     "fixed_neutral": PUB.OPTIONS["fixed_neutral"], "rest_gate": PUB.OPTIONS["rest_gate"],
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
@@ -34,7 +34,7 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0,
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
 }
@@ -60,6 +60,10 @@ def add_options(ap) -> None:
     ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
                     help="the brow tracker's profile rows about the mean brow point, model units "
                          "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
+    ap.add_argument("--far-brow-nod", type=float, default=None, metavar="DEPTH",
+                    help="the far side's middle and outer brows un-nodded this much nearer per unit of the turn's "
+                         "sine, chin up (Retargeter's far_brow_nod; default: solve.frame's; 0.44: FAR_BROW_NOD_DEPTH; "
+                         "0: none)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -136,7 +140,8 @@ def photo_target(path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
     neutral is re-estimated; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
-    on; --brow-window: its brow tracker's rows; --published: with the published solver,
+    on; --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows'
+    nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = {}
     if args.line_local_end:
@@ -146,6 +151,8 @@ def retargeter_options(args) -> dict:
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
+    if args.far_brow_nod is not None:
+        extra["far_brow_nod"] = args.far_brow_nod
     chosen = {"neutral_frame": args.neutral_frame,
               "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
               "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,

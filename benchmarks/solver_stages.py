@@ -2,6 +2,7 @@
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
                                        [--replay-method lsq] [--rest-gate on|off] [--brow-neutral held|followed]
+                                       [--far-brow-nod DEPTH]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
 points (`CLIP.npz`) and the observer's own series of the source
@@ -104,13 +105,14 @@ def recording(log: list):
 
 
 def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
-           neutral_held: tuple[str, ...] = HELD_PARTS) -> dict:
+           neutral_held: tuple[str, ...] = HELD_PARTS, far_brow_nod: float | None = None) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
     is drawn with), (K, 22) the Retargeter's own solve (`FrameResult.solved`: after the
     rest gate, before gain and smoothing) and the FrameSolver. neutral_held: the parts
-    whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`)."""
+    whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`);
+    far_brow_nod: `Retargeter(far_brow_nod=...)` (None: its default)."""
     z = np.load(work / f"{clip}.npz")
     pts, fps = z["points"], float(z["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(clip)))
@@ -118,7 +120,7 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
     cap.release()
     image = np.zeros_like(frame)
     rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
-                    rest_gate=rest_gate, neutral_held=neutral_held)
+                    rest_gate=rest_gate, neutral_held=neutral_held, far_brow_nod=far_brow_nod)
     rt.extractor = StoredPoints(pts)
     log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
     raw = delivered.copy()
@@ -235,6 +237,8 @@ def main(argv=None) -> int:
                     help="the Retargeter's rest gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated (followed)")
+    ap.add_argument("--far-brow-nod", type=float, default=None, metavar="DEPTH",
+                    help="Retargeter's far_brow_nod (solve.frame.FAR_BROW_NOD_DEPTH; default: its own; 0: none)")
     args = ap.parse_args(argv)
     work = Path(args.work)
     held = () if args.brow_neutral == "followed" else HELD_PARTS
@@ -248,7 +252,7 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held)
+        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held, args.far_brow_nod)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))
