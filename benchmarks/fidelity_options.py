@@ -62,8 +62,8 @@ def add_options(ap) -> None:
                          "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
     ap.add_argument("--far-brow-nod", type=float, default=None, metavar="DEPTH",
                     help="the far side's middle and outer brows un-nodded this much nearer per unit of the turn's "
-                         "sine, chin up (Retargeter's far_brow_nod; default: solve.frame's; 0.44: FAR_BROW_NOD_DEPTH; "
-                         "0: none)")
+                         "sine, chin up (Retargeter's far_brow_nod; default: solve.frame.FAR_BROW_NOD_DEPTH, 0.44; "
+                         "0: none, the way before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",

@@ -458,8 +458,8 @@ def test_outer_brows_that_move_with_a_nod_as_nearer_points_are_taken_back_by_the
 def test_the_far_sides_middle_and_outer_brows_alone_are_un_nodded_more_with_the_turn():
     """`un_nodded`'s far term moves only the middle and outer brow points of the side
     turned away from the camera (the subject's left for yaw > 0), more the more it is
-    turned, and only with the chin up (pitch < 0); without a nod, nodded down or without
-    the term nothing moves."""
+    turned up to `FAR_TURN_LIMIT`, and only with the chin up (pitch < 0); without a nod,
+    nodded down or without the term nothing moves."""
     from streamface.solve.frame import FAR_BROW_NOD_DEPTH, un_nodded
     from streamface.solve.pose import rotation_from_euler
 
@@ -474,7 +474,8 @@ def test_the_far_sides_middle_and_outer_brows_alone_are_un_nodded_more_with_the_
         m = moved(yaw, -10.0)
         assert (m[far[side]] > 1e-3).all()
         assert np.delete(m, far[side]).max() == 0.0                 # the near side and the rest stay
-        assert moved(2 * yaw, -10.0)[far[side]].min() > 1.8 * m[far[side]].max()      # grows with the turn
+        assert moved(yaw / 2, -10.0)[far[side]].max() < 0.55 * m[far[side]].min()      # grows with the turn
+        assert np.allclose(moved(2 * yaw, -10.0)[far[side]], m[far[side]], rtol=0.1)  # up to FAR_TURN_LIMIT
     assert moved(15.0, 0.0).max() < 1e-12 and moved(15.0, -10.0, 0.0).max() == 0.0
     assert moved(15.0, 10.0).max() == 0.0                           # nodded down: as before
 

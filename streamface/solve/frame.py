@@ -66,11 +66,17 @@ _OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
 #: moves with the nod as if they lay 0.066 and 0.086 eye distances nearer per 10 degrees
 #: of turn beyond BROW_NOD_DEPTH (least squares on nod x turn; the near side's -0.02).
 #: So the far side's middle and outer brow points are un-nodded this much nearer per unit
-#: of the turn's sine (0.44 x sin 10 degrees = 0.076); `FrameSolver(far_brow_nod_depth=0.0)`
-#: the earlier way. Measured with the chin up only (franck: 4751 of 4800 frames; turned
-#: over 5 degrees and nodded down over 2: 14), so a nod down is left as before (cap12's
-#: frames 570-585, a nod of 14 degrees that our pose reads turned 15-19, the source 2).
+#: of the turn's sine (0.44 x sin 10 degrees = 0.076), the turn taken at most
+#: `FAR_TURN_LIMIT` (per 3 degrees of turn the same fit wants 0.095, 0.095, 0.126, 0.152
+#: at 3-15 degrees and 0.117 at 15-18: no more beyond 15). Measured with the chin up only
+#: (franck: 4751 of 4800 frames; turned over 5 degrees and nodded down over 2: 14), so a
+#: nod down is left as before (cap12's frames 570-585, a nod of 14 degrees that our pose
+#: reads turned 15-19, the source 2). `FrameSolver(far_brow_nod_depth=0.0)` the earlier
+#: way. Through the observer (docs/fidelity.md, "The far brow's nod"): franck's left brow
+#: 0.541 -> 0.598 (self), 0.492 -> 0.553 (astronaut), 0.674 -> 0.669 (sbia1a); cap12's
+#: 0.788 -> 0.782, cap13's right 0.827 -> 0.824.
 FAR_BROW_NOD_DEPTH = 0.44
+FAR_TURN_LIMIT = float(np.sin(np.radians(15.0)))
 _FAR_BROWS = ((POINT_INDEX["brow_r_mid"], POINT_INDEX["brow_r_outer"]),      # far when turned right (yaw < 0)
               (POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]))      # far when turned left (yaw > 0)
 #: How thick a lip (its outer point's height beyond its inner one's) may be, as a share of
@@ -105,8 +111,8 @@ def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0
     a point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
     undone through the same 2x2 map as `unrotate`'s (its inverse times (0, extra r12)).
     far: the same, more, on the middle and outer brow points of the side turned away,
-    `far` times the turn's sine (rotation's [0, 2]), with the chin up only (rotation's
-    [1, 2] > 0; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
+    `far` times the turn's sine (rotation's [0, 2], at most `FAR_TURN_LIMIT`), with the
+    chin up only (rotation's [1, 2] > 0; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
     a, b = float(rotation[0, 0]), float(rotation[0, 1])
     det = a * float(rotation[1, 1]) - b * float(rotation[1, 0])
     if (extra == 0.0 and far == 0.0) or abs(det) < 1e-3:
@@ -118,7 +124,7 @@ def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0
         q0[i, 1] -= a * e
     turn = float(rotation[0, 2])
     if far != 0.0 and turn != 0.0 and float(rotation[1, 2]) > 0.0:          # the chin up
-        e = far * abs(turn) * nod
+        e = far * min(abs(turn), FAR_TURN_LIMIT) * nod
         for i in _FAR_BROWS[turn > 0.0]:
             q0[i, 0] += b * e
             q0[i, 1] -= a * e
