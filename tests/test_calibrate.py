@@ -48,6 +48,18 @@ def neutral_error(q):
     return float(np.abs(np.asarray(q) - normalize_points(ref * [1, -1])).max())
 
 
+def test_a_point_never_found_leaves_the_neutral_without_it():
+    # one photo whose right inner brow the tracker does not find: no frame can be measured,
+    # so the neutral is every frame's median, with that point NaN (it raised before)
+    rng = np.random.default_rng(3)
+    q = np.array([normalize_points(p) for p in smiling_start(rng, start="happiness")[:3]])
+    q[:, 0] = np.nan
+    assert rest_frames(q).size == 0
+    got = rest_neutral(q)
+    assert np.isnan(got[0]).all() and np.isfinite(got[1:]).all()
+    assert np.allclose(got[1:], np.median(q[:, 1:], axis=0))
+
+
 @pytest.mark.parametrize("start", ["happiness", "sadness"])
 def test_an_expressive_first_second_does_not_become_the_neutral(start):
     rng = np.random.default_rng(1)

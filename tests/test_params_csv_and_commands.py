@@ -107,6 +107,18 @@ def test_solve_finds_the_neutral_when_the_clip_starts_smiling(tmp_path):
     assert got[13:, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3
 
 
+def test_one_photo_as_the_source_gives_one_frame(tmp_path):
+    # the sample photo's right inner brow is not found: the neutral is built without it
+    # (it ended in a traceback: no frame of the window had the points to measure)
+    out = tmp_path / "still.csv"
+    res = run_cli("solve", str(SAMPLE_PHOTO), "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    assert "Traceback" not in res.stderr and "Warning" not in res.stderr
+    got = read_params_csv(out).params
+    assert got.shape == (1, P.N_CHANNELS) and np.isfinite(got).all()
+    assert np.abs(got).max() < 0.3                  # the photo is its own neutral: at rest
+
+
 def test_synth_on_a_target_photo(tmp_path):
     params = tmp_path / "p.csv"
     with ParamsCsvWriter(params) as w:

@@ -11,6 +11,7 @@ buffered, so a file gives exactly one output frame per input frame. Each stage i
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import cv2
@@ -264,7 +265,9 @@ class Retargeter:
         """The solver of the calibration's first estimate; False (and calibrating
         again) if that neutral cannot be normalised."""
         try:
-            raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
+            with warnings.catch_warnings():   # a point never found stays NaN, silently
+                warnings.simplefilter("ignore", RuntimeWarning)
+                raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
             self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
             self._raw_calib = []
             if self.neutral_frame == "head" and self.solver.normalise == "3d":

@@ -9,8 +9,7 @@ the neutral is the median of the points of the LEAST EXPRESSIVE frames of a wind
 * a frame's score is its squared distance, in typical expression steps
   (`REST_STEP`), from the window's current centre, plus its distance from the
   average face's measures (`vision.shape.MEAN_SHAPE`, lips closed) in steps of how
-  much people differ (`PRIOR_STEP`): a prior that says which way "neutral" lies when
-  the whole window is a smile;
+  much people differ (`PRIOR_STEP`): a prior for which way "neutral" lies in a smile;
 * the `REST_SHARE` lowest-scoring frames give the new centre; a few rounds of this
   settle on the densest cluster of rest-like frames; the rest frames are then all
   those within `REST_RADIUS` steps of its centre (at least that share).
@@ -46,6 +45,8 @@ Three refinements over that (all on by default, each selectable off):
 * the brows held at an estimate resting on `HOLD_FRAMES` frames (`HELD_PARTS`; `held=()`).
 """
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 
@@ -159,18 +160,17 @@ def rest_neutral(q: np.ndarray, share: float = REST_SHARE, measures: np.ndarray 
     Returns
     -------
     (26, 2) float
-        Model units; NaN only where every chosen frame lacks that point. Raises
-        ValueError if no frame has finite measures.
+        Model units; NaN only where every chosen frame lacks that point. With no frame's
+        measures finite (a point never found: one photo), the median of every frame.
     """
     idx = rest_frames(q, share, measures=measures) if idx is None else idx
-    if idx.size == 0:
-        raise ValueError("no frame of the window has the points to measure")
+    idx = idx if idx.size else np.arange(len(q))          # none measured: every frame
     picked = idx[np.isfinite(q[idx]).all(axis=(1, 2)) if whole is None else whole[idx]]
     if picked.size:                       # np.median is many times faster than nanmedian
         # the same medians as np.median(q[picked], axis=0), each point's values contiguous
         flat = q.reshape(len(q), -1)[picked]
         return np.median(np.ascontiguousarray(flat.T), axis=1).reshape(q.shape[1:])
-    with np.errstate(all="ignore"):
+    with warnings.catch_warnings(action="ignore", category=RuntimeWarning):   # all-NaN: NaN
         return np.nanmedian(q[idx], axis=0)
 
 
@@ -312,7 +312,7 @@ class NeutralCalibration:
         if self._count == 0:
             return False
         if self._trusted:
-            with np.errstate(all="ignore"):
+            with warnings.catch_warnings(action="ignore", category=RuntimeWarning):
                 neutral = np.nanmedian(self._frames(), axis=0)
         else:
             neutral = self._rest_neutral()
