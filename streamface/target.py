@@ -292,7 +292,10 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         raise StreamfaceError(f"no such target photo: {path}")
     img = read_image(path)
     if img is None:
-        raise StreamfaceError(f"cannot read the target photo {path}")
+        cap = cv2.VideoCapture(str(path))
+        hint = " (a video: a clip as the target is --target-video CLIP)" if cap.read()[0] else ""
+        cap.release()
+        raise StreamfaceError(f"cannot read the target photo {path}{hint}")
     return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper)
 
 

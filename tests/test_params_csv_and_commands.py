@@ -10,6 +10,7 @@ from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
 from streamface.pipeline.recording import RECORDING_EXTRA
+from streamface.samples import CLIP as SAMPLE_CLIP
 from streamface.samples import PHOTO as SAMPLE_PHOTO
 
 
@@ -146,3 +147,5 @@ def test_commands_report_bad_inputs_in_one_line(tmp_path):
     assert res.returncode == 2 and "no such file" in res.stderr
     res = run_cli("synth", str(empty), "--out", str(tmp_path / "x.mp4"), "--target", str(tmp_path / "nope.png"))
     assert res.returncode == 2
+    res = run_cli("retarget", str(SAMPLE_CLIP), "--out", "null", "--target", str(SAMPLE_CLIP))
+    assert res.returncode == 2 and "--target-video" in res.stderr and "Traceback" not in res.stderr
