@@ -54,7 +54,12 @@ def main(argv=None) -> int:
         print(f"drawn_without: unknown {', '.join(bad)}", file=sys.stderr)
         return 2
     a.out.mkdir(parents=True, exist_ok=True)
-    z = without(dict(np.load(a.work / f"{a.clip}.npz")), channels, angles)
+    stored = dict(np.load(a.work / f"{a.clip}.npz"))
+    if angles and "poses" not in stored:
+        print(f"drawn_without: {a.clip}'s run drew no head pose (e.g. --published): no angles to leave out",
+              file=sys.stderr)
+        return 2
+    z = without(stored, channels, angles)
     np.savez(a.out / f"{a.clip}.npz", **z)
     series = a.work / f"{a.clip}.observer-series.npz"
     if series.is_file():

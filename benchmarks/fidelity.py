@@ -10,7 +10,8 @@
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
                                   [--brow-window ABOVE,BELOW]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes] [--line-local-end]
-                                  [--jaw on|off] [--jaw-options JSON]
+                                  [--jaw on|off] [--jaw-options JSON] [--scale pose-mouth|pose|eyes]
+                                  [--far-brow-nod DEPTH]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target

@@ -26,10 +26,11 @@ from streamface.vision.extract import Extractor
 #: tracker window; no jaw skin; the 2-D normalisation no far brows' nod depth); and
 #: `retarget --published`'s own (the renderer's defaults) for the drawn depth, which
 #: changes the unposed drawing too and which `streamface.published` leaves at streamface's way.
+_PUB_RT = PUB.retargeter_options(True)          # (builds the published Extractor: once)
 PUBLISHED = {
     "fixed_neutral": PUB.OPTIONS["fixed_neutral"], "rest_gate": PUB.OPTIONS["rest_gate"],
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
-    "no_pair_eyes": not PUB.retargeter_options(True)["pair_eyes"],
+    "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
@@ -38,7 +39,7 @@ PUBLISHED = {
     "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
-    "scale": PUB.retargeter_options(True)["scale"],
+    "scale": _PUB_RT["scale"],
 }
 
 

@@ -271,9 +271,11 @@ def test_rest_neutral_with_known_measures_is_the_neutral_afresh():
     assert np.array_equal(rest_neutral(q), rest_neutral_afresh(q))
 
 
-def test_an_unknown_neutral_frame_is_refused():
+def test_an_unknown_neutral_frame_or_scale_is_refused():
     with pytest.raises(ValueError, match="neutral_frame"):
         Retargeter(None, neutral_frame="screen")
+    with pytest.raises(ValueError, match="scale"):       # at once, not when calibration ends
+        Retargeter(None, scale="pose_mouth")
 
 
 def test_the_ramp_slows_unless_the_neutral_frame_is_the_image():

@@ -39,3 +39,13 @@ def test_the_command_writes_the_edited_stream_and_refuses_unknown_names(tmp_path
     assert drawn_without.main([str(work), str(out), "--clip", "clip", "--channels", "smile"]) == 2
     with pytest.raises(ValueError):
         drawn_without.without(_arrays(), angles=["tilt"])
+
+
+def test_angles_of_a_run_drawn_without_pose_are_refused(tmp_path, capsys):
+    work = tmp_path / "w"
+    work.mkdir()
+    z = _arrays()
+    del z["poses"]                                  # a --published run stores no head pose
+    np.savez(work / "clip.npz", **z)
+    assert drawn_without.main([str(work), str(tmp_path / "o"), "--clip", "clip", "--angles", "yaw"]) == 2
+    assert "no head pose" in capsys.readouterr().err

@@ -63,7 +63,8 @@ def test_published_switches_draw_and_solve_as_streamface_published():
     assert FO.render_options(args)["zones"] == "exclusive" and FO.retargeter_options(args)["method"] == "thesis"
 
 
-def test_fidelity_main_refuses_a_conflict():
+def test_fidelity_main_refuses_a_conflict(capsys):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import fidelity
     assert fidelity.main(["--published", "--head-depth", "relief", "--no-observer"]) == 2
+    assert "--published sets --head-depth" in capsys.readouterr().err     # not a missing-data exit

@@ -22,7 +22,7 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
-from streamface.solve.head_size import SCALE
+from streamface.solve.head_size import SCALE, SCALES
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
@@ -152,14 +152,13 @@ class Retargeter:
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
         (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
-        scale: the unit of the solver's mouth (`solve.head_size.SCALES`; "eyes": the earlier way).
+        scale: the solver's unit (`solve.head_size.SCALES`: the mouth's or every point's; "eyes": before).
         far_brow_nod: `FrameSolver(far_brow_nod_depth=)` (None: `solve.frame.FAR_BROW_NOD_DEPTH`; 0: none)."""
-        if neutral_frame not in NEUTRAL_FRAMES:
-            raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
-        self.neutral_frame = neutral_frame
-        self.rest_gate, self.scale = rest_gate, scale          # (a scale not in SCALES: FrameSolver raises)
-        if pose_points not in POSE_POINT_SOURCES:
-            raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
+        for name, value, choices in (("neutral_frame", neutral_frame, NEUTRAL_FRAMES), ("scale", scale, SCALES),
+                                     ("pose_points", pose_points, POSE_POINT_SOURCES)):
+            if value not in choices:
+                raise ValueError(f"{name} must be one of {choices}, not {value!r}")
+        self.neutral_frame, self.rest_gate, self.scale = neutral_frame, rest_gate, scale
         self.live = live
         self.pose, self.pose_normalise, self.pose_points = pose, pose_normalise, pose_points
         self._frame_size: tuple[int, int] | None = None

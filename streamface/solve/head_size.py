@@ -60,7 +60,7 @@ class HeadSize:
         The neutral's absolute pose (None: nothing changes; the 2-D normalisation).
     """
 
-    def __init__(self, neutral_points: np.ndarray, scale: str = "eyes", neutral_pose=None):
+    def __init__(self, neutral_points: np.ndarray, scale: str = SCALE, neutral_pose=None):
         if scale not in SCALES:
             raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
         self.scale = scale
