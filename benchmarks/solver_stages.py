@@ -2,6 +2,7 @@
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
                                        [--replay-method lsq] [--rest-gate on|off] [--brow-neutral held|followed]
+                                       [--hold-frames N] [--rest-blocks N]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
 points (`CLIP.npz`) and the observer's own series of the source
@@ -104,13 +105,15 @@ def recording(log: list):
 
 
 def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
-           neutral_held: tuple[str, ...] = HELD_PARTS) -> dict:
+           neutral_held: tuple[str, ...] = HELD_PARTS, hold_frames: int | None = None) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
     is drawn with), (K, 22) the Retargeter's own solve (`FrameResult.solved`: after the
     rest gate, before gain and smoothing) and the FrameSolver. neutral_held: the parts
-    whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`)."""
+    whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`);
+    hold_frames: the frames an estimate must rest on for them to be held
+    (`NeutralCalibration.hold_frames`; None: `HOLD_FRAMES`)."""
     z = np.load(work / f"{clip}.npz")
     pts, fps = z["points"], float(z["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(clip)))
@@ -119,6 +122,8 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
     image = np.zeros_like(frame)
     rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
                     rest_gate=rest_gate, neutral_held=neutral_held)
+    if hold_frames is not None:
+        rt.calibration.hold_frames = int(hold_frames)
     rt.extractor = StoredPoints(pts)
     log, solved, delivered = [], [], np.full((len(pts), P.N_CHANNELS), np.nan)
     raw = delivered.copy()
@@ -183,6 +188,24 @@ def rest_row(clip: str, label: str, rest: np.ndarray, params: np.ndarray) -> str
             f"| {top} |")
 
 
+def rest_block_rows(clip: str, rest: np.ndarray, params: np.ndarray, block: int) -> list[str]:
+    """The rest frames' table per block of `block` frames (blocks with fewer than 5 rest
+    frames left out): the share read as an expression and the three channels most often
+    above 0.3 there, each with that share and its median at those rest frames."""
+    names, rows = np.array(P.CHANNELS)[NOT_EYES], []
+    ok = rest & np.isfinite(params).all(axis=1)
+    for start in range(0, len(params), block):
+        at_rest = params[start:start + block][ok[start:start + block]][:, NOT_EYES]
+        if len(at_rest) < 5:
+            continue
+        above = (np.abs(at_rest) > 0.3).mean(axis=0)
+        top = ", ".join(f"{names[j]} {above[j]:.0%} ({np.median(at_rest[:, j]):+.2f})"
+                        for j in np.argsort(-above)[:3] if above[j] > 0)
+        rows.append(f"| {clip} | {start}-{start + block - 1} | {len(at_rest)} | "
+                    f"{(np.abs(at_rest).max(axis=1) > 0.3).mean():.0%} | {top} |")
+    return rows
+
+
 def reference_3d(clip: str, res: dict) -> np.ndarray:
     """The reference's points normalised and un-rotated by our pose (K, 26, 2)."""
     ref = D.reference_points(D.reference(clip), POINT_NAMES)[:len(res["q"])].astype(float)
@@ -235,10 +258,14 @@ def main(argv=None) -> int:
                     help="the Retargeter's rest gate (temporal.rest_gate; off, the default: none)")
     ap.add_argument("--brow-neutral", choices=("held", "followed"), default="held",
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated (followed)")
+    ap.add_argument("--hold-frames", type=int, default=None,
+                    help="the frames an estimate must rest on for the held parts to be held (default: HOLD_FRAMES)")
+    ap.add_argument("--rest-blocks", type=int, default=0,
+                    help="also the delivered parameters' rest frames' table per block of this many frames (0: not)")
     args = ap.parse_args(argv)
     work = Path(args.work)
     held = () if args.brow_neutral == "followed" else HELD_PARTS
-    rest_rows, own_rows, residual_rows = [], [], []
+    rest_rows, own_rows, residual_rows, block_rows = [], [], [], []
     print("| clip | series | " + " | ".join(FIVE) + " | mean r (5) |")
     print("|" + "---|" * (len(FIVE) + 3))
     for clip in args.clips.split(","):
@@ -248,12 +275,14 @@ def main(argv=None) -> int:
             continue
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
-        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held)
+        res = replay(clip, work, args.replay_method, args.rest_gate == "on", held, args.hold_frames)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))
         print(row(clip, "solver input", seen, res["q"]))
         rest_rows.append(rest_row(clip, f"delivered, {args.replay_method}", rest, res["params"]))
+        if args.rest_blocks > 0:
+            block_rows += rest_block_rows(clip, rest, res["params"], args.rest_blocks)
         rest_rows.append(rest_row(clip, f"the Retargeter's solve, {args.replay_method}", rest, res["raw"]))
         print(row(clip, f"re-projection, the Retargeter's solve (rest gate {args.rest_gate})", seen,
                   reproject(res, res["raw"])))
@@ -276,6 +305,10 @@ def main(argv=None) -> int:
           "| strongest such channel at rest, median | most often the strongest (share of rest frames) |")
     print("|---|---|---|---|---|---|")
     print("\n".join(rest_rows))
+    if block_rows:
+        print("\n| clip | frames | rest frames | read as expression | channels most often > 0.3 (share, median there) |")
+        print("|---|---|---|---|---|")
+        print("\n".join(block_rows))
     return 0
 
 
