@@ -1,7 +1,7 @@
 """Extraction accuracy against the reference landmarks of every shared clip.
 
     python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points] [--measures]
-                                          [--line-local-end]
+                                          [--line-local-end] [--swap]
     python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
     python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 
@@ -14,7 +14,9 @@ agreement of our blink tracker with the human labels of franck.mp4
 (benchmarks/eyes.py scores the eyes over whole clips). With --measures, also each
 clip's stage (a) of benchmarks/fidelity.py: r / slope of the observer's five measures
 (mouth open, width, corner lift, brows) of our points against the reference's, the
-extractor alone (fidelity.py's (a) rows, without its pipeline pass and render).
+extractor alone (fidelity.py's (a) rows, without its pipeline pass and render). With
+--swap, also the mouth's three measures' r with each group of our mouth points (`SWAPS`)
+replaced by the reference's: which points carry each measure's loss.
 """
 from __future__ import annotations
 
@@ -148,15 +150,42 @@ def print_row(r: dict, points: bool) -> None:
         print("   " + " ".join(f"{n}={100 * e:.1f}" for n, e in zip(POINT_NAMES, r["per_point"])))
 
 
-def stage_a(name: str, pts: np.ndarray) -> str:
-    """fidelity.py's stage (a) of one clip's points (K, 26, 2) pixels: r / slope per measure."""
-    from fidelity import FIVE, normalised
+def _agreement(ref: np.ndarray, pts: np.ndarray) -> dict:
+    """fidelity.py's measures of (K, 26, 2) pixels `pts` against the reference's `ref`:
+    {measure: {"r", "slope", ...}}."""
+    from fidelity import normalised
     from streamface.solve.measures import agreement, expression_measures
 
-    ref = D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float)
-    ag = agreement(expression_measures(normalised(ref)), expression_measures(normalised(pts)))
+    return agreement(expression_measures(normalised(ref)), expression_measures(normalised(pts)))
+
+
+def stage_a(name: str, pts: np.ndarray) -> str:
+    """fidelity.py's stage (a) of one clip's points (K, 26, 2) pixels: r / slope per measure."""
+    from fidelity import FIVE
+
+    ag = _agreement(D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float), pts)
     cells = " ".join(f"{m} {ag[m]['r']:.2f} / {ag[m]['slope']:.2f}" for m in FIVE)
     return f"   stage (a): {cells}; mean r (5) {np.mean([ag[m]['r'] for m in FIVE]):.2f}"
+
+
+#: --swap's groups of mouth points, each replaced by the reference's in turn
+SWAPS = {"corners": ("mouth_r_corner", "mouth_l_corner"), "outer lips": ("lip_upper_outer", "lip_lower_outer"),
+         "inner lips": ("lip_upper_inner", "lip_lower_inner"), "upper outer": ("lip_upper_outer",),
+         "lower outer": ("lip_lower_outer",)}
+
+
+def swapped(name: str, pts: np.ndarray) -> str:
+    """Stage (a)'s mouth open, width and corner lift r of one clip's points (K, 26, 2)
+    pixels as they are and with each `SWAPS` group set to the reference's."""
+    ref = D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float)
+    cells = []
+    for group, names in (("ours", ()), *SWAPS.items()):
+        q = pts.copy()
+        idx = [POINT_NAMES.index(n) for n in names]
+        q[:, idx] = ref[:, idx]
+        ag = _agreement(ref, q)
+        cells.append(f"{group} " + " ".join(f"{ag[m]['r']:.2f}" for m in ("mouth_open", "mouth_width", "corner_lift")))
+    return "   open / width / corner lift r, reference's: " + " | ".join(cells)
 
 
 def main(argv=None) -> int:
@@ -171,6 +200,8 @@ def main(argv=None) -> int:
                     help="score each clip with offsets measured on the other subjects' clips only")
     ap.add_argument("--line-local-end", action="store_true",
                     help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+    ap.add_argument("--swap", action="store_true",
+                    help="also the mouth's measures with each group of our mouth points set to the reference's")
     args = ap.parse_args(argv)
     # a frame or point the reference has no landmark for scores NaN, as meant; not a warning each time
     warnings.filterwarnings("ignore", "Mean of empty slice", RuntimeWarning)
@@ -205,6 +236,8 @@ def main(argv=None) -> int:
         print_row(r, args.points)
         if args.measures:
             print(stage_a(name, r["points"]))
+        if args.swap:
+            print(swapped(name, r["points"]))
     if "franck" in names:
         r = next(r for r in rows if r["clip"] == "franck")
         print("blinks (franck):", blink_agreement(r["ear"], float(D.reference("franck")["fps"])))
