@@ -55,6 +55,13 @@ ADAPT = 0.06          # how far (model units) a search window may follow its par
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
+#: The inner lips' gap (upper minus lower inner lip, both coordinates) low-passed on its own at this
+#: cutoff (Hz) about the pair's filtered middle, as the lids keep their raw gaps: the points' filter
+#: (1 Hz at rest) blunted speech. Stage (a) mouth open r / slope (`accuracy_extract.py`), the gap
+#: filtered with the points -> at 4 Hz: swiz3n 0.74 / 0.52 -> 0.83 / 0.62, lwbsza 0.75 -> 0.86, pwij3p
+#: 0.79 -> 0.93, sbwe5n 0.78 -> 0.96; raw (inf) franck 0.89 -> 0.87, at 4 Hz 0.89 (docs/extraction.md).
+LIP_GAP_CUTOFF = 4.0
+_LIPS_IN = [POINT_INDEX["lip_upper_inner"], POINT_INDEX["lip_lower_inner"]]
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -97,7 +104,7 @@ class Extractor:
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
-                 line_local_end: bool = mouth.LINE_LOCAL_END,
+                 line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
@@ -124,7 +131,9 @@ class Extractor:
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
         line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
-        False: of the whole side's darkest. brow_window: the brow tracker's profile rows (above, below) the mean
+        False: of the whole side's darkest. lip_gap_cutoff: with `smooth`, the inner lips' gap low-passed on
+        its own at this cutoff (Hz; inf: raw) about the pair's filtered middle (`LIP_GAP_CUTOFF`); None: the
+        gap filtered with the points, the earlier way. brow_window: the brow tracker's profile rows (above, below) the mean
         brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
@@ -152,6 +161,7 @@ class Extractor:
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
+        self._lip_gap = OneEuro(lip_gap_cutoff, 0.0) if smooth and lip_gap_cutoff is not None else None
         self._beta = beta
         self._frame_count = 0
         self.lost_after = lost_after
@@ -175,6 +185,8 @@ class Extractor:
         self._misses = 0
         if self._filter is not None:
             self._filter.reset()
+        if self._lip_gap is not None:
+            self._lip_gap.reset()
         if self._brows is not None:
             self._brows.reset()
         if self._eyes is not None:
@@ -193,9 +205,13 @@ class Extractor:
             if self._filter is not None:
                 if not fp.found:
                     self._filter.reset()
+                    if self._lip_gap is not None:
+                        self._lip_gap.reset()
                     return fp
                 self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
                 pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
+                if self._lip_gap is not None:
+                    self._own_lip_gap(pts, fp.points, t)
                 pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
                 fp = FacePoints(pts, fp.confidence, True, _ear(pts), unfiltered=fp.points)
             return fp
@@ -252,6 +268,15 @@ class Extractor:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
         return FacePoints(pts, conf, True, _ear(pts))
+
+    def _own_lip_gap(self, pts: np.ndarray, raw: np.ndarray, t: float) -> None:
+        """The inner lips of the filtered points `pts` (26, 2) pixels, in place, about their middle there,
+        the raw points' `raw` gap apart low-passed by its own filter (`LIP_GAP_CUTOFF`) at time t (s)."""
+        up, lo = _LIPS_IN
+        gap = self._lip_gap(raw[up] - raw[lo], t)
+        mid = 0.5 * (pts[up] + pts[lo])
+        pts[up] = mid + 0.5 * gap
+        pts[lo] = mid - 0.5 * gap
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's

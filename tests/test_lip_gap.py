@@ -1,0 +1,51 @@
+"""The inner lips' gap low-passed on its own (`extract.LIP_GAP_CUTOFF`), about the pair's filtered middle."""
+import cv2
+import numpy as np
+import pytest
+
+import shared_data as D
+from streamface.points import POINT_INDEX, POINT_NAMES
+from streamface.vision.extract import Extractor
+
+needs_data = pytest.mark.skipif(not D.available(), reason="../shared/data is absent")
+UP, LO = POINT_INDEX["lip_upper_inner"], POINT_INDEX["lip_lower_inner"]
+
+
+def run(name, n, **kw):
+    """(filtered points, unfiltered points), each (n, 26, 2), of a clip's first n frames."""
+    cap = cv2.VideoCapture(str(D.clip_path(name)))
+    ex = Extractor(**kw)
+    out, raw = [], []
+    for k in range(n):
+        ok, f = cap.read()
+        assert ok
+        fp = ex.process(f, k / 25.0)
+        assert fp.found
+        out.append(fp.points)
+        raw.append(fp.unfiltered)
+    return np.array(out), np.array(raw)
+
+
+@needs_data
+def test_an_unfiltered_gap_is_the_raw_gap_about_the_filtered_middle():
+    old, raw_old = run("sbwe5n", 30, lip_gap_cutoff=None)
+    new, raw_new = run("sbwe5n", 30, lip_gap_cutoff=np.inf)
+    np.testing.assert_allclose(raw_new, raw_old)                       # the finders' points are untouched
+    np.testing.assert_allclose(new[:, UP] - new[:, LO], raw_new[:, UP] - raw_new[:, LO], atol=1e-9)
+    np.testing.assert_allclose(new[:, UP] + new[:, LO], old[:, UP] + old[:, LO], atol=1e-9)
+    others = np.setdiff1d(np.arange(len(POINT_NAMES)), [UP, LO])
+    np.testing.assert_allclose(new[:, others], old[:, others])
+    # the points' filter blunts the gap: with it, the gap is not the raw one
+    assert np.abs((old[:, LO] - old[:, UP]) - (raw_old[:, LO] - raw_old[:, UP]))[5:, 1].max() > 0.5
+
+
+@needs_data
+def test_the_opening_follows_speech_closer_than_with_the_points_filter():
+    """sbwe5n (GRID, 75 frames of speech): the mouth's opening against the reference's."""
+    ref = D.reference_points(D.reference("sbwe5n"), POINT_NAMES)[:75]
+    ref_open = ref[:, LO, 1] - ref[:, UP, 1]
+    r = {}
+    for cutoff in (None, 6.0):
+        pts, _ = run("sbwe5n", 75, lip_gap_cutoff=cutoff)
+        r[cutoff] = np.corrcoef(pts[:, LO, 1] - pts[:, UP, 1], ref_open)[0, 1]
+    assert r[6.0] > r[None] + 0.05 and r[6.0] > 0.9
