@@ -49,3 +49,29 @@ def test_the_opening_follows_speech_closer_than_with_the_points_filter():
         pts, _ = run("sbwe5n", 75, lip_gap_cutoff=cutoff)
         r[cutoff] = np.corrcoef(pts[:, LO, 1] - pts[:, UP, 1], ref_open)[0, 1]
     assert r[6.0] > r[None] + 0.05 and r[6.0] > 0.9
+
+
+def test_the_pair_low_pass_is_the_one_euro_filter_without_beta():
+    from streamface.temporal.low_pass import PairLowPass
+    from streamface.temporal.one_euro import OneEuro
+
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.02, 0.06, 200))
+    xy = np.cumsum(rng.normal(0, 1, (200, 2)), axis=0)
+    for cutoff in (0.5, 4.0, 30.0):
+        ours, oracle = PairLowPass(cutoff), OneEuro(cutoff, 0.0)
+        for k in range(200):
+            np.testing.assert_allclose(ours(*xy[k], t[k]), oracle(xy[k], t[k]), rtol=1e-12)
+    f = PairLowPass(np.inf)
+    assert f(1.0, 2.0, 0.0) == (1.0, 2.0) and f(5.0, -1.0, 0.04) == (5.0, -1.0)
+
+
+def test_the_pair_low_pass_restarts_on_a_gap_or_a_missing_sample():
+    from streamface.temporal.low_pass import PairLowPass
+
+    f = PairLowPass(1.0)
+    f(0.0, 0.0, 0.0)
+    assert 0 < f(10.0, 10.0, 0.04)[0] < 10.0          # smoothed
+    assert np.isnan(f(np.nan, 1.0, 0.08)[0])          # a missing sample passes
+    assert f(7.0, 3.0, 0.12) == (7.0, 3.0)            # and the next starts afresh
+    assert f(1.0, 1.0, 0.12) == (1.0, 1.0)            # time that did not advance restarts

@@ -21,6 +21,7 @@ import cv2
 import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
+from streamface.temporal.low_pass import PairLowPass
 from streamface.temporal.one_euro import OneEuro
 from streamface.vision import brow_tracking, eyes, mouth, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
@@ -161,7 +162,7 @@ class Extractor:
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
-        self._lip_gap = OneEuro(lip_gap_cutoff, 0.0) if smooth and lip_gap_cutoff is not None else None
+        self._lip_gap = PairLowPass(lip_gap_cutoff) if smooth and lip_gap_cutoff is not None else None
         self._beta = beta
         self._frame_count = 0
         self.lost_after = lost_after
@@ -273,10 +274,12 @@ class Extractor:
         """The inner lips of the filtered points `pts` (26, 2) pixels, in place, about their middle there,
         the raw points' `raw` gap apart low-passed by its own filter (`LIP_GAP_CUTOFF`) at time t (s)."""
         up, lo = _LIPS_IN
-        gap = self._lip_gap(raw[up] - raw[lo], t)
-        mid = 0.5 * (pts[up] + pts[lo])
-        pts[up] = mid + 0.5 * gap
-        pts[lo] = mid - 0.5 * gap
+        (ux, uy), (lx, ly) = raw[up].tolist(), raw[lo].tolist()
+        gx, gy = self._lip_gap(ux - lx, uy - ly, t)
+        (ux, uy), (lx, ly) = pts[up].tolist(), pts[lo].tolist()
+        mx, my = 0.5 * (ux + lx), 0.5 * (uy + ly)
+        pts[up] = (mx + 0.5 * gx, my + 0.5 * gy)
+        pts[lo] = (mx - 0.5 * gx, my - 0.5 * gy)
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's
