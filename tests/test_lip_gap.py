@@ -75,3 +75,32 @@ def test_the_pair_low_pass_restarts_on_a_gap_or_a_missing_sample():
     assert np.isnan(f(np.nan, 1.0, 0.08)[0])          # a missing sample passes
     assert f(7.0, 3.0, 0.12) == (7.0, 3.0)            # and the next starts afresh
     assert f(1.0, 1.0, 0.12) == (1.0, 1.0)            # time that did not advance restarts
+
+
+MOUTH = [POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer", "lip_lower_outer",
+                                  "lip_upper_inner", "lip_lower_inner")]
+
+
+@needs_data
+def test_the_mouth_rows_take_their_own_cutoff_and_the_columns_keep_theirs():
+    old, _ = run("sbwe5n", 30, lip_gap_cutoff=None, mouth_row_cutoff=None)
+    new, raw = run("sbwe5n", 30, lip_gap_cutoff=None, mouth_row_cutoff=np.inf)
+    np.testing.assert_allclose(new[:, MOUTH, 1], raw[:, MOUTH, 1])     # an infinite cutoff passes the rows
+    np.testing.assert_allclose(new[:, MOUTH, 0], old[:, MOUTH, 0])     # the columns filtered as before
+    others = np.setdiff1d(np.arange(len(POINT_NAMES)), MOUTH)
+    np.testing.assert_allclose(new[:, others], old[:, others])
+
+
+def corner_lift(pts):
+    """The outer lips' middle row above the corners' mean row, (K,) pixels (image y down)."""
+    return 0.5 * (pts[:, MOUTH[0], 1] + pts[:, MOUTH[1], 1]) - 0.5 * (pts[:, MOUTH[2], 1] + pts[:, MOUTH[3], 1])
+
+
+@needs_data
+def test_the_corner_lift_follows_speech_closer_with_the_mouth_rows_cutoff():
+    ref = D.reference_points(D.reference("sbwe5n"), POINT_NAMES)[:75]
+    r = {}
+    for cutoff in (None, 2.0):
+        pts, _ = run("sbwe5n", 75, mouth_row_cutoff=cutoff)
+        r[cutoff] = np.corrcoef(corner_lift(pts), corner_lift(ref))[0, 1]
+    assert r[2.0] > r[None] + 0.05

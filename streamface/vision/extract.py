@@ -62,6 +62,11 @@ SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: 
 #: filtered with the points -> at 4 Hz: swiz3n 0.74 / 0.52 -> 0.83 / 0.62, lwbsza 0.75 -> 0.86, pwij3p
 #: 0.79 -> 0.93, sbwe5n 0.78 -> 0.96; raw (inf) franck 0.89 -> 0.87, at 4 Hz 0.89 (docs/extraction.md).
 LIP_GAP_CUTOFF = 4.0
+#: The mouth's six points' image rows filtered at rest at this cutoff (Hz), not the points' 1 Hz:
+#: the lips' and corners' heights in speech (their columns keep 1 Hz: at 3 Hz for both, cap12's width
+#: r fell 0.633 -> 0.613). Stage (a) corner lift r on 10 of the 11 GRID clips up (sbwe5n 0.64 -> 0.73,
+#: lbbc2a 0.72 -> 0.79), cap12 0.845 -> 0.839, franck 0.861 -> 0.859 (docs/extraction.md).
+MOUTH_ROW_CUTOFF = 2.0
 _LIPS_IN = [POINT_INDEX["lip_upper_inner"], POINT_INDEX["lip_lower_inner"]]
 
 
@@ -106,7 +111,7 @@ class Extractor:
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
-                 brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
+                 mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF, brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW)):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -134,7 +139,9 @@ class Extractor:
         line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
         False: of the whole side's darkest. lip_gap_cutoff: with `smooth`, the inner lips' gap low-passed on
         its own at this cutoff (Hz; inf: raw) about the pair's filtered middle (`LIP_GAP_CUTOFF`); None: the
-        gap filtered with the points, the earlier way. brow_window: the brow tracker's profile rows (above, below) the mean
+        gap filtered with the points, the earlier way. mouth_row_cutoff: with `smooth`, the mouth's points'
+        image rows filtered at rest at this cutoff (Hz, `MOUTH_ROW_CUTOFF`); None: at min_cutoff, the earlier
+        way. brow_window: the brow tracker's profile rows (above, below) the mean
         brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
@@ -161,7 +168,10 @@ class Extractor:
             self._offsets = self._offsets.copy()
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
-        self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
+        cutoffs = np.full((N_POINTS, 2), float(min_cutoff))
+        if mouth_row_cutoff is not None:
+            cutoffs[_MOUTH, 1] = mouth_row_cutoff
+        self._filter = OneEuro(cutoffs.reshape(-1), 0.0) if smooth else None
         self._lip_gap = PairLowPass(lip_gap_cutoff) if smooth and lip_gap_cutoff is not None else None
         self._beta = beta
         self._frame_count = 0
