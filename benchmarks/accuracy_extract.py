@@ -153,7 +153,7 @@ def print_row(r: dict, points: bool) -> None:
 def _agreement(ref: np.ndarray, pts: np.ndarray) -> dict:
     """fidelity.py's measures of (K, 26, 2) pixels `pts` against the reference's `ref`:
     {measure: {"r", "slope", ...}}."""
-    from fidelity import normalised
+    from fidelity_stages import normalised
     from streamface.solve.measures import agreement, expression_measures
 
     return agreement(expression_measures(normalised(ref)), expression_measures(normalised(pts)))
@@ -161,7 +161,7 @@ def _agreement(ref: np.ndarray, pts: np.ndarray) -> dict:
 
 def stage_a(name: str, pts: np.ndarray) -> str:
     """fidelity.py's stage (a) of one clip's points (K, 26, 2) pixels: r / slope per measure."""
-    from fidelity import FIVE
+    from fidelity_table import FIVE
 
     ag = _agreement(D.reference_points(D.reference(name), POINT_NAMES)[:len(pts)].astype(float), pts)
     cells = " ".join(f"{m} {ag[m]['r']:.2f} / {ag[m]['slope']:.2f}" for m in FIVE)
