@@ -1,7 +1,7 @@
 """Extraction accuracy against the reference landmarks of every shared clip.
 
     python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points] [--measures]
-                                          [--line-local-end] [--swap]
+                                          [--line-local-end] [--swap] [--no-lip-gap] [--no-mouth-rows]
     python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
     python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 
@@ -200,6 +200,10 @@ def main(argv=None) -> int:
                     help="score each clip with offsets measured on the other subjects' clips only")
     ap.add_argument("--line-local-end", action="store_true",
                     help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+    ap.add_argument("--no-lip-gap", action="store_true",
+                    help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None))")
+    ap.add_argument("--no-mouth-rows", action="store_true",
+                    help="the mouth's rows at the points' cutoff (Extractor(mouth_row_cutoff=None))")
     ap.add_argument("--swap", action="store_true",
                     help="also the mouth's measures with each group of our mouth points set to the reference's")
     args = ap.parse_args(argv)
@@ -227,7 +231,10 @@ def main(argv=None) -> int:
     print("-" * len(hdr))
     rows = []
     for name in names:
-        extractor_args = {"line_local_end": True} if args.line_local_end else None
+        extractor_args = {"line_local_end": True} if args.line_local_end else {}
+        for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
+            if off:
+                extractor_args[key] = None
         if args.cross_validate:
             others = {k: v for k, v in raw.items() if subject(k) != subject(name)}
             extractor_args = {**(extractor_args or {}), **pooled_offsets(others)}

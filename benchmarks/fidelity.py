@@ -10,6 +10,7 @@
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]
                                   [--brow-window ABOVE,BELOW]
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes] [--line-local-end]
+                                  [--no-lip-gap] [--no-mouth-rows]
                                   [--jaw on|off] [--jaw-options JSON]
 
 For each run (a shared clip retargeted onto a target photo) the project's own

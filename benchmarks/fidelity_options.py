@@ -30,6 +30,7 @@ PUBLISHED = {
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
     "no_pair_eyes": not PUB.retargeter_options(True)["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
+    "no_lip_gap": False, "no_mouth_rows": False,   # PUB.EXTRACTOR has neither, and --published passes it whole
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -48,6 +49,10 @@ def add_options(ap) -> None:
                     help="Retargeter's pose_ahead (pipeline.pose_ahead; default: its own, 1; 0: the way before)")
     ap.add_argument("--line-local-end", action="store_true",
                     help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+    ap.add_argument("--no-lip-gap", action="store_true",
+                    help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
+    ap.add_argument("--no-mouth-rows", action="store_true",
+                    help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
     ap.add_argument("--no-pair-eyes", action="store_true",
                     help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
@@ -136,13 +141,17 @@ def photo_target(path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
     neutral is re-estimated; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
-    on; --brow-window: its brow tracker's rows; --published: with the published solver,
+    on; --no-lip-gap, --no-mouth-rows: its `LIP_GAP_CUTOFF`, `MOUTH_ROW_CUTOFF` off; --brow-window: its
+    brow tracker's rows; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = {}
     if args.line_local_end:
         extractor["line_local_end"] = True
     if args.brow_window:
         extractor["brow_window"] = args.brow_window
+    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
+        if off:
+            extractor[key] = None
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
