@@ -51,8 +51,8 @@ def test_published_extractor_and_target():
     assert set(PUB.EXTRACTOR) == set(keywords) - not_ways       # (tracking, its filter, offsets, a window)
 
     def state(e):
-        return (e._mouth_options, e._fringe_brows, e._brows is None, e._eyes is None, e._lip_gap is None,
-                tuple(e._filter.min_cutoff))
+        return (e._mouth_options, e._fringe_brows, e._brows is None, e._eyes is None,
+                e._filter.lip_gap is None, tuple(e._filter.points.min_cutoff))
 
     for key, value in PUB.EXTRACTOR.items():
         assert (state(Extractor(**{key: value})) != state(Extractor())) == (value != keywords[key].default), key

@@ -21,13 +21,14 @@ import cv2
 import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
-from streamface.temporal.low_pass import PairLowPass
-from streamface.temporal.one_euro import OneEuro
 from streamface.vision import brow_tracking, eyes, mouth, parts
-from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
+from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
+from streamface.vision.point_filter import (LID_COLUMNS, LID_L, LID_U, LIP_GAP_CUTOFF,  # noqa: F401
+                                            MOUTH_ROW_CUTOFF, SMOOTH_BETA, SMOOTH_MIN_CUTOFF, PointFilter,
+                                            unfiltered_lid_gaps)
 from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
@@ -43,10 +44,7 @@ _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay
 _NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
 _MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                             "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
-#: (upper, lower) lid point pairs of each eye column
-LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
-               for e in "rl" for c in ("inner", "outer")]
-_LID_U, _LID_L = (np.array(ids) for ids in zip(*LID_COLUMNS))
+_LID_U, _LID_L = LID_U, LID_L
 _LIDS = np.r_[_LID_U, _LID_L]
 _NOSE_LIST, _LIDS_LIST = _NOSE.tolist(), _LIDS.tolist()
 _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction of np.full's cost
@@ -55,19 +53,6 @@ ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
-SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
-#: The inner lips' gap (upper minus lower inner lip, both coordinates) low-passed on its own at this
-#: cutoff (Hz) about the pair's filtered middle, as the lids keep their raw gaps: the points' filter
-#: (1 Hz at rest) blunted speech. Stage (a) mouth open r / slope (`accuracy_extract.py`), the gap
-#: filtered with the points -> at 4 Hz: swiz3n 0.74 / 0.52 -> 0.83 / 0.62, lwbsza 0.75 -> 0.86, pwij3p
-#: 0.79 -> 0.93, sbwe5n 0.78 -> 0.96; raw (inf) franck 0.89 -> 0.87, at 4 Hz 0.89 (docs/extraction.md).
-LIP_GAP_CUTOFF = 4.0
-#: The mouth's six points' image rows filtered at rest at this cutoff (Hz), not the points' 1 Hz:
-#: the lips' and corners' heights in speech (their columns keep 1 Hz: at 3 Hz for both, cap12's width
-#: r fell 0.633 -> 0.613). Stage (a) corner lift r on 10 of the 11 GRID clips up (sbwe5n 0.64 -> 0.73,
-#: lbbc2a 0.72 -> 0.79), cap12 0.845 -> 0.839, franck 0.861 -> 0.859 (docs/extraction.md).
-MOUTH_ROW_CUTOFF = 2.0
-_LIPS_IN = [POINT_INDEX["lip_upper_inner"], POINT_INDEX["lip_lower_inner"]]
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -87,12 +72,6 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     if frame.shape[2] == 1:
         return cv2.cvtColor(frame[:, :, 0], cv2.COLOR_GRAY2BGR)
     return frame if frame.shape[2] == 3 else None
-
-
-def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
-    """`filtered` (26, 2) with each (upper, lower) lid pair moved to its middle there
-    plus half its gap in `raw`: positions filtered, openings not; returns a new array."""
-    return lid_gaps(filtered, raw, _LID_U, _LID_L, np.empty_like(filtered, dtype=float))
 
 
 def _ear(pts: np.ndarray) -> np.ndarray:
@@ -137,12 +116,9 @@ class Extractor:
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
         line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
-        False: of the whole side's darkest. lip_gap_cutoff: with `smooth`, the inner lips' gap low-passed on
-        its own at this cutoff (Hz; inf: raw) about the pair's filtered middle (`LIP_GAP_CUTOFF`); None: the
-        gap filtered with the points, the earlier way. mouth_row_cutoff: with `smooth`, the mouth's points'
-        image rows filtered at rest at this cutoff (Hz, `MOUTH_ROW_CUTOFF`); None: at min_cutoff, the earlier
-        way. brow_window: the brow tracker's profile rows (above, below) the mean
-        brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`)."""
+        False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
+        and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
+        brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -168,12 +144,7 @@ class Extractor:
             self._offsets = self._offsets.copy()
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
-        cutoffs = np.full((N_POINTS, 2), float(min_cutoff))
-        if mouth_row_cutoff is not None:
-            cutoffs[_MOUTH, 1] = mouth_row_cutoff
-        self._filter = OneEuro(cutoffs.reshape(-1), 0.0) if smooth else None
-        self._lip_gap = PairLowPass(lip_gap_cutoff) if smooth and lip_gap_cutoff is not None else None
-        self._beta = beta
+        self._filter = PointFilter(min_cutoff, beta, lip_gap_cutoff, mouth_row_cutoff) if smooth else None
         self._frame_count = 0
         self.lost_after = lost_after
         self.similarity: Similarity | None = None
@@ -196,8 +167,6 @@ class Extractor:
         self._misses = 0
         if self._filter is not None:
             self._filter.reset()
-        if self._lip_gap is not None:
-            self._lip_gap.reset()
         if self._brows is not None:
             self._brows.reset()
         if self._eyes is not None:
@@ -216,14 +185,8 @@ class Extractor:
             if self._filter is not None:
                 if not fp.found:
                     self._filter.reset()
-                    if self._lip_gap is not None:
-                        self._lip_gap.reset()
                     return fp
-                self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
-                pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
-                if self._lip_gap is not None:
-                    self._own_lip_gap(pts, fp.points, t)
-                pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
+                pts = self._steady_lids(self._filter(fp.points, t, self.similarity.scale))
                 fp = FacePoints(pts, fp.confidence, True, _ear(pts), unfiltered=fp.points)
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
@@ -279,17 +242,6 @@ class Extractor:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
         return FacePoints(pts, conf, True, _ear(pts))
-
-    def _own_lip_gap(self, pts: np.ndarray, raw: np.ndarray, t: float) -> None:
-        """The inner lips of the filtered points `pts` (26, 2) pixels, in place, about their middle there,
-        the raw points' `raw` gap apart low-passed by its own filter (`LIP_GAP_CUTOFF`) at time t (s)."""
-        up, lo = _LIPS_IN
-        (ux, uy), (lx, ly) = raw[up].tolist(), raw[lo].tolist()
-        gx, gy = self._lip_gap(ux - lx, uy - ly, t)
-        (ux, uy), (lx, ly) = pts[up].tolist(), pts[lo].tolist()
-        mx, my = 0.5 * (ux + lx), 0.5 * (uy + ly)
-        pts[up] = (mx + 0.5 * gx, my + 0.5 * gy)
-        pts[lo] = (mx - 0.5 * gx, my - 0.5 * gy)
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's
