@@ -21,10 +21,12 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
+from streamface.solve.head_size import SCALE
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
 from streamface.temporal.calibrate import HELD_PARTS, RAMP_GROWTH, NeutralCalibration
+from streamface.temporal.channel_smoothing import BROW_SMOOTHING, MOUTH_SMOOTHING
 from streamface.temporal.head_motion import FILTERED_ANGLE_FILTER, NEUTRAL6, HeadMotion
 from streamface.temporal.one_euro import OneEuro
 from streamface.pipeline.pose_ahead import POSE_AHEAD_FRAMES, PoseAhead
@@ -41,21 +43,11 @@ POSE_POINT_SOURCES = ("unfiltered", "filtered")
 NEUTRAL_FRAMES = ("head", "image")
 
 
-#: The brow channels' One Euro (min cutoff Hz, beta Hz per unit/s). Their points are filtered
-#: by the extractor already; the earlier (1.0, 1.5) put the delivered brows a further 1.5 frames
-#: behind the source (franck's target model against the observer: r 0.62 / 0.43 in time, 0.70 /
-#: 0.52 three frames on). Replayed, delivered brows r (1.0, 1.5) -> (1.0, 10.0): franck 0.69 / 0.51
-#: -> 0.72 / 0.54, cap12 0.78 / 0.78 -> 0.78 / 0.79, cap13 0.89 / 0.88 -> 0.90 / 0.89; their
-#: jitter at rest about the observer's reading of the source's (docs/fidelity.md, "The brows'
-#: neutral held, their lag").
-BROW_SMOOTHING = (1.0, 10.0)
-
-
 @dataclass
 class Smoothing:
     """One Euro settings (min_cutoff Hz, beta Hz per unit/s) per channel group; None = off."""
     brows: tuple[float, float] | None = BROW_SMOOTHING
-    mouth: tuple[float, float] | None = (1.5, 1.5)
+    mouth: tuple[float, float] | None = MOUTH_SMOOTHING
     eyes: tuple[float, float] | None = None          # the EAR drives the lids: crisp blinks
 
     def filter(self) -> OneEuro | None:
@@ -129,7 +121,7 @@ class Retargeter:
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
-                 neutral_held: tuple[str, ...] = HELD_PARTS):
+                 neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -157,11 +149,12 @@ class Retargeter:
         pair_eyes: the two EARs read as one openness and a difference
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
-        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
+        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
+        scale: the unit of the solver's mouth (`solve.head_size.SCALES`; "eyes": the earlier way)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
-        self.rest_gate = rest_gate
+        self.rest_gate, self.scale = rest_gate, scale          # (a scale not in SCALES: FrameSolver raises)
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -203,7 +196,7 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral, reach=self.reach)
+                             pose_neutral_points=pose_neutral, reach=self.reach, scale=self.scale)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver
