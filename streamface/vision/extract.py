@@ -21,12 +21,14 @@ import cv2
 import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
-from streamface.temporal.one_euro import OneEuro
 from streamface.vision import brow_tracking, eyes, mouth, parts
-from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, lid_gaps, named_points, steady_lids
+from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
+from streamface.vision.point_filter import (LID_COLUMNS, LID_L, LID_U, LIP_GAP_CUTOFF,  # noqa: F401
+                                            MOUTH_ROW_CUTOFF, SMOOTH_BETA, SMOOTH_MIN_CUTOFF, PointFilter,
+                                            unfiltered_lid_gaps)
 from streamface.vision.prefilter import prefiltered
 from streamface.vision.shape import MEAN_SHAPE, Similarity, fit_similarity
 
@@ -42,10 +44,7 @@ _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay
 _NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
 _MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                             "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
-#: (upper, lower) lid point pairs of each eye column
-LID_COLUMNS = [(POINT_INDEX[f"eye_{e}_upper_{c}"], POINT_INDEX[f"eye_{e}_lower_{c}"])
-               for e in "rl" for c in ("inner", "outer")]
-_LID_U, _LID_L = (np.array(ids) for ids in zip(*LID_COLUMNS))
+_LID_U, _LID_L = LID_U, LID_L
 _LIDS = np.r_[_LID_U, _LID_L]
 _NOSE_LIST, _LIDS_LIST = _NOSE.tolist(), _LIDS.tolist()
 _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction of np.full's cost
@@ -54,7 +53,6 @@ ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
-SMOOTH_MIN_CUTOFF, SMOOTH_BETA = 1.0, 2.0   # chosen on the accuracy benchmark: jitter, NME, blinks
 
 
 def as_bgr(frame: np.ndarray) -> np.ndarray | None:
@@ -76,12 +74,6 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     return frame if frame.shape[2] == 3 else None
 
 
-def unfiltered_lid_gaps(filtered: np.ndarray, raw: np.ndarray) -> np.ndarray:
-    """`filtered` (26, 2) with each (upper, lower) lid pair moved to its middle there
-    plus half its gap in `raw`: positions filtered, openings not; returns a new array."""
-    return lid_gaps(filtered, raw, _LID_U, _LID_L, np.empty_like(filtered, dtype=float))
-
-
 def _ear(pts: np.ndarray) -> np.ndarray:
     """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
     return eye_aspect_ratios(pts, EYES, np.empty(2))
@@ -97,7 +89,8 @@ class Extractor:
                  parted_corners: str = "valley", upper_lip: str = "edge", teeth_opening: bool = True,
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
-                 line_local_end: bool = mouth.LINE_LOCAL_END,
+                 line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
+                 mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -125,9 +118,11 @@ class Extractor:
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
         line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
-        False: of the whole side's darkest. brow_window: the brow tracker's profile rows (above, below) the mean
-        brow point, model units (`brow_tracking.NARROW_WINDOW` or `WIDE_WINDOW`). register_lids: an open eye's
-        lid edges from its window registered to its template (`lid_register`, off by default)."""
+        False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
+        and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
+        brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
+        register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
+        off by default)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -153,8 +148,7 @@ class Extractor:
             self._offsets = self._offsets.copy()
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
-        self._filter = OneEuro(min_cutoff, 0.0) if smooth else None
-        self._beta = beta
+        self._filter = PointFilter(min_cutoff, beta, lip_gap_cutoff, mouth_row_cutoff) if smooth else None
         self._frame_count = 0
         self.lost_after = lost_after
         self.similarity: Similarity | None = None
@@ -198,9 +192,7 @@ class Extractor:
                 if not fp.found:
                     self._filter.reset()
                     return fp
-                self._filter.beta = self._beta / max(self.similarity.scale, 1e-6)
-                pts = self._filter(fp.points.reshape(-1), t).reshape(fp.points.shape)
-                pts = self._steady_lids(unfiltered_lid_gaps(pts, fp.points))
+                pts = self._steady_lids(self._filter(fp.points, t, self.similarity.scale))
                 fp = FacePoints(pts, fp.confidence, True, _ear(pts), unfiltered=fp.points)
             return fp
         except Exception as e:  # a bad frame must not end the stream; counted for reports
