@@ -68,7 +68,8 @@ class Target:
 
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
-                      chin: bool = True, lower_teeth_taper: float | None = None) -> Target:
+                      chin: bool = True, lower_teeth_taper: float | None = None,
+                      tongue_at: str | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -77,7 +78,9 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     fringe of hair are looked for again below it (`vision.photo_brows`; False: as
     the extractor found them); chin: the face below the lower lip kept at least as deep
     as the generic face's (`with_chin`; False: as the fit leaves it); lower_teeth_taper:
-    `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before)."""
+    `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before); tongue_at:
+    where the lit inside's tongue lies (`model.mouth_inside.TONGUE_AT`; None: that; "bowl":
+    the way before)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -124,7 +127,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         parts["mouth_cavity"] = uv(inside_the_lips(model.parts["mouth_cavity"].vertices[:, :2], pts))
     model = ordered_lip_rows(model)
     if mouth in LIT_INSIDE and "mouth_cavity" in model.parts:
-        model = _with_drawn_inside(img, sim, model, drawn=teeth is None and mouth == "drawn-teeth")
+        model = _with_drawn_inside(img, sim, model, drawn=teeth is None and mouth == "drawn-teeth", tongue_at=tongue_at)
     return Target(model, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), sim, uv(model.vertices[:, :2]), parts, teeth,
                   mouth)
 
@@ -137,14 +140,18 @@ def _photo_colour(img: np.ndarray, sim: Similarity, xy: np.ndarray) -> np.ndarra
     return np.median(img[rows, cols, ::-1].astype(float) / 255.0, axis=0)
 
 
-def _with_drawn_inside(img: np.ndarray, sim: Similarity, model: FaceModel, drawn: bool) -> FaceModel:
+def _with_drawn_inside(img: np.ndarray, sim: Similarity, model: FaceModel, drawn: bool,
+                       tongue_at: str | None = None) -> FaceModel:
     """The model with its cavity bowl coloured as a mouth's inside, in the photo's lip
-    colour, and (drawn) a head's upper teeth behind its mouth, their biting edge
-    `INCISAL_DISPLAY` below the upper inner lip (`model.mouth_inside`)."""
+    colour, its tongue where `tongue_at` says (`inside_colours`' at), and (drawn) a head's
+    upper teeth behind its mouth, their biting edge `INCISAL_DISPLAY` below the upper inner
+    lip (`model.mouth_inside`)."""
     v = model.vertices
     lips = np.concatenate([model.rows[f"lip_{s}_mid"][1:-1] for s in ("upper", "lower")])
     cavity = model.parts["mouth_cavity"]
-    parts = {**model.parts, "mouth_cavity": replace(cavity, colors=inside_colours(cavity, _photo_colour(img, sim, v[lips, :2])))}
+    colours = inside_colours(cavity, _photo_colour(img, sim, v[lips, :2]), v[model.rows["lip_lower_inner"], :2],
+                             at=tongue_at)
+    parts = {**model.parts, "mouth_cavity": replace(cavity, colors=colours)}
     if drawn:
         parts["drawn_teeth"] = drawn_teeth(model, v[model.rows["lip_upper_inner"], 1] - INCISAL_DISPLAY)
     return replace(model, parts=parts)
@@ -263,7 +270,7 @@ def lips_parted(points: np.ndarray) -> bool:
 
 
 def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
-                lower_teeth_taper: float | None = None) -> Target:
+                lower_teeth_taper: float | None = None, tongue_at: str | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -277,6 +284,10 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
     lower_teeth_taper : float or None
         How the lower teeth's lag tapers toward the corners (`model.teeth.LOWER_TEETH_TAPER`;
         None: that; 0: the same lag across, the way before).
+    tongue_at : str or None
+        Where the lit inside's tongue lies, one of `model.mouth_inside.TONGUE_PLACES`
+        ("opening": under the rest lower lip; "bowl": the bowl's bottom, the way before;
+        None: `TONGUE_AT`).
 
     Returns
     -------
@@ -293,7 +304,8 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
     img = read_image(path)
     if img is None:
         raise StreamfaceError(f"cannot read the target photo {path}")
-    return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper)
+    return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper,
+                             tongue_at=tongue_at)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"

@@ -97,3 +97,48 @@ def test_a_photo_with_its_own_teeth_keeps_them_over_a_lit_inside():
     before = load_target(D.DATA / "photos" / "astronaut.png", mouth="photo-teeth")
     assert np.array_equal(before.model.parts["mouth_cavity"].colors, load_generic().parts["mouth_cavity"].colors)
     assert astro.model.parts["mouth_cavity"].colors.mean() > 1.5 * before.model.parts["mouth_cavity"].colors.mean()
+
+
+def test_the_tongue_lies_under_the_rest_lower_lip_where_an_opening_uncovers_it():
+    from streamface.model.mouth_inside import BACK, TONGUE, TONGUE_RAMP, inside_colours, lit_factor
+    model = fitted()
+    bowl = model.parts["mouth_cavity"]
+    lip = np.array([0.7, 0.4, 0.4])
+    lower = model.vertices[model.rows["lip_lower_inner"], :2]
+    v = bowl.vertices
+    share = {at: (inside_colours(bowl, lip, lower, at=at) * lit_factor(v, bowl.triangles)[:, None])[:, 0] / lip[0]
+             for at in ("opening", "bowl")}
+    middle = np.abs(v[:, 0] - lower[:, 0].mean()) < 0.05
+    rest_lip = lower[np.argmin(np.abs(lower[:, 0] - lower[:, 0].mean())), 1]
+    uncovered = middle & (v[:, 1] < rest_lip - TONGUE_RAMP) & (v[:, 1] > rest_lip - 0.25)   # a wide opening's
+    above = middle & (v[:, 1] > rest_lip + 0.01)
+    assert uncovered.any() and above.any()
+    assert share["opening"][uncovered].min() > 0.9 * TONGUE       # the tongue where the lower lip drops
+    assert np.allclose(share["opening"][above], BACK, atol=1e-3)  # the back dark above the rest lip
+    assert share["bowl"][uncovered].mean() < 0.7 * share["opening"][uncovered].mean()   # before: darker
+    assert np.allclose(inside_colours(bowl, lip, lower, at="bowl"), inside_colours(bowl, lip))
+    with pytest.raises(ValueError):
+        inside_colours(bowl, lip, lower, at="palate")
+
+
+@needs_data
+def test_an_opening_photo_mouth_shows_its_tongue_above_the_lower_lip_the_back_as_before():
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+    params = P.from_dict({"orbicularis_oris_vertical": 1.0})
+    cols = {}
+    for at in ("opening", "bowl"):
+        target = load_target(D.DATA / "photos" / "franck_neutral.png", tongue_at=at)
+        synth = TargetRenderer(None, target, samples=0)
+        img = cv2.cvtColor(synth.render(params), cv2.COLOR_RGB2GRAY).astype(float)
+        deformed = synth.deformer.apply(params)
+        fp = target.model.feature_points
+        up, lo = (target.to_image.to_image(deformed[fp[POINT_INDEX[n]], None, :2])[0]
+                  for n in ("lip_upper_inner", "lip_lower_inner"))
+        x = int(round(up[0]))
+        cols[at] = img[int(np.ceil(up[1])) + 1:int(lo[1]) - 1, x - 2:x + 3].mean(axis=1)
+    n = len(cols["bowl"])
+    assert n > 6
+    low, high = slice(n - n // 3, n), slice(0, n // 4)
+    assert cols["opening"][low].mean() > 1.3 * cols["bowl"][low].mean()        # the tongue shows
+    assert abs(cols["opening"][high].mean() - cols["bowl"][high].mean()) < 5    # the back above it as before

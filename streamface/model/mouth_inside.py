@@ -67,6 +67,15 @@ ARCH_DEPTH, BEHIND_BANDS, BEHIND_SKIN = 0.05, 0.02, 0.03
 #: the dark bowl's 0.88 / 0.78 and 0.86 / 0.61): a closed photo's lit inside in its lips'
 #: own colour reads as lip.
 TONGUE, BACK = 0.55, 0.18
+#: Where the tongue lies in the bowl. "bowl" (before session 14): over the bowl's lower 0.6 of
+#: its built height, which lies behind the chin, so an opening showed the bowl's top only, at
+#: about 0.26 of the lip colour (the astronaut at cap12's frame 288: (57, 45, 43) against her
+#: lip's (222, 160, 158)), a grey-black hole where the source shows its tongue. "opening":
+#: from the lower inner lip at rest down, reaching `TONGUE` at `TONGUE_RAMP` (model units)
+#: below it, so the bowl the dropping lower lip uncovers is the tongue, the back above it dark.
+TONGUE_AT = "opening"
+TONGUE_PLACES = ("bowl", "opening")
+TONGUE_RAMP = 0.06
 
 
 def _tooth_columns(widths: tuple, half: float, scale: float, gap: float) -> tuple[np.ndarray, np.ndarray]:
@@ -153,14 +162,27 @@ def lit_compensated(vertices: np.ndarray, triangles: np.ndarray, colours: np.nda
     return np.clip(colours / np.maximum(lit_factor(vertices, triangles), AMBIENT)[:, None], 0.0, 1.0)
 
 
-def inside_colours(cavity: Part, lip: np.ndarray) -> np.ndarray:
+def inside_colours(cavity: Part, lip: np.ndarray, lower_lip: np.ndarray | None = None,
+                   at: str | None = None) -> np.ndarray:
     """Colours (K, 3) for a cavity bowl's vertices: a mouth's inside in the photo's lip
-    colour `lip` (3,), RGB in [0, 1] (see the module's docstring)."""
+    colour `lip` (3,), RGB in [0, 1] (see the module's docstring). `lower_lip` (C, 2): the
+    lower inner lip's rest points, model units, where the tongue begins with `at`
+    "opening" (`TONGUE_AT`; None: that, "bowl" where no lower lip is given)."""
+    at = TONGUE_AT if at is None else at
+    if at not in TONGUE_PLACES:
+        raise ValueError(f"at must be one of {', '.join(TONGUE_PLACES)}, got {at!r}")
     v = cavity.vertices
-    lo, hi = v[:, 1].min(), v[:, 1].max()
-    t = (v[:, 1] - lo) / max(hi - lo, 1e-9)                       # 0 at the bottom, 1 at the top
+    if at == "opening" and lower_lip is not None:
+        lip_xy = np.asarray(lower_lip, float)
+        order = np.argsort(lip_xy[:, 0])
+        below = np.interp(v[:, 0], lip_xy[order, 0], lip_xy[order, 1]) - v[:, 1]    # under the rest lower lip
+        tongue = np.clip(below / TONGUE_RAMP, 0.0, 1.0)
+    else:
+        lo, hi = v[:, 1].min(), v[:, 1].max()
+        t = (v[:, 1] - lo) / max(hi - lo, 1e-9)                   # 0 at the bottom, 1 at the top
+        tongue = np.clip(1.0 - t / 0.6, 0.0, 1.0)
     span = max(float(np.ptp(v[:, 0])), 1e-9)
     side = np.abs(v[:, 0] - 0.5 * (v[:, 0].max() + v[:, 0].min())) / (0.5 * span)
-    share = BACK + (TONGUE - BACK) * np.clip(1.0 - t / 0.6, 0.0, 1.0) * np.clip(1.0 - side, 0.0, 1.0)
+    share = BACK + (TONGUE - BACK) * tongue * np.clip(1.0 - side, 0.0, 1.0)
     colours = np.clip(np.asarray(lip, float)[None] * share[:, None], 0.0, 1.0)
     return lit_compensated(v, cavity.triangles, colours).astype(np.float32)
