@@ -12,6 +12,7 @@ import json
 
 from streamface import published as PUB
 from streamface.cli_types import parse_pair
+from streamface.model.mouth_inside import TONGUE_PLACES
 from streamface.pipeline.retargeter import Smoothing
 from streamface.target import MOUTH_MODES, load_target
 from streamface.temporal.calibrate import HELD_PARTS
@@ -21,7 +22,7 @@ from streamface.vision.extract import Extractor
 #: `streamface.published` where it names the option; the way before where the option has
 #: no effect on the published method (a fixed neutral: nothing re-estimated, so no brows
 #: held nor a frame to re-estimate in; no head pose, so no pose ahead nor head motion; no
-#: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper; the band brows no
+#: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper nor lit inside; the band brows no
 #: tracker window; no jaw skin); and `retarget --published`'s own (the renderer's
 #: defaults) for the drawn depth, which changes the unposed drawing too and which
 #: `streamface.published` leaves at streamface's way.
@@ -34,7 +35,7 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0,
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl",
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
 }
@@ -66,6 +67,9 @@ def add_options(ap) -> None:
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--lower-teeth-taper", type=float, default=None,
                     help="load_target's lower_teeth_taper (model.teeth.LOWER_TEETH_TAPER; 0: the way before)")
+    ap.add_argument("--tongue-at", choices=TONGUE_PLACES, default=None,
+                    help="load_target's tongue_at: where the lit inside's tongue lies "
+                         "(model.mouth_inside.TONGUE_AT, opening; bowl: the way before)")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,
                     help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
     ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
@@ -126,11 +130,12 @@ def render_options(args) -> dict:
 
 
 def photo_target(path, args):
-    """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper;
-    --published: on its zones, its muscles reaching as the thesis's)."""
+    """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper,
+    --tongue-at; --published: on its zones, its muscles reaching as the thesis's)."""
     if args.published:
-        return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper))
-    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper)
+        return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper,
+                                                args.tongue_at))
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at)
 
 
 def retargeter_options(args) -> dict:
