@@ -7,11 +7,13 @@ source shows its teeth (franck 3800 onto sbia1a_neutral.png, whose photo shows a
 of teeth; onto franck_neutral.png, whose lips are closed, nothing at all).
 
 The cavity bowl is coloured as a mouth's inside (`inside_colours`, the "teeth" mouth
-mode's default): the photo's own lip colour darkened, a tongue's at the bottom (`TONGUE`),
-darker up toward the palate and out toward the corners (`BACK`), compensated for the
-renderer's lighting so that a frontal face shows these colours. The observer reads the
-drawn mouth a little more open and wider over it than over the near-black (all six
-fidelity runs: docs/fidelity.md, session 12).
+mode's default): the photo's own lip colour darkened, a tongue's (`TONGUE`) under the rest
+lower lip, where the dropping lower lip uncovers the bowl (`TONGUE_AT`), darker up toward
+the palate and out toward the corners (`BACK`), compensated for the renderer's lighting so
+that a frontal face shows these colours. The observer reads the drawn mouth a little more
+open and wider over it than over the near-black (all six fidelity runs: docs/fidelity.md,
+session 12), and with the tongue where an opening shows it the corners' lift closer to the
+source's (session 14).
 
 Where the photo's lips are closed, a head's upper teeth can be drawn behind them
 (`drawn_teeth`, the "drawn-teeth" mouth mode; vertex colours, the renderer's lit
