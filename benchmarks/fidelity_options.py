@@ -14,6 +14,7 @@ from streamface import published as PUB
 from streamface.cli_types import parse_pair
 from streamface.model.mouth_inside import TONGUE_PLACES
 from streamface.pipeline.retargeter import Smoothing
+from streamface.solve.head_size import SCALE, SCALES
 from streamface.target import MOUTH_MODES, load_target
 from streamface.temporal.calibrate import HELD_PARTS
 from streamface.vision.extract import Extractor
@@ -22,10 +23,10 @@ from streamface.vision.extract import Extractor
 #: `streamface.published` where it names the option; the way before where the option has
 #: no effect on the published method (a fixed neutral: nothing re-estimated, so no brows
 #: held nor a frame to re-estimate in; no head pose, so no pose ahead nor head motion; no
-#: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper nor lit inside; the band brows no
-#: tracker window; no jaw skin); and `retarget --published`'s own (the renderer's
-#: defaults) for the drawn depth, which changes the unposed drawing too and which
-#: `streamface.published` leaves at streamface's way.
+#: eyeball stretch to squeeze; the squeezed mouth has no teeth to taper nor lit inside; the band
+#: brows no tracker window; no jaw skin; the 2-D normalisation no far brows' nod depth); and
+#: `retarget --published`'s own (the renderer's defaults) for the drawn depth, which
+#: changes the unposed drawing too and which `streamface.published` leaves at streamface's way.
 PUBLISHED = {
     "fixed_neutral": PUB.OPTIONS["fixed_neutral"], "rest_gate": PUB.OPTIONS["rest_gate"],
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
@@ -35,9 +36,10 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl",
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
+    "scale": PUB.retargeter_options(True)["scale"],
 }
 
 
@@ -61,6 +63,13 @@ def add_options(ap) -> None:
     ap.add_argument("--brow-window", type=parse_pair, default=None, metavar="ABOVE,BELOW",
                     help="the brow tracker's profile rows about the mean brow point, model units "
                          "(default: brow_tracking's ABOVE, BELOW; 0.16,0.08 narrow, 0.22,0.12 wide); Extractor's brow_window")
+    ap.add_argument("--scale", choices=SCALES, default=SCALE,
+                    help="the unit the solver measures the mouth in (Retargeter's scale, solve.head_size; "
+                         "eyes: the outer eye corners', as before)")
+    ap.add_argument("--far-brow-nod", type=float, default=None, metavar="DEPTH",
+                    help="the far side's middle and outer brows un-nodded this much nearer per unit of the turn's "
+                         "sine, chin up (Retargeter's far_brow_nod; default: solve.frame.FAR_BROW_NOD_DEPTH, 0.44; "
+                         "0: none, the way before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -140,8 +149,9 @@ def photo_target(path, args):
 
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
-    neutral is re-estimated; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
-    on; --brow-window: its brow tracker's rows; --published: with the published solver,
+    neutral is re-estimated; --scale: the solver's unit; --line-local-end: the extractor's `mouth_line.LINE_LOCAL_END`
+    on; --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows'
+    nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = {}
     if args.line_local_end:
@@ -151,8 +161,10 @@ def retargeter_options(args) -> dict:
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
+    if args.far_brow_nod is not None:
+        extra["far_brow_nod"] = args.far_brow_nod
     chosen = {"neutral_frame": args.neutral_frame,
               "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
               "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,
-              "pair_eyes": not args.no_pair_eyes, **extra}
+              "pair_eyes": not args.no_pair_eyes, "scale": args.scale, **extra}
     return {**chosen, **PUB.retargeter_kwargs()} if args.published else chosen
