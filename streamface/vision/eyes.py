@@ -32,6 +32,7 @@ from streamface.vision._track_kernels import eye_blob, place_eye_lids
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.eye_openness import BAND_FLOOR, BLEND, MAX_OPENNESS, SHAPE_MARGIN, measures, openness  # noqa: F401
+from streamface.vision.lid_gate import OFFSET_HOLD, REGISTER_BELOW, REGISTER_EVERY, LidGate
 from streamface.vision.lid_register import LidRegister
 from streamface.vision.median import median_of
 from streamface.vision.numpy_exact import interp2
@@ -253,12 +254,16 @@ class EyeOpenness:
     open levels are running medians of its measures while it is open."""
 
     def __init__(self, follow: bool = True, clear_specks: bool = True, both_open: bool = True,
-                 register: bool | None = None) -> None:
+                 register: bool | None = None, register_below: float = REGISTER_BELOW,
+                 register_every: int = REGISTER_EVERY, offset_hold: int = OFFSET_HOLD) -> None:
         """follow: each window follows its eye's height (False: centred on the eye line,
         as before); clear_specks: the window's catchlights are cleared (`SPECK_BOX`);
         both_open: see `eye_levels.teaches` (False: each eye's own reading alone, as before);
         register: an open eye's lid edges from its window registered to its template
-        (`lid_register`; False: the window kernel's edges alone, as before; None: REGISTER_LIDS)."""
+        (`lid_register`; False: the window kernel's edges alone, as before; None: REGISTER_LIDS);
+        register_below (image px per outer-corner distance), register_every (frames) and
+        offset_hold (frames): when it runs and how long an unsettled frame keeps its offset
+        (`lid_gate`; their defaults: always, every frame, none: as before)."""
         self.clear_specks = clear_specks
         self.levels = {side: [OpenLevel() for _ in range(3)] for side in "rl"}
         self.widths = {side: OpenLevel() for side in "rl"}    # each eye's corner distance, model units
@@ -271,6 +276,7 @@ class EyeOpenness:
         self.shape_cap_registered = False     # the shape's cap on a registered reading (`openness`)
         on = REGISTER_LIDS if register is None else register
         self.register = LidRegister(without_specks if clear_specks else np.asarray) if on else None
+        self.gate = LidGate(register_below, register_every, offset_hold)
 
     def measure_eye(self, bgr: np.ndarray, sim: Similarity, side: str,
                     learn: bool = True) -> tuple[float, float, float]:
@@ -290,9 +296,16 @@ class EyeOpenness:
         v = openness(rows, levels)
         if self.register is not None:
             band_open = openness(rows, levels, False) > BLEND[1]        # the dark shape's cap aside
-            fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open,
-                                       dy * WINDOW_SCALE)
-            if band_open and math.isfinite(fine) and abs(fine - m[1]) < AGREE * levels[1]:
+            fine = np.nan
+            if self.gate.runs(side, sim.scale):
+                fine = self.register.edges(bgr, window_matrix(sim, side, dy), side, win, band_open,
+                                           dy * WINDOW_SCALE)
+            if band_open:
+                fine = self.gate.held(side, fine, m[1], AGREE * levels[1])
+            else:                       # a shut eye's frame: the offset lapses
+                self.gate.shut(side)
+                fine = np.nan
+            if math.isfinite(fine):
                 rows[3] = rows[2] + fine
                 self._rows[3] = rows[3]
                 m = measures(rows)
