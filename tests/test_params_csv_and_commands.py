@@ -10,6 +10,7 @@ from streamface import params as P
 from streamface.errors import StreamfaceError
 from streamface.io.params_csv import HEADER, ParamsCsvWriter, read_params_csv
 from streamface.pipeline.recording import RECORDING_EXTRA
+from streamface.samples import CLIP as SAMPLE_CLIP
 from streamface.samples import PHOTO as SAMPLE_PHOTO
 
 
@@ -107,6 +108,18 @@ def test_solve_finds_the_neutral_when_the_clip_starts_smiling(tmp_path):
     assert got[13:, P.CHANNEL_INDEX["frontalis_major_l"]].mean() > 0.3
 
 
+def test_one_photo_as_the_source_gives_one_frame(tmp_path):
+    # the sample photo's right inner brow is not found: the neutral is built without it
+    # (it ended in a traceback: no frame of the window had the points to measure)
+    out = tmp_path / "still.csv"
+    res = run_cli("solve", str(SAMPLE_PHOTO), "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    assert "Traceback" not in res.stderr and "Warning" not in res.stderr
+    got = read_params_csv(out).params
+    assert got.shape == (1, P.N_CHANNELS) and np.isfinite(got).all()
+    assert np.abs(got).max() < 0.3                  # the photo is its own neutral: at rest
+
+
 def test_synth_on_a_target_photo(tmp_path):
     params = tmp_path / "p.csv"
     with ParamsCsvWriter(params) as w:
@@ -134,3 +147,5 @@ def test_commands_report_bad_inputs_in_one_line(tmp_path):
     assert res.returncode == 2 and "no such file" in res.stderr
     res = run_cli("synth", str(empty), "--out", str(tmp_path / "x.mp4"), "--target", str(tmp_path / "nope.png"))
     assert res.returncode == 2
+    res = run_cli("retarget", str(SAMPLE_CLIP), "--out", "null", "--target", str(SAMPLE_CLIP))
+    assert res.returncode == 2 and "--target-video" in res.stderr and "Traceback" not in res.stderr

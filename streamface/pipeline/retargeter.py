@@ -11,6 +11,7 @@ buffered, so a file gives exactly one output frame per input frame. Each stage i
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import cv2
@@ -21,6 +22,7 @@ from streamface.io.decode_gate import DECODING
 from streamface.model.face import load_generic
 from streamface.points import FacePoints
 from streamface.solve.frame import FrameSolver
+from streamface.solve.head_size import SCALE
 from streamface.solve.pose import HeadPose, rotation_from_euler
 from streamface.solve.normalize import DegenerateFrame
 from streamface.temporal.blink import PAIR_NOISE, BlinkTracker
@@ -120,7 +122,8 @@ class Retargeter:
                  pose_normalise: str = "3d", zones: str | None = None, pose_points: str = "unfiltered",
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
-                 neutral_held: tuple[str, ...] = HELD_PARTS):
+                 neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE,
+                 far_brow_nod: float | None = None):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -148,11 +151,13 @@ class Retargeter:
         pair_eyes: the two EARs read as one openness and a difference
         (`temporal.blink.EyePair`; False: each eye on its own). neutral_held: the face
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
-        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before)."""
+        (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
+        scale: the unit of the solver's mouth (`solve.head_size.SCALES`; "eyes": the earlier way).
+        far_brow_nod: `FrameSolver(far_brow_nod_depth=)` (None: `solve.frame.FAR_BROW_NOD_DEPTH`; 0: none)."""
         if neutral_frame not in NEUTRAL_FRAMES:
             raise ValueError(f"neutral_frame must be one of {NEUTRAL_FRAMES}, not {neutral_frame!r}")
         self.neutral_frame = neutral_frame
-        self.rest_gate = rest_gate
+        self.rest_gate, self.scale = rest_gate, scale          # (a scale not in SCALES: FrameSolver raises)
         if pose_points not in POSE_POINT_SOURCES:
             raise ValueError(f"pose_points must be one of {POSE_POINT_SOURCES}, not {pose_points!r}")
         self.live = live
@@ -163,6 +168,7 @@ class Retargeter:
         self.method = method
         self.extractor = extractor or Extractor()
         self.reach = reach
+        self._solver_kw = {} if far_brow_nod is None else {"far_brow_nod_depth": far_brow_nod}
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker(pair_noise=PAIR_NOISE if pair_eyes else 0.0)
@@ -194,7 +200,8 @@ class Retargeter:
         """pose_neutral: the neutral in this source's own pixels, for the head pose (the
         calibration's neutral is in normalised units)."""
         solver = FrameSolver(neutral_points, self._generic, self.method, self.pose_normalise, self._frame_size,
-                             pose_neutral_points=pose_neutral, reach=self.reach)
+                             pose_neutral_points=pose_neutral, reach=self.reach, scale=self.scale,
+                             **self._solver_kw)
         kw = {} if self.pose_points == "unfiltered" else {"angle_filter": FILTERED_ANGLE_FILTER, "noise_beta": None}
         self._motion = HeadMotion(solver.head.neutral, **kw) if solver.head is not None else None
         return solver
@@ -258,7 +265,9 @@ class Retargeter:
         """The solver of the calibration's first estimate; False (and calibrating
         again) if that neutral cannot be normalised."""
         try:
-            raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
+            with warnings.catch_warnings():   # a point never found stays NaN, silently
+                warnings.simplefilter("ignore", RuntimeWarning)
+                raw = np.nanmedian(np.array(self._raw_calib), axis=0) if self._raw_calib else None
             self.solver = self._solver_for(self.calibration.neutral_pixels(), raw)
             self._raw_calib = []
             if self.neutral_frame == "head" and self.solver.normalise == "3d":

@@ -20,6 +20,7 @@ from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS, POINT_INDEX
+from streamface.solve.head_size import SCALE, HeadSize
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
 from streamface.solve.pose import HeadPose, head_tracker
 from streamface.solve.unrotate import unrotate
@@ -60,6 +61,25 @@ NORMALISATIONS = ("3d", "2d")
 #: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
 BROW_NOD_DEPTH = 0.13
 _OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
+#: ... and on the side turned away from the camera more, growing with the turn, with the
+#: chin up: on franck (turned 9 degrees, median) the far (left) brow's middle and outer
+#: points' height error against the reference tracker's, both un-rotated by our pose,
+#: moves with the nod as if they lay 0.066 and 0.086 eye distances nearer per 10 degrees
+#: of turn beyond BROW_NOD_DEPTH (least squares on nod x turn; the near side's -0.02).
+#: So the far side's middle and outer brow points are un-nodded this much nearer per unit
+#: of the turn's sine (0.44 x sin 10 degrees = 0.076), the turn taken at most
+#: `FAR_TURN_LIMIT` (per 3 degrees of turn the same fit wants 0.095, 0.095, 0.126, 0.152
+#: at 3-15 degrees and 0.117 at 15-18: no more beyond 15). Measured with the chin up only
+#: (franck: 4751 of 4800 frames; turned over 5 degrees and nodded down over 2: 14), so a
+#: nod down is left as before (cap12's frames 570-585, a nod of 14 degrees that our pose
+#: reads turned 15-19, the source 2). `FrameSolver(far_brow_nod_depth=0.0)` the earlier
+#: way. Through the observer (docs/fidelity.md, "The far brow's nod"): franck's left brow
+#: 0.541 -> 0.598 (self), 0.492 -> 0.553 (astronaut), 0.674 -> 0.669 (sbia1a); cap12's
+#: 0.788 -> 0.782, cap13's right 0.827 -> 0.824.
+FAR_BROW_NOD_DEPTH = 0.44
+FAR_TURN_LIMIT = float(np.sin(np.radians(15.0)))
+_FAR_BROWS = ((POINT_INDEX["brow_r_mid"], POINT_INDEX["brow_r_outer"]),      # far when turned right (yaw < 0)
+              (POINT_INDEX["brow_l_mid"], POINT_INDEX["brow_l_outer"]))      # far when turned left (yaw > 0)
 #: How thick a lip (its outer point's height beyond its inner one's) may be, as a share of
 #: the neutral's: beyond it the outer point is taken for a finder's error and moved to
 #: the bound (`lips_within_thickness`). The reference tracker's lips stay inside it on
@@ -86,20 +106,29 @@ def lips_within_thickness(q: np.ndarray, neutral: np.ndarray, bounds: tuple[floa
             q[outer, 1] = q[inner, 1] + up * min(max(now, bounds[0] * rest), bounds[1] * rest)
 
 
-def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float) -> np.ndarray:
+def un_nodded(q0: np.ndarray, rotation: np.ndarray, extra: float, far: float = 0.0) -> np.ndarray:
     """Un-rotated points q0 (26, 2) (`unrotate`'s output), in place, with the outer brows'
     height taken back as if they lay `extra` (model units) nearer the camera: the part of
     a point's image motion that the nod (rotation (3, 3)'s [1, 2]) gives the extra depth,
     undone through the same 2x2 map as `unrotate`'s (its inverse times (0, extra r12)).
-    Returns q0."""
+    far: the same, more, on the middle and outer brow points of the side turned away,
+    `far` times the turn's sine (rotation's [0, 2], at most `FAR_TURN_LIMIT`), with the
+    chin up only (rotation's [1, 2] > 0; see `FAR_BROW_NOD_DEPTH`). Returns q0."""
     a, b = float(rotation[0, 0]), float(rotation[0, 1])
     det = a * float(rotation[1, 1]) - b * float(rotation[1, 0])
-    if extra == 0.0 or abs(det) < 1e-3:
+    if (extra == 0.0 and far == 0.0) or abs(det) < 1e-3:
         return q0
-    e = extra * float(rotation[1, 2]) / det
+    nod = float(rotation[1, 2]) / det
+    e = extra * nod
     for i in _OUTER_BROWS:                     # (scalar indexing: a fraction of a fancy index's cost)
         q0[i, 0] += b * e
         q0[i, 1] -= a * e
+    turn = float(rotation[0, 2])
+    if far != 0.0 and turn != 0.0 and float(rotation[1, 2]) > 0.0:          # the chin up
+        e = far * min(abs(turn), FAR_TURN_LIMIT) * nod
+        for i in _FAR_BROWS[turn > 0.0]:
+            q0[i, 0] += b * e
+            q0[i, 1] -= a * e
     return q0
 
 
@@ -128,7 +157,8 @@ class FrameSolver:
                  method: str = "lsq", normalise: str = "3d", frame_size: tuple[int, int] | None = None,
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
-                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None):
+                 brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None,
+                 scale: str = SCALE, far_brow_nod_depth: float = FAR_BROW_NOD_DEPTH):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -141,19 +171,25 @@ class FrameSolver:
         reach: how the personal model's muscles reach (`fitting.REACHES`; None: `fitting.REACH`).
         brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
         in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
+        far_brow_nod_depth: the far side's middle and outer brows' more, per unit of the
+        turn's sine (`FAR_BROW_NOD_DEPTH`; 0: none).
         lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
-        `lips_within_thickness`); None (the default): the lips as found."""
+        `lips_within_thickness`); None (the default): the lips as found. scale: the unit each
+        frame's points are normalised by (`head_size.SCALES`; "eyes": §4.3's outer eye corners
+        alone, the earlier way)."""
         if normalise not in NORMALISATIONS:
             raise ValueError(f"normalise must be one of {NORMALISATIONS}, got {normalise!r}")
         generic = generic or load_generic()
         self.method = method
         self.brow_nod_depth = float(brow_nod_depth)
+        self.far_brow_nod_depth = float(far_brow_nod_depth)
         self.lip_thickness = lip_thickness
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
         # the head pose needs the neutral where the camera saw it (its own pixels)
         pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
         self.head = head_tracker(pose_neutral, generic, frame_size, focal)
         self.normalise = normalise if self.head is not None else "2d"
+        self.size = HeadSize(pose_neutral, scale, self.head.neutral if self.head is not None else None)
         if self.normalise == "3d":
             self._depth = self.head.model_points[:, 2] - self.head.model_points[R_OUTER, 2]
             self.neutral_points = self._unrotated(self.neutral_points, self.head.neutral.seen.rotation)
@@ -190,17 +226,18 @@ class FrameSolver:
     def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
         """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
         t0 = time.perf_counter()
-        self.last_pose = self.head.estimate(points if pose_points is None else pose_points) \
-            if self.head is not None else None
+        seen = points if pose_points is None else pose_points
+        self.last_pose = self.head.estimate(seen) if self.head is not None else None
         self.last_pose_s = time.perf_counter() - t0
         q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
+            self.size.apply(q, seen, self.last_pose)      # (seen: the pixels the pose is of)
             return self._unrotated(q, self.last_pose.seen.rotation)
         return q
 
     def _unrotated(self, q: np.ndarray, rotation: np.ndarray) -> np.ndarray:
         """§4.3-normalised points q (26, 2) taken into the head's frame (3-D normalisation)."""
-        return un_nodded(unrotate(q, rotation, self._depth), rotation, self.brow_nod_depth)
+        return un_nodded(unrotate(q, rotation, self._depth), rotation, self.brow_nod_depth, self.far_brow_nod_depth)
 
     def missing_parts(self, q: np.ndarray) -> np.ndarray:
         """Hold each part of normalised points q (26, 2) that was not found (NaN) at
