@@ -3,7 +3,8 @@
 
 The Jacobian is the template's own gradient (as in inverse-compositional
 Lucas-Kanade), so the normal matrix `normal_matrix` depends on the template alone and
-is factored once per template; each `register_step` is then one pass over the window.
+is factored once per frame (`LidRegister.edges`: the template learns between frames);
+each `register_step` is then one pass over the window.
 """
 from __future__ import annotations
 

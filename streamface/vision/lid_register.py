@@ -34,8 +34,8 @@ TEMPLATE_RATE = 0.02
 #: the window kernel's reading stands.
 MAX_SHIFT = 1.0
 MAX_TURN = 0.1
-#: Nor is one whose last step still moved the window or a lid by this much (window pixels):
-#: the registration has not settled.
+#: Nor is one whose last step still shifted the window or a lid by this much (window pixels;
+#: the turn is bounded by MAX_TURN only): the registration has not settled.
 CONVERGED = 0.1
 #: The template's lid edges are read again (the window kernel) every this many open frames.
 READ_EVERY = 5
