@@ -35,6 +35,7 @@ import shared_data as D  # noqa: E402
 from streamface.points import PARTS, POINT_NAMES, mirror_name  # noqa: E402
 from streamface.temporal.blink import BlinkTracker, blink_events  # noqa: E402
 from streamface.vision.extract import LID_COLUMNS, Extractor  # noqa: E402
+from fidelity_options import add_extractor_options, extractor_keywords  # noqa: E402
 
 
 def run_clip(name: str, max_frames: int | None, extractor_args: dict | None = None):
@@ -198,12 +199,7 @@ def main(argv=None) -> int:
                     help="measure the finders' offsets from the reference (for parts.POINT_OFFSETS)")
     ap.add_argument("--cross-validate", action="store_true",
                     help="score each clip with offsets measured on the other subjects' clips only")
-    ap.add_argument("--line-local-end", action="store_true",
-                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
-    ap.add_argument("--no-lip-gap", action="store_true",
-                    help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None))")
-    ap.add_argument("--no-mouth-rows", action="store_true",
-                    help="the mouth's rows at the points' cutoff (Extractor(mouth_row_cutoff=None))")
+    add_extractor_options(ap)
     ap.add_argument("--swap", action="store_true",
                     help="also the mouth's measures with each group of our mouth points set to the reference's")
     args = ap.parse_args(argv)
@@ -231,10 +227,7 @@ def main(argv=None) -> int:
     print("-" * len(hdr))
     rows = []
     for name in names:
-        extractor_args = {"line_local_end": True} if args.line_local_end else {}
-        for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
-            if off:
-                extractor_args[key] = None
+        extractor_args = extractor_keywords(args)
         if args.cross_validate:
             others = {k: v for k, v in raw.items() if subject(k) != subject(name)}
             extractor_args = {**(extractor_args or {}), **pooled_offsets(others)}

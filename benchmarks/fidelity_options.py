@@ -51,12 +51,7 @@ def add_options(ap) -> None:
                     help="the earlier neutral: the median of the first --calibration (default 1) seconds, kept")
     ap.add_argument("--pose-ahead", type=int, default=None,
                     help="Retargeter's pose_ahead (pipeline.pose_ahead; default: its own, 1; 0: the way before)")
-    ap.add_argument("--line-local-end", action="store_true",
-                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
-    ap.add_argument("--no-lip-gap", action="store_true",
-                    help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
-    ap.add_argument("--no-mouth-rows", action="store_true",
-                    help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
+    add_extractor_options(ap)
     ap.add_argument("--no-pair-eyes", action="store_true",
                     help="the blink tracker reads each eye on its own (Retargeter(pair_eyes=False))")
     ap.add_argument("--rest-gate", choices=("on", "off"), default="off",
@@ -92,6 +87,25 @@ def add_options(ap) -> None:
     ap.add_argument("--published", action="store_true",
                     help="the published method end to end (retarget's --published): sets every option "
                          "above (fidelity_options.PUBLISHED); one of them named otherwise is refused")
+
+
+def add_extractor_options(ap) -> None:
+    """The extractor's switches on `ap` (also accuracy_extract.py's); `extractor_keywords` reads them."""
+    ap.add_argument("--line-local-end", action="store_true",
+                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+    ap.add_argument("--no-lip-gap", action="store_true",
+                    help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
+    ap.add_argument("--no-mouth-rows", action="store_true",
+                    help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
+
+
+def extractor_keywords(args) -> dict:
+    """`Extractor` keyword arguments of `add_extractor_options`' switches (empty: its defaults)."""
+    kw = {"line_local_end": True} if args.line_local_end else {}
+    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
+        if off:
+            kw[key] = None
+    return kw
 
 
 def add_render_options(ap) -> None:
@@ -160,14 +174,9 @@ def retargeter_options(args) -> dict:
     off; --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows'
     nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
-    extractor = {}
-    if args.line_local_end:
-        extractor["line_local_end"] = True
+    extractor = extractor_keywords(args)
     if args.brow_window:
         extractor["brow_window"] = args.brow_window
-    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
-        if off:
-            extractor[key] = None
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
