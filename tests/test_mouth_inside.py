@@ -59,9 +59,22 @@ def test_the_inside_is_a_darkened_lip_colour_lightest_at_the_tongue():
     assert lum[low_middle].mean() > 1.5 * lum[top].mean()
 
 
+def opening_column(target, params):
+    """A photo target drawn with params: the grey mean of 5 columns at the mouth's middle between
+    its inner lips (top to bottom), and the inner lips' (x, y) image pixels."""
+    from streamface.render.target_renderer import TargetRenderer
+    synth = TargetRenderer(None, target, samples=0)
+    img = cv2.cvtColor(synth.render(params), cv2.COLOR_RGB2GRAY).astype(float)
+    deformed = synth.deformer.apply(params)
+    fp = target.model.feature_points
+    up, lo = (target.to_image.to_image(deformed[fp[POINT_INDEX[n]], None, :2])[0]
+              for n in ("lip_upper_inner", "lip_lower_inner"))
+    x = int(round(up[0]))
+    return img[int(np.ceil(up[1])) + 1:int(lo[1]) - 1, x - 2:x + 3].mean(axis=1), up, lo
+
+
 @needs_data
 def test_a_closed_mouth_photo_opens_onto_teeth_and_a_lit_inside():
-    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     photo = D.DATA / "photos" / "franck_neutral.png"              # lips closed: no teeth of its own
     params = P.from_dict({"orbicularis_oris_vertical": 1.0})
@@ -69,15 +82,8 @@ def test_a_closed_mouth_photo_opens_onto_teeth_and_a_lit_inside():
     for mode in ("drawn-teeth", "photo-teeth"):
         target = load_target(photo, mouth=mode)
         assert target.teeth is None and ("drawn_teeth" in target.model.parts) == (mode == "drawn-teeth")
-        synth = TargetRenderer(None, target, samples=0)
-        img = cv2.cvtColor(synth.render(params), cv2.COLOR_RGB2GRAY).astype(float)
-        deformed = synth.deformer.apply(params)
-        fp = target.model.feature_points
-        up, lo = (target.to_image.to_image(deformed[fp[POINT_INDEX[n]], None, :2])[0]
-                  for n in ("lip_upper_inner", "lip_lower_inner"))
+        shown[mode], up, lo = opening_column(target, params)
         assert lo[1] - up[1] > 6                                   # open, in pixels
-        x = int(round(up[0]))
-        shown[mode] = img[int(np.ceil(up[1])) + 1:int(lo[1]) - 1, x - 2:x + 3].mean(axis=1)
     assert shown["drawn-teeth"][:2].mean() > 150                    # the upper teeth under the lip
     assert shown["photo-teeth"].max() < 60                          # before: a dark hole
     inside = shown["drawn-teeth"][-6:].mean()                       # then a lit inside down to the lip
@@ -123,20 +129,11 @@ def test_the_tongue_lies_under_the_rest_lower_lip_where_an_opening_uncovers_it()
 
 @needs_data
 def test_an_opening_photo_mouth_shows_its_tongue_above_the_lower_lip_the_back_as_before():
-    from streamface.render.target_renderer import TargetRenderer
     from streamface.target import load_target
     params = P.from_dict({"orbicularis_oris_vertical": 1.0})
     cols = {}
     for at in ("opening", "bowl"):
-        target = load_target(D.DATA / "photos" / "franck_neutral.png", tongue_at=at)
-        synth = TargetRenderer(None, target, samples=0)
-        img = cv2.cvtColor(synth.render(params), cv2.COLOR_RGB2GRAY).astype(float)
-        deformed = synth.deformer.apply(params)
-        fp = target.model.feature_points
-        up, lo = (target.to_image.to_image(deformed[fp[POINT_INDEX[n]], None, :2])[0]
-                  for n in ("lip_upper_inner", "lip_lower_inner"))
-        x = int(round(up[0]))
-        cols[at] = img[int(np.ceil(up[1])) + 1:int(lo[1]) - 1, x - 2:x + 3].mean(axis=1)
+        cols[at] = opening_column(load_target(D.DATA / "photos" / "franck_neutral.png", tongue_at=at), params)[0]
     n = len(cols["bowl"])
     assert n > 6
     low, high = slice(n - n // 3, n), slice(0, n // 4)
