@@ -19,11 +19,11 @@ osc_bundle = pytest.importorskip("pythonosc.osc_bundle")
 
 
 class Collector(threading.Thread):
-    """A UDP receiver on 127.0.0.1 that keeps every datagram until `quiet_s` pass without one,
-    or until `stop` and every datagram already queued has been read (a loaded machine can
-    leave some in the socket after the sender has exited)."""
+    """A UDP receiver on 127.0.0.1 that keeps every datagram until `stop`, then reads what is
+    still queued (a loaded machine can start the sender late, after tens of seconds of start-up,
+    or leave datagrams in the socket after the sender has exited)."""
 
-    def __init__(self, quiet_s=20.0):
+    def __init__(self):
         super().__init__(daemon=True)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         # a starved reader thread must not lose datagrams: room for the whole clip's bundles
@@ -31,22 +31,18 @@ class Collector(threading.Thread):
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 22)
         self.sock.bind(("127.0.0.1", 0))
         self.sock.settimeout(0.2)
-        self.quiet_s = quiet_s
         self.stopping = threading.Event()
         self.address = f"127.0.0.1:{self.sock.getsockname()[1]}"
         self.datagrams = []
         self.start()
 
     def run(self):
-        quiet = 0.0
-        while quiet < self.quiet_s:
+        while True:
             try:
                 self.datagrams.append(self.sock.recvfrom(65536)[0])
-                quiet = 0.0
             except socket.timeout:
-                if self.stopping.is_set():
+                if self.stopping.is_set():           # stopped and the queue read empty
                     return
-                quiet += 0.2
             except OSError:
                 return
 
