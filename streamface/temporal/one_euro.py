@@ -101,13 +101,14 @@ class OneEuro:
             return x.copy()
         dt = t - self._t
         fresh = ~np.isfinite(self._x) & np.isfinite(x)        # channels found again: restart
-        dx = (x - self._x) / dt
-        dx = np.where(np.isfinite(dx), dx, 0.0)
-        a_d = smoothing_factor(self.d_cutoff, dt)
-        self._dx = self._dx + a_d * (dx - self._dx)
-        cutoff = self.min_cutoff + np.asarray(self.beta) * np.maximum(np.abs(self._dx) - self.deadband, 0.0)
-        a = smoothing_factor(cutoff, dt)
-        y = self._x + a * (x - self._x)
+        with np.errstate(invalid="ignore"):                   # lost channels (NaN, inf) are expected
+            dx = (x - self._x) / dt
+            dx = np.where(np.isfinite(dx), dx, 0.0)
+            a_d = smoothing_factor(self.d_cutoff, dt)
+            self._dx = self._dx + a_d * (dx - self._dx)
+            cutoff = self.min_cutoff + np.asarray(self.beta) * np.maximum(np.abs(self._dx) - self.deadband, 0.0)
+            a = smoothing_factor(cutoff, dt)
+            y = self._x + a * (x - self._x)
         y = np.where(fresh | ~np.isfinite(y) | (a >= 1.0), x, y)       # an infinite cutoff passes exactly
         self._dx = np.where(fresh, 0.0, self._dx)
         self._x, self._t = y, t
