@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 
 
@@ -29,3 +30,9 @@ class StopOnSigint:
     def __exit__(self, *exc) -> None:
         if self._previous is not None:
             signal.signal(signal.SIGINT, self._previous)
+
+
+def say_finishing() -> None:
+    """After Ctrl-C, before a file's held frames are drawn (seconds): tell the user, on stderr."""
+    print("\nstreamface: stopping: finishing the frames already read (Ctrl-C again to drop them)",
+          file=sys.stderr, flush=True)

@@ -215,6 +215,7 @@ def test_ctrl_c_during_retarget_keeps_playable_outputs(tmp_path):
          "--msaa", "0"], rec, 20000, signal.SIGINT)
     assert code == 130, stderr
     assert "wrote" not in stdout
+    assert "stopping: finishing the frames already read" in stderr      # said before the held frames are drawn
     n = int(stderr.split("interrupted after ")[1].split()[0])
     assert 24 < n < 4800
     assert f"{out} and {rec} hold them" in stderr

@@ -4,6 +4,7 @@ from __future__ import annotations
 from contextlib import nullcontext
 from pathlib import Path
 
+from streamface.interrupt import say_finishing
 from streamface.io.live import LatestFrameSource
 from streamface.io.sinks import open_sink
 from streamface.io.sources import open_source
@@ -93,7 +94,7 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
                         rest_gate=rest_gate, pose_ahead=0 if camera or realtime else pose_ahead, **retargeter_options(published))
         write = ResultWriter(sink, recorder, sender, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, realtime, READ_AHEAD)
-        report = run_loop(arrivals, [Lane(rt, write)], flush=True)
+        report = run_loop(arrivals, [Lane(rt, write)], flush=True, on_interrupt=say_finishing)
         return {"frames": sink.frames, "found": write.found, "interrupted": report.interrupted,
                 "timings_ms": rt.timings.medians_ms(), "wall_s": report.wall_s, "source_failure": src.failure,
                 "frame_errors": rt.errors + report.frame_errors,

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from streamface.interrupt import say_finishing
 from streamface.io.live import LatestFrameSource
 from streamface.io.sources import open_source
 from streamface.pipeline.loop import READ_AHEAD, Lane, file_arrivals, live_arrivals, run_loop
@@ -77,7 +78,7 @@ def run_solve(source: str, out: Path, neutral_image: Path | None = None, method:
                         **{**retargeter_options(published), "eyes_from_ear": False})
         write = _RowWriter(rec, bar)
         arrivals = live_arrivals(LatestFrameSource(src)) if camera else file_arrivals(src, ahead=READ_AHEAD)
-        report = run_loop(arrivals, [Lane(rt, write)], flush=True)
+        report = run_loop(arrivals, [Lane(rt, write)], flush=True, on_interrupt=say_finishing)
         return {"frames": rec.rows, "found": write.found, "interrupted": report.interrupted,
                 "source_failure": src.failure}
 

@@ -180,7 +180,8 @@ def cv2_threads(n: int | None):
 
 def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int | None = None,
              max_seconds: float | None = None, warmup_frames: int = 0, warmup_s: float = 0.0,
-             flush: bool = False, threads: int | None = CV2_THREADS) -> LoopReport:
+             flush: bool = False, threads: int | None = CV2_THREADS,
+             on_interrupt: Callable[[], None] | None = None) -> LoopReport:
     """Push every arriving frame through each lane's retargeter into its sink.
 
     Parameters
@@ -200,6 +201,9 @@ def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int 
         frames before calibration ended).
     threads : int or None
         cv2's worker threads meanwhile (`CV2_THREADS`; None: cv2's own setting).
+    on_interrupt : callable, optional
+        Called once when Ctrl-C stopped the loop, before the flush (which can take
+        seconds: a file's frames held for calibration are solved and drawn then).
 
     Returns
     -------
@@ -235,6 +239,8 @@ def run_loop(arrivals: Iterable[Arrival], lanes: list[Lane], *, max_frames: int 
                 if quit_requested:
                     break
             report.interrupted = stop.requested
+            if report.interrupted and on_interrupt is not None:
+                on_interrupt()
             if flush:
                 for lane in lanes:
                     lane.sink(lane.retargeter.flush(), None)
