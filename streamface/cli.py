@@ -45,8 +45,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
                           description="Render the generic muscle face model through the six basic "
                                       "expressions, winks, mouth opening and pucker, with smooth "
                                       "transitions and blinks, into a video file.")
-    demo.add_argument("--out", type=Path, default=Path("streamface_demo.mp4"),
-                      help="output video (.mp4, .avi or .webm; default: %(default)s)")
+    demo.add_argument("--out", default="streamface_demo.mp4", help=OUT_HELP + " (default: %(default)s)")
     demo.add_argument("--size", type=parse_size, default=(512, 512), metavar="WxH",
                       help="frame size, N or WxH (default: 512)")
     demo.add_argument("--fps", type=positive_float, default=30.0, help="frame rate (default: 30)")

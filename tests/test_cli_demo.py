@@ -41,7 +41,15 @@ def test_bad_arguments_give_one_line_errors(tmp_path):
     assert res.returncode == 2
     assert res.stderr.strip().count("\n") == 0 and "does not exist" in res.stderr
     res = run_cli("demo", "--out", str(tmp_path / "x.gif"), "--frames", "2")
-    assert res.returncode == 2 and "endings" in res.stderr
+    assert res.returncode == 2 and "--out takes" in res.stderr and res.stderr.strip().count("\n") == 0
+
+
+def test_demo_writes_png_frames_into_a_folder(tmp_path):
+    res = run_cli("demo", "--out", str(tmp_path / "frames") + "/", "--size", "48", "--frames", "3")
+    assert res.returncode == 0, res.stderr
+    pngs = sorted((tmp_path / "frames").glob("frame_*.png"))
+    assert [p.name for p in pngs] == ["frame_000000.png", "frame_000001.png", "frame_000002.png"]
+    assert cv2.imread(str(pngs[1])).shape == (48, 48, 3)
     for t in ("1.5", "-0.1"):
         res = run_cli("play", "a.csv", "b.csv", "--blend", t, "--out", "null")
         assert res.returncode == 2 and "[0, 1]" in res.stderr and res.stderr.strip().count("\n") == 0

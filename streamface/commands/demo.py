@@ -1,4 +1,4 @@
-"""`streamface demo`: the generic model through the presets, with blinks, to a video."""
+"""`streamface demo`: the generic model through the presets, with blinks, to a video (or any --out)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,7 +8,7 @@ import numpy as np
 from streamface.expressions import timeline
 
 
-def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
+def run_demo(out: str | Path, width: int, height: int, fps: float, frames: int, *,
              view: str = "front", wireframe: bool = False, samples: int = 4,
              progress: bool | None = None) -> int:
     """Render the generic model through the expression tour into a video.
@@ -17,8 +17,9 @@ def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
 
     Parameters
     ----------
-    out : Path
-        The video to write.
+    out : str or Path
+        Where the frames go, as retarget's --out (`io.sinks.open_sink`): a video, a
+        folder for PNG frames (ending in /), "vcam" or "null".
     width, height : int
         Frame size, pixels.
     fps : float
@@ -40,7 +41,7 @@ def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
         The frames written.
     """
     from streamface.interrupt import StopOnSigint
-    from streamface.io.video import VideoWriter
+    from streamface.io.sinks import open_sink
     from streamface.model.deform import Deformer
     from streamface.model.face import load_generic
     from streamface.progress import Progress
@@ -51,7 +52,7 @@ def run_demo(out: Path, width: int, height: int, fps: float, frames: int, *,
     renderer = Renderer(model, width, height, samples=samples)
     verts = np.empty_like(model.vertices)
     img = np.empty((height, width, 3), np.uint8)
-    with VideoWriter(out, width, height, fps) as sink, StopOnSigint() as stop, \
+    with open_sink(out, fps) as sink, StopOnSigint() as stop, \
             Progress(frames, "demo", enabled=progress) as bar:
         for i in range(frames):
             if stop.requested:
