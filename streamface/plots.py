@@ -105,12 +105,18 @@ def _radar(ax, track: ParamsTrack, stretch: tuple[int, int]) -> None:
     ax.plot(a, np.zeros_like(a), color="0.5", lw=0.6)
     ax.set_ylim(-1, 1)
     ax.set_xticks(ang)
-    ax.set_xticklabels([n.replace("orbicularis_", "orb_").replace("_", " ") for n in P.CHANNELS], fontsize=6)
+    ax.set_xticklabels([])
+    for theta, name in zip(ang, P.CHANNELS):   # along the spokes: neighbours never overlap
+        deg = np.degrees(theta)
+        flip = 90 < deg < 270
+        ax.text(theta, 1.06, name.replace("orbicularis_", "orb_").replace("_", " "), fontsize=6,
+                rotation=deg - 180 if flip else deg, rotation_mode="anchor", ha="right" if flip else "left",
+                va="center")
     ax.set_yticks([-0.5, 0, 0.5, 1])
     ax.tick_params(axis="y", labelsize=6)
     f0, f1 = track.frame[stretch[0]], track.frame[stretch[1]]
     what = f"frame {f0}" if f0 == f1 else f"frames {f0}-{f1}: mean, band min-max"
-    ax.set_title(f"parameter vector, {what}", fontsize=8, pad=18)
+    ax.set_title(f"parameter vector, {what}", fontsize=8, pad=66)    # above the spokes' labels
 
 
 def plot_recording(csv_path: str | Path, out: str | Path, at: str | None = None) -> dict:
