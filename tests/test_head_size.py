@@ -5,7 +5,7 @@ import pytest
 from streamface.model.face import load_generic
 from streamface.points import POINT_INDEX
 from streamface.solve.frame import FrameSolver
-from streamface.solve.head_size import SCALES, HeadSize
+from streamface.solve.head_size import FACTOR_RANGE, SCALES, HeadSize
 from streamface.solve.measures import expression_measures
 from streamface.solve.pose import POSE_RELIEF, Camera, HeadPose, rotation_from_euler
 
@@ -99,3 +99,18 @@ def test_the_2d_normalisation_stays_the_eye_corners():
     a = FrameSolver(drawn(), GENERIC, "lsq", "2d", (360, 288), scale="eyes")
     b = FrameSolver(drawn(), GENERIC, "lsq", "2d", (360, 288), scale="pose-mouth")
     assert np.array_equal(a._normalised(out), b._normalised(out))
+
+
+def test_a_wild_pose_cannot_shrink_or_swell_the_mouth_past_the_factors_limits():
+    """A pose that puts the head twice as far (a failed solve) gives the factor's limit, not 2;
+    with the limits lifted, the raw ratio."""
+    neutral = FrameSolver(drawn(), GENERIC, "lsq", "3d", (360, 288)).head.neutral
+    far = HeadPose(neutral.rotation, neutral.translation * [1, 1, 2])
+    clamped = HeadSize(drawn(), "pose-mouth", neutral)
+    free = HeadSize(drawn(), "pose-mouth", neutral, factor_range=(0.0, np.inf))
+    assert free.factor(drawn(), far) == pytest.approx(2.0, rel=1e-3)
+    assert clamped.factor(drawn(), far) == FACTOR_RANGE[1]
+    near = HeadPose(neutral.rotation, neutral.translation * [1, 1, 0.5])
+    assert free.factor(drawn(), near) == pytest.approx(0.5, rel=1e-3)
+    assert clamped.factor(drawn(), near) == FACTOR_RANGE[0]
+    assert clamped.factor(drawn(), neutral) == pytest.approx(1.0, abs=1e-4)

@@ -32,6 +32,12 @@ SCALES = ("eyes", "pose", "pose-mouth")
 #: observer read the width r +0.005..+0.054 on every run against "eyes", each run's mean
 #: r (5) +0.000..+0.003.
 SCALE = "pose-mouth"
+#: The factor's limits: a pose error must not shrink or swell the mouth. Over whole clips
+#: (`streamface solve`, the factor of every frame) it spans 0.75-1.05 on cap12_edit, whose
+#: 48 frames under 0.9 fall where our pose reads a false turn (frames 104-114, 566-589,
+#: 728-743); 0.89-1.04 on cap13_edit2, 0.78-1.06 on franck (99% of frames over 0.96), 0.97-1.03
+#: on GRID's swiz3n.
+FACTOR_RANGE = (0.85, 1.15)
 _RO, _LO = POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]
 _M0, _M1 = min(PARTS["mouth"]), max(PARTS["mouth"]) + 1
 assert tuple(PARTS["mouth"]) == tuple(range(_M0, _M1))      # (one slice: a view, no fancy index)
@@ -58,12 +64,15 @@ class HeadSize:
         One of `SCALES`.
     neutral_pose : HeadPose or None
         The neutral's absolute pose (None: nothing changes; the 2-D normalisation).
+    factor_range : (float, float)
+        The factor's limits (`FACTOR_RANGE`; (0, inf): none, as before).
     """
 
-    def __init__(self, neutral_points: np.ndarray, scale: str = SCALE, neutral_pose=None):
+    def __init__(self, neutral_points: np.ndarray, scale: str = SCALE, neutral_pose=None,
+                 factor_range: tuple[float, float] = FACTOR_RANGE):
         if scale not in SCALES:
             raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
-        self.scale = scale
+        self.scale, self.factor_range = scale, factor_range
         #: the neutral's eye distance unturned (pixels) times its distance from the camera
         self._unit = float("nan")
         if neutral_pose is not None:
@@ -80,7 +89,7 @@ class HeadSize:
         z = -pose.translation.item(2)
         s = _eye_line_scale(pose.seen.rotation)
         k = _eye_distance(points) * z / (s * self._unit) if z > 1e-9 and s > 1e-6 else 1.0
-        return k if k == k else 1.0
+        return min(max(k, self.factor_range[0]), self.factor_range[1]) if k == k else 1.0
 
     def apply(self, q: np.ndarray, points: np.ndarray, pose=None) -> np.ndarray:
         """§4.3-normalised q (26, 2) of a frame seen at points (26, 2) pixels and pose, in
