@@ -15,7 +15,7 @@ from streamface.cli_types import parse_pair
 from streamface.model.mouth_inside import TONGUE_PLACES
 from streamface.pipeline.retargeter import Smoothing
 from streamface.solve.head_size import SCALE, SCALES
-from streamface.target import MOUTH_MODES, load_target
+from streamface.target import CLOSED_CORNERS, MOUTH_MODES, load_target
 from streamface.temporal.calibrate import HELD_PARTS
 from streamface.vision.extract import Extractor
 
@@ -38,10 +38,10 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "closed_corners": "colour", "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
-    "scale": _PUB_RT["scale"],
+    "corner_fall": 0.0, "scale": _PUB_RT["scale"],
 }
 
 
@@ -80,6 +80,10 @@ def add_options(ap) -> None:
     ap.add_argument("--tongue-at", choices=TONGUE_PLACES, default=None,
                     help="load_target's tongue_at: where the lit inside's tongue lies "
                          "(model.mouth_inside.TONGUE_AT, opening; bowl: the way before)")
+    ap.add_argument("--closed-corners", choices=CLOSED_CORNERS, default=None,
+                    help="load_target's closed_corners: a closed-lipped photo's mouth corners at the dark "
+                         "line's ends (streamface.target.CLOSED_LIP_CORNERS, line) or the lips' colour's "
+                         "(colour: the way before)")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,
                     help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
     ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
@@ -133,6 +137,9 @@ def add_render_options(ap) -> None:
     ap.add_argument("--jaw-smooth", action="store_true",
                     help="photo targets' jaw fall smoothed over the mesh (render.head_depth.smooth_band): no crease "
                          "on a turned, nodded jaw, the turn read shorter (off by default)")
+    ap.add_argument("--corner-fall", type=float, default=None,
+                    help="photo targets' mouth corners drawn this much further behind the lips "
+                         "(render.head_depth.CORNER_FALL, the default; 0: the way before)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")
@@ -153,18 +160,19 @@ def render_options(args) -> dict:
               "eye_squeeze": not args.no_eye_squeeze,
               "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
               "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
-              "jaw": args.jaw == "on" if args.jaw else None,
+              "corner_fall": args.corner_fall, "jaw": args.jaw == "on" if args.jaw else None,
               "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
     return {**chosen, **PUB.renderer_options()} if args.published else chosen
 
 
 def photo_target(path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper,
-    --tongue-at; --published: on its zones, its muscles reaching as the thesis's)."""
+    --tongue-at, --closed-corners; --published: on its zones, its muscles reaching as the thesis's)."""
     if args.published:
         return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper,
-                                                args.tongue_at))
-    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at)
+                                                args.tongue_at, args.closed_corners))
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at,
+                       closed_corners=args.closed_corners)
 
 
 def retargeter_options(args) -> dict:

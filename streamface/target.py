@@ -23,6 +23,15 @@ from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re
 
 
 PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
+#: Where a photo with closed lips has its mouth's corners (`target_from_image`'s
+#: closed_corners): "line", the dark line's ends between the lips (`vision.mouth`'s
+#: "line" cue); "colour", the lips' colour's, as a smile with teeth keeps (the way
+#: before). By the colour, franck_neutral.png's corners lay 0.043 eye distances out
+#: beyond both of MediaPipe's, at the ends of the crease past his lips, and moving them
+#: moved the photo's visible corners about 0.7 as far (`benchmarks/fidelity.py`,
+#: franck-self's corner lift slope 0.55; docs/fidelity.md, session 15).
+CLOSED_LIP_CORNERS = "line"
+CLOSED_CORNERS = ("line", "colour")
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
 #: band of lower teeth rising behind the lower lip in the mouth's middle, `model.teeth`, over the cavity bowl
@@ -69,7 +78,7 @@ class Target:
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
                       chin: bool = True, lower_teeth_taper: float | None = None,
-                      tongue_at: str | None = None) -> Target:
+                      tongue_at: str | None = None, closed_corners: str | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -80,7 +89,11 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     as the generic face's (`with_chin`; False: as the fit leaves it); lower_teeth_taper:
     `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before); tongue_at:
     where the lit inside's tongue lies (`model.mouth_inside.TONGUE_AT`; None: that; "bowl":
-    the way before)."""
+    the way before); closed_corners: where extracted closed lips' corners are taken from
+    (`CLOSED_CORNERS`; None: `CLOSED_LIP_CORNERS`; "colour": the way before)."""
+    closed_corners = CLOSED_LIP_CORNERS if closed_corners is None else closed_corners
+    if closed_corners not in CLOSED_CORNERS:
+        raise ValueError(f"closed_corners must be one of {', '.join(CLOSED_CORNERS)}, got {closed_corners!r}")
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -92,12 +105,15 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         # Its brows as the finder's darkest bands, photo_brows then judges them (the
         # finder's own fringe check left the astronaut's left brow 0.07-0.11 eye
         # distances above MediaPipe's, photo_brows after the plain finder within 0.05)
-        fp = Extractor(smooth=False, mouth_corners="colour", fringe_brows=False, parted_corners="wedge",
-                       upper_lip="colour", teeth_opening=False, subpixel_lips=False, line_inside=False,
-                       line_follow=False, line_local_end=False).process(img)
+        options = dict(smooth=False, fringe_brows=False, parted_corners="wedge", upper_lip="colour",
+                       teeth_opening=False, subpixel_lips=False, line_inside=False, line_follow=False,
+                       line_local_end=False)
+        fp = Extractor(mouth_corners="colour", **options).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points
+        if closed_corners == "line":
+            points = closed_lip_corners(points, Extractor(mouth_corners="line", **options).process(img))
     try:
         if fringe_brows:
             points = photo_brows(img, points)
@@ -263,6 +279,23 @@ def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> n
     return np.c_[xy[:, 0], mid - half + 2 * half * t]
 
 
+def closed_lip_corners(points: np.ndarray, line) -> np.ndarray:
+    """points (26, 2) of a photo (pixels), with the two mouth corners of `line` (the
+    `FramePoints` of the "line" cue) where both photo and line show the lips closed and
+    line found both corners; else points unchanged (a copy either way)."""
+    out = np.array(points, float, copy=True)
+    corners = [POINT_INDEX["mouth_r_corner"], POINT_INDEX["mouth_l_corner"]]
+    if not line.found or not np.isfinite(line.points[corners]).all():
+        return out
+    try:
+        closed = not lips_parted(normalize_points(out)) and not lips_parted(normalize_points(line.points))
+    except DegenerateFrame:
+        return out
+    if closed:
+        out[corners] = line.points[corners]
+    return out
+
+
 def lips_parted(points: np.ndarray) -> bool:
     """Whether normalised points (26, 2; eye distance 1, y up) show the lips apart."""
     gap = points[POINT_INDEX["lip_upper_inner"], 1] - points[POINT_INDEX["lip_lower_inner"], 1]
@@ -270,7 +303,8 @@ def lips_parted(points: np.ndarray) -> bool:
 
 
 def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
-                lower_teeth_taper: float | None = None, tongue_at: str | None = None) -> Target:
+                lower_teeth_taper: float | None = None, tongue_at: str | None = None,
+                closed_corners: str | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -288,6 +322,10 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         Where the lit inside's tongue lies, one of `model.mouth_inside.TONGUE_PLACES`
         ("opening": under the rest lower lip; "bowl": the bowl's bottom, the way before;
         None: `TONGUE_AT`).
+    closed_corners : str or None
+        Where closed lips' corners are taken from, one of `CLOSED_CORNERS` ("line": the
+        dark line's ends; "colour": the lips' colour's, the way before; None:
+        `CLOSED_LIP_CORNERS`).
 
     Returns
     -------
@@ -308,7 +346,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         cap.release()
         raise StreamfaceError(f"cannot read the target photo {path}{hint}")
     return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper,
-                             tongue_at=tongue_at)
+                             tongue_at=tongue_at, closed_corners=closed_corners)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"

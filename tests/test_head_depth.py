@@ -229,3 +229,27 @@ def test_a_turned_nodded_jaw_does_not_fold_edge_on():
         s = np.linalg.svd(np.stack([g1, g2], -1) @ inv, compute_uv=False)
         least[smooth] = np.sort(s[near, 1])[:3].mean()                    # the three most squeezed
     assert least[False] < 0.1 < least[True], least
+
+
+def test_the_mouths_corners_fall_further_behind_the_lips_and_nothing_else_moves():
+    """`corner_fall` deepens the mouth's corners against the lips (a nod of a still photo
+    read as its corners dropping: MediaPipe takes a nod back out with the lips further in
+    front of the corners than the profile drew them), and leaves the midline, the eyes,
+    the brows and the chin where they were; 0 is the way before."""
+    from streamface.render.head_depth import CORNER_BAND, CORNER_SIDE, corner_fall
+
+    g = load_generic()
+    fp = lambda n: g.feature_points[POINT_INDEX[n]]                       # noqa: E731
+    before, after = HeadDepth(g, "generic", corners=0.0), HeadDepth(g, "generic", corners=0.6)
+    ahead = lambda d: d.offset[fp("lip_upper_outer")] - d.offset[fp("mouth_r_corner")]   # noqa: E731
+    corner_x = abs(g.vertices[fp("mouth_r_corner"), 0])
+    assert np.isclose(ahead(after) - ahead(before), 0.6 * min(corner_x, CORNER_SIDE) ** 2, rtol=0.05)
+    xy = g.vertices[:, :2]
+    outside = (xy[:, 1] > CORNER_BAND[0]) | (xy[:, 1] < CORNER_BAND[3]) | (np.abs(xy[:, 0]) < 1e-9)
+    assert np.allclose(after.offset[outside], before.offset[outside])
+    assert np.array_equal(corner_fall(xy, 0.0), np.zeros(len(xy)))
+    assert np.all(corner_fall(xy, 0.6) >= 0.0)
+    # beyond the corners the cheek keeps the corners' extra: no step back toward the jaw
+    row = np.c_[np.linspace(0.0, 0.8, 9), np.full(9, -0.84)]
+    fall = corner_fall(row, 0.6)
+    assert np.all(np.diff(fall) >= 0.0) and np.isclose(fall[-1], 0.6 * CORNER_SIDE ** 2)

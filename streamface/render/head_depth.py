@@ -140,6 +140,17 @@ ACROSS = ("photo", "photo-mouth", "generic")
 #: 0.52) while its nod read longer.
 MOUTH_BAND = (-0.45, -0.65)
 MOUTH_SIDE = (0.45, 0.55)
+#: The mouth's corners drawn further behind the lips (`corner_fall`): over `CORNER_BAND`
+#: (heights from, full, full, to; eye distances, y up) CORNER_FALL x^2 more depth lost,
+#: x capped at CORNER_SIDE (beyond the corners the cheek keeps the corners' extra).
+#: The profile alone puts the corners 0.124 eye distances behind the lips (0.20 as a
+#: nod draws them, `DRAWN_PITCH_RELIEF`); MediaPipe takes a nod back out at 0.19-0.26
+#: (the shared clips' real faces and our renders alike), so a still photo nodded
+#: read as its corners dropping (corner lift per 10 degrees of nod: the astronaut
+#: -0.012). 0: the way before.
+CORNER_FALL = 0.0
+CORNER_BAND = (-0.60, -0.72, -0.96, -1.08)
+CORNER_SIDE = 0.35
 
 
 def mouth_share(xy: np.ndarray) -> np.ndarray:
@@ -148,6 +159,15 @@ def mouth_share(xy: np.ndarray) -> np.ndarray:
     below = np.clip((MOUTH_BAND[0] - xy[:, 1]) / (MOUTH_BAND[0] - MOUTH_BAND[1]), 0.0, 1.0)
     inside = np.clip((MOUTH_SIDE[1] - np.abs(xy[:, 0])) / (MOUTH_SIDE[1] - MOUTH_SIDE[0]), 0.0, 1.0)
     return below * inside
+
+
+def corner_fall(xy: np.ndarray, fall: float = CORNER_FALL) -> np.ndarray:
+    """(K,) >= 0: the depth (eye distances) the mouth's corners' band loses at points (K, 2)
+    of the eye frame: fall x min(|x|, `CORNER_SIDE`)^2 within `CORNER_BAND`, ramped at its edges."""
+    y0, y1, y2, y3 = CORNER_BAND
+    y = xy[:, 1]
+    band = np.clip((y - y3) / (y2 - y3), 0.0, 1.0) * np.clip((y0 - y) / (y0 - y1), 0.0, 1.0)
+    return fall * band * np.minimum(np.abs(xy[:, 0]), CORNER_SIDE) ** 2
 
 
 def _knots(y: np.ndarray, knots) -> np.ndarray:
@@ -220,7 +240,7 @@ class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
     def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True, jaw_outline: bool = True,
-                 jaw_smooth: bool = False):
+                 jaw_smooth: bool = False, corners: float | None = None):
         """model: the target's personal model (fitted from the generic one: its vertex
         i is the generic vertex i, whose position picks the real depth); across: where
         a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
@@ -229,7 +249,8 @@ class HeadDepth:
         outline (`side_from`; never across "generic"), turned and nodded with `DRAWN_RELIEF` and
         `DRAWN_PITCH_RELIEF`; False: from `SIDE_FROM` everywhere, with `MIDLINE_RELIEF`,
         the way before; jaw_smooth: with jaw_outline, the jaw's fall smoothed over the mesh
-        (`smooth_band`, `JAW_SMOOTH`; False, the default: unsmoothed, as before)."""
+        (`smooth_band`, `JAW_SMOOTH`; False, the default: unsmoothed, as before); corners:
+        the mouth's corners' extra fall (`corner_fall`; None: `CORNER_FALL`, 0: as before)."""
         if across not in ACROSS:
             raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
@@ -247,6 +268,7 @@ class HeadDepth:
         drawn = real_depth(xy, start) * (1.0 - brow_share(xy) * (1.0 - BROW_DEPTH))
         if jaw_outline and jaw_smooth:
             drawn = smooth_band(drawn, model.triangles, JAW_SMOOTH_WEIGHT * jaw_band(xy, start), JAW_SMOOTH)
+        drawn = drawn - corner_fall(generic.vertices[:, :2], CORNER_FALL if corners is None else corners)
         if lid_ahead:
             drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)

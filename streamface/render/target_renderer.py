@@ -89,6 +89,9 @@ class TargetRenderer:
     jaw_smooth : bool
         With jaw_outline, that fall smoothed over the mesh so a turned, nodded jaw does
         not fold edge-on into a crease (`head_depth.smooth_band`); False (the default): as before.
+    corner_fall : float or None
+        How much further behind the lips a photo target's mouth corners are drawn
+        (`head_depth.corner_fall`; None: `head_depth.CORNER_FALL`; 0: as before).
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
@@ -111,7 +114,8 @@ class TargetRenderer:
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
-                 jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False):
+                 jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
+                 corner_fall: float | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -132,7 +136,7 @@ class TargetRenderer:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
         across = {"real-generic": "generic", "real-mouth": "photo-mouth"}.get(head_depth, "photo")
         self.depth = HeadDepth(model, across, lid_ahead=lid_depth, jaw_outline=jaw_outline,
-                               jaw_smooth=jaw_smooth) if target is not None and head_depth != "relief" \
+                               jaw_smooth=jaw_smooth, corners=corner_fall) if target is not None and head_depth != "relief" \
             else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
