@@ -33,7 +33,7 @@ PUBLISHED = {
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
-    "no_lip_gap": False, "no_mouth_rows": False,   # PUB.EXTRACTOR has neither, and --published passes it whole
+    "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False,   # PUB.EXTRACTOR passed whole
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -97,6 +97,8 @@ def add_extractor_options(ap) -> None:
                     help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
     ap.add_argument("--no-mouth-rows", action="store_true",
                     help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
+    ap.add_argument("--no-hair-strands", action="store_true",
+                    help="an eye blob joined by hair ends at the strand (Extractor(hair_strands=False)), as before")
 
 
 def extractor_keywords(args) -> dict:
@@ -105,6 +107,8 @@ def extractor_keywords(args) -> dict:
     for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
         if off:
             kw[key] = None
+    if args.no_hair_strands:
+        kw["hair_strands"] = False
     return kw
 
 

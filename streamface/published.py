@@ -30,7 +30,7 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
              "parted_corners": "wedge", "upper_lip": "colour", "teeth_opening": False, "subpixel_lips": False,
              "line_inside": False, "colour_on_line": False, "line_follow": False,
              "line_local_end": False, "lip_gap_cutoff": None, "mouth_row_cutoff": None,
-             "register_lids": False}
+             "register_lids": False, "hair_strands": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).

@@ -92,7 +92,7 @@ class Extractor:
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
-                 register_lids: bool = eyes.REGISTER_LIDS):
+                 register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -122,7 +122,7 @@ class Extractor:
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
-        off by default)."""
+        off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
         if lids not in ("window", "blob"):
             raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
         if brows not in ("track", "band"):
@@ -137,7 +137,7 @@ class Extractor:
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow), bool(line_local_end))
-        self._fringe_brows = bool(fringe_brows)
+        self._fringe_brows, self._hair_strands = bool(fringe_brows), bool(hair_strands)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
@@ -329,7 +329,7 @@ class Extractor:
         conf = np.zeros(N_POINTS)
         eyes_found = 0
         for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = eyes.find_eye(gray, side, expect)
+            p, c = eyes.find_eye(gray, side, expect, self._hair_strands)
             uv[idx], conf[idx] = p, c
             (u0, v0), (u3, v3) = p[0].tolist(), p[3].tolist()
             eyes_found += math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u3) and math.isfinite(v3)

@@ -29,6 +29,7 @@ from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision._track_kernels import eye_blob, place_eye_lids
+from streamface.vision.eye_hair import HAIR_STRANDS, hair_end
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.eye_openness import BAND_FLOOR, BLEND, MAX_OPENNESS, SHAPE_MARGIN, measures, openness  # noqa: F401
@@ -60,10 +61,11 @@ def _eye_blob(sub, p, cx, cy, labels):
     return eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
 
 
-def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bool = HAIR_STRANDS):
     """The six EAR points of one eye: corners from the extent of the dark eye region
     (p-tile threshold and labelling), lids from the lash line and the dark run
-    through the iris, less the lash line's thickness.
+    through the iris, less the lash line's thickness. hair: a strand of hair joined to
+    the blob at the temple ends it at the lids' loop (`hair_end`); False: at the strand.
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
@@ -94,13 +96,17 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV):
         return out, conf
     ul, ur, row_l, row_r = FK.column_ends(labels, k)       # the blob's end columns, their mean rows
     pl, pr = (ul + c0 + 0.5, row_l + r0), (ur + c0 + (0.5 if ur == ul else -0.5), row_r + r0)
-    # a blob cut by the window's temple-side edge (hair or the socket's shadow joined
-    # it) has no outer corner there: place it from the inner one
+    # a blob cut by the window's temple-side edge (hair or the socket's shadow) has no outer corner there
     span = mean[3] - mean[0]                           # expected outer -> inner corner
     left_span = span if side == "r" else -span         # expected left -> right corner
-    if side == "r" and ul == 0 and ur < sub.shape[1] - 1:          # right eye's outer corner
+    inside = ur < sub.shape[1] - 1 if side == "r" else ul > 0          # the nose-side end inside the window
+    cut = inside and (ul == 0 if side == "r" else ur == sub.shape[1] - 1)
+    end = hair_end(labels, k, ul, ur, side) if hair and inside and not cut else None
+    if end is not None:                # a strand of hair joined it: the corner at the lids' loop
+        pl, pr = ((end[0] + c0 + 0.5, end[1] + r0), pr) if side == "r" else (pl, (end[0] + c0 + 0.5, end[1] + r0))
+    if cut and side == "r":          # right eye's outer corner
         pl = (pr[0] - left_span[0], pr[1] - left_span[1])
-    elif side == "l" and ur == sub.shape[1] - 1 and ul > 0:       # left eye's outer corner
+    elif cut:                        # left eye's outer corner
         pr = (pl[0] + left_span[0], pl[1] + left_span[1])
     outer, inner = (pl, pr) if side == "r" else (pr, pl)
     out[0], out[3] = outer, inner
