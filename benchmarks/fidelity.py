@@ -2,7 +2,7 @@
 
     python benchmarks/fidelity.py [--runs franck-self,cap12-astronaut] [--frames N]
                                   [--work DIR] [--reuse] [--json out.json] [--no-observer]
-                                  [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-eye-squeeze] [--no-lip-carry]
+                                  [--rerender] [--no-shut-eyes] [--shut-fade-from C] [--no-eye-stretch] [--no-eye-squeeze] [--no-lip-carry]
                                   [--no-mouth-skin] [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--jaw-smooth]
                                   [--head-motion whole|outline] [--published]
                                   [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F]

@@ -38,7 +38,7 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
+    "no_eye_squeeze": True, "shut_fade_from": None, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
     "scale": _PUB_RT["scale"],
@@ -116,6 +116,9 @@ def add_render_options(ap) -> None:
                     help="photo targets' eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--no-eye-squeeze", action="store_true",
                     help="photo targets' eyeballs stretched only, not squeezed as the lids close (render.eye_stretch)")
+    ap.add_argument("--shut-fade-from", type=float, default=None, metavar="C",
+                    help="the eyelid channel photo targets' shut-eye image fades in from (default "
+                         "render.closed_lids.FADE_FROM, 0.5; 0.75: the lowered lids' own slit alone up to there)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-mouth-skin", action="store_true",
@@ -150,7 +153,7 @@ def render_options(args) -> dict:
     chosen = {"shut_eyes": not args.no_shut_eyes, "lip_carry": not args.no_lip_carry,
               "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
               "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
-              "eye_squeeze": not args.no_eye_squeeze,
+              "eye_squeeze": not args.no_eye_squeeze, "shut_fade_from": args.shut_fade_from,
               "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
               "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
               "jaw": args.jaw == "on" if args.jaw else None,

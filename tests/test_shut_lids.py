@@ -215,3 +215,30 @@ def test_no_crack_between_shut_lids_shows_the_photos_eye(monkeypatch):
         assert np.array_equal(*closing)
     finally:
         r.renderer.close()
+
+
+@needs_data
+def test_a_closing_eye_shows_one_lash_line_until_a_late_fade_from():
+    """obama.jpg at the eyelid channel 0.65: with the shut image from LATE_FADE_FROM the
+    drawn eye is its own lowered lids alone (the render equals the one without the
+    shut-eye image), where from FADE_FROM (the default) the shut image's lash line, drawn
+    where the shut lids rest 9 px below the lowered lids' slit, fades in under it; at 0.9
+    it shows in both."""
+    from streamface.render.closed_lids import LATE_FADE_FROM
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    t = load_target(D.DATA / "photos" / "obama.jpg")
+    assert FADE_FROM < 0.65 < LATE_FADE_FROM
+    eyes = t.to_image.to_image(t.model.vertices[np.r_[t.model.rows["lid_upper_r"], t.model.rows["lid_lower_r"]], :2])
+    pad = 0.05 * t.to_image.scale
+    box = (slice(int(eyes[:, 1].min() - pad), int(eyes[:, 1].max() + pad)),
+           slice(int(eyes[:, 0].min() - pad), int(eyes[:, 0].max() + pad)))
+    drawn = {}
+    for name, kw in (("now", {"shut_fade_from": LATE_FADE_FROM}), ("before", {}), ("none", {"shut_eyes": False})):
+        r = TargetRenderer(None, t, samples=0, **kw)
+        drawn[name] = [r.render(P.from_dict({"orbicularis_oculi_r": c}))[box].astype(int) for c in (0.65, 0.9)]
+        r.renderer.close()
+    assert np.array_equal(drawn["now"][0], drawn["none"][0])
+    assert np.abs(drawn["before"][0] - drawn["none"][0]).max() > 20          # a fifth of the way in: 39
+    assert np.abs(drawn["now"][1] - drawn["none"][1]).max() > 40

@@ -21,8 +21,13 @@ from streamface import params as P
 from streamface.expressions import smoothstep
 from streamface.render.skin_fill import inpaint_radius, skin_fill
 
-#: The shut-eye image fades in from this eyelid channel to 1 (full).
+#: The shut-eye image fades in from this eyelid channel to 1 (full). Its lash line lies
+#: where the shut lids rest (on obama.jpg 9 px below the lowered lids' slit at 0.6-0.8),
+#: so fading in from here a closing eye shows two lash lines; `ShutLids(fade_from=
+#: LATE_FADE_FROM)` shows the lowered lids' own slit alone up to 0.75 (the observer's eye r
+#: within 0.007 of this on four runs: docs/extraction.md, session 15; not the default).
 FADE_FROM = 0.5
+LATE_FADE_FROM = 0.75
 #: ... and over the eyeballs (`render.shut_layer`: through the shut lids' folds) from this
 #: one, once the lids have met: before, the opening between them shows the photo's eye.
 EYEBALL_FADE_FROM = 0.9
@@ -150,9 +155,12 @@ class ShutLids:
         How its shut lids are drawn, one of `STYLES`.
     lookup : str
         One of `LOOKUPS`: where each vertex looks the shut-eye image up.
+    fade_from : float
+        The eyelid channel the shut-eye image fades in from (`FADE_FROM`).
     """
 
-    def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes") -> None:
+    def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes",
+                 fade_from: float = FADE_FROM) -> None:
         if lookup not in LOOKUPS:
             raise ValueError(f"lookup must be one of {', '.join(LOOKUPS)}, got {lookup!r}")
         model, sim = target.model, target.to_image
@@ -174,13 +182,14 @@ class ShutLids:
         self._eye_channels = np.array(EYE_CHANNELS)
         self._eye_verts = np.empty((len(self.vertices), 3)) if lookup == "eyes" else None
         self.fades = np.zeros(2, np.float32)     # each eyeball's share of the shut-eye image, [right, left]
+        self.fade_from = float(fade_from)
 
     def update(self, params: np.ndarray, vertices: np.ndarray) -> bool:
         """This frame's `weights` (N,) and `uv` (N, 2) from `params` (22,) and the
         deformed `vertices` (N, 3) (before any head pose; with lookup "eyes" unused,
         the eye channels alone place the lookup); returns whether any vertex shows the
         shut-eye image."""
-        fade = np.array([fade_weight(params[ch]) for ch in EYE_CHANNELS], np.float32)
+        fade = np.array([fade_weight(params[ch], self.fade_from) for ch in EYE_CHANNELS], np.float32)
         self.fades[:] = [fade_weight(params[ch], EYEBALL_FADE_FROM) for ch in EYE_CHANNELS]
         idx = self.vertices
         self.weights[idx] = fade[self.side[idx]]
@@ -244,8 +253,8 @@ def eye_regions(model, deformer) -> np.ndarray:
 
 def fade_weight(channel: float, start: float = FADE_FROM) -> float:
     """How much of the shut-eye image an eye's skin shows at eyelid `channel`: 0 up to
-    `start` (FADE_FROM; EYEBALL_FADE_FROM for its eyeball), rising smoothly (smoothstep)
-    to 1 at 1; non-finite counts as 0."""
+    `start` (FADE_FROM, or `ShutLids`' fade_from; EYEBALL_FADE_FROM for its eyeball),
+    rising smoothly (smoothstep) to 1 at 1; non-finite counts as 0."""
     if not np.isfinite(channel):
         return 0.0
     return float(smoothstep((float(channel) - start) / (1.0 - start)))

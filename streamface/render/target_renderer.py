@@ -54,6 +54,9 @@ class TargetRenderer:
     shut_eyes : bool
         A photo target's closing lids fade to the photo's eyes shut (`render.closed_lids`);
         False: the photo's lids stretched over the opening only, as before.
+    shut_fade_from : float or None
+        The eyelid channel that fade starts from; None: `closed_lids.FADE_FROM` (0.5;
+        `closed_lids.LATE_FADE_FROM`, 0.75: a closing eye's own slit alone up to there).
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
@@ -111,7 +114,8 @@ class TargetRenderer:
                  unfold: bool = True, head_depth: str = "real", eye_stretch: bool = True,
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
-                 jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False):
+                 jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
+                 shut_fade_from: float | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -158,7 +162,8 @@ class TargetRenderer:
                     self.renderer.move_part(name, self.depth.part(name, part.vertices))
         self.shut_lids = None
         if target is not None and shut_eyes:
-            self.shut_lids = ShutLids(target, self.deformer)
+            fade = {} if shut_fade_from is None else {"fade_from": shut_fade_from}
+            self.shut_lids = ShutLids(target, self.deformer, **fade)
             balls = [n for n in ("eyeball_r", "eyeball_l") if n in model.parts]
             self._shut_layer = ShutLayer(self.renderer, self.shut_lids.image, self.shut_lids.triangles,
                                          balls if len(balls) == 2 else ())
