@@ -6,7 +6,7 @@
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
-    .venv/bin/python benchmarks/pose_sweep.py ours OUT.mp4
+    .venv/bin/python benchmarks/pose_sweep.py ours OUT.mp4 [--points]
 
 `render` draws a photo target (no expression added) through `SCHEDULE`: a still
 second (the observer's calibration), then pure turns, pure nods and pure tilts, each
@@ -26,7 +26,8 @@ either way round read as a nod: the even part).
 
 Both print each angle's gain on its own sweep's two halves apart too (a turn one way
 and the other). `ours` reads the same video with our own extractor and the drawn
-pose's estimator (unfiltered), to compare with the observer's reading.
+pose's estimator (unfiltered), to compare with the observer's reading; `--points`
+adds each extracted point's drift in the image per degree of |yaw| (`point_drift`).
 
 `--expressions` (give it to both) measures the other way round: a still, frontal
 photo target through each of `EXPRESSION_SWEEPS` (a half sine to full strength and
@@ -244,7 +245,46 @@ def ours(args) -> int:
             seen[i] = pose.seen.relative_to(neutral.seen).euler_deg()
     cmd = schedule()[:len(seen)]
     print_gains(args.video + " (ours)", cmd, seen[:len(cmd)])
+    if args.points:
+        print_point_drift(cmd, pts[:len(cmd)])
     return 0
+
+
+def point_drift(cmd: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """(n_points, 2) each point's image x, y drift (eye distances of the still second, y
+    down) per degree of |commanded yaw| on the pure turn, fitted with yaw itself and a
+    constant as `turn_even` does; NaN for a point found on fewer than 10 such frames.
+
+    cmd (n, 3) commanded yaw, pitch, roll; pts (n, n_points, 2) pixels (NaN: not found).
+    The renderer turns a photo orthographically about the image's vertical, so no drawn
+    vertex moves up or down on a turn: a point's y drift here is its finder's reading
+    of the turned texture (obama.jpg's outer eye corners, docs/pose.md)."""
+    from streamface.points import POINT_INDEX
+
+    still = pts[:FPS]
+    eye = np.nanmedian(np.linalg.norm(still[:, POINT_INDEX["eye_r_outer"]] - still[:, POINT_INDEX["eye_l_outer"]],
+                                      axis=1))
+    rest = np.nanmedian(still, axis=0)
+    pure = np.abs(cmd[:, 1:]).sum(1) == 0
+    out = np.full(pts.shape[1:], np.nan)
+    for j in range(pts.shape[1]):
+        ok = pure & np.isfinite(pts[:, j]).all(1)
+        if ok.sum() < 10:
+            continue
+        X = np.c_[cmd[ok, 0], np.abs(cmd[ok, 0]), np.ones(ok.sum())]
+        coef, *_ = np.linalg.lstsq(X, (pts[ok, j] - rest[j]) / eye, rcond=None)
+        out[j] = coef[1]
+    return out
+
+
+def print_point_drift(cmd: np.ndarray, pts: np.ndarray) -> None:
+    """Print `point_drift` per 20 degrees of |yaw|, per point."""
+    from streamface.points import POINT_NAMES
+
+    drift = 20.0 * point_drift(cmd, pts)
+    print("per 20 degrees of |yaw| (either way round), each point's drift, eye distances (x right, y down):")
+    for name, (dx, dy) in zip(POINT_NAMES, drift):
+        print(f"  {name:20s} x {dx:+.4f}  y {dy:+.4f}")
 
 
 def main(argv=None) -> int:
@@ -271,6 +311,7 @@ def main(argv=None) -> int:
     o.add_argument("--leak", action="store_true", help="also the expression measures read per degree of rotation")
     u = sub.add_parser("ours", help="our own pose estimator's reading of a sweep video")
     u.add_argument("video")
+    u.add_argument("--points", action="store_true", help="also each point's drift per degree of |yaw| (point_drift)")
     a = ap.parse_args(argv)
     return {"render": render, "observe": observe, "ours": ours}[a.mode](a)
 
