@@ -5,7 +5,7 @@
                                   [--rerender] [--no-shut-eyes] [--no-eye-stretch] [--no-eye-squeeze] [--no-lip-carry]
                                   [--no-mouth-skin] [--no-lip-smooth] [--no-lid-depth] [--no-jaw-outline] [--jaw-smooth]
                                   [--head-motion whole|outline] [--published]
-                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F]
+                                  [--mouth teeth|lit-upper-teeth|drawn-teeth|photo-teeth|upper-teeth|squeezed] [--lower-teeth-taper F] [--upper-teeth-hold F]
                                   [--tongue-at opening|bowl]
                                   [--head-depth real|real-mouth|real-generic|relief]
                                   [--neutral-frame head|image] [--brow-neutral held|followed] [--smooth-brows HZ,BETA]

@@ -38,7 +38,7 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
+    "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "upper_teeth_hold": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
     "scale": _PUB_RT["scale"],
@@ -77,6 +77,9 @@ def add_options(ap) -> None:
                     help="a photo target's open mouth (retarget's --mouth)")
     ap.add_argument("--lower-teeth-taper", type=float, default=None,
                     help="load_target's lower_teeth_taper (model.teeth.LOWER_TEETH_TAPER; 0: the way before)")
+    ap.add_argument("--upper-teeth-hold", type=float, default=None,
+                    help="load_target's upper_teeth_hold: how far the upper lip rises before the upper teeth's "
+                         "biting edge follows it (model.teeth.UPPER_TEETH_HOLD; 0: all the way, the way before)")
     ap.add_argument("--tongue-at", choices=TONGUE_PLACES, default=None,
                     help="load_target's tongue_at: where the lit inside's tongue lies "
                          "(model.mouth_inside.TONGUE_AT, opening; bowl: the way before)")
@@ -160,11 +163,12 @@ def render_options(args) -> dict:
 
 def photo_target(path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper,
-    --tongue-at; --published: on its zones, its muscles reaching as the thesis's)."""
+    --tongue-at, --upper-teeth-hold; --published: on its zones, its muscles reaching as the thesis's)."""
     if args.published:
         return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper,
-                                                args.tongue_at))
-    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at)
+                                                args.tongue_at, args.upper_teeth_hold))
+    return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at,
+                       upper_teeth_hold=args.upper_teeth_hold)
 
 
 def retargeter_options(args) -> dict:

@@ -69,7 +69,7 @@ class Target:
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
                       chin: bool = True, lower_teeth_taper: float | None = None,
-                      tongue_at: str | None = None) -> Target:
+                      tongue_at: str | None = None, upper_teeth_hold: float | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -80,7 +80,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     as the generic face's (`with_chin`; False: as the fit leaves it); lower_teeth_taper:
     `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before); tongue_at:
     where the lit inside's tongue lies (`model.mouth_inside.TONGUE_AT`; None: that; "bowl":
-    the way before)."""
+    the way before); upper_teeth_hold: `teeth_bands`' upper_hold (None: `UPPER_TEETH_HOLD`;
+    0: the upper teeth rise with the upper lip, the way before)."""
     if mouth not in MOUTH_MODES:
         raise ValueError(f"mouth must be one of {', '.join(MOUTH_MODES)}, got {mouth!r}")
     img = as_bgr(bgr)
@@ -119,7 +120,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper)
+                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper, upper_hold=upper_teeth_hold)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)
@@ -270,7 +271,8 @@ def lips_parted(points: np.ndarray) -> bool:
 
 
 def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
-                lower_teeth_taper: float | None = None, tongue_at: str | None = None) -> Target:
+                lower_teeth_taper: float | None = None, tongue_at: str | None = None,
+                upper_teeth_hold: float | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -288,6 +290,9 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         Where the lit inside's tongue lies, one of `model.mouth_inside.TONGUE_PLACES`
         ("opening": under the rest lower lip; "bowl": the bowl's bottom, the way before;
         None: `TONGUE_AT`).
+    upper_teeth_hold : float or None
+        How far the upper lip rises before the upper teeth's biting edge follows it
+        (`model.teeth.UPPER_TEETH_HOLD`; None: that; 0: all the way, the way before).
 
     Returns
     -------
@@ -308,7 +313,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         cap.release()
         raise StreamfaceError(f"cannot read the target photo {path}{hint}")
     return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper,
-                             tongue_at=tongue_at)
+                             tongue_at=tongue_at, upper_teeth_hold=upper_teeth_hold)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"

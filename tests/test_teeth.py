@@ -255,3 +255,29 @@ def test_the_lower_teeth_lag_can_taper_to_nothing_at_the_corners(monkeypatch):
     monkeypatch.undo()
     assert T.LOWER_TEETH_TAPER == 1.0
     np.testing.assert_array_equal(T.teeth_bands(model, np.ones(c), taper=0.0).follow[6 * c::2], tops[0.0])
+
+
+def test_the_upper_teeths_biting_edge_stays_as_the_upper_lip_rises_a_little():
+    from streamface.model.face import load_generic
+    from streamface.model.fitting import fit_neutral
+    from streamface.model.teeth import teeth_bands
+    model = fit_neutral(load_generic(), MEAN_SHAPE)
+    up = np.asarray(model.rows["lip_upper_inner"])
+    model.vertices[up[1:-1], 1] += 0.06                            # an opening to hold teeth
+    c, mid = len(up), len(up) // 2
+    held, before = teeth_bands(model, np.full(c, 0.7), upper_hold=0.03), teeth_bands(model, np.full(c, 0.7), upper_hold=0.0)
+    rest = held.vertices(model.vertices)[:6 * c].reshape(c, 6, 3)
+    np.testing.assert_array_equal(rest, before.vertices(model.vertices)[:6 * c].reshape(c, 6, 3))   # at rest the same
+    for rise, edge in ((0.02, 0.0), (0.05, 0.02), (-0.02, -0.02)):   # within the hold, beyond it, and down
+        moved = model.vertices.copy()
+        moved[up[1:-1], 1] += rise
+        now = held.vertices(moved)[:6 * c].reshape(c, 6, 3)
+        old = before.vertices(moved)[:6 * c].reshape(c, 6, 3)
+        assert np.isclose(now[mid, 2, 1] - rest[mid, 2, 1], edge)      # the middle's biting edge
+        assert np.isclose(now[mid, 1, 1] - rest[mid, 1, 1], rise)      # the band's lip edge goes with the lip
+        assert np.allclose(now[:, 3:], old[:, 3:])                      # the lower band as before
+        assert np.allclose(old[mid, 2, 1] - rest[mid, 2, 1], rise)     # (before: the edge went with the lip)
+    moved = model.vertices.copy()
+    moved[up[1:-1], 1] += 0.02
+    now = held.vertices(moved)[:6 * c].reshape(c, 6, 3)
+    assert np.isclose(now[1, 2, 1] - rest[1, 2, 1], 0.02, atol=0.02 * 0.25)  # next to a corner: nearly all followed

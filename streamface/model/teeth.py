@@ -53,6 +53,13 @@ LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.75, 0.01
 #: opens). cap12 -> astronaut (c) corner lift r 0.52 -> 0.60, cap13 -> obama.jpg 0.63 -> 0.64:
 #: docs/fidelity.md, session 13.
 LOWER_TEETH_TAPER = 1.0
+#: How far (model units) the upper inner lip may rise before the upper teeth's band
+#: follows it up: the upper teeth are the skull's, so an opening (whose upper lip rises
+#: 0.018 eye distances at 0.55, 0.033 at 1) leaves them where they are, the band showing
+#: the photo's lip over them; a lip raised further drags the band's top (BEHIND_THE_LIP
+#: above the lip) the rest of the way, so no hole opens above it. Down, the band follows
+#: the lip all the way, as before. 0: the band goes up with its lip, as before.
+UPPER_TEETH_HOLD = 0.0
 
 
 @dataclass(frozen=True)
@@ -70,24 +77,30 @@ class TeethBands:
         lower teeth's band).
     rest_anchors : ndarray, shape (K, 2)
         The anchors' rest positions, model units.
+    hold : ndarray, shape (K,)
+        How far up (model units) its anchor may move before each vertex follows it up
+        (`UPPER_TEETH_HOLD` on the upper band, 0 elsewhere).
     """
     part: Part
     anchors: np.ndarray
     follow: np.ndarray
     texture_xy: np.ndarray
     rest_anchors: np.ndarray
+    hold: np.ndarray
 
     def vertices(self, deformed: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """The bands' vertices (K, 3) on the skin's deformed vertices (N, 3), model units
         (`part.vertices` with the skin at rest)."""
         out = self.part.vertices.copy() if out is None else out
         moved = deformed[self.anchors, :2] - self.rest_anchors
+        moved[:, 1] -= np.clip(moved[:, 1], 0.0, self.hold)     # (a rise within hold: not followed)
         out[:, :2] = self.part.vertices[:, :2] + self.follow[:, None] * moved
         return out
 
 
 def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_LIP,
-                lower_teeth: float = LOWER_TEETH, taper: float | None = None) -> TeethBands:
+                lower_teeth: float = LOWER_TEETH, taper: float | None = None,
+                upper_hold: float | None = None) -> TeethBands:
     """The bands of a model's opening (see the module's docstring).
 
     Parameters
@@ -105,6 +118,9 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
     taper : float or None
         How its top's lag behind the lower lip tapers toward the corners (`LOWER_TEETH_TAPER`;
         None: that; 0: the same lag across, as before).
+    upper_hold : float or None
+        How far the upper inner lip rises before the upper band follows it up
+        (`UPPER_TEETH_HOLD`; None: that; 0: it follows all the way, as before).
 
     Returns
     -------
@@ -148,8 +164,12 @@ def teeth_bands(model: FaceModel, split: np.ndarray, behind: float = BEHIND_THE_
     taper = LOWER_TEETH_TAPER if taper is None else float(taper)
     top = 1.0 - (1.0 - LOWER_TEETH_FOLLOW) * (1.0 - taper * across)
     follow = np.r_[np.ones(c * 6), np.column_stack((top, np.ones(c))).reshape(-1)]
+    held = UPPER_TEETH_HOLD if upper_hold is None else float(upper_hold)
+    hold = np.zeros((c, 6))
+    hold[:, 2] = held * (1.0 - across)        # the biting edge, held in the middle, none at the corners
+    hold = np.r_[hold.reshape(-1), np.zeros(c * 2)]
     return TeethBands(part, all_anchors, follow, np.r_[flat[:c * 6], low_tex.reshape(-1, 2)],
-                      model.vertices[all_anchors, :2].copy())
+                      model.vertices[all_anchors, :2].copy(), hold)
 
 
 def bands_depth(model: FaceModel) -> float:
