@@ -53,12 +53,15 @@ LOWER_TEETH, LOWER_TEETH_FOLLOW, LOWER_TEETH_BACK = 0.5, 0.75, 0.01
 #: opens). cap12 -> astronaut (c) corner lift r 0.52 -> 0.60, cap13 -> obama.jpg 0.63 -> 0.64:
 #: docs/fidelity.md, session 13.
 LOWER_TEETH_TAPER = 1.0
-#: How far (model units) the upper inner lip may rise before the upper teeth's band
-#: follows it up: the upper teeth are the skull's, so an opening (whose upper lip rises
-#: 0.018 eye distances at 0.55, 0.033 at 1) leaves them where they are, the band showing
-#: the photo's lip over them; a lip raised further drags the band's top (BEHIND_THE_LIP
-#: above the lip) the rest of the way, so no hole opens above it. Down, the band follows
-#: the lip all the way, as before. 0: the band goes up with its lip, as before.
+#: How far (model units) the upper inner lip may rise before the upper band's biting
+#: edge (its cut row) follows it up: the upper teeth are the skull's, so an opening
+#: (whose upper lip rises 0.018 eye distances at 0.55, 0.033 at 1) leaves their edge
+#: where it is while the band's lip edge goes with the lip (the teeth show taller); held
+#: fully in the mouth's middle, tapering to none at the corners (as `LOWER_TEETH_TAPER`),
+#: where the band follows the lips as before. Down, the edge follows its lip all the way.
+#: 0 (the default): the whole band goes up with its lip, as before. At 0.03 cap13 ->
+#: obama.jpg's pitch r 0.680 -> 0.715 and corner lifts gain, but every width loses
+#: 0.007-0.034 (docs/pose.md, session 15).
 UPPER_TEETH_HOLD = 0.0
 
 
