@@ -78,7 +78,8 @@ class Target:
 def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray | None = None,
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
                       chin: bool = True, lower_teeth_taper: float | None = None,
-                      tongue_at: str | None = None, closed_corners: str | None = None) -> Target:
+                      tongue_at: str | None = None, closed_corners: str | None = None,
+                      upper_teeth_hold: float | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -90,7 +91,9 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     `model.teeth.teeth_bands`' taper (None: `LOWER_TEETH_TAPER`; 0: the way before); tongue_at:
     where the lit inside's tongue lies (`model.mouth_inside.TONGUE_AT`; None: that; "bowl":
     the way before); closed_corners: where extracted closed lips' corners are taken from
-    (`CLOSED_CORNERS`; None: `CLOSED_LIP_CORNERS`; "colour": the way before)."""
+    (`CLOSED_CORNERS`; None: `CLOSED_LIP_CORNERS`; "colour": the way before); upper_teeth_hold:
+    `teeth_bands`' upper_hold (None: `UPPER_TEETH_HOLD`; 0: the upper teeth rise with the upper
+    lip, the way before)."""
     closed_corners = CLOSED_LIP_CORNERS if closed_corners is None else closed_corners
     if closed_corners not in CLOSED_CORNERS:
         raise ValueError(f"closed_corners must be one of {', '.join(CLOSED_CORNERS)}, got {closed_corners!r}")
@@ -135,7 +138,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     if "mouth_cavity" in parts and mouth != "squeezed":
         model = _with_photo_inner_lips(img, sim, pts, model)
         teeth = teeth_bands(model, opening_split(cv2.cvtColor(img, cv2.COLOR_BGR2GRAY), sim, model),
-                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper)
+                            lower_teeth=lower_teeth_share(mouth), taper=lower_teeth_taper, upper_hold=upper_teeth_hold)
         model = replace(model, parts={**model.parts, "teeth": teeth.part})
         parts = {n: uv(model.parts[n].vertices[:, :2]) for n in textured if n != "mouth_cavity"}
         parts["teeth"] = uv(teeth.texture_xy)
@@ -304,7 +307,7 @@ def lips_parted(points: np.ndarray) -> bool:
 
 def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
                 lower_teeth_taper: float | None = None, tongue_at: str | None = None,
-                closed_corners: str | None = None) -> Target:
+                closed_corners: str | None = None, upper_teeth_hold: float | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -326,6 +329,9 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         Where closed lips' corners are taken from, one of `CLOSED_CORNERS` ("line": the
         dark line's ends; "colour": the lips' colour's, the way before; None:
         `CLOSED_LIP_CORNERS`).
+    upper_teeth_hold : float or None
+        How far the upper lip rises before the upper teeth's biting edge follows it
+        (`model.teeth.UPPER_TEETH_HOLD`; None: that; 0: all the way, the way before).
 
     Returns
     -------
@@ -346,7 +352,8 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         cap.release()
         raise StreamfaceError(f"cannot read the target photo {path}{hint}")
     return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper,
-                             tongue_at=tongue_at, closed_corners=closed_corners)
+                             tongue_at=tongue_at, closed_corners=closed_corners,
+                             upper_teeth_hold=upper_teeth_hold)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"
