@@ -39,6 +39,7 @@ PUBLISHED = {
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
     "no_eye_squeeze": True, "lower_teeth_taper": 0.0, "tongue_at": "bowl", "far_brow_nod": 0.0,
+    "brow_pitch_s": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
     "scale": _PUB_RT["scale"],
@@ -71,6 +72,9 @@ def add_options(ap) -> None:
                     help="the far side's middle and outer brows un-nodded this much nearer per unit of the turn's "
                          "sine, chin up (Retargeter's far_brow_nod; default: solve.frame.FAR_BROW_NOD_DEPTH, 0.44; "
                          "0: none, the way before)")
+    ap.add_argument("--brow-pitch-s", type=float, default=None, metavar="SECONDS",
+                    help="the brows un-rotated with the nod low-passed at this time constant (Retargeter's "
+                         "brow_pitch_s; default: solve.brow_pitch.BROW_PITCH_S; 0: the frame's own nod, the way before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -172,7 +176,8 @@ def retargeter_options(args) -> dict:
     neutral is re-estimated; --scale: the solver's unit; --line-local-end: the extractor's
     `mouth_line.LINE_LOCAL_END` on; --no-lip-gap, --no-mouth-rows: its `LIP_GAP_CUTOFF`, `MOUTH_ROW_CUTOFF`
     off; --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows'
-    nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
+    nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --brow-pitch-s: the brows' nod low-pass,
+    `solve.brow_pitch.BROW_PITCH_S`; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = extractor_keywords(args)
     if args.brow_window:
@@ -180,8 +185,9 @@ def retargeter_options(args) -> dict:
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
-    if args.far_brow_nod is not None:
-        extra["far_brow_nod"] = args.far_brow_nod
+    for name in ("far_brow_nod", "brow_pitch_s"):
+        if getattr(args, name) is not None:
+            extra[name] = getattr(args, name)
     chosen = {"neutral_frame": args.neutral_frame,
               "neutral_held": () if args.brow_neutral == "followed" else HELD_PARTS,
               "rest_gate": args.rest_gate == "on", "pose_ahead": args.pose_ahead,

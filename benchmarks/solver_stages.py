@@ -2,7 +2,7 @@
 
     python benchmarks/solver_stages.py --work DIR [--clips franck,cap12_edit] [--methods lsq,lsq-anchored,thesis]
                                        [--replay-method lsq] [--rest-gate on|off] [--brow-neutral held|followed]
-                                       [--scale pose-mouth|pose|eyes] [--far-brow-nod DEPTH]
+                                       [--scale pose-mouth|pose|eyes] [--far-brow-nod DEPTH] [--brow-pitch-s S]
                                        [--hold-frames N] [--rest-blocks N]
 
 Reads what `benchmarks/fidelity.py --work DIR` left there: each clip's extracted
@@ -86,14 +86,14 @@ def recording(log: list):
     parts held at neutral)."""
     solve = FrameSolver.solve
 
-    def logged(self, points, pose_points=None, correct=None):
+    def logged(self, points, pose_points=None, correct=None, time_s=None):
         self._kept = None
 
         def corrected(q):                 # the adaptive neutral's shift in the head's frame
             self._kept = q if correct is None else correct(q)
             return self._kept
 
-        r = solve(self, points, pose_points, corrected)
+        r = solve(self, points, pose_points, corrected, time_s)
         pose = self.last_pose
         log.append(None if self._kept is None else
                    (self._kept.copy(), pose.seen.rotation.copy() if pose is not None else np.eye(3)))
@@ -108,7 +108,8 @@ def recording(log: list):
 
 def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
            neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE,
-           far_brow_nod: float | None = None, hold_frames: int | None = None) -> dict:
+           far_brow_nod: float | None = None, hold_frames: int | None = None,
+           brow_pitch_s: float | None = None) -> dict:
     """The clip's stored points through the solve path (the Retargeter solving by
     `method`): (K, 26, 2) solver inputs (NaN where not solved), (K, 3, 3) head
     rotations, (K, 22) the parameters delivered (gain, smoothing, lids: what the target
@@ -116,7 +117,7 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
     rest gate, before gain and smoothing) and the FrameSolver. neutral_held: the parts
     whose adaptive neutral stays the first estimate (`Retargeter(neutral_held=...)`);
     scale: `Retargeter(scale=...)` (`solve.head_size.SCALES`);
-    far_brow_nod: `Retargeter(far_brow_nod=...)` (None: its default);
+    far_brow_nod: `Retargeter(far_brow_nod=...)` (None: its default); brow_pitch_s: likewise;
     hold_frames: the frames an estimate must rest on for them to be held
     (`NeutralCalibration.hold_frames`; None: `HOLD_FRAMES`)."""
     z = np.load(work / f"{clip}.npz")
@@ -126,7 +127,8 @@ def replay(clip: str, work: Path, method: str = "lsq", rest_gate: bool = False,
     cap.release()
     image = np.zeros_like(frame)
     rt = Retargeter(None, method=method, calibration_frames=max(1, round(FILE_CALIBRATION_S * fps)),
-                    rest_gate=rest_gate, neutral_held=neutral_held, scale=scale, far_brow_nod=far_brow_nod)
+                    rest_gate=rest_gate, neutral_held=neutral_held, scale=scale, far_brow_nod=far_brow_nod,
+                    brow_pitch_s=brow_pitch_s)
     if hold_frames is not None:
         rt.calibration.hold_frames = int(hold_frames)
     rt.extractor = StoredPoints(pts)
@@ -267,6 +269,8 @@ def main(argv=None) -> int:
                     help="the brows' adaptive neutral held at the first estimate (default) or re-estimated (followed)")
     ap.add_argument("--far-brow-nod", type=float, default=None, metavar="DEPTH",
                     help="Retargeter's far_brow_nod (solve.frame.FAR_BROW_NOD_DEPTH; default: its own; 0: none)")
+    ap.add_argument("--brow-pitch-s", type=float, default=None, metavar="SECONDS",
+                    help="Retargeter's brow_pitch_s (solve.brow_pitch.BROW_PITCH_S; default: its own; 0: none)")
     ap.add_argument("--hold-frames", type=int, default=None,
                     help="the frames an estimate must rest on for the held parts to be held (default: HOLD_FRAMES)")
     ap.add_argument("--rest-blocks", type=int, default=0,
@@ -285,7 +289,7 @@ def main(argv=None) -> int:
         z = np.load(series)
         keys = [str(k) for k in z["keys"]]
         res = replay(clip, work, args.replay_method, args.rest_gate == "on", held, args.scale, args.far_brow_nod,
-                     args.hold_frames)
+                     args.hold_frames, args.brow_pitch_s)
         seen = z["measures"][:len(res["q"]), [keys.index(m) for m in MEASURES]]
         rest = rest_frames(reference_measures(clip, len(res["q"])))
         print(row(clip, "reference, 3-D by our pose", seen, reference_3d(clip, res)))

@@ -440,7 +440,8 @@ def test_outer_brows_that_move_with_a_nod_as_nearer_points_are_taken_back_by_the
 
     brows = {}
     for depth in (BROW_NOD_DEPTH, 0.0):
-        s = FrameSolver(drawn((0, 0, 0)), generic, "lsq", "3d", (384, 384), focal=5 * 384, brow_nod_depth=depth)
+        s = FrameSolver(drawn((0, 0, 0)), generic, "lsq", "3d", (384, 384), focal=5 * 384, brow_nod_depth=depth,
+                        brow_pitch_s=0.0)          # (the nod as measured: no low-pass lag in six steps)
         rest = s._normalised(drawn((0, 0, 0)))[outer, 1]
         moved = []
         for ypr in [(0, 12, 0), (0, -12, 0), (15, 0, 0)]:

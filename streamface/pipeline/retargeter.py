@@ -123,7 +123,7 @@ class Retargeter:
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
                  neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE,
-                 far_brow_nod: float | None = None):
+                 far_brow_nod: float | None = None, brow_pitch_s: float | None = None):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
         solved for (default: the renderer's, else "shared").
@@ -153,7 +153,7 @@ class Retargeter:
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
         (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
         scale: the solver's unit (`solve.head_size.SCALES`: the mouth's or every point's; "eyes": before).
-        far_brow_nod: `FrameSolver(far_brow_nod_depth=)` (None: `solve.frame.FAR_BROW_NOD_DEPTH`; 0: none)."""
+        far_brow_nod, brow_pitch_s: `FrameSolver(far_brow_nod_depth=, brow_pitch_s=)` (None: its default; 0: none)."""
         for name, value, choices in (("neutral_frame", neutral_frame, NEUTRAL_FRAMES), ("scale", scale, SCALES),
                                      ("pose_points", pose_points, POSE_POINT_SOURCES)):
             if value not in choices:
@@ -167,7 +167,8 @@ class Retargeter:
         self.method = method
         self.extractor = extractor or Extractor()
         self.reach = reach
-        self._solver_kw = {} if far_brow_nod is None else {"far_brow_nod_depth": far_brow_nod}
+        self._solver_kw = {k: v for k, v in zip(("far_brow_nod_depth", "brow_pitch_s"), (far_brow_nod, brow_pitch_s))
+                           if v is not None}
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker(pair_noise=PAIR_NOISE if pair_eyes else 0.0)
@@ -322,7 +323,7 @@ class Retargeter:
         if solved:
             cal = self.calibration
             r = self.solver.solve(cal.correct(fp.points, time_s), pose_points=fp.points,
-                                  correct=lambda q: cal.correct_head(q, time_s))
+                                  correct=lambda q: cal.correct_head(q, time_s), time_s=time_s)
             raw = cal.gate(r.params) if self.rest_gate else r.params
             params = np.where(r.confidence > 0, raw, self._last)
         else:

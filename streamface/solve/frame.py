@@ -20,6 +20,7 @@ from streamface import params as P
 from streamface.model.face import FaceModel, load_generic
 from streamface.model.fitting import ExpressionFitter, fit_neutral
 from streamface.points import PARTS, POINT_INDEX
+from streamface.solve.brow_pitch import BROW_PITCH_S, SteadyPitch
 from streamface.solve.head_size import SCALE, HeadSize
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
 from streamface.solve.pose import HeadPose, head_tracker
@@ -61,6 +62,7 @@ NORMALISATIONS = ("3d", "2d")
 #: NOSTRIL_NOD_DEPTH is the nostrils' same finding for the head pose.)
 BROW_NOD_DEPTH = 0.13
 _OUTER_BROWS = (POINT_INDEX["brow_r_outer"], POINT_INDEX["brow_l_outer"])
+_BROWS = list(PARTS["brows"])
 #: ... and on the side turned away from the camera more, growing with the turn, with the
 #: chin up: on franck (turned 9 degrees, median) the far (left) brow's middle and outer
 #: points' height error against the reference tracker's, both un-rotated by our pose,
@@ -158,7 +160,8 @@ class FrameSolver:
                  focal: float | None = None, pose_neutral_points: np.ndarray | None = None,
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
                  brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None,
-                 scale: str = SCALE, far_brow_nod_depth: float = FAR_BROW_NOD_DEPTH):
+                 scale: str = SCALE, far_brow_nod_depth: float = FAR_BROW_NOD_DEPTH,
+                 brow_pitch_s: float = BROW_PITCH_S):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -172,7 +175,9 @@ class FrameSolver:
         brow_nod_depth: how much nearer than the model the outer brows' height is un-nodded
         in the 3-D normalisation (`BROW_NOD_DEPTH`, model units; 0: at the model's depth).
         far_brow_nod_depth: the far side's middle and outer brows' more, per unit of the
-        turn's sine (`FAR_BROW_NOD_DEPTH`; 0: none).
+        turn's sine (`FAR_BROW_NOD_DEPTH`; 0: none). brow_pitch_s: the brows un-rotated
+        with the nod low-passed at this time constant, seconds (`brow_pitch.BROW_PITCH_S`;
+        0: by the frame's own nod, the way before).
         lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
         `lips_within_thickness`); None (the default): the lips as found. scale: the unit each
         frame's points are normalised by (`head_size.SCALES`; "eyes": §4.3's outer eye corners
@@ -183,6 +188,7 @@ class FrameSolver:
         self.method = method
         self.brow_nod_depth = float(brow_nod_depth)
         self.far_brow_nod_depth = float(far_brow_nod_depth)
+        self.brow_pitch = SteadyPitch(brow_pitch_s) if brow_pitch_s > 0 else None
         self.lip_thickness = lip_thickness
         self.neutral_points = normalize_points(neutral_points)        # raises DegenerateFrame
         # the head pose needs the neutral where the camera saw it (its own pixels)
@@ -223,8 +229,10 @@ class FrameSolver:
         off[idx] = J @ params                      # (the other rows stay 0)
         self.head.set_offsets(off)
 
-    def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None) -> np.ndarray:
-        """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose."""
+    def _normalised(self, points: np.ndarray, pose_points: np.ndarray | None = None,
+                    time_s: float | None = None) -> np.ndarray:
+        """The frame's points in model units, by its pose (3d) or §4.3 (2d); sets last_pose.
+        The brows un-rotated with the nod low-passed (`brow_pitch`) where it is on."""
         t0 = time.perf_counter()
         seen = points if pose_points is None else pose_points
         self.last_pose = self.head.estimate(seen) if self.head is not None else None
@@ -232,7 +240,13 @@ class FrameSolver:
         q = normalize_points(points)
         if self.normalise == "3d" and self.last_pose is not None:
             self.size.apply(q, seen, self.last_pose)      # (seen: the pixels the pose is of)
-            return self._unrotated(q, self.last_pose.seen.rotation)
+            rotation = self.last_pose.seen.rotation
+            out = self._unrotated(q, rotation)
+            if self.brow_pitch is not None:
+                steady = self.brow_pitch.rotation(rotation, time_s)
+                if steady is not rotation:
+                    out[_BROWS] = self._unrotated(q, steady)[_BROWS]
+            return out
         return q
 
     def _unrotated(self, q: np.ndarray, rotation: np.ndarray) -> np.ndarray:
@@ -251,7 +265,7 @@ class FrameSolver:
         return conf
 
     def solve(self, points: np.ndarray | None, pose_points: np.ndarray | None = None,
-              correct: Callable[[np.ndarray], np.ndarray] | None = None) -> SolveResult:
+              correct: Callable[[np.ndarray], np.ndarray] | None = None, time_s: float | None = None) -> SolveResult:
         """The muscle parameters of one frame.
 
         The time of the expression fit is kept in `last_fit_s` (seconds).
@@ -268,6 +282,9 @@ class FrameSolver:
             where it is known, before the fit: returns the points the solver is given
             (the adaptive neutral in the head's frame,
             `NeutralCalibration.correct_head`); None: as they are.
+        time_s : float or None
+            The frame's time, seconds, for the brows' low-passed nod (None: 1/25 s after
+            the last frame).
 
         Returns
         -------
@@ -278,7 +295,7 @@ class FrameSolver:
         if points is None:
             return _no_face()
         try:
-            q = self._normalised(points, pose_points)
+            q = self._normalised(points, pose_points, time_s)
         except DegenerateFrame:
             return _no_face()
         if correct is not None:
