@@ -194,6 +194,7 @@ def test_a_turned_neutral_face_solves_to_little_expression_with_3d_and_not_with_
             rows.append(np.abs(r.params).mean())
         leak[mode] = np.mean(rows)
         s.head.estimator.reset()
+        s.brow_pitch.reset()                  # (the brows' low-passed nod forgets the -12 degrees too)
         assert np.abs(s.solve(drawn((0, 0, 20))).params).mean() < 0.02          # a roll is no expression
     # (the pose model's nostrils sit further forward than the rendered ones: not all of it
     # goes; since the brows move as one sheet and are solved by their height only, 2d
