@@ -120,3 +120,36 @@ def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_
         t[1] += d[4]
         t[2] += d[5]
     return 0.0
+
+
+@njit(cache=True)
+def found_rows(points, use, first, obj, weight, obj_out, img_out, w_out):
+    """The pose solve's rows whose image point is found: for each row r of `use` (R,)
+    (indices into points (26, 2) pixels) with both coordinates finite, its model point
+    obj[r] (R, 3), image point and weight[r] (R, 2) written in order to the next row of
+    obj_out, img_out, w_out (R, 3), (R, 2), (R, 2). Returns (rows written, how many of
+    them are a point's first row, `first` (R,) bool)."""
+    k = 0
+    n = 0
+    for r in range(use.shape[0]):
+        u, v = points[use[r], 0], points[use[r], 1]
+        if np.isfinite(u) and np.isfinite(v):
+            obj_out[k, 0], obj_out[k, 1], obj_out[k, 2] = obj[r, 0], obj[r, 1], obj[r, 2]
+            img_out[k, 0], img_out[k, 1] = u, v
+            w_out[k, 0], w_out[k, 1] = weight[r, 0], weight[r, 1]
+            k += 1
+            if first[r]:
+                n += 1
+    return k, n
+
+
+@njit(cache=True)
+def all_finite(R, t):
+    """Whether every entry of R (3, 3) and t (3,) is finite."""
+    for i in range(3):
+        if not np.isfinite(t[i]):
+            return False
+        for j in range(3):
+            if not np.isfinite(R[i, j]):
+                return False
+    return True

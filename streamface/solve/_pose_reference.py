@@ -46,3 +46,10 @@ def refine_pose(obj, img, weight, f, cx, cy, R, t, iters, damping, prior, prior_
         R, t = _expm(d[:3]) @ R, t + d[3:]
     r = residual(np.zeros(3), np.zeros(3))[:2 * k]
     return R, t, float(np.sqrt((r ** 2).sum() / max(weight.sum() / 2.0, 1e-12)))
+
+
+def found_rows(points, use, first, obj, weight):
+    """As `_pose_kernels.found_rows`, returning (obj, img, weight, first rows found) of the rows found."""
+    img = np.asarray(points, float)[use]
+    ok = np.isfinite(img).all(axis=1)
+    return obj[ok], img[ok], weight[ok], int((ok & first).sum())

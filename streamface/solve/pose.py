@@ -34,7 +34,7 @@ from functools import cached_property
 import numpy as np
 
 from streamface.points import POINT_INDEX
-from streamface.solve._pose_kernels import refine_pose
+from streamface.solve._pose_kernels import all_finite, found_rows, refine_pose
 from streamface.solve.eye_roll import EyeLineRoll
 from streamface.solve.unrotate import frontalise
 
@@ -184,8 +184,9 @@ def rotation_from_euler(yaw: float, pitch: float, roll: float) -> np.ndarray:
 def euler_deg(rotation: np.ndarray) -> np.ndarray:
     """(yaw, pitch, roll) degrees of R = Rz(roll) Ry(yaw) Rx(pitch)."""
     R = np.asarray(rotation, float)
-    return np.degrees([np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)), np.arctan2(R[2, 1], R[2, 2]),
-                       np.arctan2(R[1, 0], R[0, 0])])
+    s = -R[2, 0]                    # np.clip's value (NaN kept), without its wrapper's cost
+    s = -1.0 if s < -1.0 else 1.0 if s > 1.0 else s
+    return np.degrees([np.arcsin(s), np.arctan2(R[2, 1], R[2, 2]), np.arctan2(R[1, 0], R[0, 0])])
 
 
 class PoseEstimator:
@@ -217,6 +218,8 @@ class PoseEstimator:
         self._weight = np.array(weight, float)
         self._obj = np.ascontiguousarray(np.array(obj, float))
         self._rest = self._obj.copy()             # the model's points before `set_offsets`
+        # `estimate`'s rows of the points found (obj, img, weight), reused each frame
+        self._rows = (np.empty_like(self._obj), np.empty((len(rows), 2)), np.empty_like(self._weight))
         self._K = camera.matrix()
         self.reset()                               # _R, _t: the previous frame's pose, OpenCV axes
         self.iterations = 3
@@ -250,13 +253,12 @@ class PoseEstimator:
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The pose of points (26, 2) pixels, or None when fewer than 4 pose points
         are found or the solution is implausible (behind the camera, far off the points)."""
-        img = np.asarray(points, float)[self.use]
-        ok = np.isfinite(img).all(axis=1)
-        if (ok & self._first).sum() < 4:                           # fewer than 4 points found
+        k, found = found_rows(np.asarray(points, float), self.use, self._first, self._obj, self._weight,
+                              *self._rows)
+        if found < 4:                                              # fewer than 4 points found
             self.reset()
             return None
-        obj, img, w = np.ascontiguousarray(self._obj[ok]), np.ascontiguousarray(img[ok]), \
-            np.ascontiguousarray(self._weight[ok])
+        obj, img, w = self._rows[0][:k], self._rows[1][:k], self._rows[2][:k]
         iterations = self.iterations
         if self._R is None:
             self._R, self._t = facing_pose(obj, img, self.camera)
@@ -266,7 +268,7 @@ class PoseEstimator:
         prior, weight = self._prior(t)
         robust = self.robust_scale * c.focal / max(float(t[2]), 1e-9)
         rms = refine_pose(obj, img, w, c.focal, c.cx, c.cy, R, t, iterations, 1e-9, prior, weight, robust)
-        if not (np.isfinite(R).all() and np.isfinite(t).all() and t[2] > 0 and rms < self.max_rms_px):
+        if not (all_finite(R, t) and t[2] > 0 and rms < self.max_rms_px):
             self.reset()
             return None
         self._R, self._t = R, t

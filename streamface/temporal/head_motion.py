@@ -13,6 +13,8 @@ extractor's unfiltered points (this filter is then the only one: `ANGLE_FILTER`)
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from streamface.io.params_csv import NEUTRAL_POSE, POSE_COLUMNS  # noqa: F401 (re-exported)
@@ -64,7 +66,11 @@ def pose6(pose: HeadPose, neutral: HeadPose) -> np.ndarray:
     """(6,) of a frame's absolute pose relative to the neutral (calibration) pose."""
     rel = pose.seen.relative_to(neutral.seen)
     d0, d = -neutral.translation[2], -pose.translation[2]
-    return np.r_[rel.euler_deg(), rel.translation[:2], d0 / d if d > 1e-9 else 1.0]
+    out = np.empty(6)               # np.r_'s array, at a fraction of its cost
+    out[:3] = rel.euler_deg()
+    out[3:5] = rel.translation[:2]
+    out[5] = d0 / d if d > 1e-9 else 1.0
+    return out
 
 
 class AngleNoise:
@@ -74,7 +80,7 @@ class AngleNoise:
 
     def __init__(self):
         self.level = np.full(3, NOISE_START)
-        self._last: list[np.ndarray] = []
+        self._last: list[list[float]] = []
         self._t = None
 
     def reset(self) -> None:
@@ -85,11 +91,14 @@ class AngleNoise:
         """Add a frame's (3,) unfiltered angles (degrees) at time_s; returns the (3,) level."""
         dt = 0.04 if self._t is None else max(time_s - self._t, 1e-6)
         self._t = time_s
-        self._last = (self._last + [np.asarray(angles, float)[:3].copy()])[-3:]
+        # in plain floats: NumPy's element-wise numbers, without its per-call cost
+        self._last = (self._last + [np.asarray(angles, float)[:3].tolist()])[-3:]
         if len(self._last) == 3:
-            d2 = np.abs(self._last[2] - 2.0 * self._last[1] + self._last[0])
-            if np.isfinite(d2).all():
-                self.level += min(1.0, dt / NOISE_TIME_S) * (d2 - self.level)
+            (a0, b0, c0), (a1, b1, c1), (a2, b2, c2) = self._last
+            d2 = (abs(a2 - 2.0 * a1 + a0), abs(b2 - 2.0 * b1 + b0), abs(c2 - 2.0 * c1 + c0))
+            if all(map(math.isfinite, d2)):
+                k, level = min(1.0, dt / NOISE_TIME_S), self.level.tolist()
+                self.level[:] = [v + k * (d - v) for v, d in zip(level, d2)]
         return self.level
 
 
@@ -144,6 +153,6 @@ class HeadMotion:
             if self.deadband and fed_s is not None and time_s > fed_s:
                 dt = time_s - fed_s
                 a_d = float(smoothing_factor(self._filter.d_cutoff, dt))
-                self._band[:3] = self.deadband * level / dt * np.sqrt(a_d / (2.0 - a_d))
+                self._band[:3] = self.deadband * level / dt * math.sqrt(a_d / (2.0 - a_d))
         self.last = self._filter(p, time_s)
         return self.last.copy()

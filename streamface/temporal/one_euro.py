@@ -35,6 +35,8 @@ def smoothing_factor(cutoff, dt):
     float or ndarray
         a in (0, 1], the shape of cutoff: 1 / (1 + 1 / (2 pi cutoff dt)).
     """
+    if isinstance(cutoff, (float, int)) and cutoff > 0.0 and dt > 0.0:   # the same numbers in plain floats
+        return 1.0 / (1.0 + 1.0 / (2.0 * math.pi * float(cutoff)) / dt)
     tau = 1.0 / (2.0 * math.pi * np.asarray(cutoff, float))
     return 1.0 / (1.0 + tau / dt)
 
