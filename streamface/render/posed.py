@@ -20,6 +20,7 @@ where the face moved away.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -122,20 +123,34 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     a photo target at a real head's depth nods deeper than it turns,
     `render.head_depth`)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
-    into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
+    k = relief if pitch_relief is None else pitch_relief
+    into_model, after_nod, nod_relief, on_model = _fixed_parts(float(relief), float(k), tuple(map(float, slant)),
+                                                               float(photo_roll), tuple(map(float, pivot)))
     turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
     nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
-    k = relief if pitch_relief is None else pitch_relief
     # the nod sees the face deepened by k; the scaling after it (to `relief` in all)
     # moves points along the line of sight only, unseen until the head also turns
-    A = p[5] * turn @ relief_matrix(relief / k, slant) @ nod @ relief_matrix(k, slant)
+    A = p[5] * turn @ after_nod @ nod @ nod_relief
     m = np.eye(4)
     m[:3, :3] = A
+    m[:3, 3] = pivot - A @ on_model + into_model @ np.array([p[3], p[4], 0.0])
+    return m
+
+
+@lru_cache(maxsize=32)
+def _fixed_parts(relief: float, k: float, slant: tuple[float, float], photo_roll: float,
+                 pivot: tuple[float, float, float]) -> tuple[np.ndarray, ...]:
+    """`head_matrix`'s parts that do not change with the pose, computed once per head (read-only):
+    the rotation into the model's axes (3, 3), the relief matrices after and before the nod (3, 3),
+    and the pivot's point on the model (3,)."""
+    into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
     # the pivot is where it is on the deepened face (the point the relief takes there):
     # the eyes swing on an arm of |pivot| eye distances, not relief times it
-    on_model = np.linalg.solve(relief_matrix(relief, slant), pivot)
-    m[:3, 3] = pivot - A @ on_model + into_model @ np.r_[p[3], p[4], 0.0]
-    return m
+    on_model = np.linalg.solve(relief_matrix(relief, slant), np.array(pivot))
+    parts = (into_model, relief_matrix(relief / k, slant), relief_matrix(k, slant), on_model)
+    for a in parts:
+        a.flags.writeable = False
+    return parts
 
 
 def relief_matrix(k: float, slant: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
