@@ -97,7 +97,10 @@ def interpolate(a: np.ndarray, b: np.ndarray, t) -> np.ndarray:
 
 def smoothstep(t):
     """Ease 0 -> 1 with zero slope at both ends, for transitions between presets."""
-    t = np.clip(t, 0.0, 1.0)
+    if isinstance(t, float):            # one number: np.clip's value (NaN kept) without its cost
+        t = min(max(t, 0.0), 1.0)
+    else:
+        t = np.clip(t, 0.0, 1.0)
     return t * t * (3.0 - 2.0 * t)
 
 

@@ -32,3 +32,13 @@ def test_interpolation():
     # exaggeration beyond 1 is clamped to the ranges
     assert np.array_equal(E.interpolate(E.preset("neutral"), E.preset("blink"), 3.0), E.preset("blink"))
     assert E.smoothstep(0.0) == 0 and E.smoothstep(1.0) == 1 and E.smoothstep(0.5) == 0.5
+
+
+def test_smoothstep_of_one_number_is_the_arrays_to_the_bit():
+    """A float's smoothstep (plain floats, the render's fades and sinks) is the array's
+    element (np.clip), NaN, the ends and a negative zero included."""
+    from streamface.expressions import smoothstep
+    xs = np.r_[np.random.default_rng(0).uniform(-1, 2, 500), np.nan, -0.0, 0.0, 1.0, np.inf, -np.inf]
+    want = smoothstep(xs)
+    got = np.array([smoothstep(float(x)) for x in xs])
+    assert np.array_equal(got, want, equal_nan=True) and np.array_equal(np.signbit(got), np.signbit(want))

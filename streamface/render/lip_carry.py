@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.model.face import FaceModel
+from streamface.render._lip_kernels import carry_corners
 from streamface.points import POINT_INDEX
 
 #: The rows carried: the lips' middle and outer rows (without their ends, the corners).
@@ -70,6 +71,8 @@ class CornerCarry:
         self._s = self.along(self._rest_carried)
         self._toward_r = np.clip(1.0 - 2.0 * self._s, 0.0, 1.0) * self.weights
         self._toward_l = np.clip(2.0 * self._s - 1.0, 0.0, 1.0) * self.weights
+        self._vertices = np.ascontiguousarray(self.vertices, np.int64)      # the kernel's
+        self._moved = np.empty((len(self.vertices), 2))
 
     def carried(self, deformed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The carried vertices' rest positions (K, 2) and the motion (K, 2) the corners of
@@ -81,7 +84,16 @@ class CornerCarry:
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
         """Move the carried vertices of `deformed` (N, 3), model units, in place (across
-        only unless the subclass's `vertical`); returns it."""
+        only unless the subclass's `vertical`); returns it. (`apply_reference` in one kernel.)"""
+        if deformed.dtype != np.float64 or not len(self.vertices):
+            return self.apply_reference(deformed)
+        (r, l), rest = self._corners, self._rest
+        carry_corners(deformed, self._vertices, self._rest_carried, self._s, self.weights, self._toward_r,
+                      self._toward_l, r, l, rest[r], rest[l], bool(self.vertical), self._moved)
+        return deformed
+
+    def apply_reference(self, deformed: np.ndarray) -> np.ndarray:
+        """`apply` in NumPy expressions: the kernel's oracle."""
         rest, carried = self.carried(deformed)
         moved = rest + with_carried(deformed[self.vertices, :2] - rest, carried)
         axes = slice(0, 2) if self.vertical else slice(0, 1)

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from streamface.model.face import FaceModel
+from streamface.render._lip_kernels import smooth_rows
 
 #: The rows smoothed: both lips' inner, middle and outer rows.
 SMOOTHED_ROWS = ("lip_upper_inner", "lip_upper_mid", "lip_upper_outer",
@@ -54,10 +55,21 @@ class LipSmooth:
             idx = np.stack([r for r in rows if len(r) == n])
             free = ~np.isin(idx, points)
             free[:, [0, -1]] = False                                    # the rows' ends: the corners
-            self._groups.append((idx, np.asarray(model.vertices[idx, 1], float), free[:, 1:-1]))
+            self._groups.append((np.ascontiguousarray(idx, np.int64), np.ascontiguousarray(model.vertices[idx, 1], float),
+                                 np.ascontiguousarray(free[:, 1:-1])))
+        self._scratch = [(np.empty(idx.shape), np.empty(idx.shape)) for idx, _, _ in self._groups]   # the kernel's
 
     def apply(self, deformed: np.ndarray) -> np.ndarray:
-        """Smooth the lip rows of `deformed` (N, 3), model units, in place; returns it."""
+        """Smooth the lip rows of `deformed` (N, 3), model units, in place; returns it.
+        (`apply_reference` in one kernel per block of rows.)"""
+        if deformed.dtype != np.float64:
+            return self.apply_reference(deformed)
+        for (idx, rest, free), (d, tmp) in zip(self._groups, self._scratch):
+            smooth_rows(deformed, idx, rest, free, self.passes, d, tmp)
+        return deformed
+
+    def apply_reference(self, deformed: np.ndarray) -> np.ndarray:
+        """`apply` in NumPy expressions: the kernel's oracle."""
         for idx, rest, free in self._groups:
             d = deformed[idx, 1] - rest
             for _ in range(self.passes):
