@@ -34,6 +34,7 @@ PUBLISHED = {
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False,   # PUB.EXTRACTOR has neither, and --published passes it whole
+    "no_open_corners": False, "no_settle": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -97,12 +98,20 @@ def add_extractor_options(ap) -> None:
                     help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
     ap.add_argument("--no-mouth-rows", action="store_true",
                     help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
+    ap.add_argument("--no-open-corners", action="store_true",
+                    help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
+    ap.add_argument("--no-settle", action="store_true",
+                    help="an acquired frame's points from the mean shape's windows only "
+                         "(Extractor(settle_acquisition=False)), as before")
 
 
 def extractor_keywords(args) -> dict:
     """`Extractor` keyword arguments of `add_extractor_options`' switches (empty: its defaults)."""
     kw = {"line_local_end": True} if args.line_local_end else {}
-    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff")):
+    if args.no_settle:
+        kw["settle_acquisition"] = False
+    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff"),
+                     (args.no_open_corners, "open_corner_gain")):
         if off:
             kw[key] = None
     return kw
@@ -170,9 +179,10 @@ def photo_target(path, args):
 def retargeter_options(args) -> dict:
     """Retargeter keyword arguments beyond the neutral's (--neutral-frame: where the adaptive
     neutral is re-estimated; --scale: the solver's unit; --line-local-end: the extractor's
-    `mouth_line.LINE_LOCAL_END` on; --no-lip-gap, --no-mouth-rows: its `LIP_GAP_CUTOFF`, `MOUTH_ROW_CUTOFF`
-    off; --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows'
-    nod depth, `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
+    `mouth_line.LINE_LOCAL_END` on; --no-lip-gap, --no-mouth-rows, --no-open-corners, --no-settle: its
+    `LIP_GAP_CUTOFF`, `MOUTH_ROW_CUTOFF`, `mouth.OPEN_CORNER_GAIN`, `extract.SETTLE_ACQUISITION` off;
+    --brow-window: its brow tracker's rows; --far-brow-nod: the solve's far brows' nod depth,
+    `solve.frame.FAR_BROW_NOD_DEPTH`; --published: with the published solver,
     normalisation, extractor, reach and lids, `streamface.published.retargeter_kwargs`)."""
     extractor = extractor_keywords(args)
     if args.brow_window:

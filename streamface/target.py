@@ -94,7 +94,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         # distances above MediaPipe's, photo_brows after the plain finder within 0.05)
         fp = Extractor(smooth=False, mouth_corners="colour", fringe_brows=False, parted_corners="wedge",
                        upper_lip="colour", teeth_opening=False, subpixel_lips=False, line_inside=False,
-                       line_follow=False, line_local_end=False).process(img)
+                       line_follow=False, line_local_end=False, open_corner_gain=None,
+                       settle_acquisition=False).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points

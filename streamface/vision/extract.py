@@ -51,6 +51,12 @@ _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
+#: An acquired frame (the mean shape's windows) measured once more in the windows its own
+#: points set, as the next tracked frame of the same image is: a finder's cue switch on a
+#: threshold (`mouth.LINE_SPAN`) flipped between the two, and a `--neutral IMAGE` (one
+#: acquisition) then differed from every tracked frame of that image (the shaded generic
+#: face's mouth, with `mouth_line.LINE_LOCAL_END`: 66.5 image px wide acquired, 92-98 tracked).
+SETTLE_ACQUISITION = False
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 
@@ -74,6 +80,18 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     return frame if frame.shape[2] == 3 else None
 
 
+#: `Extractor`'s keyword arguments of a few named values, and those values
+_CHOICES = {"lids": ("window", "blob"), "brows": ("track", "band"), "mouth_corners": mouth.CORNER_CUES,
+            "parted_corners": mouth.PARTED_CORNERS, "upper_lip": ("edge", "colour")}
+
+
+def _check_choices(**given) -> None:
+    """ValueError unless each keyword's value is one of its `_CHOICES`."""
+    for name, value in given.items():
+        if value not in _CHOICES[name]:
+            raise ValueError(f"{name} must be one of {_CHOICES[name]}, not {value!r}")
+
+
 def _ear(pts: np.ndarray) -> np.ndarray:
     """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
     return eye_aspect_ratios(pts, EYES, np.empty(2))
@@ -91,6 +109,8 @@ class Extractor:
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
+                 open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
+                 settle_acquisition: bool = SETTLE_ACQUISITION,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -121,26 +141,23 @@ class Extractor:
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
+        open_corner_gain: an open mouth's corners out by half this times the inner lips' gap beyond
+        `mouth.OPEN_CORNER_FROM` (`mouth.OPEN_CORNER_GAIN`); None: the corners found, the earlier way.
+        settle_acquisition: an acquired frame measured once more in the windows its own points set, as the
+        next tracked frame's are (`SETTLE_ACQUISITION`); False: its points from the mean shape's windows.
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off by default)."""
-        if lids not in ("window", "blob"):
-            raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
-        if brows not in ("track", "band"):
-            raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
-        if mouth_corners not in mouth.CORNER_CUES:
-            raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
-        for name, value, allowed in (("parted_corners", parted_corners, mouth.PARTED_CORNERS),
-                                     ("upper_lip", upper_lip, ("edge", "colour"))):
-            if value not in allowed:
-                raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
+        _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
+                       upper_lip=upper_lip)
         # find_mouth's options after its expected points
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
-                               bool(line_follow), bool(line_local_end))
+                               bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
+        self._settle = bool(settle_acquisition)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -226,6 +243,15 @@ class Extractor:
                 self._miss()
                 return FacePoints.missing()
             self.similarity = new
+            if iterations == 2 and self._settle and _ == 1:
+                # the acquired frame once more in the windows its own points set (`SETTLE_ACQUISITION`)
+                self._prev_model = self.similarity.to_model(pts)
+                pts, conf, ok = self._measure(bgr, self.similarity)
+                new = self._refit(pts, conf) if ok else None
+                if new is None:
+                    self._miss()
+                    return FacePoints.missing()
+                self.similarity = new
         if self._brows is not None:
             self._track_brows(pts)
         self._misses = 0

@@ -73,6 +73,15 @@ COLOUR_ON_LINE = True
 #: this row moved by the change `accuracy_extract.py --measure-offsets` measured
 #: between the two, (+0.0299, -0.0084): the line's ends lie further out, a little higher).
 COLOUR_CORNER_OFFSET = (-0.0267, +0.0211)
+#: An open mouth's corners, where the lips meet, lie beyond the opening's ends, further
+#: the wider it opens; where our corners are the ends of the dark opening (the lips'
+#: line, the valley walk finding no thin valley beside a tall opening) the width read
+#: narrower as the mouth opened (our width minus the reference's, patch px, by our
+#: opening: franck -1.8 at 8-12 px, -3.9 at 12-18, -7.3 at 18-30; cap13 +1.5, -1.2, -6.7;
+#: cap12 +1.0, -2.1, -4.5). So, like `parts.LOWER_LID_GAIN`, each corner moves out by
+#: half of `OPEN_CORNER_GAIN` times the inner lips' gap beyond `OPEN_CORNER_FROM` (model
+#: units). Chosen on the stored patches of the 14 clips (docs/extraction.md, session 15).
+OPEN_CORNER_FROM, OPEN_CORNER_GAIN = 0.125, 0.4
 
 
 #: the mouth's points (corners, outer lips; then the inner lips), indices into the 26
@@ -234,10 +243,33 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
     return None
 
 
+def _open_corners(gray, out, gap, colour_ends, parted, open_gain):
+    """A parted mouth's corners out[0], out[1] (patch px, in place) walked out from the
+    line's ends (`parted` "valley" or "wedge"; not beyond the lips' colour's end columns
+    `colour_ends`, None: no colour, no walk), then, with `open_gain`, moved apart for
+    the inner lips' `gap` (patch px; `_opened_corners`)."""
+    if gap >= PARTED * S and colour_ends is not None:     # no corner beyond the lips' colour
+        if parted == "valley":
+            out[0] = valley_tip(gray, out[0], -1, colour_ends[0])
+            out[1] = valley_tip(gray, out[1], +1, colour_ends[1])
+        else:
+            out[0] = corner_wedge(gray, out[0], -1, colour_ends[0])
+            out[1] = corner_wedge(gray, out[1], +1, colour_ends[1] + 1)
+    if open_gain > 0.0:
+        out[0, 0], out[1, 0] = _opened_corners(out[0, 0], out[1, 0], gap, open_gain)
+
+
+def _opened_corners(u_right, u_left, gap, gain):
+    """The corners' columns (patch px) moved apart by `gain` times the inner lips' `gap`
+    (patch px) beyond `OPEN_CORNER_FROM` (see `OPEN_CORNER_GAIN`), half to each side."""
+    out = 0.5 * gain * max(gap - OPEN_CORNER_FROM * S, 0.0)
+    return u_right - out, u_left + out
+
+
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
                line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False,
-               local_end: bool = False):
+               local_end: bool = False, open_gain: float = 0.0):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -259,7 +291,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     columns only where their darkest row lies inside its window (`LINE_INSIDE`);
     `colour_on_line`: the colour's corners at the line's height (`COLOUR_ON_LINE`);
     `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`);
-    `local_end`: each end of the line by its darkness near that end (`LINE_LOCAL_END`).
+    `local_end`: each end of the line by its darkness near that end (`LINE_LOCAL_END`);
+    `open_gain`: each corner out by half this times the inner lips' gap beyond
+    `OPEN_CORNER_FROM` (`OPEN_CORNER_GAIN`; 0: the corners found, the earlier way).
     """
     mean = expect[_MOUTH6]
     out = _NAN6.copy()
@@ -282,13 +316,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     col = int(round(uc))
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0, teeth)
-    if lower_in - upper_in >= PARTED * S and lip_c0 >= 0:     # no corner beyond the lips' colour
-        if parted == "valley":
-            out[0] = valley_tip(gray, out[0], -1, lip_c0 + c0)
-            out[1] = valley_tip(gray, out[1], +1, lip_c1 + c0)
-        else:
-            out[0] = corner_wedge(gray, out[0], -1, lip_c0 + c0)
-            out[1] = corner_wedge(gray, out[1], +1, lip_c1 + c0 + 1)
+    _open_corners(gray, out, lower_in - upper_in, (lip_c0 + c0, lip_c1 + c0) if lip_c0 >= 0 else None, parted,
+                  open_gain)
     top = bot = None
     if lips is not None:
         first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))

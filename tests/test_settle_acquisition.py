@@ -1,0 +1,33 @@
+"""An acquired frame measured again in its own points' windows (`extract.SETTLE_ACQUISITION`)."""
+import cv2
+import numpy as np
+
+from cli_runner import run_cli
+from streamface import params as P
+from streamface.io.params_csv import ParamsCsvWriter
+from streamface.points import POINT_INDEX
+from streamface.vision.extract import Extractor
+
+R, L = POINT_INDEX["mouth_r_corner"], POINT_INDEX["mouth_l_corner"]
+
+
+def _widths(img, n, **kw):
+    """The mouth's width (image px) in each of n frames of the same image, one extractor."""
+    ex = Extractor(smooth=False, **kw)
+    return [float(p[L, 0] - p[R, 0]) for p in (ex.process(img, i / 25).points for i in range(n))]
+
+
+def test_the_acquired_frame_reads_the_mouth_as_the_tracked_frames_of_its_image(tmp_path):
+    # the shaded generic face at rest: its faint lips' line (under LINE_SPAN of the
+    # colour's width) ends by the darkness near each end 1 px longer in the mean shape's
+    # windows than in the tracked ones; the cue switch flipped on it
+    params = tmp_path / "p.csv"
+    with ParamsCsvWriter(params) as w:
+        w.write(0, 0.0, True, P.zeros())
+    assert run_cli("synth", str(params), "--out", f"{tmp_path}/actor/", "--size", "384").returncode == 0
+    img = cv2.imread(str(tmp_path / "actor" / "frame_000000.png"))
+    settled = _widths(img, 4, line_local_end=True, settle_acquisition=True)
+    unsettled = _widths(img, 4, line_local_end=True, settle_acquisition=False)
+    assert abs(settled[0] - np.median(settled[1:])) < 3.0
+    assert abs(unsettled[0] - np.median(unsettled[1:])) > 10.0     # the flip it removes
+    assert np.allclose(settled[1:], unsettled[1:], atol=3.0)        # the tracked frames alike
