@@ -34,7 +34,7 @@ PUBLISHED = {
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False,   # PUB.EXTRACTOR has neither, and --published passes it whole
-    "no_open_corners": False, "no_settle": False,
+    "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -93,7 +93,10 @@ def add_options(ap) -> None:
 def add_extractor_options(ap) -> None:
     """The extractor's switches on `ap` (also accuracy_extract.py's); `extractor_keywords` reads them."""
     ap.add_argument("--line-local-end", action="store_true",
-                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END)")
+                    help="each end of the lips' line by its darkness near it (mouth_line.LINE_LOCAL_END, the default)")
+    ap.add_argument("--no-line-local-end", action="store_true",
+                    help="each end of the lips' line by the whole side's darkest (Extractor(line_local_end=False)), "
+                         "as before")
     ap.add_argument("--no-lip-gap", action="store_true",
                     help="the inner lips' gap filtered with the points (Extractor(lip_gap_cutoff=None)), as before")
     ap.add_argument("--no-mouth-rows", action="store_true",
@@ -108,6 +111,8 @@ def add_extractor_options(ap) -> None:
 def extractor_keywords(args) -> dict:
     """`Extractor` keyword arguments of `add_extractor_options`' switches (empty: its defaults)."""
     kw = {"line_local_end": True} if args.line_local_end else {}
+    if args.no_line_local_end:
+        kw["line_local_end"] = False
     if args.no_settle:
         kw["settle_acquisition"] = False
     for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff"),

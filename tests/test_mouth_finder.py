@@ -108,7 +108,8 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     from streamface.vision.extract import Extractor
     mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
     img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
-    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge").process(img)  # as target.py fits a photo
+    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge", line_local_end=False,
+                   settle_acquisition=False).process(img)  # as target.py fits a photo
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
 

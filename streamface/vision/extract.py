@@ -51,12 +51,14 @@ _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
-#: An acquired frame (the mean shape's windows) measured once more in the windows its own
-#: points set, as the next tracked frame of the same image is: a finder's cue switch on a
+#: An acquired frame's mouth (found in the mean shape's windows) measured once more in the
+#: windows its own points set, as the next tracked frame of the same image is (the mouth
+#: only: the brows' tracker reads the acquired patch, and measured again it lost cap13's
+#: left brow, stage (a) r 0.91 -> 0.51): a finder's cue switch on a
 #: threshold (`mouth.LINE_SPAN`) flipped between the two, and a `--neutral IMAGE` (one
 #: acquisition) then differed from every tracked frame of that image (the shaded generic
 #: face's mouth, with `mouth_line.LINE_LOCAL_END`: 66.5 image px wide acquired, 92-98 tracked).
-SETTLE_ACQUISITION = False
+SETTLE_ACQUISITION = True
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 
@@ -137,14 +139,14 @@ class Extractor:
         they are taken) at the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
-        line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
+        line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`);
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
         open_corner_gain: an open mouth's corners out by half this times the inner lips' gap beyond
         `mouth.OPEN_CORNER_FROM` (`mouth.OPEN_CORNER_GAIN`); None: the corners found, the earlier way.
-        settle_acquisition: an acquired frame measured once more in the windows its own points set, as the
-        next tracked frame's are (`SETTLE_ACQUISITION`); False: its points from the mean shape's windows.
+        settle_acquisition: an acquired frame's mouth measured once more in the windows its own points set,
+        as the next tracked frame's is (`SETTLE_ACQUISITION`); False: from the mean shape's windows.
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off by default)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
@@ -243,15 +245,8 @@ class Extractor:
                 self._miss()
                 return FacePoints.missing()
             self.similarity = new
-            if iterations == 2 and self._settle and _ == 1:
-                # the acquired frame once more in the windows its own points set (`SETTLE_ACQUISITION`)
-                self._prev_model = self.similarity.to_model(pts)
-                pts, conf, ok = self._measure(bgr, self.similarity)
-                new = self._refit(pts, conf) if ok else None
-                if new is None:
-                    self._miss()
-                    return FacePoints.missing()
-                self.similarity = new
+        if iterations == 2 and self._settle:
+            self._settle_mouth(bgr, pts, conf)
         if self._brows is not None:
             self._track_brows(pts)
         self._misses = 0
@@ -274,6 +269,16 @@ class Extractor:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
         return FacePoints(pts, conf, True, _ear(pts))
+
+    def _settle_mouth(self, bgr: np.ndarray, pts: np.ndarray, conf: np.ndarray) -> None:
+        """The acquired frame's mouth points (in `pts` (26, 2) image px and `conf`, in place)
+        measured once more in the windows its own points set, as the next tracked frame's
+        (`SETTLE_ACQUISITION`); the other points, the fit and the patch stay the acquisition's."""
+        kept = self._patch
+        self._prev_model = self.similarity.to_model(pts)
+        again, c, _ = self._measure(bgr, self.similarity)
+        self._patch = kept
+        pts[_MOUTH], conf[_MOUTH] = again[_MOUTH], c[_MOUTH]
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's

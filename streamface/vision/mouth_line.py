@@ -50,12 +50,13 @@ LINE_FOLLOW_WIDTH = 0.1
 #: pressed, shaded; cap12's closed mouths: 50 grey levels at the centre, a fade of
 #: 15-30 over the 15 columns to the corner) the side's share stopped 7-9 patch columns
 #: inside the corner in 19% of cap12's closed frames. The darkness near the end moves
-#: with the corner's own contrast. Off by default: on the observer's (c) it moved cap12's
-#: width r 0.71 -> 0.72 and corner lift 0.52 -> 0.55, GRID's width 0.60 -> 0.68, but cap13's
-#: width 0.58 -> 0.56, and the shaded generic face (a line fading well inside its corners)
-#: read its neutral frames as mouth expression 0.37-0.60 (tests/test_params_csv_and_commands.py);
-#: docs/extraction.md (session 13). True: each end by the darkness near it.
-LINE_LOCAL_END = False
+#: with the corner's own contrast. Off until session 15: the shaded generic face (a line
+#: fading well inside its corners) read its neutral frames as mouth expression 0.37-0.60
+#: (tests/test_params_csv_and_commands.py), its acquired frame's corners the line's and the
+#: tracked frames' the colour's (`LINE_SPAN`), which `extract.SETTLE_ACQUISITION` ends. With
+#: it and `mouth.OPEN_CORNER_GAIN`, the observer's (c) width r cap12 0.740 -> 0.773, cap13
+#: 0.629 -> 0.679 (docs/extraction.md, session 15). False: of the whole side's darkest.
+LINE_LOCAL_END = True
 LINE_END_REACH = 0.25
 
 def walk_dark_band(gray, col0, col1, centre_col, v0, v1, keep=0.3, max_gap=3, max_step=0.05,
