@@ -2,7 +2,7 @@
 
     python benchmarks/accuracy_extract.py [--clips a,b] [--max-frames N] [--points] [--measures]
                                           [--line-local-end] [--swap] [--no-lip-gap] [--no-mouth-rows]
-                                          [--no-open-corners] [--no-settle] [--no-line-local-end]
+                                          [--no-open-corners] [--no-settle] [--no-line-local-end] [--no-closed-valley]
     python benchmarks/accuracy_extract.py --measure-offsets     # parts.POINT_OFFSETS
     python benchmarks/accuracy_extract.py --cross-validate      # offsets from the other subjects
 

@@ -35,6 +35,7 @@ PUBLISHED = {
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False,   # PUB.EXTRACTOR has neither, and --published passes it whole
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
+    "no_closed_valley": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -103,6 +104,8 @@ def add_extractor_options(ap) -> None:
                     help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
     ap.add_argument("--no-open-corners", action="store_true",
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
+    ap.add_argument("--no-closed-valley", action="store_true",
+                    help="a closed mouth's corners at the lips' line's ends (Extractor(closed_valley=None)), as before")
     ap.add_argument("--no-settle", action="store_true",
                     help="an acquired frame's points from the mean shape's windows only "
                          "(Extractor(settle_acquisition=False)), as before")
@@ -116,7 +119,7 @@ def extractor_keywords(args) -> dict:
     if args.no_settle:
         kw["settle_acquisition"] = False
     for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff"),
-                     (args.no_open_corners, "open_corner_gain")):
+                     (args.no_open_corners, "open_corner_gain"), (args.no_closed_valley, "closed_valley")):
         if off:
             kw[key] = None
     return kw

@@ -95,7 +95,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         fp = Extractor(smooth=False, mouth_corners="colour", fringe_brows=False, parted_corners="wedge",
                        upper_lip="colour", teeth_opening=False, subpixel_lips=False, line_inside=False,
                        line_follow=False, line_local_end=False, open_corner_gain=None,
-                       settle_acquisition=False).process(img)
+                       settle_acquisition=False, closed_valley=None).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")
         points = fp.points

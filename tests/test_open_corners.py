@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from streamface.points import POINT_INDEX
-from streamface.vision import mouth
+from streamface.vision import mouth, mouth_corners
 from streamface.vision.parts import MEAN_UV, PATCH_H, PATCH_W, S, U0, V0
 from streamface.vision.shape import Similarity
 
@@ -53,3 +53,25 @@ def test_only_a_wide_open_mouth_reads_wider_with_the_gain(opening):
         assert got[0.4][R, 1] == got[None][R, 1]                     # out along the row, not up or down
     else:
         assert gap < mouth.OPEN_CORNER_FROM * S and wider == 0.0
+
+
+def test_a_closed_mouths_corner_goes_out_along_a_deep_seam_only():
+    # pressed lips: the line's end found at column 60, the seam between the lips running on
+    # as a thin valley 30 grey levels deep to column 52, then 12 deep (a crease) to 44
+    gray = np.full((int(1.2 * S), int(2 * S)), 170, np.uint8)
+    v = int(0.6 * S)
+    gray[v - 1:v + 2, 60:110] = 60                        # the line
+    gray[v, 52:60] = 140                                  # the deep seam
+    gray[v, 44:52] = 158                                  # the shallow crease beyond it
+    out = np.array([[60.5, v + 0.5], [109.5, v + 0.5]] + [[np.nan, np.nan]] * 4)
+    closed = 0.0                                          # the inner lips' gap of a closed mouth
+    walked = out.copy()
+    mouth._open_corners(gray, walked, closed, (30, 140), "valley", 0.0, mouth_corners.CLOSED_VALLEY_DEPTH)
+    assert walked[0, 0] == pytest.approx(52.5) and walked[0, 1] == pytest.approx(v + 0.5)
+    kept = out.copy()
+    mouth._open_corners(gray, kept, closed, (30, 140), "valley", 0.0, 0.0)          # off: the line's end
+    assert np.array_equal(kept[:2], out[:2])
+    # not beyond the lips' colour's end column
+    held = out.copy()
+    mouth._open_corners(gray, held, closed, (56, 140), "valley", 0.0, mouth_corners.CLOSED_VALLEY_DEPTH)
+    assert held[0, 0] == pytest.approx(56.5)

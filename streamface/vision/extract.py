@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
-from streamface.vision import brow_tracking, eyes, mouth, parts
+from streamface.vision import brow_tracking, eyes, mouth, mouth_corners, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
@@ -51,13 +51,10 @@ _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
-#: An acquired frame's mouth (found in the mean shape's windows) measured once more in the
-#: windows its own points set, as the next tracked frame of the same image is (the mouth
-#: only: the brows' tracker reads the acquired patch, and measured again it lost cap13's
-#: left brow, stage (a) r 0.91 -> 0.51): a finder's cue switch on a
-#: threshold (`mouth.LINE_SPAN`) flipped between the two, and a `--neutral IMAGE` (one
-#: acquisition) then differed from every tracked frame of that image (the shaded generic
-#: face's mouth, with `mouth_line.LINE_LOCAL_END`: 66.5 image px wide acquired, 92-98 tracked).
+#: An acquired frame's mouth measured again in the windows its own points set, as the next
+#: tracked frame's: the cue switch (`mouth.LINE_SPAN`) flipped between the two, so a `--neutral
+#: IMAGE` (one acquisition) read the generic face's mouth 66.5 image px wide, tracked 92-98
+#: (`mouth_line.LINE_LOCAL_END`). Only the mouth: the whole frame lost cap13's left brow.
 SETTLE_ACQUISITION = True
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
@@ -113,6 +110,7 @@ class Extractor:
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
                  open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
                  settle_acquisition: bool = SETTLE_ACQUISITION,
+                 closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -143,10 +141,8 @@ class Extractor:
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
-        open_corner_gain: an open mouth's corners out by half this times the inner lips' gap beyond
-        `mouth.OPEN_CORNER_FROM` (`mouth.OPEN_CORNER_GAIN`); None: the corners found, the earlier way.
-        settle_acquisition: an acquired frame's mouth measured once more in the windows its own points set,
-        as the next tracked frame's is (`SETTLE_ACQUISITION`); False: from the mean shape's windows.
+        open_corner_gain, settle_acquisition, closed_valley: `mouth.OPEN_CORNER_GAIN`, `SETTLE_ACQUISITION`,
+        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off by default)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
@@ -154,7 +150,8 @@ class Extractor:
         # find_mouth's options after its expected points
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
-                               bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0))
+                               bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
+                               float(closed_valley or 0.0))
         self._fringe_brows = bool(fringe_brows)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's

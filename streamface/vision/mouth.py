@@ -243,12 +243,16 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
     return None
 
 
-def _open_corners(gray, out, gap, colour_ends, parted, open_gain):
+def _open_corners(gray, out, gap, colour_ends, parted, open_gain, closed_depth=0.0):
     """A parted mouth's corners out[0], out[1] (patch px, in place) walked out from the
     line's ends (`parted` "valley" or "wedge"; not beyond the lips' colour's end columns
     `colour_ends`, None: no colour, no walk), then, with `open_gain`, moved apart for
-    the inner lips' `gap` (patch px; `_opened_corners`)."""
-    if gap >= PARTED * S and colour_ends is not None:     # no corner beyond the lips' colour
+    the inner lips' `gap` (patch px; `_opened_corners`); a closed mouth's, with
+    `closed_depth` > 0, along a valley that deep (`mouth_corners.CLOSED_VALLEY_DEPTH`)."""
+    if gap < PARTED * S and closed_depth > 0.0 and colour_ends is not None:
+        out[0] = valley_tip(gray, out[0], -1, colour_ends[0], closed_depth, 0.0)
+        out[1] = valley_tip(gray, out[1], +1, colour_ends[1], closed_depth, 0.0)
+    elif gap >= PARTED * S and colour_ends is not None:     # no corner beyond the lips' colour
         if parted == "valley":
             out[0] = valley_tip(gray, out[0], -1, colour_ends[0])
             out[1] = valley_tip(gray, out[1], +1, colour_ends[1])
@@ -269,7 +273,7 @@ def _opened_corners(u_right, u_left, gap, gain):
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
                line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False,
-               local_end: bool = False, open_gain: float = 0.0):
+               local_end: bool = False, open_gain: float = 0.0, closed_valley: float = 0.0):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -293,7 +297,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `line_follow`: a line cut at the centre looked for again about its own row (`LINE_FOLLOW`);
     `local_end`: each end of the line by its darkness near that end (`LINE_LOCAL_END`);
     `open_gain`: each corner out by half this times the inner lips' gap beyond
-    `OPEN_CORNER_FROM` (`OPEN_CORNER_GAIN`; 0: the corners found, the earlier way).
+    `OPEN_CORNER_FROM` (`OPEN_CORNER_GAIN`; 0: the corners found, the earlier way);
+    `closed_valley` > 0: a closed mouth's corners out along a valley that deep
+    (`mouth_corners.CLOSED_VALLEY_DEPTH`; 0: the line's ends, the earlier way).
     """
     mean = expect[_MOUTH6]
     out = _NAN6.copy()
@@ -317,7 +323,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0, teeth)
     _open_corners(gray, out, lower_in - upper_in, (lip_c0 + c0, lip_c1 + c0) if lip_c0 >= 0 else None, parted,
-                  open_gain)
+                  open_gain, closed_valley)
     top = bot = None
     if lips is not None:
         first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))

@@ -27,6 +27,16 @@ VALLEY_REACH, VALLEY_PAST_COLOUR = 0.10, 0.04
 #: against the reference correlated with the opening at r -0.30 on cap12, -0.55 on
 #: cap13 and franck).
 PARTED_CORNERS = ("valley", "wedge")
+#: A closed mouth's corners walked out the same way from the line's ends, along a valley
+#: at least this deep (grey levels; not beyond the lips' colour): the thin dark seam of
+#: pressed lips runs on to the corner where its contrast against the whole column (the
+#: line's end share, `mouth_line.LINE_END_SHARE`) has faded (cap12's closed frames, the
+#: subject's right corner 1.5 patch px inside the reference's with `LINE_LOCAL_END`).
+#: On the stored patches (width r against the reference's, with `LINE_LOCAL_END` and
+#: `mouth.OPEN_CORNER_GAIN`): cap12 0.716 -> 0.758, cap13 0.708 -> 0.712, franck 0.846,
+#: lwbsza 0.758 -> 0.747, the other GRID clips unchanged; 12 levels: cap12 0.757, franck 0.824,
+#: cap13 0.688; 30: cap12 0.719.
+CLOSED_VALLEY_DEPTH = 20.0
 
 
 def corner_wedge(gray, corner, step, limit):
@@ -60,18 +70,20 @@ def corner_wedge(gray, corner, step, limit):
     return (c0 + i + 0.5, rows[i] + 0.5)
 
 
-def valley_tip(gray, corner, step, limit):
+def valley_tip(gray, corner, step, limit, depth=None, past=None):
     """A parted mouth's corner (u, v patch pixels) walked `step` (-1 left, +1 right)
     along the thin dark valley where the lips meet beyond the opening's end: each
     column's darkest row within a row of the last, while it lies VALLEY_DEPTH grey
     levels (and VALLEY_KEEP of the first column's depth) below the mean of two rows
     above and two below it, VALLEY_HALF rows away; at most VALLEY_REACH * S columns and
     not beyond column `limit` + VALLEY_PAST_COLOUR * S (the lips' colour's end: the
-    cheeks' creases run on beyond the lips). Returns the corner unchanged where the
-    first column is no valley."""
+    cheeks' creases run on beyond the lips); `depth`, `past`: other values of
+    VALLEY_DEPTH and VALLEY_PAST_COLOUR (`CLOSED_VALLEY_DEPTH`). Returns the corner
+    unchanged where the first column is no valley."""
+    depth = VALLEY_DEPTH if depth is None else depth
     reach = int(VALLEY_REACH * S)
-    end = limit + step * VALLEY_PAST_COLOUR * S
+    end = limit + step * (VALLEY_PAST_COLOUR if past is None else past) * S
     last = int(np.floor(end)) if step > 0 else int(np.ceil(end))
     c, r = FK.valley_walk(gray, int(corner[0]), int(round(corner[1] - 0.5)), step, reach, last,
-                          VALLEY_DEPTH, VALLEY_KEEP, VALLEY_HALF)
+                          depth, VALLEY_KEEP, VALLEY_HALF)
     return corner if c < 0 else (c + 0.5, r + 0.5)
