@@ -386,7 +386,9 @@ def test_the_extractors_local_line_end_finds_a_faint_corner_its_default_stops_sh
     identity = Similarity(S, 0.0, U0, V0)                             # patch pixels = image pixels
     corner = {}
     for on in (False, True):
-        pts, _, _ = Extractor(smooth=False, line_local_end=on)._measure(bgr, identity, tracking=False)
+        # (the closed mouth's seam walk off: it takes the faint line out too, mouth_corners.CLOSED_VALLEY_DEPTH)
+        pts, _, _ = Extractor(smooth=False, line_local_end=on, closed_valley=None)._measure(bgr, identity,
+                                                                                         tracking=False)
         corner[on] = pts[POINT_INDEX["mouth_r_corner"]]
         assert abs(pts[POINT_INDEX["mouth_l_corner"], 0] - (left + 0.5)) <= 1.5       # the other side either way
     assert abs(corner[True][0] - (right + 0.5)) <= 1.5 and abs(corner[True][1] - (row + 0.5)) <= 1
