@@ -108,7 +108,8 @@ def test_the_smiling_astronauts_corners_are_at_the_ends_of_her_smile():
     from streamface.vision.extract import Extractor
     mediapipe = {"mouth_r_corner": (201.8, 139.2), "mouth_l_corner": (245.0, 141.0)}
     img = cv2.imread(str(D.DATA / "photos" / "astronaut.png"))
-    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge").process(img)  # as target.py fits a photo
+    fp = Extractor(smooth=False, mouth_corners="colour", parted_corners="wedge", line_local_end=False,
+                   settle_acquisition=False).process(img)  # as target.py fits a photo
     for name, xy in mediapipe.items():
         assert np.linalg.norm(fp.points[POINT_INDEX[name]] - xy) < 2.5, name
 
@@ -385,7 +386,9 @@ def test_the_extractors_local_line_end_finds_a_faint_corner_its_default_stops_sh
     identity = Similarity(S, 0.0, U0, V0)                             # patch pixels = image pixels
     corner = {}
     for on in (False, True):
-        pts, _, _ = Extractor(smooth=False, line_local_end=on)._measure(bgr, identity, tracking=False)
+        # (the closed mouth's seam walk off: it takes the faint line out too, mouth_corners.CLOSED_VALLEY_DEPTH)
+        pts, _, _ = Extractor(smooth=False, line_local_end=on, closed_valley=None)._measure(bgr, identity,
+                                                                                         tracking=False)
         corner[on] = pts[POINT_INDEX["mouth_r_corner"]]
         assert abs(pts[POINT_INDEX["mouth_l_corner"], 0] - (left + 0.5)) <= 1.5       # the other side either way
     assert abs(corner[True][0] - (right + 0.5)) <= 1.5 and abs(corner[True][1] - (row + 0.5)) <= 1

@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 
 from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
-from streamface.vision import brow_tracking, eyes, mouth, parts
+from streamface.vision import brow_tracking, eyes, mouth, mouth_corners, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
@@ -51,6 +51,11 @@ _NAN_POINTS = np.full((N_POINTS, 2), np.nan)     # copied each frame: a fraction
 MIN_SIDE, MAX_SIDE = 64, 4096 * 2
 ROLL_CANDIDATES_DEG = (0.0, -12.0, 12.0, -24.0, 24.0)
 ADAPT = 0.06          # how far (model units) a search window may follow its part
+#: An acquired frame's mouth measured again in the windows its own points set, as the next
+#: tracked frame's: the cue switch (`mouth.LINE_SPAN`) flipped between the two, so a `--neutral
+#: IMAGE` (one acquisition) read the generic face's mouth 66.5 image px wide, tracked 92-98
+#: (`mouth_line.LINE_LOCAL_END`). Only the mouth: the whole frame lost cap13's left brow.
+SETTLE_ACQUISITION = True
 #: canonical patch pixels -> model units (x, y up), (3, 3)
 _PATCH_TO_MODEL = np.array([[1 / parts.S, 0, -parts.U0 / parts.S], [0, -1 / parts.S, parts.V0 / parts.S], [0, 0, 1]])
 
@@ -74,6 +79,18 @@ def as_bgr(frame: np.ndarray) -> np.ndarray | None:
     return frame if frame.shape[2] == 3 else None
 
 
+#: `Extractor`'s keyword arguments of a few named values, and those values
+_CHOICES = {"lids": ("window", "blob"), "brows": ("track", "band"), "mouth_corners": mouth.CORNER_CUES,
+            "parted_corners": mouth.PARTED_CORNERS, "upper_lip": ("edge", "colour")}
+
+
+def _check_choices(**given) -> None:
+    """ValueError unless each keyword's value is one of its `_CHOICES`."""
+    for name, value in given.items():
+        if value not in _CHOICES[name]:
+            raise ValueError(f"{name} must be one of {_CHOICES[name]}, not {value!r}")
+
+
 def _ear(pts: np.ndarray) -> np.ndarray:
     """`points.eye_aspect_ratio` of (26, 2) points in one kernel (it is the oracle): (2,) [right, left]."""
     return eye_aspect_ratios(pts, EYES, np.empty(2))
@@ -91,6 +108,9 @@ class Extractor:
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
+                 open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
+                 settle_acquisition: bool = SETTLE_ACQUISITION,
+                 closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -117,30 +137,26 @@ class Extractor:
         they are taken) at the height of the line's ends (`mouth.COLOUR_ON_LINE`); False: the colour's rows.
         line_follow: a lips' line cut at the mouth's centre looked for again in a window about its own row
         (`mouth.LINE_FOLLOW`); False: the one window, the earlier way. line_local_end: each end of the lips'
-        line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`, off by default);
+        line at its share of the line's darkness near that end (`mouth_line.LINE_LOCAL_END`);
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
+        open_corner_gain, settle_acquisition, closed_valley: `mouth.OPEN_CORNER_GAIN`, `SETTLE_ACQUISITION`,
+        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
-        if lids not in ("window", "blob"):
-            raise ValueError(f"lids must be 'window' or 'blob', not {lids!r}")
-        if brows not in ("track", "band"):
-            raise ValueError(f"brows must be 'track' or 'band', not {brows!r}")
-        if mouth_corners not in mouth.CORNER_CUES:
-            raise ValueError(f"mouth_corners must be one of {mouth.CORNER_CUES}, not {mouth_corners!r}")
-        for name, value, allowed in (("parted_corners", parted_corners, mouth.PARTED_CORNERS),
-                                     ("upper_lip", upper_lip, ("edge", "colour"))):
-            if value not in allowed:
-                raise ValueError(f"{name} must be one of {allowed}, not {value!r}")
+        _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
+                       upper_lip=upper_lip)
         # find_mouth's options after its expected points
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
-                               bool(line_follow), bool(line_local_end))
+                               bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
+                               float(closed_valley or 0.0))
         self._fringe_brows, self._hair_strands = bool(fringe_brows), bool(hair_strands)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
+        self._settle = bool(settle_acquisition)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -226,6 +242,8 @@ class Extractor:
                 self._miss()
                 return FacePoints.missing()
             self.similarity = new
+        if iterations == 2 and self._settle:
+            self._settle_mouth(bgr, pts, conf)
         if self._brows is not None:
             self._track_brows(pts)
         self._misses = 0
@@ -248,6 +266,16 @@ class Extractor:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
         pts = self._steady_lids(pts)
         return FacePoints(pts, conf, True, _ear(pts))
+
+    def _settle_mouth(self, bgr: np.ndarray, pts: np.ndarray, conf: np.ndarray) -> None:
+        """The acquired frame's mouth points (in `pts` (26, 2) image px and `conf`, in place)
+        measured once more in the windows its own points set, as the next tracked frame's
+        (`SETTLE_ACQUISITION`); the other points, the fit and the patch stay the acquisition's."""
+        kept = self._patch
+        self._prev_model = self.similarity.to_model(pts)
+        again, c, _ = self._measure(bgr, self.similarity)
+        self._patch = kept
+        pts[_MOUTH], conf[_MOUTH] = again[_MOUTH], c[_MOUTH]
 
     def _steady_lids(self, pts: np.ndarray) -> np.ndarray:
         """The output points (26, 2) image pixels with the lids' gaps over each eye's
