@@ -25,7 +25,8 @@ def test_the_kernel_carries_as_the_numpy_expressions(model, make):
         d = rest + rng.normal(0, 0.02, rest.shape) * (trial % 3 > 0)       # every third: the rest pose
         if trial % 5 == 4:
             d[carry.vertices[::7], rng.integers(0, 2)] = [np.nan, np.inf, -np.inf][trial % 3]
-        got, want = carry.apply(d.copy()), carry.apply_reference(d.copy())
+        with np.errstate(invalid="ignore"):     # the oracle's inf * 0 on the non-finite trials
+            got, want = carry.apply(d.copy()), carry.apply_reference(d.copy())
         assert np.array_equal(got, want, equal_nan=True)
         assert not np.array_equal(got, d, equal_nan=True) or trial % 3 == 0 or not len(carry.vertices)
 

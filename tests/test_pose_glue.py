@@ -44,7 +44,8 @@ def test_one_cutoffs_smoothing_factor_is_the_arrays_to_the_bit():
     for cutoff, dt in zip(rng.uniform(0.01, 30, 200), rng.uniform(1e-3, 0.2, 200)):
         assert smoothing_factor(float(cutoff), float(dt)) == smoothing_factor(np.array([cutoff]), dt)[0]
     assert smoothing_factor(math.inf, 0.04) == 1.0
-    assert smoothing_factor(1.0, 0.0) == smoothing_factor(np.array([1.0]), 0.0)[0]    # (the array's way)
+    with np.errstate(divide="ignore"):              # a zero step: the array's way, 1 / (1 + inf)
+        assert smoothing_factor(1.0, 0.0) == smoothing_factor(np.array([1.0]), 0.0)[0]
 
 
 def test_euler_angles_clip_the_sine_as_np_clip_did():
