@@ -31,7 +31,7 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
              "line_inside": False, "colour_on_line": False, "line_follow": False,
              "line_local_end": False, "lip_gap_cutoff": None, "mouth_row_cutoff": None,
              "open_corner_gain": None, "settle_acquisition": False,
-             "closed_valley": None,
+             "closed_valley": None, "open_colour": False,
              "register_lids": False, "hair_strands": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"

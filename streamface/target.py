@@ -111,7 +111,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
         options = dict(smooth=False, fringe_brows=False, parted_corners="wedge", upper_lip="colour",
                        teeth_opening=False, subpixel_lips=False, line_inside=False, line_follow=False,
                        line_local_end=False, open_corner_gain=None, settle_acquisition=False,
-                       closed_valley=None)
+                       closed_valley=None, open_colour=False)
         fp = Extractor(mouth_corners="colour", **options).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")

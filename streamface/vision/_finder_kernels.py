@@ -9,6 +9,7 @@ kept in `_finder_reference.py` as its test oracle (tests/test_finder_kernels.py)
 * `row_span`       the first and last rows a mask covers in a band of columns
 * `column_means`   the per-row mean of a band of columns, as float64
 * `walk_band`      the walk of `mouth.walk_dark_band` out from its darkest column
+* `colour_walk`    an open mouth's corner walked out to the lips' redness's end
 """
 from __future__ import annotations
 
@@ -149,3 +150,59 @@ def valley_walk(gray, col, row, step, n_cols, limit, depth_min, keep, half):
         row = r
         best_c, best_r = c, r
     return best_c, best_r
+
+
+@njit(cache=True)
+def colour_walk(red, row0, row1, col, step, inside, skin0, skin1, share, reach, min_contrast):
+    """Window column (float) where the lips' redness ends beyond column `col`, walked
+    `step` (-1, +1): each column's reddest value in rows row0:row1, averaged over it and
+    its two neighbours (the missing ones as 0, np.convolve's "same"); the lip's level the
+    most of those `inside` columns inside `col` and at `col`, the skin's their median
+    `skin0`..`skin1` columns beyond it; walked while above `share` of the way from the
+    skin's to the lip's, at most `reach` columns, the end where it crosses that level
+    (linear between column centres); NaN if the lip is not `min_contrast` above the
+    skin or the windows miss (see `mouth_corners.colour_tip`)."""
+    h, w = red.shape
+    if row1 - row0 < 3 or row0 < 0 or row1 > h:
+        return np.nan
+    prof = np.empty(w)
+    for c in range(w):
+        m = red[row0, c]
+        for r in range(row0 + 1, row1):
+            if red[r, c] > m:
+                m = red[r, c]
+        prof[c] = m
+    sm = np.empty(w)
+    for c in range(w):
+        s = prof[c]
+        if c > 0:
+            s += prof[c - 1]
+        if c + 1 < w:
+            s += prof[c + 1]
+        sm[c] = s / 3.0
+    lo_c = col - step * inside
+    if not (0 <= lo_c < w) or not (0 <= col < w):
+        return np.nan
+    lip = sm[min(col, lo_c)]
+    for c in range(min(col, lo_c) + 1, max(col, lo_c) + 1):
+        if sm[c] > lip:
+            lip = sm[c]
+    a, b = col + step * skin0, col + step * skin1
+    a, b = max(min(a, b), 0), min(max(a, b), w - 1)
+    if b - a < 2:
+        return np.nan
+    skin = np.median(sm[a:b + 1])
+    if lip - skin < min_contrast:
+        return np.nan
+    level = skin + share * (lip - skin)
+    c = col
+    for _ in range(reach):
+        nx = c + step
+        if not (0 <= nx < w) or sm[nx] <= level:
+            break
+        c = nx
+    nx = c + step
+    frac = 0.5
+    if 0 <= nx < w and sm[c] > level >= sm[nx]:
+        frac = 0.5 + (sm[c] - level) / (sm[c] - sm[nx])
+    return c + 0.5 + step * (frac - 0.5)

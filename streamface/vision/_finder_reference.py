@@ -60,3 +60,31 @@ def valley_walk(gray, col, row, step, n_cols, limit, depth_min, keep, half):
             break
         row, best = r, (c, r)
     return best
+
+
+def colour_walk(red, row0, row1, col, step, inside, skin0, skin1, share, reach, min_contrast):
+    h, w = red.shape
+    if row1 - row0 < 3 or row0 < 0 or row1 > h:
+        return np.nan
+    prof = np.convolve(red[row0:row1].max(axis=0).astype(float), np.ones(3), mode="same") / 3.0
+    lo_c = col - step * inside
+    if not (0 <= lo_c < w and 0 <= col < w):
+        return np.nan
+    lip = prof[min(col, lo_c):max(col, lo_c) + 1].max()
+    a, b = sorted((col + step * skin0, col + step * skin1))
+    a, b = max(a, 0), min(b, w - 1)
+    if b - a < 2:
+        return np.nan
+    skin = np.median(prof[a:b + 1])
+    if lip - skin < min_contrast:
+        return np.nan
+    level = skin + share * (lip - skin)
+    c = col
+    for _ in range(reach):
+        if not (0 <= c + step < w) or prof[c + step] <= level:
+            break
+        c += step
+    frac = 0.5
+    if 0 <= c + step < w and prof[c] > level >= prof[c + step]:
+        frac = 0.5 + (prof[c] - level) / (prof[c] - prof[c + step])
+    return c + 0.5 + step * (frac - 0.5)

@@ -111,6 +111,7 @@ class Extractor:
                  open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
                  settle_acquisition: bool = SETTLE_ACQUISITION,
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
+                 open_colour: bool = mouth_corners.OPEN_COLOUR,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -142,7 +143,8 @@ class Extractor:
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
         open_corner_gain, settle_acquisition, closed_valley: `mouth.OPEN_CORNER_GAIN`, `SETTLE_ACQUISITION`,
-        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways).
+        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways). open_colour: an open
+        mouth's corners out to the lips' redness's end (`mouth_corners.OPEN_COLOUR`; False: the gain alone).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
@@ -151,7 +153,7 @@ class Extractor:
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
-                               float(closed_valley or 0.0))
+                               float(closed_valley or 0.0), bool(open_colour))
         self._fringe_brows, self._hair_strands = bool(fringe_brows), bool(hair_strands)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's

@@ -15,7 +15,7 @@ from streamface.vision import _kernels as K
 from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
-from streamface.vision.mouth_corners import PARTED_CORNERS, corner_wedge, valley_tip  # noqa: F401
+from streamface.vision.mouth_corners import OPEN_COLOUR_FROM, PARTED_CORNERS, colour_tip, corner_wedge, valley_tip  # noqa: F401
 from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, LINE_LOCAL_END, MOUTH_TILT,  # noqa: F401
                                           _corners_ok, _dark_line, _followed_line, inside_holds, walk_dark_band,
                                           walk_dark_band_reference)
@@ -243,12 +243,14 @@ def _corners(lips, line, ends, r0, c0, v_line, prefer, on_line=False):
     return None
 
 
-def _open_corners(gray, out, gap, colour_ends, parted, open_gain, closed_depth=0.0):
+def _open_corners(gray, out, gap, colour_ends, parted, open_gain, closed_depth=0.0, colour=None):
     """A parted mouth's corners out[0], out[1] (patch px, in place) walked out from the
     line's ends (`parted` "valley" or "wedge"; not beyond the lips' colour's end columns
     `colour_ends`, None: no colour, no walk), then, with `open_gain`, moved apart for
     the inner lips' `gap` (patch px; `_opened_corners`); a closed mouth's, with
-    `closed_depth` > 0, along a valley that deep (`mouth_corners.CLOSED_VALLEY_DEPTH`)."""
+    `closed_depth` > 0, along a valley that deep (`mouth_corners.CLOSED_VALLEY_DEPTH`);
+    `colour` (redness, r0, c0: the mouth window's Lab a* and its corner), an open mouth's
+    (gap from `OPEN_COLOUR_FROM`) first out to the lips' redness's end (`colour_tip`)."""
     if gap < PARTED * S and closed_depth > 0.0 and colour_ends is not None:
         out[0] = valley_tip(gray, out[0], -1, colour_ends[0], closed_depth, 0.0)
         out[1] = valley_tip(gray, out[1], +1, colour_ends[1], closed_depth, 0.0)
@@ -259,6 +261,9 @@ def _open_corners(gray, out, gap, colour_ends, parted, open_gain, closed_depth=0
         else:
             out[0] = corner_wedge(gray, out[0], -1, colour_ends[0])
             out[1] = corner_wedge(gray, out[1], +1, colour_ends[1] + 1)
+    if colour is not None and gap >= OPEN_COLOUR_FROM * S:
+        out[0] = colour_tip(colour[0], out[0], -1, colour[1], colour[2])
+        out[1] = colour_tip(colour[0], out[1], +1, colour[1], colour[2])
     if open_gain > 0.0:
         out[0, 0], out[1, 0] = _opened_corners(out[0, 0], out[1, 0], gap, open_gain)
 
@@ -273,7 +278,8 @@ def _opened_corners(u_right, u_left, gap, gain):
 def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_UV, corners: str = "line",
                parted: str = "valley", upper_edge: bool = True, teeth: bool = True, subpixel: bool = False,
                line_inside: bool = False, colour_on_line: bool = False, line_follow: bool = False,
-               local_end: bool = False, open_gain: float = 0.0, closed_valley: float = 0.0):
+               local_end: bool = False, open_gain: float = 0.0, closed_valley: float = 0.0,
+               open_colour: bool = False):
     """Mouth corners and the four midline lip points.
 
     Two cues: the dark line between the lips (the darkest band of each column) and
@@ -299,7 +305,9 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `open_gain`: each corner out by half this times the inner lips' gap beyond
     `OPEN_CORNER_FROM` (`OPEN_CORNER_GAIN`; 0: the corners found, the earlier way);
     `closed_valley` > 0: a closed mouth's corners out along a valley that deep
-    (`mouth_corners.CLOSED_VALLEY_DEPTH`; 0: the line's ends, the earlier way).
+    (`mouth_corners.CLOSED_VALLEY_DEPTH`; 0: the line's ends, the earlier way);
+    `open_colour`: an open mouth's corners out to the lips' redness's end before the gain
+    (`mouth_corners.colour_tip`; False: the gain alone, the earlier way).
     """
     mean = expect[_MOUTH6]
     out = _NAN6.copy()
@@ -323,7 +331,7 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     # the gap between the lips at the midline: darker (or, with teeth, not red) rows
     upper_in, lower_in = _inner_lips(gray, redness, col, vc, r0, c0, teeth)
     _open_corners(gray, out, lower_in - upper_in, (lip_c0 + c0, lip_c1 + c0) if lip_c0 >= 0 else None, parted,
-                  open_gain, closed_valley)
+                  open_gain, closed_valley, (below, r0, c0) if open_colour else None)
     top = bot = None
     if lips is not None:
         first, last, n_rows = FK.row_span(lips, True, *_cols(lips, max(col - c0 - 1, 0), col - c0 + 2))

@@ -87,3 +87,32 @@ def valley_tip(gray, corner, step, limit, depth=None, past=None):
     c, r = FK.valley_walk(gray, int(corner[0]), int(round(corner[1] - 0.5)), step, reach, last,
                           depth, VALLEY_KEEP, VALLEY_HALF)
     return corner if c < 0 else (c + 0.5, r + 0.5)
+
+
+#: An open mouth's corners, where the lips' outer contours meet, lie beyond the dark
+#: opening's ends (session 15: cap13's wide-open frames' corners 4-7 patch px inside the
+#: reference's). From the inner lips' gap `OPEN_COLOUR_FROM` (model units; `mouth.OPEN_CORNER_FROM`)
+#: on, each corner is first walked out (`colour_tip`) along the band of `COLOUR_BAND` rows
+#: either side of it while the lips' redness (each column's reddest in that band) stays above
+#: `COLOUR_SHARE` of the way from the skin's (`COLOUR_SKIN`, model units beyond the corner)
+#: to the lip's (the `COLOUR_INSIDE` columns inside it), at most `COLOUR_REACH`; then
+#: `mouth.OPEN_CORNER_GAIN`'s prior as before. Chosen on the stored patches of the 14
+#: clips (docs/extraction.md, session 16).
+OPEN_COLOUR = True                        # the video extractor's default (`Extractor(open_colour=...)`)
+OPEN_COLOUR_FROM = 0.125
+COLOUR_BAND, COLOUR_INSIDE, COLOUR_SKIN, COLOUR_SHARE = 3, 4, (0.12, 0.20), 0.7
+COLOUR_REACH, COLOUR_CONTRAST = 0.08, 4.0
+
+
+def colour_tip(redness, corner, step, r0, c0):
+    """An open mouth's corner (u, v patch px) walked `step` (-1 left, +1 right) out to
+    where the lips' redness ends (`FK.colour_walk` on `redness`, the mouth window's Lab
+    a* (H, W) whose corner is at patch (r0, c0)); never inward; unchanged where the lip
+    is not `COLOUR_CONTRAST` redder than the skin beyond it or the windows miss."""
+    v = int(round(corner[1] - r0))
+    u = FK.colour_walk(redness, v - COLOUR_BAND, v + COLOUR_BAND + 1, int(np.floor(corner[0] - c0)), step,
+                       COLOUR_INSIDE, int(COLOUR_SKIN[0] * S), int(COLOUR_SKIN[1] * S), COLOUR_SHARE,
+                       int(COLOUR_REACH * S), COLOUR_CONTRAST)
+    if not np.isfinite(u) or (u + c0 - corner[0]) * step <= 0.0:
+        return corner
+    return (u + c0, corner[1])
