@@ -109,9 +109,8 @@ class Extractor:
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
                  open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
-                 settle_acquisition: bool = SETTLE_ACQUISITION,
+                 settle_acquisition: bool = SETTLE_ACQUISITION, open_colour: bool = mouth_corners.OPEN_COLOUR,
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
-                 open_colour: bool = mouth_corners.OPEN_COLOUR,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
@@ -142,9 +141,8 @@ class Extractor:
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
-        open_corner_gain, settle_acquisition, closed_valley: `mouth.OPEN_CORNER_GAIN`, `SETTLE_ACQUISITION`,
-        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways). open_colour: an open
-        mouth's corners out to the lips' redness's end (`mouth_corners.OPEN_COLOUR`; False: the gain alone).
+        open_corner_gain, settle_acquisition, closed_valley, open_colour: `mouth.OPEN_CORNER_GAIN`,
+        `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,

@@ -15,7 +15,8 @@ from streamface.vision import _kernels as K
 from streamface.vision import _track_kernels as TK
 from streamface.vision.median import median_of
 from streamface.vision.mouth_opening import _inner_lips, midline_band
-from streamface.vision.mouth_corners import OPEN_COLOUR_FROM, PARTED_CORNERS, colour_tip, corner_wedge, valley_tip  # noqa: F401
+from streamface.vision.mouth_corners import (OPEN_COLOUR_FROM, PARTED_CORNERS, colour_tip, corner_wedge,  # noqa: F401
+                                             valley_tip)
 from streamface.vision.mouth_line import (LINE_FOLLOW, LINE_INSIDE, LINE_LOCAL_END, MOUTH_TILT,  # noqa: F401
                                           _corners_ok, _dark_line, _followed_line, inside_holds, walk_dark_band,
                                           walk_dark_band_reference)
@@ -305,10 +306,8 @@ def find_mouth(gray: np.ndarray, redness: np.ndarray, expect: np.ndarray = MEAN_
     `open_gain`: each corner out by half this times the inner lips' gap beyond
     `OPEN_CORNER_FROM` (`OPEN_CORNER_GAIN`; 0: the corners found, the earlier way);
     `closed_valley` > 0: a closed mouth's corners out along a valley that deep
-    (`mouth_corners.CLOSED_VALLEY_DEPTH`; 0: the line's ends, the earlier way);
-    `open_colour`: an open mouth's corners out to the lips' redness's end before the gain
-    (`mouth_corners.colour_tip`; False: the gain alone, the earlier way).
-    """
+    (`mouth_corners.CLOSED_VALLEY_DEPTH`; 0: the line's ends, the earlier way); `open_colour`: an open
+    mouth's corners out to the lips' redness's end first (`colour_tip`; False: the gain alone, as before)."""
     mean = expect[_MOUTH6]
     out = _NAN6.copy()
     conf = np.zeros(6)
