@@ -35,7 +35,7 @@ PUBLISHED = {
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False,   # PUB.EXTRACTOR passed whole
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
-    "no_closed_valley": False, "no_open_colour": False,
+    "no_closed_valley": False, "open_colour": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
@@ -119,9 +119,9 @@ def add_extractor_options(ap) -> None:
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
     ap.add_argument("--no-closed-valley", action="store_true",
                     help="a closed mouth's corners at the lips' line's ends (Extractor(closed_valley=None)), as before")
-    ap.add_argument("--no-open-colour", action="store_true",
-                    help="an open mouth's corners moved apart by the gain alone, not out to the lips' redness's end "
-                         "(Extractor(open_colour=False)), as before")
+    ap.add_argument("--open-colour", action="store_true",
+                    help="an open mouth's corners out to the lips' redness's end before the gain "
+                         "(Extractor(open_colour=True); off: the gain alone, the default)")
     ap.add_argument("--no-settle", action="store_true",
                     help="an acquired frame's points from the mean shape's windows only "
                          "(Extractor(settle_acquisition=False)), as before")
@@ -140,8 +140,8 @@ def extractor_keywords(args) -> dict:
             kw[key] = None
     if args.no_hair_strands:
         kw["hair_strands"] = False
-    if args.no_open_colour:
-        kw["open_colour"] = False
+    if args.open_colour:
+        kw["open_colour"] = True
     return kw
 
 

@@ -98,7 +98,10 @@ def valley_tip(gray, corner, step, limit, depth=None, past=None):
 #: to the lip's (the `COLOUR_INSIDE` columns inside it), at most `COLOUR_REACH`; then
 #: `mouth.OPEN_CORNER_GAIN`'s prior as before. Chosen on the stored patches of the 14
 #: clips (docs/extraction.md, session 16).
-OPEN_COLOUR = True                        # the video extractor's default (`Extractor(open_colour=...)`)
+#: Off by default: at the observer on the rendered targets cap12-astronaut's width fell
+#: (0.792 -> 0.782) and grid-swiz3n-bbaf2n's mean r (0.214 -> 0.176), cap13-obama's width
+#: rose 0.688 -> 0.693 only (session 16). `Extractor(open_colour=True)`, `--open-colour`.
+OPEN_COLOUR = False
 OPEN_COLOUR_FROM = 0.125
 COLOUR_BAND, COLOUR_INSIDE, COLOUR_SKIN, COLOUR_SHARE = 3, 4, (0.12, 0.20), 0.7
 COLOUR_REACH, COLOUR_CONTRAST = 0.08, 4.0
