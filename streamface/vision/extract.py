@@ -109,7 +109,7 @@ class Extractor:
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
                  mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
                  open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
-                 settle_acquisition: bool = SETTLE_ACQUISITION,
+                 settle_acquisition: bool = SETTLE_ACQUISITION, open_colour: bool = mouth_corners.OPEN_COLOUR,
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
@@ -141,8 +141,8 @@ class Extractor:
         False: of the whole side's darkest. lip_gap_cutoff, mouth_row_cutoff: the inner lips' own gap cutoff
         and the mouth's rows' cutoff (Hz, `point_filter.PointFilter`; None: the earlier way). brow_window: the
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
-        open_corner_gain, settle_acquisition, closed_valley: `mouth.OPEN_CORNER_GAIN`, `SETTLE_ACQUISITION`,
-        `mouth_corners.CLOSED_VALLEY_DEPTH` (None, False, None: the earlier ways).
+        open_corner_gain, settle_acquisition, closed_valley, open_colour: `mouth.OPEN_CORNER_GAIN`,
+        `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
@@ -151,7 +151,7 @@ class Extractor:
         self._mouth_options = (mouth_corners, parted_corners, upper_lip == "edge", bool(teeth_opening),
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
-                               float(closed_valley or 0.0))
+                               float(closed_valley or 0.0), bool(open_colour))
         self._fringe_brows, self._hair_strands = bool(fringe_brows), bool(hair_strands)
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
