@@ -15,7 +15,7 @@ from streamface.cli_types import parse_pair
 from streamface.model.mouth_inside import TONGUE_PLACES
 from streamface.pipeline.retargeter import Smoothing
 from streamface.solve.head_size import SCALE, SCALES
-from streamface.target import CLOSED_CORNERS, MOUTH_MODES, load_target
+from streamface.target import CLOSED_CORNERS, EYE_CORNER_WAYS, MOUTH_MODES, load_target
 from streamface.temporal.calibrate import HELD_PARTS
 from streamface.vision.extract import Extractor
 
@@ -41,7 +41,8 @@ PUBLISHED = {
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
     "no_eye_squeeze": True, "shut_fade_from": None, "lower_teeth_taper": 0.0, "upper_teeth_hold": 0.0,
-    "tongue_at": "bowl", "closed_corners": "colour", "far_brow_nod": 0.0, "brow_pitch_s": 0.0,
+    "tongue_at": "bowl", "closed_corners": "colour", "eye_corners": "blob", "far_brow_nod": 0.0,
+    "brow_pitch_s": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
     "corner_fall": 0.0, "scale": _PUB_RT["scale"],
@@ -93,6 +94,10 @@ def add_options(ap) -> None:
                     help="load_target's closed_corners: a closed-lipped photo's mouth corners at the dark "
                          "line's ends (streamface.target.CLOSED_LIP_CORNERS, line) or the lips' colour's "
                          "(colour: the way before)")
+    ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
+                    help="load_target's eye_corners: a photo's eye corners' heights where its lids meet just "
+                         "inward of each (streamface.target.EYE_CORNERS, valley; vision.photo_eyes) or the "
+                         "extractor's blob ends (blob: the way before)")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,
                     help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
     ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")
@@ -198,14 +203,16 @@ def render_options(args) -> dict:
 
 def photo_target(path, args):
     """The photo target at `path` as the command line asks for it (--mouth, --lower-teeth-taper,
-    --tongue-at, --closed-corners, --upper-teeth-hold; --published: on its zones, its muscles reaching as the
-    thesis's)."""
+    --tongue-at, --closed-corners, --upper-teeth-hold, --eye-corners; --published: on its zones, its
+    muscles reaching as the thesis's)."""
     if args.published:
         return PUB.published_target(load_target(path, PUB.OPTIONS["zones"], args.mouth, args.lower_teeth_taper,
                                                 args.tongue_at, closed_corners=args.closed_corners,
-                                                upper_teeth_hold=args.upper_teeth_hold))
+                                                upper_teeth_hold=args.upper_teeth_hold,
+                                                eye_corners=args.eye_corners))
     return load_target(path, mouth=args.mouth, lower_teeth_taper=args.lower_teeth_taper, tongue_at=args.tongue_at,
-                       closed_corners=args.closed_corners, upper_teeth_hold=args.upper_teeth_hold)
+                       closed_corners=args.closed_corners, upper_teeth_hold=args.upper_teeth_hold,
+                       eye_corners=args.eye_corners)
 
 
 def retargeter_options(args) -> dict:

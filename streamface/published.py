@@ -64,12 +64,14 @@ def retargeter_options(published: bool) -> dict:
 
 def load_published_target(photo):
     """The photo at `photo` as the published method's target (`OPTIONS`' zones and mouth,
-    `REACH`; its closed lips' corners by their colour, as before `target.CLOSED_LIP_CORNERS`);
+    `REACH`; its closed lips' corners by their colour, as before `target.CLOSED_LIP_CORNERS`, its
+    eye corners the extractor's, as before `target.EYE_CORNERS`);
     None without a photo (the generic model)."""
     if photo is None:
         return None
     from streamface.target import load_target
-    return published_target(load_target(photo, OPTIONS["zones"], OPTIONS["mouth"], closed_corners="colour"))
+    return published_target(load_target(photo, OPTIONS["zones"], OPTIONS["mouth"], closed_corners="colour",
+                                        eye_corners="blob"))
 
 
 def renderer_options() -> dict:

@@ -17,21 +17,12 @@ from streamface.model.teeth import LOWER_TEETH, TeethBands, teeth_bands
 from streamface.points import POINT_INDEX
 from streamface.solve.normalize import DegenerateFrame, normalize_points
 from streamface.vision.extract import Extractor, as_bgr
-from streamface.vision.photo_brows import photo_brows
 from streamface.vision.photo_mouth import photo_inner_lips
 from streamface.vision.shape import Similarity, eye_similarity  # noqa: F401 (re-exported)
+from streamface.target_points import (CLOSED_CORNERS, CLOSED_LIP_CORNERS, EYE_CORNER_WAYS, EYE_CORNERS,  # noqa: F401
+                                      PARTED_LIPS, closed_lip_corners, lips_parted, photo_points)
 
 
-PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows its teeth
-#: Where a photo with closed lips has its mouth's corners (`target_from_image`'s
-#: closed_corners): "line", the dark line's ends between the lips (`vision.mouth`'s
-#: "line" cue); "colour", the lips' colour's, as a smile with teeth keeps (the way
-#: before). By the colour, franck_neutral.png's corners lay 0.043 eye distances out
-#: beyond both of MediaPipe's, at the ends of the crease past his lips, and moving them
-#: moved the photo's visible corners about 0.7 as far (`benchmarks/fidelity.py`,
-#: franck-self's corner lift slope 0.55; docs/fidelity.md, session 15).
-CLOSED_LIP_CORNERS = "line"
-CLOSED_CORNERS = ("line", "colour")
 #: How a photo target's open mouth is drawn: "teeth" (its inner lips fitted along the
 #: mouth, `vision.photo_mouth`; its opening in two bands hanging from the lips and a
 #: band of lower teeth rising behind the lower lip in the mouth's middle, `model.teeth`, over the cavity bowl
@@ -79,7 +70,7 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
                       zones: str = "shared", mouth: str = "teeth", fringe_brows: bool = True,
                       chin: bool = True, lower_teeth_taper: float | None = None,
                       tongue_at: str | None = None, closed_corners: str | None = None,
-                      upper_teeth_hold: float | None = None) -> Target:
+                      upper_teeth_hold: float | None = None, eye_corners: str | None = None) -> Target:
     """Fit the generic model (with `zones`, see `load_generic`) to a frontal photo's
     face and texture it with the photo.
 
@@ -93,7 +84,11 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     the way before); closed_corners: where extracted closed lips' corners are taken from
     (`CLOSED_CORNERS`; None: `CLOSED_LIP_CORNERS`; "colour": the way before); upper_teeth_hold:
     `teeth_bands`' upper_hold (None: `UPPER_TEETH_HOLD`; 0: the upper teeth rise with the upper
-    lip, the way before)."""
+    lip, the way before); eye_corners: where the eye corners' heights are taken from
+    (`EYE_CORNER_WAYS`; None: `EYE_CORNERS`; "blob": the extractor's, the way before)."""
+    eye_corners = EYE_CORNERS if eye_corners is None else eye_corners
+    if eye_corners not in EYE_CORNER_WAYS:
+        raise ValueError(f"eye_corners must be one of {', '.join(EYE_CORNER_WAYS)}, got {eye_corners!r}")
     closed_corners = CLOSED_LIP_CORNERS if closed_corners is None else closed_corners
     if closed_corners not in CLOSED_CORNERS:
         raise ValueError(f"closed_corners must be one of {', '.join(CLOSED_CORNERS)}, got {closed_corners!r}")
@@ -102,25 +97,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     img = as_bgr(bgr)
     if img is None:
         raise StreamfaceError(f"cannot use {name} as a target: not an image")
-    if points is None:
-        # a photo's corners by the lips' colour first (with the wedges of a smile with
-        # teeth), as its fit was measured; a clip's frames take the dark line's first.
-        # Its brows as the finder's darkest bands, photo_brows then judges them (the
-        # finder's own fringe check left the astronaut's left brow 0.07-0.11 eye
-        # distances above MediaPipe's, photo_brows after the plain finder within 0.05)
-        options = dict(smooth=False, fringe_brows=False, parted_corners="wedge", upper_lip="colour",
-                       teeth_opening=False, subpixel_lips=False, line_inside=False, line_follow=False,
-                       line_local_end=False, open_corner_gain=None, settle_acquisition=False,
-                       closed_valley=None)
-        fp = Extractor(mouth_corners="colour", **options).process(img)
-        if not fp.found:
-            raise StreamfaceError(f"no face found in the target {name}")
-        points = fp.points
-        if closed_corners == "line":
-            points = closed_lip_corners(points, Extractor(mouth_corners="line", **options).process(img))
+    points = photo_points(img, name, points, closed_corners, fringe_brows, eye_corners)
     try:
-        if fringe_brows:
-            points = photo_brows(img, points)
         pts = normalize_points(points)
     except DegenerateFrame:
         raise StreamfaceError(f"the target {name}'s eyes could not be located") from None
@@ -283,32 +261,10 @@ def inside_the_lips(xy: np.ndarray, points: np.ndarray, share: float = 0.8) -> n
     return np.c_[xy[:, 0], mid - half + 2 * half * t]
 
 
-def closed_lip_corners(points: np.ndarray, line) -> np.ndarray:
-    """points (26, 2) of a photo (pixels), with the two mouth corners of `line` (the
-    `FramePoints` of the "line" cue) where both photo and line show the lips closed and
-    line found both corners; else points unchanged (a copy either way)."""
-    out = np.array(points, float, copy=True)
-    corners = [POINT_INDEX["mouth_r_corner"], POINT_INDEX["mouth_l_corner"]]
-    if not line.found or not np.isfinite(line.points[corners]).all():
-        return out
-    try:
-        closed = not lips_parted(normalize_points(out)) and not lips_parted(normalize_points(line.points))
-    except DegenerateFrame:
-        return out
-    if closed:
-        out[corners] = line.points[corners]
-    return out
-
-
-def lips_parted(points: np.ndarray) -> bool:
-    """Whether normalised points (26, 2; eye distance 1, y up) show the lips apart."""
-    gap = points[POINT_INDEX["lip_upper_inner"], 1] - points[POINT_INDEX["lip_lower_inner"], 1]
-    return bool(np.isfinite(gap) and gap >= PARTED_LIPS)
-
-
 def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
                 lower_teeth_taper: float | None = None, tongue_at: str | None = None,
-                closed_corners: str | None = None, upper_teeth_hold: float | None = None) -> Target:
+                closed_corners: str | None = None, upper_teeth_hold: float | None = None,
+                eye_corners: str | None = None) -> Target:
     """A target from a frontal photo: the personal model fitted to its face, textured with it.
 
     Parameters
@@ -333,6 +289,10 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
     upper_teeth_hold : float or None
         How far the upper lip rises before the upper teeth's biting edge follows it
         (`model.teeth.UPPER_TEETH_HOLD`; None: that; 0: all the way, the way before).
+    eye_corners : str or None
+        Where the eye corners' heights are taken from, one of `EYE_CORNER_WAYS` ("valley": where
+        the photo's lids meet just inward of each, `vision.photo_eyes`; "blob": the extractor's,
+        the way before; None: `EYE_CORNERS`).
 
     Returns
     -------
@@ -354,7 +314,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
         raise StreamfaceError(f"cannot read the target photo {path}{hint}")
     return target_from_image(img, str(path), zones=zones, mouth=mouth, lower_teeth_taper=lower_teeth_taper,
                              tongue_at=tongue_at, closed_corners=closed_corners,
-                             upper_teeth_hold=upper_teeth_hold)
+                             upper_teeth_hold=upper_teeth_hold, eye_corners=eye_corners)
 
 
 def target_of(photo: Path | None, video: Path | None, zones: str = "shared", mouth: str = "teeth"
