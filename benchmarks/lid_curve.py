@@ -2,7 +2,7 @@
 
     python benchmarks/lid_curve.py [--targets generic,astronaut.png,obama.jpg] [--work DIR]
                                    [--levels -0.5,0,0.2,...] [--hold 8] [--reuse] [--no-shut-eyes]
-                                   [--no-eye-stretch]
+                                   [--no-eye-stretch] [--eye-corners valley|blob]
 
 Per target (a photo under ``../shared/data/photos`` or ``generic``, the shaded generic
 model) a still head is rendered with both eyelid channels held at each level for
@@ -30,7 +30,7 @@ import shared_data as D  # noqa: E402
 from streamface import params as P  # noqa: E402
 from streamface.pipeline.playback import write_video  # noqa: E402
 from streamface.render.target_renderer import TargetRenderer  # noqa: E402
-from streamface.target import load_target  # noqa: E402
+from streamface.target import EYE_CORNER_WAYS, load_target  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fidelity_observer import observer_python  # noqa: E402
@@ -69,12 +69,12 @@ def observe_series(py: Path, video: Path, out: Path) -> np.ndarray:
 
 
 def curve(name: str, levels, hold: int, work: Path, py: Path, reuse: bool, shut_eyes: bool = True,
-          eye_stretch: bool = True) -> np.ndarray:
+          eye_stretch: bool = True, eye_corners: str | None = None) -> np.ndarray:
     """(len(levels), 2) the observer's EAR per level over its EAR at 0, right and left."""
     video = work / f"lids-{Path(name).stem}.mp4"
     rows, spans = sweep_rows(levels, hold)
     if not (reuse and video.is_file()):
-        target = None if name == "generic" else load_target(D.DATA / "photos" / name)
+        target = None if name == "generic" else load_target(D.DATA / "photos" / name, eye_corners=eye_corners)
         renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, eye_stretch=eye_stretch)
         write_video(rows, video, renderer, FPS, name, progress=False)
     ear = observe_series(py, video, work / f"lids-{Path(name).stem}.npz")
@@ -93,6 +93,8 @@ def main(argv=None) -> int:
     ap.add_argument("--no-eye-stretch", action="store_true",
                     help="the eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--reuse", action="store_true", help="re-observe videos already in --work")
+    ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
+                    help="load_target's eye_corners (streamface.target.EYE_CORNERS; blob: the way before)")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"lid_curve: no shared data at {D.DATA}", file=sys.stderr)
@@ -108,7 +110,7 @@ def main(argv=None) -> int:
     print("|---|---|" + "---|" * len(levels))
     for name in args.targets.split(","):
         ratio = curve(name, levels, args.hold, work, py, args.reuse, not args.no_shut_eyes,
-                      not args.no_eye_stretch)
+                      not args.no_eye_stretch, args.eye_corners)
         for k, side in enumerate(("right", "left")):
             print(f"| {name} | {side} | " + " | ".join(f"{v:.2f}" for v in ratio[:, k]) + " |", flush=True)
     return 0

@@ -66,6 +66,16 @@ def test_a_corner_on_the_crease_below_goes_up_to_where_the_lids_meet():
     assert np.array_equal(out[rest], pts[rest], equal_nan=True)             # nothing else moves
 
 
+def test_a_corner_above_its_lower_lid_keeps_its_place():
+    bgr, pts = _eye_photo()
+    high = pts.copy()
+    high[CORNERS, 1] = 150.0 - 3.0          # above the canthus, far above the lower lid points (154.7)
+    assert np.array_equal(photo_eye_corners(bgr, high), high, equal_nan=True)
+    low = pts.copy()
+    low[CORNERS, 1] = 154.0                 # within LOW_CORNER (2.2 px) above them: looked for again
+    assert np.all(np.abs(photo_eye_corners(bgr, low)[CORNERS, 1] - 150.0) < 1.0)
+
+
 def test_a_featureless_photo_keeps_its_corners():
     _, pts = _eye_photo()
     flat = np.full((300, 400, 3), 170, np.uint8)

@@ -5,8 +5,9 @@ The extractor's corners are the ends of the eye's dark blob in the finders' patc
 smiling face the blob's end takes in the lower lid's shadow and the creases past the
 canthus: obama.jpg's corners lay 2.5-5.0 px (0.017-0.033 eye distances) below
 MediaPipe's, the right inner one on the skin below the canthus (docs/extraction.md,
-"The photo target's eye corners"). Here each corner keeps its x, and its height is
-where the lids meet just inward of it: in each photo column from `CORNER_COLUMNS[0]`
+"The photo target's eye corners"). Here each corner that lies at its lower lid's
+height or below (`LOW_CORNER`) keeps its x, and its height is where the lids meet just
+inward of it: in each photo column from `CORNER_COLUMNS[0]`
 to `CORNER_COLUMNS[1]` eye distances inward, the dark valley (`valleys`: a local
 minimum of the smoothed column between its two nearest maxima, at least
 `MIN_DEPTH` deep) nearest the lids' midline at that end of the eye (the mean height of
@@ -28,6 +29,14 @@ CORNER_COLUMNS = (0.01, 0.03)
 CORNER_REACH = 0.06
 #: The photo is smoothed by a Gaussian of this sigma (eye distances, at least 0.3 px) first.
 CORNER_BLUR = 0.008
+#: Only a corner that has slid down to its lower lid is looked for again: one less than
+#: this (eye distances) above its end's lower lid point (a canthus lies above the lower
+#: lid, which sags from it). On the seven shared photos the 11 corners that pass lay
+#: 0.008-0.050 below MediaPipe's; the other 17 lay 0.011-0.146 above their lower lid
+#: point, and where those were looked for again the valley was often the upper lashes'
+#: line (the astronaut's made-up lids: 0.02-0.03 above MediaPipe's corners, where the
+#: extractor's lay within 0.01).
+LOW_CORNER = 0.01
 #: A valley shallower than this (gray levels, below the lower of its two bounding
 #: maxima) is the skin's noise.
 MIN_DEPTH = 5.0
@@ -72,8 +81,9 @@ def valleys(column: np.ndarray, min_depth: float = MIN_DEPTH) -> list[tuple[floa
 
 def photo_eye_corners(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
     """points (26, 2), photo pixels (MediaPipe's convention: pixel k spans [k, k+1)),
-    with each eye corner's y where the photo's lids meet just inward of it (the module's
-    docstring); a corner whose columns or rows leave the photo, or with no valley in
+    with each eye corner that lies less than `LOW_CORNER` above its end's lower lid point
+    moved (y only) to where the photo's lids meet just inward of it (the module's
+    docstring); any other corner, a corner whose columns or rows leave the photo, or with no valley in
     any of its columns, keeps its place. bgr: the photo (H, W, 3) uint8. A copy."""
     out = np.array(points, float, copy=True)
     eye = float(np.hypot(*(out[POINT_INDEX["eye_l_outer"]] - out[POINT_INDEX["eye_r_outer"]])))
@@ -86,7 +96,8 @@ def photo_eye_corners(bgr: np.ndarray, points: np.ndarray) -> np.ndarray:
     for name, inward, side, end in _CORNERS:
         x, y = out[POINT_INDEX[name]]
         mid = 0.5 * (out[POINT_INDEX[f"eye_{side}_upper_{end}"], 1] + out[POINT_INDEX[f"eye_{side}_lower_{end}"], 1])
-        if not (np.isfinite(x) and np.isfinite(y) and np.isfinite(mid)):
+        below = out[POINT_INDEX[f"eye_{side}_lower_{end}"], 1]
+        if not (np.isfinite(x) and np.isfinite(y) and np.isfinite(mid)) or y < below - LOW_CORNER * eye:
             continue
         c0, c1 = (int(np.floor(x + inward * s * eye)) for s in CORNER_COLUMNS)
         y0, y1 = int(np.floor(y - reach)), int(np.ceil(y + reach)) + 1
