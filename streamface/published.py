@@ -65,7 +65,7 @@ def retargeter_options(published: bool) -> dict:
 def load_published_target(photo):
     """The photo at `photo` as the published method's target (`OPTIONS`' zones and mouth,
     `REACH`; its closed lips' corners by their colour, as before `target.CLOSED_LIP_CORNERS`, its
-    eye corners the extractor's, as before `target.EYE_CORNERS`);
+    eye corners the extractor's, whatever `target.EYE_CORNERS` says);
     None without a photo (the generic model)."""
     if photo is None:
         return None

@@ -20,11 +20,14 @@ PARTED_LIPS = 0.03     # inner lip gap (eye distances) from which a photo shows 
 #: franck-self's corner lift slope 0.55; docs/fidelity.md, session 15).
 CLOSED_LIP_CORNERS = "line"
 CLOSED_CORNERS = ("line", "colour")
-#: Where a photo target's eye corners sit (`target_from_image`'s eye_corners): "valley",
-#: each corner's height where the photo's lids meet just inward of it, at the photo's own
-#: resolution (`vision.photo_eyes`); "blob", the extractor's (the ends of the eye's dark
-#: blob in the finders' patch: obama.jpg's 2.5-5.0 px below MediaPipe's, the way before).
-EYE_CORNERS = "valley"
+#: Where a photo target's eye corners sit (`target_from_image`'s eye_corners): "blob", the
+#: extractor's (the ends of the eye's dark blob in the finders' patch: obama.jpg's 2.5-5.0 px
+#: below MediaPipe's); "valley", a corner that has slid down to its lower lid raised to where
+#: the photo's lids meet just inward of it, at the photo's own resolution (`vision.photo_eyes`:
+#: obama's within 0.6 px of MediaPipe's). Off: the observer reads cap13 -> obama's right eye
+#: better (r 0.743 -> 0.772) and its left worse (0.775 -> 0.757), franck-self's brows
+#: 0.01 worse (docs/extraction.md, "The photo target's eye corners", session 16).
+EYE_CORNERS = "blob"
 EYE_CORNER_WAYS = ("valley", "blob")
 
 

@@ -93,13 +93,13 @@ def test_obamas_corners_sit_where_mediapipe_finds_his_canthi():
 
 
 @needs_data
-def test_load_target_keeps_the_way_before_selectable():
-    assert EYE_CORNERS == "valley"
+def test_load_target_takes_either_way():
+    assert EYE_CORNERS == "blob"              # off by default (docs/extraction.md, session 16)
     photo = D.DATA / "photos" / "obama.jpg"
-    a, b = load_target(photo, eye_corners="blob"), load_target(photo)
+    a, b = load_target(photo), load_target(photo, eye_corners="valley")
     lid = a.model.rows["lid_upper_r"]
     # the fitted right inner corner (the upper lid row's end nearer the nose, larger image x)
-    # higher in the photo by the default
+    # higher in the photo by the valley
     ends = [t.to_image.to_image(t.model.vertices[lid][[0, -1], :2]) for t in (a, b)]
     ya, yb = (e[np.argmax(e[:, 0]), 1] for e in ends)
     assert yb < ya - 2.0
