@@ -253,3 +253,28 @@ def test_the_mouths_corners_fall_further_behind_the_lips_and_nothing_else_moves(
     row = np.c_[np.linspace(0.0, 0.8, 9), np.full(9, -0.84)]
     fall = corner_fall(row, 0.6)
     assert np.all(np.diff(fall) >= 0.0) and np.isclose(fall[-1], 0.6 * CORNER_SIDE ** 2)
+
+
+def test_a_tipped_head_is_drawn_with_its_chin_nearer_and_turns_with_it():
+    """`tip` (degrees the photo's head is tipped back) slants the drawn depth: each vertex
+    comes -tan(tip) times its height nearer, the outer eye corners stay; turned, the chin
+    then (its lower lip here) swings further sideways than the brows, as a head seen from below does (without
+    it a turn moves every height alike). 0 is the way before."""
+    from streamface.render.posed import depth_slant, head_matrix
+
+    g = load_generic()
+    before, tipped = HeadDepth(g, "generic", tip=0.0), HeadDepth(g, "generic", tip=10.0)
+    assert np.array_equal(HeadDepth(g, "generic").offset, before.offset)
+    eyes = [g.feature_points[POINT_INDEX[n]] for n in ("eye_r_outer", "eye_l_outer")]
+    y = g.vertices[:, 1] - g.vertices[eyes, 1].mean()
+    assert np.allclose(tipped.offset - before.offset, -np.tan(np.radians(10.0)) * y, atol=1e-9)
+    chin, brow = g.feature_points[POINT_INDEX["lip_lower_outer"]], g.feature_points[POINT_INDEX["brow_r_mid"]]
+
+    def swing(depth):
+        v = depth.skin(g.vertices, np.empty_like(g.vertices))
+        m = head_matrix(np.array([20.0, 0, 0, 0, 0, 1]), None, depth.relief, slant=depth_slant(v))
+        moved = v @ m[:3, :3].T + m[:3, 3] - v
+        return moved[chin, 0] - moved[brow, 0]          # the chin's sideways move beyond the brow's
+
+    gain = np.sin(np.radians(20.0)) * np.tan(np.radians(10.0)) * (g.vertices[brow, 1] - g.vertices[chin, 1])
+    assert np.isclose(swing(tipped) - swing(before), gain, rtol=0.05)

@@ -149,6 +149,11 @@ MOUTH_SIDE = (0.45, 0.55)
 #: read as its corners dropping (corner lift per 10 degrees of nod: the astronaut
 #: -0.012). 0: the way before.
 CORNER_FALL = 0.0
+#: The photo's head drawn tipped back by this many degrees (`HeadDepth`'s tip): the face's
+#: depth gains -tan(tip) y (y up from the eye line; the chin nearer, the forehead further), a
+#: head seen from below. 0: drawn facing the camera level, the way before (docs/pose.md,
+#: "A turn read as a nod on photo targets").
+TIP = 0.0
 CORNER_BAND = (-0.60, -0.72, -0.96, -1.08)
 CORNER_SIDE = 0.35
 
@@ -240,7 +245,7 @@ class HeadDepth:
     """A photo target's skin and parts moved in depth onto a real head's; see the module."""
 
     def __init__(self, model: FaceModel, across: str = "photo", lid_ahead: bool = True, jaw_outline: bool = True,
-                 jaw_smooth: bool = False, corners: float | None = None):
+                 jaw_smooth: bool = False, corners: float | None = None, tip: float | None = None):
         """model: the target's personal model (fitted from the generic one: its vertex
         i is the generic vertex i, whose position picks the real depth); across: where
         a vertex's across-face place is read (`ACROSS`); lid_ahead: the upper lids drawn
@@ -250,7 +255,9 @@ class HeadDepth:
         `DRAWN_PITCH_RELIEF`; False: from `SIDE_FROM` everywhere, with `MIDLINE_RELIEF`,
         the way before; jaw_smooth: with jaw_outline, the jaw's fall smoothed over the mesh
         (`smooth_band`, `JAW_SMOOTH`; False, the default: unsmoothed, as before); corners:
-        the mouth's corners' extra fall (`corner_fall`; None: `CORNER_FALL`, 0: as before)."""
+        the mouth's corners' extra fall (`corner_fall`; None: `CORNER_FALL`, 0: as before);
+        tip: degrees the photo's head is drawn tipped back, its depth slanted by -tan(tip) per
+        unit of the generic vertex's height (None: `TIP`; 0: as before)."""
         if across not in ACROSS:
             raise ValueError(f"across must be one of {', '.join(ACROSS)}, got {across!r}")
         generic = model.generic if model.generic is not None else model
@@ -269,6 +276,7 @@ class HeadDepth:
         if jaw_outline and jaw_smooth:
             drawn = smooth_band(drawn, model.triangles, JAW_SMOOTH_WEIGHT * jaw_band(xy, start), JAW_SMOOTH)
         drawn = drawn - corner_fall(generic.vertices[:, :2], CORNER_FALL if corners is None else corners)
+        drawn = drawn - np.tan(np.radians(TIP if tip is None else tip)) * generic.vertices[:, 1]
         if lid_ahead:
             drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)

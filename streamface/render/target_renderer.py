@@ -95,6 +95,9 @@ class TargetRenderer:
     corner_fall : float or None
         How much further behind the lips a photo target's mouth corners are drawn
         (`head_depth.corner_fall`; None: `head_depth.CORNER_FALL`; 0: as before).
+    head_tip : float or None
+        Degrees a photo target's head is drawn tipped back, its depth slanted so the chin
+        lies nearer (`head_depth.HeadDepth`'s tip; None: `head_depth.TIP`; 0: as before).
     head_motion : str
         "whole": a photo's hair and ears move with its head, within soft limits of shift
         and scale; "outline": the photo around the face follows the outline only, within
@@ -118,7 +121,8 @@ class TargetRenderer:
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
-                 corner_fall: float | None = None, shut_fade_from: float | None = None):
+                 corner_fall: float | None = None, shut_fade_from: float | None = None,
+                 head_tip: float | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -139,7 +143,7 @@ class TargetRenderer:
             raise ValueError(f"head_depth must be one of {', '.join(HEAD_DEPTHS)}, got {head_depth!r}")
         across = {"real-generic": "generic", "real-mouth": "photo-mouth"}.get(head_depth, "photo")
         self.depth = HeadDepth(model, across, lid_ahead=lid_depth, jaw_outline=jaw_outline,
-                               jaw_smooth=jaw_smooth, corners=corner_fall) if target is not None and head_depth != "relief" \
+                               jaw_smooth=jaw_smooth, corners=corner_fall, tip=head_tip) if target is not None and head_depth != "relief" \
             else None
         self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
         self.size = (w, h)
