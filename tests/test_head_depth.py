@@ -278,3 +278,31 @@ def test_a_tipped_head_is_drawn_with_its_chin_nearer_and_turns_with_it():
 
     gain = np.sin(np.radians(20.0)) * np.tan(np.radians(10.0)) * (g.vertices[brow, 1] - g.vertices[chin, 1])
     assert np.isclose(swing(tipped) - swing(before), gain, rtol=0.05)
+
+
+def test_a_tipped_head_turns_about_its_tilted_axis_without_a_roll_in_the_image():
+    """Turned about the image's vertical, a tipped head's slanted depth shears the image
+    (the chin swung further sideways than the brows: part of it a rotation about the line of
+    sight, which the observer read as roll); `PosedHead` turns it about an axis tilted by
+    `TIP_AXIS_SHARE` of the tip, and the turn's image motion rotates no more than an untipped
+    head's does. The axis untilted (axis_tilt 0, the way before) keeps the shear's rotation."""
+    from streamface.render.posed import TIP_AXIS_SHARE, PosedHead, depth_slant, head_matrix
+
+    g = load_generic()
+    pose = np.array([20.0, 0, 0, 0, 0, 1])
+
+    def rotation_in_image(depth, tilt):
+        v = depth.skin(g.vertices, np.empty_like(g.vertices))
+        m = head_matrix(pose, None, depth.relief, slant=depth_slant(v), axis_tilt=tilt)
+        d = (v @ m[:3, :3].T + m[:3, 3] - v)[:, :2]
+        J, *_ = np.linalg.lstsq(np.c_[v[:, :2], np.ones(len(v))], d, rcond=None)    # d ~ [x y 1] J
+        return 0.5 * (J[0, 1] - J[1, 0])               # the displacement's curl: radians per unit
+
+    level, tipped = HeadDepth(g, "generic", tip=0.0), HeadDepth(g, "generic", tip=8.0)
+    assert PosedHead(g, None, None, depth=tipped).axis_tilt == -TIP_AXIS_SHARE * 8.0
+    assert PosedHead(g, None, None, depth=level).axis_tilt == 0.0
+    base = rotation_in_image(level, 0.0)
+    sheared = rotation_in_image(tipped, 0.0) - base
+    half = 0.5 * np.sin(np.radians(20.0)) * np.tan(np.radians(8.0))
+    assert np.isclose(abs(sheared), half, rtol=0.1)
+    assert abs(rotation_in_image(tipped, -TIP_AXIS_SHARE * 8.0) - base) < 0.1 * half

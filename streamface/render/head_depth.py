@@ -276,7 +276,9 @@ class HeadDepth:
         if jaw_outline and jaw_smooth:
             drawn = smooth_band(drawn, model.triangles, JAW_SMOOTH_WEIGHT * jaw_band(xy, start), JAW_SMOOTH)
         drawn = drawn - corner_fall(generic.vertices[:, :2], CORNER_FALL if corners is None else corners)
-        drawn = drawn - np.tan(np.radians(TIP if tip is None else tip)) * generic.vertices[:, 1]
+        #: degrees the head is drawn tipped back (`render.posed.TIP_AXIS_SHARE`: its turn's axis with it)
+        self.tip = float(TIP if tip is None else tip)
+        drawn = drawn - np.tan(np.radians(self.tip)) * generic.vertices[:, 1]
         if lid_ahead:
             drawn = drawn + upper_lid_ahead(generic.vertices[:, :2])
         # the outer eye corners stay at the model's depth (the pivot is placed from them)

@@ -29,6 +29,12 @@ from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
 
 #: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
 PIVOT = np.array([0.0, -0.5, -1.0])
+#: A head drawn tipped back by `tip` degrees (`render.head_depth.HeadDepth`) turns about an
+#: axis tilted by this share of it (`head_matrix`'s axis_tilt): its depth's slant turned is
+#: a shear (the chin swung further sideways than the brows) which the observer read in part
+#: as roll (obama.jpg tipped 6: roll per degree of yaw 0.019 -> 0.058); the axis tilted by half
+#: the tip leaves the turn's image motion no rotation about the line of sight (0.000).
+TIP_AXIS_SHARE = 0.5
 #: How far out the skirt's rings reach (times the outline's distance from the face's
 #: centre) and how much of the outline's motion each ring follows: the hair and ears,
 #: just outside the outline, move with the head (a falling-off skirt there stretched
@@ -96,7 +102,8 @@ class PoseLimits:
 
 def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
                 pivot: np.ndarray = PIVOT, photo_roll: float = 0.0,
-                slant: tuple[float, float] = (0.0, 0.0), pitch_relief: float | None = None) -> np.ndarray:
+                slant: tuple[float, float] = (0.0, 0.0), pitch_relief: float | None = None,
+                axis_tilt: float = 0.0) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
     by `relief` first (that of the pose solve). limits None: the pose as given.
@@ -121,11 +128,17 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     `pitch_relief` (None: `relief`) is the depth scale a nod is drawn with: the face is
     nodded deepened by it, then its depth scaled to `relief` and turned (`PITCH_RELIEF`;
     a photo target at a real head's depth nods deeper than it turns,
-    `render.head_depth`)."""
+    `render.head_depth`).
+
+    `axis_tilt` (degrees) tilts the axes the motion is drawn about by a nod of that much,
+    R_model = T R T^T with T = Rz(-photo_roll) Rx(axis_tilt): negative, a turn's axis leans
+    its top away from the camera, as a head tipped back (`render.head_depth.HeadDepth`'s
+    tip) turns about its own neck; 0: about the image's vertical, the way before."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     k = relief if pitch_relief is None else pitch_relief
     into_model, after_nod, nod_relief, on_model = _fixed_parts(float(relief), float(k), tuple(map(float, slant)),
-                                                               float(photo_roll), tuple(map(float, pivot)))
+                                                               float(photo_roll), tuple(map(float, pivot)),
+                                                               float(axis_tilt))
     turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
     nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
     # the nod sees the face deepened by k; the scaling after it (to `relief` in all)
@@ -139,11 +152,11 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
 
 @lru_cache(maxsize=32)
 def _fixed_parts(relief: float, k: float, slant: tuple[float, float], photo_roll: float,
-                 pivot: tuple[float, float, float]) -> tuple[np.ndarray, ...]:
+                 pivot: tuple[float, float, float], axis_tilt: float = 0.0) -> tuple[np.ndarray, ...]:
     """`head_matrix`'s parts that do not change with the pose, computed once per head (read-only):
     the rotation into the model's axes (3, 3), the relief matrices after and before the nod (3, 3),
     and the pivot's point on the model (3,)."""
-    into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
+    into_model = rotation_from_euler(0.0, 0.0, -photo_roll) @ rotation_from_euler(0.0, axis_tilt, 0.0)
     # the pivot is where it is on the deepened face (the point the relief takes there):
     # the eyes swing on an arm of |pivot| eye distances, not relief times it
     on_model = np.linalg.solve(relief_matrix(relief, slant), np.array(pivot))
@@ -305,6 +318,8 @@ class PosedHead:
         plain = depth is None
         self.relief, self.pitch_relief = (RENDER_RELIEF, PITCH_RELIEF) if plain else \
             (depth.relief, depth.pitch_relief)
+        #: the motion's axes tilted with a tipped head's (`head_matrix`'s axis_tilt)
+        self.axis_tilt = 0.0 if plain else -TIP_AXIS_SHARE * depth.tip
         self.limits = limits
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
@@ -323,7 +338,7 @@ class PosedHead:
             return None, None
         p = self.limits.clip(pose)
         m = head_matrix(p, None, self.relief, photo_roll=self.photo_roll, slant=self.slant,
-                        pitch_relief=self.pitch_relief)
+                        pitch_relief=self.pitch_relief, axis_tilt=self.axis_tilt)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline] if outline is None else outline
