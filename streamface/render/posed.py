@@ -130,16 +130,22 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     a photo target at a real head's depth nods deeper than it turns,
     `render.head_depth`).
 
-    `axis_tilt` (degrees) tilts the axes the motion is drawn about by a nod of that much,
-    R_model = T R T^T with T = Rz(-photo_roll) Rx(axis_tilt): negative, a turn's axis leans
-    its top away from the camera, as a head tipped back (`render.head_depth.HeadDepth`'s
-    tip) turns about its own neck; 0: about the image's vertical, the way before."""
+    `axis_tilt` (degrees) tilts the turn's axis (the yaw's only; the tilt's and the nod's
+    stay) by a nod of that much, its factor T Ry T^T with T = Rz(-photo_roll) Rx(axis_tilt):
+    negative, the axis leans its top away from the camera, as a head tipped back
+    (`render.head_depth.HeadDepth`'s tip) turns about its own neck; 0: about the image's
+    vertical, the way before (tilting the roll's axis too made a tilt read as a turn, 0.05
+    degrees of yaw per degree of roll on three photos)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     k = relief if pitch_relief is None else pitch_relief
     into_model, after_nod, nod_relief, on_model = _fixed_parts(float(relief), float(k), tuple(map(float, slant)),
-                                                               float(photo_roll), tuple(map(float, pivot)),
-                                                               float(axis_tilt))
-    turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
+                                                               float(photo_roll), tuple(map(float, pivot)))
+    if axis_tilt:            # R = Rz(roll) Ry(yaw): the tilt on the turn's factor only
+        tilt = into_model @ rotation_from_euler(0.0, float(axis_tilt), 0.0)
+        turn = (into_model @ rotation_from_euler(0.0, 0.0, p[2]) @ into_model.T) \
+            @ (tilt @ rotation_from_euler(p[0], 0.0, 0.0) @ tilt.T)
+    else:
+        turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
     nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
     # the nod sees the face deepened by k; the scaling after it (to `relief` in all)
     # moves points along the line of sight only, unseen until the head also turns
@@ -152,11 +158,11 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
 
 @lru_cache(maxsize=32)
 def _fixed_parts(relief: float, k: float, slant: tuple[float, float], photo_roll: float,
-                 pivot: tuple[float, float, float], axis_tilt: float = 0.0) -> tuple[np.ndarray, ...]:
+                 pivot: tuple[float, float, float]) -> tuple[np.ndarray, ...]:
     """`head_matrix`'s parts that do not change with the pose, computed once per head (read-only):
     the rotation into the model's axes (3, 3), the relief matrices after and before the nod (3, 3),
     and the pivot's point on the model (3,)."""
-    into_model = rotation_from_euler(0.0, 0.0, -photo_roll) @ rotation_from_euler(0.0, axis_tilt, 0.0)
+    into_model = rotation_from_euler(0.0, 0.0, -photo_roll)
     # the pivot is where it is on the deepened face (the point the relief takes there):
     # the eyes swing on an arm of |pivot| eye distances, not relief times it
     on_model = np.linalg.solve(relief_matrix(relief, slant), np.array(pivot))
