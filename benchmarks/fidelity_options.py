@@ -44,7 +44,7 @@ PUBLISHED = {
     "tongue_at": "bowl", "closed_corners": "colour", "far_brow_nod": 0.0, "brow_pitch_s": 0.0,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
-    "corner_fall": 0.0, "head_tip": 0.0, "scale": _PUB_RT["scale"],
+    "corner_fall": 0.0, "head_tip": 0.0, "skirt_bend": False, "scale": _PUB_RT["scale"],
 }
 
 
@@ -174,6 +174,9 @@ def add_render_options(ap) -> None:
     ap.add_argument("--head-tip", type=float, default=None,
                     help="photo targets' heads drawn tipped back this many degrees, the chin nearer "
                          "(render.head_depth.TIP, the default; 0: the way before)")
+    ap.add_argument("--skirt-bend", action="store_true",
+                    help="photo targets' ears and hair follow a turn's and a nod's bending less than the face "
+                         "(render.posed.BEND_FOLLOW; off: the way before)")
     ap.add_argument("--head-motion", choices=("whole", "outline"), default="whole",
                     help="a photo's hair and ears move with its head within soft limits, or the earlier "
                          "skirt and hard limits (render.posed.HEAD_MOTIONS)")
@@ -194,7 +197,8 @@ def render_options(args) -> dict:
               "eye_squeeze": not args.no_eye_squeeze, "shut_fade_from": args.shut_fade_from,
               "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
               "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
-              "corner_fall": args.corner_fall, "head_tip": args.head_tip, "jaw": args.jaw == "on" if args.jaw else None,
+              "corner_fall": args.corner_fall, "head_tip": args.head_tip, "skirt_bend": args.skirt_bend,
+              "jaw": args.jaw == "on" if args.jaw else None,
               "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
     return {**chosen, **PUB.renderer_options()} if args.published else chosen
 

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/pose_sweep.py render --target PHOTO OUT.mp4 [--pitch-relief K] [--head-motion M]
                                                      [--head-depth real|real-mouth|real-generic|relief] [--no-lid-depth]
-                                                     [--no-jaw-outline] [--head-tip DEG]
+                                                     [--no-jaw-outline] [--head-tip DEG] [--skirt-bend]
     .venv/bin/python benchmarks/pose_sweep.py render --target CLIP.mp4:FRAME OUT.mp4 ...
                                                      [--expression CHANNEL=VALUE,...] [--expressions]
     $(../shared/tools/observer-venv.sh)/bin/python benchmarks/pose_sweep.py observe OUT.mp4 [--expressions]
@@ -137,7 +137,7 @@ def render(args) -> int:
         return 2
     synth = TargetRenderer(None, target, samples=4, head_motion=args.head_motion, head_depth=args.head_depth,
                            lid_depth=not args.no_lid_depth, jaw_outline=not args.no_jaw_outline,
-                           head_tip=args.head_tip)
+                           head_tip=args.head_tip, skirt_bend=args.skirt_bend)
     w, h = synth.size
     out = cv2.VideoWriter(args.video, cv2.VideoWriter_fourcc(*"mp4v"), FPS, (w, h))
     for prm, pose in todo:
@@ -308,6 +308,8 @@ def main(argv=None) -> int:
                         "jaw_outline=False: the way before)")
     r.add_argument("--head-tip", type=float, default=None,
                    help="TargetRenderer's head_tip: degrees the photo's head is drawn tipped back (default: head_depth.TIP)")
+    r.add_argument("--skirt-bend", action="store_true",
+                   help="TargetRenderer's skirt_bend: the ears and hair follow a turn's and a nod's bending by BEND_FOLLOW")
     o = sub.add_parser("observe", help="the observer's reading of a sweep video (observer venv)")
     o.add_argument("video")
     o.add_argument("--expressions", action="store_true", help="the video is an --expressions sweep")

@@ -42,6 +42,12 @@ TIP_AXIS_SHARE = 0.5
 #: further out bend and then stay.
 RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
 RING_FOLLOW = (1.0, 1.0, 0.97, 0.85, 0.55, 0.2, 0.0)
+#: With `PosedHead`'s bend on, how much of a turn's and a nod's bending of the outline each
+#: ring follows (its shift, tilt and scale as `RING_FOLLOW`, `HEAD_FOLLOW`): the ears and the
+#: hair behind the outline lie nearer the pivot's depth than the outline does, so a turn or a nod
+#: moves them less (followed whole, a turned obama.jpg's far cheek slid over its ear, a sliver of
+#: the ear stayed beside it, and the observer read the turn as a nod down, docs/pose.md).
+BEND_FOLLOW = (1.0, 0.7, 0.65, 0.6, 0.45, 0.2, 0.0)
 #: How much of the head's scale (the pose's, about the outline's centre) each ring
 #: follows: the hair and ears grow and shrink with the head whole (following only the
 #: outline's displacement, `RING_FOLLOW`, the hair of a head that leant back kept its
@@ -198,16 +204,19 @@ def photo_roll(target) -> float:
 class Skirt:
     """Rings of photo around a model's outline; see the module's docstring."""
 
-    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0, head_follow=HEAD_FOLLOW):
+    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0, head_follow=HEAD_FOLLOW, bend_follow=None):
         """model: the target's personal model (its `rows["outline"]` a closed loop);
         to_uv: model (K, 2) -> texture coordinates (K, 2); depth: the rings' z;
         head_follow: each ring's share of the head's similarity (`HEAD_FOLLOW`), or None:
-        every ring follows `RING_FOLLOW` of the outline's displacement only, the way before."""
+        every ring follows `RING_FOLLOW` of the outline's displacement only, the way before;
+        bend_follow: each ring's share of a turn's and a nod's bending (`BEND_FOLLOW`), or None:
+        `RING_FOLLOW`'s, the way before."""
         self.outline = np.asarray(model.rows["outline"])
         rest = model.vertices[self.outline, :2]
         self.centre = rest.mean(axis=0)
         scales, self.follow = np.asarray(RING_SCALES), np.asarray(RING_FOLLOW)
         self.head_follow = None if head_follow is None else np.asarray(head_follow, float)
+        self.bend_less = None if bend_follow is None else self.follow - np.asarray(bend_follow, float)
         self.rest = self.centre + (rest - self.centre)[None] * scales[:, None, None]   # (rings, L, 2)
         self._inner_centre = self.rest[0].mean(axis=0)             # what the head's growth is about
         self._about = self.rest - self._inner_centre                # (rings, L, 2) the rings about it
@@ -232,13 +241,15 @@ class Skirt:
         """The skirt's vertex count (its rings times the outline's points)."""
         return len(self._out)
 
-    def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None) -> np.ndarray:
+    def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None,
+                 bend: np.ndarray | None = None) -> np.ndarray:
         """The rings (K, 3) for the outline's posed positions (L, 2), model units: each
         ring follows `head_follow` of the head's growth in the image, `head` (2, 2)
         (`PosedHead`: the pose's scale times the identity; None: the similarity nearest
         the outline's motion, `similarity_2d`) about the outline's centre, and `follow`
         of the rest of the outline's motion (its shift and tilt, a turn's and a nod's
-        bending)."""
+        bending); `bend` (L, 2): the turn's and nod's part of that motion, followed by
+        `bend_follow` instead (None, or no bend_follow: as the rest)."""
         rest = self.rest
         if self.head_follow is None:
             d = posed_outline_xy - rest[0]
@@ -248,6 +259,8 @@ class Skirt:
         grown = self._about @ (a - np.eye(2)).T                      # (rings, L, 2) the head's scale and tilt
         left = posed_outline_xy - self._inner_centre - self._about[0] @ a.T   # (L, 2) its shift, and the rest
         d = self.head_follow[:, None, None] * grown + self.follow[:, None, None] * left[None]
+        if bend is not None and self.bend_less is not None:
+            d -= self.bend_less[:, None, None] * bend[None]
         # near the border only the move into the photo is held back (what moves out takes
         # the photo with it; what moves in would bring the outside in as smeared border)
         into = np.maximum((d * self.inward).sum(-1), 0.0)
@@ -310,14 +323,16 @@ HEAD_MOTIONS = {"whole": (PoseLimits(), HEAD_FOLLOW),
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
-    def __init__(self, model: FaceModel, renderer, target=None, depth=None, motion: str = "whole"):
+    def __init__(self, model: FaceModel, renderer, target=None, depth=None, motion: str = "whole",
+                 bend: bool = False):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
         motion: a key of `HEAD_MOTIONS`, the limits and the skirt's following;
         depth: the target's `render.head_depth.HeadDepth` when it is drawn at a real
         head's depth (its slant is the real depth's; turned and nodded with its
         `relief` and `pitch_relief`), None at the model's own (`RENDER_RELIEF`,
-        `PITCH_RELIEF`)."""
+        `PITCH_RELIEF`); bend: the skirt follows a turn's and a nod's bending by
+        `BEND_FOLLOW` (with motion "whole"; False: as its shift, the way before)."""
         if motion not in HEAD_MOTIONS:
             raise ValueError(f"motion must be one of {', '.join(HEAD_MOTIONS)}, got {motion!r}")
         limits, head_follow = HEAD_MOTIONS[motion]
@@ -332,7 +347,8 @@ class PosedHead:
         self.slant = depth_slant(model.vertices if plain else depth.skin(model.vertices, np.empty_like(model.vertices)))
         if target is not None:
             h, w = target.image.shape[:2]
-            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow)
+            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow,
+                               bend_follow=BEND_FOLLOW if bend and head_follow is not None else None)
             renderer.set_backdrop(self.skirt.triangles, self.skirt.texcoords)
 
     def frame(self, vertices: np.ndarray, pose: np.ndarray | None, outline: np.ndarray | None = None):
@@ -348,4 +364,10 @@ class PosedHead:
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline] if outline is None else outline
-        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], p[5] * np.eye(2))
+        posed = o @ m[:2, :3].T + m[:2, 3]
+        bend = None
+        if self.skirt.bend_less is not None:        # the same pose unturned, unnodded
+            flat = head_matrix(np.r_[0.0, 0.0, p[2:]], None, self.relief, photo_roll=self.photo_roll,
+                               slant=self.slant, pitch_relief=self.pitch_relief, axis_tilt=self.axis_tilt)
+            bend = posed - (o @ flat[:2, :3].T + flat[:2, 3])
+        return m, self.skirt.vertices(posed, p[5] * np.eye(2), bend)

@@ -95,6 +95,9 @@ class TargetRenderer:
     corner_fall : float or None
         How much further behind the lips a photo target's mouth corners are drawn
         (`head_depth.corner_fall`; None: `head_depth.CORNER_FALL`; 0: as before).
+    skirt_bend : bool
+        The photo around the face follows a turn's and a nod's bending of the outline by
+        `posed.BEND_FOLLOW` (the ears and hair move less than the face); False: as before.
     head_tip : float or None
         Degrees a photo target's head is drawn tipped back, its depth slanted so the chin
         lies nearer (`head_depth.HeadDepth`'s tip; None: `head_depth.TIP`; 0: as before).
@@ -122,7 +125,7 @@ class TargetRenderer:
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
                  corner_fall: float | None = None, shut_fade_from: float | None = None,
-                 head_tip: float | None = None):
+                 head_tip: float | None = None, skirt_bend: bool = False):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -145,7 +148,7 @@ class TargetRenderer:
         self.depth = HeadDepth(model, across, lid_ahead=lid_depth, jaw_outline=jaw_outline,
                                jaw_smooth=jaw_smooth, corners=corner_fall, tip=head_tip) if target is not None and head_depth != "relief" \
             else None
-        self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion)
+        self.head = PosedHead(model, self.renderer, target, depth=self.depth, motion=head_motion, bend=skirt_bend)
         self.size = (w, h)
         self.deformer = Deformer(model)
         self._verts = np.empty_like(model.vertices)
