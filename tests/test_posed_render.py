@@ -280,3 +280,39 @@ def test_the_eyes_swing_on_the_pivots_own_arm_whatever_the_relief():
             assert np.allclose(moved, (plain @ (eyes - PIVOT) + PIVOT)[:2], atol=0.02 * relief), (relief, pose)
     m = head_matrix(np.r_[20.0, 0, 0, 0, 0, 1.0], None, relief=3.0)
     assert np.isclose((m[:3, :3] @ eyes + m[:3, 3])[0], -PIVOT[2] * np.sin(np.radians(20)))
+
+
+def test_the_ears_and_hair_follow_a_turns_bending_less_than_a_shift():
+    """With `BEND_FOLLOW`, the part of the outline's motion a turn or a nod makes (`bend`)
+    moves each ring by its BEND_FOLLOW share, the rest (a shift) by RING_FOLLOW's as before;
+    without it (None, the way before) the bend is followed as a shift. In a real render the
+    turned photo target's rings beside the face move less than with the skirt unbent."""
+    from streamface.render.posed import BEND_FOLLOW
+
+    model = _Model()
+    n = len(model.vertices)
+    bent = Skirt(model, lambda xy: xy * 0.1 + 0.5, bend_follow=BEND_FOLLOW)
+    plain = Skirt(model, lambda xy: xy * 0.1 + 0.5)
+    rest = model.vertices[:, :2]
+    turn = np.c_[0.3 * np.cos(np.linspace(0, 2 * np.pi, n)), np.zeros(n)]      # a turn's bending (L, 2)
+    moved = rest + turn + [0.1, -0.05]
+    shape = (len(RING_SCALES), n, 2)
+    v0 = plain.vertices(moved, np.eye(2), turn)[:, :2].reshape(shape).copy()
+    v1 = bent.vertices(moved, np.eye(2), turn)[:, :2].reshape(shape)
+    assert np.allclose(v0, plain.vertices(moved, np.eye(2))[:, :2].reshape(shape))   # unbent: bend as a shift
+    follow = np.asarray(RING_FOLLOW)[:, None, None]
+    expect = bent.rest + follow * [0.1, -0.05] + np.asarray(BEND_FOLLOW)[:, None, None] * turn[None]
+    assert np.allclose(v1, expect, atol=1e-6)
+    assert np.allclose(v1[0], moved)                                          # the inner ring stays on the face
+
+    from streamface.render.target_renderer import TargetRenderer
+    from streamface.target import load_target
+
+    target = load_target(D.DATA / "photos" / "astronaut.png")
+    pose = np.array([20.0, 0, 0, 0, 0, 1.0])
+    rings = {}
+    for on in (False, True):
+        r = TargetRenderer((128, 128), target, samples=0, skirt_bend=on)
+        m, skirt = r.head.frame(target.model.vertices, pose)
+        rings[on] = (skirt[:, :2].reshape(shape[0], -1, 2) - r.head.skirt.rest)[1]   # ring 1's move
+    assert np.allclose(np.abs(rings[True]).mean(), BEND_FOLLOW[1] * np.abs(rings[False]).mean(), rtol=0.15)
