@@ -253,3 +253,56 @@ def test_the_mouths_corners_fall_further_behind_the_lips_and_nothing_else_moves(
     row = np.c_[np.linspace(0.0, 0.8, 9), np.full(9, -0.84)]
     fall = corner_fall(row, 0.6)
     assert np.all(np.diff(fall) >= 0.0) and np.isclose(fall[-1], 0.6 * CORNER_SIDE ** 2)
+
+
+def test_a_tipped_head_is_drawn_with_its_chin_nearer_and_turns_with_it():
+    """`tip` (degrees the photo's head is tipped back) slants the drawn depth: each vertex
+    comes -tan(tip) times its height nearer, the outer eye corners stay; turned, the chin
+    then (its lower lip here) swings further sideways than the brows, as a head seen from below does (without
+    it a turn moves every height alike). 0 is the way before."""
+    from streamface.render.posed import depth_slant, head_matrix
+
+    g = load_generic()
+    before, tipped = HeadDepth(g, "generic", tip=0.0), HeadDepth(g, "generic", tip=10.0)
+    assert np.array_equal(HeadDepth(g, "generic").offset, before.offset)
+    eyes = [g.feature_points[POINT_INDEX[n]] for n in ("eye_r_outer", "eye_l_outer")]
+    y = g.vertices[:, 1] - g.vertices[eyes, 1].mean()
+    assert np.allclose(tipped.offset - before.offset, -np.tan(np.radians(10.0)) * y, atol=1e-9)
+    chin, brow = g.feature_points[POINT_INDEX["lip_lower_outer"]], g.feature_points[POINT_INDEX["brow_r_mid"]]
+
+    def swing(depth):
+        v = depth.skin(g.vertices, np.empty_like(g.vertices))
+        m = head_matrix(np.array([20.0, 0, 0, 0, 0, 1]), None, depth.relief, slant=depth_slant(v))
+        moved = v @ m[:3, :3].T + m[:3, 3] - v
+        return moved[chin, 0] - moved[brow, 0]          # the chin's sideways move beyond the brow's
+
+    gain = np.sin(np.radians(20.0)) * np.tan(np.radians(10.0)) * (g.vertices[brow, 1] - g.vertices[chin, 1])
+    assert np.isclose(swing(tipped) - swing(before), gain, rtol=0.05)
+
+
+def test_a_tipped_head_turns_about_its_tilted_axis_without_a_roll_in_the_image():
+    """Turned about the image's vertical, a tipped head's slanted depth shears the image
+    (the chin swung further sideways than the brows: part of it a rotation about the line of
+    sight, which the observer read as roll); `PosedHead` turns it about an axis tilted by
+    `TIP_AXIS_SHARE` of the tip, and the turn's image motion rotates no more than an untipped
+    head's does. The axis untilted (axis_tilt 0, the way before) keeps the shear's rotation."""
+    from streamface.render.posed import TIP_AXIS_SHARE, PosedHead, depth_slant, head_matrix
+
+    g = load_generic()
+    pose = np.array([20.0, 0, 0, 0, 0, 1])
+
+    def rotation_in_image(depth, tilt):
+        v = depth.skin(g.vertices, np.empty_like(g.vertices))
+        m = head_matrix(pose, None, depth.relief, slant=depth_slant(v), axis_tilt=tilt)
+        d = (v @ m[:3, :3].T + m[:3, 3] - v)[:, :2]
+        J, *_ = np.linalg.lstsq(np.c_[v[:, :2], np.ones(len(v))], d, rcond=None)    # d ~ [x y 1] J
+        return 0.5 * (J[0, 1] - J[1, 0])               # the displacement's curl: radians per unit
+
+    level, tipped = HeadDepth(g, "generic", tip=0.0), HeadDepth(g, "generic", tip=8.0)
+    assert PosedHead(g, None, None, depth=tipped).axis_tilt == -TIP_AXIS_SHARE * 8.0
+    assert PosedHead(g, None, None, depth=level).axis_tilt == 0.0
+    base = rotation_in_image(level, 0.0)
+    sheared = rotation_in_image(tipped, 0.0) - base
+    half = 0.5 * np.sin(np.radians(20.0)) * np.tan(np.radians(8.0))
+    assert np.isclose(abs(sheared), half, rtol=0.1)
+    assert abs(rotation_in_image(tipped, -TIP_AXIS_SHARE * 8.0) - base) < 0.1 * half

@@ -29,6 +29,12 @@ from streamface.solve.pose import POSE_RELIEF, rotation_from_euler
 
 #: Where the head turns: model units (eye distances) from the outer eye corners' midpoint.
 PIVOT = np.array([0.0, -0.5, -1.0])
+#: A head drawn tipped back by `tip` degrees (`render.head_depth.HeadDepth`) turns about an
+#: axis tilted by this share of it (`head_matrix`'s axis_tilt): its depth's slant turned is
+#: a shear (the chin swung further sideways than the brows) which the observer read in part
+#: as roll (obama.jpg tipped 6: roll per degree of yaw 0.019 -> 0.058); the axis tilted by half
+#: the tip leaves the turn's image motion no rotation about the line of sight (0.000).
+TIP_AXIS_SHARE = 0.5
 #: How far out the skirt's rings reach (times the outline's distance from the face's
 #: centre) and how much of the outline's motion each ring follows: the hair and ears,
 #: just outside the outline, move with the head (a falling-off skirt there stretched
@@ -36,6 +42,12 @@ PIVOT = np.array([0.0, -0.5, -1.0])
 #: further out bend and then stay.
 RING_SCALES = (1.0, 1.08, 1.2, 1.38, 1.62, 1.95, 2.4)
 RING_FOLLOW = (1.0, 1.0, 0.97, 0.85, 0.55, 0.2, 0.0)
+#: With `PosedHead`'s bend on, how much of a turn's and a nod's bending of the outline each
+#: ring follows (its shift, tilt and scale as `RING_FOLLOW`, `HEAD_FOLLOW`): the ears and the
+#: hair behind the outline lie nearer the pivot's depth than the outline does, so a turn or a nod
+#: moves them less (followed whole, a turned obama.jpg's far cheek slid over its ear, a sliver of
+#: the ear stayed beside it, and the observer read the turn as a nod down, docs/pose.md).
+BEND_FOLLOW = (1.0, 0.7, 0.65, 0.6, 0.45, 0.2, 0.0)
 #: How much of the head's scale (the pose's, about the outline's centre) each ring
 #: follows: the hair and ears grow and shrink with the head whole (following only the
 #: outline's displacement, `RING_FOLLOW`, the hair of a head that leant back kept its
@@ -96,7 +108,8 @@ class PoseLimits:
 
 def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), relief: float = POSE_RELIEF,
                 pivot: np.ndarray = PIVOT, photo_roll: float = 0.0,
-                slant: tuple[float, float] = (0.0, 0.0), pitch_relief: float | None = None) -> np.ndarray:
+                slant: tuple[float, float] = (0.0, 0.0), pitch_relief: float | None = None,
+                axis_tilt: float = 0.0) -> np.ndarray:
     """The (4, 4) model -> posed-model matrix of a pose (6,): yaw, pitch, roll degrees,
     x, y eye distances, apparent scale; rotated about `pivot`, the model's depth scaled
     by `relief` first (that of the pose solve). limits None: the pose as given.
@@ -121,12 +134,24 @@ def head_matrix(pose6: np.ndarray, limits: PoseLimits | None = PoseLimits(), rel
     `pitch_relief` (None: `relief`) is the depth scale a nod is drawn with: the face is
     nodded deepened by it, then its depth scaled to `relief` and turned (`PITCH_RELIEF`;
     a photo target at a real head's depth nods deeper than it turns,
-    `render.head_depth`)."""
+    `render.head_depth`).
+
+    `axis_tilt` (degrees) tilts the turn's axis (the yaw's only; the tilt's and the nod's
+    stay) by a nod of that much, its factor T Ry T^T with T = Rz(-photo_roll) Rx(axis_tilt):
+    negative, the axis leans its top away from the camera, as a head tipped back
+    (`render.head_depth.HeadDepth`'s tip) turns about its own neck; 0: about the image's
+    vertical, the way before (tilting the roll's axis too made a tilt read as a turn, 0.05
+    degrees of yaw per degree of roll on three photos)."""
     p = limits.clip(pose6) if limits is not None else np.asarray(pose6, float)
     k = relief if pitch_relief is None else pitch_relief
     into_model, after_nod, nod_relief, on_model = _fixed_parts(float(relief), float(k), tuple(map(float, slant)),
                                                                float(photo_roll), tuple(map(float, pivot)))
-    turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
+    if axis_tilt:            # R = Rz(roll) Ry(yaw): the tilt on the turn's factor only
+        tilt = into_model @ rotation_from_euler(0.0, float(axis_tilt), 0.0)
+        turn = (into_model @ rotation_from_euler(0.0, 0.0, p[2]) @ into_model.T) \
+            @ (tilt @ rotation_from_euler(p[0], 0.0, 0.0) @ tilt.T)
+    else:
+        turn = into_model @ rotation_from_euler(p[0], 0.0, p[2]) @ into_model.T
     nod = into_model @ rotation_from_euler(0.0, p[1], 0.0) @ into_model.T
     # the nod sees the face deepened by k; the scaling after it (to `relief` in all)
     # moves points along the line of sight only, unseen until the head also turns
@@ -179,16 +204,19 @@ def photo_roll(target) -> float:
 class Skirt:
     """Rings of photo around a model's outline; see the module's docstring."""
 
-    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0, head_follow=HEAD_FOLLOW):
+    def __init__(self, model: FaceModel, to_uv, depth: float = -3.0, head_follow=HEAD_FOLLOW, bend_follow=None):
         """model: the target's personal model (its `rows["outline"]` a closed loop);
         to_uv: model (K, 2) -> texture coordinates (K, 2); depth: the rings' z;
         head_follow: each ring's share of the head's similarity (`HEAD_FOLLOW`), or None:
-        every ring follows `RING_FOLLOW` of the outline's displacement only, the way before."""
+        every ring follows `RING_FOLLOW` of the outline's displacement only, the way before;
+        bend_follow: each ring's share of a turn's and a nod's bending (`BEND_FOLLOW`), or None:
+        `RING_FOLLOW`'s, the way before."""
         self.outline = np.asarray(model.rows["outline"])
         rest = model.vertices[self.outline, :2]
         self.centre = rest.mean(axis=0)
         scales, self.follow = np.asarray(RING_SCALES), np.asarray(RING_FOLLOW)
         self.head_follow = None if head_follow is None else np.asarray(head_follow, float)
+        self.bend_less = None if bend_follow is None else self.follow - np.asarray(bend_follow, float)
         self.rest = self.centre + (rest - self.centre)[None] * scales[:, None, None]   # (rings, L, 2)
         self._inner_centre = self.rest[0].mean(axis=0)             # what the head's growth is about
         self._about = self.rest - self._inner_centre                # (rings, L, 2) the rings about it
@@ -213,13 +241,15 @@ class Skirt:
         """The skirt's vertex count (its rings times the outline's points)."""
         return len(self._out)
 
-    def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None) -> np.ndarray:
+    def vertices(self, posed_outline_xy: np.ndarray, head: np.ndarray | None = None,
+                 bend: np.ndarray | None = None) -> np.ndarray:
         """The rings (K, 3) for the outline's posed positions (L, 2), model units: each
         ring follows `head_follow` of the head's growth in the image, `head` (2, 2)
         (`PosedHead`: the pose's scale times the identity; None: the similarity nearest
         the outline's motion, `similarity_2d`) about the outline's centre, and `follow`
         of the rest of the outline's motion (its shift and tilt, a turn's and a nod's
-        bending)."""
+        bending); `bend` (L, 2): the turn's and nod's part of that motion, followed by
+        `bend_follow` instead (None, or no bend_follow: as the rest)."""
         rest = self.rest
         if self.head_follow is None:
             d = posed_outline_xy - rest[0]
@@ -229,6 +259,8 @@ class Skirt:
         grown = self._about @ (a - np.eye(2)).T                      # (rings, L, 2) the head's scale and tilt
         left = posed_outline_xy - self._inner_centre - self._about[0] @ a.T   # (L, 2) its shift, and the rest
         d = self.head_follow[:, None, None] * grown + self.follow[:, None, None] * left[None]
+        if bend is not None and self.bend_less is not None:
+            d -= self.bend_less[:, None, None] * bend[None]
         # near the border only the move into the photo is held back (what moves out takes
         # the photo with it; what moves in would bring the outside in as smeared border)
         into = np.maximum((d * self.inward).sum(-1), 0.0)
@@ -291,27 +323,32 @@ HEAD_MOTIONS = {"whole": (PoseLimits(), HEAD_FOLLOW),
 class PosedHead:
     """A renderer's head pose per frame: the model matrix and, for a photo target, the skirt."""
 
-    def __init__(self, model: FaceModel, renderer, target=None, depth=None, motion: str = "whole"):
+    def __init__(self, model: FaceModel, renderer, target=None, depth=None, motion: str = "whole",
+                 bend: bool = False):
         """target: a `streamface.target.Target` (its photo around the face becomes the
         skirt, set as `renderer`'s backdrop) or None (the generic model, no skirt);
         motion: a key of `HEAD_MOTIONS`, the limits and the skirt's following;
         depth: the target's `render.head_depth.HeadDepth` when it is drawn at a real
         head's depth (its slant is the real depth's; turned and nodded with its
         `relief` and `pitch_relief`), None at the model's own (`RENDER_RELIEF`,
-        `PITCH_RELIEF`)."""
+        `PITCH_RELIEF`); bend: the skirt follows a turn's and a nod's bending by
+        `BEND_FOLLOW` (with motion "whole"; False: as its shift, the way before)."""
         if motion not in HEAD_MOTIONS:
             raise ValueError(f"motion must be one of {', '.join(HEAD_MOTIONS)}, got {motion!r}")
         limits, head_follow = HEAD_MOTIONS[motion]
         plain = depth is None
         self.relief, self.pitch_relief = (RENDER_RELIEF, PITCH_RELIEF) if plain else \
             (depth.relief, depth.pitch_relief)
+        #: the motion's axes tilted with a tipped head's (`head_matrix`'s axis_tilt)
+        self.axis_tilt = 0.0 if plain else -TIP_AXIS_SHARE * depth.tip
         self.limits = limits
         self.skirt = None
         self.photo_roll = photo_roll(target) if target is not None else 0.0
         self.slant = depth_slant(model.vertices if plain else depth.skin(model.vertices, np.empty_like(model.vertices)))
         if target is not None:
             h, w = target.image.shape[:2]
-            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow)
+            self.skirt = Skirt(model, lambda xy: target.to_image.to_image(xy) / [w, h], head_follow=head_follow,
+                               bend_follow=BEND_FOLLOW if bend and head_follow is not None else None)
             renderer.set_backdrop(self.skirt.triangles, self.skirt.texcoords)
 
     def frame(self, vertices: np.ndarray, pose: np.ndarray | None, outline: np.ndarray | None = None):
@@ -323,8 +360,14 @@ class PosedHead:
             return None, None
         p = self.limits.clip(pose)
         m = head_matrix(p, None, self.relief, photo_roll=self.photo_roll, slant=self.slant,
-                        pitch_relief=self.pitch_relief)
+                        pitch_relief=self.pitch_relief, axis_tilt=self.axis_tilt)
         if self.skirt is None:
             return m, None
         o = vertices[self.skirt.outline] if outline is None else outline
-        return m, self.skirt.vertices(o @ m[:2, :3].T + m[:2, 3], p[5] * np.eye(2))
+        posed = o @ m[:2, :3].T + m[:2, 3]
+        bend = None
+        if self.skirt.bend_less is not None:        # the same pose unturned, unnodded
+            flat = head_matrix(np.r_[0.0, 0.0, p[2:]], None, self.relief, photo_roll=self.photo_roll,
+                               slant=self.slant, pitch_relief=self.pitch_relief, axis_tilt=self.axis_tilt)
+            bend = posed - (o @ flat[:2, :3].T + flat[:2, 3])
+        return m, self.skirt.vertices(posed, p[5] * np.eye(2), bend)
