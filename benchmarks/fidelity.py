@@ -13,7 +13,7 @@
                                   [--rest-gate on|off] [--pose-ahead N] [--no-pair-eyes] [--line-local-end]
                                   [--no-lip-gap] [--no-mouth-rows]
                                   [--jaw on|off] [--jaw-options JSON] [--scale pose-mouth|pose|eyes]
-                                  [--far-brow-nod DEPTH]
+                                  [--far-brow-nod DEPTH] [--no-corner-guard]
 
 For each run (a shared clip retargeted onto a target photo) the project's own
 pipeline (`Retargeter`, the `retarget` command's defaults) renders the target

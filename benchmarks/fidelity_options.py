@@ -42,6 +42,7 @@ PUBLISHED = {
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
     "no_eye_squeeze": True, "shut_fade_from": None, "lower_teeth_taper": 0.0, "upper_teeth_hold": 0.0,
     "tongue_at": "bowl", "closed_corners": "colour", "far_brow_nod": 0.0, "brow_pitch_s": 0.0,
+    "no_corner_guard": True,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
     "corner_fall": 0.0, "scale": _PUB_RT["scale"],
@@ -77,6 +78,9 @@ def add_options(ap) -> None:
     ap.add_argument("--brow-pitch-s", type=float, default=None, metavar="SECONDS",
                     help="the brows un-rotated with the nod low-passed at this time constant (Retargeter's "
                          "brow_pitch_s; default: solve.brow_pitch.BROW_PITCH_S; 0: the frame's own nod, the way before)")
+    ap.add_argument("--no-corner-guard", action="store_true",
+                    help="the pose solve's outer eye corners never counted less as their spread shrinks against the "
+                         "nostrils' (Retargeter(corner_guard=False), solve.corner_guard; the way before)")
     ap.add_argument("--neutral-frame", choices=("head", "image"), default="head",
                     help="where the adaptive neutral is re-estimated (Retargeter's neutral_frame; image: as before)")
     ap.add_argument("--mouth", choices=MOUTH_MODES, default="teeth",
@@ -221,6 +225,8 @@ def retargeter_options(args) -> dict:
     if args.brow_window:
         extractor["brow_window"] = args.brow_window
     extra = {"extractor": Extractor(**extractor)} if extractor else {}
+    if args.no_corner_guard:
+        extra["corner_guard"] = False
     if args.smooth_brows:
         extra["smoothing"] = Smoothing(brows=args.smooth_brows)
     for name in ("far_brow_nod", "brow_pitch_s"):

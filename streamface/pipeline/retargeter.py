@@ -123,12 +123,11 @@ class Retargeter:
                  extractor: Extractor | None = None, reach: str | None = None, neutral_frame: str = "head",
                  rest_gate: bool = False, pose_ahead: int | None = None, pair_eyes: bool = True,
                  neutral_held: tuple[str, ...] = HELD_PARTS, scale: str = SCALE,
-                 far_brow_nod: float | None = None, brow_pitch_s: float | None = None):
+                 far_brow_nod: float | None = None, brow_pitch_s: float | None = None, corner_guard: bool = True):
         """renderer: a TargetRenderer (target or generic) with .render(params, pose) -> RGB,
         or None to solve without drawing (`streamface solve`); zones: the model variant
-        solved for (default: the renderer's, else "shared").
-        live: of frames released together (at the end of calibration) only the newest is
-        rendered; the others are solved, so the filters see them, but not drawn.
+        solved for (default: the renderer's, else "shared"). live: of frames released together (at the
+        end of calibration) only the newest is rendered; the others are solved, so the filters see them, but not drawn.
         adaptive_neutral: re-estimate the neutral as the stream goes on (see
         `NeutralCalibration`); never for an explicit `neutral_points`.
         pose: render the target with the source's head pose (False: the head stays
@@ -153,7 +152,8 @@ class Retargeter:
         parts whose adaptive neutral is held at the first estimate resting on `HOLD_FRAMES` frames
         (`temporal.calibrate.HELD_PARTS`, the brows; (): every part re-estimated, as before).
         scale: the solver's unit (`solve.head_size.SCALES`: the mouth's or every point's; "eyes": before).
-        far_brow_nod, brow_pitch_s: `FrameSolver(far_brow_nod_depth=, brow_pitch_s=)` (None: its default; 0: none)."""
+        far_brow_nod, brow_pitch_s: `FrameSolver(far_brow_nod_depth=, brow_pitch_s=)` (None: its default; 0: none);
+        corner_guard False: `FrameSolver(corner_guard=None)`, the way before."""
         for name, value, choices in (("neutral_frame", neutral_frame, NEUTRAL_FRAMES), ("scale", scale, SCALES),
                                      ("pose_points", pose_points, POSE_POINT_SOURCES)):
             if value not in choices:
@@ -168,7 +168,7 @@ class Retargeter:
         self.extractor = extractor or Extractor()
         self.reach = reach
         self._solver_kw = {k: v for k, v in zip(("far_brow_nod_depth", "brow_pitch_s"), (far_brow_nod, brow_pitch_s))
-                           if v is not None}
+                           if v is not None} | ({} if corner_guard else {"corner_guard": None})
         self.smoothing = smoothing or Smoothing()
         self._filter = self.smoothing.filter()
         self.blinks = BlinkTracker(pair_noise=PAIR_NOISE if pair_eyes else 0.0)

@@ -35,6 +35,7 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import all_finite, found_rows, refine_pose
+from streamface.solve.corner_guard import CORNER_GUARD, Guard, guard_for
 from streamface.solve.eye_roll import EyeLineRoll
 from streamface.solve.unrotate import frontalise
 
@@ -193,12 +194,12 @@ class PoseEstimator:
     """The head pose of each frame from its points and a fixed 3-D model of the face."""
 
     def __init__(self, model_points: np.ndarray, camera: Camera, use: tuple[int, ...] = POSE_POINTS,
-                 nod_depth: dict[int, float] | None = None):
+                 nod_depth: dict[int, float] | None = None, corner_guard: Guard = CORNER_GUARD):
         """model_points (26, 3) model units: the subject's feature points in 3-D (x, y of
         the personal neutral model, z of the generic model); use: which points to solve
         from (each coordinate weighted by `POINT_WEIGHTS`, else 1); nod_depth: per point,
         the depth its height is solved with where that differs from its z (see
-        `NOSTRIL_NOD_DEPTH`; None: none)."""
+        `NOSTRIL_NOD_DEPTH`; None: none); corner_guard: `solve.corner_guard`'s (None: off)."""
         self.camera = camera
         model = np.asarray(model_points, float)
         rows, obj, weight = [], [], []
@@ -218,6 +219,7 @@ class PoseEstimator:
         self._weight = np.array(weight, float)
         self._obj = np.ascontiguousarray(np.array(obj, float))
         self._rest = self._obj.copy()             # the model's points before `set_offsets`
+        self._guard = guard_for(model, self.use, self._weight, corner_guard)
         # `estimate`'s rows of the points found (obj, img, weight), reused each frame
         self._rows = (np.empty_like(self._obj), np.empty((len(rows), 2)), np.empty_like(self._weight))
         self._K = camera.matrix()
@@ -253,8 +255,8 @@ class PoseEstimator:
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The pose of points (26, 2) pixels, or None when fewer than 4 pose points
         are found or the solution is implausible (behind the camera, far off the points)."""
-        k, found = found_rows(np.asarray(points, float), self.use, self._first, self._obj, self._weight,
-                              *self._rows)
+        weight = self._weight if self._guard is None else self._guard.weights(points)
+        k, found = found_rows(np.asarray(points, float), self.use, self._first, self._obj, weight, *self._rows)
         if found < 4:                                              # fewer than 4 points found
             self.reset()
             return None
@@ -307,17 +309,18 @@ class HeadTracker:
     """
 
     def __init__(self, neutral_points: np.ndarray, depth: np.ndarray, camera: Camera,
-                 pose_depth: np.ndarray | None = None, nod_depth: dict[int, float] | None = None):
+                 pose_depth: np.ndarray | None = None, nod_depth: dict[int, float] | None = None,
+                 corner_guard: Guard = CORNER_GUARD):
         """neutral_points (26, 2) pixels; depth (26,) model units (z of the feature
         points, what the points are frontalised at); camera: of the frames; pose_depth
         (26,) model units: the z the pose is solved with (None: depth); nod_depth: see
-        `PoseEstimator`. Raises DegenerateFrame without eye corners, ValueError if the
+        `PoseEstimator`, and corner_guard. Raises DegenerateFrame without eye corners, ValueError if the
         neutral's pose cannot be solved."""
         from streamface.solve.normalize import normalize_points
 
         self.camera = camera
         self._pose_depth = np.asarray(depth if pose_depth is None else pose_depth, float)
-        self._nod_depth = nod_depth
+        self._options = (nod_depth, corner_guard)                 # `PoseEstimator`'s
         model = np.c_[normalize_points(neutral_points), depth]
         known = np.isfinite(model).all(axis=1)
         model[~known, :2] = 0.0
@@ -342,7 +345,7 @@ class HeadTracker:
 
     def _estimator(self, model: np.ndarray) -> PoseEstimator:
         """The pose solver of the model's x, y at the pose's depth."""
-        return PoseEstimator(np.c_[model[:, :2], self._pose_depth], self.camera, self.use, self._nod_depth)
+        return PoseEstimator(np.c_[model[:, :2], self._pose_depth], self.camera, self.use, *self._options)
 
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The frame's absolute pose (see `PoseEstimator.estimate`), its roll fused with
@@ -372,12 +375,12 @@ class HeadTracker:
 
 def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int] | None,
                  focal: float | None = None, relief: float = POSE_RELIEF,
-                 pose_model: str = "measured") -> HeadTracker | None:
+                 pose_model: str = "measured", corner_guard: Guard = CORNER_GUARD) -> HeadTracker | None:
     """The HeadTracker of a subject (neutral points (26, 2) pixels, frontalised at the
     generic `FaceModel`'s depth times `relief`, the pose solved on `pose_model`'s
-    depth, see `POSE_MODELS`) in frames of frame_size (width, height) seen with a focal
-    length `focal` pixels (default: the width), or None without a frame size or when
-    the neutral's pose cannot be solved."""
+    depth, see `POSE_MODELS`; corner_guard: `PoseEstimator`'s) in frames of frame_size
+    (width, height) seen with a focal length `focal` pixels (default: the width), or
+    None without a frame size or when the neutral's pose cannot be solved."""
     if pose_model not in POSE_MODELS:
         raise ValueError(f"pose_model must be one of {POSE_MODELS}, got {pose_model!r}")
     if frame_size is None:
@@ -392,6 +395,6 @@ def head_tracker(neutral_points: np.ndarray, generic, frame_size: tuple[int, int
             pose_z[POINT_INDEX[name]] = depth
         nod = {POINT_INDEX[n]: POSE_DEPTH[n] + NOSTRIL_NOD_DEPTH for n in ("nostril_r", "nostril_l")}
     try:
-        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal), pose_z, nod)
+        return HeadTracker(neutral_points, z, Camera.for_frame(*frame_size, focal), pose_z, nod, corner_guard)
     except ValueError:            # DegenerateFrame included
         return None
