@@ -64,9 +64,9 @@ def test_the_share_falls_linearly_from_hi_to_lo_and_is_whole_where_not_measurabl
 
 def test_a_nod_down_with_the_outer_corners_found_inward_is_not_read_as_a_turn():
     """Nodded down 14 degrees facing the camera, the right outer corner found 0.12 eye
-    distances inward and the left 0.05 (as on cap12_edit; the span ratio 0.85): without
-    the guard the solve reads a turn of 1.9 degrees, with it 0.05; the nod within a
-    degree of 14 (13.35: the corners' x held the head's scale too)."""
+    distances inward and the left 0.05 (as on cap12_edit; the span ratio 0.85 of the
+    neutral's): without the guard the solve reads a turn of 1.9 degrees, with it 0.5;
+    the nod within a degree of 14 (13.6: the corners' x held the head's scale too)."""
     uv = seen(0, 14)
     e = eye_px(uv)
     centre = 0.5 * (uv[R_OUT, 0] + uv[L_OUT, 0])
@@ -78,7 +78,7 @@ def test_a_nod_down_with_the_outer_corners_found_inward_is_not_read_as_a_turn():
         rel[guard] = relative(ht, uv)
     old, new = rel[None], rel[CORNER_GUARD]
     assert abs(old[0]) > 1.5, old
-    assert abs(new[0]) < 0.25 * abs(old[0]), (old, new)
+    assert abs(new[0]) < 0.35 * abs(old[0]), (old, new)
     assert abs(new[1] - 14) < 1.0, new
 
 
@@ -87,3 +87,16 @@ def test_a_real_turn_or_nod_with_the_corners_where_they_are_is_solved_as_before(
     a = head_tracker(seen(0, 0), GENERIC, (360, 288))
     b = head_tracker(seen(0, 0), GENERIC, (360, 288), corner_guard=None)
     assert np.allclose(relative(a, seen(*ypr)), relative(b, seen(*ypr)), atol=1e-9)
+
+
+def test_the_tracker_measures_the_span_against_its_neutrals_own_image():
+    """The nostrils, nearer the camera, are seen larger than the model's frontal points
+    say: the guard's reference is the neutral frame's image ratio, so the neutral and a
+    turn of it keep their whole weight, and the off switch has no guard at all."""
+    neutral = seen(0, 0)
+    ht = head_tracker(neutral, GENERIC, (360, 288))
+    for est in (ht.estimator, ht.motion_estimator):
+        assert est._guard.model_ratio == pytest.approx(span_ratio(neutral))
+        assert est._guard.share(neutral) == 1.0 and est._guard.share(seen(25, 0)) == 1.0
+    off = head_tracker(neutral, GENERIC, (360, 288), corner_guard=None)
+    assert off.estimator._guard is None and off.motion_estimator._guard is None

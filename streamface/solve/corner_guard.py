@@ -4,10 +4,10 @@
     w = guard.weights(points)                      # points (26, 2) pixels -> (R, 2) weights this frame
 
 A turn shortens the outer eye corners' span and the nostrils' alike (both across the
-face), so their ratio, over the model's, stays near 1 (1st percentile 0.92 on franck,
-0.93 on cap13_edit2). Under a nod down the corner finder's dark eye region shortens
-(`vision.eyes.find_eye`: the blob's end columns) and the corners come inward: on
-cap12_edit's frames 565-590, nodded down 12-15 degrees at a yaw of 1-2, the ratio is
+face), so their ratio, over the neutral frame's, stays near 1 (1st percentile 0.92 on
+franck, 0.93 on cap13_edit2). Under a nod down the corner finder's dark eye region
+shortens (`vision.eyes.find_eye`: the blob's end columns) and the corners come inward:
+on cap12_edit's frames 565-590, nodded down 12-15 degrees at a yaw of 1-2, the ratio is
 0.75-0.84 and the solve read the lost spread as a turn of 11-18 degrees (docs/pose.md,
 session 16). There the corners' x is counted less, their height as before.
 """
@@ -20,13 +20,15 @@ import numpy as np
 from streamface.points import POINT_INDEX
 
 #: (lo, hi) of the ratio (the outer corners' span over the nostrils', in the image, over
-#: the same in the model): at hi and above the corners' x weights as given, falling
-#: linearly to 0 at lo. On our pose replay of the stored points (docs/pose.md, session
-#: 16), cap12_edit's yaw r 0.897 -> 0.948; (0.75-0.82, 0.86-0.95) all within 0.003 of it.
-#: `PoseEstimator(corner_guard=None)`: off, the way before.
-CORNER_GUARD: tuple[float, float] = (0.80, 0.90)
-#: A guard's (lo, hi), or None: none.
-Guard = tuple[float, float] | None
+#: the same in the neutral frame, `HeadTracker`'s): at hi and above the corners' x weights
+#: as given, falling linearly to 0 at lo. On our pose replayed from a pipeline pass's
+#: points (docs/pose.md, session 16) against the observer's source, cap12_edit's yaw r
+#: 0.897 -> 0.948, cap13_edit2's and franck's within 0.001; (0.80-0.85, 0.90-0.95) within
+#: 0.01 of it. `PoseEstimator(corner_guard=None)`: off, the way before.
+CORNER_GUARD: tuple[float, float] = (0.82, 0.92)
+#: A guard's (lo, hi), or (lo, hi, the span ratio it is measured against: the neutral
+#: frame's in the image, `HeadTracker`'s; without it the model's), or None: none.
+Guard = tuple[float, ...] | None
 
 ENDS = tuple(POINT_INDEX[n] for n in ("eye_r_outer", "eye_l_outer", "nostril_r", "nostril_l"))
 
@@ -47,16 +49,18 @@ class CornerGuard:
     """Per frame, the pose solve's weights with the outer corners' x lowered (see module)."""
 
     def __init__(self, model: np.ndarray, use: np.ndarray, weight: np.ndarray,
-                 guard: tuple[float, float] = CORNER_GUARD):
+                 guard: tuple[float, ...] = CORNER_GUARD):
         """model (26, 3) (or (26, 2)) model units: the pose's model points; use (R,):
-        the solve's rows (point indices); weight (R, 2): their x, y weights. Raises
+        the solve's rows (point indices); weight (R, 2): their x, y weights; guard: (lo,
+        hi[, reference ratio]), see `Guard` (the model's ratio is 7-10% above the image's
+        on our clips: the nostrils, nearer the camera, are seen larger). Raises
         ValueError when an outer eye corner or a nostril is not among `use`."""
         if not all(i in use for i in ENDS):
             raise ValueError("the corner guard needs both outer eye corners and both nostrils")
         self.lo, self.hi = float(guard[0]), float(guard[1])
         if not self.lo < self.hi:
             raise ValueError(f"corner guard needs lo < hi, got {guard}")
-        self.model_ratio = span_ratio(np.asarray(model, float)[:, :2])
+        self.model_ratio = float(guard[2]) if len(guard) > 2 else span_ratio(np.asarray(model, float)[:, :2])
         self._rows = np.flatnonzero(np.isin(use, ENDS[:2]))
         self._weight = np.array(weight, float)
         self._base = self._weight[self._rows, 0].copy()

@@ -35,7 +35,7 @@ import numpy as np
 
 from streamface.points import POINT_INDEX
 from streamface.solve._pose_kernels import all_finite, found_rows, refine_pose
-from streamface.solve.corner_guard import CORNER_GUARD, Guard, guard_for
+from streamface.solve.corner_guard import CORNER_GUARD, Guard, guard_for, span_ratio
 from streamface.solve.eye_roll import EyeLineRoll
 from streamface.solve.unrotate import frontalise
 
@@ -320,7 +320,7 @@ class HeadTracker:
 
         self.camera = camera
         self._pose_depth = np.asarray(depth if pose_depth is None else pose_depth, float)
-        self._options = (nod_depth, corner_guard)                 # `PoseEstimator`'s
+        self._options = (nod_depth, corner_guard and (*corner_guard[:2], span_ratio(neutral_points)))  # the neutral's
         model = np.c_[normalize_points(neutral_points), depth]
         known = np.isfinite(model).all(axis=1)
         model[~known, :2] = 0.0
