@@ -96,7 +96,19 @@ def test_the_tracker_measures_the_span_against_its_neutrals_own_image():
     neutral = seen(0, 0)
     ht = head_tracker(neutral, GENERIC, (360, 288))
     for est in (ht.estimator, ht.motion_estimator):
-        assert est._guard.model_ratio == pytest.approx(span_ratio(neutral))
-        assert est._guard.share(neutral) == 1.0 and est._guard.share(seen(25, 0)) == 1.0
+        assert est.guard.model_ratio == pytest.approx(span_ratio(neutral))
+        assert est.guard.share(neutral) == 1.0 and est.guard.share(seen(25, 0)) == 1.0
     off = head_tracker(neutral, GENERIC, (360, 288), corner_guard=None)
-    assert off.estimator._guard is None and off.motion_estimator._guard is None
+    assert off.estimator.guard is None and off.motion_estimator.guard is None
+
+
+def test_the_solve_guards_the_drawn_pose_alone_unless_asked():
+    from streamface.solve.frame import FrameSolver
+
+    neutral = seen(0, 0)
+    drawn = FrameSolver(neutral, frame_size=(360, 288))
+    assert drawn.head.estimator.guard is None and drawn.head.motion_estimator.guard is not None
+    both = FrameSolver(neutral, frame_size=(360, 288), guard_solve=True)
+    assert both.head.estimator.guard is not None and both.head.motion_estimator.guard is not None
+    off = FrameSolver(neutral, frame_size=(360, 288), corner_guard=None, guard_solve=True)
+    assert off.head.estimator.guard is None and off.head.motion_estimator.guard is None

@@ -26,6 +26,13 @@ from streamface.points import POINT_INDEX
 #: 0.897 -> 0.948, cap13_edit2's and franck's within 0.001; (0.80-0.85, 0.90-0.95) within
 #: 0.01 of it. `PoseEstimator(corner_guard=None)`: off, the way before.
 CORNER_GUARD: tuple[float, float] = (0.82, 0.92)
+#: Whether the solve's own pose (what the expression is measured in) is guarded too, not
+#: only the drawn one (`FrameSolver(guard_solve=)`). On cap12-astronaut (docs/pose.md,
+#: session 16) guarded too, the solve's brows and width against the reference lose
+#: 0.006-0.011 and the drawn right brow 0.011 (0.750 -> 0.739), at the same drawn yaw;
+#: the drawn pose's alone: the solve as before, the right brow 0.750 (the left 0.790 ->
+#: 0.780 either way).
+GUARD_SOLVE = False
 #: A guard's (lo, hi), or (lo, hi, the span ratio it is measured against: the neutral
 #: frame's in the image, `HeadTracker`'s; without it the model's), or None: none.
 Guard = tuple[float, ...] | None

@@ -23,7 +23,7 @@ from streamface.points import PARTS, POINT_INDEX
 from streamface.solve.brow_pitch import BROW_PITCH_S, SteadyPitch
 from streamface.solve.head_size import SCALE, HeadSize
 from streamface.solve.normalize import R_OUTER, DegenerateFrame, mouth_model, normalize_points
-from streamface.solve.corner_guard import CORNER_GUARD, Guard
+from streamface.solve.corner_guard import CORNER_GUARD, GUARD_SOLVE, Guard
 from streamface.solve.pose import HeadPose, head_tracker
 from streamface.solve.unrotate import unrotate
 from streamface.solve.solvers import MuscleSolver, SolveResult
@@ -162,7 +162,8 @@ class FrameSolver:
                  expression_pose: tuple[str, ...] = EXPRESSION_POSE_POINTS, reach: str | None = None,
                  brow_nod_depth: float = BROW_NOD_DEPTH, lip_thickness: tuple[float, float] | None = None,
                  scale: str = SCALE, far_brow_nod_depth: float = FAR_BROW_NOD_DEPTH,
-                 brow_pitch_s: float = BROW_PITCH_S, corner_guard: Guard = CORNER_GUARD):
+                 brow_pitch_s: float = BROW_PITCH_S, corner_guard: Guard = CORNER_GUARD,
+                 guard_solve: bool = GUARD_SOLVE):
         """neutral_points (26, 2) image pixels of the subject's neutral face.
 
         frame_size (width, height) pixels: the frames' size, for the head pose (see
@@ -179,7 +180,8 @@ class FrameSolver:
         turn's sine (`FAR_BROW_NOD_DEPTH`; 0: none). brow_pitch_s: the brows un-rotated
         with the nod low-passed at this time constant, seconds (`brow_pitch.BROW_PITCH_S`;
         0: by the frame's own nod, the way before). corner_guard: the pose solve's outer eye
-        corners' x lowered as their spread shrinks (`solve.corner_guard`; None: never, as before).
+        corners' x lowered as their spread shrinks (`solve.corner_guard`; None: never, as before),
+        in the drawn pose's solve only unless guard_solve (`corner_guard.GUARD_SOLVE`).
         lip_thickness: the bounds of a lip's thickness over its neutral's (e.g. `LIP_THICKNESS`,
         `lips_within_thickness`); None (the default): the lips as found. scale: the unit each
         frame's points are normalised by (`head_size.SCALES`; "eyes": §4.3's outer eye corners
@@ -196,6 +198,8 @@ class FrameSolver:
         # the head pose needs the neutral where the camera saw it (its own pixels)
         pose_neutral = neutral_points if pose_neutral_points is None else pose_neutral_points
         self.head = head_tracker(pose_neutral, generic, frame_size, focal, corner_guard=corner_guard)
+        if self.head is not None and not guard_solve:      # the drawn pose's estimator alone
+            self.head.estimator.guard = None
         self.normalise = normalise if self.head is not None else "2d"
         self.size = HeadSize(pose_neutral, scale, self.head.neutral if self.head is not None else None)
         if self.normalise == "3d":

@@ -219,7 +219,7 @@ class PoseEstimator:
         self._weight = np.array(weight, float)
         self._obj = np.ascontiguousarray(np.array(obj, float))
         self._rest = self._obj.copy()             # the model's points before `set_offsets`
-        self._guard = guard_for(model, self.use, self._weight, corner_guard)
+        self.guard = guard_for(model, self.use, self._weight, corner_guard)
         # `estimate`'s rows of the points found (obj, img, weight), reused each frame
         self._rows = (np.empty_like(self._obj), np.empty((len(rows), 2)), np.empty_like(self._weight))
         self._K = camera.matrix()
@@ -255,7 +255,7 @@ class PoseEstimator:
     def estimate(self, points: np.ndarray) -> HeadPose | None:
         """The pose of points (26, 2) pixels, or None when fewer than 4 pose points
         are found or the solution is implausible (behind the camera, far off the points)."""
-        weight = self._weight if self._guard is None else self._guard.weights(points)
+        weight = self._weight if self.guard is None else self.guard.weights(points)
         k, found = found_rows(np.asarray(points, float), self.use, self._first, self._obj, weight, *self._rows)
         if found < 4:                                              # fewer than 4 points found
             self.reset()
