@@ -98,9 +98,9 @@ def add_options(ap) -> None:
                          "line's ends (streamface.target.CLOSED_LIP_CORNERS, line) or the lips' colour's "
                          "(colour: the way before)")
     ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
-                    help="load_target's eye_corners: where one of a photo's eye corners has slid down to its lower lid, "
-                         "raised to where its lids meet just inward of it (valley, streamface.target.EYE_CORNERS; "
-                         "vision.photo_eyes) or the extractor's blob ends (blob: the way before)")
+                    help="load_target's eye_corners: a photo's eye corners as the extractor's blob ends "
+                         "(blob, streamface.target.EYE_CORNERS) or, where one has slid down to its lower lid, "
+                         "raised to where its lids meet just inward of it (valley; vision.photo_eyes)")
     ap.add_argument("--jaw", choices=("on", "off"), default=None,
                     help="carry the skin under the mouth down with the lower lip (render.jaw_skin); default its JAW")
     ap.add_argument("--jaw-options", default=None, help="JawSkin keywords as JSON, e.g. '{\"share\": 0.4}'")

@@ -94,7 +94,7 @@ def main(argv=None) -> int:
                     help="the eyeballs as the photo shows them, however wide the lids open (render.eye_stretch)")
     ap.add_argument("--reuse", action="store_true", help="re-observe videos already in --work")
     ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
-                    help="load_target's eye_corners (streamface.target.EYE_CORNERS, valley: vision.photo_eyes; blob: the way before)")
+                    help="load_target's eye_corners (streamface.target.EYE_CORNERS, blob; valley: vision.photo_eyes)")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"lid_curve: no shared data at {D.DATA}", file=sys.stderr)

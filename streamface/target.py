@@ -85,8 +85,8 @@ def target_from_image(bgr: np.ndarray, name: str = "photo", points: np.ndarray |
     (`CLOSED_CORNERS`; None: `CLOSED_LIP_CORNERS`; "colour": the way before); upper_teeth_hold:
     `teeth_bands`' upper_hold (None: `UPPER_TEETH_HOLD`; 0: the upper teeth rise with the upper
     lip, the way before); eye_corners: where the eye corners' heights are taken from
-    (`EYE_CORNER_WAYS`; None: `EYE_CORNERS`, "valley": raised to where the photo's lids meet,
-    `vision.photo_eyes`; "blob": the extractor's, the way before)."""
+    (`EYE_CORNER_WAYS`; None: `EYE_CORNERS`, "blob", the extractor's; "valley": raised to where
+    the photo's lids meet, `vision.photo_eyes`)."""
     eye_corners = EYE_CORNERS if eye_corners is None else eye_corners
     if eye_corners not in EYE_CORNER_WAYS:
         raise ValueError(f"eye_corners must be one of {', '.join(EYE_CORNER_WAYS)}, got {eye_corners!r}")
@@ -293,7 +293,7 @@ def load_target(path: str | Path, zones: str = "shared", mouth: str = "teeth",
     eye_corners : str or None
         Where the eye corners' heights are taken from, one of `EYE_CORNER_WAYS` ("valley": a
         corner slid down to its lower lid raised to where the photo's lids meet just inward of
-        it, `vision.photo_eyes`; "blob": the extractor's; None: `EYE_CORNERS`, valley).
+        it, `vision.photo_eyes`; "blob": the extractor's; None: `EYE_CORNERS`, blob).
 
     Returns
     -------

@@ -24,11 +24,10 @@ CLOSED_CORNERS = ("line", "colour")
 #: extractor's (the ends of the eye's dark blob in the finders' patch: obama.jpg's 2.5-5.0 px
 #: below MediaPipe's); "valley", a corner that has slid down to its lower lid raised to where
 #: the photo's lids meet just inward of it, at the photo's own resolution (`vision.photo_eyes`:
-#: obama's within 0.6 px of MediaPipe's), the default: the observer reads cap13 -> obama's
-#: eyes r 0.743 / 0.775 -> 0.772 / 0.757 (both over issue 12's 0.75), its brows 0.826 / 0.729
-#: -> 0.834 / 0.786, franck-self's brows 0.743 / 0.599 -> 0.731 / 0.588 (docs/extraction.md,
-#: "The photo target's eye corners", session 16).
-EYE_CORNERS = "valley"
+#: obama's within 0.6 px of MediaPipe's). Off: the observer reads cap13 -> obama's right eye
+#: better (r 0.743 -> 0.772) and its left worse (0.775 -> 0.757), franck-self's brows
+#: 0.01 worse (docs/extraction.md, "The photo target's eye corners", session 16).
+EYE_CORNERS = "blob"
 EYE_CORNER_WAYS = ("valley", "blob")
 
 

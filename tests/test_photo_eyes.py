@@ -94,9 +94,9 @@ def test_obamas_corners_sit_where_mediapipe_finds_his_canthi():
 
 @needs_data
 def test_load_target_takes_either_way():
-    assert EYE_CORNERS == "valley"            # on by default (docs/extraction.md, session 16)
+    assert EYE_CORNERS == "blob"              # off by default (docs/extraction.md, session 16)
     photo = D.DATA / "photos" / "obama.jpg"
-    a, b = load_target(photo, eye_corners="blob"), load_target(photo)
+    a, b = load_target(photo), load_target(photo, eye_corners="valley")
     lid = a.model.rows["lid_upper_r"]
     # the fitted right inner corner (the upper lid row's end nearer the nose, larger image x)
     # higher in the photo by the valley
