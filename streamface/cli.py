@@ -271,11 +271,15 @@ def _run_bench(args) -> int:
     finally:
         DECODING.enabled = enabled                    # (the gate is the process's: as it was for what follows)
     print(format_report(r))
+    if args.json:
+        print(f"wrote {args.json}")
+    if r["interrupted"]:
+        print(f"streamface: interrupted after {r['frames']} measured frames (after {args.warmup} warm-up); "
+              f"the figures are over those", file=sys.stderr)
+        return 130
     if r["frames"] < args.frames and not args.realtime:        # (paced, frames are dropped, not run out)
         print(f"streamface: warning: {args.source} ran out after {r['frames']} measured frames of the "
               f"{args.frames} asked for (after {args.warmup} warm-up); the figures are over those", file=sys.stderr)
-    if args.json:
-        print(f"wrote {args.json}")
     return 0
 
 

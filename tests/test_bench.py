@@ -72,3 +72,49 @@ def test_compare_takes_the_zone_variant():
     assert parse_compare("zones=overlap") == ("zones", "overlap")
     with pytest.raises(StreamfaceError, match="zones=shared\\|exclusive\\|overlap"):
         parse_compare("zones=sideways")
+
+
+def test_bench_json_into_a_missing_folder_is_refused_before_the_run(tmp_path, clip):
+    res = run_cli("bench", str(clip), "--frames", "10", "--json", str(tmp_path / "nodir" / "b.json"))
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert "folder" in res.stderr and "does not exist" in res.stderr and "extract" not in res.stdout
+    res = run_cli("bench", str(clip), "--frames", "10", "--json", str(tmp_path))
+    assert res.returncode == 2 and "is a folder" in res.stderr
+
+
+class _CtrlCAfter:
+    """StopOnSigint stand-in: Ctrl-C "pressed" once the loop has asked `reads` times."""
+    reads = 45
+
+    def __init__(self):
+        self.n = 0
+
+    @property
+    def requested(self):
+        self.n += 1
+        return self.n > self.reads
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return None
+
+
+def test_bench_interrupted_reports_the_frames_measured_and_exits_130(tmp_path, clip, monkeypatch, capsys):
+    import streamface.pipeline.loop as loop
+    from streamface.cli import main
+
+    monkeypatch.setattr(loop, "StopOnSigint", _CtrlCAfter)
+    out = tmp_path / "b.json"
+    assert main(["bench", str(clip), "--frames", "80", "--warmup", "20", "--json", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted after 25 measured frames" in err and "ran out" not in err
+    report = json.loads(out.read_text())
+    assert report["interrupted"] and report["frames"] == 25
+    _CtrlCAfter.reads = 10                                   # within the warm-up: nothing measured
+    try:
+        assert main(["bench", str(clip), "--frames", "80", "--warmup", "20"]) == 130
+    finally:
+        _CtrlCAfter.reads = 45
+    assert "streamface: interrupted" in capsys.readouterr().err

@@ -186,3 +186,12 @@ def test_plot_command(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "radar at frames 30-50" in res.stdout
     assert cv2.imread(str(tmp_path / "rec.png")).shape == (750, 1400, 3)
+
+
+@pytest.mark.parametrize("vmc", ["127.0.0.1:abc", "no.such.host.invalid:39539"])
+def test_a_bad_vmc_address_leaves_an_existing_recording_as_it_was(tmp_path, vmc):
+    rec = tmp_path / "keep.csv"
+    rec.write_text("an earlier run's recording\n")
+    res = run_cli("retarget", CLIP, "--out", "null", "--params-out", rec, "--vmc", vmc)
+    assert res.returncode == 2 and "--vmc" in res.stderr and "Traceback" not in res.stderr
+    assert rec.read_text() == "an earlier run's recording\n"

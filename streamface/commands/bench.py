@@ -111,8 +111,10 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     dict
         source, frames, warmup, realtime, machine, versions, startup (ms figures),
         stages ({stage: {p50_ms, p95_ms, p99_ms, max_ms, mean_ms, count}}),
-        throughput_fps, and latency / compare when asked for.
+        throughput_fps, interrupted (Ctrl-C ended the run: the figures are over the frames
+        before it), and latency / compare when asked for.
     """
+    check_json_out(json_out)
     t_start = time.perf_counter()
     defaults = {"pose": "on" if pose else "off", "pose_normalise": pose_normalise, "pose_points": pose_points,
                 "neutral_frame": neutral_frame, "rest_gate": "on" if rest_gate else "off"}
@@ -134,20 +136,36 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
             file_arrivals(src, ahead=READ_AHEAD if read_ahead is None else read_ahead)
         loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
                         max_frames=warmup + frames, warmup_frames=warmup)
+    if loop.interrupted and loop.frames <= warmup:
+        raise KeyboardInterrupt                          # (nothing measured yet: "interrupted", 130)
     if loop.frames <= warmup:
         got = f"delivered {loop.frames} frames in real time (the others were dropped)" if realtime \
             else f"has {loop.frames} frames"
         raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
     _first_frames(startup, warm, loop, t_start)
     report = {"source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
-              "machine": machine_info(gl), "versions": versions(), "startup": startup,
-              "stages": configs["A"].timings.summary()}
+              "interrupted": loop.interrupted, "machine": machine_info(gl), "versions": versions(),
+              "startup": startup, "stages": configs["A"].timings.summary()}
     _add_rates(report, loop.latencies_s, live.dropped if live is not None else None)
     if "B" in configs:
         _add_comparison(report, compare, configs["B"].timings.summary())
     if json_out is not None:
-        Path(json_out).write_text(json.dumps(report, indent=2))
+        try:
+            Path(json_out).write_text(json.dumps(report, indent=2))
+        except OSError as e:
+            raise StreamfaceError(f"cannot write {json_out}: {e.strerror or e}") from None
     return report
+
+
+def check_json_out(json_out: Path | None) -> None:
+    """StreamfaceError before the run if the report could not be written at `json_out`."""
+    if json_out is None:
+        return
+    path = Path(json_out)
+    if path.is_dir():
+        raise StreamfaceError(f"cannot write {path}: it is a folder; name the report's file, e.g. {path / 'bench.json'}")
+    if not path.parent.is_dir():
+        raise StreamfaceError(f"cannot write {path}: folder {path.parent} does not exist")
 
 
 def _set_up(target_photo, compare, size, msaa, solver, warmup, realtime, defaults):

@@ -69,8 +69,8 @@ def run_live(source: str, target_photo: Path | None = None, *, target_video: Pat
                     pose_points=pose_points, neutral_frame=neutral_frame, rest_gate=rest_gate)
     view = LiveView(rt, renderer.render(P.zeros()).copy(), win, live)
     try:
-        with ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder, \
-                VmcSender(vmc) if vmc else nullcontext() as view.sender:
+        with VmcSender(vmc) if vmc else nullcontext() as view.sender, \
+                ParamsRecorder(params_out) if params_out else nullcontext() as view.recorder:
             report = run_loop(live_arrivals(live), [Lane(rt, view)], max_seconds=max_seconds, warmup_s=warmup_s,
                               flush=params_out is not None)
     finally:
