@@ -136,12 +136,7 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
             file_arrivals(src, ahead=READ_AHEAD if read_ahead is None else read_ahead)
         loop = run_loop(arrivals, [Lane(rt, slow_sink) for rt in configs.values()],
                         max_frames=warmup + frames, warmup_frames=warmup)
-    if loop.interrupted and loop.frames <= warmup:
-        raise KeyboardInterrupt                          # (nothing measured yet: "interrupted", 130)
-    if loop.frames <= warmup:
-        got = f"delivered {loop.frames} frames in real time (the others were dropped)" if realtime \
-            else f"has {loop.frames} frames"
-        raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
+    _check_measured(loop, warmup, source, realtime)
     _first_frames(startup, warm, loop, t_start)
     report = {"source": str(source), "frames": loop.frames - warmup, "warmup": warmup, "realtime": realtime,
               "interrupted": loop.interrupted, "machine": machine_info(gl), "versions": versions(),
@@ -150,11 +145,27 @@ def run_bench(source: str, target_photo: Path | None = None, frames: int = 300, 
     if "B" in configs:
         _add_comparison(report, compare, configs["B"].timings.summary())
     if json_out is not None:
-        try:
-            Path(json_out).write_text(json.dumps(report, indent=2))
-        except OSError as e:
-            raise StreamfaceError(f"cannot write {json_out}: {e.strerror or e}") from None
+        _write_json(json_out, report)
     return report
+
+
+def _check_measured(loop, warmup: int, source, realtime: bool) -> None:
+    """KeyboardInterrupt if Ctrl-C came before any frame was measured; StreamfaceError if the
+    source ran out (or, paced, dropped all) before the warm-up was over."""
+    if loop.interrupted and loop.frames <= warmup:
+        raise KeyboardInterrupt                          # ("interrupted", 130)
+    if loop.frames <= warmup:
+        got = f"delivered {loop.frames} frames in real time (the others were dropped)" if realtime \
+            else f"has {loop.frames} frames"
+        raise StreamfaceError(f"{source} {got}, not more than the {warmup} warm-up frames")
+
+
+def _write_json(json_out: Path, report: dict) -> None:
+    """The report as JSON at `json_out` (StreamfaceError if it cannot be written)."""
+    try:
+        Path(json_out).write_text(json.dumps(report, indent=2))
+    except OSError as e:
+        raise StreamfaceError(f"cannot write {json_out}: {e.strerror or e}") from None
 
 
 def check_json_out(json_out: Path | None) -> None:

@@ -84,11 +84,9 @@ def run_retarget(source: str, out: str | Path, target_photo: Path | None = None,
     neutral_pts = points_of_image(neutral) if neutral is not None else None
     camera = source.isdigit()
     calibration_s = first_window_s(calibration_s, camera, fixed_neutral)
-    # (the VMC address first: a bad one must not have emptied an existing recording)
     with (VmcSender(vmc) if vmc else nullcontext()) as sender, open_source(source, fps) as src, \
-            open_sink(out, src.fps) as sink, \
-            (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
-            Progress(src.n_frames, "retarget", enabled=progress) as bar:
+            open_sink(out, src.fps) as sink, (ParamsRecorder(params_out) if params_out else nullcontext()) as recorder, \
+            Progress(src.n_frames, "retarget", enabled=progress) as bar:     # (VMC first: a bad address empties nothing)
         rt = Retargeter(renderer, method, smoothing, neutral_pts, max(1, round(calibration_s * src.fps)),
                         gain, side_by_side, adaptive_neutral=not fixed_neutral, pose=pose,
                         pose_normalise=pose_normalise, pose_points=pose_points, neutral_frame=neutral_frame,
