@@ -59,7 +59,7 @@ def _add_file_commands(sub, drive, tracked) -> None:
                                     "frames sorted by name, or a camera index) and write the 26 named "
                                     "feature points and both eye aspect ratios of every frame to a CSV.")
     ex.add_argument("--out", type=Path, required=True, help="points CSV to write")
-    ex.add_argument("--overlay", type=Path, help="also write the frames with the points drawn (.mp4)")
+    ex.add_argument("--overlay", type=Path, help="also write the frames with the points drawn (a video file: .mp4, .webm, ...)")
     ex.add_argument("--max-frames", type=positive_int, help="stop after this many frames")
     ex.set_defaults(run=_run_extract)
 
