@@ -45,7 +45,7 @@ PUBLISHED = {
     "brow_pitch_s": 0.0, "no_corner_guard": True,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
     "head_depth": "real", "no_lid_depth": False, "no_jaw_outline": False, "jaw_smooth": False,
-    "corner_fall": 0.0, "head_tip": 0.0, "skirt_bend": False, "scale": _PUB_RT["scale"],
+    "corner_fall": 0.0, "head_tip": 0.0, "lip_options": None, "skirt_bend": False, "scale": _PUB_RT["scale"],
 }
 
 
@@ -170,6 +170,10 @@ def add_render_options(ap) -> None:
                     help="photo targets' skin around the mouth as the muscles move it (render.mouth_skin)")
     ap.add_argument("--no-lip-smooth", action="store_true",
                     help="photo targets' lip rows rising and falling as the muscles move them (render.lip_smooth)")
+    ap.add_argument("--lip-options", default=None, metavar="JSON",
+                    help="photo targets' lip layers (TargetRenderer's lip_options): {\"down\": 1} the outer lip rows "
+                         "carried down with a falling corner whole, the way before (render.lip_carry.CARRY_DOWN, 0.5), "
+                         "{\"vertical\": false} across only, {\"passes\": N} render.lip_smooth's passes")
     ap.add_argument("--head-depth", choices=("real", "real-mouth", "real-generic", "relief"), default="real",
                     help="photo targets drawn at a real head's depth (read across the photo's face, or the "
                          "generic's: the way before), or their model's tripled (render.head_depth)")
@@ -212,7 +216,8 @@ def render_options(args) -> dict:
               "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
               "corner_fall": args.corner_fall, "head_tip": args.head_tip, "skirt_bend": args.skirt_bend,
               "jaw": args.jaw == "on" if args.jaw else None,
-              "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None}
+              "jaw_options": json.loads(args.jaw_options) if args.jaw_options else None,
+              "lip_options": json.loads(args.lip_options) if args.lip_options else None}
     return {**chosen, **PUB.renderer_options()} if args.published else chosen
 
 

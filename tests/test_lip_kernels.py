@@ -16,6 +16,8 @@ def model():
 
 
 @pytest.mark.parametrize("make", [lambda m: LipCarry(m), lambda m: LipCarry(m, vertical=False),
+                                  lambda m: LipCarry(m, down=0.0), lambda m: LipCarry(m, down=0.5),
+                                  lambda m: LipCarry(m, down=1.0),
                                   lambda m: MouthSkin(m), lambda m: MouthSkin(m, vertical=True)])
 def test_the_kernel_carries_as_the_numpy_expressions(model, make):
     carry = make(model)

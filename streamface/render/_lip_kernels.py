@@ -11,14 +11,17 @@ from numba import njit
 
 @njit(cache=True)
 def carry_corners(deformed, vertices, rest_carried, s, weights, toward_r, toward_l, corner_r, corner_l,
-                  rest_r, rest_l, vertical, moved):
+                  rest_r, rest_l, vertical, down, moved):
     """Move the carried vertices (K,) of deformed (N, 3) in place: rest_carried (K, 2)
     their rest, s (K,) their place across the mouth, weights, toward_r, toward_l (K,)
     their shares; corner_r, corner_l the corners' vertex indices, rest_r, rest_l (2,)
-    their rest; vertical: move y too (else x only); moved (K, 2) a scratch buffer (all
+    their rest; vertical: move y too (else x only); down: the share of a falling corner's
+    drop (y < 0) carried, a rising corner's rise carried whole; moved (K, 2) a scratch buffer (all
     are computed before any is written, as NumPy's gather then scatter)."""
     dr0, dr1 = deformed[corner_r, 0] - rest_r[0], deformed[corner_r, 1] - rest_r[1]
     dl0, dl1 = deformed[corner_l, 0] - rest_l[0], deformed[corner_l, 1] - rest_l[1]
+    dr1 = dr1 if dr1 >= 0.0 else down * dr1
+    dl1 = dl1 if dl1 >= 0.0 else down * dl1
     for k in range(vertices.shape[0]):
         across = ((1.0 - s[k]) * dr0 + s[k] * dl0) * weights[k]
         up = toward_r[k] * dr1 + toward_l[k] * dl1

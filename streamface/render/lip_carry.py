@@ -12,7 +12,8 @@ at the right corner, the left one's at the left); up and down, each corner's own
 falling off linearly to nothing at the mouth's middle, as `render.cavity` moves the
 cavity. Per axis a vertex keeps its own motion where that goes further the same way
 (a lower lip dropping as the mouth opens), and adds the corners' where the two
-disagree. The model's feature points (the corners and the lips' middle) are not
+disagree. A falling corner carries the rows down by `CARRY_DOWN` of its drop only (a
+rising one by all of its rise). The model's feature points (the corners and the lips' middle) are not
 moved, only how the lips between them are drawn: with it, the observer read 0.58-0.72
 of the model's width change on the astronaut, 0.35-0.59 on franck's photo.
 
@@ -31,6 +32,11 @@ from streamface.points import POINT_INDEX
 CARRIED_ROWS = ("lip_upper_mid", "lip_upper_outer", "lip_lower_mid", "lip_lower_outer")
 #: Whether the rows follow the corners up and down too by default (see the module's docstring).
 CARRY_VERTICAL = True
+#: The share of a falling corner's drop the rows are carried down by (a rising corner's rise
+#: they follow whole; 1: the way before). Carried down whole, the upper lip's ends follow a
+#: corner the depressors and the opening pull down, and MediaPipe reads the corners lower than
+#: the model's (docs/fidelity.md, session 16, "The drawn opening's corners").
+CARRY_DOWN = 0.5
 
 
 class CornerCarry:
@@ -57,6 +63,7 @@ class CornerCarry:
             raise ValueError(f"the model's mouth corners coincide: no {what} to carry")
         self.vertices = np.zeros(0, np.int64)
         self.weights = np.zeros(0)
+        self.down = 1.0                    # the share of a falling corner's drop carried up and down
 
     def along(self, xy: np.ndarray) -> np.ndarray:
         """Where points (K, 2) lie across the mouth: 0 at the right corner, 1 at the left (clipped)."""
@@ -79,6 +86,7 @@ class CornerCarry:
         `deformed` (N, 3) give them, model units."""
         dr = deformed[self._corners[0], :2] - self._rest[self._corners[0]]
         dl = deformed[self._corners[1], :2] - self._rest[self._corners[1]]
+        dr[1], dl[1] = (d if d >= 0.0 else self.down * d for d in (dr[1], dl[1]))
         across = ((1.0 - self._s) * dr[0] + self._s * dl[0]) * self.weights
         return self._rest_carried, np.column_stack((across, self._toward_r * dr[1] + self._toward_l * dl[1]))
 
@@ -89,7 +97,7 @@ class CornerCarry:
             return self.apply_reference(deformed)
         (r, l), rest = self._corners, self._rest
         carry_corners(deformed, self._vertices, self._rest_carried, self._s, self.weights, self._toward_r,
-                      self._toward_l, r, l, rest[r], rest[l], bool(self.vertical), self._moved)
+                      self._toward_l, r, l, rest[r], rest[l], bool(self.vertical), float(self.down), self._moved)
         return deformed
 
     def apply_reference(self, deformed: np.ndarray) -> np.ndarray:
@@ -111,11 +119,15 @@ class LipCarry(CornerCarry):
     vertical : bool
         Carry the rows up and down with the corners too (`CARRY_VERTICAL`); False:
         across only.
+    down : float or None
+        With vertical, the share of a falling corner's drop the rows follow (a rising
+        corner's rise they follow whole); None: `CARRY_DOWN`.
     """
 
-    def __init__(self, model: FaceModel, vertical: bool | None = None):
+    def __init__(self, model: FaceModel, vertical: bool | None = None, down: float | None = None):
         super().__init__(model, "lips")
         self.vertical = CARRY_VERTICAL if vertical is None else bool(vertical)
+        self.down = CARRY_DOWN if down is None else float(down)
         idx = np.unique(np.concatenate([np.asarray(model.rows[n])[1:-1] for n in CARRIED_ROWS]))
         self.carry(idx[~np.isin(idx, model.feature_points)])            # the feature points stay
 

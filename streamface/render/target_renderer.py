@@ -64,6 +64,9 @@ class TargetRenderer:
         A photo target's lip rows are drawn with their rising and falling smoothed along
         each lip, so an opening tapers into the corners (`render.lip_smooth`); False: as
         the muscles and `lip_carry` move them, as before.
+    lip_options : dict or None
+        "vertical", "down": `render.lip_carry.LipCarry`'s (None: `lip_carry.CARRY_VERTICAL`,
+        `CARRY_DOWN`); the rest, keyword arguments of `render.lip_smooth.LipSmooth` (passes).
     mouth_skin : bool
         A photo target's skin around the mouth is drawn carried with the mouth's corners
         (`render.mouth_skin`); False: as the muscles alone move it, as before.
@@ -125,7 +128,7 @@ class TargetRenderer:
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
                  corner_fall: float | None = None, shut_fade_from: float | None = None,
-                 head_tip: float | None = None, skirt_bend: bool = False):
+                 head_tip: float | None = None, skirt_bend: bool = False, lip_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
         w, h = self.output_size(size, target, framing)
@@ -156,8 +159,9 @@ class TargetRenderer:
         self.cavity = FollowingCavity(model) if follow else None
         self.teeth = target.teeth if target is not None else None
         self._teeth_verts = self.teeth.part.vertices.copy() if self.teeth is not None else None
-        self.lip_carry = LipCarry(model) if target is not None and lip_carry else None
-        self.lip_smooth = LipSmooth(model) if target is not None and lip_smooth else None
+        lip_options = dict(lip_options or {})
+        self.lip_carry = LipCarry(model, lip_options.pop("vertical", None), lip_options.pop("down", None)) if target is not None and lip_carry else None
+        self.lip_smooth = LipSmooth(model, **lip_options) if target is not None and lip_smooth else None
         self.mouth_skin = MouthSkin(model) if target is not None and mouth_skin else None
         jaw = jaw_skin.JAW if jaw is None else bool(jaw)
         self.jaw = jaw_skin.JawSkin(model, **(jaw_options or {})) if target is not None and jaw else None
