@@ -33,7 +33,7 @@ PUBLISHED = {
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
-    "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False,   # PUB.EXTRACTOR passed whole
+    "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False, "lash_trace": False,   # PUB.EXTRACTOR passed whole
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
     "no_closed_valley": False, "open_colour": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
@@ -123,6 +123,9 @@ def add_extractor_options(ap) -> None:
                     help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
     ap.add_argument("--no-hair-strands", action="store_true",
                     help="an eye blob joined by hair ends at the strand (Extractor(hair_strands=False)), as before")
+    ap.add_argument("--lash-trace", action="store_true",
+                    help="an eye blob taken after one joined to the brow ends on along the lash line "
+                         "(Extractor(lash_trace=True); off: at its own end, the default)")
     ap.add_argument("--no-open-corners", action="store_true",
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
     ap.add_argument("--no-closed-valley", action="store_true",
@@ -150,6 +153,8 @@ def extractor_keywords(args) -> dict:
         kw["hair_strands"] = False
     if args.open_colour:
         kw["open_colour"] = True
+    if args.lash_trace:
+        kw["lash_trace"] = True
     return kw
 
 

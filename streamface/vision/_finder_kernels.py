@@ -206,3 +206,35 @@ def colour_walk(red, row0, row1, col, step, inside, skin0, skin1, share, reach, 
     if 0 <= nx < w and sm[c] > level >= sm[nx]:
         frac = 0.5 + (sm[c] - level) / (sm[c] - sm[nx])
     return c + 0.5 + step * (frac - 0.5)
+
+
+@njit(cache=True)
+def trace_end(labels, k, col, row, step, reach, thin):
+    """An eye blob's end traced on along a thin dark line: from (col, row) window pixels,
+    column by column in direction step (+-1), at most reach columns, onto the next column's
+    pixels of label k within 1.5 rows of the last row (the new row their mean), until that
+    column has none or its run of k rows through them is longer than thin rows (a shadow,
+    not a lash line; thin <= 0: no limit). labels (H, W) int32. Returns (col, row)."""
+    h, w = labels.shape
+    for _ in range(reach):
+        c2 = col + step
+        if c2 < 0 or c2 >= w:
+            break
+        s, n, a, b = 0.0, 0, -1, -1
+        for i in range(h):
+            if labels[i, c2] == k and abs(i - row) <= 1.5:
+                s += i
+                n += 1
+                if a < 0:
+                    a = i
+                b = i
+        if n == 0:
+            break
+        while a > 0 and labels[a - 1, c2] == k:
+            a -= 1
+        while b < h - 1 and labels[b + 1, c2] == k:
+            b += 1
+        if thin > 0 and b - a + 1 > thin:
+            break
+        col, row = c2, s / n
+    return col, row

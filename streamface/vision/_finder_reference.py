@@ -88,3 +88,25 @@ def colour_walk(red, row0, row1, col, step, inside, skin0, skin1, share, reach, 
     if 0 <= c + step < w and prof[c] > level >= prof[c + step]:
         frac = 0.5 + (prof[c] - level) / (prof[c] - prof[c + step])
     return c + 0.5 + step * (frac - 0.5)
+
+
+def trace_end(labels, k, col, row, step, reach, thin):
+    h, w = labels.shape
+    for _ in range(reach):
+        c2 = col + step
+        if not 0 <= c2 < w:
+            break
+        rows = np.flatnonzero(labels[:, c2] == k)
+        near = rows[np.abs(rows - row) <= 1.5]
+        if near.size == 0:
+            break
+        a, b = int(near[0]), int(near[-1])
+        held = set(rows.tolist())
+        while a - 1 in held:
+            a -= 1
+        while b + 1 in held:
+            b += 1
+        if thin > 0 and b - a + 1 > thin:
+            break
+        col, row = c2, float(near.mean())
+    return col, row

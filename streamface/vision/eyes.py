@@ -28,9 +28,10 @@ from streamface.vision import _finder_kernels as FK
 from streamface.vision import _kernels as K
 from streamface.vision._eye_kernels import eye_opening
 from streamface.vision._morphology_kernels import max_of_openings
-from streamface.vision._track_kernels import eye_blob, place_eye_lids
+from streamface.vision._track_kernels import place_eye_lids
 from streamface.vision.eye_hair import HAIR_STRANDS, hair_end
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
+from streamface.vision.eye_trace import EYE_MAX_WIDTH, EYE_PTILES, LASH_TRACE, _eye_blob, eye_blob_ends  # noqa: F401
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.eye_openness import BAND_FLOOR, BLEND, MAX_OPENNESS, SHAPE_MARGIN, measures, openness  # noqa: F401
 from streamface.vision.lid_gate import OFFSET_HOLD, REGISTER_BELOW, REGISTER_EVERY, LidGate
@@ -42,8 +43,6 @@ from streamface.vision.shape import MEAN_SHAPE, Similarity
 
 # The blob finder's constants (fractions and model units), chosen on
 # benchmarks/accuracy_extract.py over the shared clips.
-EYE_PTILES = (0.20, 0.14, 0.10, 0.07, 0.27)  # p-tile fractions tried for the eye, in order
-EYE_MAX_WIDTH = 0.40                      # wider dark blobs have spilled into the lids' skin
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
 EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
@@ -55,17 +54,14 @@ def eye_names(side: str) -> list[str]:
     return [f"eye_{side}_{s}" for s in EAR_SLOTS]
 
 
-def _eye_blob(sub, p, cx, cy, labels):
-    """The eye's dark component at p-tile fraction p near (cx, cy) window pixels:
-    (label, stats), label -1 when there is none."""
-    return eye_blob(sub, p, cx, cy, 0.12 * S, 0.08 * S, 0.12 * S, labels)      # the three kernels in one call
-
-
-def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bool = HAIR_STRANDS):
+def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bool = HAIR_STRANDS,
+             trace: bool = LASH_TRACE):
     """The six EAR points of one eye: corners from the extent of the dark eye region
     (p-tile threshold and labelling), lids from the lash line and the dark run
     through the iris, less the lash line's thickness. hair: a strand of hair joined to
     the blob at the temple ends it at the lids' loop (`hair_end`); False: at the strand.
+    trace: a blob taken after a wider one was refused has its outer end traced on along
+    the wider one's thin line (`eye_trace`; False: its own end, the earlier way).
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
@@ -81,20 +77,10 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bo
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf
-    labels = np.empty(sub.shape, np.int32)
-    for p in EYE_PTILES:
-        k, stats = _eye_blob(sub, p, mu - c0, mv - r0, labels)
-        if k < 0:
-            continue
-        left, top, width, height, area = stats[k]
-        if width < 0.15 * S:
-            continue                  # too little: try a larger fraction
-        if width > EYE_MAX_WIDTH * S or area < 0.004 * S * S:
-            continue                  # spilled into the skin: try a darker fraction
-        break
-    else:
+    found = eye_blob_ends(sub, mu - c0, mv - r0, side, trace)
+    if found is None:
         return out, conf
-    ul, ur, row_l, row_r = FK.column_ends(labels, k)       # the blob's end columns, their mean rows
+    labels, k, (ul, ur, row_l, row_r) = found
     pl, pr = (ul + c0 + 0.5, row_l + r0), (ur + c0 + (0.5 if ur == ul else -0.5), row_r + r0)
     # a blob cut by the window's temple-side edge (hair or the socket's shadow) has no outer corner there
     span = mean[3] - mean[0]                           # expected outer -> inner corner
