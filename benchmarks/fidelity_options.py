@@ -33,7 +33,7 @@ PUBLISHED = {
     "mouth": PUB.OPTIONS["mouth"], "no_shut_eyes": PUB.OPTIONS["lids"] == "stretched",
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
-    "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False, "lash_trace": False,   # PUB.EXTRACTOR passed whole
+    "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False, "lash_trace": False, "eye_below_brow": False,   # PUB.EXTRACTOR passed whole
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
     "no_closed_valley": False, "open_colour": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
@@ -126,6 +126,9 @@ def add_extractor_options(ap) -> None:
     ap.add_argument("--lash-trace", action="store_true",
                     help="an eye blob taken after one joined to the brow ends on along the lash line "
                          "(Extractor(lash_trace=True); off: at its own end, the default)")
+    ap.add_argument("--eye-below-brow", action="store_true",
+                    help="each eye's window starts below its brow found first (Extractor(eye_below_brow=True); "
+                         "off: 0.15 eye distances above the eye's line, the default)")
     ap.add_argument("--no-open-corners", action="store_true",
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
     ap.add_argument("--no-closed-valley", action="store_true",
@@ -155,6 +158,8 @@ def extractor_keywords(args) -> dict:
         kw["open_colour"] = True
     if args.lash_trace:
         kw["lash_trace"] = True
+    if args.eye_below_brow:
+        kw["eye_below_brow"] = True
     return kw
 
 

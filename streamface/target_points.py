@@ -48,7 +48,8 @@ def photo_points(img: np.ndarray, name: str = "photo", points: np.ndarray | None
         options = dict(smooth=False, fringe_brows=False, parted_corners="wedge", upper_lip="colour",
                        teeth_opening=False, subpixel_lips=False, line_inside=False, line_follow=False,
                        line_local_end=False, open_corner_gain=None, settle_acquisition=False,
-                       closed_valley=None, open_colour=False, lash_trace=False)
+                       closed_valley=None, open_colour=False, lash_trace=False,
+                       eye_below_brow=False)
         fp = Extractor(mouth_corners="colour", **options).process(img)
         if not fp.found:
             raise StreamfaceError(f"no face found in the target {name}")

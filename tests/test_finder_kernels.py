@@ -119,3 +119,23 @@ def test_interp2_is_numpys_interp(x, a, b, y0, y1):
         want = float(np.interp(x_, xs, [y0, y1]))
         got = interp2(x_, xs, [y0, y1])
         assert (got == want and np.signbit(got) == np.signbit(want)) or (np.isnan(got) and np.isnan(want)), (x_, xs, y0, y1)
+
+
+@settings(max_examples=150, deadline=None)
+@given(label_images, st.integers(0, 3), st.integers(0, 24), st.floats(0, 24), st.sampled_from([-1, 1]),
+       st.integers(0, 12), st.sampled_from([0.0, 2.0, 4.8]))
+def test_trace_end_matches(labels, k, col, row, step, reach, thin):
+    col = min(col, labels.shape[1] - 1)
+    got = FK.trace_end(labels, k, col, row, step, reach, thin)
+    want = REF.trace_end(labels, k, col, row, step, reach, thin)
+    assert got[0] == want[0] and got[1] == want[1]
+
+
+def test_trace_end_follows_a_thin_line_and_stops_at_a_thick_run():
+    labels = np.zeros((12, 20), np.int32)
+    labels[5:7, 10:16] = 1           # the blob's end at column 10
+    labels[6, 4:10] = 1              # a thin line on to column 4, one row lower
+    labels[2:10, 2:4] = 1            # a thick run (a shadow) beyond it
+    assert FK.trace_end(labels, 1, 10, 5.5, -1, 12, 4.8) == (4, 6.0)
+    assert FK.trace_end(labels, 1, 10, 5.5, -1, 12, 0.0)[0] == 2     # no limit: into the shadow
+    assert FK.trace_end(labels, 1, 10, 5.5, -1, 3, 4.8) == (7, 6.0)  # reach

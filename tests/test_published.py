@@ -51,7 +51,7 @@ def test_published_extractor_and_target():
     assert set(PUB.EXTRACTOR) == set(keywords) - not_ways       # (tracking, its filter, offsets, a window)
 
     def state(e):
-        return (e._mouth_options, e._fringe_brows, e._hair_strands, e._lash_trace, e._brows is None, e._eyes is None,
+        return (e._mouth_options, e._fringe_brows, e._eye_ways, e._brows is None, e._eyes is None,
                 e._settle,
                 e._filter.lip_gap is None, tuple(e._filter.points.min_cutoff))
 

@@ -107,12 +107,12 @@ class Extractor:
                  subpixel_lips: bool = mouth.SUBPIXEL_LIPS, line_inside: bool = mouth.LINE_INSIDE,
                  colour_on_line: bool = mouth.COLOUR_ON_LINE, line_follow: bool = mouth.LINE_FOLLOW,
                  line_local_end: bool = mouth.LINE_LOCAL_END, lip_gap_cutoff: float | None = LIP_GAP_CUTOFF,
-                 mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF,
-                 open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
+                 mouth_row_cutoff: float | None = MOUTH_ROW_CUTOFF, open_corner_gain: float | None = mouth.OPEN_CORNER_GAIN,
                  settle_acquisition: bool = SETTLE_ACQUISITION, open_colour: bool = mouth_corners.OPEN_COLOUR,
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
-                 register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS, lash_trace=False):
+                 register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS, lash_trace=False,
+                 eye_below_brow=False):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -143,9 +143,9 @@ class Extractor:
         brow tracker's profile rows (above, below) the mean brow point, model units (`brow_tracking`).
         open_corner_gain, settle_acquisition, closed_valley, open_colour: `mouth.OPEN_CORNER_GAIN`,
         `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
-        register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
-        off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair).
-        lash_trace: a blob taken after one joined to the brow ends on along the lash line (`eye_trace`, off)."""
+        register_lids: an open eye's lid edges registered to its template (`lid_register`, off). hair_strands:
+        an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair). lash_trace, eye_below_brow:
+        `eyes.find_eye`'s trace, its window below the brow found first (off: before)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
                        upper_lip=upper_lip)
         # find_mouth's options after its expected points
@@ -153,7 +153,7 @@ class Extractor:
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
                                float(closed_valley or 0.0), bool(open_colour))
-        self._fringe_brows, self._hair_strands, self._lash_trace = bool(fringe_brows), bool(hair_strands), bool(lash_trace)
+        self._fringe_brows, self._eye_ways = bool(fringe_brows), (bool(hair_strands), bool(lash_trace), bool(eye_below_brow))
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
@@ -357,13 +357,14 @@ class Extractor:
         uv = _NAN_POINTS.copy()
         conf = np.zeros(N_POINTS)
         eyes_found = 0
-        for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
-            p, c = eyes.find_eye(gray, side, expect, self._hair_strands, self._lash_trace)
+        for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
+            uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
+        for side, idx, bidx in (("r", _EYE_R, _BROW_R), ("l", _EYE_L, _BROW_L)):
+            bv = uv[bidx, 1][conf[bidx] > 0] if self._eye_ways[2] else ()      # (eye_below_brow)
+            p, c = eyes.find_eye(gray, side, expect, *self._eye_ways[:2], float(bv.max()) if len(bv) else None)
             uv[idx], conf[idx] = p, c
             (u0, v0), (u3, v3) = p[0].tolist(), p[3].tolist()
             eyes_found += math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u3) and math.isfinite(v3)
-        for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
-            uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         uv[_NOSE], conf[_NOSE] = parts.find_nostrils(gray, expect)
         uv[_MOUTH], conf[_MOUTH] = mouth.find_mouth(gray, redness, expect, *self._mouth_options)
         pts = uv @ m[:, :2].T + m[:, 2]

@@ -45,6 +45,11 @@ from streamface.vision.shape import MEAN_SHAPE, Similarity
 # benchmarks/accuracy_extract.py over the shared clips.
 EYE_NOSE_SIDE = 0.06                      # the eye window reaches less far toward the nose
 EYE_BELOW = 0.20                          # how far below its expected line an eye is looked for
+EYE_ABOVE = 0.15                          # how far above its expected line an eye is looked for
+#: With `find_eye(brow_v=)`: the eye window starts this far below the brow found in the same
+#: patch (its points' lowest row), but no lower than EYE_MIN_ABOVE above the eye's line: a
+#: brow nodded down onto the eye joined its blob (`Extractor(eye_below_brow=)`, docs/extraction.md).
+BROW_GAP, EYE_MIN_ABOVE = 0.07, 0.07
 EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
 _NAN6 = np.full((6, 2), np.nan)            # copied: a fraction of np.full's cost
 
@@ -55,13 +60,14 @@ def eye_names(side: str) -> list[str]:
 
 
 def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bool = HAIR_STRANDS,
-             trace: bool = LASH_TRACE):
+             trace: bool = LASH_TRACE, brow_v: float | None = None):
     """The six EAR points of one eye: corners from the extent of the dark eye region
     (p-tile threshold and labelling), lids from the lash line and the dark run
     through the iris, less the lash line's thickness. hair: a strand of hair joined to
     the blob at the temple ends it at the lids' loop (`hair_end`); False: at the strand.
     trace: a blob taken after a wider one was refused has its outer end traced on along
-    the wider one's thin line (`eye_trace`; False: its own end, the earlier way).
+    the wider one's thin line (`eye_trace`; False: its own end, the earlier way). brow_v:
+    the brow's lowest patch row, the window's top BROW_GAP below it (None: EYE_ABOVE, before).
 
     Returns (points (6, 2) in EAR order, confidence (6,)).
     """
@@ -73,7 +79,10 @@ def find_eye(gray: np.ndarray, side: str, expect: np.ndarray = MEAN_UV, hair: bo
     mu, mv = float(mean[:, 0].sum()) / 6.0, float(mean[:, 1].sum()) / 6.0
     # the window reaches less far toward the nose, whose shadow would join the eye
     left, right = (0.12, EYE_NOSE_SIDE) if side == "r" else (EYE_NOSE_SIDE, 0.12)
-    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, mv - 0.15 * S, mv + EYE_BELOW * S)
+    top = mv - EYE_ABOVE * S
+    if brow_v is not None and math.isfinite(brow_v):        # not into the brow
+        top = min(max(top, brow_v + BROW_GAP * S), mv - EYE_MIN_ABOVE * S)
+    r0, r1, c0, c1 = _window(lo_u - left * S, hi_u + right * S, top, mv + EYE_BELOW * S)
     sub = np.ascontiguousarray(gray[r0:r1, c0:c1])
     if sub.size < 50:
         return out, conf
