@@ -1,7 +1,7 @@
 """The eyes over whole clips: openness, closures and blinks against the references.
 
     python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob] [--series DIR]
-                              [--no-pair-eyes] [--register-lids]
+                              [--no-pair-eyes] [--register-lids] [--eye-below-brow] [--lash-trace]
 
 Per clip, over every frame: our eye aspect ratio against the reference's (Pearson r
 per eye, found frames): the extractor's, and as the blink tracker reads the two eyes
@@ -52,12 +52,16 @@ def match(ours: list[tuple[int, int]], theirs: list[tuple[int, int]], slack: int
     return {"n_ours": len(ours), "n_theirs": len(theirs), "precision": p, "recall": r, "f1": f1}
 
 
+#: More `Extractor` keyword arguments (`--eye-below-brow`, `--lash-trace`).
+EXTRACTOR: dict = {}
+
+
 def track(name: str, lids: str, pair: bool = True, register: bool = False) -> dict:
     """Run the extractor and the blink tracker over a whole clip."""
     ref = D.reference(name)
     fps = float(ref["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(name)))
-    ex, bt = Extractor(lids=lids, register_lids=register), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
+    ex, bt = Extractor(lids=lids, register_lids=register, **EXTRACTOR), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
     ear, flag, paired = [], [], []
     while True:
         ok, frame = cap.read()
@@ -111,7 +115,10 @@ def main(argv=None) -> int:
     ap.add_argument("--no-pair-eyes", action="store_true", help="the blink tracker reads each eye on its own")
     ap.add_argument("--register-lids", action="store_true",
                     help="an open eye's lid edges from its registered window (`eyes.REGISTER_LIDS`)")
+    ap.add_argument("--eye-below-brow", action="store_true", help="Extractor(eye_below_brow=True)")
+    ap.add_argument("--lash-trace", action="store_true", help="Extractor(lash_trace=True)")
     args = ap.parse_args(argv)
+    EXTRACTOR.update({k: True for k in ("eye_below_brow", "lash_trace") if getattr(args, k)})
     if not D.available():
         print(f"shared data not found under {D.DATA}", file=sys.stderr)
         return 1
