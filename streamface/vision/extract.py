@@ -360,8 +360,8 @@ class Extractor:
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
         for side, idx, bidx in (("r", _EYE_R, _BROW_R), ("l", _EYE_L, _BROW_L)):
-            bv = uv[bidx, 1][conf[bidx] > 0] if self._eye_ways[2] else ()      # (eye_below_brow)
-            p, c = eyes.find_eye(gray, side, expect, *self._eye_ways[:2], float(bv.max()) if len(bv) else None)
+            bv = [v for v, c in zip(uv[bidx, 1].tolist(), conf[bidx].tolist()) if c > 0] if self._eye_ways[2] else ()
+            p, c = eyes.find_eye(gray, side, expect, *self._eye_ways[:2], max(bv) if bv else None)    # (eye_below_brow)
             uv[idx], conf[idx] = p, c
             (u0, v0), (u3, v3) = p[0].tolist(), p[3].tolist()
             eyes_found += math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u3) and math.isfinite(v3)

@@ -49,7 +49,7 @@ EYE_ABOVE = 0.15                          # how far above its expected line an e
 #: With `find_eye(brow_v=)`: the eye window starts this far below the brow found in the same
 #: patch (its points' lowest row), but no lower than EYE_MIN_ABOVE above the eye's line: a
 #: brow nodded down onto the eye joined its blob (`Extractor(eye_below_brow=)`, docs/extraction.md).
-BROW_GAP, EYE_MIN_ABOVE = 0.07, 0.07
+BROW_GAP, EYE_MIN_ABOVE = 0.04, 0.07
 EAR_SLOTS = ("outer", "upper_outer", "upper_inner", "inner", "lower_inner", "lower_outer")
 _NAN6 = np.full((6, 2), np.nan)            # copied: a fraction of np.full's cost
 
