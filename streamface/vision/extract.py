@@ -24,6 +24,7 @@ from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
 from streamface.vision import brow_tracking, eyes, mouth, mouth_corners, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
+from streamface.vision.corner_hold import CLOSURE_CORNERS, CornerHold
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
 from streamface.vision.point_filter import (LID_COLUMNS, LID_L, LID_U, LIP_GAP_CUTOFF,  # noqa: F401
@@ -42,6 +43,7 @@ _BROWS = np.r_[_BROW_R, _BROW_L]
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
 _NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
+_OUTER = np.array([POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]])
 _MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                             "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
 _LID_U, _LID_L = LID_U, LID_L
@@ -112,7 +114,8 @@ class Extractor:
                  settle_acquisition: bool = SETTLE_ACQUISITION, open_colour: bool = mouth_corners.OPEN_COLOUR,
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
-                 register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS):
+                 register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS,
+                 closure_corners: bool = CLOSURE_CORNERS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -144,7 +147,9 @@ class Extractor:
         open_corner_gain, settle_acquisition, closed_valley, open_colour: `mouth.OPEN_CORNER_GAIN`,
         `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
-        off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair)."""
+        off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair).
+        closure_corners: the outer eye corners held in the face's frame while both eyes read closed
+        (`corner_hold`; False: the finders' corners in every frame, the earlier way)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
                        upper_lip=upper_lip)
         # find_mouth's options after its expected points
@@ -157,6 +162,7 @@ class Extractor:
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
         self._settle = bool(settle_acquisition)
+        self._corner_hold = CornerHold(closure_corners)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -185,6 +191,7 @@ class Extractor:
         self._prev_model = None
         self._measured = self._previous = self._last_good = None
         self._misses = 0
+        self._corner_hold.reset()
         if self._filter is not None:
             self._filter.reset()
         if self._brows is not None:
@@ -260,6 +267,7 @@ class Extractor:
             named = self._eyes.place_lids(bgr, self.similarity, named)
             for i, (x, y) in zip(_LIDS_LIST, named[_LIDS].tolist()):     # (plain floats: NumPy's values)
                 conf[i] = 0.8 if math.isfinite(x) and math.isfinite(y) else 0.0
+        named = self._corner_hold(named)
         pts = self.similarity.to_image(named)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:
@@ -308,6 +316,7 @@ class Extractor:
         if self._misses >= self.lost_after:
             self.similarity = None
             self._prev_model = None
+            self._corner_hold.reset()
 
     def _acquire(self, bgr: np.ndarray) -> Similarity | None:
         """Haar box -> the similarity, with the head roll (the box has none) chosen
@@ -385,6 +394,9 @@ class Extractor:
         return new, median_of(resid) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
+        if self._corner_hold.closed:           # the last frame's corners held: these are the lids' seam
+            conf = conf.copy()
+            conf[_OUTER] = 0.0
         new, resid = self._fit_rigid(pts, conf)
         old = self.similarity
         if new is None or resid > 0.15:

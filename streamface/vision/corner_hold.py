@@ -1,0 +1,83 @@
+"""The outer eye corners held in the face's frame while the eyes close.
+
+    hold = CornerHold()
+    named = hold(named)      # (26, 2) model units (the tracked similarity's frame), in place
+
+The corner finder follows the lids' seam: when the lids shut, the seam's end it
+takes for the outer corner slides down (GRID's bbaf2n, frames 43-62: 0.02-0.06 eye
+distances against MediaPipe's, and it stays there through the half-open frames between
+two blinks). Every point is normalised by the outer corners (`solve.normalize`), so
+the brows above them read raised: the sample's frontalis went 0.1 -> 1.0 at each
+blink. The corners do not move when the lids shut, so while both eyes read closed
+(each eye's aspect ratio under `CLOSED_FRACTION` of its open one) each outer corner
+stays where it was in the last open frame, in the tracked face's frame (the
+similarity fitted to the rigid points follows the head), for at most `HOLD_FRAMES`
+frames; one eye closing alone (a wink, a misread) holds nothing.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from streamface.points import EYES, POINT_INDEX
+
+#: Both eyes under this fraction of their open aspect ratio hold the outer corners.
+CLOSED_FRACTION = 0.7
+#: The open aspect ratio's follow rate per open frame (an exponential mean of open frames).
+OPEN_RATE = 0.05
+#: At most this many frames in a row are held (a long look down lets the corners go).
+HOLD_FRAMES = 50
+#: Default on (`Extractor(closure_corners=False)`: the finders' corners in every frame).
+CLOSURE_CORNERS = True
+
+_OUTER = np.array([POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]])
+
+
+def aspect_ratios(q: np.ndarray) -> np.ndarray:
+    """Each eye's aspect ratio (2,) [right, left] of points (26, 2) (any units; NaN where missing)."""
+    out = np.empty(2)
+    for k, eye in enumerate(EYES):
+        p = q[eye]
+        a = np.hypot(*(p[1] - p[5])) + np.hypot(*(p[2] - p[4]))
+        w = np.hypot(*(p[0] - p[3]))
+        out[k] = a / (2.0 * w) if w > 0 else np.nan
+    return out
+
+
+class CornerHold:
+    """Per face: the open aspect ratios, the last open frame's outer corners, frames held."""
+
+    def __init__(self, enabled: bool = True) -> None:
+        """enabled: False passes every frame's corners through (the way before)."""
+        self.enabled = bool(enabled)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the face (a face lost and found again starts afresh)."""
+        self._open = None                 # (2,) the open aspect ratios
+        self._corners = None              # (2, 2) model units, the last open frame's
+        self._held = 0
+        self.closed = False               # this frame held its corners
+
+    def __call__(self, named: np.ndarray) -> np.ndarray:
+        """The named points (26, 2) model units with the outer corners held while both
+        eyes read closed; modified in place and returned."""
+        self.closed = False
+        if not self.enabled:
+            return named
+        ear = aspect_ratios(named)
+        if not np.isfinite(ear).all():
+            return named
+        if self._open is None:
+            self._open = ear.copy()
+        closed = bool((ear < CLOSED_FRACTION * self._open).all())
+        if closed and self._corners is not None and self._held < HOLD_FRAMES:
+            named[_OUTER] = self._corners
+            self._held += 1
+            self.closed = True
+            return named
+        if not closed:
+            self._held = 0
+            self._corners = named[_OUTER].copy()
+            opening = ear > CLOSED_FRACTION * self._open
+            self._open[opening] += OPEN_RATE * (ear[opening] - self._open[opening])
+        return named
