@@ -32,7 +32,7 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
              "line_local_end": False, "lip_gap_cutoff": None, "mouth_row_cutoff": None,
              "open_corner_gain": None, "settle_acquisition": False,
              "closed_valley": None, "open_colour": False,
-             "register_lids": False, "hair_strands": False}
+             "register_lids": False, "hair_strands": False, "closure_corners": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).

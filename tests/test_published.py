@@ -52,7 +52,7 @@ def test_published_extractor_and_target():
 
     def state(e):
         return (e._mouth_options, e._fringe_brows, e._hair_strands, e._brows is None, e._eyes is None,
-                e._settle,
+                e._settle, e._corner_hold.enabled,
                 e._filter.lip_gap is None, tuple(e._filter.points.min_cutoff))
 
     for key, value in PUB.EXTRACTOR.items():
