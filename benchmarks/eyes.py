@@ -1,7 +1,7 @@
 """The eyes over whole clips: openness, closures and blinks against the references.
 
     python benchmarks/eyes.py [--clips franck,cap12_edit,cap13_edit2] [--lids window|blob] [--series DIR]
-                              [--no-pair-eyes] [--register-lids]
+                              [--no-pair-eyes] [--register-lids] [--closure-corners]
 
 Per clip, over every frame: our eye aspect ratio against the reference's (Pearson r
 per eye, found frames): the extractor's, and as the blink tracker reads the two eyes
@@ -31,6 +31,7 @@ from streamface.temporal.blink import PAIR_NOISE, BlinkTracker, blink_events  # 
 from streamface.vision.extract import Extractor  # noqa: E402
 
 CLIPS = ("franck", "cap12_edit", "cap13_edit2")
+CLOSURE_CORNERS = False                # --closure-corners: Extractor(closure_corners=True)
 HUMAN = (2, 289)                       # franck frames the human labels cover
 
 
@@ -57,7 +58,8 @@ def track(name: str, lids: str, pair: bool = True, register: bool = False) -> di
     ref = D.reference(name)
     fps = float(ref["fps"])
     cap = cv2.VideoCapture(str(D.clip_path(name)))
-    ex, bt = Extractor(lids=lids, register_lids=register), BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
+    ex = Extractor(lids=lids, register_lids=register, closure_corners=CLOSURE_CORNERS)
+    bt = BlinkTracker(pair_noise=PAIR_NOISE if pair else 0.0)
     ear, flag, paired = [], [], []
     while True:
         ok, frame = cap.read()
@@ -109,6 +111,8 @@ def main(argv=None) -> int:
     ap.add_argument("--lids", default="window", choices=("window", "blob"))
     ap.add_argument("--series", default=None, help="write each clip's per-frame series to this folder")
     ap.add_argument("--no-pair-eyes", action="store_true", help="the blink tracker reads each eye on its own")
+    ap.add_argument("--closure-corners", action="store_true",
+                    help="the outer eye corners held while both eyes read closed (Extractor(closure_corners=True))")
     ap.add_argument("--register-lids", action="store_true",
                     help="an open eye's lid edges from its registered window (`eyes.REGISTER_LIDS`)")
     args = ap.parse_args(argv)
@@ -119,6 +123,8 @@ def main(argv=None) -> int:
           "reference's closure flag | events vs reference's closure flags P / R / F1 (n ours, n theirs) "
           "| vs human labels P / R / F1 |")
     print("|---|---|---|---|---|---|---|---|")
+    global CLOSURE_CORNERS
+    CLOSURE_CORNERS = args.closure_corners
     for name in args.clips.split(","):
         r = score(name, args.lids, Path(args.series) if args.series else None, not args.no_pair_eyes, args.register_lids)
         v = r["vs_ref"]

@@ -34,7 +34,7 @@ PUBLISHED = {
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False,   # PUB.EXTRACTOR passed whole
-    "no_closure_corners": False,
+    "closure_corners": False,
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
     "no_closed_valley": False, "open_colour": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
@@ -124,9 +124,9 @@ def add_extractor_options(ap) -> None:
                     help="the mouth's rows filtered at the points' cutoff (Extractor(mouth_row_cutoff=None)), as before")
     ap.add_argument("--no-hair-strands", action="store_true",
                     help="an eye blob joined by hair ends at the strand (Extractor(hair_strands=False)), as before")
-    ap.add_argument("--no-closure-corners", action="store_true",
-                    help="the outer eye corners as found in closed-eye frames too "
-                         "(Extractor(closure_corners=False)), as before")
+    ap.add_argument("--closure-corners", action="store_true",
+                    help="the outer eye corners held in the face's frame while both eyes read closed "
+                         "(Extractor(closure_corners=True); off: as found, the default)")
     ap.add_argument("--no-open-corners", action="store_true",
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
     ap.add_argument("--no-closed-valley", action="store_true",
@@ -152,8 +152,8 @@ def extractor_keywords(args) -> dict:
             kw[key] = None
     if args.no_hair_strands:
         kw["hair_strands"] = False
-    if args.no_closure_corners:
-        kw["closure_corners"] = False
+    if args.closure_corners:
+        kw["closure_corners"] = True
     if args.open_colour:
         kw["open_colour"] = True
     return kw

@@ -70,9 +70,8 @@ def _brow_heights(closure_corners: bool) -> np.ndarray:
 
 
 def test_the_samples_blink_does_not_raise_its_brows():
-    """Frames 51-57 (the eyes shut; MediaPipe's brow heights 0.028 / 0.027 over 35-41's, its corners
-    sliding down with the lids) against 35-41 (open): with the corners held our brows read
-    0.020 / 0.037 higher, as found 0.077 / 0.090."""
+    """Frames 51-57 (the eyes shut) against 35-41 (open): MediaPipe's brow heights (the reference)
+    0.025 / 0.026 higher; ours with the corners held 0.017 / 0.016, as found 0.093 / 0.101."""
     for held, low, high in ((True, -0.01, 0.05), (False, 0.06, 0.2)):
         b = _brow_heights(held)
         rise = b[51:58].mean(axis=0) - b[35:42].mean(axis=0)

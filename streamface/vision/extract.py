@@ -43,7 +43,6 @@ _BROWS = np.r_[_BROW_R, _BROW_L]
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
 _NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
-_OUTER = np.array([POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]])
 _MOUTH = np.array([POINT_INDEX[n] for n in ("mouth_r_corner", "mouth_l_corner", "lip_upper_outer",
                                             "lip_lower_outer", "lip_upper_inner", "lip_lower_inner")])
 _LID_U, _LID_L = LID_U, LID_L
@@ -148,8 +147,7 @@ class Extractor:
         `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges from its window registered to its template (`lid_register`,
         off). hair_strands: an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair).
-        closure_corners: the outer eye corners held in the face's frame while both eyes read closed
-        (`corner_hold`; False: the finders' corners in every frame, the earlier way)."""
+        closure_corners: the outer eye corners held while both eyes read closed (`corner_hold`, off)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
                        upper_lip=upper_lip)
         # find_mouth's options after its expected points
@@ -161,8 +159,7 @@ class Extractor:
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
-        self._settle = bool(settle_acquisition)
-        self._corner_hold = CornerHold(closure_corners)
+        self._settle, self._corner_hold = bool(settle_acquisition), CornerHold(closure_corners)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -171,8 +168,7 @@ class Extractor:
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = PointFilter(min_cutoff, beta, lip_gap_cutoff, mouth_row_cutoff) if smooth else None
-        self._frame_count = 0
-        self.lost_after = lost_after
+        self._frame_count, self.lost_after = 0, lost_after
         self.similarity: Similarity | None = None
         self._misses = 0
         self._last_centre: tuple[float, float] | None = None
@@ -267,8 +263,7 @@ class Extractor:
             named = self._eyes.place_lids(bgr, self.similarity, named)
             for i, (x, y) in zip(_LIDS_LIST, named[_LIDS].tolist()):     # (plain floats: NumPy's values)
                 conf[i] = 0.8 if math.isfinite(x) and math.isfinite(y) else 0.0
-        named = self._corner_hold(named)
-        pts = self.similarity.to_image(named)
+        pts = self.similarity.to_image(self._corner_hold(named))     # (the corners held through a closure)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
@@ -316,7 +311,6 @@ class Extractor:
         if self._misses >= self.lost_after:
             self.similarity = None
             self._prev_model = None
-            self._corner_hold.reset()
 
     def _acquire(self, bgr: np.ndarray) -> Similarity | None:
         """Haar box -> the similarity, with the head roll (the box has none) chosen
@@ -394,9 +388,7 @@ class Extractor:
         return new, median_of(resid) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
-        if self._corner_hold.closed:           # the last frame's corners held: these are the lids' seam
-            conf = conf.copy()
-            conf[_OUTER] = 0.0
+        pts, conf = self._corner_hold.refit_points(pts, conf, self.similarity, self._offsets)
         new, resid = self._fit_rigid(pts, conf)
         old = self.similarity
         if new is None or resid > 0.15:
