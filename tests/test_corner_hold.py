@@ -7,6 +7,7 @@ import numpy as np
 
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve.normalize import normalize_points
+import streamface.vision.corner_hold as ch
 from streamface.vision.corner_hold import HOLD_FRAMES, CornerHold, aspect_ratios
 from streamface.vision.extract import Extractor
 
@@ -56,6 +57,27 @@ def test_one_eye_closing_holds_nothing_and_the_hold_ends():
         hold(_face(0.01, corner_drop=0.04))
     assert hold.closed
     assert np.allclose(hold(_face(0.01, corner_drop=0.04))[_OUT, 1], -0.04) and not hold.closed
+
+
+def test_the_fit_after_a_held_frame_takes_the_held_corners():
+    class Shift:                       # a similarity that maps model units to pixels by adding 10
+        def to_image(self, q):
+            return np.asarray(q) + 10.0
+    hold, pts, conf = CornerHold(), np.zeros((len(POINT_NAMES), 2)), np.ones(len(POINT_NAMES))
+    hold(_face(0.09))
+    offsets = np.zeros((len(POINT_NAMES), 2))
+    assert hold.refit_points(pts, conf, Shift(), offsets)[0] is pts          # nothing held
+    hold(_face(0.01, corner_drop=0.04))
+    p, c = hold.refit_points(pts, conf, Shift(), offsets)
+    assert np.allclose(p[_OUT], _face(0.09)[_OUT] + 10.0) and np.allclose(p[:6], 0.0) and c is conf
+    assert np.allclose(pts, 0.0)                                             # the input untouched
+    for mode, dropped in (("without", True), ("found", False)):
+        ch.REFIT = mode
+        try:
+            p, c = hold.refit_points(pts, conf, Shift(), offsets)
+        finally:
+            ch.REFIT = "held"
+        assert p is pts and (c[_OUT] == 0).all() == dropped
 
 
 def _brow_heights(closure_corners: bool) -> np.ndarray:

@@ -34,6 +34,9 @@ HOLD_FRAMES = 50
 #: The frame after a held one fits the face's similarity to the rigid points with the outer corners
 #: "held" (mapped through the predicted fit), "without" them, or as "found".
 REFIT = "held"
+#: Where a held corner is kept: in the tracked "face"'s frame, or at its open offset from its eye's
+#: "inner" corner (then the fit takes the corners as found).
+ANCHOR = "face"
 #: Off by default (`Extractor(closure_corners=True)`, `benchmarks/fidelity.py --closure-corners`: on).
 #: On, the sample's blinks no longer raise the brows, but against MediaPipe (whose corners slide
 #: with its lids) franck's brows lose 0.04-0.07 r and cap13's 0.04-0.18 (a 45-frame look down,
@@ -41,6 +44,7 @@ REFIT = "held"
 CLOSURE_CORNERS = False
 
 _OUTER = np.array([POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]])
+_INNER = np.array([POINT_INDEX["eye_r_inner"], POINT_INDEX["eye_l_inner"]])
 
 
 def aspect_ratios(q: np.ndarray) -> np.ndarray:
@@ -82,13 +86,14 @@ class CornerHold:
             self._open = ear.copy()
         closed = bool((ear < CLOSED_FRACTION * self._open).all())
         if closed and self.corners is not None and self._held < HOLD_FRAMES:
-            named[_OUTER] = self.corners
+            named[_OUTER] = self.corners if ANCHOR == "face" else named[_INNER] + self._offset
             self._held += 1
             self.closed = True
             return named
         if not closed:
             self._held = 0
             self.corners = named[_OUTER].copy()
+            self._offset = self.corners - named[_INNER]
             opening = ear > CLOSED_FRACTION * self._open
             self._open[opening] += OPEN_RATE * (ear[opening] - self._open[opening])
         return named
@@ -98,7 +103,7 @@ class CornerHold:
         after a held frame (`REFIT`): the outer corners at the held ones through the `predicted`
         `Similarity` (less the named points' `offsets` (26, 2) model units), or of no confidence;
         otherwise (and with REFIT "found") the inputs themselves."""
-        if not self.closed or REFIT == "found":
+        if not self.closed or REFIT == "found" or ANCHOR == "inner":
             return pts, conf
         if REFIT == "held":
             pts = pts.copy()
