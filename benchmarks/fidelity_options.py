@@ -34,6 +34,7 @@ PUBLISHED = {
     "no_pair_eyes": not _PUB_RT["pair_eyes"],
     "line_local_end": PUB.EXTRACTOR["line_local_end"], "brow_window": None,
     "no_lip_gap": False, "no_mouth_rows": False, "no_hair_strands": False, "lash_trace": False, "eye_below_brow": False,   # PUB.EXTRACTOR passed whole
+    "closure_corners": False,
     "no_open_corners": False, "no_settle": False, "no_line_local_end": False,
     "no_closed_valley": False, "open_colour": False,
     "no_eye_stretch": not PUB.RENDERER["eye_stretch"], "no_lip_carry": not PUB.RENDERER["lip_carry"],
@@ -129,6 +130,9 @@ def add_extractor_options(ap) -> None:
     ap.add_argument("--eye-below-brow", action="store_true",
                     help="each eye's window starts below its brow found first (Extractor(eye_below_brow=True); "
                          "off: 0.15 eye distances above the eye's line, the default)")
+    ap.add_argument("--closure-corners", action="store_true",
+                    help="the outer eye corners held in the face's frame while both eyes read closed "
+                         "(Extractor(closure_corners=True); off: as found, the default)")
     ap.add_argument("--no-open-corners", action="store_true",
                     help="an open mouth's corners as found (Extractor(open_corner_gain=None)), as before")
     ap.add_argument("--no-closed-valley", action="store_true",
@@ -154,6 +158,8 @@ def extractor_keywords(args) -> dict:
             kw[key] = None
     if args.no_hair_strands:
         kw["hair_strands"] = False
+    if args.closure_corners:
+        kw["closure_corners"] = True
     if args.open_colour:
         kw["open_colour"] = True
     if args.lash_trace:

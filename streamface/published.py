@@ -33,7 +33,7 @@ EXTRACTOR = {"lids": "blob", "brows": "band", "mouth_corners": "colour", "fringe
              "open_corner_gain": None, "settle_acquisition": False,
              "closed_valley": None, "open_colour": False,
              "register_lids": False, "hair_strands": False, "lash_trace": False,
-             "eye_below_brow": False}
+             "eye_below_brow": False, "closure_corners": False}
 #: `fit_neutral`'s reach (see `model.fitting.REACHES`).
 REACH = "prealign"
 #: `TargetRenderer` keyword arguments beyond the command line's (--lids stretched sets shut_eyes).

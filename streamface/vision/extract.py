@@ -24,6 +24,7 @@ from streamface.points import EYES, N_POINTS, POINT_INDEX, FacePoints
 from streamface.vision import brow_tracking, eyes, mouth, mouth_corners, parts
 from streamface.vision._track_kernels import expected_uv, eye_aspect_ratios, named_points, steady_lids
 from streamface.vision.brow_tracking import BrowTracker
+from streamface.vision.corner_hold import CLOSURE_CORNERS, CornerHold
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
 from streamface.vision.point_filter import (LID_COLUMNS, LID_L, LID_U, LIP_GAP_CUTOFF,  # noqa: F401
@@ -112,7 +113,7 @@ class Extractor:
                  closed_valley: float | None = mouth_corners.CLOSED_VALLEY_DEPTH,
                  brow_window: tuple[float, float] = (brow_tracking.ABOVE, brow_tracking.BELOW),
                  register_lids: bool = eyes.REGISTER_LIDS, hair_strands: bool = eyes.HAIR_STRANDS, lash_trace=False,
-                 eye_below_brow=False):
+                 eye_below_brow=False, closure_corners: bool = CLOSURE_CORNERS):
         """smooth: One Euro filter on the points (min_cutoff Hz; beta in Hz per eye distance per second), so a
         still face gives still points and fast motion passes; each lid pair keeps its unfiltered gap about its
         filtered middle (the filter's lag would blunt blinks), and the EAR is computed from them. offsets (26,
@@ -145,7 +146,8 @@ class Extractor:
         `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges registered to its template (`lid_register`, off). hair_strands:
         an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair). lash_trace, eye_below_brow:
-        `eyes.find_eye`'s trace, its window below the brow found first (off: before)."""
+        `eyes.find_eye`'s trace, its window below the brow found first (off: before). closure_corners: the outer
+        eye corners held while both eyes read closed (`corner_hold`, off)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
                        upper_lip=upper_lip)
         # find_mouth's options after its expected points
@@ -157,7 +159,7 @@ class Extractor:
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
-        self._settle = bool(settle_acquisition)
+        self._settle, self._corner_hold = bool(settle_acquisition), CornerHold(closure_corners)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -166,8 +168,7 @@ class Extractor:
             self._offsets[_MOUTH[:2]] = np.multiply(mouth.COLOUR_CORNER_OFFSET, [[1, 1], [-1, 1]])
         self._lid_gain = parts.LOWER_LID_GAIN if lid_gain is None else float(lid_gain)
         self._filter = PointFilter(min_cutoff, beta, lip_gap_cutoff, mouth_row_cutoff) if smooth else None
-        self._frame_count = 0
-        self.lost_after = lost_after
+        self._frame_count, self.lost_after = 0, lost_after
         self.similarity: Similarity | None = None
         self._misses = 0
         self._last_centre: tuple[float, float] | None = None
@@ -186,6 +187,7 @@ class Extractor:
         self._prev_model = None
         self._measured = self._previous = self._last_good = None
         self._misses = 0
+        self._corner_hold.reset()
         if self._filter is not None:
             self._filter.reset()
         if self._brows is not None:
@@ -261,7 +263,7 @@ class Extractor:
             named = self._eyes.place_lids(bgr, self.similarity, named)
             for i, (x, y) in zip(_LIDS_LIST, named[_LIDS].tolist()):     # (plain floats: NumPy's values)
                 conf[i] = 0.8 if math.isfinite(x) and math.isfinite(y) else 0.0
-        pts = self.similarity.to_image(named)
+        pts = self.similarity.to_image(self._corner_hold(named))     # (the corners held through a closure)
         # with the filter on, `process` computes the EAR from the filtered points
         if self._filter is not None:
             return FacePoints(pts, conf, True, np.full(2, np.nan))
@@ -387,6 +389,7 @@ class Extractor:
         return new, median_of(resid) if resid.size else np.nan
 
     def _refit(self, pts: np.ndarray, conf: np.ndarray) -> Similarity | None:
+        pts, conf = self._corner_hold.refit_points(pts, conf, self.similarity, self._offsets)
         new, resid = self._fit_rigid(pts, conf)
         old = self.similarity
         if new is None or resid > 0.15:
