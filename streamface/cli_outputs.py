@@ -75,9 +75,10 @@ def exit_code(source: str, r: dict) -> int:
 def live_summary(r: dict) -> None:
     """live's closing line: frames shown and dropped, the latency; on stderr and marked
     "interrupted" after Ctrl-C."""
+    latency = (f"latency from arrival to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms"
+               if r["measured"] else "no latency measured (the run ended within the warm-up)")
     print(f"{'streamface: interrupted: ' if r['interrupted'] else ''}showed {r['shown']} frames in "
-          f"{r['seconds']:.1f} s, dropped {r['dropped']}; latency from arrival "
-          f"to display p50 {r['latency_p50_ms']:.1f} ms, p99 {r['latency_p99_ms']:.1f} ms",
+          f"{r['seconds']:.1f} s, dropped {r['dropped']}; {latency}",
           file=sys.stderr if r["interrupted"] else sys.stdout)
 
 

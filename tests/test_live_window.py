@@ -81,3 +81,25 @@ def test_live_window_shows_the_target_photo(tmp_path):
     shot, err = _capture_live(["--source", str(clip), "--target", str(photo), "--size", "256"],
                               lambda shot: _correlation(shot, face_crop) >= 0.5)
     assert _correlation(shot, face_crop) >= 0.5, err
+
+
+def test_the_readouts_fps_is_the_last_seconds_rate_not_one_gaps():
+    from streamface.commands.live import LiveView
+
+    view = LiveView(None, np.zeros((4, 4, 3), np.uint8), None, None)
+    t, rates = 100.0, []
+    for i in range(72):                          # 24 fps, every sixth frame 30 ms late, the next on time
+        t += 1 / 24 + (0.03 if i % 6 == 0 else -0.03 if i % 6 == 1 else 0.0)
+        rates.append(view._rate(t))
+    assert all(22.0 < r < 26.0 for r in rates[30:]), rates[30:]   # (1 / one gap read 11.6 to 86 fps)
+
+
+def test_live_summary_says_when_no_latency_was_measured(capsys):
+    from streamface.cli_outputs import live_summary
+
+    r = {"interrupted": False, "shown": 28, "seconds": 1.1, "dropped": 0, "latency_p50_ms": 0.0,
+         "latency_p99_ms": 0.0, "measured": 0}
+    live_summary(r)
+    assert "no latency measured" in capsys.readouterr().out
+    live_summary({**r, "measured": 5, "latency_p50_ms": 11.0, "latency_p99_ms": 19.5})
+    assert "p50 11.0 ms, p99 19.5 ms" in capsys.readouterr().out

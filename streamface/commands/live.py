@@ -1,6 +1,8 @@
 """`streamface live`: a camera (or a paced file standing in for one) drives a target in a window."""
 from __future__ import annotations
 
+from collections import deque
+
 import time
 from contextlib import nullcontext
 from pathlib import Path
@@ -105,7 +107,16 @@ class LiveView:
         self.recorder = None
         self.sender = None                         # a VmcSender, or None
         self.shown = 0
-        self._last_show = time.monotonic()
+        self._shows: deque[float] = deque()           # the last second's show times (monotonic s)
+
+    def _rate(self, now: float) -> float:
+        """Frames shown per second over the last second, this one included (one frame's gap
+        alone swung the readout: 38 fps on a 24 fps source)."""
+        self._shows.append(now)
+        while now - self._shows[0] > 1.0:
+            self._shows.popleft()
+        span = now - self._shows[0]
+        return (len(self._shows) - 1) / span if span > 0 else 0.0
 
     def __call__(self, results, arrival) -> bool:
         """Take one pushed frame's results; True when the user asks to quit."""
@@ -118,9 +129,7 @@ class LiveView:
             return False
         image = results[-1].image if results else self.neutral_view
         latency = time.perf_counter() - arrival.arrived
-        now = time.monotonic()
-        fps = 1.0 / max(now - self._last_show, 1e-6)
-        self._last_show = now
+        fps = self._rate(time.monotonic())
         label = "calibrating: look neutral" if self.retargeter.solver is None else \
             f"{fps:4.0f} fps  latency {1000 * latency:4.1f} ms  dropped {self.live.dropped}"
         view = image.copy()
