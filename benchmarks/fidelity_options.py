@@ -41,7 +41,7 @@ PUBLISHED = {
     "no_mouth_skin": not PUB.RENDERER["mouth_skin"], "no_lip_smooth": not PUB.RENDERER["lip_smooth"],
     "jaw": "on" if PUB.RENDERER["jaw"] else "off", "jaw_options": None,
     "brow_neutral": "followed", "neutral_frame": "image", "pose_ahead": 0, "head_motion": "outline",
-    "no_eye_squeeze": True, "shut_fade_from": None, "lower_teeth_taper": 0.0, "upper_teeth_hold": 0.0,
+    "no_eye_squeeze": True, "shut_fade_from": None, "shut_mask": "touching", "lower_teeth_taper": 0.0, "upper_teeth_hold": 0.0,
     "tongue_at": "bowl", "closed_corners": "colour", "eye_corners": "blob", "far_brow_nod": 0.0,
     "brow_pitch_s": 0.0, "no_corner_guard": True,
     "smooth_brows": None,                    # the channels' One Euro stay on (streamface.published)
@@ -180,6 +180,9 @@ def add_render_options(ap) -> None:
     ap.add_argument("--shut-fade-from", type=float, default=None, metavar="C",
                     help="the eyelid channel photo targets' shut-eye image fades in from (default "
                          "render.closed_lids.FADE_FROM, 0.5; 0.75: the lowered lids' own slit alone up to there)")
+    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="whole",
+                    help="photo targets' shut-eye image fills the photo's eye found in a box reaching 0.16 eye "
+                         "distances across, holes filled, or 0.08 (render.closed_lids.MASKS; touching: the way before)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-mouth-skin", action="store_true",
@@ -228,6 +231,7 @@ def render_options(args) -> dict:
               "mouth_skin": not args.no_mouth_skin, "lip_smooth": not args.no_lip_smooth,
               "head_depth": args.head_depth, "eye_stretch": not args.no_eye_stretch,
               "eye_squeeze": not args.no_eye_squeeze, "shut_fade_from": args.shut_fade_from,
+              "shut_mask": args.shut_mask,
               "head_motion": args.head_motion, "lid_depth": not args.no_lid_depth,
               "jaw_outline": not args.no_jaw_outline, "jaw_smooth": args.jaw_smooth,
               "corner_fall": args.corner_fall, "head_tip": args.head_tip, "skirt_bend": args.skirt_bend,

@@ -3,6 +3,7 @@
     python benchmarks/lid_curve.py [--targets generic,astronaut.png,obama.jpg] [--work DIR]
                                    [--levels -0.5,0,0.2,...] [--hold 8] [--reuse] [--no-shut-eyes]
                                    [--no-eye-stretch] [--eye-corners valley|blob]
+                                   [--shut-mask whole|touching]
 
 Per target (a photo under ``../shared/data/photos`` or ``generic``, the shaded generic
 model) a still head is rendered with both eyelid channels held at each level for
@@ -69,13 +70,14 @@ def observe_series(py: Path, video: Path, out: Path) -> np.ndarray:
 
 
 def curve(name: str, levels, hold: int, work: Path, py: Path, reuse: bool, shut_eyes: bool = True,
-          eye_stretch: bool = True, eye_corners: str | None = None) -> np.ndarray:
+          eye_stretch: bool = True, eye_corners: str | None = None, shut_mask: str = "whole") -> np.ndarray:
     """(len(levels), 2) the observer's EAR per level over its EAR at 0, right and left."""
     video = work / f"lids-{Path(name).stem}.mp4"
     rows, spans = sweep_rows(levels, hold)
     if not (reuse and video.is_file()):
         target = None if name == "generic" else load_target(D.DATA / "photos" / name, eye_corners=eye_corners)
-        renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, eye_stretch=eye_stretch)
+        renderer = TargetRenderer(None, target, samples=4, shut_eyes=shut_eyes, eye_stretch=eye_stretch,
+                                 shut_mask=shut_mask)
         write_video(rows, video, renderer, FPS, name, progress=False)
     ear = observe_series(py, video, work / f"lids-{Path(name).stem}.npz")
     at = np.array([np.nanmedian(ear[s], axis=0) for s in spans])
@@ -95,6 +97,8 @@ def main(argv=None) -> int:
     ap.add_argument("--reuse", action="store_true", help="re-observe videos already in --work")
     ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
                     help="load_target's eye_corners (streamface.target.EYE_CORNERS, blob; valley: vision.photo_eyes)")
+    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="whole",
+                    help="which photo eye pixels the shut-eye image fills (render.closed_lids.MASKS; touching: before)")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"lid_curve: no shared data at {D.DATA}", file=sys.stderr)
@@ -110,7 +114,7 @@ def main(argv=None) -> int:
     print("|---|---|" + "---|" * len(levels))
     for name in args.targets.split(","):
         ratio = curve(name, levels, args.hold, work, py, args.reuse, not args.no_shut_eyes,
-                      not args.no_eye_stretch, args.eye_corners)
+                      not args.no_eye_stretch, args.eye_corners, args.shut_mask)
         for k, side in enumerate(("right", "left")):
             print(f"| {name} | {side} | " + " | ".join(f"{v:.2f}" for v in ratio[:, k]) + " |", flush=True)
     return 0

@@ -242,3 +242,37 @@ def test_a_closing_eye_shows_one_lash_line_until_a_late_fade_from():
     assert np.array_equal(drawn["now"][0], drawn["none"][0])
     assert np.abs(drawn["before"][0] - drawn["none"][0]).max() > 20          # a fifth of the way in: 39
     assert np.abs(drawn["now"][1] - drawn["none"][1]).max() > 40
+
+
+def test_the_whole_mask_takes_the_photos_inner_corner_beyond_a_short_fitted_one():
+    """The astronaut's left eye: fitted short of the photo's inner corner, the caruncle
+    beyond the BOX_REACH box stayed a dark spot beside the shut lash line ("touching",
+    the way before); "whole" reaches toward the nose (here +x) and fills it."""
+    import cv2
+    from streamface.render.closed_lids import BOX_REACH, WHOLE_REACH
+    eye_px = 100.0
+    img = np.tile(SKIN, (120, 260, 1))
+    cv2.ellipse(img, (100, 60), (30, 9), 0, 0, 360, (245, 245, 240), -1)
+    cv2.circle(img, (133, 60), 3, (120, 60, 60), -1)                   # the caruncle, past x 130
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    contour = np.c_[100 + 30 * np.cos(t), 60 + 9 * np.sin(t)]
+    contour[:, 0] = np.minimum(contour[:, 0], 120.0)                   # fitted 10 px short
+    assert 120 + BOX_REACH[0] * eye_px < 135 < 120 + WHOLE_REACH * eye_px
+    before = eye_mask(img, contour, eye_px, "touching", nose_x=250.0)
+    after = eye_mask(img, contour, eye_px, "whole", nose_x=250.0)
+    assert before[60, 135] == 0 and after[60, 135] > 0
+    assert after[60, 20] == 0 and after[5, 100] == 0
+    line = np.c_[np.linspace(70, 120, 10), np.full(10, 62.0)]
+    for way, dark in (("touching", True), ("whole", False)):
+        out = shut_eye_image(img, [contour, contour + [140, 0]], [line, line + [140, 0]], eye_px, mask=way)
+        assert (out[58:63, 131:136].astype(int).sum(axis=2).min() < 400) == dark
+
+
+def test_fill_holes_fills_what_the_mask_encloses_only():
+    from streamface.render.closed_lids import fill_holes
+    m = np.zeros((20, 20), np.uint8)
+    m[5:15, 5:15] = 255
+    m[9, 9] = 0                       # enclosed
+    m[5, 12] = 0                      # on the edge: open to the outside
+    out = fill_holes(m)
+    assert out[9, 9] == 255 and out[5, 12] == 0 and out[0, 0] == 0 and (out >= m).all()

@@ -41,6 +41,13 @@ MASK_MARGIN = 0.02
 #: distance, OpenCV's 8-bit scale) an eye pixel is.
 BOX_REACH = (0.08, 0.03)
 SKIN_DISTANCE = 22.0
+#: How far the box reaches: "whole" (toward the nose WHOLE_REACH eye distances, and the holes the
+#: region encloses filled: astronaut.jpg's left eye was fitted 6 px, 0.09 eye distances,
+#: short of the photo's inner corner, and its caruncle, outside a BOX_REACH box, stayed a
+#: dark spot beside the shut lash line, with a pixel of sclera ringed by the region) or
+#: "touching" (BOX_REACH, no holes filled: the way before).
+MASKS = ("whole", "touching")
+WHOLE_REACH = 0.16
 #: The lash line of a shut eye: thickness (eye distances) and darkness (the share of
 #: the way from the skin to the eye region's darkest pixels).
 LASH_WIDTH = 0.014
@@ -66,21 +73,32 @@ LOOKUPS = ("eyes", "drawn")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
-def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float) -> np.ndarray:
+def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str = "whole",
+             nose_x: float | None = None) -> np.ndarray:
     """(H, W) uint8 mask (255 inside) of one eye's region to fill in.
 
     The fitted opening `contour_px` (K, 2) photo pixels scaled by MASK_SCALE about its
     middle, joined by the pixels near it unlike the skin around it (the sclera and
     iris a short fitted corner leaves out: Lab distance over SKIN_DISTANCE from the
     median of a box's border, in the components that touch the opening), widened by
-    MASK_MARGIN eye distances. image: the RGB photo; eye_px: its eye distance, pixels."""
+    MASK_MARGIN eye distances. image: the RGB photo; eye_px: its eye distance, pixels;
+    way: one of `MASKS` ("whole": the box reaches WHOLE_REACH toward `nose_x`, the face's
+    midline, photo pixels, if given, and the holes the region encloses are filled)."""
+    if way not in MASKS:
+        raise ValueError(f"way must be one of {', '.join(MASKS)}, got {way!r}")
     h, w = image.shape[:2]
     mid = 0.5 * (contour_px.min(axis=0) + contour_px.max(axis=0))
     grown = mid + (contour_px - mid) * np.array(MASK_SCALE)
     mask = np.zeros((h, w), np.uint8)
     cv2.fillPoly(mask, [np.round(grown).astype(np.int32)], 255)
-    lo = np.floor(contour_px.min(axis=0) - [BOX_REACH[0] * eye_px, BOX_REACH[1] * eye_px]).astype(int)
-    hi = np.ceil(contour_px.max(axis=0) + [BOX_REACH[0] * eye_px, BOX_REACH[1] * eye_px]).astype(int)
+    reach = np.array(BOX_REACH) * eye_px
+    lo = np.floor(contour_px.min(axis=0) - reach).astype(int)
+    hi = np.ceil(contour_px.max(axis=0) + reach).astype(int)
+    if way == "whole" and nose_x is not None:      # toward the nose, where a fitted corner falls short
+        if nose_x > mid[0]:
+            hi[0] = int(np.ceil(contour_px[:, 0].max() + WHOLE_REACH * eye_px))
+        else:
+            lo[0] = int(np.floor(contour_px[:, 0].min() - WHOLE_REACH * eye_px))
     x0, y0 = np.maximum(lo, 0)
     x1, y1 = min(hi[0], w - 1) + 1, min(hi[1], h - 1) + 1
     if x1 - x0 > 2 and y1 - y0 > 2:
@@ -91,11 +109,21 @@ def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float) -> np.nda
         touching = np.unique(labels[(mask[y0:y1, x0:x1] > 0) & (unlike > 0)])
         mask[y0:y1, x0:x1] |= np.isin(labels, touching[touching > 0]).astype(np.uint8) * 255
     r = max(int(round(MASK_MARGIN * eye_px)), 1)
-    return cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+    mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+    return fill_holes(mask) if way == "whole" else mask
+
+
+def fill_holes(mask: np.ndarray) -> np.ndarray:
+    """(H, W) uint8 `mask` (255 inside) with every region it encloses (not reached from
+    the image's border through the outside, 4-connected) set to 255."""
+    padded = np.pad((mask > 0).astype(np.uint8), 1)
+    n, labels = cv2.connectedComponents(1 - padded, connectivity=4)
+    outside = labels == labels[0, 0]
+    return np.where(outside[1:-1, 1:-1], mask, 255).astype(np.uint8)
 
 
 def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
-                   eye_px: float, fill: str = "skin", style: str = "lit") -> np.ndarray:
+                   eye_px: float, fill: str = "skin", style: str = "lit", mask: str = "whole") -> np.ndarray:
     """The photo with its eyes shut.
 
     Parameters
@@ -112,6 +140,8 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
         One of `FILLS`: how each eye's region is filled in.
     style : str
         One of `STYLES`: how the shut lid is drawn.
+    mask : str
+        One of `MASKS`: which pixels beside the fitted opening are filled (`eye_mask`).
 
     Returns
     -------
@@ -126,8 +156,10 @@ def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_
     gray = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
     lit = style == "lit"
     thick = max(LASH_WIDTH * eye_px, LASH_MIN_PX if lit else 0.0)
+    way = mask
+    nose_x = float(np.mean([c[:, 0].mean() for c in contours_px])) if len(contours_px) == 2 else None
     for contour, line in zip(contours_px, lash_lines_px):
-        mask = eye_mask(image, contour, eye_px)
+        mask = eye_mask(image, contour, eye_px, way, nose_x)
         if not mask.any():
             continue
         out = (skin_fill(out, mask, eye_px, lit=lit) if fill == "skin"
@@ -157,10 +189,12 @@ class ShutLids:
         One of `LOOKUPS`: where each vertex looks the shut-eye image up.
     fade_from : float
         The eyelid channel the shut-eye image fades in from (`FADE_FROM`).
+    mask : str
+        One of `MASKS`: which pixels beside each fitted opening are filled (`eye_mask`).
     """
 
     def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes",
-                 fade_from: float = FADE_FROM) -> None:
+                 fade_from: float = FADE_FROM, mask: str = "whole") -> None:
         if lookup not in LOOKUPS:
             raise ValueError(f"lookup must be one of {', '.join(LOOKUPS)}, got {lookup!r}")
         model, sim = target.model, target.to_image
@@ -170,7 +204,7 @@ class ShutLids:
             up, lo = model.rows[f"lid_upper_{side}"], model.rows[f"lid_lower_{side}"]
             contours.append(sim.to_image(model.vertices[np.r_[up, lo[::-1]], :2]))
             lines.append(sim.to_image(lash_line(model.vertices[up, :2])))
-        self.image = shut_eye_image(target.image, contours, lines, sim.scale, fill, style)
+        self.image = shut_eye_image(target.image, contours, lines, sim.scale, fill, style, mask)
         self.side = eye_regions(model, deformer)
         self.vertices = np.flatnonzero(self.side >= 0)
         tris = model.triangles

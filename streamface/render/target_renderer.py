@@ -57,6 +57,9 @@ class TargetRenderer:
     shut_fade_from : float or None
         The eyelid channel that fade starts from; None: `closed_lids.FADE_FROM` (0.5;
         `closed_lids.LATE_FADE_FROM`, 0.75: a closing eye's own slit alone up to there).
+    shut_mask : str
+        Which of the photo's eye pixels its shut-eye image fills (`closed_lids.MASKS`;
+        "touching": the way before).
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
@@ -127,7 +130,7 @@ class TargetRenderer:
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
-                 corner_fall: float | None = None, shut_fade_from: float | None = None,
+                 corner_fall: float | None = None, shut_fade_from: float | None = None, shut_mask: str = "whole",
                  head_tip: float | None = None, skirt_bend: bool = False, lip_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
@@ -177,7 +180,7 @@ class TargetRenderer:
         self.shut_lids = None
         if target is not None and shut_eyes:
             fade = {} if shut_fade_from is None else {"fade_from": shut_fade_from}
-            self.shut_lids = ShutLids(target, self.deformer, **fade)
+            self.shut_lids = ShutLids(target, self.deformer, mask=shut_mask, **fade)
             balls = [n for n in ("eyeball_r", "eyeball_l") if n in model.parts]
             self._shut_layer = ShutLayer(self.renderer, self.shut_lids.image, self.shut_lids.triangles,
                                          balls if len(balls) == 2 else ())
