@@ -41,11 +41,12 @@ MASK_MARGIN = 0.02
 #: distance, OpenCV's 8-bit scale) an eye pixel is.
 BOX_REACH = (0.08, 0.03)
 SKIN_DISTANCE = 22.0
-#: How far the box reaches: "whole" (toward the nose WHOLE_REACH eye distances, and the holes the
-#: region encloses filled: astronaut.jpg's left eye was fitted 6 px, 0.09 eye distances,
-#: short of the photo's inner corner, and its caruncle, outside a BOX_REACH box, stayed a
-#: dark spot beside the shut lash line, with a pixel of sclera ringed by the region) or
-#: "touching" (BOX_REACH, no holes filled: the way before).
+#: How far the box reaches: "whole" (toward the nose WHOLE_REACH eye distances, the skin
+#: still the BOX_REACH box's border, and the holes the region encloses filled:
+#: astronaut.jpg's left eye was fitted 6 px, 0.09 eye distances, short of the photo's
+#: inner corner, and its caruncle, outside the BOX_REACH box, stayed a dark spot beside
+#: the shut lash line) or "touching" (BOX_REACH alone, no holes filled: the way before,
+#: still the default: "whole" cost cap12-astronaut's eye_open_l r 0.004, docs/extraction.md).
 MASKS = ("whole", "touching")
 WHOLE_REACH = 0.16
 #: The lash line of a shut eye: thickness (eye distances) and darkness (the share of
@@ -73,7 +74,7 @@ LOOKUPS = ("eyes", "drawn")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
-def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str = "whole",
+def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str = "touching",
              nose_x: float | None = None) -> np.ndarray:
     """(H, W) uint8 mask (255 inside) of one eye's region to fill in.
 
@@ -94,17 +95,19 @@ def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str 
     reach = np.array(BOX_REACH) * eye_px
     lo = np.floor(contour_px.min(axis=0) - reach).astype(int)
     hi = np.ceil(contour_px.max(axis=0) + reach).astype(int)
-    if way == "whole" and nose_x is not None:      # toward the nose, where a fitted corner falls short
-        if nose_x > mid[0]:
-            hi[0] = int(np.ceil(contour_px[:, 0].max() + WHOLE_REACH * eye_px))
-        else:
-            lo[0] = int(np.floor(contour_px[:, 0].min() - WHOLE_REACH * eye_px))
     x0, y0 = np.maximum(lo, 0)
     x1, y1 = min(hi[0], w - 1) + 1, min(hi[1], h - 1) + 1
     if x1 - x0 > 2 and y1 - y0 > 2:
         lab = cv2.cvtColor(np.ascontiguousarray(image[y0:y1, x0:x1]), cv2.COLOR_RGB2LAB).astype(np.float32)
         border = np.r_[lab[0], lab[-1], lab[:, 0], lab[:, -1]]
-        unlike = (np.linalg.norm(lab - np.median(border, axis=0), axis=2) > SKIN_DISTANCE).astype(np.uint8)
+        skin = np.median(border, axis=0)            # the skin: the BOX_REACH box's border
+        if way == "whole" and nose_x is not None:   # searched toward the nose, where a fitted corner falls short
+            if nose_x > mid[0]:
+                x1 = min(int(np.ceil(contour_px[:, 0].max() + WHOLE_REACH * eye_px)), w - 1) + 1
+            else:
+                x0 = max(int(np.floor(contour_px[:, 0].min() - WHOLE_REACH * eye_px)), 0)
+            lab = cv2.cvtColor(np.ascontiguousarray(image[y0:y1, x0:x1]), cv2.COLOR_RGB2LAB).astype(np.float32)
+        unlike = (np.linalg.norm(lab - skin, axis=2) > SKIN_DISTANCE).astype(np.uint8)
         n, labels = cv2.connectedComponents(unlike, connectivity=8)
         touching = np.unique(labels[(mask[y0:y1, x0:x1] > 0) & (unlike > 0)])
         mask[y0:y1, x0:x1] |= np.isin(labels, touching[touching > 0]).astype(np.uint8) * 255
@@ -123,7 +126,7 @@ def fill_holes(mask: np.ndarray) -> np.ndarray:
 
 
 def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
-                   eye_px: float, fill: str = "skin", style: str = "lit", mask: str = "whole") -> np.ndarray:
+                   eye_px: float, fill: str = "skin", style: str = "lit", mask: str = "touching") -> np.ndarray:
     """The photo with its eyes shut.
 
     Parameters
@@ -194,7 +197,7 @@ class ShutLids:
     """
 
     def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes",
-                 fade_from: float = FADE_FROM, mask: str = "whole") -> None:
+                 fade_from: float = FADE_FROM, mask: str = "touching") -> None:
         if lookup not in LOOKUPS:
             raise ValueError(f"lookup must be one of {', '.join(LOOKUPS)}, got {lookup!r}")
         model, sim = target.model, target.to_image

@@ -59,7 +59,8 @@ class TargetRenderer:
         `closed_lids.LATE_FADE_FROM`, 0.75: a closing eye's own slit alone up to there).
     shut_mask : str
         Which of the photo's eye pixels its shut-eye image fills (`closed_lids.MASKS`;
-        "touching": the way before).
+        "touching", the default, as before; "whole" also the photo's inner corner beyond a
+        short fitted one).
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
@@ -130,7 +131,7 @@ class TargetRenderer:
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
-                 corner_fall: float | None = None, shut_fade_from: float | None = None, shut_mask: str = "whole",
+                 corner_fall: float | None = None, shut_fade_from: float | None = None, shut_mask: str = "touching",
                  head_tip: float | None = None, skirt_bend: bool = False, lip_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
