@@ -180,10 +180,10 @@ def add_render_options(ap) -> None:
     ap.add_argument("--shut-fade-from", type=float, default=None, metavar="C",
                     help="the eyelid channel photo targets' shut-eye image fades in from (default "
                          "render.closed_lids.FADE_FROM, 0.5; 0.75: the lowered lids' own slit alone up to there)")
-    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="touching",
+    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="whole",
                     help="photo targets' shut-eye image fills the photo's eye found in a box reaching 0.08 eye "
-                         "distances around the fitted one (touching, the default) or also 0.16 toward the nose, its "
-                         "holes filled (whole: render.closed_lids.MASKS)")
+                         "distances around the fitted one and 0.16 toward the nose, its holes filled (whole, "
+                         "render.closed_lids.SHUT_MASK) or in the 0.08 box alone (touching: the way before)")
     ap.add_argument("--no-lip-carry", action="store_true",
                     help="photo targets' outer lip rows as the muscles move them (render.lip_carry)")
     ap.add_argument("--no-mouth-skin", action="store_true",

@@ -70,7 +70,7 @@ def observe_series(py: Path, video: Path, out: Path) -> np.ndarray:
 
 
 def curve(name: str, levels, hold: int, work: Path, py: Path, reuse: bool, shut_eyes: bool = True,
-          eye_stretch: bool = True, eye_corners: str | None = None, shut_mask: str = "touching") -> np.ndarray:
+          eye_stretch: bool = True, eye_corners: str | None = None, shut_mask: str = "whole") -> np.ndarray:
     """(len(levels), 2) the observer's EAR per level over its EAR at 0, right and left."""
     video = work / f"lids-{Path(name).stem}.mp4"
     rows, spans = sweep_rows(levels, hold)
@@ -97,8 +97,8 @@ def main(argv=None) -> int:
     ap.add_argument("--reuse", action="store_true", help="re-observe videos already in --work")
     ap.add_argument("--eye-corners", choices=EYE_CORNER_WAYS, default=None,
                     help="load_target's eye_corners (streamface.target.EYE_CORNERS, blob; valley: vision.photo_eyes)")
-    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="touching",
-                    help="which photo eye pixels the shut-eye image fills (render.closed_lids.MASKS; touching: the default)")
+    ap.add_argument("--shut-mask", choices=("whole", "touching"), default="whole",
+                    help="which photo eye pixels the shut-eye image fills (render.closed_lids.MASKS; whole: the default)")
     args = ap.parse_args(argv)
     if not D.available():
         print(f"lid_curve: no shared data at {D.DATA}", file=sys.stderr)

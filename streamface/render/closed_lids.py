@@ -45,9 +45,11 @@ SKIN_DISTANCE = 22.0
 #: still the BOX_REACH box's border, and the holes the region encloses filled:
 #: astronaut.jpg's left eye was fitted 6 px, 0.09 eye distances, short of the photo's
 #: inner corner, and its caruncle, outside the BOX_REACH box, stayed a dark spot beside
-#: the shut lash line) or "touching" (BOX_REACH alone, no holes filled: the way before,
-#: still the default: "whole" cost cap12-astronaut's eye_open_l r 0.004, docs/extraction.md).
+#: the shut lash line), the default (SHUT_MASK), or "touching" (BOX_REACH alone, no holes
+#: filled: the way before; the observer's cap12-astronaut eye_open_l r 0.784 with it, 0.780
+#: with "whole", the other runs within 0.006: docs/extraction.md, session 16).
 MASKS = ("whole", "touching")
+SHUT_MASK = "whole"
 WHOLE_REACH = 0.16
 #: The lash line of a shut eye: thickness (eye distances) and darkness (the share of
 #: the way from the skin to the eye region's darkest pixels).
@@ -74,7 +76,7 @@ LOOKUPS = ("eyes", "drawn")
 EYE_CHANNELS = (P.CHANNEL_INDEX["orbicularis_oculi_r"], P.CHANNEL_INDEX["orbicularis_oculi_l"])
 
 
-def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str = "touching",
+def eye_mask(image: np.ndarray, contour_px: np.ndarray, eye_px: float, way: str = SHUT_MASK,
              nose_x: float | None = None) -> np.ndarray:
     """(H, W) uint8 mask (255 inside) of one eye's region to fill in.
 
@@ -126,7 +128,7 @@ def fill_holes(mask: np.ndarray) -> np.ndarray:
 
 
 def shut_eye_image(image: np.ndarray, contours_px: list[np.ndarray], lash_lines_px: list[np.ndarray],
-                   eye_px: float, fill: str = "skin", style: str = "lit", mask: str = "touching") -> np.ndarray:
+                   eye_px: float, fill: str = "skin", style: str = "lit", mask: str = SHUT_MASK) -> np.ndarray:
     """The photo with its eyes shut.
 
     Parameters
@@ -197,7 +199,7 @@ class ShutLids:
     """
 
     def __init__(self, target, deformer, fill: str = "skin", style: str = "lit", lookup: str = "eyes",
-                 fade_from: float = FADE_FROM, mask: str = "touching") -> None:
+                 fade_from: float = FADE_FROM, mask: str = SHUT_MASK) -> None:
         if lookup not in LOOKUPS:
             raise ValueError(f"lookup must be one of {', '.join(LOOKUPS)}, got {lookup!r}")
         model, sim = target.model, target.to_image

@@ -19,6 +19,7 @@ from streamface.render import jaw_skin
 from streamface.render.unfold import Unfold
 from streamface.render.framing import crop_affine, face_crop, texture_rect
 from streamface.render.head_depth import HeadDepth
+from streamface.render import closed_lids
 from streamface.render.closed_lids import ShutLids
 from streamface.render.eye_stretch import EyeStretch
 from streamface.render.posed import PosedHead
@@ -59,8 +60,8 @@ class TargetRenderer:
         `closed_lids.LATE_FADE_FROM`, 0.75: a closing eye's own slit alone up to there).
     shut_mask : str
         Which of the photo's eye pixels its shut-eye image fills (`closed_lids.MASKS`;
-        "touching", the default, as before; "whole" also the photo's inner corner beyond a
-        short fitted one).
+        `closed_lids.SHUT_MASK`, "whole": also the photo's inner corner beyond a short fitted
+        one; "touching": as before).
     lip_carry : bool
         A photo target's outer lip rows are drawn carried with the mouth's corners
         (`render.lip_carry`); False: as the muscles alone move them, as before.
@@ -131,7 +132,7 @@ class TargetRenderer:
                  mouth_skin: bool = True, lip_smooth: bool = True, head_motion: str = "whole",
                  lid_depth: bool = True, eye_squeeze: bool = True, jaw: bool | None = None,
                  jaw_options: dict | None = None, jaw_outline: bool = True, jaw_smooth: bool = False,
-                 corner_fall: float | None = None, shut_fade_from: float | None = None, shut_mask: str = "touching",
+                 corner_fall: float | None = None, shut_fade_from: float | None = None, shut_mask: str = closed_lids.SHUT_MASK,
                  head_tip: float | None = None, skirt_bend: bool = False, lip_options: dict | None = None):
         self.target = target
         self.crop = None                  # the part of the photo shown, photo pixels (x0, y0, x1, y1)
