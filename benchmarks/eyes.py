@@ -120,10 +120,11 @@ def main(argv=None) -> int:
                     help="the outer eye corners held while both eyes read closed (Extractor(closure_corners=True))")
     ap.add_argument("--register-lids", action="store_true",
                     help="an open eye's lid edges from its registered window (`eyes.REGISTER_LIDS`)")
-    ap.add_argument("--eye-below-brow", action="store_true", help="Extractor(eye_below_brow=True)")
+    ap.add_argument("--eye-below-brow", nargs="?", const=True, default=False, type=float, metavar="RATIO",
+                    help="Extractor(eye_below_brow=True, or the gate's RATIO)")
     ap.add_argument("--lash-trace", action="store_true", help="Extractor(lash_trace=True)")
     args = ap.parse_args(argv)
-    EXTRACTOR.update({k: True for k in ("eye_below_brow", "lash_trace") if getattr(args, k)})
+    EXTRACTOR.update({k: getattr(args, k) for k in ("eye_below_brow", "lash_trace") if getattr(args, k) is not False})
     if not D.available():
         print(f"shared data not found under {D.DATA}", file=sys.stderr)
         return 1

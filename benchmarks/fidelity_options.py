@@ -127,9 +127,10 @@ def add_extractor_options(ap) -> None:
     ap.add_argument("--lash-trace", action="store_true",
                     help="an eye blob taken after one joined to the brow ends on along the lash line "
                          "(Extractor(lash_trace=True); off: at its own end, the default)")
-    ap.add_argument("--eye-below-brow", action="store_true",
+    ap.add_argument("--eye-below-brow", nargs="?", const=True, default=False, type=float, metavar="RATIO",
                     help="each eye's window starts below its brow found first (Extractor(eye_below_brow=True); "
-                         "off: 0.15 eye distances above the eye's line, the default)")
+                         "with RATIO, only in frames whose brows are nearer the eyes than RATIO times their "
+                         "first frames', `nod_gate`; off: 0.15 eye distances above the eye's line, the default)")
     ap.add_argument("--closure-corners", action="store_true",
                     help="the outer eye corners held in the face's frame while both eyes read closed "
                          "(Extractor(closure_corners=True); off: as found, the default)")
@@ -164,8 +165,8 @@ def extractor_keywords(args) -> dict:
         kw["open_colour"] = True
     if args.lash_trace:
         kw["lash_trace"] = True
-    if args.eye_below_brow:
-        kw["eye_below_brow"] = True
+    if args.eye_below_brow is not False:
+        kw["eye_below_brow"] = args.eye_below_brow
     return kw
 
 

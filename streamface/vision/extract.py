@@ -27,6 +27,7 @@ from streamface.vision.brow_tracking import BrowTracker
 from streamface.vision.corner_hold import CLOSURE_CORNERS, CornerHold
 from streamface.vision.detect import EYE_DIST_PER_WIDTH, EYE_MID_IN_BOX, FaceDetector
 from streamface.vision.median import median_of
+from streamface.vision.nod_gate import NodGate
 from streamface.vision.point_filter import (LID_COLUMNS, LID_L, LID_U, LIP_GAP_CUTOFF,  # noqa: F401
                                             MOUTH_ROW_CUTOFF, SMOOTH_BETA, SMOOTH_MIN_CUTOFF, PointFilter,
                                             unfiltered_lid_gaps)
@@ -40,6 +41,7 @@ _EYE_R, _EYE_L = EYES
 _BROW_R = np.array([POINT_INDEX[f"brow_r_{s}"] for s in ("inner", "mid", "outer")])
 _BROW_L = np.array([POINT_INDEX[f"brow_l_{s}"] for s in ("inner", "mid", "outer")])
 _BROWS = np.r_[_BROW_R, _BROW_L]
+_BROW_SIDES, _EYE_SIDES = {"r": _BROW_R, "l": _BROW_L}, {"r": _EYE_R, "l": _EYE_L}
 _BROWS_U = parts.MEAN_UV[_BROWS, 0]            # the brow columns in the patch (their u never moves)
 _FROZEN = np.isin(np.arange(N_POINTS), _BROWS)   # the points whose windows stay on the mean shape
 _NOSE = np.array([POINT_INDEX["nostril_r"], POINT_INDEX["nostril_l"]])
@@ -146,8 +148,8 @@ class Extractor:
         `SETTLE_ACQUISITION`, `mouth_corners.CLOSED_VALLEY_DEPTH`, `.OPEN_COLOUR` (None, False, None, False: before).
         register_lids: an open eye's lid edges registered to its template (`lid_register`, off). hair_strands:
         an eye blob joined by hair ends at its lids' loop (`eye_hair`; False: at the hair). lash_trace, eye_below_brow:
-        `eyes.find_eye`'s trace, its window below the brow found first (off: before). closure_corners: the outer
-        eye corners held while both eyes read closed (`corner_hold`, off)."""
+        `eyes.find_eye`'s trace, its window below the brow found first (True; a ratio:
+        only as the brows come nearer, `nod_gate`; off: before); closure_corners: `corner_hold` (off)."""
         _check_choices(lids=lids, brows=brows, mouth_corners=mouth_corners, parted_corners=parted_corners,
                        upper_lip=upper_lip)
         # find_mouth's options after its expected points
@@ -155,11 +157,11 @@ class Extractor:
                                bool(subpixel_lips), bool(line_inside), bool(colour_on_line),
                                bool(line_follow), bool(line_local_end), float(open_corner_gain or 0.0),
                                float(closed_valley or 0.0), bool(open_colour))
-        self._fringe_brows, self._eye_ways = bool(fringe_brows), (bool(hair_strands), bool(lash_trace), bool(eye_below_brow))
+        self._fringe_brows, self._eye_ways = bool(fringe_brows), (bool(hair_strands), bool(lash_trace))
         self._brows = BrowTracker(window=brow_window) if brows == "track" else None
         self._patch: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # the last measure's
         self._eyes = eyes.EyeOpenness(register=register_lids) if lids == "window" else None
-        self._settle, self._corner_hold = bool(settle_acquisition), CornerHold(closure_corners)
+        self._settle, self._corner_hold, self._nod = bool(settle_acquisition), CornerHold(closure_corners), NodGate(eye_below_brow)
         self.steady_width = True        # the EAR over each eye's steady width (`_steady_lids`)
         self.detector = detector or FaceDetector()
         self._offsets = parts.POINT_OFFSETS if offsets is None else np.asarray(offsets, float)
@@ -183,11 +185,10 @@ class Extractor:
 
     def reset(self) -> None:
         """Forget the tracked face; the next frame runs the detector."""
-        self.similarity = None
-        self._prev_model = None
+        self.similarity = self._prev_model = None
         self._measured = self._previous = self._last_good = None
         self._misses = 0
-        self._corner_hold.reset()
+        self._corner_hold.reset(), self._nod.reset()
         if self._filter is not None:
             self._filter.reset()
         if self._brows is not None:
@@ -361,9 +362,9 @@ class Extractor:
         eyes_found = 0
         for side, idx in (("r", _BROW_R), ("l", _BROW_L)):
             uv[idx], conf[idx] = parts.find_brow(gray, side, expect, self._fringe_brows)
-        for side, idx, bidx in (("r", _EYE_R, _BROW_R), ("l", _EYE_L, _BROW_L)):
-            bv = [v for v, c in zip(uv[bidx, 1].tolist(), conf[bidx].tolist()) if c > 0] if self._eye_ways[2] else ()
-            p, c = eyes.find_eye(gray, side, expect, *self._eye_ways[:2], max(bv) if bv else None)    # (eye_below_brow)
+        brow_v = self._nod.rows(uv, conf, expect, _BROW_SIDES, _EYE_SIDES)      # (eye_below_brow)
+        for side, idx in (("r", _EYE_R), ("l", _EYE_L)):
+            p, c = eyes.find_eye(gray, side, expect, *self._eye_ways, brow_v[side])
             uv[idx], conf[idx] = p, c
             (u0, v0), (u3, v3) = p[0].tolist(), p[3].tolist()
             eyes_found += math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u3) and math.isfinite(v3)
