@@ -38,6 +38,7 @@ class NodGate:
         self.reset()
 
     def reset(self) -> None:
+        """Forget the calibration (a new face, after the tracker lost the last)."""
         self._heights: dict[str, list[float]] = {"r": [], "l": []}
         self._base: dict[str, float] = {}
 
