@@ -148,26 +148,21 @@ def add_extractor_options(ap) -> None:
 
 def extractor_keywords(args) -> dict:
     """`Extractor` keyword arguments of `add_extractor_options`' switches (empty: its defaults)."""
-    kw = {"line_local_end": True} if args.line_local_end else {}
-    if args.no_line_local_end:
-        kw["line_local_end"] = False
-    if args.no_settle:
-        kw["settle_acquisition"] = False
-    for off, key in ((args.no_lip_gap, "lip_gap_cutoff"), (args.no_mouth_rows, "mouth_row_cutoff"),
-                     (args.no_open_corners, "open_corner_gain"), (args.no_closed_valley, "closed_valley")):
-        if off:
-            kw[key] = None
-    if args.no_hair_strands:
-        kw["hair_strands"] = False
-    if args.closure_corners:
-        kw["closure_corners"] = True
-    if args.open_colour:
-        kw["open_colour"] = True
-    if args.lash_trace:
-        kw["lash_trace"] = True
+    kw = {key: value for dest, key, value in _EXTRACTOR_SWITCHES if getattr(args, dest)}
     if args.eye_below_brow is not False:
         kw["eye_below_brow"] = args.eye_below_brow
     return kw
+
+
+#: `add_extractor_options`' store_true switches: (argparse dest, Extractor keyword, its value when set);
+#: in order (--no-line-local-end after --line-local-end wins).
+_EXTRACTOR_SWITCHES = (
+    ("line_local_end", "line_local_end", True), ("no_line_local_end", "line_local_end", False),
+    ("no_settle", "settle_acquisition", False), ("no_lip_gap", "lip_gap_cutoff", None),
+    ("no_mouth_rows", "mouth_row_cutoff", None), ("no_open_corners", "open_corner_gain", None),
+    ("no_closed_valley", "closed_valley", None), ("no_hair_strands", "hair_strands", False),
+    ("closure_corners", "closure_corners", True), ("open_colour", "open_colour", True),
+    ("lash_trace", "lash_trace", True))
 
 
 def add_render_options(ap) -> None:

@@ -8,7 +8,8 @@ import numpy as np
 from streamface.points import POINT_INDEX, POINT_NAMES
 from streamface.solve.normalize import normalize_points
 import streamface.vision.corner_hold as ch
-from streamface.vision.corner_hold import HOLD_FRAMES, CornerHold, aspect_ratios
+from streamface.points import eye_aspect_ratio as aspect_ratios
+from streamface.vision.corner_hold import HOLD_FRAMES, CornerHold
 from streamface.vision.extract import Extractor
 
 SAMPLE = Path(__file__).resolve().parents[1] / "streamface" / "samples" / "grid_bbaf2n.mp4"

@@ -8,7 +8,7 @@ element, in the same order, so its numbers are the same to the bit
 * `named_points`, `lid_gaps`, `steady_lids`, `eye_aspect_ratios`   the output points' bookkeeping
 * `walk_dark_band`   the mouth's dark line between the lips, walked out (oracle `mouth.walk_dark_band_reference`)
 * `kept_components`   the lips' colour components kept (oracle `mouth.kept_components_reference`)
-* `eye_blob`   an eye window's dark component at one p-tile (the kernels `eyes._eye_blob` called one by one)
+* `eye_blob`   an eye window's dark component at one p-tile (the kernels `eye_trace._eye_blob` called one by one)
 * `tracked_brow_rows`   the brow tracker's six profiles and matches (its oracle: `BrowTracker.rows_reference`)
 """
 from __future__ import annotations
@@ -266,7 +266,7 @@ def kept_components(labels, stats, cent, k, share, reach, out):
 
 @njit(cache=True)
 def eye_blob(sub, fraction, cx, cy, sigma, stack_dy, min_width, labels):
-    """`eyes._eye_blob` in one call: the window `sub` (H, W) uint8 thresholded at its
+    """`eye_trace._eye_blob` in one call: the window `sub` (H, W) uint8 thresholded at its
     darkest `fraction` (`_kernels.ptile_threshold`), labelled into `labels`
     (`_finder_kernels.label_dark`), and the eye's component near (cx, cy)
     (`_kernels.pick_eye_component`, taking sigma, stack_dy, min_width): (label or -1, stats)."""

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from streamface.points import EYES, POINT_INDEX
+from streamface.points import POINT_INDEX, eye_aspect_ratio
 
 #: Both eyes under this fraction of their open aspect ratio hold the outer corners.
 CLOSED_FRACTION = 0.7
@@ -47,17 +47,6 @@ _OUTER = np.array([POINT_INDEX["eye_r_outer"], POINT_INDEX["eye_l_outer"]])
 _INNER = np.array([POINT_INDEX["eye_r_inner"], POINT_INDEX["eye_l_inner"]])
 
 
-def aspect_ratios(q: np.ndarray) -> np.ndarray:
-    """Each eye's aspect ratio (2,) [right, left] of points (26, 2) (any units; NaN where missing)."""
-    out = np.empty(2)
-    for k, eye in enumerate(EYES):
-        p = q[eye]
-        a = np.hypot(*(p[1] - p[5])) + np.hypot(*(p[2] - p[4]))
-        w = np.hypot(*(p[0] - p[3]))
-        out[k] = a / (2.0 * w) if w > 0 else np.nan
-    return out
-
-
 class CornerHold:
     """Per face: the open aspect ratios, the last open frame's outer corners, frames held."""
 
@@ -79,7 +68,7 @@ class CornerHold:
         self.closed = False
         if not self.enabled:
             return named
-        ear = aspect_ratios(named)
+        ear = eye_aspect_ratio(named)
         if not np.isfinite(ear).all():
             return named
         if self._open is None:

@@ -31,7 +31,7 @@ from streamface.vision._morphology_kernels import max_of_openings
 from streamface.vision._track_kernels import place_eye_lids
 from streamface.vision.eye_hair import HAIR_STRANDS, hair_end
 from streamface.vision.eye_hold import EdgeHold, edges_inside_band
-from streamface.vision.eye_trace import EYE_MAX_WIDTH, EYE_PTILES, LASH_TRACE, _eye_blob, eye_blob_ends  # noqa: F401
+from streamface.vision.eye_trace import LASH_TRACE, eye_blob_ends
 from streamface.vision.eye_levels import OTHER_OPEN, OpenLevel, teaches
 from streamface.vision.eye_openness import BAND_FLOOR, BLEND, MAX_OPENNESS, SHAPE_MARGIN, measures, openness  # noqa: F401
 from streamface.vision.lid_gate import OFFSET_HOLD, REGISTER_BELOW, REGISTER_EVERY, LidGate
